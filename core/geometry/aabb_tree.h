@@ -1,0 +1,77 @@
+#pragma once
+/// \file
+/// A bounding-volume hierarchy over axis-aligned boxes (tets, triangles, anything with a box).
+/// Built once, queried many times; queries allocate nothing (fixed-depth stack).
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "core/common/check.h"
+
+namespace hoi::geo {
+
+class AabbTree {
+ public:
+  AabbTree() = default;
+  /// Builds over `boxes` (item i has box i); leaves hold at most `leaf_size` items.
+  explicit AabbTree(const std::vector<Eigen::AlignedBox3d>& boxes, int leaf_size = 4);
+
+  bool empty() const { return nodes_.empty(); }
+
+  /// Calls `visit(item)` for every item whose box contains `p`; stops early when visit
+  /// returns true. Returns whether some visit returned true.
+  template <typename Visit>
+  bool visit_containing(const Eigen::Vector3d& p, Visit&& visit) const {
+    return traverse([&](const Eigen::AlignedBox3d& b) { return b.contains(p); }, visit);
+  }
+
+  /// Same for every item whose box intersects `box`.
+  template <typename Visit>
+  bool visit_overlapping(const Eigen::AlignedBox3d& box, Visit&& visit) const {
+    return traverse([&](const Eigen::AlignedBox3d& b) { return b.intersects(box); }, visit);
+  }
+
+ private:
+  struct Node {
+    Eigen::AlignedBox3d box;
+    // Inner node (count == 0): children `first` and `second`. Leaf: items_[first,
+    // first + count).
+    std::int32_t first = 0;
+    std::int32_t second = 0;
+    std::int32_t count = 0;
+  };
+  static constexpr int kMaxDepth = 64;
+
+  template <typename Test, typename Visit>
+  bool traverse(Test&& test, Visit&& visit) const {
+    if (nodes_.empty()) return false;
+    std::int32_t stack[kMaxDepth];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const Node& n = nodes_[static_cast<std::size_t>(stack[--top])];
+      if (!test(n.box)) continue;
+      if (n.count > 0) {
+        for (std::int32_t i = n.first; i < n.first + n.count; ++i) {
+          if (visit(items_[static_cast<std::size_t>(i)])) return true;
+        }
+      } else {
+        HOI_CHECK(top + 2 <= kMaxDepth);
+        stack[top++] = n.second;
+        stack[top++] = n.first;
+      }
+    }
+    return false;
+  }
+
+  std::int32_t build(const std::vector<Eigen::Vector3d>& centroids,
+                     const std::vector<Eigen::AlignedBox3d>& boxes, std::int32_t begin,
+                     std::int32_t end, int leaf_size, int depth);
+
+  std::vector<Node> nodes_;
+  std::vector<std::int32_t> items_;
+};
+
+}  // namespace hoi::geo

@@ -1,0 +1,82 @@
+#include "core/geometry/self_intersection.h"
+
+#include <algorithm>
+
+#include "core/geometry/aabb_tree.h"
+
+namespace hoi::geo {
+
+bool segment_intersects_triangle(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b,
+                                 const Vec3& c, double tolerance) {
+  const Vec3 n = (b - a).cross(c - a);
+  const double area2 = n.norm();
+  if (area2 == 0.0) return false;
+  const Vec3 unit_n = n / area2;
+  const double dp = unit_n.dot(p - a);
+  const double dq = unit_n.dot(q - a);
+  // Both ends on one side (or both in the plane: coplanar, not handled here).
+  if ((dp > tolerance && dq > tolerance) || (dp < -tolerance && dq < -tolerance)) return false;
+  if (std::abs(dp) <= tolerance && std::abs(dq) <= tolerance) return false;
+  const double s = dp / (dp - dq);
+  if (s < 0.0 || s > 1.0) return false;
+  const Vec3 x = p + s * (q - p);
+  // Barycentric test with an inward tolerance scaled to the triangle.
+  const double lb = (c - b).cross(x - b).dot(unit_n) / area2;
+  const double lc = (a - c).cross(x - c).dot(unit_n) / area2;
+  const double la = 1.0 - lb - lc;
+  const double rel = tolerance / std::sqrt(area2);
+  return la >= -rel && lb >= -rel && lc >= -rel;
+}
+
+std::vector<std::pair<std::int32_t, std::int32_t>> find_self_intersections(
+    const TriMesh& mesh, const SelfIntersectionOptions& options) {
+  std::vector<std::pair<std::int32_t, std::int32_t>> out;
+  const double tol = options.relative_tolerance * bounding_box(mesh).diagonal().norm();
+  std::vector<Eigen::AlignedBox3d> boxes(mesh.triangles.size());
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+    for (std::int32_t v : mesh.triangles[f]) boxes[f].extend(mesh.positions[static_cast<std::size_t>(v)]);
+    boxes[f].min().array() -= tol;
+    boxes[f].max().array() += tol;
+  }
+  const AabbTree tree(boxes);
+  auto pos = [&](std::int32_t v) -> const Vec3& { return mesh.positions[static_cast<std::size_t>(v)]; };
+  for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
+    const auto& ti = mesh.triangles[i];
+    tree.visit_overlapping(boxes[i], [&](std::int32_t j) {
+      if (static_cast<std::size_t>(j) <= i) return false;
+      const auto& tj = mesh.triangles[static_cast<std::size_t>(j)];
+      int shared = 0;
+      for (std::int32_t a : ti) {
+        if (std::find(tj.begin(), tj.end(), a) != tj.end()) ++shared;
+      }
+      if (shared >= 2) return false;  // neighbours across an edge: only coplanar folds, skipped
+      bool hit = false;
+      // Test the edges of each triangle against the other; with one shared vertex only the
+      // edge opposite it can cross (the others meet the other triangle at that vertex).
+      auto test_edges = [&](const std::array<std::int32_t, 3>& e, const std::array<std::int32_t, 3>& t) {
+        for (int k = 0; k < 3 && !hit; ++k) {
+          const std::int32_t u = e[static_cast<std::size_t>(k)];
+          const std::int32_t w = e[static_cast<std::size_t>((k + 1) % 3)];
+          if (shared == 1 && (std::find(t.begin(), t.end(), u) != t.end() ||
+                              std::find(t.begin(), t.end(), w) != t.end())) {
+            continue;
+          }
+          const double edge_tol = shared == 1 ? -tol : tol;  // strict when a vertex is shared
+          hit = segment_intersects_triangle(pos(u), pos(w), pos(t[0]), pos(t[1]), pos(t[2]),
+                                            std::max(edge_tol, 0.0));
+        }
+      };
+      test_edges(ti, tj);
+      test_edges(tj, ti);
+      if (hit) {
+        out.emplace_back(static_cast<std::int32_t>(i), j);
+        if (static_cast<int>(out.size()) >= options.max_reported) return true;
+      }
+      return false;
+    });
+    if (static_cast<int>(out.size()) >= options.max_reported) break;
+  }
+  return out;
+}
+
+}  // namespace hoi::geo

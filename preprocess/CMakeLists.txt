@@ -1,0 +1,16 @@
+# TetGen (AGPL-3.0) lives in this one target; only hoi-preprocess links it.
+add_library(hoi_tetgen_mesher tetgen_mesher.cpp)
+target_include_directories(hoi_tetgen_mesher PRIVATE ${TETGEN_INCLUDE_DIR})
+target_link_libraries(hoi_tetgen_mesher PUBLIC hoi::geometry PRIVATE ${TETGEN_LIBRARY} hoi_warnings)
+
+add_library(hoi_preprocess interaction_space.cpp harmonic_map.cpp untangle.cpp build_map.cpp
+  mesh_io.cpp)
+add_library(hoi::preprocess ALIAS hoi_preprocess)
+target_link_libraries(hoi_preprocess
+  PUBLIC hoi::map hoi::geometry
+  PRIVATE hoi_tetgen_mesher OpenMeshCore hoi_warnings)
+
+add_executable(hoi-preprocess main.cpp)
+target_link_libraries(hoi-preprocess PRIVATE hoi_preprocess hoi::assets hoi::map CLI11::CLI11
+  hoi_warnings)
+install(TARGETS hoi-preprocess)

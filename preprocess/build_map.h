@@ -1,0 +1,29 @@
+#pragma once
+/// \file
+/// The offline spatial-map pipeline for two inner surfaces that share one connectivity:
+/// interaction space (TetGen) → harmonic interior map → fold-free stage → MapData.
+
+#include <string>
+
+#include "core/map/map_data.h"
+#include "preprocess/interaction_space.h"
+#include "preprocess/untangle.h"
+
+namespace hoi::pre {
+
+struct BuildMapOptions {
+  InteractionSpaceOptions space;
+  bool untangle_enabled = true;
+  UntangleOptions untangle;
+  std::string source_name;  ///< recorded in the file, informational
+  std::string target_name;
+
+  Status validate() const;
+};
+
+/// Builds the map f_M from I1 (`inner_source`) to I2 (`inner_target`); the stats and
+/// timings are in the returned MapData's `stats`.
+Result<map::MapData> build_map(const geo::TriMesh& inner_source, const geo::TriMesh& inner_target,
+                               const BuildMapOptions& options);
+
+}  // namespace hoi::pre

@@ -1,0 +1,209 @@
+// hoi-preprocess: the offline stage. Licence: AGPL-3.0-or-later as a whole, since it links
+// TetGen (see README "Licences").
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "core/assets/chair_template.h"
+#include "core/assets/glass_template.h"
+#include "core/map/map_file.h"
+#include "core/map/spatial_map.h"
+#include "preprocess/build_map.h"
+#include "preprocess/mesh_io.h"
+
+namespace {
+
+using hoi::Status;
+
+int fail(const Status& s) {
+  std::fprintf(stderr, "hoi-preprocess: %s\n", s.to_string().c_str());
+  return s.code() == hoi::StatusCode::kInvalidArgument || s.code() == hoi::StatusCode::kNotFound ? 2 : 1;
+}
+
+const char* region_name(hoi::map::Region r) {
+  switch (r) {
+    case hoi::map::Region::kExterior: return "exterior";
+    case hoi::map::Region::kInterior: return "interior";
+    case hoi::map::Region::kOutside: return "outside";
+  }
+  return "outside";
+}
+
+Status write_text(const std::string& path, const std::string& text) {
+  std::ofstream out(path);
+  if (!out) return {hoi::StatusCode::kUnavailable, "cannot write " + path};
+  out << text;
+  if (!out) return {hoi::StatusCode::kUnavailable, "cannot write " + path};
+  return {};
+}
+
+struct BuildArgs {
+  std::string source, target, out, report;
+  bool floor = false;
+  bool no_untangle = false;
+  double radius = 0.0, max_tet_volume = 0.0, quality = 1.6, outer_edge = 0.0;
+};
+
+int run_build_map(const BuildArgs& a) {
+  auto src = hoi::pre::read_tri_mesh(a.source);
+  if (!src.ok()) return fail(src.status());
+  auto dst = hoi::pre::read_tri_mesh(a.target);
+  if (!dst.ok()) return fail(dst.status());
+  hoi::pre::BuildMapOptions opt;
+  opt.space.floor_mode = a.floor;
+  opt.space.outer_radius_m = a.radius;
+  opt.space.max_tet_volume_m3 = a.max_tet_volume;
+  opt.space.radius_edge_ratio = a.quality;
+  opt.space.outer_edge_m = a.outer_edge;
+  opt.untangle_enabled = !a.no_untangle;
+  opt.source_name = a.source;
+  opt.target_name = a.target;
+  auto built = hoi::pre::build_map(*src, *dst, opt);
+  if (!built.ok()) return fail(built.status());
+  const hoi::map::MapStats& s = built->stats;
+  if (Status w = hoi::map::write_map_file(a.out, *built); !w.ok()) return fail(w);
+  if (!a.report.empty()) {
+    if (Status w = write_text(a.report, hoi::map::map_stats_json(s)); !w.ok()) return fail(w);
+  }
+  std::printf(
+      "%s: %u vertices, %u tets (%u interior), R = %.3f m, inverted tets %u -> %u, "
+      "min det J %.4g -> %.4g\n"
+      "timings: tetgen %.3f s, solve %.3f s, untangle %.3f s, total %.3f s\n",
+      a.out.c_str(), s.vertices, s.tets, s.interior_tets, built->build.outer_radius_m,
+      s.inverted_tets_before, s.inverted_tets_after, s.min_jacobian_det_before,
+      s.min_jacobian_det, s.timings.tetgen_s, s.timings.solve_s, s.timings.untangle_s,
+      s.timings.total_s);
+  return 0;
+}
+
+int run_query(const std::string& map_path, const std::string& points, const std::string& out_path) {
+  auto data = hoi::map::read_map_file(map_path);
+  if (!data.ok()) return fail(data.status());
+  auto sm = hoi::map::SpatialMap::create(std::move(data).value());
+  if (!sm.ok()) return fail(sm.status());
+  std::ifstream in(points);
+  if (!in) return fail(hoi::not_found("cannot open " + points));
+  std::ostringstream out;
+  std::string line;
+  int line_no = 0;
+  std::int32_t hint = -1;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    double x = 0, y = 0, z = 0;
+    char tail = 0;
+    if (std::sscanf(line.c_str(), "%lf , %lf , %lf %c", &x, &y, &z, &tail) != 3 ||
+        !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) {
+      return fail(hoi::invalid_argument(points + ":" + std::to_string(line_no) +
+                                        ": expected three finite numbers 'x,y,z', got '" +
+                                        line + "'"));
+    }
+    const auto m = (*sm)->map_point(hoi::Vec3(x, y, z), &hint);
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "%.10g,%.10g,%.10g,%s\n", m.p_in_target.x(),
+                  m.p_in_target.y(), m.p_in_target.z(), region_name(m.region));
+    out << buf;
+  }
+  if (out_path.empty()) {
+    std::cout << out.str();
+  } else if (Status w = write_text(out_path, out.str()); !w.ok()) {
+    return fail(w);
+  }
+  return 0;
+}
+
+int run_inspect(const std::string& map_path) {
+  auto data = hoi::map::read_map_file(map_path);
+  if (!data.ok()) return fail(data.status());
+  std::cout << hoi::map::map_summary_json(*data) << "\n";
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"hoi-preprocess: object meshes -> .hoimap spatial maps (Kim et al. 2016)"};
+  app.require_subcommand(1);
+
+  BuildArgs build;
+  auto* b = app.add_subcommand("build-map", "Build a spatial map from two inner surfaces that "
+                                            "share one connectivity");
+  b->add_option("--source", build.source, "I1: the source object's surface (OBJ/PLY/OFF/STL)")->required();
+  b->add_option("--target", build.target, "I2: the target object's surface, same connectivity")->required();
+  b->add_option("--out", build.out, "Output .hoimap file")->required();
+  b->add_flag("--floor", build.floor, "Floor mode: half ball y >= 0 (chairs, sofas, bikes)");
+  b->add_option("--radius", build.radius, "Outer radius R in metres (default: from the objects' size)");
+  b->add_option("--max-tet-volume", build.max_tet_volume, "Maximum tet volume, m^3 (default: none)");
+  b->add_option("--quality", build.quality, "TetGen radius-edge ratio bound (default 1.6)");
+  b->add_option("--outer-edge", build.outer_edge, "Edge length on E in metres (default R/3)");
+  b->add_flag("--no-untangle", build.no_untangle, "Skip the fold-free stage (for comparison)");
+  b->add_option("--report", build.report, "Write the build report as JSON");
+
+  std::string q_map, q_points, q_out;
+  auto* q = app.add_subcommand("query", "Map points (CSV x,y,z per line) through a map");
+  q->add_option("--map", q_map, ".hoimap file")->required();
+  q->add_option("--points", q_points, "CSV input, one x,y,z per line (# comments allowed)")->required();
+  q->add_option("--out", q_out, "CSV output x,y,z,region (default: stdout)");
+
+  std::string i_map;
+  auto* ins = app.add_subcommand("inspect", "Print a map's header and stats as JSON");
+  ins->add_option("--map", i_map, ".hoimap file")->required();
+
+  auto* tmpl = app.add_subcommand("template", "Write a procedural test object");
+  tmpl->require_subcommand(1);
+  hoi::assets::ChairParams chair;
+  hoi::assets::ChairTemplate chair_tmpl;
+  std::string chair_out;
+  auto* tc = tmpl->add_subcommand("chair", "Parametric chair (same triangulation for all parameters)");
+  tc->add_option("--out", chair_out, "Output mesh file")->required();
+  tc->add_option("--seat-height", chair.seat_height_m, "metres");
+  tc->add_option("--seat-width", chair.seat_width_m, "metres");
+  tc->add_option("--seat-depth", chair.seat_depth_m, "metres");
+  tc->add_option("--seat-thickness", chair.seat_thickness_m, "metres");
+  tc->add_option("--back-height", chair.back_height_m, "metres above the seat");
+  tc->add_option("--back-angle", chair.back_angle_rad, "radians, backward tilt");
+  tc->add_option("--leg-thickness", chair.leg_thickness_m, "metres");
+  tc->add_option("--armrest-height", chair.armrest_height_m, "metres above the seat");
+  tc->add_flag("--armrests", chair_tmpl.armrests, "Cantilevered armrests (another template)");
+  tc->add_option("--resolution", chair_tmpl.resolution, "Subdivision level 1..8 (default 2)");
+  hoi::assets::GlassParams glass;
+  hoi::assets::GlassTemplate glass_tmpl;
+  std::string glass_out;
+  auto* tg = tmpl->add_subcommand("glass", "Parametric glass (solid of revolution with a cavity)");
+  tg->add_option("--out", glass_out, "Output mesh file")->required();
+  tg->add_option("--height", glass.height_m, "metres");
+  tg->add_option("--bottom-radius", glass.bottom_radius_m, "metres");
+  tg->add_option("--top-radius", glass.top_radius_m, "metres");
+  tg->add_option("--wall", glass.wall_thickness_m, "metres");
+  tg->add_option("--base", glass.base_thickness_m, "metres");
+  tg->add_option("--segments", glass_tmpl.segments, "around the axis");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  if (b->parsed()) return run_build_map(build);
+  if (q->parsed()) return run_query(q_map, q_points, q_out);
+  if (ins->parsed()) return run_inspect(i_map);
+  if (tc->parsed()) {
+    auto mesh = hoi::assets::make_chair(chair, chair_tmpl);
+    if (!mesh.ok()) return fail(mesh.status());
+    if (Status s = hoi::pre::write_tri_mesh(chair_out, *mesh); !s.ok()) return fail(s);
+    std::printf("%s: %zu vertices, %zu triangles\n", chair_out.c_str(), mesh->num_vertices(), mesh->num_triangles());
+    return 0;
+  }
+  if (tg->parsed()) {
+    auto mesh = hoi::assets::make_glass(glass, glass_tmpl);
+    if (!mesh.ok()) return fail(mesh.status());
+    if (Status s = hoi::pre::write_tri_mesh(glass_out, *mesh); !s.ok()) return fail(s);
+    std::printf("%s: %zu vertices, %zu triangles\n", glass_out.c_str(), mesh->num_vertices(), mesh->num_triangles());
+    return 0;
+  }
+  return 0;
+}

@@ -1,0 +1,343 @@
+#include "preprocess/untangle.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <deque>
+#include <limits>
+
+#include <Eigen/Dense>
+
+namespace hoi::pre {
+namespace {
+
+// Cofactor matrix: ∂det(J)/∂J.
+Eigen::Matrix3d cofactor(const Eigen::Matrix3d& j) {
+  Eigen::Matrix3d c;
+  c.col(0) = j.col(1).cross(j.col(2));
+  c.col(1) = j.col(2).cross(j.col(0));
+  c.col(2) = j.col(0).cross(j.col(1));
+  return c;
+}
+
+// The optimisation problem restricted to a set of free coordinates.
+class Problem {
+ public:
+  Problem(const geo::TetMesh& reference, const std::vector<Vec3>& positions,
+          const std::vector<std::array<std::int32_t, 3>>& dof_of_vertex,
+          const std::vector<std::int32_t>& tets, double theta)
+      : ref_(reference), base_(positions), dof_(dof_of_vertex), tets_(tets), theta_(theta) {
+    inverse_.resize(tets_.size());
+    for (std::size_t i = 0; i < tets_.size(); ++i) {
+      const geo::Tet& t = ref_.tets[static_cast<std::size_t>(tets_[i])];
+      Eigen::Matrix3d d;
+      for (int k = 0; k < 3; ++k) {
+        d.col(k) = ref_.positions[static_cast<std::size_t>(t[static_cast<std::size_t>(k) + 1])] -
+                   ref_.positions[static_cast<std::size_t>(t[0])];
+      }
+      inverse_[i] = d.inverse();
+    }
+  }
+
+  Vec3 position(const Eigen::VectorXd& x, std::int32_t v) const {
+    Vec3 p = base_[static_cast<std::size_t>(v)];
+    for (int c = 0; c < 3; ++c) {
+      const std::int32_t d = dof_[static_cast<std::size_t>(v)][static_cast<std::size_t>(c)];
+      if (d >= 0) p[c] = x[d];
+    }
+    return p;
+  }
+
+  Eigen::Matrix3d jacobian(const Eigen::VectorXd& x, std::size_t i) const {
+    const geo::Tet& t = ref_.tets[static_cast<std::size_t>(tets_[i])];
+    const Vec3 q0 = position(x, t[0]);
+    Eigen::Matrix3d d;
+    for (int k = 0; k < 3; ++k) d.col(k) = position(x, t[static_cast<std::size_t>(k) + 1]) - q0;
+    return d * inverse_[i];
+  }
+
+  double min_det(const Eigen::VectorXd& x, int* inverted) const {
+    double m = std::numeric_limits<double>::infinity();
+    int n = 0;
+    for (std::size_t i = 0; i < tets_.size(); ++i) {
+      const double det = jacobian(x, i).determinant();
+      m = std::min(m, det);
+      n += det <= 0.0 ? 1 : 0;
+    }
+    if (inverted != nullptr) *inverted = n;
+    return m;
+  }
+
+  double energy(const Eigen::VectorXd& x, double eps, Eigen::VectorXd* grad) const {
+    if (grad != nullptr) grad->setZero(x.size());
+    double e = 0.0;
+    for (std::size_t i = 0; i < tets_.size(); ++i) {
+      Eigen::Matrix3d de_dj;
+      const Eigen::Matrix3d j = jacobian(x, i);
+      e += untangle_tet_energy(j, eps, theta_, grad != nullptr ? &de_dj : nullptr);
+      if (grad == nullptr) continue;
+      // J = D2 A, so ∂E/∂D2 = ∂E/∂J Aᵀ; column k is the gradient for vertex k+1, and vertex
+      // 0 takes minus their sum.
+      const Eigen::Matrix3d de_dd = de_dj * inverse_[i].transpose();
+      const geo::Tet& t = ref_.tets[static_cast<std::size_t>(tets_[i])];
+      const Vec3 g0 = -de_dd.rowwise().sum();
+      for (int k = 0; k < 4; ++k) {
+        const Vec3 g = k == 0 ? g0 : Vec3(de_dd.col(k - 1));
+        const auto& dofs = dof_[static_cast<std::size_t>(t[static_cast<std::size_t>(k)])];
+        for (int c = 0; c < 3; ++c) {
+          if (dofs[static_cast<std::size_t>(c)] >= 0) (*grad)[dofs[static_cast<std::size_t>(c)]] += g[c];
+        }
+      }
+    }
+    return e;
+  }
+
+ private:
+  const geo::TetMesh& ref_;
+  const std::vector<Vec3>& base_;
+  const std::vector<std::array<std::int32_t, 3>>& dof_;
+  const std::vector<std::int32_t>& tets_;
+  std::vector<Eigen::Matrix3d> inverse_;
+  double theta_;
+};
+
+// Limited-memory BFGS (Nocedal & Wright, Alg. 7.4) with a backtracking Armijo line search.
+// Returns the number of iterations.
+int minimize_lbfgs(const Problem& problem, double eps, Eigen::VectorXd* x, int max_iterations,
+                   int history, int* evaluations) {
+  Eigen::VectorXd g;
+  double f = problem.energy(*x, eps, &g);
+  ++*evaluations;
+  std::deque<Eigen::VectorXd> s_hist;
+  std::deque<Eigen::VectorXd> y_hist;
+  std::deque<double> rho_hist;
+  Eigen::VectorXd x_new;
+  Eigen::VectorXd g_new;
+  int it = 0;
+  for (; it < max_iterations; ++it) {
+    // Two-loop recursion for d = -H g.
+    Eigen::VectorXd q = g;
+    std::vector<double> alpha(s_hist.size());
+    for (int k = static_cast<int>(s_hist.size()) - 1; k >= 0; --k) {
+      alpha[static_cast<std::size_t>(k)] = rho_hist[static_cast<std::size_t>(k)] * s_hist[static_cast<std::size_t>(k)].dot(q);
+      q -= alpha[static_cast<std::size_t>(k)] * y_hist[static_cast<std::size_t>(k)];
+    }
+    double gamma = 1.0;
+    if (!s_hist.empty()) {
+      gamma = s_hist.back().dot(y_hist.back()) / y_hist.back().squaredNorm();
+    } else {
+      gamma = 1e-3 / std::max(g.lpNorm<Eigen::Infinity>(), 1e-12);
+    }
+    Eigen::VectorXd d = gamma * q;
+    for (std::size_t k = 0; k < s_hist.size(); ++k) {
+      const double beta = rho_hist[k] * y_hist[k].dot(d);
+      d += (alpha[k] - beta) * s_hist[k];
+    }
+    d = -d;
+    double slope = g.dot(d);
+    if (slope >= 0.0) {  // not a descent direction: restart from steepest descent
+      s_hist.clear();
+      y_hist.clear();
+      rho_hist.clear();
+      d = -g * (1e-3 / std::max(g.lpNorm<Eigen::Infinity>(), 1e-12));
+      slope = g.dot(d);
+    }
+    double step = 1.0;
+    double f_new = 0.0;
+    bool accepted = false;
+    for (int ls = 0; ls < 40; ++ls) {
+      x_new = *x + step * d;
+      f_new = problem.energy(x_new, eps, &g_new);
+      ++*evaluations;
+      if (std::isfinite(f_new) && f_new <= f + 1e-4 * step * slope) {
+        accepted = true;
+        break;
+      }
+      step *= 0.5;
+    }
+    if (!accepted) break;
+    const Eigen::VectorXd s = x_new - *x;
+    const Eigen::VectorXd y = g_new - g;
+    const double sy = s.dot(y);
+    *x = x_new;
+    const double f_old = f;
+    f = f_new;
+    g = g_new;
+    if (sy > 1e-16) {
+      s_hist.push_back(s);
+      y_hist.push_back(y);
+      rho_hist.push_back(1.0 / sy);
+      if (static_cast<int>(s_hist.size()) > history) {
+        s_hist.pop_front();
+        y_hist.pop_front();
+        rho_hist.pop_front();
+      }
+    }
+    if (std::abs(f_old - f) <= 1e-12 * std::max(1.0, std::abs(f))) break;
+    if (g.lpNorm<Eigen::Infinity>() <= 1e-10) break;
+  }
+  return it;
+}
+
+}  // namespace
+
+Status UntangleOptions::validate() const {
+  if (!(theta > 0.0 && theta < 1.0)) return invalid_argument("theta must lie in (0, 1)");
+  if (max_outer_iterations < 1 || max_lbfgs_iterations < 1 || lbfgs_history < 1) {
+    return invalid_argument("iteration counts must be positive");
+  }
+  if (initial_rings < 1) return invalid_argument("initial_rings must be >= 1");
+  return {};
+}
+
+double untangle_tet_energy(const Eigen::Matrix3d& j, double eps, double theta,
+                           Eigen::Matrix3d* d_energy_d_j) {
+  const double det = j.determinant();
+  const double root = std::sqrt(eps * eps + det * det);
+  const double chi = 0.5 * (det + root);
+  const double chi_prime = 0.5 * (1.0 + det / root);  // dχ/d det
+  const double tr = j.squaredNorm();
+  const double chi_23 = std::pow(chi, 2.0 / 3.0);
+  const double f_shape = tr / chi_23;
+  const double f_volume = (det * det + 1.0) / chi;
+  if (d_energy_d_j != nullptr) {
+    const Eigen::Matrix3d cof = cofactor(j);
+    const Eigen::Matrix3d d_shape = 2.0 * j / chi_23 - (2.0 / 3.0) * f_shape / chi * chi_prime * cof;
+    const Eigen::Matrix3d d_volume = (2.0 * det / chi - f_volume / chi * chi_prime) * cof;
+    *d_energy_d_j = (1.0 - theta) * d_shape + theta * d_volume;
+  }
+  return (1.0 - theta) * f_shape + theta * f_volume;
+}
+
+std::vector<double> jacobian_determinants(const geo::TetMesh& reference,
+                                          const std::vector<Vec3>& positions) {
+  std::vector<double> dets(reference.tets.size());
+  for (std::size_t t = 0; t < reference.tets.size(); ++t) {
+    const geo::Tet& tet = reference.tets[t];
+    const double v1 = geo::signed_tet_volume(reference, t);
+    const double v2 = geo::signed_tet_volume(
+        positions[static_cast<std::size_t>(tet[0])], positions[static_cast<std::size_t>(tet[1])],
+        positions[static_cast<std::size_t>(tet[2])], positions[static_cast<std::size_t>(tet[3])]);
+    dets[t] = v2 / v1;
+  }
+  return dets;
+}
+
+UntangleSummary untangle(const geo::TetMesh& reference, const FixedMask& fixed,
+                         std::vector<Vec3>* positions, const UntangleOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  UntangleSummary summary;
+  const std::size_t nv = reference.positions.size();
+  const std::size_t nt = reference.tets.size();
+  std::vector<double> dets = jacobian_determinants(reference, *positions);
+  summary.min_det_before = dets.empty() ? 0.0 : *std::min_element(dets.begin(), dets.end());
+  summary.inverted_before = static_cast<int>(std::count_if(dets.begin(), dets.end(), [](double d) { return d <= 0.0; }));
+  summary.inverted_after = summary.inverted_before;
+  summary.min_det_after = summary.min_det_before;
+  if (summary.inverted_before == 0) return summary;
+
+  // Vertex -> tets, for growing the free region ring by ring.
+  std::vector<std::vector<std::int32_t>> vertex_tets(nv);
+  for (std::size_t t = 0; t < nt; ++t) {
+    for (std::int32_t v : reference.tets[t]) vertex_tets[static_cast<std::size_t>(v)].push_back(static_cast<std::int32_t>(t));
+  }
+  auto is_free_vertex = [&](std::size_t v) {
+    return !fixed[0][v] || !fixed[1][v] || !fixed[2][v];
+  };
+
+  int rings = options.initial_rings;
+  while (true) {
+    // Region: vertices within `rings` rings of an inverted tet.
+    std::vector<char> in_region(nv, 0);
+    std::vector<std::int32_t> frontier;
+    for (std::size_t t = 0; t < nt; ++t) {
+      if (dets[t] > 0.0) continue;
+      for (std::int32_t v : reference.tets[t]) {
+        if (!in_region[static_cast<std::size_t>(v)]) {
+          in_region[static_cast<std::size_t>(v)] = 1;
+          frontier.push_back(v);
+        }
+      }
+    }
+    const bool global = rings >= 1000;
+    for (int r = 0; r < rings && !frontier.empty() && !global; ++r) {
+      std::vector<std::int32_t> next;
+      for (std::int32_t v : frontier) {
+        for (std::int32_t t : vertex_tets[static_cast<std::size_t>(v)]) {
+          for (std::int32_t w : reference.tets[static_cast<std::size_t>(t)]) {
+            if (!in_region[static_cast<std::size_t>(w)]) {
+              in_region[static_cast<std::size_t>(w)] = 1;
+              next.push_back(w);
+            }
+          }
+        }
+      }
+      frontier.swap(next);
+    }
+    if (global) std::fill(in_region.begin(), in_region.end(), 1);
+    std::vector<std::array<std::int32_t, 3>> dof(nv, {-1, -1, -1});
+    std::int32_t ndof = 0;
+    int free_vertices = 0;
+    for (std::size_t v = 0; v < nv; ++v) {
+      if (!in_region[v] || !is_free_vertex(v)) continue;
+      ++free_vertices;
+      for (int c = 0; c < 3; ++c) {
+        if (!fixed[static_cast<std::size_t>(c)][v]) dof[v][static_cast<std::size_t>(c)] = ndof++;
+      }
+    }
+    std::vector<std::int32_t> tets;
+    for (std::size_t t = 0; t < nt; ++t) {
+      bool touches = false;
+      for (std::int32_t v : reference.tets[t]) {
+        const auto& d = dof[static_cast<std::size_t>(v)];
+        touches |= d[0] >= 0 || d[1] >= 0 || d[2] >= 0;
+      }
+      if (touches) tets.push_back(static_cast<std::int32_t>(t));
+    }
+    summary.free_vertices = free_vertices;
+    Eigen::VectorXd x(ndof);
+    for (std::size_t v = 0; v < nv; ++v) {
+      for (int c = 0; c < 3; ++c) {
+        if (dof[v][static_cast<std::size_t>(c)] >= 0) x[dof[v][static_cast<std::size_t>(c)]] = (*positions)[v][c];
+      }
+    }
+    const Problem problem(reference, *positions, dof, tets, options.theta);
+    int inverted = 0;
+    double detmin = problem.min_det(x, &inverted);
+    double e_prev = std::numeric_limits<double>::infinity();
+    for (int outer = 0; outer < options.max_outer_iterations; ++outer) {
+      const double eps = std::sqrt(1e-12 + 0.04 * std::pow(std::min(detmin, 0.0), 2));
+      minimize_lbfgs(problem, eps, &x, options.max_lbfgs_iterations, options.lbfgs_history,
+                     &summary.energy_evaluations);
+      ++summary.outer_iterations;
+      detmin = problem.min_det(x, &inverted);
+      const double e = problem.energy(x, eps, nullptr);
+      const bool converged = std::abs(e_prev - e) <= options.energy_tolerance * std::abs(e);
+      e_prev = e;
+      if (inverted == 0 && converged) break;
+      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if (elapsed > options.time_limit_s) break;
+    }
+    if (inverted == 0 || global) {
+      // Keep the result only if it is no worse than the input.
+      std::vector<Vec3> candidate = *positions;
+      for (std::size_t v = 0; v < nv; ++v) candidate[v] = problem.position(x, static_cast<std::int32_t>(v));
+      const std::vector<double> new_dets = jacobian_determinants(reference, candidate);
+      const int after = static_cast<int>(std::count_if(new_dets.begin(), new_dets.end(), [](double d) { return d <= 0.0; }));
+      if (after <= summary.inverted_after) {
+        *positions = std::move(candidate);
+        dets = new_dets;
+        summary.inverted_after = after;
+        summary.min_det_after = *std::min_element(dets.begin(), dets.end());
+      }
+      if (inverted == 0 || global) break;
+    }
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (elapsed > options.time_limit_s) break;
+    rings = rings >= 12 ? 1000 : rings * 2;
+  }
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+}  // namespace hoi::pre

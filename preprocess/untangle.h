@@ -1,0 +1,66 @@
+#pragma once
+/// \file
+/// The fold-free stage: removes inverted tets from the harmonic map while keeping every fixed
+/// coordinate, by the untangling method of Garanzha, Kaporin, Kudryavtseva, Protais, Ray and
+/// Sokolov, "Foldover-free maps in 50 lines of code" (ACM TOG 2021).
+///
+/// For each tet, J = D2 · inverse(D1) maps the M1 tet (the reference) onto its image. The
+/// energy of the map is Σ_t (1-θ) tr(JᵀJ) / χ(det J, ε)^(2/3) + θ (det² J + 1) / χ(det J, ε)
+/// with the regularisation χ(D, ε) = (D + sqrt(ε² + D²)) / 2 > 0. For ε > 0 the energy is
+/// finite for inverted tets too, and as ε → 0 its minimisers become fold-free: a shrinking ε
+/// pulls every det J above zero. ε follows the paper's rule, ε = sqrt(1e-12 + 0.04 · min(0,
+/// min det J)²), so it is large while tets are inverted and vanishes once none are.
+///
+/// Why this method: it needs no feasible start (the harmonic map is infeasible by definition),
+/// keeps boundary conditions exactly (fixed coordinates are simply not variables), and it is
+/// smooth, so quasi-Newton (L-BFGS) converges fast. Only vertices near inverted tets move:
+/// the optimisation starts in a few rings around them and widens only if that is not enough.
+
+#include <array>
+#include <vector>
+
+#include "core/common/status.h"
+#include "core/geometry/tet_mesh.h"
+#include "preprocess/harmonic_map.h"
+
+namespace hoi::pre {
+
+struct UntangleOptions {
+  double theta = 0.5;          ///< weight of the volume term (1-θ shape, θ volume)
+  int max_outer_iterations = 60;
+  int max_lbfgs_iterations = 200;  ///< per outer iteration
+  int lbfgs_history = 8;
+  int initial_rings = 3;       ///< vertex rings around inverted tets freed at first
+  /// Continue after the last inversion is gone until the relative energy change per outer
+  /// iteration is below this (improves the margin, min det J).
+  double energy_tolerance = 1e-4;
+  double time_limit_s = 120.0;
+
+  Status validate() const;
+};
+
+struct UntangleSummary {
+  int inverted_before = 0;
+  int inverted_after = 0;
+  double min_det_before = 0.0;
+  double min_det_after = 0.0;
+  int outer_iterations = 0;
+  int energy_evaluations = 0;
+  int free_vertices = 0;       ///< vertices the last attempt could move
+  double seconds = 0.0;
+};
+
+/// det J of every tet of `reference` mapped to `positions`.
+std::vector<double> jacobian_determinants(const geo::TetMesh& reference,
+                                          const std::vector<Vec3>& positions);
+
+/// Untangles `positions` (the image of `reference`'s vertices) in place. Coordinates with
+/// fixed[c][v] set never change. Returns the summary; inverted_after == 0 means fold-free.
+UntangleSummary untangle(const geo::TetMesh& reference, const FixedMask& fixed,
+                         std::vector<Vec3>* positions, const UntangleOptions& options = {});
+
+/// The per-tet energy and its gradient with respect to J (exposed for the gradient test).
+double untangle_tet_energy(const Eigen::Matrix3d& j, double eps, double theta,
+                           Eigen::Matrix3d* d_energy_d_j);
+
+}  // namespace hoi::pre

@@ -1,0 +1,8 @@
+# Generated protobuf code: a leaf library. Warnings of generated code are not ours to fix.
+add_library(hoi_proto hoi/v1/map.proto)
+add_library(hoi::proto ALIAS hoi_proto)
+protobuf_generate(TARGET hoi_proto LANGUAGE cpp
+  IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
+  PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
+target_include_directories(hoi_proto PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(hoi_proto PUBLIC protobuf::libprotobuf)
