@@ -1,0 +1,1 @@
+# Core tests are added here (one binary per folder of core/).
