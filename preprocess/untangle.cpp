@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <deque>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 
 #include <Eigen/Dense>
@@ -20,27 +22,36 @@ Eigen::Matrix3d cofactor(const Eigen::Matrix3d& j) {
   return c;
 }
 
-// The optimisation problem restricted to a set of free coordinates.
+// The optimisation problem restricted to a set of free coordinates. Evaluation scatters the
+// variables into a full position array, runs over the involved tets reading positions
+// directly, and gathers the per-vertex gradient back into the variables.
 class Problem {
  public:
   Problem(const geo::TetMesh& reference, const std::vector<Vec3>& positions,
           const std::vector<std::array<std::int32_t, 3>>& dof_of_vertex,
           const std::vector<std::int32_t>& tets, double theta)
-      : ref_(reference), base_(positions), dof_(dof_of_vertex), tets_(tets), theta_(theta) {
-    inverse_.resize(tets_.size());
-    for (std::size_t i = 0; i < tets_.size(); ++i) {
-      const geo::Tet& t = ref_.tets[static_cast<std::size_t>(tets_[i])];
+      : ref_(reference), dof_(dof_of_vertex), theta_(theta), work_(positions),
+        grad_(positions.size(), Vec3::Zero()) {
+    tets_.reserve(tets.size());
+    inverse_.reserve(tets.size());
+    for (std::int32_t ti : tets) {
+      const geo::Tet& t = ref_.tets[static_cast<std::size_t>(ti)];
       Eigen::Matrix3d d;
       for (int k = 0; k < 3; ++k) {
         d.col(k) = ref_.positions[static_cast<std::size_t>(t[static_cast<std::size_t>(k) + 1])] -
                    ref_.positions[static_cast<std::size_t>(t[0])];
       }
-      inverse_[i] = d.inverse();
+      tets_.push_back(t);
+      inverse_.push_back(d.inverse());
+    }
+    for (std::size_t v = 0; v < dof_.size(); ++v) {
+      const auto& d = dof_[v];
+      if (d[0] >= 0 || d[1] >= 0 || d[2] >= 0) free_vertices_.push_back(static_cast<std::int32_t>(v));
     }
   }
 
   Vec3 position(const Eigen::VectorXd& x, std::int32_t v) const {
-    Vec3 p = base_[static_cast<std::size_t>(v)];
+    Vec3 p = work_[static_cast<std::size_t>(v)];
     for (int c = 0; c < 3; ++c) {
       const std::int32_t d = dof_[static_cast<std::size_t>(v)][static_cast<std::size_t>(c)];
       if (d >= 0) p[c] = x[d];
@@ -48,19 +59,12 @@ class Problem {
     return p;
   }
 
-  Eigen::Matrix3d jacobian(const Eigen::VectorXd& x, std::size_t i) const {
-    const geo::Tet& t = ref_.tets[static_cast<std::size_t>(tets_[i])];
-    const Vec3 q0 = position(x, t[0]);
-    Eigen::Matrix3d d;
-    for (int k = 0; k < 3; ++k) d.col(k) = position(x, t[static_cast<std::size_t>(k) + 1]) - q0;
-    return d * inverse_[i];
-  }
-
-  double min_det(const Eigen::VectorXd& x, int* inverted) const {
+  double min_det(const Eigen::VectorXd& x, int* inverted) {
+    scatter(x);
     double m = std::numeric_limits<double>::infinity();
     int n = 0;
     for (std::size_t i = 0; i < tets_.size(); ++i) {
-      const double det = jacobian(x, i).determinant();
+      const double det = jacobian(i).determinant();
       m = std::min(m, det);
       n += det <= 0.0 ? 1 : 0;
     }
@@ -68,42 +72,63 @@ class Problem {
     return m;
   }
 
-  double energy(const Eigen::VectorXd& x, double eps, Eigen::VectorXd* grad) const {
-    if (grad != nullptr) grad->setZero(x.size());
+  double energy(const Eigen::VectorXd& x, double eps, Eigen::VectorXd* grad) {
+    scatter(x);
     double e = 0.0;
+    if (grad == nullptr) {
+      for (std::size_t i = 0; i < tets_.size(); ++i) {
+        e += untangle_tet_energy(jacobian(i), eps, theta_, nullptr);
+      }
+      return e;
+    }
+    for (std::int32_t v : free_vertices_) grad_[static_cast<std::size_t>(v)].setZero();
     for (std::size_t i = 0; i < tets_.size(); ++i) {
       Eigen::Matrix3d de_dj;
-      const Eigen::Matrix3d j = jacobian(x, i);
-      e += untangle_tet_energy(j, eps, theta_, grad != nullptr ? &de_dj : nullptr);
-      if (grad == nullptr) continue;
-      // J = D2 A, so ∂E/∂D2 = ∂E/∂J Aᵀ; column k is the gradient for vertex k+1, and vertex
-      // 0 takes minus their sum.
+      e += untangle_tet_energy(jacobian(i), eps, theta_, &de_dj);
+      // J = D2 A, so dE/dD2 = dE/dJ Aᵀ; column k is the gradient for vertex k+1, and vertex
+      // 0 takes minus their sum. Fixed vertices accumulate too; they are never gathered.
       const Eigen::Matrix3d de_dd = de_dj * inverse_[i].transpose();
-      const geo::Tet& t = ref_.tets[static_cast<std::size_t>(tets_[i])];
-      const Vec3 g0 = -de_dd.rowwise().sum();
-      for (int k = 0; k < 4; ++k) {
-        const Vec3 g = k == 0 ? g0 : Vec3(de_dd.col(k - 1));
-        const auto& dofs = dof_[static_cast<std::size_t>(t[static_cast<std::size_t>(k)])];
-        for (int c = 0; c < 3; ++c) {
-          if (dofs[static_cast<std::size_t>(c)] >= 0) (*grad)[dofs[static_cast<std::size_t>(c)]] += g[c];
-        }
+      const geo::Tet& t = tets_[i];
+      grad_[static_cast<std::size_t>(t[0])] -= de_dd.rowwise().sum();
+      for (int k = 0; k < 3; ++k) grad_[static_cast<std::size_t>(t[static_cast<std::size_t>(k) + 1])] += de_dd.col(k);
+    }
+    grad->resize(x.size());
+    for (std::int32_t v : free_vertices_) {
+      const auto& d = dof_[static_cast<std::size_t>(v)];
+      for (int c = 0; c < 3; ++c) {
+        if (d[static_cast<std::size_t>(c)] >= 0) (*grad)[d[static_cast<std::size_t>(c)]] = grad_[static_cast<std::size_t>(v)][c];
       }
     }
     return e;
   }
 
  private:
+  void scatter(const Eigen::VectorXd& x) {
+    for (std::int32_t v : free_vertices_) work_[static_cast<std::size_t>(v)] = position(x, v);
+  }
+
+  Eigen::Matrix3d jacobian(std::size_t i) const {
+    const geo::Tet& t = tets_[i];
+    const Vec3& q0 = work_[static_cast<std::size_t>(t[0])];
+    Eigen::Matrix3d d;
+    for (int k = 0; k < 3; ++k) d.col(k) = work_[static_cast<std::size_t>(t[static_cast<std::size_t>(k) + 1])] - q0;
+    return d * inverse_[i];
+  }
+
   const geo::TetMesh& ref_;
-  const std::vector<Vec3>& base_;
   const std::vector<std::array<std::int32_t, 3>>& dof_;
-  const std::vector<std::int32_t>& tets_;
-  std::vector<Eigen::Matrix3d> inverse_;
   double theta_;
+  std::vector<geo::Tet> tets_;                 // the tets touching a free coordinate
+  std::vector<Eigen::Matrix3d> inverse_;       // inverse of each tet's M1 edge matrix
+  std::vector<std::int32_t> free_vertices_;
+  std::vector<Vec3> work_;  // current positions of all vertices, stored here to avoid
+                            // allocating in every evaluation
+  std::vector<Vec3> grad_;  // per-vertex gradient accumulator, likewise
 };
 
 // Limited-memory BFGS (Nocedal & Wright, Alg. 7.4) with a backtracking Armijo line search.
 // Returns the number of iterations.
-int minimize_lbfgs(const Problem& problem, double eps, Eigen::VectorXd* x, int max_iterations,
+int minimize_lbfgs(Problem& problem, double eps, Eigen::VectorXd* x, int max_iterations,
                    int history, int* evaluations) {
   Eigen::VectorXd g;
   double f = problem.energy(*x, eps, &g);
@@ -197,7 +222,8 @@ double untangle_tet_energy(const Eigen::Matrix3d& j, double eps, double theta,
   const double chi = 0.5 * (det + root);
   const double chi_prime = 0.5 * (1.0 + det / root);  // dχ/d det
   const double tr = j.squaredNorm();
-  const double chi_23 = std::pow(chi, 2.0 / 3.0);
+  const double cbrt_chi = std::cbrt(chi);
+  const double chi_23 = cbrt_chi * cbrt_chi;
   const double f_shape = tr / chi_23;
   const double f_volume = (det * det + 1.0) / chi;
   if (d_energy_d_j != nullptr) {
@@ -301,7 +327,7 @@ UntangleSummary untangle(const geo::TetMesh& reference, const FixedMask& fixed,
         if (dof[v][static_cast<std::size_t>(c)] >= 0) x[dof[v][static_cast<std::size_t>(c)]] = (*positions)[v][c];
       }
     }
-    const Problem problem(reference, *positions, dof, tets, options.theta);
+    Problem problem(reference, *positions, dof, tets, options.theta);
     int inverted = 0;
     double detmin = problem.min_det(x, &inverted);
     double e_prev = std::numeric_limits<double>::infinity();
@@ -312,7 +338,7 @@ UntangleSummary untangle(const geo::TetMesh& reference, const FixedMask& fixed,
       ++summary.outer_iterations;
       detmin = problem.min_det(x, &inverted);
       const double e = problem.energy(x, eps, nullptr);
-      const bool converged = std::abs(e_prev - e) <= options.energy_tolerance * std::abs(e);
+      const bool converged = options.polish ? std::abs(e_prev - e) <= 1e-4 * std::abs(e) : true;
       e_prev = e;
       if (inverted == 0 && converged) break;
       const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -30,10 +30,12 @@ struct UntangleOptions {
   int max_outer_iterations = 60;
   int max_lbfgs_iterations = 200;  ///< per outer iteration
   int lbfgs_history = 8;
-  int initial_rings = 3;       ///< vertex rings around inverted tets freed at first
-  /// Continue after the last inversion is gone until the relative energy change per outer
-  /// iteration is below this (improves the margin, min det J).
-  double energy_tolerance = 1e-4;
+  int initial_rings = 1;       ///< vertex rings around inverted tets freed at first
+  /// Continue after the last inversion is gone until the energy settles (relative change
+  /// 1e-4 per outer iteration). Off by default: measured on chair pairs it raised the
+  /// region's min det J by ~2% at 2-3x the cost; the stop at zero inversions already runs
+  /// with a barrier (ε ≈ 1e-6 once min det J > 0 in the previous round, or a small ε).
+  bool polish = false;
   double time_limit_s = 120.0;
 
   Status validate() const;
