@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <sstream>
 
 #include <OpenMesh/Core/IO/MeshIO.hh>
@@ -23,26 +26,41 @@ std::string extension_of(const std::string& path) {
   return ext;
 }
 
-// Triangles the file declares (polygons count as n-2), where the format makes that cheap to
-// know; -1 when unknown. Used to detect faces OpenMesh refused.
-long declared_triangles(const std::string& path, const std::string& ext) {
+// What an OBJ file declares, scanned independently of OpenMesh: its reader neither reports
+// faces it refused (non-manifold) nor malformed coordinates ("nan" silently becomes 0).
+struct ObjScan {
+  long vertices = 0;
+  long triangles = 0;  // polygons count as n - 2
+};
+Result<ObjScan> scan_obj(const std::string& path) {
   std::ifstream in(path);
-  if (!in) return -1;
+  if (!in) return not_found("cannot open " + path);
+  ObjScan scan;
   std::string line;
-  if (ext == ".obj") {
-    long n = 0;
-    while (std::getline(in, line)) {
-      if (line.size() > 2 && line[0] == 'f' && (line[1] == ' ' || line[1] == '\t')) {
-        std::istringstream ss(line.substr(2));
-        std::string tok;
-        long k = 0;
-        while (ss >> tok) ++k;
-        n += std::max(0L, k - 2);
+  long line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.size() > 2 && line[0] == 'v' && (line[1] == ' ' || line[1] == '\t')) {
+      const char* p = line.c_str() + 2;
+      for (int k = 0; k < 3; ++k) {
+        char* end = nullptr;
+        const double x = std::strtod(p, &end);
+        if (end == p || !std::isfinite(x)) {
+          return invalid_argument(path + ":" + std::to_string(line_no) +
+                                  ": vertex needs three finite coordinates");
+        }
+        p = end;
       }
+      ++scan.vertices;
+    } else if (line.size() > 2 && line[0] == 'f' && (line[1] == ' ' || line[1] == '\t')) {
+      std::istringstream ss(line.substr(2));
+      std::string tok;
+      long k = 0;
+      while (ss >> tok) ++k;
+      scan.triangles += std::max(0L, k - 2);
     }
-    return n;
   }
-  return -1;
+  return scan;
 }
 
 }  // namespace
@@ -79,13 +97,33 @@ Result<geo::TriMesh> read_tri_mesh(const std::string& path) {
   }
   if (mesh.triangles.empty()) return invalid_argument("mesh file " + path + " has no triangles");
   HOI_RETURN_IF_ERROR(geo::check_indices_and_finite(mesh).with_context(path));
-  const long declared = declared_triangles(path, ext);
-  if (declared >= 0 && declared != static_cast<long>(mesh.triangles.size())) {
-    return invalid_argument("mesh file " + path + " declares " + std::to_string(declared) +
-                            " triangles but only " + std::to_string(mesh.triangles.size()) +
-                            " could be added (non-manifold or degenerate faces)");
+  if (ext == ".obj") {
+    HOI_ASSIGN_OR_RETURN(const ObjScan scan, scan_obj(path));
+    if (scan.vertices != static_cast<long>(mesh.positions.size())) {
+      return invalid_argument("mesh file " + path + " declares " + std::to_string(scan.vertices) +
+                              " vertices but " + std::to_string(mesh.positions.size()) +
+                              " were read");
+    }
+    if (scan.triangles != static_cast<long>(mesh.triangles.size())) {
+      return invalid_argument("mesh file " + path + " declares " + std::to_string(scan.triangles) +
+                              " triangles but only " + std::to_string(mesh.triangles.size()) +
+                              " could be added (non-manifold or degenerate faces)");
+    }
   }
   return mesh;
+}
+
+// OpenMesh's OBJ writer converts to float; I1/I2 files exchanged between tools should keep
+// every bit, so OBJ is written here with round-trip precision (%.17g).
+Status write_obj_exact(const std::string& path, const geo::TriMesh& mesh) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (f == nullptr) return Status(StatusCode::kUnavailable, "cannot write mesh file " + path);
+  std::fprintf(f, "# hoi mesh: %zu vertices, %zu triangles\n", mesh.positions.size(), mesh.triangles.size());
+  for (const Vec3& p : mesh.positions) std::fprintf(f, "v %.17g %.17g %.17g\n", p.x(), p.y(), p.z());
+  for (const auto& t : mesh.triangles) std::fprintf(f, "f %d %d %d\n", t[0] + 1, t[1] + 1, t[2] + 1);
+  const bool ok = std::ferror(f) == 0;
+  if (std::fclose(f) != 0 || !ok) return Status(StatusCode::kUnavailable, "cannot write mesh file " + path);
+  return {};
 }
 
 Status write_tri_mesh(const std::string& path, const geo::TriMesh& mesh) {
@@ -94,6 +132,7 @@ Status write_tri_mesh(const std::string& path, const geo::TriMesh& mesh) {
     return invalid_argument("cannot write '" + ext + "' (use OBJ, PLY, STL or OFF)");
   }
   HOI_RETURN_IF_ERROR(geo::check_indices_and_finite(mesh));
+  if (ext == ".obj") return write_obj_exact(path, mesh);
   OmMesh om;
   std::vector<OmMesh::VertexHandle> handles;
   handles.reserve(mesh.positions.size());

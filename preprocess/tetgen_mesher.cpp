@@ -63,6 +63,23 @@ Result<TetgenResult> tetrahedralize(const Plc& plc, const TetgenOptions& options
   if (plc.points.size() < 4 || plc.facets.empty()) {
     return invalid_argument("the PLC needs at least 4 points and one facet");
   }
+  // Validate everything before touching tetgenio: its destructor frees every facet, so a
+  // half-filled facet list must never exist.
+  for (std::size_t f = 0; f < plc.facets.size(); ++f) {
+    if (plc.facets[f].empty()) return invalid_argument("PLC facet " + std::to_string(f) + " is empty");
+    for (const auto& poly : plc.facets[f]) {
+      if (poly.empty()) return invalid_argument("PLC facet " + std::to_string(f) + " has an empty polygon");
+      for (std::int32_t idx : poly) {
+        if (idx < 0 || static_cast<std::size_t>(idx) >= plc.points.size()) {
+          return invalid_argument("PLC facet " + std::to_string(f) + " references point " +
+                                  std::to_string(idx));
+        }
+      }
+    }
+  }
+  for (const Vec3& p : plc.points) {
+    if (!p.allFinite()) return invalid_argument("PLC has a non-finite point");
+  }
   tetgenio in;
   tetgenio out;
   in.firstnumber = 0;
@@ -84,14 +101,7 @@ Result<TetgenResult> tetrahedralize(const Plc& plc, const TetgenOptions& options
       tetgenio::init(&poly);
       poly.numberofvertices = static_cast<int>(polys[p].size());
       poly.vertexlist = new int[polys[p].size()];
-      for (std::size_t v = 0; v < polys[p].size(); ++v) {
-        const std::int32_t idx = polys[p][v];
-        if (idx < 0 || static_cast<std::size_t>(idx) >= plc.points.size()) {
-          return invalid_argument("PLC facet " + std::to_string(f) + " references point " +
-                                  std::to_string(idx));
-        }
-        poly.vertexlist[v] = idx;
-      }
+      for (std::size_t v = 0; v < polys[p].size(); ++v) poly.vertexlist[v] = polys[p][v];
     }
   }
   TetgenResult result;

@@ -1,0 +1,72 @@
+#!/usr/bin/env bash
+# End-to-end test of the hoi-preprocess CLI: real binary, real files, bad input.
+set -euo pipefail
+bin="$1"
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+cd "$dir"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+"$bin" template chair --out a.obj --resolution 1 >/dev/null
+"$bin" template chair --out b.obj --resolution 1 --seat-height 0.38 --back-angle 0.3 >/dev/null
+"$bin" build-map --source a.obj --target b.obj --floor --out ab.hoimap --report ab.json > build.txt
+grep -q "inverted tets" build.txt || fail "build-map printed no summary"
+for key in vertices tets inverted_tets_before inverted_tets_after min_jacobian_det tetgen_s solve_s untangle_s total_s; do
+  grep -q "\"$key\"" ab.json || fail "report lacks $key"
+done
+python3 - ab.json <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["inverted_tets_after"] == 0, r
+assert r["min_jacobian_det"] > 0, r
+assert r["tets"] > 1000 and r["vertices"] > 100, r
+assert r["timings"]["total_s"] > 0, r
+PY
+
+# query: points in, points + region out; far points map to themselves.
+printf '# comment\n0,0.5,0\n0.1,0.2,0.05\n10,10,10\n0,0,0.8\n' > pts.csv
+"$bin" query --map ab.hoimap --points pts.csv --out out.csv
+[ "$(wc -l < out.csv)" -eq 4 ] || fail "query wrote $(wc -l < out.csv) lines, want 4"
+grep -q '^10,10,10,outside$' out.csv || fail "far point not identity/outside: $(sed -n 3p out.csv)"
+awk -F, 'NR==4 && $2 != 0 { exit 1 }' out.csv || fail "floor point left the floor: $(sed -n 4p out.csv)"
+"$bin" query --map ab.hoimap --points pts.csv | diff - out.csv >/dev/null || fail "stdout differs from --out"
+
+"$bin" inspect --map ab.hoimap > inspect.json
+python3 - inspect.json <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["format_version"] == 1, r
+assert r["parameters"]["floor_mode"] is True, r
+assert len(r["source_mesh_sha256"]) == 64, r
+assert r["stats"]["inverted_tets_after"] == 0, r
+PY
+
+# Bad input: clear errors, non-zero exit codes, never a crash (exit code >= 128).
+expect_error() {
+  local want="$1"; shift
+  set +e
+  "$@" > err.out 2>&1
+  local rc=$?
+  set -e
+  [ $rc -ne 0 ] || fail "expected failure: $*"
+  [ $rc -lt 128 ] || fail "crashed (rc $rc): $*"
+  grep -qi "$want" err.out || fail "message lacks '$want': $(cat err.out)"
+}
+expect_error "does not exist" "$bin" build-map --source missing.obj --target b.obj --out x.hoimap
+printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n' > open.obj
+expect_error "hole" "$bin" build-map --source open.obj --target open.obj --out x.hoimap
+"$bin" template chair --out c.obj --resolution 2 >/dev/null
+expect_error "connectivity" "$bin" build-map --source a.obj --target c.obj --floor --out x.hoimap
+head -c 1000 ab.hoimap > truncated.hoimap
+expect_error "truncated" "$bin" inspect --map truncated.hoimap
+cp ab.hoimap flipped.hoimap
+printf '\xff' | dd of=flipped.hoimap bs=1 seek=5000 conv=notrunc 2>/dev/null
+expect_error "checksum" "$bin" query --map flipped.hoimap --points pts.csv
+cp ab.hoimap version.hoimap
+printf '\x09' | dd of=version.hoimap bs=1 seek=8 conv=notrunc 2>/dev/null
+expect_error "version 9" "$bin" inspect --map version.hoimap
+printf '1,2\n' > bad.csv
+expect_error "bad.csv:1" "$bin" query --map ab.hoimap --points bad.csv
+expect_error "seat_thickness" "$bin" template chair --out z.obj --seat-height 0.01
+[ ! -e x.hoimap ] || fail "a failed build left an output file"
+echo "cli_test: all passed"

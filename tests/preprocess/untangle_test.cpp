@@ -1,0 +1,104 @@
+#include "preprocess/untangle.h"
+
+#include <random>
+
+#include <ceres/jet.h>
+#include <gtest/gtest.h>
+
+#include "preprocess/interaction_space.h"
+#include "tests/preprocess/test_meshes.h"
+
+namespace hoi::pre {
+namespace {
+
+// An independent implementation of the Garanzha et al. energy over ceres::Jet, the oracle
+// for the analytic gradient.
+template <typename T>
+T energy_oracle(const Eigen::Matrix<T, 3, 3>& j, double eps, double theta) {
+  const T det = j.determinant();
+  const T chi = (det + sqrt(T(eps * eps) + det * det)) / T(2.0);
+  const T tr = (j.transpose() * j).trace();
+  return T(1.0 - theta) * tr / pow(chi, T(2.0 / 3.0)) + T(theta) * (det * det + T(1.0)) / chi;
+}
+
+TEST(UntangleEnergy, GradientMatchesAutodiff) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  using Jet = ceres::Jet<double, 9>;
+  for (int trial = 0; trial < 300; ++trial) {
+    Eigen::Matrix3d j;
+    for (int k = 0; k < 9; ++k) j(k / 3, k % 3) = u(rng);
+    const double eps = trial % 3 == 0 ? 1e-3 : 0.5;
+    const double theta = trial % 2 == 0 ? 0.5 : 0.2;
+    Eigen::Matrix<Jet, 3, 3> jj;
+    for (int k = 0; k < 9; ++k) jj(k / 3, k % 3) = Jet(j(k / 3, k % 3), k);
+    const Jet e = energy_oracle(jj, eps, theta);
+    Eigen::Matrix3d grad;
+    const double value = untangle_tet_energy(j, eps, theta, &grad);
+    EXPECT_NEAR(value, e.a, 1e-9 * (1 + std::abs(e.a)));
+    for (int k = 0; k < 9; ++k) {
+      EXPECT_NEAR(grad(k / 3, k % 3), e.v[k], 1e-7 * (1 + std::abs(e.v[k]))) << "trial " << trial;
+    }
+  }
+}
+
+TEST(UntangleEnergy, IdentityIsTheMinimumOfTheVolumeTerm) {
+  Eigen::Matrix3d g;
+  const double e = untangle_tet_energy(Eigen::Matrix3d::Identity(), 1e-9, 0.5, &g);
+  EXPECT_NEAR(e, 0.5 * 3.0 + 0.5 * 2.0, 1e-6);
+  EXPECT_LT(g.norm(), 1e-6);
+}
+
+TEST(Untangle, RemovesAFoldAndKeepsFixedCoordinates) {
+  const geo::TriMesh box = test::subdivided_box(Vec3(-0.2, -0.1, -0.15), Vec3(0.2, 0.3, 0.15), 3);
+  InteractionSpaceOptions opt;
+  opt.outer_radius_m = 1.0;
+  opt.max_tet_volume_m3 = 0.002;
+  auto space = build_interaction_space(box, box, opt);
+  ASSERT_TRUE(space.ok());
+  const std::size_t nv = space->mesh.positions.size();
+  FixedMask fixed;
+  for (auto& m : fixed) m.assign(nv, 0);
+  for (std::size_t v = 0; v < nv; ++v) {
+    if (space->vertex_flags[v]) fixed[0][v] = fixed[1][v] = fixed[2][v] = 1;
+  }
+  // Fold the map: push free vertices near the box through it.
+  std::vector<Vec3> positions = space->mesh.positions;
+  int moved = 0;
+  for (std::size_t v = 0; v < nv; ++v) {
+    if (fixed[0][v]) continue;
+    const Vec3& p = positions[v];
+    if (p.norm() < 0.6) {
+      positions[v] = -0.3 * p;
+      ++moved;
+    }
+  }
+  ASSERT_GT(moved, 10);
+  const std::vector<Vec3> before = positions;
+  const UntangleSummary s = untangle(space->mesh, fixed, &positions);
+  EXPECT_GT(s.inverted_before, 0);
+  EXPECT_EQ(s.inverted_after, 0);
+  EXPECT_GT(s.min_det_after, 0.0);
+  for (std::size_t v = 0; v < nv; ++v) {
+    if (fixed[0][v]) {
+      EXPECT_EQ(positions[v], before[v]) << "fixed vertex " << v << " moved";
+    }
+  }
+  const std::vector<double> dets = jacobian_determinants(space->mesh, positions);
+  for (double d : dets) EXPECT_GT(d, 0.0);
+}
+
+TEST(Untangle, NothingToDoLeavesPositionsUnchanged) {
+  const geo::TriMesh box = test::box_mesh(Vec3(-0.1, -0.1, -0.1), Vec3(0.1, 0.1, 0.1));
+  auto space = build_interaction_space(box, box, {.outer_radius_m = 0.5});
+  ASSERT_TRUE(space.ok());
+  FixedMask fixed;
+  for (auto& m : fixed) m.assign(space->mesh.positions.size(), 0);
+  std::vector<Vec3> positions = space->mesh.positions;
+  const UntangleSummary s = untangle(space->mesh, fixed, &positions);
+  EXPECT_EQ(s.inverted_before, 0);
+  EXPECT_EQ(positions, space->mesh.positions);
+}
+
+}  // namespace
+}  // namespace hoi::pre
