@@ -1,1 +1,7 @@
+# Benchmarks print numbers and assert nothing (machines here are shared and noisy).
+add_executable(bench_build_map bench_build_map.cpp)
+target_link_libraries(bench_build_map PRIVATE hoi::preprocess hoi::assets benchmark::benchmark hoi_warnings)
 
+add_executable(bench_spatial_map bench_spatial_map.cpp)
+target_link_libraries(bench_spatial_map PRIVATE hoi::preprocess hoi::assets hoi::map
+  benchmark::benchmark hoi_warnings)

@@ -3,12 +3,18 @@ add_library(hoi_tetgen_mesher tetgen_mesher.cpp)
 target_include_directories(hoi_tetgen_mesher PRIVATE ${TETGEN_INCLUDE_DIR})
 target_link_libraries(hoi_tetgen_mesher PUBLIC hoi::geometry PRIVATE ${TETGEN_LIBRARY} hoi_warnings)
 
+# CHOLMOD (SuiteSparse; LGPL-2.1+ for its Cholesky module, GPL-2+ for Supernodal): the sparse
+# Cholesky of the harmonic solve. Offline only, like TetGen.
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY NAMES cholmod REQUIRED)
+
 add_library(hoi_preprocess interaction_space.cpp harmonic_map.cpp untangle.cpp build_map.cpp
   mesh_io.cpp)
 add_library(hoi::preprocess ALIAS hoi_preprocess)
 target_link_libraries(hoi_preprocess
   PUBLIC hoi::map hoi::geometry
-  PRIVATE hoi_tetgen_mesher OpenMeshCore hoi_warnings)
+  PRIVATE hoi_tetgen_mesher OpenMeshCore ${CHOLMOD_LIBRARY} hoi_warnings)
+target_include_directories(hoi_preprocess PRIVATE ${CHOLMOD_INCLUDE_DIR})
 
 add_executable(hoi-preprocess main.cpp)
 target_link_libraries(hoi-preprocess PRIVATE hoi_preprocess hoi::assets hoi::map CLI11::CLI11

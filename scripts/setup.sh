@@ -10,6 +10,7 @@ packages=(
   libtet1.5-dev
   libopenmesh-dev
   libceres-dev
+  libsuitesparse-dev
   libboost-dev libboost-system-dev
   libprotobuf-dev protobuf-compiler
   libspdlog-dev libfmt-dev
