@@ -73,7 +73,11 @@ Result<geo::TriMesh> read_tri_mesh(const std::string& path) {
                             "' (use OBJ, PLY, STL or OFF)");
   }
   OmMesh om;
-  // OpenMesh reports problems on its own log streams; we judge the result instead.
+  // OpenMesh reports problems on its own log streams; we judge the result instead (and say
+  // what was wrong in the Status), so its streams are silenced.
+  omlog().disable();
+  omout().disable();
+  omerr().disable();
   OpenMesh::IO::Options opt;
   if (!OpenMesh::IO::read_mesh(om, path, opt)) {
     return invalid_argument("mesh file " + path + " could not be parsed as " + ext);

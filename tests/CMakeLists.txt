@@ -14,3 +14,4 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(preprocess)
+add_subdirectory(fuzz)

@@ -24,7 +24,15 @@ std::uint64_t sorted_face_key(std::int32_t a, std::int32_t b, std::int32_t c) {
 }
 
 std::vector<std::array<std::int32_t, 4>> tet_face_neighbors(const std::vector<Tet>& tets) {
-  std::vector<std::array<std::int32_t, 4>> nbrs(tets.size(), {-1, -1, -1, -1});
+  std::vector<std::array<std::int32_t, 4>> nbrs;
+  HOI_CHECK_MSG(try_tet_face_neighbors(tets, &nbrs), "a face is shared by more than two tets");
+  return nbrs;
+}
+
+bool try_tet_face_neighbors(const std::vector<Tet>& tets,
+                            std::vector<std::array<std::int32_t, 4>>* neighbors) {
+  std::vector<std::array<std::int32_t, 4>>& nbrs = *neighbors;
+  nbrs.assign(tets.size(), {-1, -1, -1, -1});
   // face key -> (tet, local face) of its first owner.
   std::unordered_map<std::uint64_t, std::pair<std::int32_t, std::int8_t>> open;
   open.reserve(tets.size() * 2);
@@ -38,15 +46,15 @@ std::vector<std::array<std::int32_t, 4>> tet_face_neighbors(const std::vector<Te
                                              static_cast<std::int8_t>(f));
       if (!inserted) {
         const auto [other, of] = it->second;
-        HOI_CHECK_MSG(other >= 0, "a face is shared by more than two tets");
+        if (other < 0) return false;
         nbrs[t][static_cast<std::size_t>(f)] = other;
         nbrs[static_cast<std::size_t>(other)][static_cast<std::size_t>(of)] =
             static_cast<std::int32_t>(t);
-        it->second.first = -1;  // closed: a third owner would trip the check above
+        it->second.first = -1;  // closed: a third owner fails
       }
     }
   }
-  return nbrs;
+  return true;
 }
 
 std::vector<BoundaryFace> boundary_faces(const std::vector<std::array<std::int32_t, 4>>& nbrs) {

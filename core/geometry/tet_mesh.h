@@ -37,6 +37,11 @@ double signed_tet_volume(const TetMesh& mesh, std::size_t tet);
 /// Fails a HOI_CHECK if a face is shared by more than two tets (a broken mesh).
 std::vector<std::array<std::int32_t, 4>> tet_face_neighbors(const std::vector<Tet>& tets);
 
+/// The same for untrusted input (a file): false, instead of a failed check, when some face
+/// is shared by more than two tets.
+bool try_tet_face_neighbors(const std::vector<Tet>& tets,
+                            std::vector<std::array<std::int32_t, 4>>* neighbors);
+
 /// A boundary face: the tet that owns it and the local face index.
 struct BoundaryFace {
   std::int32_t tet;

@@ -1,6 +1,9 @@
 #include "core/map/map_data.h"
 
+#include <algorithm>
 #include <cmath>
+
+#include <Eigen/LU>
 #include <string>
 
 #include "core/common/sha256.h"
@@ -78,14 +81,24 @@ Status validate_map_data(const MapData& d) {
     if (d.tet_regions[t] != Region::kExterior && d.tet_regions[t] != Region::kInterior) {
       return data_loss("tet " + std::to_string(t) + " has an unknown region");
     }
-    const double vol = geo::signed_tet_volume(
-        d.source_positions[static_cast<std::size_t>(tet[0])],
-        d.source_positions[static_cast<std::size_t>(tet[1])],
-        d.source_positions[static_cast<std::size_t>(tet[2])],
-        d.source_positions[static_cast<std::size_t>(tet[3])]);
-    if (!(vol > 0.0)) {
-      return data_loss("tet " + std::to_string(t) + " is not positively oriented in M1");
+    // The determinant exactly as TetLocator computes it, relative to the longest edge: a
+    // tet flatter than 1e-12 (volume over cubed edge) is corrupt data, not geometry.
+    const Vec3& p0 = d.source_positions[static_cast<std::size_t>(tet[0])];
+    Eigen::Matrix3d edges;
+    double longest = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      edges.col(k) = d.source_positions[static_cast<std::size_t>(tet[static_cast<std::size_t>(k) + 1])] - p0;
+      longest = std::max(longest, edges.col(k).norm());
     }
+    const double det = edges.determinant();
+    if (!(det > 1e-12 * longest * longest * longest) || !edges.inverse().allFinite()) {
+      return data_loss("tet " + std::to_string(t) +
+                       " is degenerate or not positively oriented in M1");
+    }
+  }
+  std::vector<std::array<std::int32_t, 4>> nbrs;
+  if (!geo::try_tet_face_neighbors(d.tets, &nbrs)) {
+    return data_loss("a face is shared by more than two tets: the tet mesh is broken");
   }
   const MapBuildInfo& b = d.build;
   if (!(std::isfinite(b.outer_radius_m) && b.outer_radius_m > 0.0) || !b.center.allFinite()) {

@@ -174,6 +174,10 @@ std::string encode_map(const MapData& d) {
 
   std::string payload;
   HOI_CHECK(f.SerializeToString(&payload));
+  return frame_map_payload(payload);
+}
+
+std::string frame_map_payload(std::string_view payload) {
   std::string out(kMagic, sizeof kMagic);
   put_u32(out, kMapFormatVersion);
   put_u32(out, 0);

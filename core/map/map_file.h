@@ -21,6 +21,10 @@ inline constexpr std::uint64_t kMaxMapPayloadBytes = 1ull << 30;
 /// Serializes to the on-disk byte layout.
 std::string encode_map(const MapData& data);
 
+/// Wraps a serialized hoi.v1.SpatialMapFile payload in the header (magic, version, length,
+/// checksum). encode_map uses it; fuzzing uses it to reach the payload parser.
+std::string frame_map_payload(std::string_view payload);
+
 /// Parses and validates the on-disk byte layout.
 Result<MapData> decode_map(std::string_view bytes);
 
