@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# The main job on the embedded default: builds hoi, makes the demo room's two template chairs
+# (the remote person's chair and a lower, wider, more reclined local chair), builds their
+# spatial map into the local store (./store), and maps a scripted sit-down path of the pelvis
+# through it. Installs missing Debian packages first.
+#
+# Until hoi-serverd lands (issue 4), this is the offline stage plus a query; the daemon will
+# take over this script's last step.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+cmake --preset release >/dev/null
+cmake --build --preset release --target hoi-preprocess
+bin=build/release/preprocess/hoi-preprocess
+store="${HOI_STORE:-store}"
+mkdir -p "$store"
+"$bin" template chair --out "$store/remote_chair.obj"
+"$bin" template chair --out "$store/local_chair.obj" --seat-height 0.38 --seat-width 0.56 \
+  --back-angle 0.3
+"$bin" build-map --source "$store/remote_chair.obj" --target "$store/local_chair.obj" --floor \
+  --out "$store/demo.hoimap" --report "$store/demo_report.json"
+# The pelvis walks in front of the chair and sits down on it: 0.9 m high at 0.6 m in front,
+# down to the remote seat (0.45 m + 0.1 m pelvis offset).
+python3 - "$store/sit_path.csv" <<'PY'
+import sys
+with open(sys.argv[1], "w") as f:
+    for i in range(21):
+        s = i / 20
+        f.write(f"0,{0.95 - s * (0.95 - 0.55):.4f},{0.6 - s * 0.55:.4f}\n")
+PY
+"$bin" query --map "$store/demo.hoimap" --points "$store/sit_path.csv" --out "$store/sit_path_mapped.csv"
+echo "pelvis path on the remote chair -> on the local chair (x,y,z,region):"
+paste -d'|' "$store/sit_path.csv" "$store/sit_path_mapped.csv" | sed -n '1p;6p;11p;16p;21p' |
+  awk -F'|' '{printf "  %-22s -> %s\n", $1, $2}'
+echo "map: $store/demo.hoimap  report: $store/demo_report.json"
