@@ -28,7 +28,7 @@ function(hoi_collect_links target out_var)
   set(${out_var} ${seen} PARENT_SCOPE)
 endfunction()
 
-set(HOI_TETGEN_FREE_TARGETS hoi_common hoi_geometry hoi_map hoi_assets)
+set(HOI_TETGEN_FREE_TARGETS hoi_common hoi_geometry hoi_map hoi_assets hoi_body hoi_retarget)
 if(TARGET hoi-serverd)
   list(APPEND HOI_TETGEN_FREE_TARGETS hoi-serverd)
 endif()

@@ -1,4 +1,6 @@
 add_subdirectory(common)
 add_subdirectory(geometry)
+add_subdirectory(body)
 add_subdirectory(assets)
 add_subdirectory(map)
+add_subdirectory(retarget)

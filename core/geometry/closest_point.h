@@ -1,0 +1,47 @@
+#pragma once
+/// \file
+/// Closest points on a triangle mesh: an AABB tree over the triangles with distance pruning.
+/// Used for contacts (joint within a distance of the object surface) and metrics.
+///
+/// Thread safety: immutable after construction; queries are const and allocate nothing.
+
+#include <cstdint>
+
+#include "core/geometry/tri_mesh.h"
+
+namespace hoi::geo {
+
+struct ClosestPoint {
+  Vec3 point = Vec3::Zero();
+  double distance = 0.0;
+  std::int32_t triangle = -1;
+};
+
+/// Closest point to p on triangle (a, b, c) (Ericson, Real-Time Collision Detection, 5.1.5).
+Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
+
+class TriangleTree {
+ public:
+  TriangleTree() = default;
+  explicit TriangleTree(TriMesh mesh);
+
+  /// Closest point of the mesh to `p`; triangle -1 for an empty mesh.
+  ClosestPoint closest(const Vec3& p) const;
+  const TriMesh& mesh() const { return mesh_; }
+  bool empty() const { return mesh_.triangles.empty(); }
+
+ private:
+  struct Node {
+    Eigen::AlignedBox3d box;
+    std::int32_t left = -1, right = -1;  // children, or -1
+    std::int32_t first = 0, count = 0;   // leaf range in order_
+  };
+  std::int32_t build(std::int32_t begin, std::int32_t end, int depth);
+
+  TriMesh mesh_;
+  std::vector<Node> nodes_;
+  std::vector<std::int32_t> order_;
+  std::vector<Eigen::AlignedBox3d> boxes_;
+};
+
+}  // namespace hoi::geo

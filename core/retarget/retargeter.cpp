@@ -1,0 +1,521 @@
+#include "core/retarget/retargeter.h"
+
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include "core/body/so3.h"
+#include "core/geometry/polygon_2d.h"
+
+namespace hoi::retarget {
+namespace {
+
+using body::skew;
+
+// Inverse of the left Jacobian: log(exp(δ)·exp(φ)) ≈ φ + J_l⁻¹(φ)·δ.
+Eigen::Matrix3d left_jacobian_inverse(const Eigen::Vector3d& phi) {
+  const double theta = phi.norm();
+  const Eigen::Matrix3d k = skew(phi);
+  if (theta < 1e-6) return Eigen::Matrix3d::Identity() - 0.5 * k + k * k / 12.0;
+  const double coef = 1.0 / (theta * theta) - (1.0 + std::cos(theta)) / (2.0 * theta * std::sin(theta));
+  return Eigen::Matrix3d::Identity() - 0.5 * k + coef * k * k;
+}
+
+}  // namespace
+
+Result<EnergyWeights> preset_weights(std::string_view name) {
+  if (name == "chair") return kChairWeights;
+  if (name == "bike") return kBikeWeights;
+  if (name == "hand-glass") return kHandGlassWeights;
+  return invalid_argument("unknown preset '" + std::string(name) + "' (chair, bike, hand-glass)");
+}
+
+Status RetargetOptions::validate() const {
+  for (double w : {weights.position, weights.direction, weights.smoothness, weights.balance,
+                   end_effector_weight, other_weight, limit_weight, root_translation_smoothness}) {
+    if (!std::isfinite(w) || w < 0) return invalid_argument("energy weights must be finite and >= 0");
+  }
+  if (!(weights.position > 0)) return invalid_argument("the position weight must be positive");
+  if (!std::isfinite(contact_distance_m) || contact_distance_m < 0) {
+    return invalid_argument("contact_distance_m must be >= 0");
+  }
+  if (!(follow > 0 && follow <= 1)) return invalid_argument("follow (w of Eq. 2) must lie in (0, 1]");
+  if (max_iterations < 1 || max_iterations > 1000) return invalid_argument("max_iterations must be 1..1000");
+  if (!(max_distance_m > 0)) return invalid_argument("max_distance_m must be positive");
+  return {};
+}
+
+RoleSet smpl_roles(const body::JointMap& map) {
+  RoleSet r;
+  r.smpl = true;
+  r.joint = map.role_to_joint;
+  r.joint.resize(body::kSmplJoints, -1);
+  for (int i = 0; i < body::kSmplJoints; ++i) {
+    const auto role = static_cast<body::Smpl>(i);
+    r.parent_role.push_back(body::smpl_parent(role));
+    r.end_effector.push_back(body::smpl_is_end_effector(role));
+    double limit = std::numbers::pi;
+    switch (role) {
+      case body::Smpl::kLeftKnee:
+      case body::Smpl::kRightKnee:
+      case body::Smpl::kLeftElbow:
+      case body::Smpl::kRightElbow: limit = 160.0 * std::numbers::pi / 180.0; break;
+      case body::Smpl::kSpine1:
+      case body::Smpl::kSpine2:
+      case body::Smpl::kSpine3: limit = 60.0 * std::numbers::pi / 180.0; break;
+      case body::Smpl::kNeck:
+      case body::Smpl::kHead: limit = 80.0 * std::numbers::pi / 180.0; break;
+      default: break;
+    }
+    r.limit_rad.push_back(limit);
+  }
+  return r;
+}
+
+RoleSet mano_roles() {
+  RoleSet r;
+  for (int i = 0; i < body::kManoJoints; ++i) {
+    r.joint.push_back(i);
+    r.parent_role.push_back(body::mano_parent(i));
+    r.end_effector.push_back(body::mano_is_end_effector(i));
+    r.limit_rad.push_back(i == 0 ? std::numbers::pi : 110.0 * std::numbers::pi / 180.0);
+  }
+  return r;
+}
+
+Result<std::unique_ptr<Retargeter>> Retargeter::create(body::Skeleton skeleton, RoleSet roles,
+                                                       std::shared_ptr<const map::SpatialMap> map,
+                                                       RetargetOptions options) {
+  HOI_RETURN_IF_ERROR(options.validate());
+  const int nj = skeleton.num_joints();
+  const std::size_t nr = roles.joint.size();
+  if (nr == 0 || roles.parent_role.size() != nr || roles.end_effector.size() != nr ||
+      roles.limit_rad.size() != nr) {
+    return invalid_argument("role set sizes disagree");
+  }
+  if (nr > 32) return invalid_argument("at most 32 roles");
+  for (std::size_t r = 0; r < nr; ++r) {
+    if (roles.joint[r] >= nj) return invalid_argument("role joint out of range");
+    if (roles.parent_role[r] >= static_cast<int>(nr)) return invalid_argument("role parent out of range");
+  }
+  if (roles.joint[0] < 0) return invalid_argument("the first role (pelvis / wrist) must be mapped");
+  std::unique_ptr<Retargeter> rt(new Retargeter());
+  rt->skeleton_ = std::move(skeleton);
+  rt->roles_ = std::move(roles);
+  rt->map_ = std::move(map);
+  rt->options_ = options;
+  const body::Skeleton& s = rt->skeleton_;
+
+  // DoF layout: root translation 0..2, root rotation 3..5, then 3 per other role joint.
+  rt->dof_of_joint_.assign(static_cast<std::size_t>(nj), -1);
+  rt->dof_of_joint_[0] = 3;
+  int col = 6;
+  for (int j : rt->roles_.joint) {
+    if (j > 0 && rt->dof_of_joint_[static_cast<std::size_t>(j)] < 0) {
+      rt->dof_of_joint_[static_cast<std::size_t>(j)] = col;
+      col += 3;
+    }
+  }
+  rt->num_dof_ = col;
+  rt->dof_ancestors_.resize(static_cast<std::size_t>(nj));
+  for (int k = 0; k < nj; ++k) {
+    for (int j = s.parent(k); j >= 0; j = s.parent(j)) {
+      if (rt->dof_of_joint_[static_cast<std::size_t>(j)] >= 0) rt->dof_ancestors_[static_cast<std::size_t>(k)].push_back(j);
+    }
+    if (rt->dof_ancestors_[static_cast<std::size_t>(k)].size() + 1 > rt->blocks_.size()) {
+      return invalid_argument("the skeleton is too deep for the solver");
+    }
+  }
+  // Rest bone lengths between role joints; no DoF joint may sit strictly between a role and
+  // its parent role (their distance is then rigid, which Ed relies on).
+  body::Pose rest = body::Pose::rest(s);
+  body::FkState rest_fk;
+  rest_fk.resize(nj);
+  body::forward_kinematics(s, rest, &rest_fk);
+  rt->bone_length_.assign(nr, 0.0);
+  for (std::size_t r = 0; r < nr; ++r) {
+    const int k = rt->roles_.joint[r];
+    const int pr = rt->roles_.parent_role[r];
+    if (k < 0 || pr < 0 || rt->roles_.joint[static_cast<std::size_t>(pr)] < 0) continue;
+    const int pk = rt->roles_.joint[static_cast<std::size_t>(pr)];
+    if (!s.is_ancestor_or_self(pk, k) || pk == k) return invalid_argument("a role does not descend from its parent role");
+    for (int j = s.parent(k); j != pk; j = s.parent(j)) {
+      if (rt->dof_of_joint_[static_cast<std::size_t>(j)] >= 0) {
+        return invalid_argument("joint '" + s.name(j) + "' lies between two roles and has one itself");
+      }
+    }
+    rt->bone_length_[r] = (rest_fk.positions[static_cast<std::size_t>(k)] - rest_fk.positions[static_cast<std::size_t>(pk)]).norm();
+  }
+  if (rt->roles_.smpl) {
+    body::JointMap jm;
+    jm.role_to_joint = rt->roles_.joint;
+    rt->mass_ = body::smpl_mass_model(s, jm);
+  }
+  if (rt->map_) rt->source_surface_ = geo::TriangleTree(rt->map_->data().inner_source());
+
+  for (body::FkState* f : {&rt->person_fk_, &rt->fk_, &rt->candidate_fk_}) f->resize(nj);
+  for (body::Pose* p : {&rt->pose_, &rt->candidate_, &rt->reference_, &rt->person_prev_,
+                        &rt->solved_prev_, &rt->output_prev_}) {
+    *p = rest;
+  }
+  rt->targets_.assign(nr, Vec3::Zero());
+  rt->regions_.assign(nr, map::Region::kOutside);
+  rt->hints_.assign(nr, -1);
+  rt->alpha_.assign(nr, options.other_weight);
+  rt->person_dirs_.assign(nr, Vec3::Zero());
+  rt->expected_.assign(static_cast<std::size_t>(nj), Eigen::Quaterniond::Identity());
+  rt->person_angle_.assign(nr, 0.0);
+  rt->hull_points_.reserve(nr + 1);
+  rt->hull_.reserve(nr + 2);
+  const int n = rt->num_dof_;
+  rt->h_.setZero(n, n);
+  rt->h_reg_.setZero(n, n);
+  rt->g_.setZero(n);
+  rt->delta_.setZero(n);
+  rt->scaling_.setZero(n);
+  rt->jcom_.setZero(3, n);
+  rt->com_row_.setZero(n);
+  rt->ldlt_.compute(Eigen::MatrixXd::Identity(n, n));  // sizes the factorization's storage
+  return rt;
+}
+
+void Retargeter::reset() {
+  has_history_ = false;
+  std::fill(hints_.begin(), hints_.end(), -1);
+}
+
+bool Retargeter::validate_input(const body::Pose& person) const {
+  if (static_cast<int>(person.local_rotations.size()) != skeleton_.num_joints()) return false;
+  if (!person.root_position.allFinite() || person.root_position.norm() > options_.max_distance_m) return false;
+  for (const Eigen::Quaterniond& q : person.local_rotations) {
+    const double n = q.norm();
+    if (!std::isfinite(n) || n < 0.5 || n > 2.0) return false;
+  }
+  return true;
+}
+
+void Retargeter::position_blocks(const body::FkState& fk, int k, double s, int* nblocks) {
+  int n = *nblocks;
+  blocks_[static_cast<std::size_t>(n++)] = {0, s * Eigen::Matrix3d::Identity()};
+  const Vec3& pk = fk.positions[static_cast<std::size_t>(k)];
+  for (int j : dof_ancestors_[static_cast<std::size_t>(k)]) {
+    const Vec3 arm = pk - fk.positions[static_cast<std::size_t>(j)];
+    const int col = dof_of_joint_[static_cast<std::size_t>(j)];
+    if (j == 0) {
+      blocks_[static_cast<std::size_t>(n++)] = {col, -s * skew(arm)};
+    } else {
+      blocks_[static_cast<std::size_t>(n++)] = {col, -s * skew(arm) * fk.rotations[static_cast<std::size_t>(skeleton_.parent(j))]};
+    }
+  }
+  *nblocks = n;
+}
+
+void Retargeter::accumulate(const Eigen::Vector3d& r, int rows, int nblocks) {
+  for (int a = 0; a < nblocks; ++a) {
+    const Block& ba = blocks_[static_cast<std::size_t>(a)];
+    const Eigen::Matrix3d ja = rows == 3 ? ba.j : Eigen::Matrix3d(ba.j.array().colwise() * Eigen::Array3d(1, 0, 0));
+    g_.segment<3>(ba.col).noalias() += ja.transpose() * r;
+    for (int b = 0; b < nblocks; ++b) {
+      const Block& bb = blocks_[static_cast<std::size_t>(b)];
+      h_.block<3, 3>(ba.col, bb.col).noalias() += ja.transpose() * bb.j;
+    }
+  }
+}
+
+double Retargeter::evaluate(const body::Pose& pose, body::FkState* fk, bool jac) {
+  body::forward_kinematics(skeleton_, pose, fk);
+  const EnergyWeights& w = options_.weights;
+  double cost = 0.0;
+  if (jac) {
+    h_.setZero();
+    g_.setZero();
+  }
+  const std::size_t nr = roles_.joint.size();
+  // Ep (Eq. 4).
+  for (std::size_t r = 0; r < nr; ++r) {
+    const int k = roles_.joint[r];
+    if (k < 0) continue;
+    const double s = std::sqrt(w.position * alpha_[r]);
+    const Vec3 res = s * (fk->positions[static_cast<std::size_t>(k)] - targets_[r]);
+    cost += 0.5 * res.squaredNorm();
+    if (jac) {
+      int nb = 0;
+      position_blocks(*fk, k, s, &nb);
+      accumulate(res, 3, nb);
+    }
+  }
+  // Ed (Eq. 5).
+  if (w.direction > 0) {
+    const double s = std::sqrt(w.direction);
+    for (std::size_t r = 0; r < nr; ++r) {
+      if (bone_length_[r] <= 0) continue;
+      const int k = roles_.joint[r];
+      const int pk = roles_.joint[static_cast<std::size_t>(roles_.parent_role[r])];
+      const Vec3 d = (fk->positions[static_cast<std::size_t>(k)] - fk->positions[static_cast<std::size_t>(pk)]) / bone_length_[r];
+      const Vec3 res = s * (d - person_dirs_[r]);
+      cost += 0.5 * res.squaredNorm();
+      if (jac) {
+        int nb = 0;
+        for (int j : dof_ancestors_[static_cast<std::size_t>(k)]) {
+          const Eigen::Matrix3d a = j == 0 ? Eigen::Matrix3d::Identity() : fk->rotations[static_cast<std::size_t>(skeleton_.parent(j))];
+          blocks_[static_cast<std::size_t>(nb++)] = {dof_of_joint_[static_cast<std::size_t>(j)], -s * skew(d) * a};
+        }
+        accumulate(res, 3, nb);
+      }
+    }
+  }
+  // Eθ (Eq. 6, or the identity-preserving form; see the header).
+  if (has_history_ && w.smoothness > 0) {
+    const double s = std::sqrt(w.smoothness);
+    for (int j = 0; j < skeleton_.num_joints(); ++j) {
+      const int col = dof_of_joint_[static_cast<std::size_t>(j)];
+      if (col < 0) continue;
+      const Eigen::Vector3d phi = body::so3_log(pose.local_rotations[static_cast<std::size_t>(j)] *
+                                                expected_[static_cast<std::size_t>(j)].conjugate());
+      const Vec3 res = s * phi;
+      cost += 0.5 * res.squaredNorm();
+      if (jac) {
+        blocks_[0] = {col, s * left_jacobian_inverse(phi)};
+        accumulate(res, 3, 1);
+      }
+    }
+    const double st = s * options_.root_translation_smoothness;
+    const Vec3 res = st * (pose.root_position - expected_root_);
+    cost += 0.5 * res.squaredNorm();
+    if (jac) {
+      blocks_[0] = {0, st * Eigen::Matrix3d::Identity()};
+      accumulate(res, 3, 1);
+    }
+  }
+  // Joint limits: a soft barrier beyond max(limit, the person's own angle).
+  if (options_.limit_weight > 0) {
+    const double s = std::sqrt(options_.limit_weight);
+    for (std::size_t r = 0; r < nr; ++r) {
+      const int k = roles_.joint[r];
+      if (k <= 0 || roles_.limit_rad[r] >= std::numbers::pi) continue;
+      const Eigen::Vector3d phi = body::so3_log(pose.local_rotations[static_cast<std::size_t>(k)]);
+      const double theta = phi.norm();
+      const double bound = std::max(roles_.limit_rad[r], person_angle_[r]);
+      if (theta <= bound) continue;
+      const double res = s * (theta - bound);
+      cost += 0.5 * res * res;
+      if (jac) {
+        Eigen::Matrix3d jrow = Eigen::Matrix3d::Zero();
+        jrow.row(0) = s * phi.transpose() / theta;
+        blocks_[0] = {dof_of_joint_[static_cast<std::size_t>(k)], jrow};
+        accumulate(Eigen::Vector3d(res, 0, 0), 1, 1);
+      }
+    }
+  }
+  // Eb (Eq. 7).
+  if (balance_active_) {
+    const Vec3 c = body::center_of_mass(mass_, fk->positions);
+    Eigen::Vector2d closest;
+    const double sd = geo::signed_distance_to_convex(hull_, Eigen::Vector2d(c.x(), c.z()), &closest);
+    if (sd > 0) {
+      const double s = std::sqrt(w.balance);
+      const double res = s * sd;
+      cost += 0.5 * res * res;
+      if (jac) {
+        const Eigen::Vector2d n = (Eigen::Vector2d(c.x(), c.z()) - closest) / sd;
+        jcom_.setZero();
+        for (const body::Segment& seg : mass_.segments) {
+          for (int end = 0; end < 2; ++end) {
+            const int k = end == 0 ? seg.joint : seg.end_joint;
+            const double wk = seg.mass_fraction * (end == 0 ? 1.0 - seg.com_fraction : seg.com_fraction) / mass_.total_fraction;
+            if (wk == 0.0) continue;
+            int nb = 0;
+            position_blocks(*fk, k, wk, &nb);
+            for (int b = 0; b < nb; ++b) jcom_.middleCols<3>(blocks_[static_cast<std::size_t>(b)].col) += blocks_[static_cast<std::size_t>(b)].j;
+          }
+        }
+        com_row_.noalias() = s * (n.x() * jcom_.row(0) + n.y() * jcom_.row(2)).transpose();
+        h_.noalias() += com_row_ * com_row_.transpose();
+        g_.noalias() += res * com_row_;
+      }
+    }
+  }
+  return cost;
+}
+
+double Retargeter::cost_and_gradient(const body::Pose& pose, Eigen::VectorXd* gradient) {
+  const double c = evaluate(pose, &candidate_fk_, true);
+  *gradient = g_;
+  return c;
+}
+
+void Retargeter::apply_step(const Eigen::VectorXd& delta, const body::Pose& from, body::Pose* to) const {
+  to->root_position = from.root_position + delta.segment<3>(0);
+  for (int j = 0; j < skeleton_.num_joints(); ++j) {
+    const int col = dof_of_joint_[static_cast<std::size_t>(j)];
+    const auto i = static_cast<std::size_t>(j);
+    if (col < 0) {
+      to->local_rotations[i] = from.local_rotations[i];
+    } else {
+      to->local_rotations[i] = (body::so3_exp(delta.segment<3>(col)) * from.local_rotations[i]).normalized();
+    }
+  }
+}
+
+Status Retargeter::step(const body::Pose& person, body::Pose* avatar, FrameStats* stats) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (!validate_input(person)) {
+    ++counters_.rejected_inputs;
+    return invalid_argument(static_cast<int>(person.local_rotations.size()) != skeleton_.num_joints()
+                                ? "frame has the wrong number of joint rotations"
+                                : "frame has a non-finite or out-of-range value");
+  }
+  ++counters_.frames;
+  FrameStats local;
+  const std::size_t nr = roles_.joint.size();
+  pose_.root_position = person.root_position;
+  for (std::size_t i = 0; i < person.local_rotations.size(); ++i) {
+    pose_.local_rotations[i] = person.local_rotations[i].normalized();
+  }
+  body::forward_kinematics(skeleton_, pose_, &person_fk_);
+
+  // Contacts of the person with the source object and the floor; Ep weights.
+  hull_points_.clear();
+  for (std::size_t r = 0; r < nr; ++r) {
+    const int k = roles_.joint[r];
+    alpha_[r] = options_.other_weight;
+    if (k < 0) continue;
+    const Vec3& p = person_fk_.positions[static_cast<std::size_t>(k)];
+    double d = std::numeric_limits<double>::infinity();
+    if (!source_surface_.empty()) d = source_surface_.closest(p).distance;
+    if (options_.floor_contacts) d = std::min(d, std::max(p.y(), 0.0));
+    const bool contact = d < options_.contact_distance_m;
+    if (contact) local.contacts |= 1u << r;
+    if (contact || roles_.end_effector[r]) alpha_[r] = options_.end_effector_weight;
+    if (contact) hull_points_.emplace_back(p.x(), p.z());
+  }
+  // Is the person statically balanced?
+  balance_active_ = false;
+  if (roles_.smpl && !hull_points_.empty()) {
+    geo::convex_hull_2d(&hull_points_, &hull_);
+    const Vec3 c = body::center_of_mass(mass_, person_fk_.positions);
+    local.person_balanced = geo::signed_distance_to_convex(hull_, Eigen::Vector2d(c.x(), c.z())) <= 0.0;
+  }
+  // Map every role joint through f_M (identity without a map).
+  hull_points_.clear();
+  for (std::size_t r = 0; r < nr; ++r) {
+    const int k = roles_.joint[r];
+    if (k < 0) continue;
+    const Vec3& p = person_fk_.positions[static_cast<std::size_t>(k)];
+    if (map_) {
+      const map::MappedPoint m = map_->map_point(p, &hints_[r]);
+      targets_[r] = m.p_in_target;
+      regions_[r] = m.region;
+    } else {
+      targets_[r] = p;
+    }
+    if (local.contacts & (1u << r)) hull_points_.emplace_back(targets_[r].x(), targets_[r].z());
+    person_angle_[r] = body::so3_log(pose_.local_rotations[static_cast<std::size_t>(k)]).norm();
+    if (bone_length_[r] > 0) {
+      const int pk = roles_.joint[static_cast<std::size_t>(roles_.parent_role[r])];
+      person_dirs_[r] = (p - person_fk_.positions[static_cast<std::size_t>(pk)]) / bone_length_[r];
+    }
+  }
+  if (local.person_balanced && options_.weights.balance > 0 && !hull_points_.empty()) {
+    geo::convex_hull_2d(&hull_points_, &hull_);
+    balance_active_ = true;
+  }
+  // Eθ's expected rotations.
+  if (has_history_) {
+    for (int j = 0; j < skeleton_.num_joints(); ++j) {
+      const auto i = static_cast<std::size_t>(j);
+      if (dof_of_joint_[i] < 0) continue;
+      expected_[i] = options_.smoothness == SmoothnessForm::kPaper
+                         ? solved_prev_.local_rotations[i]
+                         : pose_.local_rotations[i] * person_prev_.local_rotations[i].conjugate() *
+                               solved_prev_.local_rotations[i];
+    }
+    expected_root_ = options_.smoothness == SmoothnessForm::kPaper
+                         ? solved_prev_.root_position
+                         : Vec3(solved_prev_.root_position + (pose_.root_position - person_prev_.root_position));
+  }
+
+  // Levenberg–Marquardt from the person's own pose.
+  double cost = evaluate(pose_, &fk_, true);
+  local.initial_cost = cost;
+  bool ok = std::isfinite(cost);
+  double mu = 1e-4;
+  double nu = 2.0;
+  int it = 0;
+  for (; ok && it < options_.max_iterations; ++it) {
+    if (g_.lpNorm<Eigen::Infinity>() < 1e-10 || cost < 1e-16) break;
+    bool accepted = false;
+    double new_cost = cost;
+    for (int attempt = 0; attempt < 12 && !accepted; ++attempt) {
+      h_reg_ = h_;
+      for (int i = 0; i < num_dof_; ++i) h_reg_(i, i) += mu * std::clamp(h_(i, i), 1e-6, 1e32);
+      ldlt_.compute(h_reg_);
+      delta_ = ldlt_.solve(g_);
+      delta_ = -delta_;
+      if (!delta_.allFinite()) {
+        ok = false;
+        break;
+      }
+      apply_step(delta_, pose_, &candidate_);
+      new_cost = evaluate(candidate_, &candidate_fk_, false);
+      const double model = -(g_.dot(delta_) + 0.5 * delta_.dot(h_ * delta_));
+      const double rho = (cost - new_cost) / std::max(model, 1e-300);
+      if (std::isfinite(new_cost) && new_cost < cost && rho > 0) {
+        accepted = true;
+        mu *= std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3));
+        nu = 2.0;
+      } else {
+        mu *= nu;
+        nu *= 2.0;
+      }
+    }
+    if (!accepted) break;
+    std::swap(pose_, candidate_);
+    const double change = cost - new_cost;
+    cost = evaluate(pose_, &fk_, true);
+    if (change < 1e-9 * cost || delta_.norm() < 1e-9) {
+      ++it;
+      break;
+    }
+  }
+  ok = ok && std::isfinite(cost);
+  local.iterations = it;
+  local.final_cost = cost;
+  if (!ok) {
+    ++counters_.failed_solves;
+    if (has_history_) {
+      *avatar = output_prev_;
+    } else {
+      *avatar = person;
+    }
+    local.solved = false;
+  } else {
+    local.solved = true;
+    reference_ = pose_;
+    // The follower (Eq. 2): q = q̃ + w (q* − q̃), slerp on rotations.
+    const double wf = options_.follow;
+    if (has_history_ && wf < 1.0) {
+      avatar->root_position = output_prev_.root_position + wf * (reference_.root_position - output_prev_.root_position);
+      avatar->local_rotations.resize(reference_.local_rotations.size());
+      for (std::size_t i = 0; i < reference_.local_rotations.size(); ++i) {
+        avatar->local_rotations[i] = output_prev_.local_rotations[i].slerp(wf, reference_.local_rotations[i]);
+      }
+    } else {
+      *avatar = reference_;
+    }
+    if (local.person_balanced && roles_.smpl && !hull_.empty()) {
+      const Vec3 c = body::center_of_mass(mass_, fk_.positions);
+      local.avatar_balanced = geo::signed_distance_to_convex(hull_, Eigen::Vector2d(c.x(), c.z())) <= 1e-3;
+    }
+    person_prev_ = person;
+    for (auto& q : person_prev_.local_rotations) q.normalize();
+    solved_prev_ = reference_;
+    output_prev_ = *avatar;
+    has_history_ = true;
+  }
+  local.solve_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  if (stats != nullptr) *stats = local;
+  return {};
+}
+
+}  // namespace hoi::retarget

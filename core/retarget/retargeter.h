@@ -1,0 +1,202 @@
+#pragma once
+/// \file
+/// The online stage of Kim et al. 2016 (Sec. 3.2): each frame, map the person's joints
+/// through f_M and solve for the avatar pose minimizing
+///     λp·Ep + λd·Ed + λθ·Eθ + λb·Eb   (Eq. 3)
+/// with Levenberg–Marquardt, then follow the solved pose smoothly (Eq. 2).
+///
+/// - Ep (Eq. 4): weighted squared distance of avatar joints to the mapped joints; weight α =
+///   10 for end effectors and joints in contact, 0.8 otherwise.
+/// - Ed (Eq. 5): each body part's direction (parent role joint → role joint) follows the
+///   person's.
+/// - Eθ (Eq. 6): smoothness. The paper pulls the avatar towards its previous pose, which
+///   lags behind the person and breaks "identity in, identity out". The default form instead
+///   asks the avatar's change of joint rotations since the last frame to equal the person's
+///   (SmoothnessForm::kFollowPerson): where the map is the identity the person's own pose is
+///   then the exact minimizer (zero residual in every term). kPaper keeps the paper's form.
+/// - Eb (Eq. 7): when the person is statically balanced (ground projection of the CoM inside
+///   the convex hull of the ground projections of contacts with floor and object), the squared
+///   positive signed distance of the avatar's CoM projection to its support polygon (built
+///   from the mapped contact joints); else zero.
+/// - Joint limits: a soft barrier on each joint's rotation angle beyond max(limit, the
+///   person's own angle), so a limit never pulls a pose the person actually made.
+///
+/// Parameterization: 69 DoF for SMPL-22 (root translation + rotation, 3 per other role
+/// joint). The solver re-linearizes at its current pose each iteration and updates rotations
+/// multiplicatively, q ← exp(δ)·q, so it is free of gimbal lock and the Jacobians are
+/// closed-form (-[p_k - p_j]× R_parent(j) for a joint position).
+///
+/// Why not ceres::TinySolver: its Update() forms JᵀJ with an aliasing product, which
+/// allocates a temporary per iteration for dynamic sizes, and fixed sizes of ~200×69 exceed
+/// Eigen's stack limit. This LM follows TinySolver's algorithm (Jacobi scaling, Nielsen's
+/// damping update) but assembles JᵀJ block-sparsely from per-joint blocks, preallocated.
+///
+/// Thread safety: one Retargeter per performer; not to be shared across threads.
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "core/body/joint_map.h"
+#include "core/body/mass_model.h"
+#include "core/body/skeleton.h"
+#include "core/geometry/closest_point.h"
+#include "core/map/spatial_map.h"
+
+namespace hoi::retarget {
+
+/// λp, λd, λθ, λb of Eq. 3.
+struct EnergyWeights {
+  double position = 1.3;
+  double direction = 1.0;
+  double smoothness = 0.9;
+  double balance = 1.5;
+};
+/// The paper's values.
+inline constexpr EnergyWeights kChairWeights{1.3, 1.0, 0.9, 1.5};
+inline constexpr EnergyWeights kBikeWeights{1.5, 0.9, 0.8, 0.8};
+inline constexpr EnergyWeights kHandGlassWeights{2.5, 1.2, 1.0, 0.0};
+/// "chair", "bike", "hand-glass".
+Result<EnergyWeights> preset_weights(std::string_view name);
+
+enum class SmoothnessForm : std::uint8_t { kFollowPerson, kPaper };
+
+struct RetargetOptions {
+  EnergyWeights weights = kChairWeights;
+  double end_effector_weight = 10.0;  ///< α for end effectors and contact joints (Eq. 4)
+  double other_weight = 0.8;          ///< α otherwise
+  /// A joint closer than this to the object surface I1 (or the floor) is in contact, metres.
+  /// 0.12 m catches a seated pelvis (the hip joints sit ~9 cm above the seat) and ankles on
+  /// the floor.
+  double contact_distance_m = 0.12;
+  bool floor_contacts = true;  ///< the floor y = 0 counts as a contact surface
+  double follow = 1.0;         ///< w of Eq. 2; 1 turns the follower off
+  SmoothnessForm smoothness = SmoothnessForm::kFollowPerson;
+  double limit_weight = 10.0;
+  double root_translation_smoothness = 1.0;  ///< Eθ weight of the root's translation per metre
+  int max_iterations = 12;
+  /// Input whose root lies farther than this from the object's origin is rejected, metres.
+  double max_distance_m = 100.0;
+
+  Status validate() const;
+};
+
+/// Which skeleton joint plays each role, the roles' own hierarchy and end effectors.
+struct RoleSet {
+  std::vector<int> joint;        ///< per role: skeleton joint or -1
+  std::vector<int> parent_role;  ///< per role: parent role or -1
+  std::vector<bool> end_effector;
+  std::vector<double> limit_rad;  ///< per role: rotation-angle limit (π = none)
+  bool smpl = false;              ///< SMPL-22: enables the mass model (balance)
+};
+RoleSet smpl_roles(const body::JointMap& map);
+/// MANO-16 roles for a skeleton whose joint i is role i (body::mano_skeleton()).
+RoleSet mano_roles();
+
+/// What one frame did; plain values, filled without allocation.
+struct FrameStats {
+  bool solved = false;
+  int iterations = 0;
+  double initial_cost = 0.0;
+  double final_cost = 0.0;
+  bool person_balanced = false;
+  bool avatar_balanced = false;
+  std::uint32_t contacts = 0;  ///< bit r: role r in contact (person, source side)
+  double solve_us = 0.0;
+};
+
+class Retargeter {
+ public:
+  /// `skeleton` is the person's and the avatar's (the avatar has the person's size).
+  /// `map` may be null: the identity map (I1 unknown: only floor contacts).
+  static Result<std::unique_ptr<Retargeter>> create(body::Skeleton skeleton, RoleSet roles,
+                                                    std::shared_ptr<const map::SpatialMap> map,
+                                                    RetargetOptions options);
+
+  /// One frame: the person's pose in the source object's frame → the avatar's pose in the
+  /// target object's frame. Allocates nothing. Bad input (wrong joint count, non-finite or
+  /// absurd values) returns invalid_argument and leaves the state untouched; a failed solve
+  /// keeps the last good pose, counts it, and returns OK with stats.solved = false.
+  Status step(const body::Pose& person, body::Pose* avatar, FrameStats* stats = nullptr);
+
+  /// Forget the history (the next frame starts afresh).
+  void reset();
+
+  struct Counters {
+    std::uint64_t frames = 0;
+    std::uint64_t rejected_inputs = 0;
+    std::uint64_t failed_solves = 0;
+  };
+  const Counters& counters() const { return counters_; }
+
+  const body::Skeleton& skeleton() const { return skeleton_; }
+  const RoleSet& roles() const { return roles_; }
+  /// Last frame's person joint positions (source frame), mapped targets and the avatar's
+  /// solved (pre-follower) joint positions (target frame), per skeleton joint / per role.
+  const std::vector<Vec3>& person_positions() const { return person_fk_.positions; }
+  const std::vector<Vec3>& targets() const { return targets_; }
+  const std::vector<Vec3>& avatar_positions() const { return fk_.positions; }
+  const body::MassModel& mass_model() const { return mass_; }
+
+  /// Diagnostics and tests: for the frame of the last step(), the cost ½Σr² at `pose` and
+  /// its gradient Jᵀr with respect to the solver's DoF (see num_dof()).
+  double cost_and_gradient(const body::Pose& pose, Eigen::VectorXd* gradient);
+  /// The manifold update the solver uses: root += δ[0..2], q_j ← exp(δ_j) q_j.
+  void perturb(const Eigen::VectorXd& delta, const body::Pose& from, body::Pose* to) const {
+    apply_step(delta, from, to);
+  }
+  int num_dof() const { return num_dof_; }
+
+ private:
+  Retargeter() = default;
+
+  struct Block {  // one 3×3 (or 1×3 in row 0) Jacobian block at a DoF column offset
+    int col;
+    Eigen::Matrix3d j;
+  };
+  double evaluate(const body::Pose& pose, body::FkState* fk, bool with_jacobian);
+  void accumulate(const Eigen::Vector3d& r, int rows, int nblocks);
+  void position_blocks(const body::FkState& fk, int joint, double scale, int* nblocks);
+  void apply_step(const Eigen::VectorXd& delta, const body::Pose& from, body::Pose* to) const;
+  bool validate_input(const body::Pose& person) const;
+
+  body::Skeleton skeleton_;
+  RoleSet roles_;
+  std::shared_ptr<const map::SpatialMap> map_;
+  geo::TriangleTree source_surface_;
+  RetargetOptions options_;
+  body::MassModel mass_;
+
+  int num_dof_ = 0;
+  std::vector<int> dof_of_joint_;               // column offset of a joint's rotation, or -1
+  std::vector<std::vector<int>> dof_ancestors_;  // per joint: DoF joints that move it
+  std::vector<double> bone_length_;             // per role: |p_r - p_parent_role| at rest
+
+  // Per-frame state, sized at creation (stored here so step() never allocates).
+  body::FkState person_fk_, fk_, candidate_fk_;
+  body::Pose pose_, candidate_, reference_;
+  body::Pose person_prev_, solved_prev_, output_prev_;
+  bool has_history_ = false;
+  std::vector<Vec3> targets_;
+  std::vector<map::Region> regions_;
+  std::vector<std::int32_t> hints_;
+  std::vector<double> alpha_;
+  std::vector<Vec3> person_dirs_;
+  std::vector<Eigen::Quaterniond> expected_;
+  Vec3 expected_root_ = Vec3::Zero();
+  std::vector<double> person_angle_;
+  std::vector<Eigen::Vector2d> hull_points_, hull_;
+  bool balance_active_ = false;
+  Eigen::MatrixXd h_, h_reg_;
+  Eigen::VectorXd g_, delta_, scaling_, com_row_;
+  Eigen::Matrix<double, 3, Eigen::Dynamic> jcom_;
+  Eigen::LDLT<Eigen::MatrixXd> ldlt_;
+  std::array<Block, 40> blocks_{};
+  Counters counters_;
+};
+
+}  // namespace hoi::retarget
