@@ -1,0 +1,7 @@
+hoi_add_test(core_retarget_test SOURCES retargeter_test.cpp
+  LIBS hoi::retarget hoi::assets hoi::preprocess)
+target_include_directories(core_retarget_test PRIVATE ${PROJECT_SOURCE_DIR})
+# Counts heap allocations around the per-frame call (replaces global operator new).
+hoi_add_test(core_retarget_alloc_test SOURCES retargeter_alloc_test.cpp
+  LIBS hoi::retarget hoi::assets hoi::preprocess)
+target_include_directories(core_retarget_alloc_test PRIVATE ${PROJECT_SOURCE_DIR})

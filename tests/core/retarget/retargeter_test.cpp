@@ -1,0 +1,327 @@
+#include "core/retarget/retargeter.h"
+
+#include <filesystem>
+#include <random>
+
+#include <ceres/jet.h>
+#include <gtest/gtest.h>
+
+#include "core/body/bvh.h"
+#include "core/body/so3.h"
+#include "core/geometry/closest_point.h"
+#include "core/geometry/winding_number.h"
+#include "tests/core/retarget/retarget_fixtures.h"
+
+namespace hoi::retarget {
+namespace {
+
+using body::Pose;
+using body::Smpl;
+
+double max_joint_error(const body::Skeleton& s, const Pose& a, const Pose& b) {
+  body::FkState fa, fb;
+  fa.resize(s.num_joints());
+  fb.resize(s.num_joints());
+  body::forward_kinematics(s, a, &fa);
+  body::forward_kinematics(s, b, &fb);
+  double worst = 0;
+  for (std::size_t j = 0; j < fa.positions.size(); ++j) worst = std::max(worst, (fa.positions[j] - fb.positions[j]).norm());
+  return worst;
+}
+
+// ---- Jacobians ------------------------------------------------------------------------
+
+// Ep + Ed + Eθ re-implemented over ceres::Jet as the autodiff oracle. DoF layout as the
+// solver's: root translation, root rotation, 3 per other role joint (SMPL skeleton: joint
+// i = role i, so column 3 + 3 i for i >= 0).
+template <typename T>
+T oracle_cost(const body::Skeleton& s, const Pose& at, const T* d, const Retargeter& rt,
+              const RetargetOptions& opt, const std::vector<double>& alpha,
+              const std::vector<Vec3>& person_dirs, const std::vector<Eigen::Quaterniond>& expected) {
+  using V3 = Eigen::Matrix<T, 3, 1>;
+  using Q = Eigen::Quaternion<T>;
+  const int n = s.num_joints();
+  std::vector<Q> local(static_cast<std::size_t>(n));
+  for (int j = 0; j < n; ++j) {
+    // exp(δ) to first order at δ = 0 (exact derivative there): (1, δ/2), normalised.
+    const int c = 3 + 3 * j;
+    Q e(T(1.0), d[c] / T(2.0), d[c + 1] / T(2.0), d[c + 2] / T(2.0));
+    e.normalize();
+    local[static_cast<std::size_t>(j)] = e * at.local_rotations[static_cast<std::size_t>(j)].cast<T>();
+  }
+  std::vector<Eigen::Matrix<T, 3, 3>> rot(static_cast<std::size_t>(n));
+  std::vector<V3> pos(static_cast<std::size_t>(n));
+  rot[0] = local[0].toRotationMatrix();
+  pos[0] = at.root_position.cast<T>() + V3(d[0], d[1], d[2]);
+  for (int j = 1; j < n; ++j) {
+    const auto p = static_cast<std::size_t>(s.parent(j));
+    pos[static_cast<std::size_t>(j)] = pos[p] + rot[p] * s.offset(j).cast<T>();
+    rot[static_cast<std::size_t>(j)] = rot[p] * local[static_cast<std::size_t>(j)].toRotationMatrix();
+  }
+  T cost(0.0);
+  for (int r = 0; r < n; ++r) {
+    const V3 e = pos[static_cast<std::size_t>(r)] - rt.targets()[static_cast<std::size_t>(r)].cast<T>();
+    cost += T(0.5 * opt.weights.position * alpha[static_cast<std::size_t>(r)] / (opt.length_unit_m * opt.length_unit_m)) * e.squaredNorm();
+    const int pr = body::smpl_parent(static_cast<Smpl>(r));
+    if (pr >= 0) {
+      const double len = (s.offset(r)).norm();
+      const V3 dir = (pos[static_cast<std::size_t>(r)] - pos[static_cast<std::size_t>(pr)]) / T(len);
+      cost += T(0.5 * opt.weights.direction) * (dir - person_dirs[static_cast<std::size_t>(r)].cast<T>()).squaredNorm();
+    }
+    // Eθ: log(q · expected⁻¹) to first order around δ = 0 is log(c) + J_l⁻¹(log c) δ; the
+    // oracle evaluates the exact log of the Jet quaternion instead.
+    const Q c = local[static_cast<std::size_t>(r)] * expected[static_cast<std::size_t>(r)].cast<T>().conjugate();
+    const Q cc = c.w() < T(0.0) ? Q(-c.w(), -c.x(), -c.y(), -c.z()) : c;
+    const V3 v(cc.x(), cc.y(), cc.z());
+    const T sn = v.norm();
+    const V3 phi = v * (T(2.0) * atan2(sn, cc.w()) / sn);
+    cost += T(0.5 * opt.weights.smoothness) * phi.squaredNorm();
+  }
+  return cost;
+}
+
+TEST(RetargeterJacobian, GradientMatchesAutodiff) {
+  RetargetOptions opt;
+  opt.weights.balance = 0.0;
+  opt.limit_weight = 0.0;
+  opt.root_translation_smoothness = 0.0;
+  opt.max_iterations = 2;  // leave the solve unconverged so gradients are not ~0
+  auto rt = test::smpl_retargeter(test::chair_map(0.45, 0.38), opt);
+  const body::Motion motion = assets::make_sit_down_motion();
+  Pose out;
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n(0.0, 0.3);
+  for (std::size_t f = 0; f < 60; f += 7) {
+    ASSERT_TRUE(rt->step(motion.frames[f], &out).ok());
+    if (f == 0) continue;  // Eθ needs history: check frames after the first
+    // Evaluate at a perturbed pose, away from the optimum.
+    Pose at = out;
+    for (auto& q : at.local_rotations) q = (body::so3_exp(Vec3(n(rng), n(rng), n(rng))) * q).normalized();
+    at.root_position += Vec3(0.05, -0.03, 0.02);
+    Eigen::VectorXd g;
+    const double cost = rt->cost_and_gradient(at, &g);
+    // Rebuild the frame's constants as the solver sees them.
+    const body::Skeleton& s = rt->skeleton();
+    std::vector<double> alpha(22);
+    std::vector<Vec3> dirs(22);
+    body::FkState fk;
+    fk.resize(22);
+    body::forward_kinematics(s, motion.frames[f], &fk);
+    for (int r = 0; r < 22; ++r) {
+      const Vec3& p = fk.positions[static_cast<std::size_t>(r)];
+      const int pr = body::smpl_parent(static_cast<Smpl>(r));
+      if (pr >= 0) dirs[static_cast<std::size_t>(r)] = (p - fk.positions[static_cast<std::size_t>(pr)]) / s.offset(r).norm();
+    }
+    // α per role follows the documented rule: contact bit (from a retargeter fed the same
+    // frames) or end effector.
+    FrameStats stats;
+    auto rt2 = test::smpl_retargeter(test::chair_map(0.45, 0.38), opt);
+    for (std::size_t k = 0; k <= f; k += 7) ASSERT_TRUE(rt2->step(motion.frames[k], &out, &stats).ok());
+    for (int r = 0; r < 22; ++r) {
+      const bool contact = (stats.contacts >> r) & 1u;
+      alpha[static_cast<std::size_t>(r)] = (contact || body::smpl_is_end_effector(static_cast<Smpl>(r))) ? opt.end_effector_weight : opt.other_weight;
+    }
+    // Expected rotations of the identity-preserving Eθ: q_p · q_p,prev⁻¹ · q_solved,prev.
+    std::vector<Eigen::Quaterniond> expected(22);
+    const Pose& prev_person = motion.frames[f - 7];
+    // rt2's previous solved pose: re-run to f - 7 and take its output (follow = 1).
+    auto rt3 = test::smpl_retargeter(test::chair_map(0.45, 0.38), opt);
+    Pose prev_solved;
+    for (std::size_t k = 0; k + 7 <= f; k += 7) ASSERT_TRUE(rt3->step(motion.frames[k], &prev_solved).ok());
+    for (int j = 0; j < 22; ++j) {
+      const auto i = static_cast<std::size_t>(j);
+      expected[i] = motion.frames[f].local_rotations[i] * prev_person.local_rotations[i].conjugate() * prev_solved.local_rotations[i];
+    }
+    using Jet = ceres::Jet<double, 69>;
+    std::array<Jet, 69> d;
+    for (int k = 0; k < 69; ++k) d[static_cast<std::size_t>(k)] = Jet(0.0, k);
+    const Jet e = oracle_cost(s, at, d.data(), *rt, opt, alpha, dirs, expected);
+    EXPECT_NEAR(cost, e.a, 1e-9 * (1 + e.a)) << "frame " << f;
+    ASSERT_EQ(g.size(), 69);
+    for (int k = 0; k < 69; ++k) {
+      EXPECT_NEAR(g[k], e.v[k], 1e-7 * (1 + std::abs(e.v[k]))) << "frame " << f << " dof " << k;
+    }
+  }
+}
+
+TEST(RetargeterJacobian, FullGradientMatchesFiniteDifferences) {
+  // Every term on, balance and limits included, against central differences on the manifold.
+  RetargetOptions opt;
+  opt.max_iterations = 1;
+  auto rt = test::smpl_retargeter(test::chair_map(0.45, 0.38), opt);
+  const body::Motion motion = assets::make_sit_down_motion();
+  Pose out;
+  std::mt19937 rng(6);
+  std::normal_distribution<double> n(0.0, 0.4);
+  int checked = 0;
+  for (std::size_t f = 0; f < motion.frames.size(); f += 9) {
+    FrameStats stats;
+    ASSERT_TRUE(rt->step(motion.frames[f], &out, &stats).ok());
+    Pose at = out;
+    for (auto& q : at.local_rotations) q = (body::so3_exp(Vec3(n(rng), n(rng), n(rng))) * q).normalized();
+    at.root_position += Vec3(0.3, 0.0, -0.2);  // push the CoM off the support polygon
+    Eigen::VectorXd g;
+    rt->cost_and_gradient(at, &g);
+    Eigen::VectorXd gd;
+    Pose plus, minus;
+    plus = at;
+    minus = at;
+    for (int k = 0; k < rt->num_dof(); ++k) {
+      Eigen::VectorXd dk = Eigen::VectorXd::Zero(rt->num_dof());
+      const double h = 1e-6;
+      dk[k] = h;
+      rt->perturb(dk, at, &plus);
+      rt->perturb(-dk, at, &minus);
+      const double fd = (rt->cost_and_gradient(plus, &gd) - rt->cost_and_gradient(minus, &gd)) / (2 * h);
+      EXPECT_NEAR(g[k], fd, 2e-5 * (1 + std::abs(fd))) << "frame " << f << " dof " << k;
+    }
+    ++checked;
+  }
+  EXPECT_GT(checked, 10);
+}
+
+// ---- Identity in, identity out --------------------------------------------------------
+
+TEST(Retargeter, IdentityMapPassesTheSitDownMotionThroughUnchanged) {
+  auto rt = test::smpl_retargeter(nullptr);
+  const body::Motion motion = assets::make_sit_down_motion();
+  Pose out;
+  for (const Pose& p : motion.frames) {
+    FrameStats stats;
+    ASSERT_TRUE(rt->step(p, &out, &stats).ok());
+    EXPECT_TRUE(stats.solved);
+    EXPECT_LT(max_joint_error(rt->skeleton(), p, out), 1e-6);
+  }
+}
+
+TEST(Retargeter, PaperSmoothnessLagsBehindThePerson) {
+  // The reason for the identity-preserving Eθ: the paper's form pulls to the previous pose.
+  RetargetOptions opt;
+  opt.smoothness = SmoothnessForm::kPaper;
+  auto rt = test::smpl_retargeter(nullptr, opt);
+  const body::Motion motion = assets::make_sit_down_motion();
+  Pose out;
+  double worst = 0;
+  for (const Pose& p : motion.frames) {
+    ASSERT_TRUE(rt->step(p, &out).ok());
+    worst = std::max(worst, max_joint_error(rt->skeleton(), p, out));
+  }
+  EXPECT_GT(worst, 0.002);
+}
+
+void expect_identity_on_real_clip(const std::string& rel, double scale, std::size_t max_frames) {
+  const std::string path = std::string(HOI_SHARED_DATA_DIR) + "/" + rel;
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "no shared data";
+  auto motion = body::read_bvh(path, scale);
+  ASSERT_TRUE(motion.ok());
+  auto map = body::make_smpl_joint_map(motion->skeleton, "auto");
+  ASSERT_TRUE(map.ok()) << map.status().to_string();
+  auto rt = Retargeter::create(motion->skeleton, smpl_roles(*map), nullptr, {});
+  ASSERT_TRUE(rt.ok()) << rt.status().to_string();
+  Pose out;
+  double worst = 0;
+  for (std::size_t f = 0; f < std::min(max_frames, motion->frames.size()); ++f) {
+    ASSERT_TRUE((*rt)->step(motion->frames[f], &out).ok());
+    worst = std::max(worst, max_joint_error(motion->skeleton, motion->frames[f], out));
+  }
+  EXPECT_LT(worst, 1e-3) << rel;
+}
+
+TEST(Retargeter, IdentityOnRealCmuSitClip) { expect_identity_on_real_clip("motions/cmu_sit/143_18_30fps.bvh", 0.056444, 600); }
+TEST(Retargeter, IdentityOnRealCmuPlaygroundClip) { expect_identity_on_real_clip("motions/cmu_mb/01_03.bvh", 0.056444, 400); }
+TEST(Retargeter, IdentityOnRealCcRigClip) { expect_identity_on_real_clip("motions/cmu_iclone_cc/001_08.bvh", 0.01, 300); }
+
+// ---- Retargeting onto a different chair ----------------------------------------------
+
+TEST(Retargeter, SitDownOnALowerChair) {
+  const double source_seat = 0.48, target_seat = 0.40;
+  auto map = test::chair_map(source_seat, target_seat);
+  auto rt = test::smpl_retargeter(map);
+  assets::SitDownParams sp;
+  sp.seat_height_m = source_seat;
+  const body::Motion motion = assets::make_sit_down_motion(sp);
+  const geo::TriMesh i2 = map->data().inner_target();
+  const geo::TriangleTree target_surface{i2};
+  Pose out;
+  body::FkState fa, fp;
+  fa.resize(22);
+  fp.resize(22);
+  const int seated_from = sp.stand_frames + sp.descend_frames;
+  std::array<Vec3, 2> ankle_start{};
+  double max_slide = 0, max_pen = 0, worst_pelvis = 0;
+  for (int f = 0; f < static_cast<int>(motion.frames.size()); ++f) {
+    FrameStats stats;
+    ASSERT_TRUE(rt->step(motion.frames[static_cast<std::size_t>(f)], &out, &stats).ok());
+    ASSERT_TRUE(stats.solved);
+    body::forward_kinematics(rt->skeleton(), out, &fa);
+    body::forward_kinematics(rt->skeleton(), motion.frames[static_cast<std::size_t>(f)], &fp);
+    // No avatar joint inside the target chair by more than 1 cm.
+    for (const Vec3& p : fa.positions) {
+      if (geo::winding_number(i2, p) > 0.5) max_pen = std::max(max_pen, target_surface.closest(p).distance);
+    }
+    if (f >= seated_from + 10) {
+      // Seated: the pelvis sits as high above the target seat as the person's above theirs.
+      const double av = fa.positions[static_cast<std::size_t>(Smpl::kPelvis)].y() - target_seat;
+      const double pe = fp.positions[static_cast<std::size_t>(Smpl::kPelvis)].y() - source_seat;
+      worst_pelvis = std::max(worst_pelvis, std::abs(av - pe));
+      for (int side = 0; side < 2; ++side) {
+        const Vec3 a = fa.positions[static_cast<std::size_t>(side == 0 ? Smpl::kLeftAnkle : Smpl::kRightAnkle)];
+        if (f == seated_from + 10) ankle_start[static_cast<std::size_t>(side)] = a;
+        max_slide = std::max(max_slide, (a - ankle_start[static_cast<std::size_t>(side)]).norm());
+      }
+    }
+  }
+  std::printf("lower chair: pelvis error %.4f m, ankle slide %.4f m, penetration %.4f m\n", worst_pelvis, max_slide, max_pen);
+  EXPECT_LT(worst_pelvis, 0.02);
+  EXPECT_LT(max_slide, 0.01);
+  EXPECT_LT(max_pen, 0.01);
+  // The feet stay on the floor: ankle height as the person's.
+  for (int side = 0; side < 2; ++side) {
+    EXPECT_NEAR(fa.positions[static_cast<std::size_t>(side == 0 ? Smpl::kLeftAnkle : Smpl::kRightAnkle)].y(),
+                fp.positions[static_cast<std::size_t>(side == 0 ? Smpl::kLeftAnkle : Smpl::kRightAnkle)].y(), 0.01);
+  }
+}
+
+// ---- Bad input ------------------------------------------------------------------------
+
+TEST(Retargeter, BadFramesAreRejectedAndDoNotPoisonTheState) {
+  auto a = test::smpl_retargeter(nullptr);
+  auto b = test::smpl_retargeter(nullptr);
+  const body::Motion motion = assets::make_sit_down_motion();
+  Pose out_a, out_b;
+  Pose bad = motion.frames[3];
+  bad.local_rotations[5].x() = std::nan("");
+  Pose far = motion.frames[3];
+  far.root_position.x() = 5e3;
+  Pose short_pose = motion.frames[3];
+  short_pose.local_rotations.pop_back();
+  for (std::size_t f = 0; f < 40; ++f) {
+    if (f == 10) {
+      EXPECT_FALSE(a->step(bad, &out_a).ok());
+      EXPECT_FALSE(a->step(far, &out_a).ok());
+      EXPECT_FALSE(a->step(short_pose, &out_a).ok());
+    }
+    ASSERT_TRUE(a->step(motion.frames[f], &out_a).ok());
+    ASSERT_TRUE(b->step(motion.frames[f], &out_b).ok());
+    EXPECT_LT(max_joint_error(a->skeleton(), out_a, out_b), 1e-12);
+  }
+  EXPECT_EQ(a->counters().rejected_inputs, 3u);
+}
+
+TEST(Retargeter, FollowerLagsByDesign) {
+  RetargetOptions opt;
+  opt.follow = 0.5;
+  auto rt = test::smpl_retargeter(nullptr, opt);
+  const body::Motion motion = assets::make_sit_down_motion();
+  Pose out;
+  double worst = 0;
+  for (const Pose& p : motion.frames) {
+    ASSERT_TRUE(rt->step(p, &out).ok());
+    worst = std::max(worst, max_joint_error(rt->skeleton(), p, out));
+  }
+  EXPECT_GT(worst, 0.005);
+  EXPECT_LT(max_joint_error(rt->skeleton(), motion.frames.back(), out), 1e-3);  // caught up once still
+}
+
+}  // namespace
+}  // namespace hoi::retarget
