@@ -93,6 +93,33 @@ Result<std::vector<Vec3>> solve_harmonic(const Eigen::SparseMatrix<double>& stif
       if (!mask[v]) unknown[v] = nf++;
     }
     if (nf == 0) continue;
+    // Every free vertex must connect to a fixed one, or K_ff is singular; checked by a
+    // breadth-first search over K's pattern (cheaper and surer than trusting the
+    // factorization to notice a rank deficiency through rounding).
+    {
+      std::vector<char> reached(n, 0);
+      std::vector<std::size_t> queue;
+      for (std::size_t v = 0; v < n; ++v) {
+        if (mask[v]) {
+          reached[v] = 1;
+          queue.push_back(v);
+        }
+      }
+      for (std::size_t head = 0; head < queue.size(); ++head) {
+        const auto col = static_cast<Eigen::Index>(queue[head]);
+        for (Eigen::SparseMatrix<double>::InnerIterator it(stiffness, col); it; ++it) {
+          const auto r = static_cast<std::size_t>(it.row());
+          if (!reached[r] && it.value() != 0.0) {
+            reached[r] = 1;
+            queue.push_back(r);
+          }
+        }
+      }
+      if (queue.size() != n) {
+        return failed_precondition("the harmonic system is singular: " + std::to_string(n - queue.size()) +
+                                   " vertices are not connected to any fixed vertex");
+      }
+    }
     std::vector<Eigen::Triplet<double>> trip;
     Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(nf, static_cast<Eigen::Index>(coords.size()));
     for (Eigen::Index col = 0; col < stiffness.outerSize(); ++col) {

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "core/geometry/self_intersection.h"
+
 namespace hoi::assets {
 namespace {
 
@@ -53,8 +55,8 @@ Status ChairParams::validate(bool armrests) const {
   if (2.5 * leg_thickness_m >= seat_width_m || 2.5 * leg_thickness_m >= seat_depth_m) {
     return invalid_argument("leg_thickness_m must be well under half the seat width and depth");
   }
-  if (std::abs(back_angle_rad) > 0.7) {
-    return invalid_argument("back_angle_rad must lie within ±0.7 rad");
+  if (back_angle_rad < -0.2 || back_angle_rad > 0.7) {
+    return invalid_argument("back_angle_rad must lie within [-0.2, 0.7] rad");
   }
   if (armrests && armrest_height_m + armrest_thickness_m >= back_height_m) {
     return invalid_argument("armrests must end below the top of the back");
@@ -195,6 +197,12 @@ Result<geo::TriMesh> make_chair(const ChairParams& p, const ChairTemplate& tmpl)
         }
       }
     }
+  }
+  // A strong forward tilt with thick legs can fold the back's first row into the seat; the
+  // parameter checks cannot see that, the surface can.
+  if (!geo::find_self_intersections(mesh, {.max_reported = 1}).empty()) {
+    return invalid_argument("these chair parameters make a self-intersecting surface (back "
+                            "tilted forward too far for its thickness?)");
   }
   return mesh;
 }

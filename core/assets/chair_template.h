@@ -36,11 +36,12 @@ struct ChairParams {
 /// What fixes the triangulation.
 struct ChairTemplate {
   bool armrests = false;
-  /// Subdivision multiplier: 1 gives ~600 vertices, 2 ~2.2K, 3 ~5K.
+  /// Subdivision multiplier: 1 gives 218 vertices, 2 gives 866, 3 gives 1946 (no armrests).
   int resolution = 2;
 };
 
-/// Builds the chair surface. Fails with invalid_argument for inconsistent parameters.
+/// Builds the chair surface. Fails with invalid_argument for inconsistent parameters,
+/// including any set whose surface would intersect itself (checked on the result).
 Result<geo::TriMesh> make_chair(const ChairParams& params, const ChairTemplate& tmpl = {});
 
 }  // namespace hoi::assets

@@ -4,6 +4,8 @@
 #include <numbers>
 #include <vector>
 
+#include "core/geometry/self_intersection.h"
+
 namespace hoi::assets {
 
 Status GlassParams::validate() const {
@@ -15,6 +17,12 @@ Status GlassParams::validate() const {
   }
   if (base_thickness_m * 2 >= height_m) {
     return invalid_argument("base_thickness_m must be under half the height");
+  }
+  // The inner wall must stay inside the outer one at the cavity's floor (both are straight
+  // lines, and at the rim they are wall_thickness_m apart).
+  if ((bottom_radius_m - top_radius_m) * base_thickness_m / height_m >= 0.5 * wall_thickness_m) {
+    return invalid_argument("the glass tapers too fast for its wall: the inner wall would cross "
+                            "the outer one (reduce the taper or the base, or thicken the wall)");
   }
   return {};
 }
@@ -75,6 +83,9 @@ Result<geo::TriMesh> make_glass(const GlassParams& p, const GlassTemplate& tmpl)
   }
   if (geo::signed_volume(mesh) < 0) {
     for (auto& t : mesh.triangles) std::swap(t[1], t[2]);
+  }
+  if (!geo::find_self_intersections(mesh, {.max_reported = 1}).empty()) {
+    return invalid_argument("these glass parameters make a self-intersecting surface");
   }
   return mesh;
 }

@@ -7,6 +7,7 @@ namespace hoi::geo {
 AabbTree::AabbTree(const std::vector<Eigen::AlignedBox3d>& boxes, int leaf_size) {
   HOI_CHECK(leaf_size >= 1);
   if (boxes.empty()) return;
+  boxes_ = boxes;
   items_.resize(boxes.size());
   std::vector<Eigen::Vector3d> centroids(boxes.size());
   for (std::size_t i = 0; i < boxes.size(); ++i) {

@@ -55,7 +55,8 @@ class AabbTree {
       if (!test(n.box)) continue;
       if (n.count > 0) {
         for (std::int32_t i = n.first; i < n.first + n.count; ++i) {
-          if (visit(items_[static_cast<std::size_t>(i)])) return true;
+          const std::int32_t item = items_[static_cast<std::size_t>(i)];
+          if (test(boxes_[static_cast<std::size_t>(item)]) && visit(item)) return true;
         }
       } else {
         HOI_CHECK(top + 2 <= kMaxDepth);
@@ -72,6 +73,7 @@ class AabbTree {
 
   std::vector<Node> nodes_;
   std::vector<std::int32_t> items_;
+  std::vector<Eigen::AlignedBox3d> boxes_;  // item boxes, tested in leaves
 };
 
 }  // namespace hoi::geo

@@ -6,6 +6,44 @@
 
 namespace hoi::geo {
 
+namespace {
+
+// Two triangles in one plane (normal n) overlap: an edge of one crosses an edge of the other,
+// or a vertex of one lies inside the other. Tested in the coordinate plane most orthogonal
+// to n.
+bool coplanar_overlap(const std::array<Vec3, 3>& a, const std::array<Vec3, 3>& b, const Vec3& n,
+                      double tol) {
+  int drop = 0;
+  n.cwiseAbs().maxCoeff(&drop);
+  const int u = (drop + 1) % 3;
+  const int v = (drop + 2) % 3;
+  auto p2 = [&](const Vec3& p) { return Eigen::Vector2d(p[u], p[v]); };
+  auto orient = [](const Eigen::Vector2d& o, const Eigen::Vector2d& p, const Eigen::Vector2d& q) {
+    return (p.x() - o.x()) * (q.y() - o.y()) - (p.y() - o.y()) * (q.x() - o.x());
+  };
+  const double eps = tol * tol;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      const auto p = p2(a[static_cast<std::size_t>(i)]), q = p2(a[static_cast<std::size_t>((i + 1) % 3)]);
+      const auto r = p2(b[static_cast<std::size_t>(j)]), s = p2(b[static_cast<std::size_t>((j + 1) % 3)]);
+      const double d1 = orient(p, q, r), d2 = orient(p, q, s), d3 = orient(r, s, p), d4 = orient(r, s, q);
+      if (((d1 > eps && d2 < -eps) || (d1 < -eps && d2 > eps)) &&
+          ((d3 > eps && d4 < -eps) || (d3 < -eps && d4 > eps))) {
+        return true;
+      }
+    }
+  }
+  auto inside = [&](const std::array<Vec3, 3>& t, const Vec3& x) {
+    const auto p = p2(x);
+    const double o0 = orient(p2(t[0]), p2(t[1]), p), o1 = orient(p2(t[1]), p2(t[2]), p),
+                 o2 = orient(p2(t[2]), p2(t[0]), p);
+    return (o0 > eps && o1 > eps && o2 > eps) || (o0 < -eps && o1 < -eps && o2 < -eps);
+  };
+  return inside(a, b[0]) || inside(b, a[0]);
+}
+
+}  // namespace
+
 bool segment_intersects_triangle(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b,
                                  const Vec3& c, double tolerance) {
   const Vec3 n = (b - a).cross(c - a);
@@ -17,9 +55,15 @@ bool segment_intersects_triangle(const Vec3& p, const Vec3& q, const Vec3& a, co
   // Both ends on one side (or both in the plane: coplanar, not handled here).
   if ((dp > tolerance && dq > tolerance) || (dp < -tolerance && dq < -tolerance)) return false;
   if (std::abs(dp) <= tolerance && std::abs(dq) <= tolerance) return false;
-  const double s = dp / (dp - dq);
-  if (s < 0.0 || s > 1.0) return false;
-  const Vec3 x = p + s * (q - p);
+  // Opposite sides: the crossing point; an end within tolerance of the plane: that end.
+  Vec3 x;
+  if (std::abs(dp) <= tolerance) {
+    x = p;
+  } else if (std::abs(dq) <= tolerance) {
+    x = q;
+  } else {
+    x = p + (dp / (dp - dq)) * (q - p);
+  }
   // Barycentric test with an inward tolerance scaled to the triangle.
   const double lb = (c - b).cross(x - b).dot(unit_n) / area2;
   const double lc = (a - c).cross(x - c).dot(unit_n) / area2;
@@ -68,6 +112,19 @@ std::vector<std::pair<std::int32_t, std::int32_t>> find_self_intersections(
       };
       test_edges(ti, tj);
       test_edges(tj, ti);
+      if (!hit && shared == 0) {
+        // Coplanar triangles never cross each other's plane; test their overlap in 2-D.
+        const std::array<Vec3, 3> a = {pos(ti[0]), pos(ti[1]), pos(ti[2])};
+        const std::array<Vec3, 3> b = {pos(tj[0]), pos(tj[1]), pos(tj[2])};
+        const Vec3 n = (a[1] - a[0]).cross(a[2] - a[0]);
+        const double len = n.norm();
+        if (len > 0) {
+          const Vec3 un = n / len;
+          bool coplanar = true;
+          for (const Vec3& q : b) coplanar &= std::abs(un.dot(q - a[0])) <= tol;
+          if (coplanar) hit = coplanar_overlap(a, b, un, tol);
+        }
+      }
       if (hit) {
         out.emplace_back(static_cast<std::int32_t>(i), j);
         if (static_cast<int>(out.size()) >= options.max_reported) return true;

@@ -21,7 +21,8 @@ struct SelfIntersectionOptions {
 };
 
 /// Intersecting triangle pairs (i < j); empty when the surface is free of self-intersections.
-/// Coplanar overlaps of triangles that share an edge or vertex are not detected.
+/// Coplanar overlaps are detected for triangles that share no vertex; a coplanar fold between
+/// neighbours (sharing an edge or a vertex) is not.
 std::vector<std::pair<std::int32_t, std::int32_t>> find_self_intersections(
     const TriMesh& mesh, const SelfIntersectionOptions& options = {});
 

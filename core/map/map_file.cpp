@@ -118,13 +118,38 @@ MapStats stats_from_proto(const hoi::v1::MapStats& p) {
   return s;
 }
 
+// proto3 string fields must hold UTF-8 (a parser refuses anything else), but file names
+// need not be UTF-8: invalid bytes become '?' so a map written is always readable.
+std::string utf8_sanitized(const std::string& s) {
+  std::string out;
+  out.reserve(s.size());
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    int len = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xe ? 3 : (c >> 3) == 0x1e ? 4 : 0;
+    bool valid = len > 0 && i + static_cast<std::size_t>(len) <= s.size();
+    for (int k = 1; valid && k < len; ++k) {
+      valid = (static_cast<unsigned char>(s[i + static_cast<std::size_t>(k)]) >> 6) == 0x2;
+    }
+    if (valid && len == 2 && c < 0xc2) valid = false;  // overlong
+    if (valid) {
+      out.append(s, i, static_cast<std::size_t>(len));
+      i += static_cast<std::size_t>(len);
+    } else {
+      out.push_back('?');
+      ++i;
+    }
+  }
+  return out;
+}
+
 void header_to_proto(const MapData& d, hoi::v1::SpatialMapFile* f) {
   f->set_format_version(kMapFormatVersion);
-  f->set_generator(d.generator);
-  f->set_source_name(d.source_name);
-  f->set_target_name(d.target_name);
-  f->set_source_mesh_sha256(d.source_mesh_sha256);
-  f->set_target_mesh_sha256(d.target_mesh_sha256);
+  f->set_generator(utf8_sanitized(d.generator));
+  f->set_source_name(utf8_sanitized(d.source_name));
+  f->set_target_name(utf8_sanitized(d.target_name));
+  f->set_source_mesh_sha256(utf8_sanitized(d.source_mesh_sha256));
+  f->set_target_mesh_sha256(utf8_sanitized(d.target_mesh_sha256));
   auto* b = f->mutable_parameters();
   b->set_floor_mode(d.build.floor_mode);
   b->set_center_x_m(d.build.center.x());
@@ -134,7 +159,7 @@ void header_to_proto(const MapData& d, hoi::v1::SpatialMapFile* f) {
   b->set_max_tet_volume_m3(d.build.max_tet_volume_m3);
   b->set_radius_edge_ratio(d.build.radius_edge_ratio);
   b->set_outer_edge_m(d.build.outer_edge_m);
-  b->set_tetgen_switches(d.build.tetgen_switches);
+  b->set_tetgen_switches(utf8_sanitized(d.build.tetgen_switches));
   stats_to_proto(d.stats, f->mutable_stats());
 }
 
@@ -203,6 +228,7 @@ Result<MapData> decode_map(std::string_view bytes) {
                      " is not supported (this build reads version " +
                      std::to_string(kMapFormatVersion) + "); rebuild the map");
   }
+  if (get_le(bytes, 12, 4) != 0) return data_loss("reserved header bytes are not zero: the file is corrupt");
   const std::uint64_t length = get_le(bytes, 16, 8);
   if (length > kMaxMapPayloadBytes) {
     return data_loss("payload length " + std::to_string(length) + " exceeds the 1 GiB limit");

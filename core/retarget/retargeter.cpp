@@ -42,6 +42,7 @@ Status RetargetOptions::validate() const {
   if (!(follow > 0 && follow <= 1)) return invalid_argument("follow (w of Eq. 2) must lie in (0, 1]");
   if (max_iterations < 1 || max_iterations > 1000) return invalid_argument("max_iterations must be 1..1000");
   if (!(max_distance_m > 0)) return invalid_argument("max_distance_m must be positive");
+  if (!(length_unit_m > 0) || !std::isfinite(length_unit_m)) return invalid_argument("length_unit_m must be positive");
   return {};
 }
 
@@ -151,7 +152,12 @@ Result<std::unique_ptr<Retargeter>> Retargeter::create(body::Skeleton skeleton, 
     jm.role_to_joint = rt->roles_.joint;
     rt->mass_ = body::smpl_mass_model(s, jm);
   }
-  if (rt->map_) rt->source_surface_ = geo::TriangleTree(rt->map_->data().inner_source());
+  if (rt->map_) {
+    rt->source_surface_ = geo::TriangleTree(rt->map_->data().inner_source());
+    rt->target_surface_ = rt->map_->data().inner_target();
+  }
+  rt->surface_hits_.assign(nr, geo::ClosestPoint{});
+  rt->contact_kind_.assign(nr, 0);
 
   for (body::FkState* f : {&rt->person_fk_, &rt->fk_, &rt->candidate_fk_}) f->resize(nj);
   for (body::Pose* p : {&rt->pose_, &rt->candidate_, &rt->reference_, &rt->person_prev_,
@@ -235,7 +241,7 @@ double Retargeter::evaluate(const body::Pose& pose, body::FkState* fk, bool jac)
   for (std::size_t r = 0; r < nr; ++r) {
     const int k = roles_.joint[r];
     if (k < 0) continue;
-    const double s = std::sqrt(w.position * alpha_[r]);
+    const double s = std::sqrt(w.position * alpha_[r]) / options_.length_unit_m;
     const Vec3 res = s * (fk->positions[static_cast<std::size_t>(k)] - targets_[r]);
     cost += 0.5 * res.squaredNorm();
     if (jac) {
@@ -279,7 +285,7 @@ double Retargeter::evaluate(const body::Pose& pose, body::FkState* fk, bool jac)
         accumulate(res, 3, 1);
       }
     }
-    const double st = s * options_.root_translation_smoothness;
+    const double st = s * options_.root_translation_smoothness / options_.length_unit_m;
     const Vec3 res = st * (pose.root_position - expected_root_);
     cost += 0.5 * res.squaredNorm();
     if (jac) {
@@ -313,7 +319,7 @@ double Retargeter::evaluate(const body::Pose& pose, body::FkState* fk, bool jac)
     Eigen::Vector2d closest;
     const double sd = geo::signed_distance_to_convex(hull_, Eigen::Vector2d(c.x(), c.z()), &closest);
     if (sd > 0) {
-      const double s = std::sqrt(w.balance);
+      const double s = std::sqrt(w.balance) / options_.length_unit_m;
       const double res = s * sd;
       cost += 0.5 * res * res;
       if (jac) {
@@ -381,10 +387,15 @@ Status Retargeter::step(const body::Pose& person, body::Pose* avatar, FrameStats
     alpha_[r] = options_.other_weight;
     if (k < 0) continue;
     const Vec3& p = person_fk_.positions[static_cast<std::size_t>(k)];
-    double d = std::numeric_limits<double>::infinity();
-    if (!source_surface_.empty()) d = source_surface_.closest(p).distance;
-    if (options_.floor_contacts) d = std::min(d, std::max(p.y(), 0.0));
+    double d_object = std::numeric_limits<double>::infinity();
+    if (!source_surface_.empty()) {
+      surface_hits_[r] = source_surface_.closest(p);
+      d_object = surface_hits_[r].distance;
+    }
+    const double d_floor = options_.floor_contacts ? std::max(p.y(), 0.0) : std::numeric_limits<double>::infinity();
+    const double d = std::min(d_object, d_floor);
     const bool contact = d < options_.contact_distance_m;
+    contact_kind_[r] = !contact ? 0 : (d_object <= d_floor ? 1 : 2);
     if (contact) local.contacts |= 1u << r;
     if (contact || roles_.end_effector[r]) alpha_[r] = options_.end_effector_weight;
     if (contact) hull_points_.emplace_back(p.x(), p.z());
@@ -406,6 +417,30 @@ Status Retargeter::step(const body::Pose& person, body::Pose* avatar, FrameStats
       const map::MappedPoint m = map_->map_point(p, &hints_[r]);
       targets_[r] = m.p_in_target;
       regions_[r] = m.region;
+      if (contact_kind_[r] == 1) {
+        // Same offset from the corresponding point of I2, turned with the triangle.
+        const auto& t = target_surface_.triangles[static_cast<std::size_t>(surface_hits_[r].triangle)];
+        const geo::TriMesh& i1 = source_surface_.mesh();
+        const Vec3& a1 = i1.positions[static_cast<std::size_t>(t[0])];
+        const Vec3& b1 = i1.positions[static_cast<std::size_t>(t[1])];
+        const Vec3& c1 = i1.positions[static_cast<std::size_t>(t[2])];
+        const Vec3& a2 = target_surface_.positions[static_cast<std::size_t>(t[0])];
+        const Vec3& b2 = target_surface_.positions[static_cast<std::size_t>(t[1])];
+        const Vec3& c2 = target_surface_.positions[static_cast<std::size_t>(t[2])];
+        const Vec3 n1 = (b1 - a1).cross(c1 - a1);
+        const Vec3 n2 = (b2 - a2).cross(c2 - a2);
+        const double area1 = n1.squaredNorm();
+        if (area1 > 0 && n2.squaredNorm() > 0) {
+          const Vec3 x = surface_hits_[r].point;
+          const double wb = n1.dot((x - a1).cross(c1 - a1)) / area1;
+          const double wc = n1.dot((b1 - a1).cross(x - a1)) / area1;
+          const Vec3 x2 = (1.0 - wb - wc) * a2 + wb * b2 + wc * c2;
+          const Eigen::Quaterniond turn = Eigen::Quaterniond::FromTwoVectors(n1, n2);
+          targets_[r] = x2 + turn * (p - x);
+        }
+      } else if (contact_kind_[r] == 2) {
+        targets_[r].y() = p.y();  // keep the height above the floor
+      }
     } else {
       targets_[r] = p;
     }

@@ -18,6 +18,12 @@
 ///   the convex hull of the ground projections of contacts with floor and object), the squared
 ///   positive signed distance of the avatar's CoM projection to its support polygon (built
 ///   from the mapped contact joints); else zero.
+/// - Contacts keep their distance (new relative to the paper): a joint in contact with the
+///   object gets as its Ep target the point at the same offset from the corresponding surface
+///   point of I2 (same triangle, same barycentrics, the offset turned with the triangle's
+///   normal) instead of its f_M image, and a joint in contact with the floor keeps its height
+///   above it. The harmonic map only approximately preserves distances near the surface (it
+///   compresses the space under a lowered seat), which left a seated avatar ~1.5 cm off.
 /// - Joint limits: a soft barrier on each joint's rotation angle beyond max(limit, the
 ///   person's own angle), so a limit never pulls a pose the person actually made.
 ///
@@ -78,6 +84,11 @@ struct RetargetOptions {
   SmoothnessForm smoothness = SmoothnessForm::kFollowPerson;
   double limit_weight = 10.0;
   double root_translation_smoothness = 1.0;  ///< Eθ weight of the root's translation per metre
+  /// Unit of length inside Ep and Eb: residuals are (metres / length_unit_m), so at the
+  /// default a 1 cm position error weighs like a 0.1 rad direction error. The paper does not
+  /// state its units; in metres Ed (unit vectors) outweighs Ep and a seated avatar stops
+  /// centimetres above a lower seat.
+  double length_unit_m = 0.1;
   int max_iterations = 12;
   /// Input whose root lies farther than this from the object's origin is rejected, metres.
   double max_distance_m = 100.0;
@@ -168,6 +179,7 @@ class Retargeter {
   RoleSet roles_;
   std::shared_ptr<const map::SpatialMap> map_;
   geo::TriangleTree source_surface_;
+  geo::TriMesh target_surface_;  // I2, same triangles as I1
   RetargetOptions options_;
   body::MassModel mass_;
 
@@ -182,6 +194,8 @@ class Retargeter {
   body::Pose person_prev_, solved_prev_, output_prev_;
   bool has_history_ = false;
   std::vector<Vec3> targets_;
+  std::vector<geo::ClosestPoint> surface_hits_;  // per role: closest point on I1 this frame
+  std::vector<std::uint8_t> contact_kind_;       // per role: 0 none, 1 object, 2 floor
   std::vector<map::Region> regions_;
   std::vector<std::int32_t> hints_;
   std::vector<double> alpha_;

@@ -226,23 +226,25 @@ TEST(Chair, RejectsBadResolution) {
 
 // A forward-tilted back rotates about the seat's rear top edge, so its front face swings down
 // into the seat. validate() accepts such chairs; their surface must still be clean.
-TEST(Chair, ForwardTiltedBackDoesNotSelfIntersect) {
-  HOI_KNOWN_BUG(
-      "ChairParams::validate (chair_template.cpp:56) accepts back_angle_rad down to -0.7, but a "
-      "forward tilt rotates the back about the seat's rear top edge while the back's bottom "
-      "row of nodes (y = seat_height_m) stays put, so the next row, at y = h + dz*sin(a) + "
-      "dy*cos(a), drops below the seat top when leg_thickness_m*|sin(a)| > dy*cos(a) (dy = "
-      "one subdivision of the back) and the back's front face cuts into the seat: e.g. "
-      "defaults with back_angle_rad = -0.7 and leg_thickness_m = 0.1, or back_height_m = 0.2");
-  for (const auto& [leg, back] : {std::pair{0.1, 0.45}, std::pair{0.045, 0.2}}) {
+TEST(Chair, ForwardTiltedBackNeverYieldsASelfIntersectingSurface) {
+  // Strong forward tilts are refused by validate(); milder ones with thick legs either build
+  // a clean surface or are refused by make_chair's check of the result — never a bad mesh.
+  ChairParams strong;
+  strong.back_angle_rad = -0.7;
+  EXPECT_FALSE(strong.validate(false).ok());
+  for (const auto& [leg, back] : {std::pair{0.1, 0.45}, std::pair{0.045, 0.2}, std::pair{0.1, 0.2}}) {
     ChairParams p;
-    p.back_angle_rad = -0.7;
+    p.back_angle_rad = -0.2;
     p.leg_thickness_m = leg;
     p.back_height_m = back;
     ASSERT_TRUE(p.validate(false).ok());
     const Result<geo::TriMesh> chair = make_chair(p, {false, 2});
-    ASSERT_TRUE(chair.ok());
-    EXPECT_TRUE(geo::find_self_intersections(*chair).empty()) << "leg " << leg << " back " << back;
+    if (chair.ok()) {
+      EXPECT_TRUE(geo::find_self_intersections(*chair).empty()) << "leg " << leg << " back " << back;
+    } else {
+      EXPECT_EQ(chair.status().code(), StatusCode::kInvalidArgument);
+      EXPECT_NE(chair.status().message().find("self-intersecting"), std::string::npos);
+    }
   }
 }
 

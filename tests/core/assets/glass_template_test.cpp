@@ -147,14 +147,6 @@ TEST(Glass, RandomValidParamsShareConnectivity) {
 }
 
 TEST(Glass, NarrowingGlassWithThickBaseDoesNotSelfIntersect) {
-  HOI_KNOWN_BUG(
-      "GlassParams::validate (glass_template.cpp:9-20) accepts glasses whose inner wall "
-      "crosses the outer wall: the cavity's bottom corner sits at radius bottom_radius_m - "
-      "wall_thickness_m and height base_thickness_m, where the outer wall's radius is "
-      "bottom_radius_m + (top_radius_m - bottom_radius_m) * base_thickness_m / height_m; when "
-      "(bottom_radius_m - top_radius_m) * base_thickness_m / height_m >= wall_thickness_m the "
-      "corner is outside the glass. E.g. height 0.14, bottom radius 0.05, top radius 0.02, "
-      "wall 0.005, base 0.05 passes validate() and yields a self-intersecting surface");
   GlassParams p;
   p.height_m = 0.14;
   p.bottom_radius_m = 0.05;

@@ -116,11 +116,6 @@ TEST(AabbTree, VisitOverlappingFindsEveryOverlappingBox) {
 
 // The header promises visits for items "whose box contains p", nothing more.
 TEST(AabbTree, VisitsOnlyItemsWhoseBoxPasses) {
-  HOI_KNOWN_BUG(
-      "AabbTree::traverse (aabb_tree.h:56-59) visits every item of a leaf whose *leaf* box "
-      "passes the test, without testing the item's own box (the tree keeps no per-item "
-      "boxes), so visit_containing/visit_overlapping report items whose box does not contain "
-      "p / overlap the query whenever leaf_size > 1");
   std::mt19937 rng(45);
   std::uniform_real_distribution<double> q(-1.3, 2.3);
   for (int leaf_size : {2, 4, 16}) {

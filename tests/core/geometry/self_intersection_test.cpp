@@ -52,11 +52,6 @@ TEST(SegmentIntersectsTriangle, ToleranceWidensTheTriangle) {
 }
 
 TEST(SegmentIntersectsTriangle, ToleranceAppliesToAnEndNearThePlane) {
-  HOI_KNOWN_BUG(
-      "segment_intersects_triangle (self_intersection.cpp:20-21) classifies an end within "
-      "`tolerance` of the plane as touching it, but then rejects the segment because the "
-      "crossing parameter s = dp / (dp - dq) lies just outside [0, 1] (s is not clamped), so "
-      "a segment ending 1e-9 short of the triangle is a miss even with tolerance 1e-6");
   const Vec3 p(0.2, 0.2, -1), q(0.2, 0.2, -1e-9);
   EXPECT_FALSE(segment_intersects_triangle(p, q, kA, kB, kC, 0.0));
   EXPECT_TRUE(segment_intersects_triangle(p, q, kA, kB, kC, 1e-6));
@@ -168,11 +163,6 @@ TEST(FindSelfIntersections, TouchingCubesCount) {
 }
 
 TEST(FindSelfIntersections, CloserThanToleranceCounts) {
-  HOI_KNOWN_BUG(
-      "surfaces closer than SelfIntersectionOptions::relative_tolerance (here 1e-12 m apart, "
-      "tolerance ~1.6e-9 m) but not touching are not reported, although the option is the "
-      "distance 'under which touching counts as intersecting'; root cause: the unclamped "
-      "crossing parameter in segment_intersects_triangle (self_intersection.cpp:20-21)");
   EXPECT_FALSE(find_self_intersections(cube_against_face(1e-12)).empty());
 }
 
@@ -184,11 +174,6 @@ TEST(FindSelfIntersections, FoldedVertexIsDetected) {
 }
 
 TEST(FindSelfIntersections, CoplanarOverlapWithoutSharedVertices) {
-  HOI_KNOWN_BUG(
-      "find_self_intersections misses coplanar overlapping triangles that share no vertex: "
-      "segment_intersects_triangle returns false when both ends lie in the plane "
-      "(self_intersection.cpp:19) and nothing else handles that case, while the header only "
-      "exempts triangles that share an edge or vertex");
   // Two triangles in the plane z = 0 overlapping in their interiors, no shared vertex.
   TriMesh mesh;
   mesh.positions = {Vec3(0, 0, 0),     Vec3(1, 0, 0),     Vec3(0, 1, 0),

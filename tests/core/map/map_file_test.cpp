@@ -148,22 +148,19 @@ TEST(MapFile, RoundTripKeepsExtremeValuesBitForBit) {
   EXPECT_TRUE(std::signbit(back->target_positions[10].y()));
 }
 
-// Names are file names, and Linux file names are bytes, not necessarily UTF-8.
-TEST_F(MapFileOnDisk, NonUtf8NamesRoundTrip) {
-  HOI_KNOWN_BUG(
-      "MapData::source_name/target_name/generator/tetgen_switches are stored in proto3 "
-      "`string` fields (proto/hoi/v1/map.proto:33,68,90-91), which protobuf requires to be valid "
-      "UTF-8: encode_map/write_map_file succeed (protobuf only logs an error) but "
-      "decode_map/read_map_file then refuse the file as 'not a valid SpatialMapFile message', "
-      "e.g. for a source mesh named \"st\\xfchl.obj\" (Latin-1); the map that was just "
-      "written cannot be read back");
+// Names are file names, and Linux file names are bytes, not necessarily UTF-8: the writer
+// replaces invalid bytes with '?' (proto3 strings must be UTF-8), so the map stays readable.
+TEST_F(MapFileOnDisk, NonUtf8NamesAreSanitisedAndStayReadable) {
   MapData d = test::make_test_map();
   d.source_name = "st\xfchl.obj";
   const std::string path = (dir_ / "latin1.hoimap").string();
   ASSERT_TRUE(write_map_file(path, d).ok());
   const Result<MapData> back = read_map_file(path);
   ASSERT_TRUE(back.ok()) << back.status().to_string();
-  EXPECT_EQ(back->source_name, d.source_name);
+  EXPECT_EQ(back->source_name, "st?hl.obj");
+  d.source_name = "stühl.obj";  // valid UTF-8 is kept as it is
+  ASSERT_TRUE(write_map_file(path, d).ok());
+  EXPECT_EQ(read_map_file(path)->source_name, "stühl.obj");
 }
 
 TEST_F(MapFileOnDisk, WriteReadRoundTrip) {
@@ -293,10 +290,6 @@ TEST(MapFile, EveryHeaderBitFlipIsRefused) {
 }
 
 TEST(MapFile, ReservedHeaderBytesAreChecked) {
-  HOI_KNOWN_BUG(
-      "decode_map (map_file.cpp:192-218) never reads header bytes 12..15, which map.proto "
-      "documents as 'reserved, zero'; a file whose reserved bytes are corrupted (or written by "
-      "a future writer that gave them a meaning) is accepted silently");
   const std::string bytes = encode_map(test::make_test_map());
   for (std::size_t i = 12; i < 16; ++i) {
     std::string flipped = bytes;

@@ -305,11 +305,6 @@ TEST(SpatialMapFloor, WithoutFloorModeNegativeYIsAnOrdinaryPoint) {
 
 // The documented rule, f(x, 0, z) + (0, y, 0), for a map whose M2 moves the floor.
 TEST(SpatialMapFloor, ProjectionPlusDepthWhenTheTargetFloorMoves) {
-  HOI_KNOWN_BUG(
-      "SpatialMap::map_point (spatial_map.cpp:33) sets p.y() = y for points below the floor "
-      "instead of adding y to f(x, 0, z).y as the header documents (f(x,0,z) + (0,y,0)); the "
-      "two agree only when M2's floor stays at y = 0, which validate_map_data does not "
-      "check, and otherwise the map jumps by f(x,0,z).y across y = 0");
   const Mat3 a = test::general_affine();
   const Vec3 b = test::general_shift();
   const auto m = make_map(test::make_test_map(a, b, true));
