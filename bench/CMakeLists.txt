@@ -5,3 +5,7 @@ target_link_libraries(bench_build_map PRIVATE hoi::preprocess hoi::assets benchm
 add_executable(bench_spatial_map bench_spatial_map.cpp)
 target_link_libraries(bench_spatial_map PRIVATE hoi::preprocess hoi::assets hoi::map
   benchmark::benchmark hoi_warnings)
+
+add_executable(bench_retarget bench_retarget.cpp)
+target_link_libraries(bench_retarget PRIVATE hoi::retarget hoi::preprocess hoi::assets
+  benchmark::benchmark hoi_warnings)

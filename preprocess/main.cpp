@@ -10,6 +10,7 @@
 
 #include "core/assets/chair_template.h"
 #include "core/assets/glass_template.h"
+#include "core/assets/sit_motion.h"
 #include "core/map/map_file.h"
 #include "core/map/spatial_map.h"
 #include "preprocess/build_map.h"
@@ -183,6 +184,14 @@ int main(int argc, char** argv) {
   tg->add_option("--base", glass.base_thickness_m, "metres");
   tg->add_option("--segments", glass_tmpl.segments, "around the axis");
 
+  hoi::assets::SitDownParams sit;
+  std::string sit_out;
+  double sit_scale = 0.01;
+  auto ts = tmpl->add_subcommand("sit-motion", "Scripted SMPL-22 sit-down motion (BVH)");
+  ts->add_option("--out", sit_out, "Output BVH file")->required();
+  ts->add_option("--seat-height", sit.seat_height_m, "metres (default 0.45)");
+  ts->add_option("--body-height", sit.body_height_m, "metres (default 1.75)");
+  ts->add_option("--units", sit_scale, "metres per BVH unit (default 0.01: centimetres)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -196,6 +205,12 @@ int main(int argc, char** argv) {
     if (!mesh.ok()) return fail(mesh.status());
     if (Status s = hoi::pre::write_tri_mesh(chair_out, *mesh); !s.ok()) return fail(s);
     std::printf("%s: %zu vertices, %zu triangles\n", chair_out.c_str(), mesh->num_vertices(), mesh->num_triangles());
+    return 0;
+  }
+  if (ts->parsed()) {
+    const hoi::body::Motion m = hoi::assets::make_sit_down_motion(sit);
+    if (Status st = hoi::body::write_bvh(sit_out, m, sit_scale); !st.ok()) return fail(st);
+    std::printf("%s: %zu frames, seated from frame %d\n", sit_out.c_str(), m.frames.size(), sit.stand_frames + sit.descend_frames);
     return 0;
   }
   if (tg->parsed()) {

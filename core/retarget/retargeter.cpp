@@ -470,7 +470,16 @@ Status Retargeter::step(const body::Pose& person, body::Pose* avatar, FrameStats
                          : Vec3(solved_prev_.root_position + (pose_.root_position - person_prev_.root_position));
   }
 
-  // Levenberg–Marquardt from the person's own pose.
+  // Levenberg–Marquardt, warm-started from the expected pose (the last solution moved as the
+  // person moved; the person's own pose on the first frame and wherever the map is the
+  // identity), which is where the solution of a smooth motion lies.
+  if (has_history_ && options_.smoothness == SmoothnessForm::kFollowPerson) {
+    for (int j = 0; j < skeleton_.num_joints(); ++j) {
+      const auto i = static_cast<std::size_t>(j);
+      if (dof_of_joint_[i] >= 0) pose_.local_rotations[i] = expected_[i];
+    }
+    pose_.root_position = expected_root_;
+  }
   double cost = evaluate(pose_, &fk_, true);
   local.initial_cost = cost;
   bool ok = std::isfinite(cost);

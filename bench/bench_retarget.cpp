@@ -1,0 +1,55 @@
+// Per-frame retargeting (map + solve + follower), one thread: SMPL-22 with the scripted
+// sit-down motion on a chair pair (seat 0.48 m -> 0.40 m, floor mode), 3000 frames. The paper
+// reports 20-72 ms per frame. Every frame is timed on its own; p50 and p99 are counters.
+// Run: build/release/bench/bench_retarget
+#include <algorithm>
+#include <chrono>
+
+#include <benchmark/benchmark.h>
+
+#include "core/assets/chair_template.h"
+#include "core/assets/sit_motion.h"
+#include "core/retarget/retargeter.h"
+#include "preprocess/build_map.h"
+
+namespace {
+
+void BM_RetargetSmplChair(benchmark::State& state) {
+  const hoi::assets::ChairTemplate tmpl{.armrests = false, .resolution = 2};
+  const auto a = hoi::assets::make_chair({.seat_height_m = 0.48}, tmpl).value();
+  const auto b = hoi::assets::make_chair({.seat_height_m = 0.40}, tmpl).value();
+  hoi::pre::BuildMapOptions opt;
+  opt.space.floor_mode = true;
+  auto map = hoi::map::SpatialMap::create(hoi::pre::build_map(a, b, opt).value()).value();
+  const hoi::body::Skeleton s = hoi::body::smpl_skeleton();
+  const auto roles = hoi::body::make_smpl_joint_map(s, "smpl").value();
+  // There and back again: sit down, then the same frames reversed (stand up), repeated.
+  auto motion = hoi::assets::make_sit_down_motion({.seat_height_m = 0.48});
+  std::vector<hoi::body::Pose> frames = motion.frames;
+  frames.insert(frames.end(), motion.frames.rbegin(), motion.frames.rend());
+  std::vector<double> ms;
+  double iterations = 0;
+  for (auto _ : state) {
+    auto rt = hoi::retarget::Retargeter::create(s, hoi::retarget::smpl_roles(roles), map, {}).value();
+    hoi::body::Pose out = frames[0];
+    ms.clear();
+    iterations = 0;
+    for (int f = 0; f < 3000; ++f) {
+      hoi::retarget::FrameStats stats;
+      const auto t0 = std::chrono::steady_clock::now();
+      (void)rt->step(frames[static_cast<std::size_t>(f) % frames.size()], &out, &stats);
+      ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      iterations += stats.iterations;
+    }
+  }
+  std::sort(ms.begin(), ms.end());
+  state.counters["p50_ms"] = ms[ms.size() / 2];
+  state.counters["p99_ms"] = ms[ms.size() * 99 / 100];
+  state.counters["max_ms"] = ms.back();
+  state.counters["iterations"] = iterations / 3000.0;
+}
+BENCHMARK(BM_RetargetSmplChair)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+}  // namespace
+
+BENCHMARK_MAIN();

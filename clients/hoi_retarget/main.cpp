@@ -1,0 +1,165 @@
+// hoi-retarget: retargets a motion file through a spatial map, without the network.
+//   hoi-retarget --motion in.bvh [--map pair.hoimap] --out out.bvh [--metrics m.json] ...
+// Links core only (no TetGen). See README "hoi-retarget".
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "clients/hoi_retarget/metrics.h"
+#include "core/body/bvh.h"
+#include "core/body/joint_map.h"
+#include "core/map/map_file.h"
+#include "core/retarget/retargeter.h"
+
+namespace {
+
+using hoi::Status;
+using hoi::Vec3;
+
+int fail(const Status& s) {
+  std::fprintf(stderr, "hoi-retarget: %s\n", s.to_string().c_str());
+  return s.code() == hoi::StatusCode::kInvalidArgument || s.code() == hoi::StatusCode::kNotFound ? 2 : 1;
+}
+
+// "X,Y,Z,YAW" (metres, degrees about +Y) -> frame_from_object.
+struct ObjectPose {
+  Vec3 t = Vec3::Zero();
+  Eigen::Quaterniond r = Eigen::Quaterniond::Identity();
+};
+hoi::Result<ObjectPose> parse_pose(const std::string& text, const char* what) {
+  double x = 0, y = 0, z = 0, yaw = 0;
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%lf,%lf,%lf,%lf%c", &x, &y, &z, &yaw, &tail) != 4 ||
+      !std::isfinite(x + y + z + yaw)) {
+    return hoi::invalid_argument(std::string(what) + " must be X,Y,Z,YAW (metres, degrees), got '" + text + "'");
+  }
+  ObjectPose p;
+  p.t = Vec3(x, y, z);
+  p.r = Eigen::AngleAxisd(yaw * std::numbers::pi / 180.0, Vec3::UnitY());
+  return p;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"hoi-retarget: retarget a motion onto another object through a spatial map"};
+  std::string motion_path, map_path, joint_map = "auto", out_path, metrics_path, skeleton_path;
+  std::string source_pose_text = "0,0,0,0", target_pose_text, preset = "chair", smoothness = "follow-person";
+  double scale = 0.0, follow = 1.0, contact = -1.0;
+  app.add_option("--motion", motion_path, "Input motion (BVH)")->required();
+  app.add_option("--skeleton", skeleton_path, "ASF skeleton for AMC motions (not supported yet)");
+  app.add_option("--map", map_path, ".hoimap spatial map (default: the identity map)");
+  app.add_option("--joint-map", joint_map, "cmu|mixamo|cc|smpl|auto or a file of 'role = joint' lines");
+  app.add_option("--scale", scale, "Metres per file unit (default: guessed from the skeleton's size)");
+  app.add_option("--source-pose", source_pose_text, "Source object in the motion's frame: X,Y,Z,YAW");
+  app.add_option("--target-pose", target_pose_text, "Target object in the output's frame (default: as the source)");
+  app.add_option("--preset", preset, "Energy weights: chair|bike|hand-glass");
+  app.add_option("--follow", follow, "w of Eq. 2 in (0, 1]; 1 turns the follower off");
+  app.add_option("--smoothness", smoothness, "follow-person (identity-preserving) or paper");
+  app.add_option("--contact-distance", contact, "Contact distance in metres (default 0.12)");
+  app.add_option("--out", out_path, "Output BVH (the input's hierarchy, units and frame rate)")->required();
+  app.add_option("--metrics", metrics_path, "Write quality metrics as JSON");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  const std::string lower = motion_path.size() >= 4 ? motion_path.substr(motion_path.size() - 4) : "";
+  if (lower == ".amc" || lower == ".AMC" || !skeleton_path.empty()) {
+    return fail(hoi::Status(hoi::StatusCode::kUnimplemented, "ASF/AMC input is not implemented yet; convert to BVH"));
+  }
+  // Units: read once in file units to guess, then in metres.
+  double metres_per_unit = scale;
+  if (metres_per_unit <= 0) {
+    auto raw = hoi::body::read_bvh(motion_path, 1.0);
+    if (!raw.ok()) return fail(raw.status());
+    metres_per_unit = hoi::body::guess_metres_per_unit(raw->skeleton);
+    std::fprintf(stderr, "hoi-retarget: --scale not given; guessed %g m per unit\n", metres_per_unit);
+  }
+  auto motion = hoi::body::read_bvh(motion_path, metres_per_unit);
+  if (!motion.ok()) return fail(motion.status());
+  std::vector<std::pair<std::string, std::string>> overrides;
+  std::string table = joint_map;
+  if (joint_map != "cmu" && joint_map != "mixamo" && joint_map != "cc" && joint_map != "smpl" && joint_map != "auto") {
+    std::ifstream in(joint_map);
+    if (!in) return fail(hoi::not_found("joint map file " + joint_map + " does not exist"));
+    std::stringstream ss;
+    ss << in.rdbuf();
+    auto parsed = hoi::body::parse_joint_map_overrides(ss.str());
+    if (!parsed.ok()) return fail(parsed.status());
+    overrides = *parsed;
+    table = "auto";
+  }
+  auto roles = hoi::body::make_smpl_joint_map(motion->skeleton, table, overrides);
+  if (!roles.ok()) return fail(roles.status());
+  std::shared_ptr<const hoi::map::SpatialMap> map;
+  if (!map_path.empty()) {
+    auto data = hoi::map::read_map_file(map_path);
+    if (!data.ok()) return fail(data.status());
+    auto sm = hoi::map::SpatialMap::create(std::move(data).value());
+    if (!sm.ok()) return fail(sm.status());
+    map = *sm;
+  }
+  hoi::retarget::RetargetOptions opt;
+  auto weights = hoi::retarget::preset_weights(preset);
+  if (!weights.ok()) return fail(weights.status());
+  opt.weights = *weights;
+  opt.follow = follow;
+  if (contact >= 0) opt.contact_distance_m = contact;
+  if (smoothness == "paper") {
+    opt.smoothness = hoi::retarget::SmoothnessForm::kPaper;
+  } else if (smoothness != "follow-person") {
+    return fail(hoi::invalid_argument("--smoothness must be follow-person or paper"));
+  }
+  if (preset == "hand-glass") opt.floor_contacts = false;
+  auto source_pose = parse_pose(source_pose_text, "--source-pose");
+  if (!source_pose.ok()) return fail(source_pose.status());
+  auto target_pose = parse_pose(target_pose_text.empty() ? source_pose_text : target_pose_text, "--target-pose");
+  if (!target_pose.ok()) return fail(target_pose.status());
+  const hoi::retarget::RoleSet role_set = hoi::retarget::smpl_roles(*roles);
+  auto rt = hoi::retarget::Retargeter::create(motion->skeleton, role_set, map, opt);
+  if (!rt.ok()) return fail(rt.status());
+
+  const hoi::geo::TriMesh i1 = map ? map->data().inner_source() : hoi::geo::TriMesh{};
+  const hoi::geo::TriMesh i2 = map ? map->data().inner_target() : hoi::geo::TriMesh{};
+  hoi::cli::Metrics metrics(motion->skeleton, role_set, map ? &i1 : nullptr, map ? &i2 : nullptr,
+                            opt.contact_distance_m, motion->frame_time_s);
+  hoi::body::Motion out = *motion;
+  hoi::body::Pose person, avatar;
+  long rejected = 0;
+  for (std::size_t f = 0; f < motion->frames.size(); ++f) {
+    // motion frame -> source object frame.
+    person = motion->frames[f];
+    person.root_position = source_pose->r.conjugate() * (person.root_position - source_pose->t);
+    person.local_rotations[0] = source_pose->r.conjugate() * person.local_rotations[0];
+    hoi::retarget::FrameStats stats;
+    const Status s = (*rt)->step(person, &avatar, &stats);
+    if (!s.ok()) {
+      ++rejected;
+      std::fprintf(stderr, "hoi-retarget: frame %zu skipped: %s\n", f, s.message().c_str());
+      continue;
+    }
+    metrics.add_frame(person, avatar, (*rt)->targets(), stats);
+    // target object frame -> output frame.
+    hoi::body::Pose& o = out.frames[f];
+    o = avatar;
+    o.root_position = target_pose->r * avatar.root_position + target_pose->t;
+    o.local_rotations[0] = target_pose->r * avatar.local_rotations[0];
+  }
+  if (Status w = hoi::body::write_bvh(out_path, out, metres_per_unit); !w.ok()) return fail(w);
+  if (!metrics_path.empty()) {
+    std::ofstream m(metrics_path);
+    m << metrics.json();
+    if (!m) return fail(hoi::Status(hoi::StatusCode::kUnavailable, "cannot write " + metrics_path));
+  }
+  const auto& c = (*rt)->counters();
+  std::printf("%s: %zu frames retargeted (%ld rejected, %llu failed solves)\n", out_path.c_str(),
+              motion->frames.size() - static_cast<std::size_t>(rejected), rejected,
+              static_cast<unsigned long long>(c.failed_solves));
+  return 0;
+}
