@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 
 #include "clients/hoi_retarget/metrics.h"
+#include "core/body/asf_amc.h"
 #include "core/body/bvh.h"
 #include "core/body/joint_map.h"
 #include "core/map/map_file.h"
@@ -52,7 +53,7 @@ int main(int argc, char** argv) {
   std::string source_pose_text = "0,0,0,0", target_pose_text, preset = "chair", smoothness = "follow-person";
   double scale = 0.0, follow = 1.0, contact = -1.0;
   app.add_option("--motion", motion_path, "Input motion (BVH)")->required();
-  app.add_option("--skeleton", skeleton_path, "ASF skeleton for AMC motions (not supported yet)");
+  app.add_option("--skeleton", skeleton_path, "ASF skeleton, for AMC motions");
   app.add_option("--map", map_path, ".hoimap spatial map (default: the identity map)");
   app.add_option("--joint-map", joint_map, "cmu|mixamo|cc|smpl|auto or a file of 'role = joint' lines");
   app.add_option("--scale", scale, "Metres per file unit (default: guessed from the skeleton's size)");
@@ -63,25 +64,29 @@ int main(int argc, char** argv) {
   app.add_option("--smoothness", smoothness, "follow-person (identity-preserving) or paper");
   app.add_option("--contact-distance", contact, "Contact distance in metres (default 0.12)");
   app.add_option("--out", out_path, "Output BVH (the input's hierarchy, units and frame rate)")->required();
+  double out_units = 0.0;
+  app.add_option("--out-units", out_units, "Metres per unit of the output BVH (default: the input's)");
   app.add_option("--metrics", metrics_path, "Write quality metrics as JSON");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
-  const std::string lower = motion_path.size() >= 4 ? motion_path.substr(motion_path.size() - 4) : "";
-  if (lower == ".amc" || lower == ".AMC" || !skeleton_path.empty()) {
-    return fail(hoi::Status(hoi::StatusCode::kUnimplemented, "ASF/AMC input is not implemented yet; convert to BVH"));
-  }
+  const std::string ext = motion_path.size() >= 4 ? motion_path.substr(motion_path.size() - 4) : "";
+  const bool amc = ext == ".amc" || ext == ".AMC";
+  if (amc && skeleton_path.empty()) return fail(hoi::invalid_argument("an AMC motion needs --skeleton file.asf"));
+  auto load = [&](double s) {
+    return amc ? hoi::body::read_asf_amc(skeleton_path, motion_path, s) : hoi::body::read_bvh(motion_path, s);
+  };
   // Units: read once in file units to guess, then in metres.
   double metres_per_unit = scale;
   if (metres_per_unit <= 0) {
-    auto raw = hoi::body::read_bvh(motion_path, 1.0);
+    auto raw = load(1.0);
     if (!raw.ok()) return fail(raw.status());
     metres_per_unit = hoi::body::guess_metres_per_unit(raw->skeleton);
     std::fprintf(stderr, "hoi-retarget: --scale not given; guessed %g m per unit\n", metres_per_unit);
   }
-  auto motion = hoi::body::read_bvh(motion_path, metres_per_unit);
+  auto motion = load(metres_per_unit);
   if (!motion.ok()) return fail(motion.status());
   std::vector<std::pair<std::string, std::string>> overrides;
   std::string table = joint_map;
@@ -151,7 +156,7 @@ int main(int argc, char** argv) {
     o.root_position = target_pose->r * avatar.root_position + target_pose->t;
     o.local_rotations[0] = target_pose->r * avatar.local_rotations[0];
   }
-  if (Status w = hoi::body::write_bvh(out_path, out, metres_per_unit); !w.ok()) return fail(w);
+  if (Status w = hoi::body::write_bvh(out_path, out, out_units > 0 ? out_units : metres_per_unit); !w.ok()) return fail(w);
   if (!metrics_path.empty()) {
     std::ofstream m(metrics_path);
     m << metrics.json();

@@ -96,8 +96,10 @@ TEST_F(RetargetCli, BadInputGivesClearErrors) {
   EXPECT_EQ(run(bin + " --motion " + path("sit.bvh") + " --out " + path("x.bvh") + " --preset sofa", &out), 2);
   EXPECT_EQ(run(bin + " --motion " + path("sit.bvh") + " --out " + path("x.bvh") + " --map " + path("no.hoimap"), &out), 2);
   EXPECT_EQ(run(bin + " --motion " + path("sit.bvh") + " --out " + path("x.bvh") + " --follow 0", &out), 2);
-  EXPECT_EQ(run(bin + " --motion x.amc --skeleton x.asf --out " + path("x.bvh"), &out), 1);
-  EXPECT_NE(out.find("not implemented"), std::string::npos) << out;
+  EXPECT_EQ(run(bin + " --motion x.amc --out " + path("x.bvh"), &out), 2);
+  EXPECT_NE(out.find("--skeleton"), std::string::npos) << out;
+  EXPECT_EQ(run(bin + " --motion x.amc --skeleton x.asf --out " + path("x.bvh"), &out), 2);
+  EXPECT_NE(out.find("cannot open"), std::string::npos) << out;
 }
 
 }  // namespace

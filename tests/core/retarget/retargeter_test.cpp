@@ -6,6 +6,7 @@
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
 
+#include "core/body/asf_amc.h"
 #include "core/body/bvh.h"
 #include "core/body/so3.h"
 #include "core/geometry/closest_point.h"
@@ -229,6 +230,23 @@ void expect_identity_on_real_clip(const std::string& rel, double scale, std::siz
 
 TEST(Retargeter, IdentityOnRealCmuSitClip) { expect_identity_on_real_clip("motions/cmu_sit/143_18_30fps.bvh", 0.056444, 600); }
 TEST(Retargeter, IdentityOnRealCmuPlaygroundClip) { expect_identity_on_real_clip("motions/cmu_mb/01_03.bvh", 0.056444, 400); }
+TEST(Retargeter, IdentityOnRealHdm05AsfAmcClip) {
+  const std::string dir = std::string(HOI_SHARED_DATA_DIR) + "/motions/hdm05/";
+  if (!std::filesystem::exists(dir + "HDM_tr.asf")) GTEST_SKIP() << "no shared data";
+  auto motion = body::read_asf_amc(dir + "HDM_tr.asf", dir + "HDM_tr_depositFloorR_027_120.amc", 0.056444);
+  ASSERT_TRUE(motion.ok()) << motion.status().to_string();
+  auto map = body::make_smpl_joint_map(motion->skeleton, "auto");
+  ASSERT_TRUE(map.ok()) << map.status().to_string();
+  auto rt = Retargeter::create(motion->skeleton, smpl_roles(*map), nullptr, {});
+  ASSERT_TRUE(rt.ok()) << rt.status().to_string();
+  Pose out;
+  double worst = 0;
+  for (const Pose& p : motion->frames) {
+    ASSERT_TRUE((*rt)->step(p, &out).ok());
+    worst = std::max(worst, max_joint_error(motion->skeleton, p, out));
+  }
+  EXPECT_LT(worst, 1e-3);
+}
 TEST(Retargeter, IdentityOnRealCcRigClip) { expect_identity_on_real_clip("motions/cmu_iclone_cc/001_08.bvh", 0.01, 300); }
 
 // ---- Retargeting onto a different chair ----------------------------------------------
