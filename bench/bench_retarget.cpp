@@ -8,6 +8,8 @@
 #include <benchmark/benchmark.h>
 
 #include "core/assets/chair_template.h"
+#include "core/assets/glass_template.h"
+#include "core/assets/grasp_motion.h"
 #include "core/assets/sit_motion.h"
 #include "core/retarget/retargeter.h"
 #include "preprocess/build_map.h"
@@ -49,6 +51,40 @@ void BM_RetargetSmplChair(benchmark::State& state) {
   state.counters["iterations"] = iterations / 3000.0;
 }
 BENCHMARK(BM_RetargetSmplChair)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// MANO-16 holding a glass that becomes taller and thinner (full-ball map, hand-glass
+// weights), the scripted grasp sliding along it, 3000 frames.
+void BM_RetargetManoGlass(benchmark::State& state) {
+  const auto g1 = hoi::assets::make_glass({}).value();
+  const auto g2 = hoi::assets::make_glass({.height_m = 0.18, .bottom_radius_m = 0.026, .top_radius_m = 0.033}).value();
+  auto map = hoi::map::SpatialMap::create(hoi::pre::build_map(g1, g2, {}).value()).value();
+  const auto grasp = hoi::assets::make_grasp_motion(g1);
+  hoi::retarget::RetargetOptions opt;
+  opt.weights = hoi::retarget::kHandGlassWeights;
+  opt.floor_contacts = false;
+  opt.contact_distance_m = 0.01;
+  std::vector<double> ms;
+  double iterations = 0;
+  for (auto _ : state) {
+    auto rt = hoi::retarget::Retargeter::create(grasp.motion.skeleton, hoi::retarget::mano_roles(), map, opt).value();
+    hoi::body::Pose out = grasp.motion.frames[0];
+    ms.clear();
+    iterations = 0;
+    for (int f = 0; f < 3000; ++f) {
+      hoi::retarget::FrameStats stats;
+      const auto t0 = std::chrono::steady_clock::now();
+      (void)rt->step(grasp.motion.frames[static_cast<std::size_t>(f) % grasp.motion.frames.size()], &out, &stats);
+      ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      iterations += stats.iterations;
+    }
+  }
+  std::sort(ms.begin(), ms.end());
+  state.counters["p50_ms"] = ms[ms.size() / 2];
+  state.counters["p99_ms"] = ms[ms.size() * 99 / 100];
+  state.counters["max_ms"] = ms.back();
+  state.counters["iterations"] = iterations / 3000.0;
+}
+BENCHMARK(BM_RetargetManoGlass)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 
