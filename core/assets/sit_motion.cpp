@@ -44,7 +44,9 @@ body::Motion make_sit_down_motion(const SitDownParams& p) {
   // Standing: ankles under the hips, legs nearly straight; seated: hips on the seat.
   const double ankle_y = 0.08 * p.body_height_m / 1.75;
   const double stand_hip_y = ankle_y + 0.985 * (l1 + l2);
-  const Vec3 stand_pelvis(0.0, stand_hip_y - hip_l.y(), p.feet_z_m - 0.04);
+  // Standing, the hips sit a little in front of the ankles, so the centre of mass falls
+  // between ankles and toes (inside the support polygon of those joints).
+  const Vec3 stand_pelvis(0.0, stand_hip_y - hip_l.y(), p.feet_z_m + 0.05);
   const Vec3 seated_pelvis(0.0, p.seat_height_m + p.hip_above_seat_m - hip_l.y(), p.seat_z_m);
   const int total = p.stand_frames + p.descend_frames + p.seated_frames;
   for (int f = 0; f < total; ++f) {

@@ -32,7 +32,8 @@ Result<EnergyWeights> preset_weights(std::string_view name) {
 
 Status RetargetOptions::validate() const {
   for (double w : {weights.position, weights.direction, weights.smoothness, weights.balance,
-                   end_effector_weight, other_weight, limit_weight, root_translation_smoothness}) {
+                   end_effector_weight, other_weight, limit_weight, root_translation_smoothness,
+                   balance_stiffness}) {
     if (!std::isfinite(w) || w < 0) return invalid_argument("energy weights must be finite and >= 0");
   }
   if (!(weights.position > 0)) return invalid_argument("the position weight must be positive");
@@ -319,7 +320,7 @@ double Retargeter::evaluate(const body::Pose& pose, body::FkState* fk, bool jac)
     Eigen::Vector2d closest;
     const double sd = geo::signed_distance_to_convex(hull_, Eigen::Vector2d(c.x(), c.z()), &closest);
     if (sd > 0) {
-      const double s = std::sqrt(w.balance) / options_.length_unit_m;
+      const double s = std::sqrt(w.balance * options_.balance_stiffness * balance_scale_) / options_.length_unit_m;
       const double res = s * sd;
       cost += 0.5 * res * res;
       if (jac) {
@@ -454,6 +455,10 @@ Status Retargeter::step(const body::Pose& person, body::Pose* avatar, FrameStats
   if (local.person_balanced && options_.weights.balance > 0 && !hull_points_.empty()) {
     geo::convex_hull_2d(&hull_points_, &hull_);
     balance_active_ = true;
+    balance_scale_ = 0.0;
+    for (std::size_t r = 0; r < nr; ++r) {
+      if (roles_.joint[r] >= 0) balance_scale_ += options_.weights.position * alpha_[r];
+    }
   }
   // Eθ's expected rotations.
   if (has_history_) {

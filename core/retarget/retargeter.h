@@ -84,6 +84,12 @@ struct RetargetOptions {
   SmoothnessForm smoothness = SmoothnessForm::kFollowPerson;
   double limit_weight = 10.0;
   double root_translation_smoothness = 1.0;  ///< Eθ weight of the root's translation per metre
+  /// Eb is one term against one Ep term per joint; taken at face value, λb = 1.5 cannot hold
+  /// the CoM over the support (in our leaning-pillar test it stayed 12 cm outside). Eb is
+  /// therefore scaled by the frame's summed Ep weight Σ λp·α times this stiffness, which
+  /// makes it the near-constraint the paper describes ("keep the avatar's CoM inside its
+  /// support polygon"); λb keeps its role as the relative weight between presets.
+  double balance_stiffness = 50.0;
   /// Unit of length inside Ep and Eb: residuals are (metres / length_unit_m), so at the
   /// default a 1 cm position error weighs like a 0.1 rad direction error. The paper does not
   /// state its units; in metres Ed (unit vectors) outweighs Ep and a seated avatar stops
@@ -205,6 +211,7 @@ class Retargeter {
   std::vector<double> person_angle_;
   std::vector<Eigen::Vector2d> hull_points_, hull_;
   bool balance_active_ = false;
+  double balance_scale_ = 0.0;  // Σ λp·α of this frame (see balance_stiffness)
   Eigen::MatrixXd h_, h_reg_;
   Eigen::VectorXd g_, delta_, scaling_, com_row_;
   Eigen::Matrix<double, 3, Eigen::Dynamic> jcom_;
