@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
   app.add_option("--motion", motion_path, "Input motion (BVH)")->required();
   app.add_option("--skeleton", skeleton_path, "ASF skeleton, for AMC motions");
   app.add_option("--map", map_path, ".hoimap spatial map (default: the identity map)");
-  app.add_option("--joint-map", joint_map, "cmu|mixamo|cc|smpl|auto or a file of 'role = joint' lines");
+  app.add_option("--joint-map", joint_map, "cmu|mixamo|unity|cc|asf|smpl|auto or a file of 'role = joint' lines");
   app.add_option("--scale", scale, "Metres per file unit (default: guessed from the skeleton's size)");
   app.add_option("--source-pose", source_pose_text, "Source object in the motion's frame: X,Y,Z,YAW");
   app.add_option("--target-pose", target_pose_text, "Target object in the output's frame (default: as the source)");
@@ -90,7 +90,8 @@ int main(int argc, char** argv) {
   if (!motion.ok()) return fail(motion.status());
   std::vector<std::pair<std::string, std::string>> overrides;
   std::string table = joint_map;
-  if (joint_map != "cmu" && joint_map != "mixamo" && joint_map != "cc" && joint_map != "smpl" && joint_map != "auto") {
+  if (joint_map != "cmu" && joint_map != "mixamo" && joint_map != "unity" && joint_map != "cc" &&
+      joint_map != "asf" && joint_map != "smpl" && joint_map != "auto") {
     std::ifstream in(joint_map);
     if (!in) return fail(hoi::not_found("joint map file " + joint_map + " does not exist"));
     std::stringstream ss;

@@ -34,6 +34,13 @@ constexpr std::array<std::string_view, kSmplJoints> kCc = {
     "CC_Base_L_Upperarm", "CC_Base_R_Upperarm", "CC_Base_L_Forearm",  "CC_Base_R_Forearm",
     "CC_Base_L_Hand",    "CC_Base_R_Hand"};
 
+// Unity HumanBodyBones.
+constexpr std::array<std::string_view, kSmplJoints> kUnity = {
+    "Hips",         "LeftUpperLeg",  "RightUpperLeg", "Spine",        "LeftLowerLeg", "RightLowerLeg",
+    "Chest",        "LeftFoot",      "RightFoot",     "UpperChest",   "LeftToes",     "RightToes",
+    "Neck",         "LeftShoulder",  "RightShoulder", "Head",         "LeftUpperArm", "RightUpperArm",
+    "LeftLowerArm", "RightLowerArm", "LeftHand",      "RightHand"};
+
 // CMU and HDM05 ASF bone names; a bone's joint sits at the bone's start (core/body/asf_amc.h).
 constexpr std::array<std::string_view, kSmplJoints> kAsf = {
     "root",      "lfemur",    "rfemur",    "lowerback", "ltibia",    "rtibia",
@@ -119,15 +126,17 @@ Result<JointMap> make_smpl_joint_map(const Skeleton& s, std::string_view table,
     m = apply_table(s, kCc);
   } else if (table == "smpl") {
     m = apply_table(s, kSmplNames);
+  } else if (table == "unity") {
+    m = apply_table(s, kUnity);
   } else if (table == "asf") {
     m = apply_table(s, kAsf);
   } else if (table == "auto") {
-    for (const auto* t : {&kCmu, &kMixamo, &kCc, &kSmplNames, &kAsf}) {
+    for (const auto* t : {&kCmu, &kMixamo, &kCc, &kSmplNames, &kAsf, &kUnity}) {
       JointMap c = apply_table(s, *t);
       if (c.matched() > m.matched()) m = c;
     }
   } else {
-    return invalid_argument("unknown joint-name table '" + std::string(table) + "' (cmu, mixamo, cc, smpl, asf, auto)");
+    return invalid_argument("unknown joint-name table '" + std::string(table) + "' (cmu, mixamo, unity, cc, smpl, asf, auto)");
   }
   if (m.role_to_joint.empty()) m.role_to_joint.assign(kSmplJoints, -1);
   for (const auto& [role, joint] : overrides) {

@@ -43,7 +43,8 @@ struct JointMap {
 
 /// Named tables: "cmu" (CMU BVH, e.g. cgspeed's MotionBuilder-friendly files), "mixamo"
 /// (Mixamo / Unity humanoid names, any "prefix:" stripped), "cc" (Reallusion CC_Base rigs),
-/// "asf" (CMU / HDM05 ASF bone names), "smpl" (SMPL-22's own names).
+/// "asf" (CMU / HDM05 ASF bone names), "unity" (Unity HumanBodyBones), "smpl" (SMPL-22's
+/// own names).
 /// "auto" picks the table that matches most joints. A FILE holds "role = joint" lines that
 /// override or complete a table. Fails if the pelvis is not found.
 Result<JointMap> make_smpl_joint_map(const Skeleton& skeleton, std::string_view table,

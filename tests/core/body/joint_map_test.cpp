@@ -17,6 +17,34 @@ TEST(JointMap, SmplSkeletonMapsOntoItself) {
   for (int i = 0; i < kSmplJoints; ++i) EXPECT_EQ(m->role_to_joint[static_cast<std::size_t>(i)], i);
 }
 
+TEST(JointMap, MixamoAndUnityNamesWithPrefixes) {
+  // A Mixamo-style rig ("mixamorig:" prefixes) built from the SMPL body, renamed.
+  const Skeleton smpl = smpl_skeleton();
+  const std::array<const char*, kSmplJoints> mixamo = {
+      "mixamorig:Hips", "mixamorig:LeftUpLeg", "mixamorig:RightUpLeg", "mixamorig:Spine",
+      "mixamorig:LeftLeg", "mixamorig:RightLeg", "mixamorig:Spine1", "mixamorig:LeftFoot",
+      "mixamorig:RightFoot", "mixamorig:Spine2", "mixamorig:LeftToeBase", "mixamorig:RightToeBase",
+      "mixamorig:Neck", "mixamorig:LeftShoulder", "mixamorig:RightShoulder", "mixamorig:Head",
+      "mixamorig:LeftArm", "mixamorig:RightArm", "mixamorig:LeftForeArm", "mixamorig:RightForeArm",
+      "mixamorig:LeftHand", "mixamorig:RightHand"};
+  std::vector<std::string> names(mixamo.begin(), mixamo.end());
+  auto s = Skeleton::create(names, smpl.parents(), smpl.offsets());
+  ASSERT_TRUE(s.ok());
+  auto m = make_smpl_joint_map(*s, "auto");
+  ASSERT_TRUE(m.ok()) << m.status().to_string();
+  EXPECT_EQ(m->matched(), kSmplJoints);
+  for (int i = 0; i < kSmplJoints; ++i) EXPECT_EQ(m->role_to_joint[static_cast<std::size_t>(i)], i);
+  names = {"Hips", "LeftUpperLeg", "RightUpperLeg", "Spine", "LeftLowerLeg", "RightLowerLeg", "Chest",
+           "LeftFoot", "RightFoot", "UpperChest", "LeftToes", "RightToes", "Neck", "LeftShoulder",
+           "RightShoulder", "Head", "LeftUpperArm", "RightUpperArm", "LeftLowerArm", "RightLowerArm",
+           "LeftHand", "RightHand"};
+  auto u = Skeleton::create(names, smpl.parents(), smpl.offsets());
+  ASSERT_TRUE(u.ok());
+  auto mu = make_smpl_joint_map(*u, "unity");
+  ASSERT_TRUE(mu.ok()) << mu.status().to_string();
+  EXPECT_EQ(mu->matched(), kSmplJoints);
+}
+
 TEST(JointMap, OverridesAndErrors) {
   const Skeleton s = smpl_skeleton();
   auto parsed = parse_joint_map_overrides("# comment\nhead = neck\n\n");
