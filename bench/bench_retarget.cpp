@@ -16,6 +16,35 @@
 
 namespace {
 
+constexpr int kFrames = 3000;
+
+// Runs kFrames frames through a fresh retargeter, timing each, and reports p50/p99/max.
+void time_frames(benchmark::State& state, const hoi::body::Skeleton& skeleton, const hoi::retarget::RoleSet& roles,
+                 const std::shared_ptr<const hoi::map::SpatialMap>& map, const hoi::retarget::RetargetOptions& opt,
+                 const std::vector<hoi::body::Pose>& frames) {
+  std::vector<double> ms;
+  ms.reserve(kFrames);
+  double iterations = 0;
+  for (auto _ : state) {
+    auto rt = hoi::retarget::Retargeter::create(skeleton, roles, map, opt).value();
+    hoi::body::Pose out = frames[0];
+    ms.clear();
+    iterations = 0;
+    for (int f = 0; f < kFrames; ++f) {
+      hoi::retarget::FrameStats stats;
+      const auto t0 = std::chrono::steady_clock::now();
+      (void)rt->step(frames[static_cast<std::size_t>(f) % frames.size()], &out, &stats);
+      ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      iterations += stats.iterations;
+    }
+  }
+  std::sort(ms.begin(), ms.end());
+  state.counters["p50_ms"] = ms[ms.size() / 2];
+  state.counters["p99_ms"] = ms[ms.size() * 99 / 100];
+  state.counters["max_ms"] = ms.back();
+  state.counters["iterations"] = iterations / kFrames;
+}
+
 void BM_RetargetSmplChair(benchmark::State& state) {
   const hoi::assets::ChairTemplate tmpl{.armrests = false, .resolution = 2};
   const auto a = hoi::assets::make_chair({.seat_height_m = 0.48}, tmpl).value();
@@ -29,26 +58,7 @@ void BM_RetargetSmplChair(benchmark::State& state) {
   auto motion = hoi::assets::make_sit_down_motion({.seat_height_m = 0.48});
   std::vector<hoi::body::Pose> frames = motion.frames;
   frames.insert(frames.end(), motion.frames.rbegin(), motion.frames.rend());
-  std::vector<double> ms;
-  double iterations = 0;
-  for (auto _ : state) {
-    auto rt = hoi::retarget::Retargeter::create(s, hoi::retarget::smpl_roles(roles), map, {}).value();
-    hoi::body::Pose out = frames[0];
-    ms.clear();
-    iterations = 0;
-    for (int f = 0; f < 3000; ++f) {
-      hoi::retarget::FrameStats stats;
-      const auto t0 = std::chrono::steady_clock::now();
-      (void)rt->step(frames[static_cast<std::size_t>(f) % frames.size()], &out, &stats);
-      ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-      iterations += stats.iterations;
-    }
-  }
-  std::sort(ms.begin(), ms.end());
-  state.counters["p50_ms"] = ms[ms.size() / 2];
-  state.counters["p99_ms"] = ms[ms.size() * 99 / 100];
-  state.counters["max_ms"] = ms.back();
-  state.counters["iterations"] = iterations / 3000.0;
+  time_frames(state, s, hoi::retarget::smpl_roles(roles), map, {}, frames);
 }
 BENCHMARK(BM_RetargetSmplChair)->Unit(benchmark::kMillisecond)->Iterations(1);
 
@@ -63,26 +73,7 @@ void BM_RetargetManoGlass(benchmark::State& state) {
   opt.weights = hoi::retarget::kHandGlassWeights;
   opt.floor_contacts = false;
   opt.contact_distance_m = 0.01;
-  std::vector<double> ms;
-  double iterations = 0;
-  for (auto _ : state) {
-    auto rt = hoi::retarget::Retargeter::create(grasp.motion.skeleton, hoi::retarget::mano_roles(), map, opt).value();
-    hoi::body::Pose out = grasp.motion.frames[0];
-    ms.clear();
-    iterations = 0;
-    for (int f = 0; f < 3000; ++f) {
-      hoi::retarget::FrameStats stats;
-      const auto t0 = std::chrono::steady_clock::now();
-      (void)rt->step(grasp.motion.frames[static_cast<std::size_t>(f) % grasp.motion.frames.size()], &out, &stats);
-      ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-      iterations += stats.iterations;
-    }
-  }
-  std::sort(ms.begin(), ms.end());
-  state.counters["p50_ms"] = ms[ms.size() / 2];
-  state.counters["p99_ms"] = ms[ms.size() * 99 / 100];
-  state.counters["max_ms"] = ms.back();
-  state.counters["iterations"] = iterations / 3000.0;
+  time_frames(state, grasp.motion.skeleton, hoi::retarget::mano_roles(), map, opt, grasp.motion.frames);
 }
 BENCHMARK(BM_RetargetManoGlass)->Unit(benchmark::kMillisecond)->Iterations(1);
 

@@ -34,6 +34,13 @@ const char* region_name(hoi::map::Region r) {
   return "outside";
 }
 
+int write_template(const hoi::Result<hoi::geo::TriMesh>& mesh, const std::string& path) {
+  if (!mesh.ok()) return fail(mesh.status());
+  if (Status s = hoi::pre::write_tri_mesh(path, *mesh); !s.ok()) return fail(s);
+  std::printf("%s: %zu vertices, %zu triangles\n", path.c_str(), mesh->num_vertices(), mesh->num_triangles());
+  return 0;
+}
+
 Status write_text(const std::string& path, const std::string& text) {
   std::ofstream out(path);
   if (!out) return {hoi::StatusCode::kUnavailable, "cannot write " + path};
@@ -200,25 +207,13 @@ int main(int argc, char** argv) {
   if (b->parsed()) return run_build_map(build);
   if (q->parsed()) return run_query(q_map, q_points, q_out);
   if (ins->parsed()) return run_inspect(i_map);
-  if (tc->parsed()) {
-    auto mesh = hoi::assets::make_chair(chair, chair_tmpl);
-    if (!mesh.ok()) return fail(mesh.status());
-    if (Status s = hoi::pre::write_tri_mesh(chair_out, *mesh); !s.ok()) return fail(s);
-    std::printf("%s: %zu vertices, %zu triangles\n", chair_out.c_str(), mesh->num_vertices(), mesh->num_triangles());
-    return 0;
-  }
+  if (tc->parsed()) return write_template(hoi::assets::make_chair(chair, chair_tmpl), chair_out);
   if (ts->parsed()) {
     const hoi::body::Motion m = hoi::assets::make_sit_down_motion(sit);
     if (Status st = hoi::body::write_bvh(sit_out, m, sit_scale); !st.ok()) return fail(st);
     std::printf("%s: %zu frames, seated from frame %d\n", sit_out.c_str(), m.frames.size(), sit.stand_frames + sit.descend_frames);
     return 0;
   }
-  if (tg->parsed()) {
-    auto mesh = hoi::assets::make_glass(glass, glass_tmpl);
-    if (!mesh.ok()) return fail(mesh.status());
-    if (Status s = hoi::pre::write_tri_mesh(glass_out, *mesh); !s.ok()) return fail(s);
-    std::printf("%s: %zu vertices, %zu triangles\n", glass_out.c_str(), mesh->num_vertices(), mesh->num_triangles());
-    return 0;
-  }
+  if (tg->parsed()) return write_template(hoi::assets::make_glass(glass, glass_tmpl), glass_out);
   return 0;
 }

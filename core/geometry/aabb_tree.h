@@ -4,6 +4,7 @@
 /// Built once, queried many times; queries allocate nothing (fixed-depth stack).
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -25,6 +26,45 @@ class AabbTree {
   template <typename Visit>
   bool visit_containing(const Eigen::Vector3d& p, Visit&& visit) const {
     return traverse([&](const Eigen::AlignedBox3d& b) { return b.contains(p); }, visit);
+  }
+
+  /// The item nearest to `p` by `item_distance2(item)` (squared distance; must be no less
+  /// than the squared distance from p to the item's box), visiting nearer nodes first and
+  /// pruning by box distance. Returns -1 for an empty tree; `*best_distance2` receives the
+  /// distance.
+  template <typename ItemDistance2>
+  std::int32_t nearest(const Eigen::Vector3d& p, ItemDistance2&& item_distance2, double* best_distance2) const {
+    double best = std::numeric_limits<double>::infinity();
+    std::int32_t best_item = -1;
+    if (!nodes_.empty()) {
+      std::int32_t stack[kMaxDepth];
+      int top = 0;
+      stack[top++] = 0;
+      while (top > 0) {
+        const Node& n = nodes_[static_cast<std::size_t>(stack[--top])];
+        if (n.box.squaredExteriorDistance(p) >= best) continue;
+        if (n.count > 0) {
+          for (std::int32_t i = n.first; i < n.first + n.count; ++i) {
+            const std::int32_t item = items_[static_cast<std::size_t>(i)];
+            if (boxes_[static_cast<std::size_t>(item)].squaredExteriorDistance(p) >= best) continue;
+            const double d2 = item_distance2(item);
+            if (d2 < best) {
+              best = d2;
+              best_item = item;
+            }
+          }
+        } else {
+          HOI_CHECK(top + 2 <= kMaxDepth);
+          const double dl = nodes_[static_cast<std::size_t>(n.first)].box.squaredExteriorDistance(p);
+          const double dr = nodes_[static_cast<std::size_t>(n.second)].box.squaredExteriorDistance(p);
+          // Push the farther child first so the nearer one is visited next.
+          stack[top++] = dl < dr ? n.second : n.first;
+          stack[top++] = dl < dr ? n.first : n.second;
+        }
+      }
+    }
+    if (best_distance2 != nullptr) *best_distance2 = best;
+    return best_item;
   }
 
   /// Same for every item whose box intersects `box`.

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 
+#include "core/geometry/aabb_tree.h"
 #include "core/geometry/tri_mesh.h"
 
 namespace hoi::geo {
@@ -31,17 +32,8 @@ class TriangleTree {
   bool empty() const { return mesh_.triangles.empty(); }
 
  private:
-  struct Node {
-    Eigen::AlignedBox3d box;
-    std::int32_t left = -1, right = -1;  // children, or -1
-    std::int32_t first = 0, count = 0;   // leaf range in order_
-  };
-  std::int32_t build(std::int32_t begin, std::int32_t end, int depth);
-
   TriMesh mesh_;
-  std::vector<Node> nodes_;
-  std::vector<std::int32_t> order_;
-  std::vector<Eigen::AlignedBox3d> boxes_;
+  AabbTree tree_;  // over the triangles' boxes
 };
 
 }  // namespace hoi::geo
