@@ -8,12 +8,14 @@ target_link_libraries(hoi_tetgen_mesher PUBLIC hoi::geometry PRIVATE ${TETGEN_LI
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY NAMES cholmod REQUIRED)
 
+find_package(assimp REQUIRED)
+
 add_library(hoi_preprocess interaction_space.cpp harmonic_map.cpp untangle.cpp build_map.cpp
-  mesh_io.cpp)
+  mesh_io.cpp scene_import.cpp)
 add_library(hoi::preprocess ALIAS hoi_preprocess)
 target_link_libraries(hoi_preprocess
   PUBLIC hoi::map hoi::geometry
-  PRIVATE hoi_tetgen_mesher OpenMeshCore ${CHOLMOD_LIBRARY} hoi_warnings)
+  PRIVATE hoi_tetgen_mesher OpenMeshCore assimp::assimp ${CHOLMOD_LIBRARY} hoi_warnings)
 target_include_directories(hoi_preprocess PRIVATE ${CHOLMOD_INCLUDE_DIR})
 
 add_executable(hoi-preprocess main.cpp)

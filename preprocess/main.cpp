@@ -15,6 +15,7 @@
 #include "core/map/spatial_map.h"
 #include "preprocess/build_map.h"
 #include "preprocess/mesh_io.h"
+#include "preprocess/scene_import.h"
 
 namespace {
 
@@ -199,12 +200,39 @@ int main(int argc, char** argv) {
   ts->add_option("--seat-height", sit.seat_height_m, "metres (default 0.45)");
   ts->add_option("--body-height", sit.body_height_m, "metres (default 1.75)");
   ts->add_option("--units", sit_scale, "metres per BVH unit (default 0.01: centimetres)");
+  std::string imp_in, imp_out, imp_up = "file";
+  double imp_units = 0.0;
+  auto* imp = app.add_subcommand("import", "Load a raw mesh of any format (Assimp) as metres, +Y up, and write it");
+  imp->add_option("--in", imp_in, "OBJ, PLY, STL, OFF, glTF/GLB, DAE or FBX")->required();
+  imp->add_option("--out", imp_out, "Output mesh (OBJ, PLY, OFF, STL)")->required();
+  imp->add_option("--units", imp_units, "Metres per file unit (default: the file's own, else 1)");
+  imp->add_option("--up", imp_up, "file|y|z: the file's up axis (default: trust the file)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
   if (b->parsed()) return run_build_map(build);
+  if (imp->parsed()) {
+    hoi::pre::ImportOptions io;
+    io.metres_per_unit = imp_units;
+    if (imp_up == "y") {
+      io.up = hoi::pre::UpAxis::kY;
+    } else if (imp_up == "z") {
+      io.up = hoi::pre::UpAxis::kZ;
+    } else if (imp_up != "file") {
+      return fail(hoi::invalid_argument("--up must be file, y or z"));
+    }
+    hoi::pre::ImportSummary summary;
+    auto mesh = hoi::pre::import_scene(imp_in, io, &summary);
+    if (!mesh.ok()) return fail(mesh.status());
+    if (Status st = hoi::pre::write_tri_mesh(imp_out, *mesh); !st.ok()) return fail(st);
+    const auto box = hoi::geo::bounding_box(*mesh);
+    std::printf("%s: %d meshes, %zu vertices, %zu triangles, %g m per unit, extent %.3f x %.3f x %.3f m\n",
+                imp_out.c_str(), summary.meshes, mesh->num_vertices(), mesh->num_triangles(), summary.metres_per_unit,
+                box.sizes().x(), box.sizes().y(), box.sizes().z());
+    return 0;
+  }
   if (q->parsed()) return run_query(q_map, q_points, q_out);
   if (ins->parsed()) return run_inspect(i_map);
   if (tc->parsed()) return write_template(hoi::assets::make_chair(chair, chair_tmpl), chair_out);

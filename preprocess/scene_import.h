@@ -1,0 +1,42 @@
+#pragma once
+/// \file
+/// Raw object meshes as users bring them — OBJ, PLY, STL, OFF, glTF/GLB, COLLADA, FBX —
+/// through Assimp: every mesh of the scene merged into one triangle soup with its node
+/// transform applied, converted to metres and +Y up. Nothing is repaired here (holes, extra
+/// components, duplicate or flipped faces stay); that is mesh cleanup's job.
+
+#include <string>
+
+#include "core/common/status.h"
+#include "core/geometry/tri_mesh.h"
+
+namespace hoi::pre {
+
+enum class UpAxis : std::uint8_t {
+  kFromFile,  ///< trust the file (glTF is Y up by spec; COLLADA says so in <up_axis>)
+  kY,
+  kZ,         ///< rotate Z up to Y up
+};
+
+struct ImportOptions {
+  /// Metres per file unit; 0 takes the file's own unit where it states one (FBX
+  /// UnitScaleFactor, glTF: metres) and 1 otherwise (OBJ, PLY, STL and OFF have none).
+  /// COLLADA's <unit> is always applied by Assimp; a value here multiplies on top of it.
+  double metres_per_unit = 0.0;
+  UpAxis up = UpAxis::kFromFile;
+
+  Status validate() const;
+};
+
+struct ImportSummary {
+  int meshes = 0;       ///< meshes merged
+  int dropped_faces = 0;  ///< points and lines skipped (only triangles are kept)
+  double metres_per_unit = 1.0;  ///< the unit applied
+};
+
+/// Loads `path` as one triangle soup in metres, +Y up. Fails on missing or unreadable files,
+/// scenes without triangles and non-finite coordinates.
+Result<geo::TriMesh> import_scene(const std::string& path, const ImportOptions& options = {},
+                                  ImportSummary* summary = nullptr);
+
+}  // namespace hoi::pre
