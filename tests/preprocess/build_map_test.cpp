@@ -238,7 +238,11 @@ TEST(BuildMap, RealWineGlassToTallerGlass) {
   stretch(0, 0) = stretch(2, 2) = 0.08;
   stretch(1, 1) = 0.13;
   const geo::TriMesh dst = test::transformed(*raw, stretch, Vec3::Zero());
-  auto sm = build(src, dst, {});
+  // No wall-clock limit: under the dev preset (ASan, -O0) the untangling of this 16K-triangle
+  // glass takes minutes, and a time-limited result would depend on the machine.
+  BuildMapOptions opt;
+  opt.untangle.time_limit_s = 1e9;
+  auto sm = build(src, dst, opt);
   ASSERT_TRUE(sm);
   EXPECT_EQ(sm->data().stats.inverted_tets_after, 0u);
   std::mt19937 rng(4);
