@@ -15,6 +15,7 @@
 #include "core/map/spatial_map.h"
 #include "preprocess/build_map.h"
 #include "preprocess/mesh_io.h"
+#include "preprocess/offset_surface.h"
 #include "preprocess/scene_import.h"
 
 namespace {
@@ -207,12 +208,49 @@ int main(int argc, char** argv) {
   imp->add_option("--out", imp_out, "Output mesh (OBJ, PLY, OFF, STL)")->required();
   imp->add_option("--units", imp_units, "Metres per file unit (default: the file's own, else 1)");
   imp->add_option("--up", imp_up, "file|y|z: the file's up axis (default: trust the file)");
+  std::string clean_in, clean_out, clean_report, clean_up = "file";
+  double clean_units = 0.0;
+  hoi::pre::OffsetOptions clean_opt;
+  auto* cl = app.add_subcommand("clean", "Raw mesh -> closed genus-0 offset surface around it (the NICP shrink "
+                                          "back onto the raw mesh is not implemented yet)");
+  cl->add_option("--in", clean_in, "Raw mesh, any format import reads")->required();
+  cl->add_option("--out", clean_out, "Output surface (OBJ, PLY, OFF, STL)")->required();
+  cl->add_option("--resolution", clean_opt.resolution, "Grid cells along the longest side (default 64)");
+  cl->add_option("--units", clean_units, "Metres per file unit (default: the file's own, else 1)");
+  cl->add_option("--up", clean_up, "file|y|z");
+  cl->add_option("--report", clean_report, "Write a JSON report");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
   if (b->parsed()) return run_build_map(build);
+  if (cl->parsed()) {
+    hoi::pre::ImportOptions io;
+    io.metres_per_unit = clean_units;
+    io.up = clean_up == "z" ? hoi::pre::UpAxis::kZ : clean_up == "y" ? hoi::pre::UpAxis::kY : hoi::pre::UpAxis::kFromFile;
+    if (clean_up != "file" && clean_up != "y" && clean_up != "z") return fail(hoi::invalid_argument("--up must be file, y or z"));
+    auto raw = hoi::pre::import_scene(clean_in, io);
+    if (!raw.ok()) return fail(raw.status());
+    hoi::pre::OffsetSummary s;
+    auto out = hoi::pre::genus0_offset_surface(*raw, clean_opt, &s);
+    if (!out.ok()) return fail(out.status());
+    if (Status st = hoi::pre::write_tri_mesh(clean_out, *out); !st.ok()) return fail(st);
+    char buf[768];
+    std::snprintf(buf, sizeof buf,
+                  "{\n  \"raw_vertices\": %zu,\n  \"raw_triangles\": %zu,\n  \"vertices\": %zu,\n  \"triangles\": %zu,\n"
+                  "  \"voxel_m\": %.6g,\n  \"offset_m\": %.6g,\n  \"attempts\": %d,\n  \"dropped_components\": %d,\n"
+                  "  \"euler_characteristic\": %d,\n  \"shrunk\": false,\n  \"timings\": {\"grid_s\": %.4f, \"extract_s\": %.4f}\n}\n",
+                  raw->num_vertices(), raw->num_triangles(), out->num_vertices(), out->num_triangles(), s.voxel_m, s.offset_m,
+                  s.attempts, s.dropped_components, s.euler_characteristic, s.grid_s, s.extract_s);
+    if (!clean_report.empty()) {
+      if (Status st = write_text(clean_report, buf); !st.ok()) return fail(st);
+    }
+    std::printf("%s: genus-0 offset surface, %zu vertices, offset %.4f m after %d attempts (%d stray components dropped); "
+                "grid %.3f s, extraction %.3f s. Not yet shrunk back onto the raw mesh.\n",
+                clean_out.c_str(), out->num_vertices(), s.offset_m, s.attempts, s.dropped_components, s.grid_s, s.extract_s);
+    return 0;
+  }
   if (imp->parsed()) {
     hoi::pre::ImportOptions io;
     io.metres_per_unit = imp_units;

@@ -1,0 +1,49 @@
+#include "core/geometry/fast_winding_number.h"
+
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "core/assets/chair_template.h"
+#include "core/geometry/winding_number.h"
+
+namespace hoi::geo {
+namespace {
+
+TEST(FastWindingNumber, AgreesWithTheExactSumOnAChair) {
+  const TriMesh chair = assets::make_chair({}, {.armrests = true, .resolution = 3}).value();
+  const FastWindingNumber fast(chair);
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> u(-0.4, 1.0);
+  double worst = 0;
+  int inside = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const Vec3 p(u(rng), u(rng), u(rng));
+    const double exact = winding_number(chair, p);
+    const double approx = fast(p);
+    worst = std::max(worst, std::abs(exact - approx));
+    // The classification never flips.
+    EXPECT_EQ(exact > 0.5, approx > 0.5) << p.transpose();
+    inside += exact > 0.5 ? 1 : 0;
+  }
+  // First-order terms at β = 3: a few hundredths at most, far below the 0.5 that decides
+  // inside from outside.
+  EXPECT_LT(worst, 0.05);
+  std::printf("fast winding number: max error %.4f over 2000 points (%d inside)\n", worst, inside);
+  EXPECT_GT(inside, 5);
+}
+
+TEST(FastWindingNumber, HoleyMeshGivesFractionalValues) {
+  // A chair without its seat's top faces: points just above the hole see part of a surface.
+  TriMesh chair = assets::make_chair({}, {.armrests = false, .resolution = 1}).value();
+  const FastWindingNumber whole(chair);
+  EXPECT_NEAR(whole(Vec3(0, 0.425, 0.05)), 1.0, 0.02);  // inside the seat slab
+  EXPECT_NEAR(whole(Vec3(0, 2.0, 0.0)), 0.0, 0.02);
+  chair.triangles.resize(chair.triangles.size() / 2);
+  const FastWindingNumber holey(chair);
+  const double w = holey(Vec3(0, 0.425, 0.05));
+  EXPECT_NEAR(w, winding_number(chair, Vec3(0, 0.425, 0.05)), 0.02);
+}
+
+}  // namespace
+}  // namespace hoi::geo

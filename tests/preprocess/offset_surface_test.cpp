@@ -1,0 +1,112 @@
+#include "preprocess/offset_surface.h"
+
+#include <numbers>
+
+#include <gtest/gtest.h>
+
+#include "core/geometry/closest_point.h"
+#include "tests/preprocess/test_meshes.h"
+
+namespace hoi::pre {
+namespace {
+
+void expect_genus0_near(const geo::TriMesh& out, const geo::TriMesh& raw, double max_offset) {
+  EXPECT_TRUE(geo::check_closed_oriented_manifold(out).ok()) << geo::check_closed_oriented_manifold(out).to_string();
+  EXPECT_EQ(geo::euler_characteristic(out), 2);
+  std::vector<int> comp;
+  EXPECT_EQ(triangle_components(out, &comp), 1);
+  EXPECT_GT(geo::signed_volume(out), 0.0);
+  // Every output vertex lies within the offset (plus a voxel of discretisation) of the raw
+  // surface.
+  const geo::TriangleTree tree(raw);
+  double worst = 0;
+  for (const Vec3& p : out.positions) worst = std::max(worst, tree.closest(p).distance);
+  EXPECT_LT(worst, max_offset);
+}
+
+TEST(OffsetSurface, BoxWithAMissingFaceAndADuplicatedFlippedFace) {
+  geo::TriMesh box = test::box_mesh(Vec3(0, 0, 0), Vec3(0.4, 0.3, 0.2));
+  box.triangles.erase(box.triangles.begin());  // a hole
+  auto dup = box.triangles[3];
+  std::swap(dup[1], dup[2]);
+  box.triangles.push_back(dup);  // duplicated, flipped
+  OffsetSummary s;
+  auto out = genus0_offset_surface(box, {}, &s);
+  ASSERT_TRUE(out.ok()) << out.status().to_string();
+  expect_genus0_near(*out, box, s.offset_m + 2 * s.voxel_m);
+  EXPECT_EQ(s.attempts, 1);
+}
+
+TEST(OffsetSurface, ChairOfIntersectingSeparateBoxes) {
+  // Seat, four legs and a back as separate, intersecting boxes (a typical downloaded model).
+  geo::TriMesh chair;
+  auto add = [&](const Vec3& lo, const Vec3& hi) {
+    const geo::TriMesh b = test::box_mesh(lo, hi);
+    const auto off = static_cast<std::int32_t>(chair.positions.size());
+    chair.positions.insert(chair.positions.end(), b.positions.begin(), b.positions.end());
+    for (auto t : b.triangles) chair.triangles.push_back({t[0] + off, t[1] + off, t[2] + off});
+  };
+  add(Vec3(-0.22, 0.40, -0.2), Vec3(0.22, 0.45, 0.2));
+  for (double x : {-0.2, 0.16}) {
+    for (double z : {-0.18, 0.14}) add(Vec3(x, 0.0, z), Vec3(x + 0.04, 0.42, z + 0.04));
+  }
+  add(Vec3(-0.22, 0.43, -0.2), Vec3(0.22, 0.9, -0.16));
+  OffsetSummary s;
+  auto out = genus0_offset_surface(chair, {}, &s);
+  ASSERT_TRUE(out.ok()) << out.status().to_string();
+  expect_genus0_near(*out, chair, s.offset_m + 2 * s.voxel_m);
+}
+
+TEST(OffsetSurface, TorusHoleIsClosedByGrowingTheOffset) {
+  geo::TriMesh torus;
+  const int nu = 32, nv = 16;
+  const double big = 0.3, small = 0.08;
+  for (int i = 0; i < nu; ++i) {
+    for (int j = 0; j < nv; ++j) {
+      const double u = 2 * std::numbers::pi * i / nu, v = 2 * std::numbers::pi * j / nv;
+      torus.positions.emplace_back((big + small * std::cos(v)) * std::cos(u), small * std::sin(v),
+                                   (big + small * std::cos(v)) * std::sin(u));
+    }
+  }
+  for (int i = 0; i < nu; ++i) {
+    for (int j = 0; j < nv; ++j) {
+      const int a = i * nv + j, b = ((i + 1) % nu) * nv + j, c = ((i + 1) % nu) * nv + (j + 1) % nv, d = i * nv + (j + 1) % nv;
+      torus.triangles.push_back({a, c, b});
+      torus.triangles.push_back({a, d, c});
+    }
+  }
+  ASSERT_EQ(geo::euler_characteristic(torus), 0);
+  OffsetSummary s;
+  auto out = genus0_offset_surface(torus, {.resolution = 48, .max_attempts = 14}, &s);
+  ASSERT_TRUE(out.ok()) << out.status().to_string();
+  EXPECT_GT(s.attempts, 1);
+  // The hole has radius big - small = 0.22: the offset must reach about that.
+  EXPECT_GT(s.offset_m, 0.15);
+  EXPECT_EQ(geo::euler_characteristic(*out), 2);
+}
+
+TEST(OffsetSurface, StrayFarTriangleIsDropped) {
+  geo::TriMesh box = test::box_mesh(Vec3(0, 0, 0), Vec3(0.3, 0.3, 0.3));
+  const auto base = static_cast<std::int32_t>(box.positions.size());
+  box.positions.emplace_back(1.0, 1.0, 1.0);
+  box.positions.emplace_back(1.02, 1.0, 1.0);
+  box.positions.emplace_back(1.0, 1.02, 1.0);
+  box.triangles.push_back({base, base + 1, base + 2});
+  OffsetSummary s;
+  auto out = genus0_offset_surface(box, {}, &s);
+  ASSERT_TRUE(out.ok()) << out.status().to_string();
+  EXPECT_GE(s.dropped_components, 1);
+  EXPECT_LT(geo::bounding_box(*out).max().x(), 0.5);
+  EXPECT_EQ(geo::euler_characteristic(*out), 2);
+}
+
+TEST(OffsetSurface, BadInput) {
+  EXPECT_FALSE(genus0_offset_surface({}).ok());
+  geo::TriMesh nan = test::box_mesh(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  nan.positions[0].x() = std::nan("");
+  EXPECT_FALSE(genus0_offset_surface(nan).ok());
+  EXPECT_FALSE(genus0_offset_surface(test::box_mesh(Vec3(0, 0, 0), Vec3(1, 1, 1)), {.resolution = 2}).ok());
+}
+
+}  // namespace
+}  // namespace hoi::pre
