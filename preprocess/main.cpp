@@ -15,6 +15,7 @@
 #include "core/map/spatial_map.h"
 #include "preprocess/build_map.h"
 #include "preprocess/mesh_io.h"
+#include "preprocess/decimate.h"
 #include "preprocess/offset_surface.h"
 #include "preprocess/scene_import.h"
 
@@ -219,6 +220,8 @@ int main(int argc, char** argv) {
   cl->add_option("--units", clean_units, "Metres per file unit (default: the file's own, else 1)");
   cl->add_option("--up", clean_up, "file|y|z");
   cl->add_option("--report", clean_report, "Write a JSON report");
+  int clean_target = 3000;
+  cl->add_option("--target-vertices", clean_target, "Decimate to about this many vertices (default 3000)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -233,22 +236,28 @@ int main(int argc, char** argv) {
     auto raw = hoi::pre::import_scene(clean_in, io);
     if (!raw.ok()) return fail(raw.status());
     hoi::pre::OffsetSummary s;
-    auto out = hoi::pre::genus0_offset_surface(*raw, clean_opt, &s);
+    auto offset_surface = hoi::pre::genus0_offset_surface(*raw, clean_opt, &s);
+    if (!offset_surface.ok()) return fail(offset_surface.status());
+    hoi::pre::DecimateSummary ds;
+    auto out = hoi::pre::decimate(*offset_surface, clean_target, &ds);
     if (!out.ok()) return fail(out.status());
     if (Status st = hoi::pre::write_tri_mesh(clean_out, *out); !st.ok()) return fail(st);
     char buf[768];
     std::snprintf(buf, sizeof buf,
                   "{\n  \"raw_vertices\": %zu,\n  \"raw_triangles\": %zu,\n  \"vertices\": %zu,\n  \"triangles\": %zu,\n"
                   "  \"voxel_m\": %.6g,\n  \"offset_m\": %.6g,\n  \"attempts\": %d,\n  \"dropped_components\": %d,\n"
-                  "  \"euler_characteristic\": %d,\n  \"shrunk\": false,\n  \"timings\": {\"grid_s\": %.4f, \"extract_s\": %.4f}\n}\n",
+                  "  \"euler_characteristic\": %d,\n  \"vertices_before_decimation\": %d,\n  \"shrunk\": false,\n"
+                  "  \"timings\": {\"grid_s\": %.4f, \"extract_s\": %.4f, \"decimate_s\": %.4f}\n}\n",
                   raw->num_vertices(), raw->num_triangles(), out->num_vertices(), out->num_triangles(), s.voxel_m, s.offset_m,
-                  s.attempts, s.dropped_components, s.euler_characteristic, s.grid_s, s.extract_s);
+                  s.attempts, s.dropped_components, s.euler_characteristic, ds.vertices_before, s.grid_s, s.extract_s,
+                  ds.seconds);
     if (!clean_report.empty()) {
       if (Status st = write_text(clean_report, buf); !st.ok()) return fail(st);
     }
     std::printf("%s: genus-0 offset surface, %zu vertices, offset %.4f m after %d attempts (%d stray components dropped); "
-                "grid %.3f s, extraction %.3f s. Not yet shrunk back onto the raw mesh.\n",
-                clean_out.c_str(), out->num_vertices(), s.offset_m, s.attempts, s.dropped_components, s.grid_s, s.extract_s);
+                "grid %.3f s, extraction %.3f s, decimation %.3f s. Not yet shrunk back onto the raw mesh.\n",
+                clean_out.c_str(), out->num_vertices(), s.offset_m, s.attempts, s.dropped_components, s.grid_s, s.extract_s,
+                ds.seconds);
     return 0;
   }
   if (imp->parsed()) {

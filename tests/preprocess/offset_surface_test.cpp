@@ -110,3 +110,37 @@ TEST(OffsetSurface, BadInput) {
 
 }  // namespace
 }  // namespace hoi::pre
+
+#include "preprocess/decimate.h"
+
+namespace hoi::pre {
+namespace {
+
+TEST(Decimate, KeepsAClosedGenus0SurfaceCloseToTheOriginal) {
+  const geo::TriMesh box = test::box_mesh(Vec3(0, 0, 0), Vec3(0.4, 0.3, 0.2));
+  auto dense = genus0_offset_surface(box, {.resolution = 48});
+  ASSERT_TRUE(dense.ok());
+  ASSERT_GT(dense->num_vertices(), 3000u);
+  DecimateSummary s;
+  auto small = decimate(*dense, 500, &s);
+  ASSERT_TRUE(small.ok()) << small.status().to_string();
+  EXPECT_LE(small->num_vertices(), 520u);
+  EXPECT_EQ(s.vertices_before, static_cast<int>(dense->num_vertices()));
+  EXPECT_TRUE(geo::check_closed_oriented_manifold(*small).ok());
+  EXPECT_EQ(geo::euler_characteristic(*small), 2);
+  EXPECT_NEAR(geo::signed_volume(*small), geo::signed_volume(*dense), 0.05 * geo::signed_volume(*dense));
+  const geo::TriangleTree tree(*dense);
+  double worst = 0;
+  for (const Vec3& p : small->positions) worst = std::max(worst, tree.closest(p).distance);
+  EXPECT_LT(worst, 0.01);
+  // Already small enough: unchanged.
+  auto same = decimate(*small, 10000);
+  ASSERT_TRUE(same.ok());
+  EXPECT_EQ(same->triangles, small->triangles);
+  geo::TriMesh open = *small;
+  open.triangles.pop_back();
+  EXPECT_FALSE(decimate(open, 100).ok());
+}
+
+}  // namespace
+}  // namespace hoi::pre
