@@ -17,6 +17,7 @@
 #include "preprocess/mesh_io.h"
 #include "preprocess/decimate.h"
 #include "preprocess/offset_surface.h"
+#include "preprocess/shrink_wrap.h"
 #include "preprocess/scene_import.h"
 
 namespace {
@@ -212,8 +213,7 @@ int main(int argc, char** argv) {
   std::string clean_in, clean_out, clean_report, clean_up = "file";
   double clean_units = 0.0;
   hoi::pre::OffsetOptions clean_opt;
-  auto* cl = app.add_subcommand("clean", "Raw mesh -> closed genus-0 offset surface around it (the NICP shrink "
-                                          "back onto the raw mesh is not implemented yet)");
+  auto* cl = app.add_subcommand("clean", "Raw mesh -> closed genus-0 surface close to it (offset, decimate, shrink)");
   cl->add_option("--in", clean_in, "Raw mesh, any format import reads")->required();
   cl->add_option("--out", clean_out, "Output surface (OBJ, PLY, OFF, STL)")->required();
   cl->add_option("--resolution", clean_opt.resolution, "Grid cells along the longest side (default 64)");
@@ -239,25 +239,33 @@ int main(int argc, char** argv) {
     auto offset_surface = hoi::pre::genus0_offset_surface(*raw, clean_opt, &s);
     if (!offset_surface.ok()) return fail(offset_surface.status());
     hoi::pre::DecimateSummary ds;
-    auto out = hoi::pre::decimate(*offset_surface, clean_target, &ds);
+    auto decimated = hoi::pre::decimate(*offset_surface, clean_target, &ds);
+    if (!decimated.ok()) return fail(decimated.status());
+    hoi::pre::ShrinkSummary ss;
+    auto out = hoi::pre::shrink_wrap(*decimated, *raw, {}, &ss);
     if (!out.ok()) return fail(out.status());
     if (Status st = hoi::pre::write_tri_mesh(clean_out, *out); !st.ok()) return fail(st);
     char buf[768];
     std::snprintf(buf, sizeof buf,
                   "{\n  \"raw_vertices\": %zu,\n  \"raw_triangles\": %zu,\n  \"vertices\": %zu,\n  \"triangles\": %zu,\n"
                   "  \"voxel_m\": %.6g,\n  \"offset_m\": %.6g,\n  \"attempts\": %d,\n  \"dropped_components\": %d,\n"
-                  "  \"euler_characteristic\": %d,\n  \"vertices_before_decimation\": %d,\n  \"shrunk\": false,\n"
-                  "  \"timings\": {\"grid_s\": %.4f, \"extract_s\": %.4f, \"decimate_s\": %.4f}\n}\n",
+                  "  \"euler_characteristic\": %d,\n  \"vertices_before_decimation\": %d,\n"
+                  "  \"shrink\": {\"steps\": %d, \"stopped_by_guard\": %s, \"initial_mean_offset_m\": %.6g,"
+                  " \"mean_offset_m\": %.6g, \"max_offset_m\": %.6g},\n"
+                  "  \"timings\": {\"grid_s\": %.4f, \"extract_s\": %.4f, \"decimate_s\": %.4f, \"shrink_s\": %.4f}\n}\n",
                   raw->num_vertices(), raw->num_triangles(), out->num_vertices(), out->num_triangles(), s.voxel_m, s.offset_m,
-                  s.attempts, s.dropped_components, s.euler_characteristic, ds.vertices_before, s.grid_s, s.extract_s,
-                  ds.seconds);
+                  s.attempts, s.dropped_components, s.euler_characteristic, ds.vertices_before, ss.steps,
+                  ss.stopped_by_guard ? "true" : "false", ss.initial_mean_offset_m, ss.mean_offset_m, ss.max_offset_m,
+                  s.grid_s, s.extract_s, ds.seconds, ss.seconds);
     if (!clean_report.empty()) {
       if (Status st = write_text(clean_report, buf); !st.ok()) return fail(st);
     }
-    std::printf("%s: genus-0 offset surface, %zu vertices, offset %.4f m after %d attempts (%d stray components dropped); "
-                "grid %.3f s, extraction %.3f s, decimation %.3f s. Not yet shrunk back onto the raw mesh.\n",
-                clean_out.c_str(), out->num_vertices(), s.offset_m, s.attempts, s.dropped_components, s.grid_s, s.extract_s,
-                ds.seconds);
+    std::printf("%s: genus-0 surface, %zu vertices; offset %.4f m after %d attempts (%d stray components dropped), "
+                "shrunk in %d steps to a mean offset %.4f m (max %.4f m)%s; grid %.2f s, extraction %.2f s, decimation "
+                "%.2f s, shrink %.2f s\n",
+                clean_out.c_str(), out->num_vertices(), s.offset_m, s.attempts, s.dropped_components, ss.steps,
+                ss.mean_offset_m, ss.max_offset_m, ss.stopped_by_guard ? ", stopped by a flip/intersection guard" : "",
+                s.grid_s, s.extract_s, ds.seconds, ss.seconds);
     return 0;
   }
   if (imp->parsed()) {

@@ -144,3 +144,45 @@ TEST(Decimate, KeepsAClosedGenus0SurfaceCloseToTheOriginal) {
 
 }  // namespace
 }  // namespace hoi::pre
+
+#include "core/geometry/self_intersection.h"
+#include "preprocess/shrink_wrap.h"
+
+namespace hoi::pre {
+namespace {
+
+TEST(ShrinkWrap, ShrinksTheOffsetSurfaceBackOntoTheRawMesh) {
+  // A holey chair of separate, intersecting boxes: offset, decimate, shrink.
+  geo::TriMesh chair;
+  auto add = [&](const Vec3& lo, const Vec3& hi) {
+    const geo::TriMesh b = test::subdivided_box(lo, hi, 3);
+    const auto off = static_cast<std::int32_t>(chair.positions.size());
+    chair.positions.insert(chair.positions.end(), b.positions.begin(), b.positions.end());
+    for (auto t : b.triangles) chair.triangles.push_back({t[0] + off, t[1] + off, t[2] + off});
+  };
+  add(Vec3(-0.22, 0.40, -0.2), Vec3(0.22, 0.45, 0.2));
+  for (double x : {-0.2, 0.16}) {
+    for (double z : {-0.18, 0.14}) add(Vec3(x, 0.0, z), Vec3(x + 0.04, 0.42, z + 0.04));
+  }
+  add(Vec3(-0.22, 0.43, -0.2), Vec3(0.22, 0.9, -0.16));
+  chair.triangles.erase(chair.triangles.begin(), chair.triangles.begin() + 4);  // holes
+  auto offset = genus0_offset_surface(chair, {});
+  ASSERT_TRUE(offset.ok()) << offset.status().to_string();
+  auto dec = decimate(*offset, 2000);
+  ASSERT_TRUE(dec.ok()) << dec.status().to_string();
+  ShrinkSummary s;
+  auto out = shrink_wrap(*dec, chair, {}, &s);
+  ASSERT_TRUE(out.ok()) << out.status().to_string();
+  std::printf("shrink: mean offset %.4f -> %.4f m (max %.4f m) in %d steps, %.2f s\n", s.initial_mean_offset_m,
+              s.mean_offset_m, s.max_offset_m, s.steps, s.seconds);
+  EXPECT_LT(s.mean_offset_m, 0.75 * s.initial_mean_offset_m);
+  EXPECT_LE(s.max_offset_m, s.initial_max_offset_m + 1e-9);  // nothing is dragged away
+  EXPECT_EQ(out->triangles, dec->triangles);  // vertices move, connectivity stays
+  EXPECT_TRUE(geo::check_closed_oriented_manifold(*out).ok());
+  EXPECT_EQ(geo::euler_characteristic(*out), 2);
+  EXPECT_TRUE(geo::find_self_intersections(*out).empty());
+  EXPECT_GT(geo::signed_volume(*out), 0.0);
+}
+
+}  // namespace
+}  // namespace hoi::pre
