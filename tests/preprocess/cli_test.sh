@@ -69,4 +69,18 @@ printf '1,2\n' > bad.csv
 expect_error "bad.csv:1" "$bin" query --map ab.hoimap --points bad.csv
 expect_error "seat_thickness" "$bin" template chair --out z.obj --seat-height 0.01
 [ ! -e x.hoimap ] || fail "a failed build left an output file"
+# clean: a raw mesh with holes -> a closed genus-0 surface, with a report.
+head -n -12 a.obj > holey.obj
+"$bin" clean --in holey.obj --out cleaned.obj --resolution 40 --target-vertices 800 --report clean.json > clean.txt
+python3 - clean.json <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["euler_characteristic"] == 2, r
+assert r["vertices"] <= 850, r
+assert r["shrink"]["mean_offset_m"] < r["shrink"]["initial_mean_offset_m"], r
+for k in ("grid_s", "extract_s", "decimate_s", "shrink_s"):
+    assert k in r["timings"], r
+PY
+"$bin" import --in cleaned.obj --out reimported.off > /dev/null
+expect_error "does not exist" "$bin" clean --in nothing.obj --out x.obj
 echo "cli_test: all passed"
