@@ -11,7 +11,7 @@ find_library(CHOLMOD_LIBRARY NAMES cholmod REQUIRED)
 find_package(assimp REQUIRED)
 
 add_library(hoi_preprocess interaction_space.cpp harmonic_map.cpp untangle.cpp build_map.cpp
-  mesh_io.cpp scene_import.cpp offset_surface.cpp decimate.cpp shrink_wrap.cpp)
+  mesh_io.cpp scene_import.cpp offset_surface.cpp decimate.cpp shrink_wrap.cpp nonrigid_icp.cpp)
 add_library(hoi::preprocess ALIAS hoi_preprocess)
 target_link_libraries(hoi_preprocess
   PUBLIC hoi::map hoi::geometry

@@ -1,0 +1,64 @@
+#pragma once
+/// \file
+/// Surface correspondence (Kim et al. 2016, Sec. 3.1.2): non-rigid ICP deforms O1' onto O2'
+/// so that the deformed O1'' can stand in for O2' with O1's connectivity (I1 = O1', I2 =
+/// O1''). Optimal-step NICP of Amberg, Romdhani and Vetter (2007): one affine transform X_i
+/// per vertex; for a decreasing stiffness α it repeatedly matches every deformed vertex to its
+/// closest point on O2' (dropped when farther than a bound or when the normals disagree) and
+/// solves the sparse least-squares problem
+///     α² Σ_edges ||(X_i − X_j) G||² + Σ_i w_i ||X_i v_i − u_i||² + β² Σ_landmarks ||X_l v_l − u_l||²
+/// with G = diag(1, 1, 1, γ). Landmarks (pairs of points such as "seat_center") steer it where
+/// the shapes differ a lot. A step that would flip a triangle is refused: the last flip-free
+/// deformation is returned.
+
+#include <string>
+#include <vector>
+
+#include "core/common/status.h"
+#include "core/geometry/tri_mesh.h"
+
+namespace hoi::pre {
+
+/// A named pair of corresponding points, metres, in the two objects' frames.
+struct Landmark {
+  std::string name;
+  Vec3 source = Vec3::Zero();
+  Vec3 target = Vec3::Zero();
+};
+
+struct NicpOptions {
+  std::vector<double> stiffness = {50.0, 20.0, 10.0, 5.0, 2.0, 1.0};
+  int iterations_per_stiffness = 3;
+  double landmark_weight = 10.0;
+  double gamma = 1.0;
+  /// Matches farther than this fraction of O2's bounding-box diagonal are dropped.
+  double max_match_distance = 0.1;
+  /// Matches whose normals differ by more than this angle are dropped, degrees.
+  double max_normal_angle_deg = 60.0;
+
+  Status validate() const;
+};
+
+struct NicpSummary {
+  double mean_residual_m = 0.0;   ///< O1'' vertices to O2'
+  double max_residual_m = 0.0;
+  double mean_back_residual_m = 0.0;  ///< O2' vertices to O1''
+  double max_back_residual_m = 0.0;
+  int flipped_triangles = 0;      ///< of O1'' against O1'; always 0 by construction
+  int solves = 0;
+  bool stopped_by_flip = false;
+  double seconds = 0.0;
+};
+
+/// The initial alignment: from landmarks (a similarity transform, Umeyama 1991) when three or
+/// more are given, else the per-axis scaling and translation that maps O1's bounding box onto
+/// O2's (both objects in their object frames, so axes already agree).
+geo::TriMesh initial_alignment(const geo::TriMesh& source, const geo::TriMesh& target,
+                               const std::vector<Landmark>& landmarks);
+
+/// Deforms `source` (O1') onto `target` (O2'); returns O1'' (source's connectivity).
+Result<geo::TriMesh> nonrigid_icp(const geo::TriMesh& source, const geo::TriMesh& target,
+                                  const std::vector<Landmark>& landmarks, const NicpOptions& options = {},
+                                  NicpSummary* summary = nullptr);
+
+}  // namespace hoi::pre
