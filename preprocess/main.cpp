@@ -16,6 +16,7 @@
 #include "preprocess/build_map.h"
 #include "preprocess/mesh_io.h"
 #include "preprocess/decimate.h"
+#include "preprocess/nonrigid_icp.h"
 #include "preprocess/offset_surface.h"
 #include "preprocess/shrink_wrap.h"
 #include "preprocess/scene_import.h"
@@ -222,12 +223,62 @@ int main(int argc, char** argv) {
   cl->add_option("--report", clean_report, "Write a JSON report");
   int clean_target = 3000;
   cl->add_option("--target-vertices", clean_target, "Decimate to about this many vertices (default 3000)");
+  std::string co_source, co_target, co_out, co_landmarks, co_report;
+  auto* co = app.add_subcommand("correspond", "Deform O1' onto O2' (non-rigid ICP): writes O1'' with O1's connectivity");
+  co->add_option("--source", co_source, "O1': the cleaned source surface")->required();
+  co->add_option("--target", co_target, "O2': the cleaned target surface")->required();
+  co->add_option("--out", co_out, "O1'' (use as build-map's --target, with O1' as --source)")->required();
+  co->add_option("--landmarks", co_landmarks, "CSV lines: name,sx,sy,sz,tx,ty,tz (metres, object frames)");
+  co->add_option("--report", co_report, "Write a JSON report");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
   if (b->parsed()) return run_build_map(build);
+  if (co->parsed()) {
+    auto src = hoi::pre::read_tri_mesh(co_source);
+    if (!src.ok()) return fail(src.status());
+    auto dst = hoi::pre::read_tri_mesh(co_target);
+    if (!dst.ok()) return fail(dst.status());
+    std::vector<hoi::pre::Landmark> marks;
+    if (!co_landmarks.empty()) {
+      std::ifstream in(co_landmarks);
+      if (!in) return fail(hoi::not_found("cannot open " + co_landmarks));
+      std::string line;
+      int n = 0;
+      while (std::getline(in, line)) {
+        ++n;
+        if (line.empty() || line[0] == '#') continue;
+        char name[128] = {0};
+        hoi::pre::Landmark l;
+        if (std::sscanf(line.c_str(), "%127[^,],%lf,%lf,%lf,%lf,%lf,%lf", name, &l.source.x(), &l.source.y(), &l.source.z(),
+                        &l.target.x(), &l.target.y(), &l.target.z()) != 7 || !l.source.allFinite() || !l.target.allFinite()) {
+          return fail(hoi::invalid_argument(co_landmarks + ":" + std::to_string(n) + ": expected name,sx,sy,sz,tx,ty,tz"));
+        }
+        l.name = name;
+        marks.push_back(l);
+      }
+    }
+    hoi::pre::NicpSummary ns;
+    auto out = hoi::pre::nonrigid_icp(*src, *dst, marks, {}, &ns);
+    if (!out.ok()) return fail(out.status());
+    if (Status st = hoi::pre::write_tri_mesh(co_out, *out); !st.ok()) return fail(st);
+    char buf[512];
+    std::snprintf(buf, sizeof buf,
+                  "{\n  \"mean_residual_m\": %.6g,\n  \"max_residual_m\": %.6g,\n  \"mean_back_residual_m\": %.6g,\n"
+                  "  \"max_back_residual_m\": %.6g,\n  \"flipped_triangles\": %d,\n  \"landmarks\": %zu,\n"
+                  "  \"solves\": %d,\n  \"seconds\": %.4f\n}\n",
+                  ns.mean_residual_m, ns.max_residual_m, ns.mean_back_residual_m, ns.max_back_residual_m, ns.flipped_triangles,
+                  marks.size(), ns.solves, ns.seconds);
+    if (!co_report.empty()) {
+      if (Status st = write_text(co_report, buf); !st.ok()) return fail(st);
+    }
+    std::printf("%s: O1'' residual to O2' mean %.4f m (max %.4f), back %.4f m (max %.4f), %d flipped triangles, %.2f s\n",
+                co_out.c_str(), ns.mean_residual_m, ns.max_residual_m, ns.mean_back_residual_m, ns.max_back_residual_m,
+                ns.flipped_triangles, ns.seconds);
+    return 0;
+  }
   if (cl->parsed()) {
     hoi::pre::ImportOptions io;
     io.metres_per_unit = clean_units;

@@ -8,6 +8,7 @@
 #include <Eigen/SparseCholesky>
 
 #include "core/geometry/closest_point.h"
+#include "core/geometry/self_intersection.h"
 
 namespace hoi::pre {
 namespace {
@@ -177,7 +178,10 @@ Result<geo::TriMesh> nonrigid_icp(const geo::TriMesh& source, const geo::TriMesh
         const Vec3& v = aligned.positions[static_cast<std::size_t>(i)];
         next.positions[static_cast<std::size_t>(i)] = (v.homogeneous().transpose() * x_new.block<4, 3>(4 * i, 0)).transpose();
       }
-      if (!x_new.allFinite() || flipped(source, next) > 0) {
+      // The deformation must stay flip-free and free of self-intersections (O1'' is I2, which
+      // TetGen meshes).
+      if (!x_new.allFinite() || flipped(source, next) > 0 ||
+          !geo::find_self_intersections(next, {.max_reported = 1}).empty()) {
         local.stopped_by_flip = true;
         break;
       }

@@ -8,8 +8,11 @@
 /// solves the sparse least-squares problem
 ///     α² Σ_edges ||(X_i − X_j) G||² + Σ_i w_i ||X_i v_i − u_i||² + β² Σ_landmarks ||X_l v_l − u_l||²
 /// with G = diag(1, 1, 1, γ). Landmarks (pairs of points such as "seat_center") steer it where
-/// the shapes differ a lot. A step that would flip a triangle is refused: the last flip-free
-/// deformation is returned.
+/// the shapes differ a lot. A step that would flip a triangle or make the surface intersect
+/// itself ends the iteration: the last valid deformation is returned (O1'' must be meshable
+/// by TetGen). On dissimilar real chairs (a four-legged chair onto a cantilever chair) this
+/// stops early with centimetres of residual; landmarks are the remedy, and a better one
+/// (local freezing as in the shrink) is still to come.
 
 #include <string>
 #include <vector>
@@ -46,7 +49,7 @@ struct NicpSummary {
   double max_back_residual_m = 0.0;
   int flipped_triangles = 0;      ///< of O1'' against O1'; always 0 by construction
   int solves = 0;
-  bool stopped_by_flip = false;
+  bool stopped_by_flip = false;  ///< a flip or self-intersection ended the iteration
   double seconds = 0.0;
 };
 
