@@ -83,4 +83,19 @@ for k in ("grid_s", "extract_s", "decimate_s", "shrink_s"):
 PY
 "$bin" import --in cleaned.obj --out reimported.off > /dev/null
 expect_error "does not exist" "$bin" clean --in nothing.obj --out x.obj
+
+# correspond: two template chairs with different connectivity -> O1'' -> a fold-free map.
+"$bin" template chair --out s2.obj --resolution 2 > /dev/null
+"$bin" template chair --out t3.obj --resolution 3 --seat-height 0.40 --seat-width 0.54 > /dev/null
+"$bin" correspond --source s2.obj --target t3.obj --out s2t3.obj --report co.json > /dev/null
+python3 - co.json <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["flipped_triangles"] == 0, r
+assert r["mean_residual_m"] < 0.005 and r["mean_back_residual_m"] < 0.005, r
+PY
+"$bin" build-map --source s2.obj --target s2t3.obj --floor --out st.hoimap --report st.json > /dev/null
+python3 -c "import json,sys; r=json.load(open('st.json')); assert r['inverted_tets_after']==0, r"
+printf 'seat,0,0.45,0\n' > bad_landmarks.csv
+expect_error "bad_landmarks.csv:1" "$bin" correspond --source s2.obj --target t3.obj --out x.obj --landmarks bad_landmarks.csv
 echo "cli_test: all passed"
