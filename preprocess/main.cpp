@@ -230,6 +230,8 @@ int main(int argc, char** argv) {
   co->add_option("--out", co_out, "O1'' (use as build-map's --target, with O1' as --source)")->required();
   co->add_option("--landmarks", co_landmarks, "CSV lines: name,sx,sy,sz,tx,ty,tz (metres, object frames)");
   co->add_option("--report", co_report, "Write a JSON report");
+  bool co_floor = false;
+  co->add_flag("--floor", co_floor, "Keep the floor: O1'' stays on and above y = 0 (floor-mode pairs)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -261,7 +263,9 @@ int main(int argc, char** argv) {
       }
     }
     hoi::pre::NicpSummary ns;
-    auto out = hoi::pre::nonrigid_icp(*src, *dst, marks, {}, &ns);
+    hoi::pre::NicpOptions nicp;
+    nicp.floor = co_floor;
+    auto out = hoi::pre::nonrigid_icp(*src, *dst, marks, nicp, &ns);
     if (!out.ok()) return fail(out.status());
     if (Status st = hoi::pre::write_tri_mesh(co_out, *out); !st.ok()) return fail(st);
     char buf[512];

@@ -129,6 +129,12 @@ Result<geo::TriMesh> nonrigid_icp(const geo::TriMesh& source, const geo::TriMesh
   Eigen::MatrixXd x = Eigen::MatrixXd::Zero(4 * n, 3);
   for (Eigen::Index i = 0; i < n; ++i) x.block<3, 3>(4 * i, 0).setIdentity();
   geo::TriMesh current = aligned;
+  if (options.floor) {
+    for (std::size_t i = 0; i < current.positions.size(); ++i) {
+      Vec3& q = current.positions[i];
+      if (q.y() < 0.0 || std::abs(source.positions[i].y()) <= 1e-9) q.y() = 0.0;
+    }
+  }
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
   for (double alpha : options.stiffness) {
     for (int it = 0; it < options.iterations_per_stiffness; ++it) {
@@ -176,7 +182,9 @@ Result<geo::TriMesh> nonrigid_icp(const geo::TriMesh& source, const geo::TriMesh
       geo::TriMesh next = current;
       for (Eigen::Index i = 0; i < n; ++i) {
         const Vec3& v = aligned.positions[static_cast<std::size_t>(i)];
-        next.positions[static_cast<std::size_t>(i)] = (v.homogeneous().transpose() * x_new.block<4, 3>(4 * i, 0)).transpose();
+        Vec3& q = next.positions[static_cast<std::size_t>(i)];
+        q = (v.homogeneous().transpose() * x_new.block<4, 3>(4 * i, 0)).transpose();
+        if (options.floor && (q.y() < 0.0 || std::abs(source.positions[static_cast<std::size_t>(i)].y()) <= 1e-9)) q.y() = 0.0;
       }
       // The deformation must stay flip-free and free of self-intersections (O1'' is I2, which
       // TetGen meshes).

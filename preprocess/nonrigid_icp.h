@@ -38,6 +38,9 @@ struct NicpOptions {
   double max_match_distance = 0.1;
   /// Matches whose normals differ by more than this angle are dropped, degrees.
   double max_normal_angle_deg = 60.0;
+  /// Floor mode: O1'' keeps the floor — vertices of O1' on y = 0 stay on it and none goes
+  /// below it (projected after each step), as build-map's floor cut requires.
+  bool floor = false;
 
   Status validate() const;
 };

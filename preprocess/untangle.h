@@ -36,7 +36,9 @@ struct UntangleOptions {
   /// region's min det J by ~2% at 2-3x the cost; the stop at zero inversions already runs
   /// with a barrier (ε ≈ 1e-6 once min det J > 0 in the previous round, or a small ε).
   bool polish = false;
-  double time_limit_s = 120.0;
+  /// Wall-clock budget. Where no fold-free map exists (an inverted tet whose vertices are all
+  /// fixed), the search otherwise widens to the whole mesh and runs for minutes.
+  double time_limit_s = 20.0;
 
   Status validate() const;
 };
