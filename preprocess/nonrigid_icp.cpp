@@ -27,17 +27,6 @@ std::vector<Vec3> vertex_normals(const geo::TriMesh& m) {
   return n;
 }
 
-void residuals(const geo::TriMesh& from, const geo::TriangleTree& to, double* mean, double* max) {
-  double s = 0, m = 0;
-  for (const Vec3& p : from.positions) {
-    const double d = to.closest(p).distance;
-    s += d;
-    m = std::max(m, d);
-  }
-  *mean = from.positions.empty() ? 0 : s / static_cast<double>(from.positions.size());
-  *max = m;
-}
-
 int flipped(const geo::TriMesh& a, const geo::TriMesh& b) {
   int n = 0;
   for (const auto& t : a.triangles) {
@@ -199,8 +188,8 @@ Result<geo::TriMesh> nonrigid_icp(const geo::TriMesh& source, const geo::TriMesh
     if (local.stopped_by_flip) break;
   }
   local.flipped_triangles = flipped(source, current);
-  residuals(current, target_tree, &local.mean_residual_m, &local.max_residual_m);
-  residuals(target, geo::TriangleTree(current), &local.mean_back_residual_m, &local.max_back_residual_m);
+  geo::vertex_distance_stats(current, target_tree, &local.mean_residual_m, &local.max_residual_m);
+  geo::vertex_distance_stats(target, geo::TriangleTree(current), &local.mean_back_residual_m, &local.max_back_residual_m);
   local.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (summary != nullptr) *summary = local;
   return current;

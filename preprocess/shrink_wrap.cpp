@@ -23,17 +23,6 @@ std::vector<Vec3> face_normals(const geo::TriMesh& m) {
   return n;
 }
 
-void offsets(const geo::TriMesh& m, const geo::TriangleTree& raw, double* mean, double* max) {
-  double s = 0, mx = 0;
-  for (const Vec3& p : m.positions) {
-    const double d = raw.closest(p).distance;
-    s += d;
-    mx = std::max(mx, d);
-  }
-  *mean = m.positions.empty() ? 0.0 : s / static_cast<double>(m.positions.size());
-  *max = mx;
-}
-
 }  // namespace
 
 Status ShrinkOptions::validate() const {
@@ -62,7 +51,7 @@ Result<geo::TriMesh> shrink_wrap(const geo::TriMesh& surface, const geo::TriMesh
     }
   }
   ShrinkSummary local;
-  offsets(cur, tree, &local.initial_mean_offset_m, &local.initial_max_offset_m);
+  geo::vertex_distance_stats(cur, tree, &local.initial_mean_offset_m, &local.initial_max_offset_m);
   std::vector<Eigen::Triplet<double>> lap;
   lap.reserve(edges.size() * 4);
   for (const auto& [a, b] : edges) {
@@ -169,7 +158,7 @@ Result<geo::TriMesh> shrink_wrap(const geo::TriMesh& surface, const geo::TriMesh
     cur = std::move(next);
     if (moved < options.converged_m) break;
   }
-  offsets(cur, tree, &local.mean_offset_m, &local.max_offset_m);
+  geo::vertex_distance_stats(cur, tree, &local.mean_offset_m, &local.max_offset_m);
   local.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (summary != nullptr) *summary = local;
   return cur;

@@ -1,5 +1,6 @@
 #include "core/geometry/closest_point.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace hoi::geo {
@@ -56,6 +57,17 @@ ClosestPoint TriangleTree::closest(const Vec3& p) const {
   }
   best.distance = std::sqrt(d2);
   return best;
+}
+
+void vertex_distance_stats(const TriMesh& from, const TriangleTree& to, double* mean, double* max) {
+  double s = 0, m = 0;
+  for (const Vec3& p : from.positions) {
+    const double d = to.closest(p).distance;
+    s += d;
+    m = std::max(m, d);
+  }
+  *mean = from.positions.empty() ? 0.0 : s / static_cast<double>(from.positions.size());
+  *max = m;
 }
 
 }  // namespace hoi::geo

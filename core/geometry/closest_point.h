@@ -21,6 +21,11 @@ struct ClosestPoint {
 /// Closest point to p on triangle (a, b, c) (Ericson, Real-Time Collision Detection, 5.1.5).
 Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
 
+class TriangleTree;
+
+/// Mean and maximum distance from the vertices of `from` to the surface in `to`, metres.
+void vertex_distance_stats(const TriMesh& from, const TriangleTree& to, double* mean, double* max);
+
 class TriangleTree {
  public:
   TriangleTree() = default;

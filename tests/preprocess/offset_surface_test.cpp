@@ -10,6 +10,24 @@
 namespace hoi::pre {
 namespace {
 
+// A chair of separate, intersecting boxes (seat, four legs, back), as downloads often are;
+// `n` subdivides each box face.
+geo::TriMesh box_chair(int n) {
+  geo::TriMesh chair;
+  auto add = [&](const Vec3& lo, const Vec3& hi) {
+    const geo::TriMesh b = n > 1 ? test::subdivided_box(lo, hi, n) : test::box_mesh(lo, hi);
+    const auto off = static_cast<std::int32_t>(chair.positions.size());
+    chair.positions.insert(chair.positions.end(), b.positions.begin(), b.positions.end());
+    for (auto t : b.triangles) chair.triangles.push_back({t[0] + off, t[1] + off, t[2] + off});
+  };
+  add(Vec3(-0.22, 0.40, -0.2), Vec3(0.22, 0.45, 0.2));
+  for (double x : {-0.2, 0.16}) {
+    for (double z : {-0.18, 0.14}) add(Vec3(x, 0.0, z), Vec3(x + 0.04, 0.42, z + 0.04));
+  }
+  add(Vec3(-0.22, 0.43, -0.2), Vec3(0.22, 0.9, -0.16));
+  return chair;
+}
+
 void expect_genus0_near(const geo::TriMesh& out, const geo::TriMesh& raw, double max_offset) {
   EXPECT_TRUE(geo::check_closed_oriented_manifold(out).ok()) << geo::check_closed_oriented_manifold(out).to_string();
   EXPECT_EQ(geo::euler_characteristic(out), 2);
@@ -38,19 +56,7 @@ TEST(OffsetSurface, BoxWithAMissingFaceAndADuplicatedFlippedFace) {
 }
 
 TEST(OffsetSurface, ChairOfIntersectingSeparateBoxes) {
-  // Seat, four legs and a back as separate, intersecting boxes (a typical downloaded model).
-  geo::TriMesh chair;
-  auto add = [&](const Vec3& lo, const Vec3& hi) {
-    const geo::TriMesh b = test::box_mesh(lo, hi);
-    const auto off = static_cast<std::int32_t>(chair.positions.size());
-    chair.positions.insert(chair.positions.end(), b.positions.begin(), b.positions.end());
-    for (auto t : b.triangles) chair.triangles.push_back({t[0] + off, t[1] + off, t[2] + off});
-  };
-  add(Vec3(-0.22, 0.40, -0.2), Vec3(0.22, 0.45, 0.2));
-  for (double x : {-0.2, 0.16}) {
-    for (double z : {-0.18, 0.14}) add(Vec3(x, 0.0, z), Vec3(x + 0.04, 0.42, z + 0.04));
-  }
-  add(Vec3(-0.22, 0.43, -0.2), Vec3(0.22, 0.9, -0.16));
+  const geo::TriMesh chair = box_chair(1);
   OffsetSummary s;
   auto out = genus0_offset_surface(chair, {}, &s);
   ASSERT_TRUE(out.ok()) << out.status().to_string();
@@ -153,18 +159,7 @@ namespace {
 
 TEST(ShrinkWrap, ShrinksTheOffsetSurfaceBackOntoTheRawMesh) {
   // A holey chair of separate, intersecting boxes: offset, decimate, shrink.
-  geo::TriMesh chair;
-  auto add = [&](const Vec3& lo, const Vec3& hi) {
-    const geo::TriMesh b = test::subdivided_box(lo, hi, 3);
-    const auto off = static_cast<std::int32_t>(chair.positions.size());
-    chair.positions.insert(chair.positions.end(), b.positions.begin(), b.positions.end());
-    for (auto t : b.triangles) chair.triangles.push_back({t[0] + off, t[1] + off, t[2] + off});
-  };
-  add(Vec3(-0.22, 0.40, -0.2), Vec3(0.22, 0.45, 0.2));
-  for (double x : {-0.2, 0.16}) {
-    for (double z : {-0.18, 0.14}) add(Vec3(x, 0.0, z), Vec3(x + 0.04, 0.42, z + 0.04));
-  }
-  add(Vec3(-0.22, 0.43, -0.2), Vec3(0.22, 0.9, -0.16));
+  geo::TriMesh chair = box_chair(3);
   chair.triangles.erase(chair.triangles.begin(), chair.triangles.begin() + 4);  // holes
   auto offset = genus0_offset_surface(chair, {});
   ASSERT_TRUE(offset.ok()) << offset.status().to_string();

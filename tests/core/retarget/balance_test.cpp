@@ -1,12 +1,11 @@
 // Balance (Eq. 7, the paper's Fig. 6 situation): a balanced person whose mapped pose would
 // topple gets a balanced avatar.
-#include <map>
-
 #include <gtest/gtest.h>
 
 #include "core/body/mass_model.h"
 #include "core/geometry/polygon_2d.h"
 #include "tests/core/retarget/retarget_fixtures.h"
+#include "tests/preprocess/test_meshes.h"
 
 namespace hoi::retarget {
 namespace {
@@ -47,32 +46,7 @@ BalanceRun run(std::shared_ptr<const map::SpatialMap> map, const body::Motion& m
 // beside it leans with it, so the mapped upper body of a person standing next to the pillar
 // drifts sideways off their feet while the feet stay put.
 std::shared_ptr<const map::SpatialMap> leaning_pillar_map() {
-  geo::TriMesh pillar;
-  std::map<std::array<int, 3>, std::int32_t> index;
-  const int n = 4;
-  const Vec3 lo(-0.15, 0.0, -0.15), hi(0.15, 1.4, 0.15);
-  auto vid = [&](int i, int j, int k) {
-    auto [it, inserted] = index.try_emplace(std::array<int, 3>{i, j, k}, static_cast<std::int32_t>(pillar.positions.size()));
-    if (inserted) {
-      pillar.positions.emplace_back(lo.x() + (hi.x() - lo.x()) * i / n, lo.y() + (hi.y() - lo.y()) * j / n,
-                                    lo.z() + (hi.z() - lo.z()) * k / n);
-    }
-    return it->second;
-  };
-  auto quad = [&](std::int32_t a, std::int32_t b, std::int32_t c, std::int32_t d) {
-    pillar.triangles.push_back({a, b, c});
-    pillar.triangles.push_back({a, c, d});
-  };
-  for (int u = 0; u < n; ++u) {
-    for (int v = 0; v < n; ++v) {
-      quad(vid(n, u, v), vid(n, u + 1, v), vid(n, u + 1, v + 1), vid(n, u, v + 1));
-      quad(vid(0, u, v), vid(0, u, v + 1), vid(0, u + 1, v + 1), vid(0, u + 1, v));
-      quad(vid(u, n, v), vid(u, n, v + 1), vid(u + 1, n, v + 1), vid(u + 1, n, v));
-      quad(vid(u, 0, v), vid(u + 1, 0, v), vid(u + 1, 0, v + 1), vid(u, 0, v + 1));
-      quad(vid(u, v, n), vid(u + 1, v, n), vid(u + 1, v + 1, n), vid(u, v + 1, n));
-      quad(vid(u, v, 0), vid(u, v + 1, 0), vid(u + 1, v + 1, 0), vid(u + 1, v, 0));
-    }
-  }
+  const geo::TriMesh pillar = test::subdivided_box(Vec3(-0.15, 0.0, -0.15), Vec3(0.15, 1.4, 0.15), 4);
   geo::TriMesh leaning = pillar;
   for (Vec3& p : leaning.positions) p.x() += 0.4 * p.y();
   pre::BuildMapOptions opt;
