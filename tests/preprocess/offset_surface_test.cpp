@@ -161,12 +161,14 @@ TEST(ShrinkWrap, ShrinksTheOffsetSurfaceBackOntoTheRawMesh) {
   // A holey chair of separate, intersecting boxes: offset, decimate, shrink.
   geo::TriMesh chair = box_chair(3);
   chair.triangles.erase(chair.triangles.begin(), chair.triangles.begin() + 4);  // holes
-  auto offset = genus0_offset_surface(chair, {});
+  auto offset = genus0_offset_surface(chair, {.resolution = 48});
   ASSERT_TRUE(offset.ok()) << offset.status().to_string();
-  auto dec = decimate(*offset, 2000);
+  // Kept small (800 vertices, 60 steps) so the test also runs in minutes under the dev
+  // preset's ASan -O0 build.
+  auto dec = decimate(*offset, 800);
   ASSERT_TRUE(dec.ok()) << dec.status().to_string();
   ShrinkSummary s;
-  auto out = shrink_wrap(*dec, chair, {}, &s);
+  auto out = shrink_wrap(*dec, chair, {.max_steps = 60}, &s);
   ASSERT_TRUE(out.ok()) << out.status().to_string();
   std::printf("shrink: mean offset %.4f -> %.4f m (max %.4f m) in %d steps, %.2f s\n", s.initial_mean_offset_m,
               s.mean_offset_m, s.max_offset_m, s.steps, s.seconds);
