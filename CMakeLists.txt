@@ -56,6 +56,7 @@ find_library(TETGEN_LIBRARY NAMES tet REQUIRED)
 add_subdirectory(proto)
 add_subdirectory(core)
 add_subdirectory(preprocess)
+add_subdirectory(server)
 add_subdirectory(clients)
 
 if(HOI_BUILD_TESTS)

@@ -29,7 +29,7 @@ function(hoi_collect_links target out_var)
 endfunction()
 
 set(HOI_TETGEN_FREE_TARGETS hoi_common hoi_geometry hoi_map hoi_assets hoi_body hoi_retarget)
-list(APPEND HOI_TETGEN_FREE_TARGETS hoi-retarget)
+list(APPEND HOI_TETGEN_FREE_TARGETS hoi-retarget hoi_protocol hoi_server)
 if(TARGET hoi-serverd)
   list(APPEND HOI_TETGEN_FREE_TARGETS hoi-serverd)
 endif()

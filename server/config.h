@@ -1,0 +1,102 @@
+#pragma once
+/// \file
+/// room.yaml: everything hoi-serverd needs to run one room. Every field is documented in
+/// config/room.yaml (the reference example) and the README; every field has a default where
+/// one makes sense. Parsing is strict: unknown keys, wrong types, missing files and invalid
+/// values are errors that name the key path and the file position ("pairs[0].map (line 12,
+/// column 10): ...").
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/common/conventions.h"
+#include "core/common/status.h"
+
+namespace hoi::srv {
+
+/// host:port; port 0 lets the kernel pick one. `enabled` is false for an empty value.
+struct Endpoint {
+  bool enabled = false;
+  std::string host = "127.0.0.1";
+  std::uint16_t port = 0;
+  std::string to_string() const;
+};
+
+/// A placement on the floor: translation (metres) and a turn about +Y (degrees).
+struct FloorPose {
+  Vec3 position = Vec3::Zero();
+  double yaw_deg = 0.0;
+};
+
+struct ObjectConfig {
+  std::string id;
+  std::string mesh;  ///< optional: the object's surface (for viewers), absolute path
+  FloorPose room_from_object;
+};
+
+struct PairConfig {
+  std::string id;
+  std::string map;            ///< .hoimap file, absolute path
+  std::string target_object;  ///< an ObjectConfig id: the local object
+  std::string source_object;  ///< free text: the object at the remote site
+  FloorPose capture_from_source;  ///< where the source object stands in the capture frame
+  std::string preset = "chair";   ///< chair | bike | hand-glass
+  double follow = 1.0;            ///< w of Eq. 2
+  double contact_distance_m = 0.12;
+  std::string smoothness = "follow-person";  ///< follow-person | paper
+  /// true: latest frame wins (stale frames are skipped). false: every frame is solved in
+  /// order (a bounded queue of limits.frame_queue frames; overflow drops the oldest).
+  bool latest_frame_wins = true;
+};
+
+struct PerformerConfig {
+  std::string name;
+  std::string pair;
+};
+
+struct LimitsConfig {
+  int max_connections = 256;          ///< per listener
+  std::size_t max_message_bytes = 65536;
+  double idle_timeout_s = 30.0;       ///< a connection silent this long is closed
+  int subscriber_queue = 64;          ///< poses queued per subscriber before the oldest drops
+  double performer_linger_s = 60.0;   ///< a rig may come back this long and resume
+  int frame_queue = 256;              ///< lossless pairs: frames queued per performer
+  int max_performers = 64;
+};
+
+struct LogConfig {
+  std::string level = "info";  ///< trace | debug | info | warn | error | off
+  std::string file;            ///< optional rotating log file (absolute path)
+  std::size_t max_file_bytes = 10 * 1024 * 1024;
+  int max_files = 5;
+};
+
+struct RoomConfig {
+  std::string room = "room";
+  Endpoint ingest_tcp, ingest_udp, subscribe_tcp, http;
+  std::string store = "store";  ///< absolute path
+  LogConfig log;
+  int io_threads = 1;
+  int worker_threads = 0;  ///< 0: one per core
+  std::vector<ObjectConfig> objects;
+  std::vector<PairConfig> pairs;
+  std::vector<PerformerConfig> performers;
+  LimitsConfig limits;
+  std::string source_path;  ///< where it was read from ("<embedded>" for the default)
+
+  const PairConfig* find_pair(std::string_view id) const;
+  const ObjectConfig* find_object(std::string_view id) const;
+};
+
+/// Parses `text`; relative paths resolve against `base_dir`. `check_files`: map and mesh
+/// files must exist and be readable (the embedded default builds them first).
+Result<RoomConfig> parse_room_config(std::string_view text, const std::string& base_dir,
+                                     const std::string& source_name, bool check_files = true);
+Result<RoomConfig> load_room_config(const std::string& path);
+
+/// The embedded default room (README "The demo"): two template chairs in `store`/demo.
+std::string embedded_default_config(const std::string& store);
+
+}  // namespace hoi::srv

@@ -1,0 +1,84 @@
+#include "server/http_session.h"
+
+#include <boost/beast/websocket.hpp>
+
+#include "server/ws_session.h"
+
+namespace hoi::srv {
+
+namespace asio = boost::asio;
+namespace beast = boost::beast;
+namespace http = beast::http;
+
+HttpSession::HttpSession(ServerContext* ctx, const HttpHooks* hooks, asio::ip::tcp::socket socket)
+    : ctx_(ctx), hooks_(hooks), stream_(std::move(socket)) {}
+
+void HttpSession::start() { read_request(); }
+
+void HttpSession::read_request() {
+  parser_.emplace();
+  parser_->header_limit(8192);
+  parser_->body_limit(ctx_->config->limits.max_message_bytes);
+  stream_.expires_after(std::chrono::seconds(10));
+  http::async_read(stream_, buffer_, *parser_, [self = shared_from_this()](beast::error_code ec, std::size_t) {
+    if (ec) {
+      if (ec == http::error::header_limit || ec == http::error::body_limit) {
+        self->ctx_->counters->oversized_messages.fetch_add(1, std::memory_order_relaxed);
+        self->reply(http::status::payload_too_large, "request too large\n", "text/plain");
+        return;
+      }
+      if (ec != http::error::end_of_stream && ec != beast::error::timeout && ec != asio::error::eof) {
+        self->ctx_->counters->bad_messages.fetch_add(1, std::memory_order_relaxed);
+      }
+      beast::error_code ignored;
+      self->stream_.socket().shutdown(asio::ip::tcp::socket::shutdown_both, ignored);
+      return;
+    }
+    self->handle();
+  });
+}
+
+void HttpSession::handle() {
+  http::request<http::string_body> req = parser_->release();
+  const std::string target(req.target());
+  if (beast::websocket::is_upgrade(req)) {
+    if (target != "/v1/stream") {
+      reply(http::status::not_found, "WebSocket endpoint is /v1/stream\n", "text/plain");
+      return;
+    }
+    auto ws = std::make_shared<WsSession>(ctx_, std::move(stream_));
+    ws->adopt_slot(std::move(slot_));
+    ws->run(std::move(req));
+    return;
+  }
+  if (req.method() != http::verb::get && req.method() != http::verb::head) {
+    reply(http::status::method_not_allowed, "only GET here\n", "text/plain");
+    return;
+  }
+  if (target == "/healthz") {
+    reply(http::status::ok, "ok\n", "text/plain");
+  } else if (target == "/readyz") {
+    const bool ready = hooks_->ready && hooks_->ready();
+    reply(ready ? http::status::ok : http::status::service_unavailable, ready ? "ready\n" : "not ready\n",
+          "text/plain");
+  } else if (target == "/metrics") {
+    reply(http::status::ok, hooks_->metrics ? hooks_->metrics() : std::string(), "text/plain; version=0.0.4");
+  } else {
+    reply(http::status::not_found, "not found\n", "text/plain");
+  }
+}
+
+void HttpSession::reply(http::status status, std::string body, const char* content_type) {
+  response_ = std::make_shared<http::response<http::string_body>>(status, 11);
+  response_->set(http::field::server, "hoi-serverd");
+  response_->set(http::field::content_type, content_type);
+  response_->body() = std::move(body);
+  response_->keep_alive(false);
+  response_->prepare_payload();
+  http::async_write(stream_, *response_, [self = shared_from_this()](beast::error_code, std::size_t) {
+    beast::error_code ignored;
+    self->stream_.socket().shutdown(asio::ip::tcp::socket::shutdown_both, ignored);
+  });
+}
+
+}  // namespace hoi::srv

@@ -1,0 +1,124 @@
+#include "server/listeners.h"
+
+#include <boost/asio/strand.hpp>
+#include <spdlog/spdlog.h>
+
+#include "server/protocol/codec.h"
+
+namespace hoi::srv {
+
+namespace asio = boost::asio;
+using asio::ip::tcp;
+using asio::ip::udp;
+
+namespace {
+Result<asio::ip::address> parse_address(const Endpoint& e) {
+  boost::system::error_code ec;
+  std::string host = e.host == "localhost" ? "127.0.0.1" : e.host;
+  const auto addr = asio::ip::make_address(host, ec);
+  if (ec) return invalid_argument("'" + e.host + "' is not an IP address (use e.g. 127.0.0.1, ::1 or 0.0.0.0)");
+  return addr;
+}
+}  // namespace
+
+TcpListener::TcpListener(asio::io_context& io, ServerContext* ctx, Handler handler)
+    : io_(io), ctx_(ctx), handler_(std::move(handler)), acceptor_(asio::make_strand(io)) {}
+
+Status TcpListener::open(const Endpoint& endpoint) {
+  HOI_ASSIGN_OR_RETURN(const asio::ip::address addr, parse_address(endpoint));
+  const tcp::endpoint ep(addr, endpoint.port);
+  boost::system::error_code ec;
+  acceptor_.open(ep.protocol(), ec);
+  if (!ec) acceptor_.set_option(asio::socket_base::reuse_address(true), ec);
+  if (!ec) acceptor_.bind(ep, ec);
+  if (!ec) acceptor_.listen(asio::socket_base::max_listen_connections, ec);
+  if (ec) return Status(StatusCode::kUnavailable, "cannot listen on " + endpoint.to_string() + ": " + ec.message());
+  return Status();
+}
+
+void TcpListener::start() { accept(); }
+
+void TcpListener::close() {
+  asio::post(acceptor_.get_executor(), [self = shared_from_this()] {
+    boost::system::error_code ec;
+    self->acceptor_.close(ec);
+  });
+}
+
+tcp::endpoint TcpListener::local_endpoint() const {
+  boost::system::error_code ec;
+  return acceptor_.local_endpoint(ec);
+}
+
+void TcpListener::accept() {
+  // Each connection gets its own strand.
+  acceptor_.async_accept(asio::make_strand(io_), [self = shared_from_this()](const boost::system::error_code& ec,
+                                                                              tcp::socket socket) {
+    if (ec == asio::error::operation_aborted || !self->acceptor_.is_open()) return;
+    if (!ec) {
+      const bool over = self->active_->load() >= self->ctx_->config->limits.max_connections;
+      self->handler_(std::move(socket), over, self->active_);
+    } else {
+      spdlog::warn("accept failed: {}", ec.message());  // e.g. out of file descriptors
+    }
+    self->accept();
+  });
+}
+
+UdpIngest::UdpIngest(asio::io_context& io, ServerContext* ctx) : ctx_(ctx), socket_(asio::make_strand(io)) {}
+
+Status UdpIngest::open(const Endpoint& endpoint) {
+  HOI_ASSIGN_OR_RETURN(const asio::ip::address addr, parse_address(endpoint));
+  const udp::endpoint ep(addr, endpoint.port);
+  boost::system::error_code ec;
+  socket_.open(ep.protocol(), ec);
+  if (!ec) socket_.bind(ep, ec);
+  if (ec) return Status(StatusCode::kUnavailable, "cannot bind UDP " + endpoint.to_string() + ": " + ec.message());
+  // Room for bursts from many rigs.
+  socket_.set_option(asio::socket_base::receive_buffer_size(1 << 20), ec);
+  return Status();
+}
+
+void UdpIngest::start() { receive(); }
+
+void UdpIngest::close() {
+  asio::post(socket_.get_executor(), [self = shared_from_this()] {
+    boost::system::error_code ec;
+    self->socket_.close(ec);
+  });
+}
+
+udp::endpoint UdpIngest::local_endpoint() const {
+  boost::system::error_code ec;
+  return socket_.local_endpoint(ec);
+}
+
+void UdpIngest::receive() {
+  socket_.async_receive_from(asio::buffer(buffer_), sender_,
+                             [self = shared_from_this()](const boost::system::error_code& ec, std::size_t n) {
+                               if (ec == asio::error::operation_aborted || !self->socket_.is_open()) return;
+                               if (!ec) self->handle(n);
+                               self->receive();
+                             });
+}
+
+void UdpIngest::handle(std::size_t n) {
+  Counters& c = *ctx_->counters;
+  if (n > proto::kMaxDatagramBytes || !in_.ParseFromArray(buffer_.data(), static_cast<int>(n)) ||
+      in_.body_case() != hoi::v1::Envelope::kFrame) {
+    c.drop_bad_datagram.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
+  std::shared_ptr<Performer> p = ctx_->room->find_token(in_.session_token());
+  if (!p) {
+    c.drop_unknown_token.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
+  if (Status s = p->submit(in_.frame(), now_us()); !s.ok()) {
+    ctx_->warn.warn("bad_udp_frame", "UDP frame for performer '" + p->name() + "' refused: " + s.message());
+    return;
+  }
+  c.frames_in_udp.fetch_add(1, std::memory_order_relaxed);
+}
+
+}  // namespace hoi::srv

@@ -1,0 +1,62 @@
+#pragma once
+/// \file
+/// The daemon's listeners: a TCP acceptor that makes one session per connection (each on
+/// its own strand), with a connection limit, and the UDP frame ingest.
+
+#include <array>
+#include <atomic>
+#include <functional>
+#include <memory>
+
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/ip/udp.hpp>
+
+#include "server/context.h"
+
+namespace hoi::srv {
+
+class TcpListener : public std::enable_shared_from_this<TcpListener> {
+ public:
+  /// `on_accept(socket, over_limit, active)` takes the connection; the session holds a
+  /// ConnectionSlot on `active` for its life.
+  using Handler =
+      std::function<void(boost::asio::ip::tcp::socket, bool over_limit, std::shared_ptr<std::atomic<int>> active)>;
+  TcpListener(boost::asio::io_context& io, ServerContext* ctx, Handler handler);
+  /// Binds and listens; the error names the endpoint.
+  Status open(const Endpoint& endpoint);
+  void start();
+  void close();
+  boost::asio::ip::tcp::endpoint local_endpoint() const;
+  /// Connections currently open through this listener.
+  std::shared_ptr<std::atomic<int>> active() const { return active_; }
+
+ private:
+  void accept();
+  boost::asio::io_context& io_;
+  ServerContext* ctx_;
+  Handler handler_;
+  boost::asio::ip::tcp::acceptor acceptor_;
+  std::shared_ptr<std::atomic<int>> active_ = std::make_shared<std::atomic<int>>(0);
+};
+
+/// Frames over UDP: one Envelope per datagram with a live session token.
+class UdpIngest : public std::enable_shared_from_this<UdpIngest> {
+ public:
+  UdpIngest(boost::asio::io_context& io, ServerContext* ctx);
+  Status open(const Endpoint& endpoint);
+  void start();
+  void close();
+  boost::asio::ip::udp::endpoint local_endpoint() const;
+
+ private:
+  void receive();
+  void handle(std::size_t n);
+  ServerContext* ctx_;
+  boost::asio::ip::udp::socket socket_;
+  boost::asio::ip::udp::endpoint sender_;
+  std::array<char, 2048> buffer_{};
+  hoi::v1::Envelope in_;  // reused for every datagram
+};
+
+}  // namespace hoi::srv

@@ -1,0 +1,36 @@
+#include "server/pair_runtime.h"
+
+#include <numbers>
+
+#include "core/map/map_file.h"
+
+namespace hoi::srv {
+
+Placement Placement::from(const FloorPose& pose) {
+  Placement p;
+  p.rotation = Eigen::AngleAxisd(pose.yaw_deg * std::numbers::pi / 180.0, Vec3::UnitY());
+  p.translation = pose.position;
+  return p;
+}
+
+Result<std::shared_ptr<const PairRuntime>> PairRuntime::load(const PairConfig& pair, const RoomConfig& room) {
+  auto rt = std::make_shared<PairRuntime>();
+  rt->config = pair;
+  auto data = map::read_map_file(pair.map);
+  if (!data.ok()) return Status(data.status().code(), "pair '" + pair.id + "': " + data.status().message());
+  auto sm = map::SpatialMap::create(std::move(data).value());
+  if (!sm.ok()) return Status(sm.status().code(), "pair '" + pair.id + "': " + sm.status().message());
+  rt->map = *sm;
+  HOI_ASSIGN_OR_RETURN(rt->options.weights, retarget::preset_weights(pair.preset));
+  rt->options.follow = pair.follow;
+  rt->options.contact_distance_m = pair.contact_distance_m;
+  rt->options.smoothness =
+      pair.smoothness == "paper" ? retarget::SmoothnessForm::kPaper : retarget::SmoothnessForm::kFollowPerson;
+  if (pair.preset == "hand-glass") rt->options.floor_contacts = false;
+  HOI_RETURN_IF_ERROR(rt->options.validate());
+  rt->capture_from_source = Placement::from(pair.capture_from_source);
+  if (const ObjectConfig* o = room.find_object(pair.target_object)) rt->room_from_target = Placement::from(o->room_from_object);
+  return std::shared_ptr<const PairRuntime>(std::move(rt));
+}
+
+}  // namespace hoi::srv

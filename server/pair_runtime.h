@@ -1,0 +1,35 @@
+#pragma once
+/// \file
+/// A loaded object pair: its config, spatial map and retarget options, and where the two
+/// objects stand (the source in the remote capture frame, the target in the room).
+///
+/// Thread safety: immutable after load(); shared by every performer on the pair.
+
+#include <memory>
+
+#include "core/map/spatial_map.h"
+#include "core/retarget/retargeter.h"
+#include "server/config.h"
+
+namespace hoi::srv {
+
+/// A rigid placement: p_in_to = rotation · p_in_from + translation.
+struct Placement {
+  Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();
+  Vec3 translation = Vec3::Zero();
+  static Placement from(const FloorPose& pose);
+};
+
+struct PairRuntime {
+  PairConfig config;
+  std::shared_ptr<const map::SpatialMap> map;
+  retarget::RetargetOptions options;
+  Placement capture_from_source;
+  Placement room_from_target;
+
+  /// Reads and validates the map file, builds the options. The map's checksum and contents
+  /// are checked (map::read_map_file); a bad file is an error naming it.
+  static Result<std::shared_ptr<const PairRuntime>> load(const PairConfig& pair, const RoomConfig& room);
+};
+
+}  // namespace hoi::srv

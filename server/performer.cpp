@@ -1,0 +1,194 @@
+#include "server/performer.h"
+
+#include "core/body/joint_map.h"
+#include "server/protocol/codec.h"
+#include "server/room.h"
+
+namespace hoi::srv {
+
+Result<std::shared_ptr<Performer>> Performer::create(std::string name, body::Skeleton skeleton, std::string joint_map,
+                                                     std::shared_ptr<const PairRuntime> pair, int queue, Room* room,
+                                                     Counters* counters) {
+  HOI_ASSIGN_OR_RETURN(body::JointMap roles, body::make_smpl_joint_map(skeleton, joint_map.empty() ? "auto" : joint_map));
+  HOI_ASSIGN_OR_RETURN(auto rt, retarget::Retargeter::create(skeleton, retarget::smpl_roles(roles), pair->map,
+                                                             pair->options));
+  std::shared_ptr<Performer> p(new Performer());
+  p->name_ = std::move(name);
+  p->skeleton_ = std::move(skeleton);
+  p->joint_map_ = joint_map.empty() ? "auto" : std::move(joint_map);
+  p->pair_ = std::move(pair);
+  p->room_ = room;
+  p->counters_ = counters;
+  p->retargeter_ = std::move(rt);
+  const body::Pose rest = body::Pose::rest(p->skeleton_);
+  p->ring_.resize(static_cast<std::size_t>(std::max(queue, 1)));
+  for (Slot& s : p->ring_) s.pose = rest;
+  p->work_.pose = rest;
+  p->avatar_ = rest;
+  p->out_ = rest;
+  p->fk_.resize(p->skeleton_.num_joints());
+  // Size the outbound envelope's arrays once; clear() keeps their capacity.
+  hoi::v1::AvatarPose* pose = p->envelope_.mutable_pose();
+  const int n = p->skeleton_.num_joints();
+  pose->mutable_root_position_m()->Reserve(3);
+  pose->mutable_local_rotations()->Reserve(4 * n);
+  pose->mutable_joint_positions_m()->Reserve(3 * n);
+  pose->set_performer(p->name_);
+  pose->set_pair_id(p->pair_->config.id);
+  return p;
+}
+
+Status Performer::submit(const hoi::v1::SkeletonFrame& frame, std::int64_t receive_us) {
+  std::unique_lock lock(mu_);
+  if (has_sequence_ && frame.sequence() <= last_sequence_) {
+    counters_->drop_out_of_order.fetch_add(1, std::memory_order_relaxed);
+    ++stats_.dropped;
+    return Status();
+  }
+  // Full: the oldest unsolved frame gives way to this one (decode_frame leaves the slot
+  // untouched when it refuses the frame, so a bad frame evicts nothing).
+  const bool full = count_ == ring_.size();
+  Slot* slot = &ring_[full ? head_ : (head_ + count_) % ring_.size()];
+  if (Status s = proto::decode_frame(frame, skeleton_.num_joints(), &slot->pose); !s.ok()) {
+    counters_->drop_bad_frame.fetch_add(1, std::memory_order_relaxed);
+    ++stats_.dropped;
+    return s;
+  }
+  if (full) {
+    (ring_.size() == 1 ? counters_->drop_stale : counters_->drop_frame_queue).fetch_add(1, std::memory_order_relaxed);
+    ++stats_.dropped;
+    head_ = (head_ + 1) % ring_.size();
+  } else {
+    ++count_;
+  }
+  slot->sequence = frame.sequence();
+  slot->capture_us = frame.capture_time_us();
+  slot->receive_us = receive_us;
+  has_sequence_ = true;
+  last_sequence_ = frame.sequence();
+  ++stats_.frames;
+  counters_->frames_in.fetch_add(1, std::memory_order_relaxed);
+  if (!scheduled_) {
+    scheduled_ = true;
+    lock.unlock();
+    room_->schedule(shared_from_this());
+  }
+  return Status();
+}
+
+Status Performer::attach(std::uint64_t session) {
+  std::lock_guard lock(mu_);
+  if (session_ != 0 && session_ != session) {
+    return Status(StatusCode::kAlreadyExists, "performer '" + name_ + "' is driven by another live rig");
+  }
+  session_ = session;
+  detached_since_us_ = -1;
+  // A new connection numbers its frames afresh.
+  has_sequence_ = false;
+  return Status();
+}
+
+void Performer::detach(std::uint64_t session, std::int64_t now) {
+  std::lock_guard lock(mu_);
+  if (session_ != session) return;
+  session_ = 0;
+  detached_since_us_ = now;
+}
+
+std::int64_t Performer::detached_since() const {
+  std::lock_guard lock(mu_);
+  return detached_since_us_;
+}
+
+Performer::Stats Performer::stats() const {
+  std::lock_guard lock(mu_);
+  return stats_;
+}
+
+void Performer::run() {
+  {
+    std::lock_guard lock(mu_);
+    if (count_ == 0) {
+      scheduled_ = false;
+      return;
+    }
+    Slot& s = ring_[head_];
+    std::swap(work_.pose.local_rotations, s.pose.local_rotations);  // same sizes: no allocation
+    work_.pose.root_position = s.pose.root_position;
+    work_.sequence = s.sequence;
+    work_.capture_us = s.capture_us;
+    work_.receive_us = s.receive_us;
+    head_ = (head_ + 1) % ring_.size();
+    --count_;
+  }
+  // Capture frame → the source object's frame.
+  const Placement& cs = pair_->capture_from_source;
+  work_.pose.root_position = cs.rotation.conjugate() * (work_.pose.root_position - cs.translation);
+  work_.pose.local_rotations[0] = cs.rotation.conjugate() * work_.pose.local_rotations[0];
+  retarget::FrameStats fs;
+  const Status st = retargeter_->step(work_.pose, &avatar_, &fs);
+  bool publish = st.ok();
+  if (!st.ok()) {
+    counters_->drop_bad_frame.fetch_add(1, std::memory_order_relaxed);
+  } else {
+    counters_->frames_solved.fetch_add(1, std::memory_order_relaxed);
+    if (!fs.solved) counters_->solve_failed.fetch_add(1, std::memory_order_relaxed);
+    counters_->solve_time.observe(fs.solve_us);
+  }
+  if (publish) {
+    // The target object's frame → the room.
+    const Placement& rt = pair_->room_from_target;
+    out_.root_position = rt.rotation * avatar_.root_position + rt.translation;
+    for (std::size_t j = 0; j < avatar_.local_rotations.size(); ++j) out_.local_rotations[j] = avatar_.local_rotations[j];
+    out_.local_rotations[0] = rt.rotation * avatar_.local_rotations[0];
+    body::forward_kinematics(skeleton_, out_, &fk_);
+    hoi::v1::AvatarPose* pose = envelope_.mutable_pose();
+    pose->set_source_sequence(work_.sequence);
+    pose->set_capture_time_us(work_.capture_us);
+    pose->set_server_receive_time_us(work_.receive_us);
+    pose->clear_root_position_m();
+    pose->clear_local_rotations();
+    pose->clear_joint_positions_m();
+    for (int k = 0; k < 3; ++k) pose->add_root_position_m(static_cast<float>(out_.root_position[k]));
+    for (const Eigen::Quaterniond& q : out_.local_rotations) {
+      pose->add_local_rotations(static_cast<float>(q.x()));
+      pose->add_local_rotations(static_cast<float>(q.y()));
+      pose->add_local_rotations(static_cast<float>(q.z()));
+      pose->add_local_rotations(static_cast<float>(q.w()));
+    }
+    for (const Vec3& p : fk_.positions) {
+      for (int k = 0; k < 3; ++k) pose->add_joint_positions_m(static_cast<float>(p[k]));
+    }
+    pose->set_contact_roles(fs.contacts);
+    pose->set_solved(fs.solved);
+    pose->set_solve_time_us(static_cast<float>(fs.solve_us));
+    const std::int64_t send = now_us();
+    pose->set_server_send_time_us(send);
+    counters_->server_latency.observe(static_cast<double>(send - work_.receive_us));
+    room_->publish(*this, make_message(envelope_, /*droppable=*/true));
+    std::lock_guard lock(mu_);
+    ++stats_.solved;
+    stats_.last_solve_us = fs.solve_us;
+  }
+  // One frame per task: if more are queued, go to the back of the pool's queue.
+  bool again = false;
+  {
+    std::lock_guard lock(mu_);
+    again = count_ > 0;
+    if (!again) scheduled_ = false;
+  }
+  if (again) room_->schedule(shared_from_this());
+}
+
+OutMessagePtr Performer::info(bool active) const {
+  hoi::v1::Envelope e;
+  hoi::v1::PerformerInfo* info = e.mutable_performer_info();
+  info->set_performer(name_);
+  info->set_pair_id(pair_->config.id);
+  proto::encode_skeleton(skeleton_, joint_map_, info->mutable_skeleton());
+  info->set_object_id(pair_->config.target_object);
+  info->set_active(active);
+  return make_message(e);
+}
+
+}  // namespace hoi::srv

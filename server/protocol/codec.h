@@ -1,0 +1,53 @@
+#pragma once
+/// \file
+/// Conversions between the wire messages of proto/hoi/v1/stream.proto and the core types,
+/// with the validation the daemon applies to everything a client sends. Decoding into a
+/// preallocated Pose allocates nothing, so the per-frame path stays allocation-free.
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include "core/body/skeleton.h"
+#include "core/common/status.h"
+#include "hoi/v1/stream.pb.h"
+
+namespace hoi::proto {
+
+inline constexpr std::uint32_t kProtocolMajor = 1;
+inline constexpr std::uint32_t kProtocolMinor = 0;
+/// Largest skeleton a client may announce (Mixamo rigs with fingers have ~65 joints).
+inline constexpr int kMaxJoints = 256;
+/// Largest UDP datagram the protocol allows.
+inline constexpr std::size_t kMaxDatagramBytes = 1200;
+
+/// `skeleton` (metres) → wire definition; `joint_map` names the role table.
+void encode_skeleton(const body::Skeleton& skeleton, std::string_view joint_map,
+                     hoi::v1::SkeletonDefinition* out);
+
+/// Wire definition → Skeleton. Refuses (invalid_argument, naming the problem) empty or
+/// oversized skeletons, mismatched array lengths, bad parents, empty or duplicate names,
+/// non-finite or absurd offsets (|offset| > 10 m).
+Result<body::Skeleton> decode_skeleton(const hoi::v1::SkeletonDefinition& def);
+
+/// True if `a` and `b` have the same names, parents and offsets (within 1e-6 m).
+bool same_skeleton(const body::Skeleton& a, const body::Skeleton& b);
+
+/// Checks a frame against a skeleton of `num_joints` joints and writes it into `pose`, which
+/// must already be sized for it (local_rotations.size() == num_joints). Quaternions are
+/// normalized; one whose norm lies outside [0.5, 2], non-finite values, a root farther than
+/// 1 km, or wrong array lengths refuse the frame (invalid_argument) and leave `pose` as it
+/// was. Allocates nothing.
+Status decode_frame(const hoi::v1::SkeletonFrame& frame, int num_joints, body::Pose* pose);
+
+/// Pose → frame fields (root, rotations); `frame`'s repeated fields reuse their capacity.
+void encode_frame(const body::Pose& pose, hoi::v1::SkeletonFrame* frame);
+
+/// Validates a Hello's version: unsupported_version is returned as failed_precondition with
+/// a message naming both versions.
+Status check_version(const hoi::v1::Hello& hello);
+
+/// A performer or pair name: 1-64 of [A-Za-z0-9_.-].
+bool valid_name(std::string_view name);
+
+}  // namespace hoi::proto

@@ -1,0 +1,191 @@
+#include "server/room.h"
+
+#include <algorithm>
+
+#include <boost/asio/post.hpp>
+#include <openssl/rand.h>
+#include <spdlog/spdlog.h>
+
+#include "server/protocol/codec.h"
+
+namespace hoi::srv {
+
+Room::Room(const RoomConfig& config, Counters* counters, boost::asio::thread_pool* workers)
+    : config_(config), counters_(counters), workers_(workers),
+      sinks_(std::make_shared<const std::vector<std::shared_ptr<PoseSink>>>()) {}
+
+int Room::load_pairs() {
+  int loaded = 0;
+  for (const PairConfig& pc : config_.pairs) {
+    auto rt = PairRuntime::load(pc, config_);
+    if (!rt.ok()) {
+      spdlog::error("pair '{}' not loaded: {}", pc.id, rt.status().message());
+      continue;
+    }
+    const auto& stats = (*rt)->map->data();
+    spdlog::info("pair '{}' loaded from {} ({} tets, target object '{}')", pc.id, pc.map, stats.tets.size(),
+                 pc.target_object);
+    std::lock_guard lock(mu_);
+    pairs_[pc.id] = *rt;
+    ++loaded;
+  }
+  return loaded;
+}
+
+Result<std::shared_ptr<Performer>> Room::attach_rig(const std::string& name, const body::Skeleton& skeleton,
+                                                    const std::string& joint_map, const std::string& pair_id,
+                                                    std::uint64_t session, bool* resumed) {
+  *resumed = false;
+  std::unique_lock lock(mu_);
+  // Which pair: the Hello's, else the config's assignment, else the only pair.
+  std::string want = pair_id;
+  if (want.empty()) {
+    for (const PerformerConfig& p : config_.performers) {
+      if (p.name == name) want = p.pair;
+    }
+  }
+  if (want.empty()) {
+    if (pairs_.size() != 1) {
+      return not_found("the room has " + std::to_string(pairs_.size()) +
+                       " pairs; name one in Hello.pair_id (or assign the performer in the config)");
+    }
+    want = pairs_.begin()->first;
+  }
+  auto pit = pairs_.find(want);
+  if (pit == pairs_.end()) return not_found("pair '" + want + "' is not loaded in room '" + config_.room + "'");
+  if (auto it = performers_.find(name); it != performers_.end()) {
+    std::shared_ptr<Performer> p = it->second.performer;
+    if (&p->pair() == pit->second.get() && proto::same_skeleton(p->skeleton(), skeleton) &&
+        p->joint_map() == (joint_map.empty() ? "auto" : joint_map)) {
+      HOI_RETURN_IF_ERROR(p->attach(session));
+      *resumed = true;
+      return p;
+    }
+    if (p->detached_since() < 0) {
+      return Status(StatusCode::kAlreadyExists, "performer '" + name + "' is driven by another live rig");
+    }
+    // A different skeleton or pair: the old performer leaves, a new one starts.
+    broadcast_locked(*p, p->info(false));
+    performers_.erase(it);
+  }
+  if (static_cast<int>(performers_.size()) >= config_.limits.max_performers) {
+    return Status(StatusCode::kResourceExhausted, "the room has its maximum of " +
+                                                       std::to_string(config_.limits.max_performers) + " performers");
+  }
+  const int queue = pit->second->config.latest_frame_wins ? 1 : config_.limits.frame_queue;
+  HOI_ASSIGN_OR_RETURN(auto p, Performer::create(name, skeleton, joint_map, pit->second, queue, this, counters_));
+  HOI_RETURN_IF_ERROR(p->attach(session));
+  performers_[name] = PerformerEntry{p, nullptr};
+  broadcast_locked(*p, p->info(true));
+  return p;
+}
+
+void Room::detach_rig(const std::shared_ptr<Performer>& performer, std::uint64_t session) {
+  performer->detach(session, now_us());
+}
+
+void Room::add_sink(const std::shared_ptr<PoseSink>& sink) {
+  std::lock_guard lock(mu_);
+  auto next = std::make_shared<std::vector<std::shared_ptr<PoseSink>>>(*sinks_);
+  next->push_back(sink);
+  sinks_ = std::move(next);
+  for (const auto& [name, entry] : performers_) {
+    if (!sink->wants(name)) continue;
+    sink->deliver(entry.performer->info(true));
+    if (entry.latest_pose) sink->deliver(entry.latest_pose);
+  }
+}
+
+void Room::remove_sink(const PoseSink* sink) {
+  std::lock_guard lock(mu_);
+  auto next = std::make_shared<std::vector<std::shared_ptr<PoseSink>>>();
+  next->reserve(sinks_->size());
+  for (const auto& s : *sinks_) {
+    if (s.get() != sink) next->push_back(s);
+  }
+  sinks_ = std::move(next);
+}
+
+void Room::broadcast_locked(const Performer& performer, const OutMessagePtr& message) {
+  for (const auto& s : *sinks_) {
+    if (s->wants(performer.name())) s->deliver(message);
+  }
+}
+
+void Room::publish(const Performer& performer, const OutMessagePtr& pose) {
+  // Under the lock, so a subscriber added concurrently sees either this pose in its
+  // snapshot or live, never neither and never before the PerformerInfo.
+  std::lock_guard lock(mu_);
+  auto it = performers_.find(performer.name());
+  if (it == performers_.end() || it->second.performer.get() != &performer) return;  // it left
+  it->second.latest_pose = pose;
+  std::uint64_t delivered = 0;
+  for (const auto& s : *sinks_) {
+    if (s->wants(performer.name())) {
+      s->deliver(pose);
+      ++delivered;
+    }
+  }
+  counters_->poses_out.fetch_add(delivered, std::memory_order_relaxed);
+}
+
+void Room::schedule(std::shared_ptr<Performer> performer) {
+  boost::asio::post(*workers_, [p = std::move(performer)] { p->run(); });
+}
+
+SessionToken Room::issue_token(const std::shared_ptr<Performer>& performer) {
+  SessionToken t{};
+  if (RAND_bytes(t.data(), static_cast<int>(t.size())) != 1) {
+    // OpenSSL's generator failing is not a client's fault; fall back to a weaker source.
+    for (auto& b : t) b = static_cast<std::uint8_t>(now_us() * 2654435761u >> 13);
+  }
+  std::lock_guard lock(mu_);
+  tokens_[t] = performer;
+  return t;
+}
+
+void Room::revoke_token(const SessionToken& token) {
+  std::lock_guard lock(mu_);
+  tokens_.erase(token);
+}
+
+std::shared_ptr<Performer> Room::find_token(const std::string& bytes) const {
+  if (bytes.size() != 16) return nullptr;
+  SessionToken t{};
+  std::copy(bytes.begin(), bytes.end(), t.begin());
+  std::lock_guard lock(mu_);
+  auto it = tokens_.find(t);
+  return it == tokens_.end() ? nullptr : it->second.lock();
+}
+
+void Room::sweep(std::int64_t now) {
+  std::lock_guard lock(mu_);
+  const auto linger_us = static_cast<std::int64_t>(config_.limits.performer_linger_s * 1e6);
+  for (auto it = performers_.begin(); it != performers_.end();) {
+    const std::int64_t since = it->second.performer->detached_since();
+    if (since >= 0 && now - since >= linger_us) {
+      spdlog::info("performer '{}' left (no rig for {:.0f} s)", it->first, config_.limits.performer_linger_s);
+      broadcast_locked(*it->second.performer, it->second.performer->info(false));
+      it = performers_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+}
+
+std::vector<std::string> Room::pair_ids() const {
+  std::lock_guard lock(mu_);
+  std::vector<std::string> out;
+  for (const auto& [id, p] : pairs_) out.push_back(id);
+  return out;
+}
+std::size_t Room::performer_count() const {
+  std::lock_guard lock(mu_);
+  return performers_.size();
+}
+std::size_t Room::subscriber_count() const {
+  std::lock_guard lock(mu_);
+  return sinks_->size();
+}
+
+}  // namespace hoi::srv

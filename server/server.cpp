@@ -1,0 +1,225 @@
+#include "server/server.h"
+
+#include <fstream>
+#include <thread>
+
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/signal_set.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <boost/asio/thread_pool.hpp>
+#include <spdlog/sinks/rotating_file_sink.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include "server/http_session.h"
+#include "server/listeners.h"
+#include "server/metrics.h"
+#include "server/tcp_session.h"
+
+namespace hoi::srv {
+
+namespace asio = boost::asio;
+
+Status setup_logging(const LogConfig& log) {
+  try {
+    std::vector<spdlog::sink_ptr> sinks;
+    sinks.push_back(std::make_shared<spdlog::sinks::stderr_color_sink_mt>());
+    if (!log.file.empty()) {
+      sinks.push_back(std::make_shared<spdlog::sinks::rotating_file_sink_mt>(log.file, log.max_file_bytes,
+                                                                             static_cast<std::size_t>(log.max_files)));
+    }
+    auto logger = std::make_shared<spdlog::logger>("hoi", sinks.begin(), sinks.end());
+    logger->set_level(spdlog::level::from_str(log.level));
+    logger->set_pattern("%Y-%m-%dT%H:%M:%S.%e %^%l%$ %v");
+    logger->flush_on(spdlog::level::info);
+    spdlog::set_default_logger(logger);
+  } catch (const spdlog::spdlog_ex& e) {
+    return Status(StatusCode::kUnavailable, std::string("cannot set up logging: ") + e.what());
+  }
+  return Status();
+}
+
+struct Server::Impl {
+  RoomConfig config;
+  ServerOptions options;
+  Counters counters;
+  asio::thread_pool workers;
+  Room room;
+  ServerContext ctx;
+  asio::io_context io;
+  asio::signal_set signals{io};
+  asio::steady_timer sweep_timer{io};
+  asio::steady_timer drain_timer{io};
+  std::shared_ptr<TcpListener> ingest_tcp, subscribe_tcp, http;
+  std::shared_ptr<UdpIngest> ingest_udp;
+  HttpHooks hooks;
+  std::atomic<bool> ready{false};
+  int loaded_pairs = 0;
+  std::int64_t started_us = now_us();
+
+  Impl(RoomConfig c, ServerOptions o)
+      : config(std::move(c)), options(std::move(o)),
+        workers(static_cast<std::size_t>(config.worker_threads > 0 ? config.worker_threads
+                                                                   : std::max(1u, std::thread::hardware_concurrency()))),
+        room(config, &counters, &workers) {
+    ctx.config = &config;
+    ctx.room = &room;
+    ctx.counters = &counters;
+  }
+
+  void arm_sweep() {
+    sweep_timer.expires_after(std::chrono::milliseconds(250));
+    sweep_timer.async_wait([this](const boost::system::error_code& ec) {
+      if (ec || ctx.stopping.load()) return;
+      room.sweep(now_us());
+      arm_sweep();
+    });
+  }
+
+  void wait_signals() {
+    signals.async_wait([this](const boost::system::error_code& ec, int sig) {
+      if (ec) return;
+      if (sig == SIGHUP) {
+        spdlog::info("SIGHUP: reopening logs");
+        if (Status s = setup_logging(config.log); !s.ok()) spdlog::error("{}", s.message());
+        wait_signals();
+        return;
+      }
+      spdlog::info("signal {}: shutting down", sig);
+      begin_shutdown();
+    });
+  }
+
+  void begin_shutdown() {
+    if (ctx.stopping.exchange(true)) return;
+    for (auto* l : {&ingest_tcp, &subscribe_tcp, &http}) {
+      if (*l) (*l)->close();
+    }
+    if (ingest_udp) ingest_udp->close();
+    sweep_timer.cancel();
+    signals.cancel();
+    const std::size_t live = ctx.session_count();
+    spdlog::info("closing {} session(s)", live);
+    ctx.on_all_closed = [this] { asio::post(io, [this] { drain_timer.cancel(); }); };
+    ctx.for_each_session([](const std::shared_ptr<Session>& s) { s->notify_shutdown(); });
+    // Sessions close once their last message is written; a stuck peer gets 3 s.
+    drain_timer.expires_after(std::chrono::seconds(3));
+    drain_timer.async_wait([this](const boost::system::error_code& ec) {
+      if (!ec) spdlog::warn("{} session(s) did not close in time; stopping anyway", ctx.session_count());
+      io.stop();
+    });
+    if (live == 0) drain_timer.cancel();
+  }
+};
+
+Server::Server(RoomConfig config, ServerOptions options)
+    : impl_(std::make_unique<Impl>(std::move(config), std::move(options))) {}
+
+Server::~Server() = default;
+
+void Server::stop() {
+  asio::post(impl_->io, [this] { impl_->begin_shutdown(); });
+}
+
+int Server::run() {
+  Impl& m = *impl_;
+  const RoomConfig& c = m.config;
+  m.loaded_pairs = m.room.load_pairs();
+  if (m.loaded_pairs < static_cast<int>(c.pairs.size())) {
+    spdlog::warn("{} of {} pairs loaded; serving those", m.loaded_pairs, c.pairs.size());
+  }
+  ServerContext* ctx = &m.ctx;
+  m.hooks.metrics = [&m] { return prometheus_metrics(m.counters, m.room, m.started_us); };
+  m.hooks.ready = [&m] { return m.ready.load() && m.loaded_pairs > 0; };
+
+  std::vector<std::pair<std::string, std::string>> bound;
+  auto tcp_listener = [&](const Endpoint& e, const char* role, Accept accept) -> Result<std::shared_ptr<TcpListener>> {
+    if (!e.enabled) return std::shared_ptr<TcpListener>();
+    auto l = std::make_shared<TcpListener>(
+        m.io, ctx, [ctx, accept](asio::ip::tcp::socket socket, bool over, std::shared_ptr<std::atomic<int>> active) {
+          auto s = std::make_shared<TcpSession>(ctx, accept, std::move(socket));
+          s->hold_slot(std::move(active));
+          s->start(over);
+        });
+    HOI_RETURN_IF_ERROR(l->open(e));
+    const auto ep = l->local_endpoint();
+    bound.emplace_back(role, Endpoint{true, ep.address().to_string(), ep.port()}.to_string());
+    return l;
+  };
+  // Bind everything before serving anything: a port in use fails the start.
+  auto fail = [](const Status& s) {
+    spdlog::critical("{}", s.message());
+    return 1;
+  };
+  {
+    auto r = tcp_listener(c.ingest_tcp, "ingest_tcp", Accept::kRig);
+    if (!r.ok()) return fail(r.status());
+    m.ingest_tcp = *r;
+  }
+  if (c.ingest_udp.enabled) {
+    m.ingest_udp = std::make_shared<UdpIngest>(m.io, ctx);
+    if (Status s = m.ingest_udp->open(c.ingest_udp); !s.ok()) return fail(s);
+    const auto ep = m.ingest_udp->local_endpoint();
+    m.ctx.udp_port = ep.port();
+    bound.emplace_back("ingest_udp", Endpoint{true, ep.address().to_string(), ep.port()}.to_string());
+  }
+  {
+    auto r = tcp_listener(c.subscribe_tcp, "subscribe_tcp", Accept::kSubscriber);
+    if (!r.ok()) return fail(r.status());
+    m.subscribe_tcp = *r;
+  }
+  if (c.http.enabled) {
+    const HttpHooks* hooks = &m.hooks;
+    m.http = std::make_shared<TcpListener>(
+        m.io, ctx, [ctx, hooks](asio::ip::tcp::socket socket, bool over, std::shared_ptr<std::atomic<int>> active) {
+          if (over) {
+            ctx->counters->refused_connections.fetch_add(1, std::memory_order_relaxed);
+            return;  // the socket closes here
+          }
+          auto s = std::make_shared<HttpSession>(ctx, hooks, std::move(socket));
+          s->hold_slot(std::move(active));
+          s->start();
+        });
+    if (Status s = m.http->open(c.http); !s.ok()) return fail(s);
+    const auto ep = m.http->local_endpoint();
+    bound.emplace_back("http", Endpoint{true, ep.address().to_string(), ep.port()}.to_string());
+  }
+  for (auto* l : {&m.ingest_tcp, &m.subscribe_tcp, &m.http}) {
+    if (*l) (*l)->start();
+  }
+  if (m.ingest_udp) m.ingest_udp->start();
+  m.signals.add(SIGINT);
+  m.signals.add(SIGTERM);
+  m.signals.add(SIGHUP);
+  m.wait_signals();
+  m.arm_sweep();
+  for (const auto& [role, ep] : bound) spdlog::info("listening: {} {}", role, ep);
+  spdlog::info("room '{}' serving {} pair(s) with {} I/O and {} worker thread(s)", c.room, m.loaded_pairs, c.io_threads,
+               c.worker_threads > 0 ? c.worker_threads : static_cast<int>(std::thread::hardware_concurrency()));
+  if (!m.options.ready_file.empty()) {
+    const std::string tmp = m.options.ready_file + ".tmp";
+    {
+      std::ofstream out(tmp);
+      for (const auto& [role, ep] : bound) out << role << " " << ep << "\n";
+      if (!out) return fail(Status(StatusCode::kUnavailable, "cannot write the ready file " + tmp));
+    }
+    if (std::rename(tmp.c_str(), m.options.ready_file.c_str()) != 0) {
+      return fail(Status(StatusCode::kUnavailable, "cannot write the ready file " + m.options.ready_file));
+    }
+  }
+  m.ready = true;
+  std::vector<std::thread> io_threads;
+  for (int i = 1; i < c.io_threads; ++i) io_threads.emplace_back([&m] { m.io.run(); });
+  m.io.run();
+  for (auto& t : io_threads) t.join();
+  m.workers.join();
+  const Counters& k = m.counters;
+  spdlog::info("stopped: {} frames in ({} over UDP), {} solved, {} poses out; dropped {} stale, {} out of order, {} bad, "
+               "{} unknown-token datagrams, {} subscriber-queue",
+               k.frames_in.load(), k.frames_in_udp.load(), k.frames_solved.load(), k.poses_out.load(),
+               k.drop_stale.load(), k.drop_out_of_order.load(), k.drop_bad_frame.load(), k.drop_unknown_token.load(),
+               k.drop_subscriber_queue.load());
+  return 0;
+}
+
+}  // namespace hoi::srv

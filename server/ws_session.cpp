@@ -1,0 +1,86 @@
+#include "server/ws_session.h"
+
+namespace hoi::srv {
+
+namespace asio = boost::asio;
+namespace beast = boost::beast;
+namespace websocket = beast::websocket;
+
+namespace {
+std::string peer_of(beast::tcp_stream& s) {
+  boost::system::error_code ec;
+  const auto ep = s.socket().remote_endpoint(ec);
+  if (ec) return "?";
+  return ep.address().to_string() + ":" + std::to_string(ep.port());
+}
+}  // namespace
+
+WsSession::WsSession(ServerContext* ctx, beast::tcp_stream stream)
+    : Session(ctx, Accept::kAny, peer_of(stream), stream.get_executor(), "websocket"), ws_(std::move(stream)) {}
+
+void WsSession::run(beast::http::request<beast::http::string_body> request) {
+  beast::get_lowest_layer(ws_).expires_never();
+  ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
+  ws_.set_option(websocket::stream_base::decorator(
+      [](websocket::response_type& res) { res.set(beast::http::field::server, "hoi-serverd"); }));
+  ws_.read_message_max(ctx_->config->limits.max_message_bytes);
+  ws_.binary(true);
+  auto req = std::make_shared<beast::http::request<beast::http::string_body>>(std::move(request));
+  ws_.async_accept(*req, [self = std::static_pointer_cast<WsSession>(shared_from_this()), req](beast::error_code ec) {
+    if (ec) {
+      self->ctx_->counters->bad_messages.fetch_add(1, std::memory_order_relaxed);
+      return;  // a failed handshake: nothing was registered, the socket closes with us
+    }
+    self->start();
+  });
+}
+
+void WsSession::start_reading() { read_more(); }
+
+void WsSession::read_more() {
+  ws_.async_read(buffer_, [self = std::static_pointer_cast<WsSession>(shared_from_this())](beast::error_code ec,
+                                                                                          std::size_t) {
+    if (ec) {
+      if (ec == websocket::error::message_too_big) {
+        self->ctx_->counters->oversized_messages.fetch_add(1, std::memory_order_relaxed);
+      }
+      self->on_transport_closed();
+      return;
+    }
+    const auto data = self->buffer_.cdata();
+    const bool go_on =
+        self->on_message(std::string_view(static_cast<const char*>(data.data()), data.size()));
+    self->buffer_.consume(self->buffer_.size());
+    if (go_on) self->read_more();
+  });
+}
+
+void WsSession::write(const std::vector<OutMessagePtr>& batch) {
+  batch_ = &batch;
+  write_next(0);
+}
+
+void WsSession::write_next(std::size_t index) {
+  if (index >= batch_->size()) {
+    on_written(true);
+    return;
+  }
+  const std::string_view env = (*batch_)[index]->envelope();
+  ws_.async_write(asio::buffer(env.data(), env.size()),
+                  [self = std::static_pointer_cast<WsSession>(shared_from_this()), index](beast::error_code ec,
+                                                                                         std::size_t) {
+                    if (ec) {
+                      self->on_written(false);
+                      return;
+                    }
+                    self->write_next(index + 1);
+                  });
+}
+
+void WsSession::close_transport() {
+  beast::error_code ec;
+  beast::get_lowest_layer(ws_).socket().shutdown(asio::ip::tcp::socket::shutdown_both, ec);
+  beast::get_lowest_layer(ws_).socket().close(ec);
+}
+
+}  // namespace hoi::srv

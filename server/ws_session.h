@@ -1,0 +1,31 @@
+#pragma once
+/// \file
+/// A Session over a WebSocket (Boost.Beast) at /v1/stream: one binary Envelope per message.
+
+#include <boost/beast/core.hpp>
+#include <boost/beast/http.hpp>
+#include <boost/beast/websocket.hpp>
+
+#include "server/session.h"
+
+namespace hoi::srv {
+
+class WsSession final : public Session {
+ public:
+  WsSession(ServerContext* ctx, boost::beast::tcp_stream stream);
+  /// Completes the upgrade `request` and starts the session.
+  void run(boost::beast::http::request<boost::beast::http::string_body> request);
+
+ private:
+  void start_reading() override;
+  void write(const std::vector<OutMessagePtr>& batch) override;
+  void close_transport() override;
+  void read_more();
+  void write_next(std::size_t index);
+
+  boost::beast::websocket::stream<boost::beast::tcp_stream> ws_;
+  boost::beast::flat_buffer buffer_;
+  const std::vector<OutMessagePtr>* batch_ = nullptr;
+};
+
+}  // namespace hoi::srv
