@@ -48,6 +48,9 @@ find_package(OpenSSL REQUIRED)
 find_package(OpenMesh REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
 
 # TetGen (AGPL-3.0): Debian's libtet1.5-dev. Only hoi::tetgen_mesher (preprocess/) may link it.
 find_path(TETGEN_INCLUDE_DIR tetgen.h REQUIRED)

@@ -1,1 +1,4 @@
 add_subdirectory(hoi_retarget)
+add_subdirectory(stream)
+add_subdirectory(hoi_rig)
+add_subdirectory(hoi_sub)

@@ -1,10 +1,6 @@
 # hoi-serverd: Boost.Asio/Beast daemon. Links core and proto, never TetGen (licence fence).
 add_subdirectory(protocol)
 
-find_package(yaml-cpp REQUIRED)
-find_package(spdlog REQUIRED)
-find_package(Boost 1.74 REQUIRED)
-
 add_library(hoi_server config.cpp context.cpp counters.cpp http_session.cpp listeners.cpp message.cpp
   metrics.cpp pair_runtime.cpp performer.cpp room.cpp server.cpp session.cpp tcp_session.cpp ws_session.cpp)
 add_library(hoi::server ALIAS hoi_server)

@@ -1,0 +1,248 @@
+// hoi-rig: replays a motion into hoi-serverd as a capture rig does.
+//   hoi-rig --server HOST:PORT --motion file.bvh --performer NAME [--joint-map cmu] [--udp]
+//           [--rate HZ] [--loop] [--performers N] [--duration S] [--token T] [--pair ID]
+// Each frame is stamped with the steady clock when it is sent (its capture time), so a
+// subscriber on the same host measures end-to-end latency. --performers N runs N
+// independent streams (NAME-0 … NAME-N-1), one thread each, for load.
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/ip/udp.hpp>
+#include <CLI/CLI.hpp>
+
+#include "clients/stream/stream_client.h"
+#include "core/body/bvh.h"
+#include "server/protocol/codec.h"
+#include "server/protocol/recording.h"
+
+namespace {
+
+using hoi::Status;
+
+std::int64_t now_us() {
+  return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+struct Source {
+  hoi::v1::SkeletonDefinition skeleton;  // metres
+  std::vector<hoi::v1::SkeletonFrame> frames;
+  double frame_time_s = 1.0 / 60.0;
+};
+
+hoi::Result<Source> load(const std::string& path, double scale, const std::string& joint_map) {
+  Source src;
+  if (path.size() >= 7 && path.substr(path.size() - 7) == ".hoirec") {
+    HOI_ASSIGN_OR_RETURN(auto envelopes, hoi::proto::read_recording(path));
+    bool have = false;
+    std::int64_t first = 0, last = 0;
+    for (const auto& e : envelopes) {
+      if (e.has_hello()) {
+        src.skeleton = e.hello().skeleton();
+        have = true;
+      } else if (e.has_frame()) {
+        if (src.frames.empty()) first = e.frame().capture_time_us();
+        last = e.frame().capture_time_us();
+        src.frames.push_back(e.frame());
+      }
+    }
+    if (!have) return hoi::invalid_argument(path + ": a rig recording starts with a Hello holding the skeleton");
+    if (src.frames.size() > 1 && last > first) {
+      src.frame_time_s = static_cast<double>(last - first) * 1e-6 / static_cast<double>(src.frames.size() - 1);
+    }
+    if (!joint_map.empty()) src.skeleton.set_joint_map(joint_map);
+    return src;
+  }
+  double mpu = scale;
+  if (mpu <= 0) {
+    HOI_ASSIGN_OR_RETURN(auto raw, hoi::body::read_bvh(path, 1.0));
+    mpu = hoi::body::guess_metres_per_unit(raw.skeleton);
+  }
+  HOI_ASSIGN_OR_RETURN(auto motion, hoi::body::read_bvh(path, mpu));
+  hoi::proto::encode_skeleton(motion.skeleton, joint_map.empty() ? "auto" : joint_map, &src.skeleton);
+  for (const auto& pose : motion.frames) {
+    hoi::v1::SkeletonFrame f;
+    hoi::proto::encode_frame(pose, &f);
+    src.frames.push_back(std::move(f));
+  }
+  if (motion.frame_time_s > 0) src.frame_time_s = motion.frame_time_s;
+  return src;
+}
+
+struct Args {
+  std::string server, performer, token, pair;
+  bool udp = false, loop = false;
+  double rate = 0, duration = 0;
+};
+
+struct Result {
+  std::uint64_t sent = 0, errors = 0;
+  bool failed = false;
+};
+
+void run_performer(const Args& a, const Source& src, const std::string& name, Result* out) {
+  auto client = hoi::cli::StreamClient::connect(a.server);
+  if (!client.ok()) {
+    std::fprintf(stderr, "hoi-rig %s: %s\n", name.c_str(), client.status().message().c_str());
+    out->failed = true;
+    return;
+  }
+  hoi::v1::Hello hello;
+  hello.set_role(hoi::v1::ROLE_RIG);
+  hello.set_performer(name);
+  hello.set_auth_token(a.token);
+  hello.set_pair_id(a.pair);
+  hello.set_client_name("hoi-rig 0.1");
+  *hello.mutable_skeleton() = src.skeleton;
+  auto welcome = (*client)->hello(hello);
+  if (!welcome.ok()) {
+    std::fprintf(stderr, "hoi-rig %s: %s\n", name.c_str(), welcome.status().message().c_str());
+    out->failed = true;
+    return;
+  }
+  // UDP goes to the same host as the TCP control connection.
+  boost::asio::io_context io;
+  boost::asio::ip::udp::socket udp(io);
+  boost::asio::ip::udp::endpoint udp_to;
+  if (a.udp) {
+    if (welcome->udp_port() == 0) {
+      std::fprintf(stderr, "hoi-rig %s: the daemon has no UDP ingest\n", name.c_str());
+      out->failed = true;
+      return;
+    }
+    std::string host;
+    std::uint16_t port = 0;
+    (void)hoi::cli::split_host_port(a.server, &host, &port);
+    boost::system::error_code ec;
+    udp_to = boost::asio::ip::udp::endpoint(boost::asio::ip::make_address(host == "localhost" ? "127.0.0.1" : host, ec),
+                                            static_cast<std::uint16_t>(welcome->udp_port()));
+    udp.open(udp_to.protocol(), ec);
+    if (ec) {
+      std::fprintf(stderr, "hoi-rig %s: UDP: %s\n", name.c_str(), ec.message().c_str());
+      out->failed = true;
+      return;
+    }
+  }
+  const double period_s = a.rate > 0 ? 1.0 / a.rate : src.frame_time_s;
+  const auto period = std::chrono::microseconds(static_cast<long>(period_s * 1e6));
+  const auto start = std::chrono::steady_clock::now();
+  auto next = start;
+  auto last_heartbeat = start;
+  hoi::v1::Envelope env, reply;
+  std::string datagram;
+  std::uint64_t seq = 0;
+  for (std::size_t i = 0;; ++i) {
+    if (i >= src.frames.size()) {
+      if (!a.loop) break;
+      i = 0;
+    }
+    const auto now = std::chrono::steady_clock::now();
+    if (a.duration > 0 && now - start >= std::chrono::microseconds(static_cast<long>(a.duration * 1e6))) break;
+    std::this_thread::sleep_until(next);
+    next += period;
+    hoi::v1::SkeletonFrame* f = env.mutable_frame();
+    *f = src.frames[i];
+    f->set_sequence(++seq);
+    f->set_capture_time_us(now_us());
+    if (a.udp) {
+      env.set_session_token(welcome->session_token());
+      datagram.clear();
+      env.SerializeToString(&datagram);
+      boost::system::error_code ec;
+      udp.send_to(boost::asio::buffer(datagram), udp_to, 0, ec);
+      if (ec) ++out->errors;
+      if (std::chrono::steady_clock::now() - last_heartbeat > std::chrono::seconds(1)) {
+        hoi::v1::Envelope hb;
+        hb.mutable_heartbeat()->set_time_us(now_us());
+        (void)(*client)->send(hb);
+        last_heartbeat = std::chrono::steady_clock::now();
+      }
+    } else if (Status s = (*client)->send(env); !s.ok()) {
+      std::fprintf(stderr, "hoi-rig %s: %s\n", name.c_str(), s.message().c_str());
+      out->failed = true;
+      return;
+    }
+    ++out->sent;
+    // Read what the daemon says (Errors, heartbeat echoes) without waiting.
+    for (;;) {
+      auto got = (*client)->receive(&reply, 0.0);
+      if (!got.ok()) {
+        std::fprintf(stderr, "hoi-rig %s: %s\n", name.c_str(), got.status().message().c_str());
+        out->failed = true;
+        return;
+      }
+      if (!*got) break;
+      if (reply.has_error()) {
+        ++out->errors;
+        if (out->errors <= 5) std::fprintf(stderr, "hoi-rig %s: daemon: %s\n", name.c_str(), reply.error().message().c_str());
+        if (reply.error().fatal()) {
+          out->failed = true;
+          return;
+        }
+      }
+    }
+  }
+  (*client)->close_gracefully();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"hoi-rig: replay a motion into hoi-serverd as a capture rig"};
+  Args a;
+  std::string motion, joint_map;
+  double scale = 0;
+  int performers = 1;
+  app.add_option("--server", a.server, "The daemon's ingest TCP endpoint HOST:PORT")->required();
+  app.add_option("--motion", motion, "BVH file or a rig .hoirec recording")->required();
+  app.add_option("--performer", a.performer, "Performer name")->default_val("performer");
+  app.add_option("--joint-map", joint_map, "Joint table: auto|cmu|mixamo|unity|cc|asf|smpl (default auto)");
+  app.add_option("--scale", scale, "Metres per BVH unit (default: guessed)");
+  app.add_flag("--udp", a.udp, "Send frames over UDP (the TCP connection stays for control)");
+  app.add_option("--rate", a.rate, "Frames per second (default: the motion's)");
+  app.add_flag("--loop", a.loop, "Loop the motion");
+  app.add_option("--performers", performers, "Independent streams NAME-0..NAME-(N-1)")->check(CLI::Range(1, 1024));
+  app.add_option("--duration", a.duration, "Stop after this many seconds");
+  app.add_option("--token", a.token, "Room token for rigs");
+  app.add_option("--pair", a.pair, "Object pair id (default: the room's assignment)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  auto src = load(motion, scale, joint_map);
+  if (!src.ok()) {
+    std::fprintf(stderr, "hoi-rig: %s\n", src.status().message().c_str());
+    return 2;
+  }
+  if (src->frames.empty()) {
+    std::fprintf(stderr, "hoi-rig: %s has no frames\n", motion.c_str());
+    return 2;
+  }
+  if (!hoi::proto::valid_name(a.performer)) {
+    std::fprintf(stderr, "hoi-rig: --performer must be 1-64 characters of [A-Za-z0-9_.-]\n");
+    return 2;
+  }
+  std::vector<Result> results(static_cast<std::size_t>(performers));
+  std::vector<std::thread> threads;
+  for (int i = 0; i < performers; ++i) {
+    const std::string name = performers == 1 ? a.performer : a.performer + "-" + std::to_string(i);
+    threads.emplace_back(run_performer, std::cref(a), std::cref(*src), name, &results[static_cast<std::size_t>(i)]);
+  }
+  std::uint64_t sent = 0, errors = 0;
+  int failed = 0;
+  for (int i = 0; i < performers; ++i) {
+    threads[static_cast<std::size_t>(i)].join();
+    sent += results[static_cast<std::size_t>(i)].sent;
+    errors += results[static_cast<std::size_t>(i)].errors;
+    failed += results[static_cast<std::size_t>(i)].failed ? 1 : 0;
+  }
+  std::printf("hoi-rig: %d performer(s), %llu frames sent over %s, %llu errors, %d failed\n", performers,
+              static_cast<unsigned long long>(sent), a.udp ? "UDP" : "TCP", static_cast<unsigned long long>(errors), failed);
+  return failed > 0 ? 1 : 0;
+}

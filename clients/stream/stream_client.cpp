@@ -1,0 +1,259 @@
+#include "clients/stream/stream_client.h"
+
+#include <chrono>
+#include <optional>
+
+#include <boost/asio/connect.hpp>
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/write.hpp>
+#include <boost/beast/core.hpp>
+#include <boost/beast/websocket.hpp>
+
+#include "server/protocol/codec.h"
+#include "server/protocol/framing.h"
+
+namespace hoi::cli {
+
+namespace asio = boost::asio;
+namespace beast = boost::beast;
+using asio::ip::tcp;
+
+Status split_host_port(const std::string& address, std::string* host, std::uint16_t* port) {
+  std::string h, p;
+  if (!address.empty() && address.front() == '[') {
+    const auto close = address.find(']');
+    if (close == std::string::npos || close + 2 > address.size() || address[close + 1] != ':') {
+      return invalid_argument("address must be HOST:PORT, got '" + address + "'");
+    }
+    h = address.substr(1, close - 1);
+    p = address.substr(close + 2);
+  } else {
+    const auto colon = address.rfind(':');
+    if (colon == std::string::npos) return invalid_argument("address must be HOST:PORT, got '" + address + "'");
+    h = address.substr(0, colon);
+    p = address.substr(colon + 1);
+  }
+  char* end = nullptr;
+  const long v = std::strtol(p.c_str(), &end, 10);
+  if (h.empty() || p.empty() || *end != '\0' || v <= 0 || v > 65535) {
+    return invalid_argument("address must be HOST:PORT, got '" + address + "'");
+  }
+  *host = h;
+  *port = static_cast<std::uint16_t>(v);
+  return Status();
+}
+
+struct StreamClient::Impl {
+  asio::io_context io;
+  std::optional<tcp::socket> socket;
+  std::optional<beast::websocket::stream<tcp::socket>> ws;
+  proto::DelimitedReader reader{64 << 20};
+  beast::flat_buffer ws_buffer;
+  std::array<char, 65536> buffer{};
+  std::string out;
+  // A read outlives a receive() that timed out, so no bytes are lost and a WebSocket stays
+  // usable.
+  bool read_pending = false;
+  bool read_done = false;
+  boost::system::error_code read_ec;
+  std::size_t read_n = 0;
+
+  // Runs handlers until `done` or the deadline, without cancelling anything.
+  bool wait(const bool& done, double timeout_s) {
+    io.restart();
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::microseconds(static_cast<long>(timeout_s * 1e6));
+    while (!done) {
+      if (io.run_one_until(deadline) == 0) break;
+    }
+    return done;
+  }
+
+  tcp::socket& raw() { return ws ? ws->next_layer() : *socket; }
+
+  // Runs the io_context until `done` or the deadline; cancels what is pending on timeout.
+  bool run_until(const bool& done, double timeout_s) {
+    io.restart();
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::microseconds(static_cast<long>(timeout_s * 1e6));
+    while (!done) {
+      if (io.run_one_until(deadline) == 0) break;
+    }
+    if (done) return true;
+    boost::system::error_code ec;
+    raw().cancel(ec);
+    io.restart();
+    io.run();  // let the cancelled operation complete
+    return false;
+  }
+};
+
+StreamClient::StreamClient() : impl_(std::make_unique<Impl>()) {}
+StreamClient::~StreamClient() { close(); }
+
+bool StreamClient::websocket() const { return impl_->ws.has_value(); }
+
+Result<std::unique_ptr<StreamClient>> StreamClient::connect(const std::string& address, double timeout_s) {
+  std::unique_ptr<StreamClient> c(new StreamClient());
+  Impl& m = *c->impl_;
+  std::string hostport = address, path;
+  const bool ws = address.rfind("ws://", 0) == 0;
+  if (ws) {
+    hostport = address.substr(5);
+    const auto slash = hostport.find('/');
+    path = slash == std::string::npos ? "/v1/stream" : hostport.substr(slash);
+    if (slash != std::string::npos) hostport = hostport.substr(0, slash);
+  }
+  std::string host;
+  std::uint16_t port = 0;
+  HOI_RETURN_IF_ERROR(split_host_port(hostport, &host, &port));
+  tcp::resolver resolver(m.io);
+  boost::system::error_code ec;
+  const auto endpoints = resolver.resolve(host, std::to_string(port), ec);
+  if (ec) return Status(StatusCode::kUnavailable, "cannot resolve " + host + ": " + ec.message());
+  m.socket.emplace(m.io);
+  bool done = false;
+  boost::system::error_code result;
+  asio::async_connect(*m.socket, endpoints, [&](const boost::system::error_code& e, const tcp::endpoint&) {
+    result = e;
+    done = true;
+  });
+  if (!m.run_until(done, timeout_s)) return Status(StatusCode::kUnavailable, "connecting to " + address + " timed out");
+  if (result) return Status(StatusCode::kUnavailable, "cannot connect to " + address + ": " + result.message());
+  m.socket->set_option(tcp::no_delay(true), ec);
+  if (ws) {
+    m.ws.emplace(std::move(*m.socket));
+    m.socket.reset();
+    m.ws->binary(true);
+    m.ws->read_message_max(64 << 20);
+    done = false;
+    m.ws->async_handshake(host + ":" + std::to_string(port), path, [&](const boost::system::error_code& e) {
+      result = e;
+      done = true;
+    });
+    if (!m.run_until(done, timeout_s)) return Status(StatusCode::kUnavailable, "WebSocket handshake timed out");
+    if (result) return Status(StatusCode::kUnavailable, "WebSocket handshake with " + address + " failed: " + result.message());
+  }
+  return c;
+}
+
+Status StreamClient::send(const hoi::v1::Envelope& envelope) {
+  Impl& m = *impl_;
+  m.out.clear();
+  if (m.ws) {
+    envelope.SerializeToString(&m.out);
+    boost::system::error_code ec;
+    m.ws->write(asio::buffer(m.out), ec);
+    if (ec) return Status(StatusCode::kUnavailable, "send failed: " + ec.message());
+    return Status();
+  }
+  proto::append_delimited(envelope, &m.out);
+  return send_raw(m.out);
+}
+
+Status StreamClient::send_raw(const std::string& bytes) {
+  Impl& m = *impl_;
+  boost::system::error_code ec;
+  if (m.ws) {
+    m.ws->write(asio::buffer(bytes), ec);
+  } else {
+    asio::write(*m.socket, asio::buffer(bytes), ec);
+  }
+  if (ec) return Status(StatusCode::kUnavailable, "send failed: " + ec.message());
+  return Status();
+}
+
+Result<bool> StreamClient::receive(hoi::v1::Envelope* out, double timeout_s) {
+  Impl& m = *impl_;
+  if (!m.socket && !m.ws) return Status(StatusCode::kUnavailable, "connection closed");
+  for (;;) {
+    if (!m.ws) {
+      std::string_view msg;
+      auto got = m.reader.next(&msg);
+      if (!got.ok()) return data_loss(got.status().message());
+      if (*got) {
+        if (!out->ParseFromArray(msg.data(), static_cast<int>(msg.size()))) return data_loss("undecodable Envelope");
+        return true;
+      }
+    }
+    if (!m.read_pending) {
+      m.read_pending = true;
+      m.read_done = false;
+      auto handler = [&m](const boost::system::error_code& e, std::size_t k) {
+        m.read_ec = e;
+        m.read_n = k;
+        m.read_done = true;
+      };
+      if (m.ws) {
+        m.ws->async_read(m.ws_buffer, handler);
+      } else {
+        m.socket->async_read_some(asio::buffer(m.buffer), handler);
+      }
+    }
+    if (!m.wait(m.read_done, timeout_s)) return false;
+    m.read_pending = false;
+    const boost::system::error_code result = m.read_ec;
+    const std::size_t n = m.read_n;
+    if (result) return Status(StatusCode::kUnavailable, "connection closed: " + result.message());
+    if (m.ws) {
+      const auto data = m.ws_buffer.cdata();
+      const bool ok = out->ParseFromArray(data.data(), static_cast<int>(data.size()));
+      m.ws_buffer.consume(m.ws_buffer.size());
+      if (!ok) return data_loss("undecodable Envelope");
+      return true;
+    }
+    m.reader.feed(std::string_view(m.buffer.data(), n));
+  }
+}
+
+Result<hoi::v1::Welcome> StreamClient::hello(const hoi::v1::Hello& hello, double timeout_s) {
+  hoi::v1::Envelope e;
+  *e.mutable_hello() = hello;
+  if (!e.hello().has_version()) {
+    e.mutable_hello()->mutable_version()->set_major(proto::kProtocolMajor);
+    e.mutable_hello()->mutable_version()->set_minor(proto::kProtocolMinor);
+  }
+  HOI_RETURN_IF_ERROR(send(e));
+  hoi::v1::Envelope reply;
+  HOI_ASSIGN_OR_RETURN(const bool got, receive(&reply, timeout_s));
+  if (!got) return Status(StatusCode::kDeadlineExceeded, "no Welcome within " + std::to_string(timeout_s) + " s");
+  if (reply.has_error()) {
+    return Status(StatusCode::kFailedPrecondition, "the daemon refused: " + hoi::v1::Error::Code_Name(reply.error().code()) +
+                                                        ": " + reply.error().message());
+  }
+  if (!reply.has_welcome()) return data_loss("expected a Welcome");
+  return reply.welcome();
+}
+
+void StreamClient::close_gracefully(double timeout_s) {
+  Impl& m = *impl_;
+  boost::system::error_code ec;
+  if (m.ws) {
+    m.ws->close(beast::websocket::close_code::normal, ec);
+  } else if (m.socket) {
+    m.socket->shutdown(tcp::socket::shutdown_send, ec);
+    hoi::v1::Envelope e;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::microseconds(static_cast<long>(timeout_s * 1e6));
+    while (std::chrono::steady_clock::now() < deadline) {
+      auto got = receive(&e, timeout_s);
+      if (!got.ok() || !*got) break;
+    }
+  }
+  close();
+}
+
+void StreamClient::close() {
+  if (!impl_) return;
+  boost::system::error_code ec;
+  if (impl_->ws) {
+    impl_->ws->next_layer().shutdown(tcp::socket::shutdown_both, ec);
+    impl_->ws->next_layer().close(ec);
+    impl_->ws.reset();
+  }
+  if (impl_->socket) {
+    impl_->socket->shutdown(tcp::socket::shutdown_both, ec);
+    impl_->socket->close(ec);
+    impl_->socket.reset();
+  }
+}
+
+}  // namespace hoi::cli
