@@ -20,7 +20,7 @@ packages=(
   libssl-dev
   libgtest-dev libgmock-dev
   libbenchmark-dev
-  python3
+  python3 python3-protobuf
 )
 
 missing=()
