@@ -177,10 +177,6 @@ RoomConfig parse(const YAML::Node& root, const std::string& base_dir, bool check
   read_string(root, "room", "", &c.room);
   check_id(root["room"], "room", c.room);
 
-  c.ingest_tcp = Endpoint{true, "127.0.0.1", 7400};
-  c.ingest_udp = Endpoint{true, "127.0.0.1", 7401};
-  c.subscribe_tcp = Endpoint{true, "127.0.0.1", 7402};
-  c.http = Endpoint{true, "127.0.0.1", 7480};
   if (const YAML::Node l = root["listen"]; l && !l.IsNull()) {
     check_keys(l, "listen", {"ingest_tcp", "ingest_udp", "subscribe_tcp", "http"});
     c.ingest_tcp = parse_endpoint(l, "ingest_tcp", "listen", c.ingest_tcp);
@@ -278,7 +274,7 @@ RoomConfig parse(const YAML::Node& root, const std::string& base_dir, bool check
   }
   if (const YAML::Node l = root["limits"]; l && !l.IsNull()) {
     check_keys(l, "limits", {"max_connections", "max_message_bytes", "idle_timeout_s", "subscriber_queue",
-                             "performer_linger_s", "frame_queue", "max_performers"});
+                             "performer_linger_s", "frame_queue", "max_performers", "send_buffer_bytes"});
     read_int(l, "max_connections", "limits", &c.limits.max_connections, 1, 100000);
     int bytes = static_cast<int>(c.limits.max_message_bytes);
     read_int(l, "max_message_bytes", "limits", &bytes, 1024, 64 << 20);
@@ -288,6 +284,7 @@ RoomConfig parse(const YAML::Node& root, const std::string& base_dir, bool check
     read_double(l, "performer_linger_s", "limits", &c.limits.performer_linger_s, 0.0, 86400.0);
     read_int(l, "frame_queue", "limits", &c.limits.frame_queue, 1, 100000);
     read_int(l, "max_performers", "limits", &c.limits.max_performers, 1, 100000);
+    read_int(l, "send_buffer_bytes", "limits", &c.limits.send_buffer_bytes, 0, 64 << 20);
   }
   return c;
 }

@@ -64,6 +64,10 @@ struct LimitsConfig {
   double performer_linger_s = 60.0;   ///< a rig may come back this long and resume
   int frame_queue = 256;              ///< lossless pairs: frames queued per performer
   int max_performers = 64;
+  /// SO_SNDBUF of subscriber connections, bytes (0: the kernel's autotuning). A small buffer
+  /// bounds what a stuck subscriber holds in the kernel and makes the daemon's own
+  /// drop-oldest queue take over sooner.
+  int send_buffer_bytes = 0;
 };
 
 struct LogConfig {
@@ -75,7 +79,10 @@ struct LogConfig {
 
 struct RoomConfig {
   std::string room = "room";
-  Endpoint ingest_tcp, ingest_udp, subscribe_tcp, http;
+  Endpoint ingest_tcp{true, "127.0.0.1", 7400};
+  Endpoint ingest_udp{true, "127.0.0.1", 7401};
+  Endpoint subscribe_tcp{true, "127.0.0.1", 7402};
+  Endpoint http{true, "127.0.0.1", 7480};
   std::string store = "store";  ///< absolute path
   LogConfig log;
   int io_threads = 1;

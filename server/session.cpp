@@ -224,10 +224,12 @@ void Session::handle_hello(const hoi::v1::Hello& hello) {
   const bool rig = hello.role() == hoi::v1::ROLE_RIG;
   const bool sub = hello.role() == hoi::v1::ROLE_SUBSCRIBER;
   if (!rig && !sub) {
+    ctx_->counters->bad_messages.fetch_add(1, std::memory_order_relaxed);
     fail(Error::BAD_MESSAGE, "Hello.role must be ROLE_RIG or ROLE_SUBSCRIBER", true);
     return;
   }
   if ((rig && accept_ == Accept::kSubscriber) || (sub && accept_ == Accept::kRig)) {
+    ctx_->counters->bad_messages.fetch_add(1, std::memory_order_relaxed);
     fail(Error::BAD_MESSAGE, std::string("this endpoint serves ") + (accept_ == Accept::kRig ? "rigs" : "subscribers") +
                                  " only",
          true);

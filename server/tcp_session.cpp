@@ -20,6 +20,9 @@ TcpSession::TcpSession(ServerContext* ctx, Accept accept, asio::ip::tcp::socket 
       reader_(ctx->config->limits.max_message_bytes) {
   boost::system::error_code ec;
   socket_.set_option(asio::ip::tcp::no_delay(true), ec);  // poses are small and latency-bound
+  if (ctx->config->limits.send_buffer_bytes > 0) {
+    socket_.set_option(asio::socket_base::send_buffer_size(ctx->config->limits.send_buffer_bytes), ec);
+  }
   buffers_.reserve(64);
 }
 

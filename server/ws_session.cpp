@@ -20,6 +20,12 @@ WsSession::WsSession(ServerContext* ctx, beast::tcp_stream stream)
 
 void WsSession::run(beast::http::request<beast::http::string_body> request) {
   beast::get_lowest_layer(ws_).expires_never();
+  beast::error_code option_ec;
+  beast::get_lowest_layer(ws_).socket().set_option(asio::ip::tcp::no_delay(true), option_ec);
+  if (ctx_->config->limits.send_buffer_bytes > 0) {
+    beast::get_lowest_layer(ws_).socket().set_option(
+        asio::socket_base::send_buffer_size(ctx_->config->limits.send_buffer_bytes), option_ec);
+  }
   ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
   ws_.set_option(websocket::stream_base::decorator(
       [](websocket::response_type& res) { res.set(beast::http::field::server, "hoi-serverd"); }));

@@ -1,0 +1,66 @@
+# room.yaml — the reference configuration of hoi-serverd, every field with its default.
+# Relative paths resolve against this file's directory. Unknown keys are errors.
+# Check a config without starting: hoi-serverd --config room.yaml --check
+
+# The room's id ([A-Za-z0-9_.-], 1-64 characters). Subscribers may name it in Subscribe.room.
+room: lab                       # default: room
+
+# Listening endpoints, HOST:PORT (IPv6 as [::1]:PORT). Port 0 lets the kernel pick (see
+# --ready-file). An empty string disables the listener. Defaults are loopback-only.
+listen:
+  ingest_tcp: 127.0.0.1:7400    # rigs: Hello + SkeletonFrames over TCP
+  ingest_udp: 127.0.0.1:7401    # rigs: SkeletonFrames over UDP, with the Welcome's token
+  subscribe_tcp: 127.0.0.1:7402 # AR clients: Hello + Subscribe, then poses
+  http: 127.0.0.1:7480          # /healthz, /readyz, /metrics, WebSocket /v1/stream
+
+# The store directory (maps, registry; created if missing).
+store: ../store                 # default: store
+
+log:
+  level: info                   # trace | debug | info | warn | error | off
+  file: ""                      # a rotating log file besides stderr (reopened on SIGHUP)
+  max_file_bytes: 10485760      # rotate at this size
+  max_files: 5                  # rotated files kept
+
+threads:
+  io: 1                         # I/O threads (sockets, framing, fan-out)
+  workers: 0                    # retarget solver threads; 0 = one per core
+
+# The room's local objects: what the avatars interact with here.
+objects:
+  - id: local_chair
+    mesh: ../store/demo/local_chair.obj   # optional: the surface, for viewers
+    room_from_object:                      # where it stands in the room (on the floor)
+      position: [0.0, 0.0, 0.0]            # metres
+      yaw_deg: 0.0                         # turn about +Y, degrees
+
+# Object pairs: a source object at the remote site, a local target object, and their map.
+pairs:
+  - id: demo_chairs
+    map: ../store/demo/demo_chairs.hoimap  # required: made by hoi-preprocess build-map or pair
+    target_object: local_chair             # an id from objects (its placement is used)
+    source_object: template chair          # free text: the object at the remote site
+    capture_from_source:                   # where the source object stands in the capture frame
+      position: [0.0, 0.0, 0.0]
+      yaw_deg: 0.0
+    preset: chair                          # energy weights: chair | bike | hand-glass
+    follow: 1.0                            # w of Eq. 2 in (0, 1]; 1 = no follower lag
+    contact_distance_m: 0.12               # a joint this close to the object is in contact
+    smoothness: follow-person              # follow-person | paper (Eq. 6 as published)
+    latest_frame_wins: true                # false: solve every frame in order (bounded queue)
+
+# Which pair drives which performer. A rig may also name the pair in Hello.pair_id; with one
+# pair in the room, every performer uses it.
+performers:
+  - name: alice
+    pair: demo_chairs
+
+limits:
+  max_connections: 256          # per listener; more are refused with an Error
+  max_message_bytes: 65536      # TCP and WebSocket messages, HTTP bodies
+  idle_timeout_s: 30            # a client silent this long is closed (send Heartbeats)
+  subscriber_queue: 64          # poses queued per subscriber before the oldest drops
+  performer_linger_s: 60        # a rig that reconnects within this resumes its performer
+  frame_queue: 256              # frames queued per performer when latest_frame_wins is false
+  max_performers: 64            # performers per room
+  send_buffer_bytes: 0          # SO_SNDBUF of subscriber sockets; 0 = kernel autotuning

@@ -1,0 +1,11 @@
+hoi_add_test(server_protocol_test SOURCES protocol_test.cpp LIBS hoi::protocol hoi::body)
+hoi_add_test(server_config_test SOURCES config_test.cpp LIBS hoi::server)
+hoi_add_test(server_daemon_test SOURCES daemon_test.cpp daemon_harness.cpp
+  LIBS hoi::server hoi::stream_client Boost::headers)
+target_include_directories(server_daemon_test PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(server_daemon_test PRIVATE
+  HOI_SERVERD_BIN="$<TARGET_FILE:hoi-serverd>"
+  HOI_PREPROCESS_BIN="$<TARGET_FILE:hoi-preprocess>"
+  HOI_RIG_BIN="$<TARGET_FILE:hoi-rig>"
+  HOI_SUB_BIN="$<TARGET_FILE:hoi-sub>")
+add_dependencies(server_daemon_test hoi-serverd hoi-preprocess hoi-rig hoi-sub)

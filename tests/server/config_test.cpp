@@ -1,0 +1,177 @@
+// room.yaml: the reference example parses, defaults hold, and every kind of mistake names its
+// key path and position.
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "server/config.h"
+
+namespace hoi::srv {
+namespace {
+
+namespace fs = std::filesystem;
+
+class ConfigTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::path(::testing::TempDir()) / ("config_test_" + std::to_string(::getpid()));
+    fs::create_directories(dir_ / "maps");
+    std::ofstream(dir_ / "maps" / "a.hoimap") << "x";
+    std::ofstream(dir_ / "chair.obj") << "v 0 0 0\n";
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  Result<RoomConfig> parse(const std::string& text) { return parse_room_config(text, dir_.string(), "room.yaml"); }
+  // The error message, or "" if it parsed.
+  std::string error(const std::string& text) {
+    auto r = parse(text);
+    return r.ok() ? std::string() : r.status().message();
+  }
+  fs::path dir_;
+};
+
+constexpr char kFull[] = R"(room: lab
+listen:
+  ingest_tcp: 0.0.0.0:9000
+  ingest_udp: "[::1]:9001"
+  subscribe_tcp: 127.0.0.1:0
+  http: ""
+store: st
+log: {level: debug, file: logs/hoi.log, max_files: 3}
+threads: {io: 2, workers: 3}
+objects:
+  - id: chair
+    mesh: chair.obj
+    room_from_object: {position: [1, 0, 2], yaw_deg: 90}
+pairs:
+  - id: p1
+    map: maps/a.hoimap
+    target_object: chair
+    source_object: remote chair
+    capture_from_source: {position: [0, 0, 0.5]}
+    preset: bike
+    follow: 0.5
+    contact_distance_m: 0.1
+    smoothness: paper
+    latest_frame_wins: false
+performers:
+  - {name: alice, pair: p1}
+limits: {max_connections: 10, max_message_bytes: 2048, idle_timeout_s: 5, subscriber_queue: 8,
+         performer_linger_s: 1, frame_queue: 16, max_performers: 4, send_buffer_bytes: 16384}
+)";
+
+TEST_F(ConfigTest, FullConfigParses) {
+  auto r = parse(kFull);
+  ASSERT_TRUE(r.ok()) << r.status().to_string();
+  const RoomConfig& c = *r;
+  EXPECT_EQ(c.room, "lab");
+  EXPECT_TRUE(c.ingest_tcp.enabled);
+  EXPECT_EQ(c.ingest_tcp.host, "0.0.0.0");
+  EXPECT_EQ(c.ingest_tcp.port, 9000);
+  EXPECT_EQ(c.ingest_udp.host, "::1");
+  EXPECT_EQ(c.ingest_udp.to_string(), "[::1]:9001");
+  EXPECT_EQ(c.subscribe_tcp.port, 0);
+  EXPECT_FALSE(c.http.enabled);
+  EXPECT_EQ(c.store, (dir_ / "st").string());
+  EXPECT_EQ(c.log.level, "debug");
+  EXPECT_EQ(c.log.file, (dir_ / "logs" / "hoi.log").string());
+  EXPECT_EQ(c.io_threads, 2);
+  EXPECT_EQ(c.worker_threads, 3);
+  ASSERT_EQ(c.objects.size(), 1u);
+  EXPECT_DOUBLE_EQ(c.objects[0].room_from_object.yaw_deg, 90);
+  EXPECT_EQ(c.objects[0].room_from_object.position, Vec3(1, 0, 2));
+  ASSERT_EQ(c.pairs.size(), 1u);
+  const PairConfig& p = c.pairs[0];
+  EXPECT_EQ(p.map, (dir_ / "maps" / "a.hoimap").string());
+  EXPECT_EQ(p.preset, "bike");
+  EXPECT_DOUBLE_EQ(p.follow, 0.5);
+  EXPECT_EQ(p.smoothness, "paper");
+  EXPECT_FALSE(p.latest_frame_wins);
+  EXPECT_EQ(p.capture_from_source.position, Vec3(0, 0, 0.5));
+  ASSERT_EQ(c.performers.size(), 1u);
+  EXPECT_EQ(c.limits.max_message_bytes, 2048u);
+  EXPECT_EQ(c.limits.send_buffer_bytes, 16384);
+  EXPECT_EQ(c.find_pair("p1"), &c.pairs[0]);
+  EXPECT_EQ(c.find_object("nope"), nullptr);
+}
+
+TEST_F(ConfigTest, EmptyConfigTakesDefaults) {
+  auto r = parse("");
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r->ingest_tcp.port, 7400);
+  EXPECT_EQ(r->ingest_udp.port, 7401);
+  EXPECT_EQ(r->subscribe_tcp.port, 7402);
+  EXPECT_EQ(r->http.port, 7480);
+  EXPECT_EQ(r->ingest_tcp.host, "127.0.0.1");  // loopback unless told otherwise
+  EXPECT_EQ(r->limits.max_connections, 256);
+  EXPECT_TRUE(r->pairs.empty());
+}
+
+TEST_F(ConfigTest, MistakesNameTheKeyAndPosition) {
+  struct Case {
+    std::string text;
+    std::vector<std::string> expect;
+  };
+  const std::vector<Case> cases = {
+      {"rooom: x\n", {"rooom", "line 1", "unknown key"}},
+      {"listen:\n  ingest_tcp: 1.2.3.4\n", {"listen.ingest_tcp", "line 2", "HOST:PORT"}},
+      {"listen:\n  http: 127.0.0.1:70000\n", {"listen.http", "0..65535"}},
+      {"threads: {io: many}\n", {"threads.io", "integer", "many"}},
+      {"threads: {workers: -1}\n", {"threads.workers", "[0, 256]"}},
+      {"log: {level: loud}\n", {"log.level", "trace, debug"}},
+      {"objects: {id: x}\n", {"objects", "list"}},
+      {"objects:\n  - id: a\n  - id: a\n", {"objects[1].id", "line 3", "twice"}},
+      {"objects:\n  - id: a\n    mesh: missing.obj\n", {"objects[0].mesh", "line 3", "missing.obj", "does not exist"}},
+      {"objects:\n  - id: a\n    room_from_object: {position: [1, 2]}\n", {"objects[0].room_from_object.position", "[x, y, z]"}},
+      {"pairs:\n  - id: p\n", {"pairs[0].map", "required"}},
+      {"pairs:\n  - id: p\n    map: nope.hoimap\n", {"pairs[0].map", "line 3", "does not exist"}},
+      {"pairs:\n  - id: p\n    map: maps/a.hoimap\n    preset: boat\n", {"pairs[0].preset", "line 4", "chair, bike"}},
+      {"pairs:\n  - id: p\n    map: maps/a.hoimap\n    follow: 0\n", {"pairs[0].follow", "[0.001"}},
+      {"pairs:\n  - id: p\n    map: maps/a.hoimap\n    target_object: ghost\n", {"pairs[0].target_object", "no object"}},
+      {"pairs:\n  - id: p\n    map: maps/a.hoimap\n    latest_frame_wins: maybe\n", {"pairs[0].latest_frame_wins", "true or false"}},
+      {"pairs:\n  - id: \"bad id\"\n    map: maps/a.hoimap\n", {"pairs[0].id", "[A-Za-z0-9_.-]"}},
+      {"performers:\n  - {name: a, pair: none}\n", {"performers[0].pair", "no pair"}},
+      {"limits: {max_message_bytes: 10}\n", {"limits.max_message_bytes", "[1024"}},
+      {"limits: {idle: 3}\n", {"limits.idle", "unknown key", "idle_timeout_s"}},
+      {"room: [1, 2\n", {"line", "column"}},  // YAML syntax error
+      {"- a\n- b\n", {"top level", "mapping"}},
+  };
+  for (const Case& c : cases) {
+    const std::string e = error(c.text);
+    ASSERT_FALSE(e.empty()) << "accepted: " << c.text;
+    EXPECT_EQ(e.rfind("room.yaml: ", 0), 0u) << e;
+    for (const std::string& want : c.expect) {
+      EXPECT_NE(e.find(want), std::string::npos) << "'" << want << "' not in: " << e;
+    }
+  }
+}
+
+TEST_F(ConfigTest, FilesAreCheckedOnlyWhenAsked) {
+  const std::string text = "pairs:\n  - id: p\n    map: later.hoimap\n";
+  EXPECT_FALSE(parse_room_config(text, dir_.string(), "r", true).ok());
+  EXPECT_TRUE(parse_room_config(text, dir_.string(), "r", false).ok());
+}
+
+TEST_F(ConfigTest, EmbeddedDefaultParses) {
+  auto r = parse_room_config(embedded_default_config("/tmp/s"), "/", "<embedded>", false);
+  ASSERT_TRUE(r.ok()) << r.status().to_string();
+  EXPECT_EQ(r->room, "demo");
+  ASSERT_EQ(r->pairs.size(), 1u);
+  EXPECT_EQ(r->pairs[0].map, "/tmp/s/demo/demo_chairs.hoimap");
+  EXPECT_EQ(r->store, "/tmp/s");
+}
+
+TEST_F(ConfigTest, ReferenceExampleParses) {
+  // config/room.yaml documents every field; it must stay valid.
+  const fs::path example = fs::path(HOI_SOURCE_DIR) / "config" / "room.yaml";
+  std::ifstream in(example);
+  ASSERT_TRUE(in) << example;
+  std::stringstream ss;
+  ss << in.rdbuf();
+  auto r = parse_room_config(ss.str(), example.parent_path().string(), example.string(), false);
+  ASSERT_TRUE(r.ok()) << r.status().to_string();
+  EXPECT_FALSE(r->pairs.empty());
+}
+
+}  // namespace
+}  // namespace hoi::srv

@@ -1,0 +1,205 @@
+#include "tests/server/daemon_harness.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include <boost/asio/connect.hpp>
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/read.hpp>
+#include <boost/asio/write.hpp>
+
+namespace hoi::test {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+std::string temp_root() {
+  const char* t = std::getenv("TMPDIR");
+  return t != nullptr && *t != '\0' ? t : "/tmp";
+}
+}  // namespace
+
+pid_t spawn_process(const std::vector<std::string>& args, const std::string& log_path) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    if (!log_path.empty()) {
+      const int fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+      if (fd >= 0) {
+        dup2(fd, 1);
+        dup2(fd, 2);
+        ::close(fd);
+      }
+    }
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+int wait_process(pid_t pid, double timeout_s) {
+  const auto deadline = Clock::now() + std::chrono::milliseconds(static_cast<long>(timeout_s * 1000));
+  int status = 0;
+  for (;;) {
+    const pid_t r = waitpid(pid, &status, WNOHANG);
+    if (r == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    if (r < 0) return -1;
+    if (Clock::now() > deadline) {
+      kill(pid, SIGKILL);
+      waitpid(pid, &status, 0);
+      return -1;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
+int run_process(const std::vector<std::string>& args, double timeout_s, const std::string& log_path) {
+  return wait_process(spawn_process(args, log_path), timeout_s);
+}
+
+const TestAssets& test_assets() {
+  static TestAssets assets;
+  static std::once_flag once;
+  std::call_once(once, [] {
+    assets.dir = (fs::path(temp_root()) / ("hoi_daemon_assets_" + std::to_string(getpid()))).string();
+    fs::create_directories(assets.dir);
+    assets.remote_chair = assets.dir + "/remote_chair.obj";
+    assets.local_chair = assets.dir + "/local_chair.obj";
+    assets.map = assets.dir + "/chairs.hoimap";
+    assets.sit_bvh = assets.dir + "/sit.bvh";
+    const std::string log = assets.dir + "/preprocess.log";
+    const std::string bin = HOI_PREPROCESS_BIN;
+    run_process({bin, "template", "chair", "--out", assets.remote_chair}, 60, log);
+    run_process({bin, "template", "chair", "--out", assets.local_chair, "--seat-height", "0.38", "--seat-width", "0.56",
+                 "--back-angle", "0.3"},
+                60, log);
+    run_process({bin, "build-map", "--source", assets.remote_chair, "--target", assets.local_chair, "--floor", "--out",
+                 assets.map},
+                300, log);
+    run_process({bin, "template", "sit-motion", "--out", assets.sit_bvh, "--seat-height", "0.45"}, 60, log);
+  });
+  return assets;
+}
+
+std::string http_get(const std::string& host_port, const std::string& target) {
+  namespace asio = boost::asio;
+  try {
+    asio::io_context io;
+    asio::ip::tcp::socket s(io);
+    const auto colon = host_port.rfind(':');
+    s.connect(asio::ip::tcp::endpoint(asio::ip::make_address(host_port.substr(0, colon)),
+                                      static_cast<std::uint16_t>(std::stoi(host_port.substr(colon + 1)))));
+    const std::string req = "GET " + target + " HTTP/1.1\r\nHost: " + host_port + "\r\nConnection: close\r\n\r\n";
+    asio::write(s, asio::buffer(req));
+    std::string out;
+    boost::system::error_code ec;
+    asio::read(s, asio::dynamic_buffer(out), ec);
+    return out;
+  } catch (const std::exception&) {
+    return "";
+  }
+}
+
+Result<std::unique_ptr<Daemon>> Daemon::start(const std::string& name, const std::string& yaml, double timeout_s) {
+  std::unique_ptr<Daemon> d(new Daemon());
+  d->dir_ = (fs::path(temp_root()) / ("hoi_daemon_" + name + "_" + std::to_string(getpid()))).string();
+  fs::remove_all(d->dir_);
+  fs::create_directories(d->dir_);
+  const std::string config = d->dir_ + "/room.yaml";
+  {
+    std::ofstream out(config);
+    out << "listen:\n  ingest_tcp: 127.0.0.1:0\n  ingest_udp: 127.0.0.1:0\n  subscribe_tcp: 127.0.0.1:0\n"
+           "  http: 127.0.0.1:0\nstore: store\n"
+        << yaml;
+  }
+  d->log_path_ = d->dir_ + "/daemon.log";
+  const std::string ready = d->dir_ + "/ready";
+  d->pid_ = spawn_process({HOI_SERVERD_BIN, "--config", config, "--ready-file", ready}, d->log_path_);
+  const auto deadline = Clock::now() + std::chrono::milliseconds(static_cast<long>(timeout_s * 1000));
+  while (!fs::exists(ready)) {
+    int status = 0;
+    if (waitpid(d->pid_, &status, WNOHANG) == d->pid_) {
+      d->pid_ = -1;
+      return Status(StatusCode::kUnavailable, "the daemon exited before it was ready: " + d->log());
+    }
+    if (Clock::now() > deadline) return Status(StatusCode::kDeadlineExceeded, "the daemon was not ready in time: " + d->log());
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  std::ifstream in(ready);
+  std::string role, ep;
+  while (in >> role >> ep) d->endpoints_[role] = ep;
+  return d;
+}
+
+Daemon::~Daemon() {
+  if (pid_ > 0) {
+    kill(pid_, SIGKILL);
+    waitpid(pid_, nullptr, 0);
+  }
+}
+
+std::uint16_t Daemon::port(const std::string& role) const {
+  const std::string& e = endpoints_.at(role);
+  return static_cast<std::uint16_t>(std::stoi(e.substr(e.rfind(':') + 1)));
+}
+
+int Daemon::stop(double timeout_s) {
+  if (pid_ <= 0) return -1;
+  kill(pid_, SIGTERM);
+  const int rc = wait_process(pid_, timeout_s);
+  pid_ = -1;
+  return rc;
+}
+
+bool Daemon::alive() {
+  if (pid_ <= 0) return false;
+  int status = 0;
+  if (waitpid(pid_, &status, WNOHANG) == pid_) {
+    pid_ = -1;
+    return false;
+  }
+  return true;
+}
+
+std::string Daemon::log() const {
+  std::ifstream in(log_path_);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+double Daemon::metric(const std::string& name) const {
+  const std::string text = http_get(endpoints_.at("http"), "/metrics");
+  std::istringstream lines(text);
+  std::string line;
+  while (std::getline(lines, line)) {
+    if (line.size() > name.size() && line.compare(0, name.size(), name) == 0 && line[name.size()] == ' ') {
+      return std::stod(line.substr(name.size() + 1));
+    }
+  }
+  return -1;
+}
+
+bool Daemon::wait_metric(const std::string& name, double value, double timeout_s) const {
+  const auto deadline = Clock::now() + std::chrono::milliseconds(static_cast<long>(timeout_s * 1000));
+  while (Clock::now() < deadline) {
+    if (metric(name) >= value) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
+}  // namespace hoi::test

@@ -1,0 +1,60 @@
+#pragma once
+// Runs the real hoi-serverd binary for integration tests: writes a room.yaml with port 0
+// everywhere, starts the daemon with --ready-file, waits for that file (with a deadline), and
+// reads the kernel-chosen ports back. Also runs the other tools as child processes.
+#include <sys/types.h>
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/common/status.h"
+
+namespace hoi::test {
+
+/// Runs `args` to completion (stdout and stderr to `log_path` if given); the exit code, or
+/// -1 when it did not finish within `timeout_s` (it is killed).
+int run_process(const std::vector<std::string>& args, double timeout_s, const std::string& log_path = "");
+/// Starts `args` in the background; its pid.
+pid_t spawn_process(const std::vector<std::string>& args, const std::string& log_path);
+/// Waits for `pid`; its exit code, or -1 on timeout (then it is killed).
+int wait_process(pid_t pid, double timeout_s);
+
+/// Template chairs and their map, built once per test binary with hoi-preprocess.
+struct TestAssets {
+  std::string dir, remote_chair, local_chair, map, sit_bvh;
+};
+const TestAssets& test_assets();
+
+/// A plain HTTP GET on 127.0.0.1; the status line + headers + body, or "" on failure.
+std::string http_get(const std::string& host_port, const std::string& target);
+
+class Daemon {
+ public:
+  /// `yaml` is the room config minus `listen:` and `store:` (added here with port 0).
+  static Result<std::unique_ptr<Daemon>> start(const std::string& name, const std::string& yaml,
+                                               double timeout_s = 30.0);
+  ~Daemon();
+
+  /// "ingest_tcp", "ingest_udp", "subscribe_tcp", "http" → "127.0.0.1:PORT".
+  std::string endpoint(const std::string& role) const { return endpoints_.at(role); }
+  std::uint16_t port(const std::string& role) const;
+  /// SIGTERM, then waits; the exit code or -1.
+  int stop(double timeout_s = 15.0);
+  bool alive();
+  std::string log() const;
+  /// A metric's value from /metrics (the full name with labels), or -1 if absent.
+  double metric(const std::string& name) const;
+  /// Waits until metric(name) >= value or the deadline; true if reached.
+  bool wait_metric(const std::string& name, double value, double timeout_s = 20.0) const;
+  const std::string& dir() const { return dir_; }
+
+ private:
+  Daemon() = default;
+  pid_t pid_ = -1;
+  std::string dir_, log_path_;
+  std::map<std::string, std::string> endpoints_;
+};
+
+}  // namespace hoi::test

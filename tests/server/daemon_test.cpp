@@ -1,0 +1,561 @@
+// Integration tests: the real hoi-serverd over loopback, with our stream client, hoi-rig and
+// hoi-sub. Ports are chosen by the kernel and read from --ready-file; waits are on events or
+// metrics with deadlines, never on fixed sleeps.
+#include <signal.h>
+
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/ip/udp.hpp>
+#include <gtest/gtest.h>
+
+#include "clients/stream/stream_client.h"
+#include "core/body/bvh.h"
+#include "core/body/joint_map.h"
+#include "server/config.h"
+#include "server/pair_runtime.h"
+#include "server/protocol/codec.h"
+#include "server/protocol/framing.h"
+#include "server/protocol/recording.h"
+#include "tests/server/daemon_harness.h"
+
+namespace hoi::test {
+namespace {
+
+using cli::StreamClient;
+using hoi::v1::Envelope;
+using hoi::v1::Error;
+
+std::string pair_yaml(bool latest_frame_wins, const std::string& extra_limits = "") {
+  const TestAssets& a = test_assets();
+  return "room: test\nobjects:\n  - id: local_chair\n    mesh: " + a.local_chair + "\npairs:\n  - id: chairs\n    map: " +
+         a.map + "\n    target_object: local_chair\n    latest_frame_wins: " + (latest_frame_wins ? "true" : "false") +
+         "\nlimits:\n  idle_timeout_s: 30\n" + extra_limits;
+}
+
+struct Motion {
+  hoi::v1::SkeletonDefinition skeleton;
+  std::vector<hoi::v1::SkeletonFrame> frames;
+};
+
+// The scripted sit-down, as hoi-rig sends it (float on the wire).
+const Motion& sit_motion() {
+  static Motion m = [] {
+    Motion out;
+    auto raw = body::read_bvh(test_assets().sit_bvh, 1.0);
+    EXPECT_TRUE(raw.ok());
+    auto motion = body::read_bvh(test_assets().sit_bvh, body::guess_metres_per_unit(raw->skeleton));
+    EXPECT_TRUE(motion.ok());
+    proto::encode_skeleton(motion->skeleton, "auto", &out.skeleton);
+    for (const auto& p : motion->frames) {
+      hoi::v1::SkeletonFrame f;
+      proto::encode_frame(p, &f);
+      out.frames.push_back(f);
+    }
+    return out;
+  }();
+  return m;
+}
+
+std::unique_ptr<StreamClient> connect_or_die(const std::string& address) {
+  auto c = StreamClient::connect(address);
+  EXPECT_TRUE(c.ok()) << c.status().to_string();
+  return c.ok() ? std::move(c).value() : nullptr;
+}
+
+std::unique_ptr<StreamClient> rig(const Daemon& d, const std::string& performer, hoi::v1::Welcome* welcome = nullptr) {
+  auto c = connect_or_die(d.endpoint("ingest_tcp"));
+  if (!c) return nullptr;
+  hoi::v1::Hello h;
+  h.set_role(hoi::v1::ROLE_RIG);
+  h.set_performer(performer);
+  *h.mutable_skeleton() = sit_motion().skeleton;
+  auto w = c->hello(h);
+  EXPECT_TRUE(w.ok()) << w.status().to_string();
+  if (!w.ok()) return nullptr;
+  if (welcome != nullptr) *welcome = *w;
+  return c;
+}
+
+std::unique_ptr<StreamClient> subscriber(const std::string& address, const std::vector<std::string>& filter = {}) {
+  auto c = connect_or_die(address);
+  if (!c) return nullptr;
+  hoi::v1::Hello h;
+  h.set_role(hoi::v1::ROLE_SUBSCRIBER);
+  auto w = c->hello(h);
+  EXPECT_TRUE(w.ok()) << w.status().to_string();
+  Envelope s;
+  s.mutable_subscribe();
+  for (const auto& f : filter) s.mutable_subscribe()->add_performers(f);
+  EXPECT_TRUE(c->send(s).ok());
+  return c;
+}
+
+Status send_frame(StreamClient* c, std::size_t index, std::uint64_t seq) {
+  Envelope e;
+  *e.mutable_frame() = sit_motion().frames[index % sit_motion().frames.size()];
+  e.mutable_frame()->set_sequence(seq);
+  e.mutable_frame()->set_capture_time_us(static_cast<std::int64_t>(seq));
+  return c->send(e);
+}
+
+// Receives until a message satisfying `pred` or the deadline.
+template <typename Pred>
+bool receive_until(StreamClient* c, Envelope* e, Pred pred, double timeout_s = 20.0) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<long>(timeout_s * 1000));
+  while (std::chrono::steady_clock::now() < deadline) {
+    auto got = c->receive(e, 0.1);
+    if (!got.ok()) return false;
+    if (*got && pred(*e)) return true;
+  }
+  return false;
+}
+
+// The next Error on a connection (or a close), within the deadline.
+Result<Error> expect_error(StreamClient* c, double timeout_s = 10.0) {
+  Envelope e;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<long>(timeout_s * 1000));
+  while (std::chrono::steady_clock::now() < deadline) {
+    auto got = c->receive(&e, 0.1);
+    if (!got.ok()) return got.status();
+    if (*got && e.has_error()) return e.error();
+  }
+  return Status(StatusCode::kDeadlineExceeded, "no Error");
+}
+
+// In-process reference: the daemon's own pair setup and retargeter on the same float frames.
+std::vector<hoi::v1::AvatarPose> offline_poses(const Motion& m, std::size_t frames) {
+  srv::RoomConfig room;
+  srv::ObjectConfig obj;
+  obj.id = "local_chair";
+  room.objects.push_back(obj);
+  srv::PairConfig pc;
+  pc.id = "chairs";
+  pc.map = test_assets().map;
+  pc.target_object = "local_chair";
+  auto pair = srv::PairRuntime::load(pc, room);
+  EXPECT_TRUE(pair.ok());
+  auto skeleton = proto::decode_skeleton(m.skeleton);
+  auto roles = body::make_smpl_joint_map(*skeleton, "auto");
+  auto rt = retarget::Retargeter::create(*skeleton, retarget::smpl_roles(*roles), (*pair)->map, (*pair)->options);
+  EXPECT_TRUE(rt.ok());
+  std::vector<hoi::v1::AvatarPose> out;
+  body::Pose person = body::Pose::rest(*skeleton), avatar;
+  body::FkState fk;
+  fk.resize(skeleton->num_joints());
+  for (std::size_t i = 0; i < frames; ++i) {
+    EXPECT_TRUE(proto::decode_frame(m.frames[i % m.frames.size()], skeleton->num_joints(), &person).ok());
+    retarget::FrameStats st;
+    EXPECT_TRUE((*rt)->step(person, &avatar, &st).ok());
+    hoi::v1::AvatarPose p;
+    for (int k = 0; k < 3; ++k) p.add_root_position_m(static_cast<float>(avatar.root_position[k]));
+    for (const auto& q : avatar.local_rotations) {
+      p.add_local_rotations(static_cast<float>(q.x()));
+      p.add_local_rotations(static_cast<float>(q.y()));
+      p.add_local_rotations(static_cast<float>(q.z()));
+      p.add_local_rotations(static_cast<float>(q.w()));
+    }
+    body::forward_kinematics(*skeleton, avatar, &fk);
+    for (const Vec3& x : fk.positions) {
+      for (int k = 0; k < 3; ++k) p.add_joint_positions_m(static_cast<float>(x[k]));
+    }
+    p.set_contact_roles(st.contacts);
+    out.push_back(p);
+  }
+  return out;
+}
+
+void expect_same_pose(const hoi::v1::AvatarPose& got, const hoi::v1::AvatarPose& want, std::size_t i) {
+  ASSERT_EQ(got.local_rotations_size(), want.local_rotations_size());
+  ASSERT_EQ(got.joint_positions_m_size(), want.joint_positions_m_size());
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(got.root_position_m(k), want.root_position_m(k), 1e-6) << "frame " << i;
+  for (int k = 0; k < got.local_rotations_size(); ++k) {
+    EXPECT_NEAR(got.local_rotations(k), want.local_rotations(k), 1e-6) << "frame " << i << " value " << k;
+  }
+  for (int k = 0; k < got.joint_positions_m_size(); ++k) {
+    EXPECT_NEAR(got.joint_positions_m(k), want.joint_positions_m(k), 1e-6) << "frame " << i;
+  }
+  EXPECT_EQ(got.contact_roles(), want.contact_roles()) << "frame " << i;
+}
+
+std::vector<hoi::v1::AvatarPose> poses_of(const std::string& recording, const std::string& performer) {
+  auto envs = proto::read_recording(recording);
+  EXPECT_TRUE(envs.ok()) << envs.status().to_string();
+  std::vector<hoi::v1::AvatarPose> out;
+  if (!envs.ok()) return out;
+  for (const auto& e : *envs) {
+    if (e.has_pose() && e.pose().performer() == performer) out.push_back(e.pose());
+  }
+  return out;
+}
+
+// hoi-rig and hoi-sub, over TCP, UDP and WebSocket: every pose arrives, in order, and equals
+// what the retargeter computes offline for the same frames.
+TEST(Daemon, RigToSubscribersOverTcpUdpWebSocketMatchesOffline) {
+  auto d = Daemon::start("e2e", pair_yaml(/*latest_frame_wins=*/false));
+  ASSERT_TRUE(d.ok()) << d.status().to_string();
+  const std::size_t n = sit_motion().frames.size();
+  const std::string dir = (*d)->dir();
+  const std::string count = std::to_string(2 * n);
+  const pid_t sub_tcp = spawn_process({HOI_SUB_BIN, "--server", (*d)->endpoint("subscribe_tcp"), "--count", count,
+                                       "--record", dir + "/tcp.hoirec", "--duration", "60"},
+                                      dir + "/sub_tcp.log");
+  const pid_t sub_ws = spawn_process({HOI_SUB_BIN, "--server", "ws://" + (*d)->endpoint("http") + "/v1/stream", "--count",
+                                      count, "--record", dir + "/ws.hoirec", "--duration", "60"},
+                                     dir + "/sub_ws.log");
+  ASSERT_TRUE((*d)->wait_metric("hoi_subscribers", 2)) << (*d)->log();
+  EXPECT_EQ(run_process({HOI_RIG_BIN, "--server", (*d)->endpoint("ingest_tcp"), "--motion", test_assets().sit_bvh,
+                         "--performer", "alice", "--rate", "240"},
+                        120, dir + "/rig.log"),
+            0);
+  EXPECT_EQ(run_process({HOI_RIG_BIN, "--server", (*d)->endpoint("ingest_tcp"), "--motion", test_assets().sit_bvh,
+                         "--performer", "bob", "--udp", "--rate", "240"},
+                        120, dir + "/rig_udp.log"),
+            0);
+  EXPECT_EQ(wait_process(sub_tcp, 90), 0);
+  EXPECT_EQ(wait_process(sub_ws, 90), 0);
+  const auto want = offline_poses(sit_motion(), n);
+  for (const char* rec : {"/tcp.hoirec", "/ws.hoirec"}) {
+    for (const char* performer : {"alice", "bob"}) {
+      const auto got = poses_of(dir + rec, performer);
+      ASSERT_EQ(got.size(), n) << rec << " " << performer;
+      for (std::size_t i = 0; i < n; ++i) {
+        EXPECT_EQ(got[i].source_sequence(), i + 1);
+        EXPECT_LE(got[i].server_receive_time_us(), got[i].server_send_time_us());
+        expect_same_pose(got[i], want[i], i);
+        if (::testing::Test::HasFailure()) return;
+      }
+    }
+  }
+  EXPECT_EQ((*d)->metric("hoi_frames_solved_total"), static_cast<double>(2 * n));
+  EXPECT_EQ((*d)->stop(), 0) << (*d)->log();
+}
+
+TEST(Daemon, LateJoinerGetsInfoAndLatestPoseAtOnce) {
+  auto d = Daemon::start("late", pair_yaml(true));
+  ASSERT_TRUE(d.ok()) << d.status().to_string();
+  auto r = rig(**d, "carol");
+  ASSERT_TRUE(r);
+  for (std::uint64_t s = 1; s <= 10; ++s) ASSERT_TRUE(send_frame(r.get(), s, s).ok());
+  // Latest frame wins: every accepted frame is solved or skipped as stale.
+  ASSERT_TRUE((*d)->wait_metric("hoi_frames_in_total", 10));
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while ((*d)->metric("hoi_frames_solved_total") + (*d)->metric("hoi_drops_total{reason=\"stale\"}") < 10 &&
+         std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_EQ((*d)->metric("hoi_frames_solved_total") + (*d)->metric("hoi_drops_total{reason=\"stale\"}"), 10);
+  auto s = subscriber((*d)->endpoint("subscribe_tcp"));
+  ASSERT_TRUE(s);
+  Envelope e;
+  ASSERT_TRUE(receive_until(s.get(), &e, [](const Envelope& x) { return x.has_performer_info(); }));
+  EXPECT_EQ(e.performer_info().performer(), "carol");
+  EXPECT_TRUE(e.performer_info().active());
+  EXPECT_EQ(e.performer_info().skeleton().names_size(), sit_motion().skeleton.names_size());
+  ASSERT_TRUE(receive_until(s.get(), &e, [](const Envelope& x) { return x.has_pose(); }));
+  EXPECT_EQ(e.pose().source_sequence(), 10u);  // the latest, without waiting for a new frame
+  EXPECT_EQ((*d)->stop(), 0);
+}
+
+TEST(Daemon, MalformedInputIsAnsweredCountedAndHarmless) {
+  auto d = Daemon::start("bad", pair_yaml(false));
+  ASSERT_TRUE(d.ok()) << d.status().to_string();
+  Daemon& daemon = **d;
+  auto good_sub = subscriber(daemon.endpoint("subscribe_tcp"), {"good"});
+  ASSERT_TRUE(good_sub);
+  ASSERT_TRUE(daemon.wait_metric("hoi_subscribers", 1));
+
+  auto fatal = [&](const std::string& endpoint, const std::string& bytes, Error::Code code, const char* what) {
+    auto c = connect_or_die(endpoint);
+    ASSERT_TRUE(c) << what;
+    ASSERT_TRUE(c->send_raw(bytes).ok()) << what;
+    auto err = expect_error(c.get());
+    ASSERT_TRUE(err.ok()) << what << ": " << err.status().to_string();
+    EXPECT_EQ(err->code(), code) << what << ": " << err->message();
+    EXPECT_TRUE(err->fatal()) << what;
+    // ... and the daemon closes the connection.
+    Envelope e;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    bool closed = false;
+    while (!closed && std::chrono::steady_clock::now() < deadline) {
+      auto got = c->receive(&e, 0.1);
+      closed = !got.ok();
+    }
+    EXPECT_TRUE(closed) << what;
+  };
+  auto framed = [](const Envelope& e) {
+    std::string out;
+    proto::append_delimited(e, &out);
+    return out;
+  };
+  const std::string ingest = daemon.endpoint("ingest_tcp");
+  fatal(ingest, std::string("\x05garbage-bytes-here", 19), Error::BAD_MESSAGE, "garbage");
+  {
+    std::string huge;
+    proto::append_varint(2'000'000'000ull, &huge);
+    fatal(ingest, huge, Error::RESOURCE_EXHAUSTED, "2 GB prefix");
+  }
+  {
+    Envelope e;
+    e.mutable_hello()->mutable_version()->set_major(2);
+    e.mutable_hello()->set_role(hoi::v1::ROLE_RIG);
+    fatal(ingest, framed(e), Error::UNSUPPORTED_VERSION, "version 2");
+  }
+  {
+    Envelope e;
+    e.mutable_frame()->set_sequence(1);
+    fatal(ingest, framed(e), Error::BAD_MESSAGE, "frame before Hello");
+  }
+  {
+    Envelope e;
+    e.mutable_hello()->mutable_version()->set_major(1);
+    e.mutable_hello()->set_role(hoi::v1::ROLE_RIG);
+    e.mutable_hello()->set_performer("x");
+    *e.mutable_hello()->mutable_skeleton() = sit_motion().skeleton;
+    fatal(daemon.endpoint("subscribe_tcp"), framed(e), Error::BAD_MESSAGE, "rig on the subscriber port");
+    e.mutable_hello()->mutable_skeleton()->set_parents(2, 5);
+    fatal(ingest, framed(e), Error::INVALID_ARGUMENT, "bad skeleton");
+    e.mutable_hello()->set_performer("no spaces allowed");
+    fatal(ingest, framed(e), Error::INVALID_ARGUMENT, "bad performer name");
+  }
+  {
+    // Truncated: a prefix promising more than is sent, then a close. Nothing to answer.
+    auto c = connect_or_die(ingest);
+    ASSERT_TRUE(c->send_raw(std::string("\x40\x0a\x02", 3)).ok());
+    c->close();
+  }
+  // A rig whose bad frames are refused one by one while its connection stays up.
+  hoi::v1::Welcome welcome;
+  auto r = rig(daemon, "good", &welcome);
+  ASSERT_TRUE(r);
+  {
+    Envelope e;
+    *e.mutable_frame() = sit_motion().frames[0];
+    e.mutable_frame()->set_sequence(1);
+    e.mutable_frame()->mutable_local_rotations()->RemoveLast();
+    ASSERT_TRUE(r->send(e).ok());
+    auto err = expect_error(r.get());
+    ASSERT_TRUE(err.ok());
+    EXPECT_EQ(err->code(), Error::INVALID_ARGUMENT);
+    EXPECT_FALSE(err->fatal());
+    *e.mutable_frame() = sit_motion().frames[0];
+    e.mutable_frame()->set_sequence(2);
+    e.mutable_frame()->set_local_rotations(9, std::numeric_limits<float>::quiet_NaN());
+    ASSERT_TRUE(r->send(e).ok());
+    err = expect_error(r.get());
+    ASSERT_TRUE(err.ok());
+    EXPECT_EQ(err->code(), Error::INVALID_ARGUMENT);
+  }
+  // UDP: forged token, garbage, a datagram over 1200 bytes, a non-frame.
+  {
+    boost::asio::io_context io;
+    boost::asio::ip::udp::socket u(io, boost::asio::ip::udp::v4());
+    const boost::asio::ip::udp::endpoint to(boost::asio::ip::make_address("127.0.0.1"), daemon.port("ingest_udp"));
+    Envelope e;
+    *e.mutable_frame() = sit_motion().frames[0];
+    e.mutable_frame()->set_sequence(100);
+    e.set_session_token(std::string(16, 'x'));
+    u.send_to(boost::asio::buffer(e.SerializeAsString()), to);
+    u.send_to(boost::asio::buffer(std::string("\xff\xff\xff\xff", 4)), to);
+    u.send_to(boost::asio::buffer(std::string(1300, 'a')), to);
+    Envelope hb;
+    hb.mutable_heartbeat();
+    hb.set_session_token(welcome.session_token());
+    u.send_to(boost::asio::buffer(hb.SerializeAsString()), to);
+    EXPECT_TRUE(daemon.wait_metric("hoi_drops_total{reason=\"unknown_token\"}", 1));
+    EXPECT_TRUE(daemon.wait_metric("hoi_drops_total{reason=\"bad_datagram\"}", 3));
+    // A frame with the real token is accepted.
+    e.set_session_token(welcome.session_token());
+    u.send_to(boost::asio::buffer(e.SerializeAsString()), to);
+    EXPECT_TRUE(daemon.wait_metric("hoi_frames_in_udp_total", 1));
+  }
+  // WebSocket: a garbage message.
+  {
+    auto ws = connect_or_die("ws://" + daemon.endpoint("http") + "/v1/stream");
+    ASSERT_TRUE(ws);
+    ASSERT_TRUE(ws->send_raw("\x07nonsense").ok());
+    auto err = expect_error(ws.get());
+    ASSERT_TRUE(err.ok()) << err.status().to_string();
+    EXPECT_EQ(err->code(), Error::BAD_MESSAGE);
+  }
+  EXPECT_NE(http_get(daemon.endpoint("http"), "/nothing-here").find("404"), std::string::npos);
+  // Through all of it, the well-behaved clients are served: the rig's good frames arrive.
+  for (std::uint64_t s = 200; s < 230; ++s) ASSERT_TRUE(send_frame(r.get(), s, s).ok());
+  Envelope e;
+  std::uint64_t last = 0;
+  int poses = 0;
+  while (last < 229 && receive_until(good_sub.get(), &e, [](const Envelope& x) { return x.has_pose(); })) {
+    last = e.pose().source_sequence();
+    ++poses;
+  }
+  EXPECT_EQ(last, 229u);
+  EXPECT_GE(poses, 30);  // 30 TCP frames and the UDP one
+  EXPECT_GE(daemon.metric("hoi_bad_messages_total"), 4);
+  EXPECT_GE(daemon.metric("hoi_drops_total{reason=\"bad_frame\"}"), 2);
+  EXPECT_GE(daemon.metric("hoi_version_mismatches_total"), 1);
+  EXPECT_GE(daemon.metric("hoi_oversized_messages_total"), 1);
+  EXPECT_TRUE(daemon.alive());
+  EXPECT_EQ(daemon.stop(), 0) << daemon.log();
+}
+
+TEST(Daemon, StuckSubscriberDoesNotDelayOthers) {
+  auto d = Daemon::start("slow", pair_yaml(false, "  send_buffer_bytes: 4096\n  subscriber_queue: 256\n"));
+  ASSERT_TRUE(d.ok()) << d.status().to_string();
+  auto stuck = subscriber((*d)->endpoint("subscribe_tcp"));  // never reads again
+  auto good = subscriber((*d)->endpoint("subscribe_tcp"));
+  ASSERT_TRUE(stuck && good);
+  ASSERT_TRUE((*d)->wait_metric("hoi_subscribers", 2));
+  auto r = rig(**d, "dave");
+  ASSERT_TRUE(r);
+  constexpr std::uint64_t kFrames = 1500;
+  std::uint64_t received = 0, last = 0;
+  bool in_order = true;
+  // The good subscriber reads as a live client does, on its own thread.
+  std::thread reader([&] {
+    Envelope e;
+    while (last < kFrames && receive_until(good.get(), &e, [](const Envelope& x) { return x.has_pose(); })) {
+      in_order = in_order && e.pose().source_sequence() == last + 1;
+      last = e.pose().source_sequence();
+      ++received;
+    }
+  });
+  // 1 kHz: far above capture rates, and well within what one reader absorbs.
+  auto next = std::chrono::steady_clock::now();
+  for (std::uint64_t s = 1; s <= kFrames; ++s) {
+    std::this_thread::sleep_until(next += std::chrono::milliseconds(1));
+    ASSERT_TRUE(send_frame(r.get(), s, s).ok());
+  }
+  reader.join();
+  EXPECT_EQ(received, kFrames);
+  EXPECT_TRUE(in_order);
+  // The stuck one lost its oldest poses instead of holding anyone up.
+  EXPECT_GT((*d)->metric("hoi_drops_total{reason=\"subscriber_queue\"}"), 0);
+  EXPECT_EQ((*d)->stop(), 0);
+}
+
+TEST(Daemon, ReconnectingRigResumesItsPerformer) {
+  auto d = Daemon::start("resume", pair_yaml(false));
+  ASSERT_TRUE(d.ok()) << d.status().to_string();
+  hoi::v1::Welcome w;
+  auto r1 = rig(**d, "erin", &w);
+  ASSERT_TRUE(r1);
+  EXPECT_FALSE(w.resumed());
+  EXPECT_EQ(w.session_token().size(), 16u);
+  EXPECT_EQ(w.pair_id(), "chairs");
+  for (std::uint64_t s = 1; s <= 5; ++s) ASSERT_TRUE(send_frame(r1.get(), s, s).ok());
+  ASSERT_TRUE((*d)->wait_metric("hoi_frames_solved_total", 5));
+  // A second live rig for the same performer is refused.
+  {
+    auto c = connect_or_die((*d)->endpoint("ingest_tcp"));
+    hoi::v1::Hello h;
+    h.set_role(hoi::v1::ROLE_RIG);
+    h.set_performer("erin");
+    *h.mutable_skeleton() = sit_motion().skeleton;
+    auto again = c->hello(h);
+    ASSERT_FALSE(again.ok());
+    EXPECT_NE(again.status().message().find("ALREADY_EXISTS"), std::string::npos) << again.status().message();
+  }
+  r1->close_gracefully();
+  // The rig comes back (its frame numbers start again at 1) and resumes.
+  std::unique_ptr<StreamClient> r2;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (std::chrono::steady_clock::now() < deadline) {
+    auto c = connect_or_die((*d)->endpoint("ingest_tcp"));
+    hoi::v1::Hello h;
+    h.set_role(hoi::v1::ROLE_RIG);
+    h.set_performer("erin");
+    *h.mutable_skeleton() = sit_motion().skeleton;
+    auto again = c->hello(h);
+    if (again.ok()) {
+      EXPECT_TRUE(again->resumed());
+      r2 = std::move(c);
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));  // the old session is still closing
+  }
+  ASSERT_TRUE(r2);
+  for (std::uint64_t s = 1; s <= 5; ++s) ASSERT_TRUE(send_frame(r2.get(), 5 + s, s).ok());
+  EXPECT_TRUE((*d)->wait_metric("hoi_frames_solved_total", 10));
+  EXPECT_EQ((*d)->metric("hoi_drops_total{reason=\"out_of_order\"}"), 0);
+  EXPECT_EQ((*d)->metric("hoi_performers"), 1);
+  EXPECT_EQ((*d)->stop(), 0);
+}
+
+TEST(Daemon, ShutdownNotifiesConnectedClientsAndExitsZero) {
+  auto d = Daemon::start("shutdown", pair_yaml(true));
+  ASSERT_TRUE(d.ok()) << d.status().to_string();
+  auto r = rig(**d, "frank");
+  auto s = subscriber((*d)->endpoint("subscribe_tcp"));
+  auto ws = subscriber("ws://" + (*d)->endpoint("http") + "/v1/stream");
+  ASSERT_TRUE(r && s && ws);
+  ASSERT_TRUE((*d)->wait_metric("hoi_subscribers", 2));
+  std::thread stopper([&] { EXPECT_EQ((*d)->stop(), 0); });
+  for (StreamClient* c : {r.get(), s.get(), ws.get()}) {
+    auto err = expect_error(c);
+    ASSERT_TRUE(err.ok()) << err.status().to_string();
+    EXPECT_EQ(err->code(), Error::UNAVAILABLE);
+    EXPECT_TRUE(err->fatal());
+  }
+  stopper.join();
+}
+
+TEST(Daemon, IdleClientsAreClosedAndConnectionLimitsHold) {
+  auto d = Daemon::start("limits", pair_yaml(true, "  max_connections: 2\n") + "");
+  ASSERT_TRUE(d.ok()) << d.status().to_string();
+  auto a = subscriber((*d)->endpoint("subscribe_tcp"));
+  auto b = subscriber((*d)->endpoint("subscribe_tcp"));
+  ASSERT_TRUE((*d)->wait_metric("hoi_subscribers", 2));
+  auto c = connect_or_die((*d)->endpoint("subscribe_tcp"));
+  auto err = expect_error(c.get());
+  ASSERT_TRUE(err.ok()) << err.status().to_string();
+  EXPECT_EQ(err->code(), Error::RESOURCE_EXHAUSTED);
+  EXPECT_GE((*d)->metric("hoi_refused_connections_total"), 1);
+  EXPECT_EQ((*d)->stop(), 0);
+
+  auto d2 = Daemon::start("idle", pair_yaml(true).replace(pair_yaml(true).find("idle_timeout_s: 30"), 18,
+                                                          "idle_timeout_s: 0.3"));
+  ASSERT_TRUE(d2.ok()) << d2.status().to_string();
+  auto quiet = subscriber((*d2)->endpoint("subscribe_tcp"));
+  ASSERT_TRUE(quiet);
+  err = expect_error(quiet.get(), 10);
+  ASSERT_TRUE(err.ok()) << err.status().to_string();
+  EXPECT_EQ(err->code(), Error::UNAVAILABLE);
+  EXPECT_NE(err->message().find("idle"), std::string::npos);
+  EXPECT_GE((*d2)->metric("hoi_idle_timeouts_total"), 1);
+  EXPECT_EQ((*d2)->stop(), 0);
+}
+
+TEST(Daemon, BadConfigFailsBeforeBindingAndCheckValidates) {
+  const std::string dir = test_assets().dir;
+  {
+    std::ofstream(dir + "/bad.yaml") << "room: x\npairs:\n  - id: p\n    map: " << test_assets().map
+                                     << "\n    presett: chair\n";
+  }
+  const std::string log = dir + "/bad.log";
+  EXPECT_EQ(run_process({HOI_SERVERD_BIN, "--config", dir + "/bad.yaml"}, 30, log), 2);
+  std::ifstream in(log);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  EXPECT_NE(ss.str().find("pairs[0].presett (line 5"), std::string::npos) << ss.str();
+  EXPECT_EQ(ss.str().find("listening"), std::string::npos);
+  {
+    std::ofstream(dir + "/good.yaml") << pair_yaml(true);
+  }
+  EXPECT_EQ(run_process({HOI_SERVERD_BIN, "--config", dir + "/good.yaml", "--check"}, 30, dir + "/check.log"), 0);
+  EXPECT_EQ(run_process({HOI_SERVERD_BIN, "--config", dir + "/missing.yaml"}, 30, dir + "/missing.log"), 2);
+  // A port in use: the second daemon fails to start, naming the endpoint.
+  auto d = Daemon::start("port", pair_yaml(true));
+  ASSERT_TRUE(d.ok());
+  {
+    std::ofstream(dir + "/clash.yaml") << "listen:\n  ingest_tcp: " << (*d)->endpoint("ingest_tcp")
+                                       << "\n  ingest_udp: ''\n  subscribe_tcp: ''\n  http: ''\n"
+                                       << pair_yaml(true);
+  }
+  EXPECT_EQ(run_process({HOI_SERVERD_BIN, "--config", dir + "/clash.yaml"}, 30, dir + "/clash.log"), 1);
+  EXPECT_EQ((*d)->stop(), 0);
+}
+
+}  // namespace
+}  // namespace hoi::test
