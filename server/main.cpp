@@ -12,6 +12,7 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <google/protobuf/stubs/logging.h>
 #include <spdlog/spdlog.h>
 
 #include "server/config.h"
@@ -97,6 +98,11 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   (void)hoi::srv::setup_logging(hoi::srv::LogConfig{});
+  // protobuf logs one line per message whose string fields hold invalid UTF-8: a client could
+  // flood the log with them. Such messages are refused anyway; their lines go to debug.
+  google::protobuf::SetLogHandler([](google::protobuf::LogLevel, const char*, int, const std::string& message) {
+    spdlog::debug("protobuf: {}", message);
+  });
   hoi::Result<hoi::srv::RoomConfig> config = hoi::invalid_argument("unset");
   if (config_path.empty()) {
     // The embedded room keeps its assets under --store.
