@@ -18,7 +18,9 @@ It checks, against a live daemon whose room serves exactly one pair:
   * Heartbeat is answered;
   * an unknown major version gets Error UNSUPPORTED_VERSION (fatal) and the connection closes;
   * a UDP datagram with a forged token is dropped and counted
-    (hoi_drops_total{reason="unknown_token"} on GET /metrics) and never becomes a pose.
+    (hoi_drops_total{reason="unknown_token"} on GET /metrics) and never becomes a pose;
+  * a reconnecting rig resumes its performer (Welcome.resumed) and its poses keep flowing;
+  * with --daemon-pid: on SIGTERM, connected clients get Error UNAVAILABLE and a close.
 Exit status 0 when every check passes; failures are listed on stderr.
 """
 
@@ -26,6 +28,7 @@ import argparse
 import math
 import os
 import re
+import signal
 import socket
 import struct
 import sys
@@ -326,6 +329,8 @@ def main():
     ap.add_argument("--frames", type=int, default=60)
     ap.add_argument("--udp-frames", type=int, default=10)
     ap.add_argument("--rate", type=float, default=60.0)
+    ap.add_argument("--daemon-pid", type=int, default=0,
+                    help="at the end, SIGTERM this daemon and check that clients are told and closed")
     args = ap.parse_args()
     sys.path.insert(0, args.pb_dir)
     from hoi.v1 import stream_pb2 as pb  # generated at test time
@@ -374,19 +379,26 @@ def main():
     start = time.monotonic()
 
     def drain(timeout):
+        """Handles what the subscriber receives for `timeout` seconds (paces the rig too)."""
         nonlocal info
-        env = sub.receive(timeout)
-        while env is not None:
+        deadline = time.monotonic() + timeout
+        while True:
+            env = sub.receive(max(0.0, deadline - time.monotonic()))
+            if env is None:
+                if time.monotonic() >= deadline or sub.eof:
+                    return
+                continue
             kind = env.WhichOneof("body")
             if info is None:
                 info = check_info(env, name, "subscriber") or False
             elif kind == "pose":
                 received.append(env.pose)
+            elif kind == "performer_info":
+                check_info(env, name, "subscriber (PerformerInfo again)")
             elif kind == "error":
                 check(False, "subscriber: Error %s: %s" % (pb.Error.Code.Name(env.error.code), env.error.message))
             elif kind != "heartbeat":
                 check(False, "subscriber: unexpected %s" % kind)
-            env = sub.receive(0.0)
 
     for seq in range(1, args.frames + 1):
         env = make_frame(pb, seq, seq * period * 2 * math.pi / 2.0)
@@ -443,6 +455,10 @@ def main():
     explained = sum(m1.get('hoi_drops_total{reason="%s"}' % r, 0) - m0.get('hoi_drops_total{reason="%s"}' % r, 0)
                     for r in ("stale", "subscriber_queue", "frame_queue", "bad_frame"))
     lost_udp = args.udp_frames - udp_delivered
+    missing = sorted(set(range(1, last_sent + 1)) - set(seqs))
+    log("%d sequence gaps%s; daemon drops meanwhile: %s" % (gaps, " (missing %s)" % missing[:10] if missing else "", ", ".join(
+        "%s %d" % (r, m1.get('hoi_drops_total{reason="%s"}' % r, 0) - m0.get('hoi_drops_total{reason="%s"}' % r, 0))
+        for r in ("stale", "out_of_order", "bad_frame", "subscriber_queue", "frame_queue"))))
     check(gaps <= explained + lost_udp,
           "subscriber: %d sequence gaps, but the daemon counted %d drops (and %d UDP datagrams were lost)" %
           (gaps, explained, lost_udp))
@@ -502,6 +518,43 @@ def main():
     check(got is not None and got.WhichOneof("body") == "heartbeat", "rig: Heartbeat not answered after the bad clients")
     with urllib.request.urlopen("http://%s:%d/healthz" % http, timeout=5) as r:
         check(r.status == 200, "/healthz status %d" % r.status)
+
+    # A rig that reconnects with the same performer and skeleton resumes it; its new
+    # connection numbers frames afresh, and the subscriber keeps receiving.
+    rig.close()
+    drain(0.3)
+    rig = Connection(pb, *ends["ingest_tcp"])
+    rig.send(hello(pb, pb.ROLE_RIG, performer=name, skeleton=True))
+    welcome = expect_welcome(rig, "reconnected rig")
+    if welcome is not None:
+        check(welcome.resumed, "reconnected rig: Welcome.resumed is false")
+        before = len(received)
+        for seq in range(1, 6):
+            env = make_frame(pb, seq, seq * period)
+            sent[seq] = env.frame.capture_time_us
+            rig.send(env)
+            drain(period)
+        deadline = time.monotonic() + 5.0
+        while time.monotonic() < deadline and not (len(received) > before and received[-1].source_sequence == 5):
+            drain(0.2)
+        after = [p.source_sequence for p in received[before:]]
+        check(after and after[-1] == 5, "subscriber after the rig resumed: sequences %s, want ...5" % after)
+        for p in received[before:]:
+            if not check_pose(p, name, sent, "pose after resume (sequence %d)" % p.source_sequence):
+                break
+
+    # SIGTERM with clients connected: each gets Error UNAVAILABLE (fatal) and a close.
+    if args.daemon_pid:
+        os.kill(args.daemon_pid, signal.SIGTERM)
+        for conn, what in ((sub, "subscriber"), (rig, "rig")):
+            env = conn.receive(5.0)
+            while env is not None and env.WhichOneof("body") in ("pose", "heartbeat", "performer_info"):
+                env = conn.receive(5.0)
+            if check(env is not None and env.WhichOneof("body") == "error",
+                     "%s on shutdown: expected an Error, got %s" % (what, env)):
+                check(env.error.code == pb.Error.UNAVAILABLE and env.error.fatal,
+                      "%s on shutdown: Error %s fatal=%s" % (what, pb.Error.Code.Name(env.error.code), env.error.fatal))
+            check(conn.wait_closed(5.0), "%s on shutdown: the daemon did not close the connection" % what)
 
     rig.close()
     sub.close()

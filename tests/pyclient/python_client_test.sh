@@ -4,8 +4,8 @@
 # proto/hoi/v1/stream.proto, its own varint framing).
 #   python_client_test.sh HOI_SERVERD HOI_PREPROCESS
 # Everything lives in a temp dir: a two-chair map built with hoi-preprocess, a room.yaml with
-# port 0 on every listener; the ports come from the daemon's --ready-file. The daemon is
-# stopped on exit (and must exit 0 on SIGTERM).
+# port 0 on every listener; the ports come from the daemon's --ready-file. The client ends
+# by sending the daemon SIGTERM; it must exit 0. The daemon is killed on any early exit.
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -97,15 +97,15 @@ done
 cat "$tmp/ready"
 
 rc=0
-timeout 45 "$python" "$here/python_client.py" --pb-dir "$tmp/pb" --ready-file "$tmp/ready" || rc=$?
+# The client ends by sending the daemon SIGTERM (it checks what connected clients are told).
+timeout 45 "$python" "$here/python_client.py" --pb-dir "$tmp/pb" --ready-file "$tmp/ready" \
+  --daemon-pid "$daemon_pid" || rc=$?
 if [ "$rc" -ne 0 ]; then
   echo "python_client_test: python client failed ($rc)" >&2
   exit 1
 fi
 
-# The daemon must have survived and must stop cleanly.
-kill -0 "$daemon_pid" 2>/dev/null || { echo "python_client_test: hoi-serverd died" >&2; exit 1; }
-kill -TERM "$daemon_pid"
+# The daemon must have survived everything before that, and now stops cleanly.
 deadline=$((SECONDS + 10))
 while kill -0 "$daemon_pid" 2>/dev/null && [ "$SECONDS" -lt "$deadline" ]; do sleep 0.05; done
 if kill -0 "$daemon_pid" 2>/dev/null; then
