@@ -15,6 +15,9 @@
 # failures), BUILD_DIR (build/release), and HOI_SERVERD, HOI_RIG, HOI_SUB, HOI_PREPROCESS to
 # point at binaries directly.
 #
+# The run ends with SIGTERM to the daemon while every subscriber is connected: each gets its
+# remaining poses and an UNAVAILABLE, and writes its stats.
+#
 # CHECK fails only on real failures, never on timings: the daemon crashed or did not exit 0 on
 # SIGTERM, a client failed, no pose arrived, or subscribers saw more sequence gaps than the
 # daemon counted drops. (Latest-frame-wins skips stale frames under load by design; each such
@@ -183,10 +186,9 @@ sampler_pid=$!
 
 # --- subscribers, then the rig ----------------------------------------------------------------
 if [ "$SUB_MODE" = per-performer ]; then nsubs=$((PERFORMERS * SUBS_PER_PERFORMER)); else nsubs=$SUBS_PER_PERFORMER; fi
-# Subscribers outlive the rig: a startup margin (they must all be subscribed within it, more
-# for more processes), the run, and 2 s to drain.
-sub_margin=$((3 + nsubs / 16))
-sub_duration=$(awk -v d="$DURATION" -v m="$sub_margin" 'BEGIN { print d + m + 2 }')
+# Subscribers run until the daemon's shutdown ends them (hoi-sub writes its stats on the
+# daemon's UNAVAILABLE); --duration is only a safety net.
+sub_duration=$(awk -v d="$DURATION" 'BEGIN { print d + 120 }')
 for ((i = 0; i < nsubs; ++i)); do
   filter=()
   if [ "$SUB_MODE" = per-performer ]; then
@@ -196,13 +198,11 @@ for ((i = 0; i < nsubs; ++i)); do
     --stats-json "$OUT_DIR/sub-$i.json" >"$OUT_DIR/sub-$i.log" 2>&1 &
   sub_pids+=($!)
 done
-subs_t0="$(date +%s.%N)"
+deadline=$((SECONDS + 60))
 while :; do
   n="$(metrics | awk '$1 == "hoi_subscribers" { print $2 }')"
   [ "${n:-0}" -ge "$nsubs" ] && break
-  if awk -v a="$subs_t0" -v b="$(date +%s.%N)" -v m="$sub_margin" 'BEGIN { exit !(b - a > m) }'; then
-    log "only ${n:-0} of $nsubs subscribers subscribed after $sub_margin s"; exit 1
-  fi
+  [ "$SECONDS" -lt "$deadline" ] || { log "only ${n:-0} of $nsubs subscribers subscribed after 60 s"; exit 1; }
   sleep 0.05
 done
 log "$nsubs subscriber(s) ($SUB_MODE) subscribed; $PERFORMERS performer(s) at $RATE Hz over $TRANSPORT for $DURATION s"
@@ -226,22 +226,24 @@ hwm1="$(awk '/^VmHWM:/ { print $2 }' "/proc/$daemon_pid/status" 2>/dev/null)" ||
 load_during="$(cut -d' ' -f1-3 /proc/loadavg)"
 [ "$rig_rc" -eq 0 ] || fail "hoi-rig exited $rig_rc: $(tail -3 "$OUT_DIR/rig.log" | tr '\n' ' ')"
 
-sub_fail=0
-for i in "${!sub_pids[@]}"; do
-  rc=0
-  wait "${sub_pids[$i]}" || rc=$?
-  if [ "$rc" -ne 0 ]; then
-    sub_fail=$((sub_fail + 1))
-    [ "$sub_fail" -le 3 ] && log "hoi-sub $i exited $rc: $(tail -2 "$OUT_DIR/sub-$i.log" | tr '\n' ' ')"
-  fi
-done
-sub_pids=()
-[ "$sub_fail" -eq 0 ] || fail "$sub_fail of $nsubs hoi-sub process(es) failed"
-
+# The daemon has handled every frame once each accepted frame is solved or counted as
+# dropped; then the end metrics, then SIGTERM: every subscriber gets its remaining poses and an
+# UNAVAILABLE, writes its stats and exits 0.
 daemon_alive=1
 kill -0 "$daemon_pid" 2>/dev/null || daemon_alive=0
 if [ "$daemon_alive" -eq 1 ]; then
-  metrics >"$OUT_DIR/metrics-end.txt" || fail "GET /metrics failed at the end"
+  deadline=$((SECONDS + 30))
+  while :; do
+    if ! metrics >"$OUT_DIR/metrics-end.txt"; then fail "GET /metrics failed at the end"; break; fi
+    done_frames="$(awk '$1 == "hoi_frames_solved_total" || $1 == "hoi_drops_total{reason=\"stale\"}" ||
+      $1 == "hoi_drops_total{reason=\"frame_queue\"}" { s += $2 } END { print s + 0 }' "$OUT_DIR/metrics-end.txt")"
+    in_frames="$(metric hoi_frames_in_total "$OUT_DIR/metrics-end.txt")"
+    # (bad_frame also counts frames refused on arrival, which never count as frames in)
+    bad="$(metric 'hoi_drops_total{reason="bad_frame"}' "$OUT_DIR/metrics-end.txt")"
+    awk -v d="$done_frames" -v b="$bad" -v i="$in_frames" 'BEGIN { exit !(d + b >= i) }' && break
+    if [ "$SECONDS" -ge "$deadline" ]; then fail "the daemon had not handled all $in_frames frames 30 s after the rig stopped ($done_frames)"; break; fi
+    sleep 0.05
+  done
 else
   fail "hoi-serverd died during the run (see $OUT_DIR/daemon.log)"
   cp "$OUT_DIR/metrics-start.txt" "$OUT_DIR/metrics-end.txt"
@@ -250,7 +252,7 @@ kill "$sampler_pid" 2>/dev/null || true
 wait "$sampler_pid" 2>/dev/null || true
 sampler_pid=""
 
-# Clean shutdown.
+# Clean shutdown with every subscriber still connected.
 if [ "$daemon_alive" -eq 1 ]; then
   kill -TERM "$daemon_pid"
   deadline=$((SECONDS + 15))
@@ -269,6 +271,28 @@ else
   daemon_pid=""
   log "hoi-serverd exit status: $rc"
 fi
+
+# Subscribers end on the daemon's UNAVAILABLE (or the closed connection, if it died).
+deadline=$((SECONDS + 15))
+for p in "${sub_pids[@]}"; do
+  while kill -0 "$p" 2>/dev/null && [ "$SECONDS" -lt "$deadline" ]; do sleep 0.05; done
+done
+sub_fail=0 sub_stuck=0
+for i in "${!sub_pids[@]}"; do
+  if kill -0 "${sub_pids[$i]}" 2>/dev/null; then
+    sub_stuck=$((sub_stuck + 1))
+    kill "${sub_pids[$i]}" 2>/dev/null || true
+  fi
+  rc=0
+  wait "${sub_pids[$i]}" || rc=$?
+  if [ "$rc" -ne 0 ]; then
+    sub_fail=$((sub_fail + 1))
+    [ "$sub_fail" -le 3 ] && log "hoi-sub $i exited $rc: $(tail -2 "$OUT_DIR/sub-$i.log" | tr '\n' ' ')"
+  fi
+done
+sub_pids=()
+[ "$sub_stuck" -eq 0 ] || fail "$sub_stuck hoi-sub process(es) still running 15 s after the daemon's shutdown"
+[ "$sub_fail" -eq 0 ] || fail "$sub_fail of $nsubs hoi-sub process(es) failed"
 
 # --- summary ---------------------------------------------------------------------------------
 E="$OUT_DIR/metrics-end.txt" S0="$OUT_DIR/metrics-start.txt"
