@@ -16,10 +16,37 @@
 #include "core/body/joint_map.h"
 #include "core/map/map_file.h"
 #include "core/retarget/retargeter.h"
+#include "server/protocol/codec.h"
+#include "server/protocol/recording.h"
 
 namespace {
 
 using hoi::Status;
+
+// A .hoirec recording (rig or subscriber) as a Motion in metres, written back as BVH with
+// ZXY rotation channels (root: position too).
+hoi::Result<hoi::body::Motion> load_recording(const std::string& path, const std::string& performer) {
+  HOI_ASSIGN_OR_RETURN(auto envelopes, hoi::proto::read_recording(path));
+  HOI_ASSIGN_OR_RETURN(auto rec, hoi::proto::recorded_motion(envelopes, performer));
+  hoi::body::Motion m;
+  HOI_ASSIGN_OR_RETURN(m.skeleton, hoi::proto::decode_skeleton(rec.skeleton));
+  m.frame_time_s = rec.frame_time_s;
+  using hoi::body::Channel;
+  for (int j = 0; j < m.skeleton.num_joints(); ++j) {
+    std::vector<Channel> ch;
+    if (j == 0) ch = {Channel::kXpos, Channel::kYpos, Channel::kZpos};
+    ch.insert(ch.end(), {Channel::kZrot, Channel::kXrot, Channel::kYrot});
+    m.channels.push_back(std::move(ch));
+  }
+  hoi::body::Pose pose = hoi::body::Pose::rest(m.skeleton);
+  for (std::size_t i = 0; i < rec.frames.size(); ++i) {
+    if (Status s = hoi::proto::decode_frame(rec.frames[i], m.skeleton.num_joints(), &pose); !s.ok()) {
+      return hoi::invalid_argument(path + ": frame " + std::to_string(i) + ": " + s.message());
+    }
+    m.frames.push_back(pose);
+  }
+  return m;
+}
 using hoi::Vec3;
 
 int fail(const Status& s) {
@@ -52,7 +79,9 @@ int main(int argc, char** argv) {
   std::string motion_path, map_path, joint_map = "auto", out_path, metrics_path, skeleton_path;
   std::string source_pose_text = "0,0,0,0", target_pose_text, preset = "chair", smoothness = "follow-person";
   double scale = 0.0, follow = 1.0, contact = -1.0;
-  app.add_option("--motion", motion_path, "Input motion (BVH)")->required();
+  app.add_option("--motion", motion_path, "Input motion: BVH, AMC (with --skeleton) or .hoirec")->required();
+  std::string performer;
+  app.add_option("--performer", performer, "Performer in a .hoirec with several");
   app.add_option("--skeleton", skeleton_path, "ASF skeleton, for AMC motions");
   app.add_option("--map", map_path, ".hoimap spatial map (default: the identity map)");
   app.add_option("--joint-map", joint_map, "cmu|mixamo|unity|cc|asf|smpl|auto or a file of 'role = joint' lines");
@@ -74,12 +103,14 @@ int main(int argc, char** argv) {
   }
   const std::string ext = motion_path.size() >= 4 ? motion_path.substr(motion_path.size() - 4) : "";
   const bool amc = ext == ".amc" || ext == ".AMC";
+  const bool hoirec = motion_path.size() >= 7 && motion_path.substr(motion_path.size() - 7) == ".hoirec";
   if (amc && skeleton_path.empty()) return fail(hoi::invalid_argument("an AMC motion needs --skeleton file.asf"));
-  auto load = [&](double s) {
+  auto load = [&](double s) -> hoi::Result<hoi::body::Motion> {
+    if (hoirec) return load_recording(motion_path, performer);  // always metres
     return amc ? hoi::body::read_asf_amc(skeleton_path, motion_path, s) : hoi::body::read_bvh(motion_path, s);
   };
   // Units: read once in file units to guess, then in metres.
-  double metres_per_unit = scale;
+  double metres_per_unit = hoirec ? 1.0 : scale;
   if (metres_per_unit <= 0) {
     auto raw = load(1.0);
     if (!raw.ok()) return fail(raw.status());

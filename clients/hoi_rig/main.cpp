@@ -39,22 +39,10 @@ hoi::Result<Source> load(const std::string& path, double scale, const std::strin
   Source src;
   if (path.size() >= 7 && path.substr(path.size() - 7) == ".hoirec") {
     HOI_ASSIGN_OR_RETURN(auto envelopes, hoi::proto::read_recording(path));
-    bool have = false;
-    std::int64_t first = 0, last = 0;
-    for (const auto& e : envelopes) {
-      if (e.has_hello()) {
-        src.skeleton = e.hello().skeleton();
-        have = true;
-      } else if (e.has_frame()) {
-        if (src.frames.empty()) first = e.frame().capture_time_us();
-        last = e.frame().capture_time_us();
-        src.frames.push_back(e.frame());
-      }
-    }
-    if (!have) return hoi::invalid_argument(path + ": a rig recording starts with a Hello holding the skeleton");
-    if (src.frames.size() > 1 && last > first) {
-      src.frame_time_s = static_cast<double>(last - first) * 1e-6 / static_cast<double>(src.frames.size() - 1);
-    }
+    HOI_ASSIGN_OR_RETURN(auto rec, hoi::proto::recorded_motion(envelopes, ""));
+    src.skeleton = rec.skeleton;
+    src.frames = std::move(rec.frames);
+    src.frame_time_s = rec.frame_time_s;
     if (!joint_map.empty()) src.skeleton.set_joint_map(joint_map);
     return src;
   }
@@ -75,7 +63,7 @@ hoi::Result<Source> load(const std::string& path, double scale, const std::strin
 }
 
 struct Args {
-  std::string server, performer, token, pair;
+  std::string server, performer, token, pair, record;
   bool udp = false, loop = false;
   double rate = 0, duration = 0;
 };
@@ -135,6 +123,19 @@ void run_performer(const Args& a, const Source& src, const std::string& name, Re
   auto last_heartbeat = start;
   hoi::v1::Envelope env, reply;
   std::string datagram;
+  // --record: what this stream sends, as a rig recording (one file per performer).
+  hoi::proto::RecordingWriter recording;
+  if (!a.record.empty()) {
+    const std::string path = a.record + (name == a.performer ? "" : "." + name);
+    if (Status s = recording.open(path); !s.ok()) {
+      std::fprintf(stderr, "hoi-rig %s: %s\n", name.c_str(), s.message().c_str());
+      out->failed = true;
+      return;
+    }
+    hoi::v1::Envelope h;
+    *h.mutable_hello() = hello;
+    (void)recording.write(h);
+  }
   std::uint64_t seq = 0;
   for (std::size_t i = 0;; ++i) {
     if (i >= src.frames.size()) {
@@ -168,6 +169,11 @@ void run_performer(const Args& a, const Source& src, const std::string& name, Re
       return;
     }
     ++out->sent;
+    if (!a.record.empty()) {
+      hoi::v1::Envelope rec;
+      *rec.mutable_frame() = *f;
+      (void)recording.write(rec);
+    }
     // Read what the daemon says (Errors, heartbeat echoes) without waiting.
     for (;;) {
       auto got = (*client)->receive(&reply, 0.0);
@@ -188,6 +194,10 @@ void run_performer(const Args& a, const Source& src, const std::string& name, Re
     }
   }
   (*client)->close_gracefully();
+  if (Status s = recording.close(); !s.ok()) {
+    std::fprintf(stderr, "hoi-rig %s: %s\n", name.c_str(), s.message().c_str());
+    out->failed = true;
+  }
 }
 
 }  // namespace
@@ -199,7 +209,7 @@ int main(int argc, char** argv) {
   double scale = 0;
   int performers = 1;
   app.add_option("--server", a.server, "The daemon's ingest TCP endpoint HOST:PORT")->required();
-  app.add_option("--motion", motion, "BVH file or a rig .hoirec recording")->required();
+  app.add_option("--motion", motion, "BVH file, or a .hoirec recording (rig or subscriber)")->required();
   app.add_option("--performer", a.performer, "Performer name")->default_val("performer");
   app.add_option("--joint-map", joint_map, "Joint table: auto|cmu|mixamo|unity|cc|asf|smpl (default auto)");
   app.add_option("--scale", scale, "Metres per BVH unit (default: guessed)");
@@ -210,6 +220,7 @@ int main(int argc, char** argv) {
   app.add_option("--duration", a.duration, "Stop after this many seconds");
   app.add_option("--token", a.token, "Room token for rigs");
   app.add_option("--pair", a.pair, "Object pair id (default: the room's assignment)");
+  app.add_option("--record", a.record, "Record the frames sent (.hoirec; NAME-i suffixes with --performers)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -73,6 +73,49 @@ Result<std::vector<hoi::v1::Envelope>> parse_recording(std::string_view bytes) {
   return out;
 }
 
+Result<RecordedMotion> recorded_motion(const std::vector<hoi::v1::Envelope>& envelopes, const std::string& performer) {
+  RecordedMotion m;
+  std::string who = performer;
+  if (who.empty()) {
+    for (const auto& e : envelopes) {
+      const std::string* name = e.has_hello()            ? &e.hello().performer()
+                                : e.has_performer_info() ? &e.performer_info().performer()
+                                                         : nullptr;
+      if (name == nullptr) continue;
+      if (!who.empty() && *name != who) {
+        return invalid_argument("the recording holds several performers ('" + who + "', '" + *name + "'); name one");
+      }
+      who = *name;
+    }
+  }
+  bool have_skeleton = false;
+  for (const auto& e : envelopes) {
+    if (e.has_hello() && e.hello().performer() == who) {
+      m.skeleton = e.hello().skeleton();
+      have_skeleton = true;
+    } else if (e.has_performer_info() && e.performer_info().performer() == who && e.performer_info().active()) {
+      m.skeleton = e.performer_info().skeleton();
+      have_skeleton = true;
+    } else if (e.has_frame() && have_skeleton) {
+      m.frames.push_back(e.frame());
+    } else if (e.has_pose() && e.pose().performer() == who && have_skeleton) {
+      hoi::v1::SkeletonFrame f;
+      f.set_sequence(e.pose().source_sequence());
+      f.set_capture_time_us(e.pose().capture_time_us());
+      *f.mutable_root_position_m() = e.pose().root_position_m();
+      *f.mutable_local_rotations() = e.pose().local_rotations();
+      m.frames.push_back(std::move(f));
+    }
+  }
+  if (!have_skeleton) return invalid_argument("the recording has no skeleton (Hello or PerformerInfo) for '" + who + "'");
+  if (m.frames.empty()) return invalid_argument("the recording has no frames for '" + who + "'");
+  const std::int64_t span = m.frames.back().capture_time_us() - m.frames.front().capture_time_us();
+  if (m.frames.size() > 1 && span > 0) {
+    m.frame_time_s = static_cast<double>(span) * 1e-6 / static_cast<double>(m.frames.size() - 1);
+  }
+  return m;
+}
+
 Result<std::vector<hoi::v1::Envelope>> read_recording(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return not_found("recording " + path + " does not exist or cannot be read");

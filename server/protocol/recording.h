@@ -35,6 +35,17 @@ class RecordingWriter {
   std::string buffer_;
 };
 
+/// A motion held by a recording: the skeleton and its frames in order.
+struct RecordedMotion {
+  hoi::v1::SkeletonDefinition skeleton;
+  std::vector<hoi::v1::SkeletonFrame> frames;  ///< capture times as recorded
+  double frame_time_s = 1.0 / 60.0;            ///< mean capture interval (1/60 if unknown)
+};
+/// Extracts one performer's motion from a rig recording (a Hello, then SkeletonFrames) or a
+/// subscriber recording (PerformerInfo, then AvatarPoses, whose poses become frames).
+/// `performer` may be empty when the recording holds one performer.
+Result<RecordedMotion> recorded_motion(const std::vector<hoi::v1::Envelope>& envelopes, const std::string& performer);
+
 /// Reads every envelope of a recording. Refuses a wrong magic, a truncated or oversized
 /// message (limit 1 MiB) and undecodable bytes, naming the offset.
 Result<std::vector<hoi::v1::Envelope>> read_recording(const std::string& path);

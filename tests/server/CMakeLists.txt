@@ -7,5 +7,6 @@ target_compile_definitions(server_daemon_test PRIVATE
   HOI_SERVERD_BIN="$<TARGET_FILE:hoi-serverd>"
   HOI_PREPROCESS_BIN="$<TARGET_FILE:hoi-preprocess>"
   HOI_RIG_BIN="$<TARGET_FILE:hoi-rig>"
-  HOI_SUB_BIN="$<TARGET_FILE:hoi-sub>")
-add_dependencies(server_daemon_test hoi-serverd hoi-preprocess hoi-rig hoi-sub)
+  HOI_SUB_BIN="$<TARGET_FILE:hoi-sub>"
+  HOI_RETARGET_BIN="$<TARGET_FILE:hoi-retarget>")
+add_dependencies(server_daemon_test hoi-serverd hoi-preprocess hoi-rig hoi-sub hoi-retarget)

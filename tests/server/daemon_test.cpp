@@ -233,6 +233,54 @@ TEST(Daemon, RigToSubscribersOverTcpUdpWebSocketMatchesOffline) {
   EXPECT_EQ((*d)->stop(), 0) << (*d)->log();
 }
 
+// Recordings chain the tools: hoi-rig records what it sends, hoi-sub what it receives;
+// hoi-rig replays a subscriber's recording, and hoi-retarget reads a rig's.
+TEST(Daemon, RecordingsReplayAndRetarget) {
+  auto d = Daemon::start("rec", pair_yaml(false));
+  ASSERT_TRUE(d.ok()) << d.status().to_string();
+  const std::string dir = (*d)->dir();
+  const std::size_t n = sit_motion().frames.size();
+  const pid_t sub = spawn_process({HOI_SUB_BIN, "--server", (*d)->endpoint("subscribe_tcp"), "--count",
+                                   std::to_string(2 * n), "--record", dir + "/sub.hoirec", "--duration", "60",
+                                   "--performer", "gina", "--performer", "gina2", "--bvh", dir + "/sub.bvh"},
+                                  dir + "/sub.log");
+  ASSERT_TRUE((*d)->wait_metric("hoi_subscribers", 1));
+  ASSERT_EQ(run_process({HOI_RIG_BIN, "--server", (*d)->endpoint("ingest_tcp"), "--motion", test_assets().sit_bvh,
+                         "--performer", "gina", "--rate", "240", "--record", dir + "/rig.hoirec"},
+                        120, dir + "/rig.log"),
+            0);
+  // The subscriber's recording of gina, replayed as gina2.
+  const pid_t replay = spawn_process({HOI_RIG_BIN, "--server", (*d)->endpoint("ingest_tcp"), "--motion",
+                                      dir + "/rig.hoirec", "--performer", "gina2", "--rate", "240"},
+                                     dir + "/replay.log");
+  EXPECT_EQ(wait_process(replay, 120), 0);
+  EXPECT_EQ(wait_process(sub, 90), 0);
+  auto rig_rec = proto::read_recording(dir + "/rig.hoirec");
+  ASSERT_TRUE(rig_rec.ok()) << rig_rec.status().to_string();
+  ASSERT_EQ(rig_rec->size(), n + 1);  // Hello + frames
+  EXPECT_TRUE((*rig_rec)[0].has_hello());
+  EXPECT_EQ(poses_of(dir + "/sub.hoirec", "gina").size(), n);
+  EXPECT_EQ(poses_of(dir + "/sub.hoirec", "gina2").size(), n);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/sub.bvh"));
+  // A subscriber recording replays too (its poses become frames).
+  auto sub_motion = proto::recorded_motion(*proto::read_recording(dir + "/sub.hoirec"), "gina");
+  ASSERT_TRUE(sub_motion.ok()) << sub_motion.status().to_string();
+  EXPECT_EQ(sub_motion->frames.size(), n);
+  EXPECT_FALSE(proto::recorded_motion(*proto::read_recording(dir + "/sub.hoirec"), "").ok());  // two performers
+  EXPECT_EQ(run_process({HOI_RETARGET_BIN, "--motion", dir + "/sub.hoirec", "--performer", "gina", "--map",
+                         test_assets().map, "--out", dir + "/retargeted.bvh"},
+                        120, dir + "/retarget.log"),
+            0);
+  EXPECT_EQ(run_process({HOI_RETARGET_BIN, "--motion", dir + "/rig.hoirec", "--map", test_assets().map, "--out",
+                         dir + "/retargeted_rig.bvh"},
+                        120, dir + "/retarget.log"),
+            0);
+  auto bvh = body::read_bvh(dir + "/retargeted_rig.bvh", 1.0);
+  ASSERT_TRUE(bvh.ok()) << bvh.status().to_string();
+  EXPECT_EQ(bvh->frames.size(), n);
+  EXPECT_EQ((*d)->stop(), 0);
+}
+
 TEST(Daemon, LateJoinerGetsInfoAndLatestPoseAtOnce) {
   auto d = Daemon::start("late", pair_yaml(true));
   ASSERT_TRUE(d.ok()) << d.status().to_string();
