@@ -81,7 +81,11 @@ struct Server::Impl {
       if (ec) return;
       if (sig == SIGHUP) {
         spdlog::info("SIGHUP: reopening logs");
-        if (Status s = setup_logging(config.log); !s.ok()) spdlog::error("{}", s.message());
+        if (Status s = setup_logging(config.log); !s.ok()) {
+          spdlog::error("{}", s.message());
+        } else {
+          spdlog::info("logs reopened");
+        }
         wait_signals();
         return;
       }

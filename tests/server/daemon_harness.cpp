@@ -164,6 +164,10 @@ int Daemon::stop(double timeout_s) {
   return rc;
 }
 
+void Daemon::signal(int sig) const {
+  if (pid_ > 0) kill(pid_, sig);
+}
+
 bool Daemon::alive() {
   if (pid_ <= 0) return false;
   int status = 0;

@@ -43,6 +43,7 @@ class Daemon {
   /// SIGTERM, then waits; the exit code or -1.
   int stop(double timeout_s = 15.0);
   bool alive();
+  void signal(int sig) const;
   std::string log() const;
   /// A metric's value from /metrics (the full name with labels), or -1 if absent.
   double metric(const std::string& name) const;

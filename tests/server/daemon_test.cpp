@@ -531,6 +531,48 @@ TEST(Daemon, ReconnectingRigResumesItsPerformer) {
   EXPECT_EQ((*d)->stop(), 0);
 }
 
+TEST(Daemon, PerformerLeavesWhenItsRigDoesNotComeBack) {
+  auto d = Daemon::start("linger", pair_yaml(true, "  performer_linger_s: 0.2\n"));
+  ASSERT_TRUE(d.ok()) << d.status().to_string();
+  auto s = subscriber((*d)->endpoint("subscribe_tcp"));
+  ASSERT_TRUE((*d)->wait_metric("hoi_subscribers", 1));
+  auto r = rig(**d, "hana");
+  ASSERT_TRUE(r);
+  Envelope e;
+  ASSERT_TRUE(receive_until(s.get(), &e, [](const Envelope& x) { return x.has_performer_info(); }));
+  EXPECT_TRUE(e.performer_info().active());
+  r->close_gracefully();
+  ASSERT_TRUE(receive_until(s.get(), &e, [](const Envelope& x) {
+    return x.has_performer_info() && !x.performer_info().active();
+  }));
+  EXPECT_EQ(e.performer_info().performer(), "hana");
+  EXPECT_EQ((*d)->metric("hoi_performers"), 0);
+  EXPECT_EQ((*d)->stop(), 0);
+}
+
+TEST(Daemon, SighupReopensTheLogFile) {
+  const std::string log_dir = test_assets().dir + "/sighup";
+  std::filesystem::create_directories(log_dir);
+  const std::string log = log_dir + "/hoi.log";
+  auto d = Daemon::start("sighup", pair_yaml(true) + "log: {file: " + log + "}\n");
+  ASSERT_TRUE(d.ok()) << d.status().to_string();
+  ASSERT_TRUE(std::filesystem::exists(log));
+  std::filesystem::rename(log, log + ".1");  // as logrotate does
+  (*d)->signal(SIGHUP);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  std::string text;
+  while (text.find("logs reopened") == std::string::npos && std::chrono::steady_clock::now() < deadline) {
+    std::ifstream in(log);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    text = ss.str();
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_NE(text.find("logs reopened"), std::string::npos);
+  EXPECT_TRUE((*d)->alive());
+  EXPECT_EQ((*d)->stop(), 0);
+}
+
 TEST(Daemon, ShutdownNotifiesConnectedClientsAndExitsZero) {
   auto d = Daemon::start("shutdown", pair_yaml(true));
   ASSERT_TRUE(d.ok()) << d.status().to_string();
