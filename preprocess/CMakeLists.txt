@@ -9,13 +9,15 @@ find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY NAMES cholmod REQUIRED)
 
 find_package(assimp REQUIRED)
+find_package(yaml-cpp REQUIRED)
 
 add_library(hoi_preprocess interaction_space.cpp harmonic_map.cpp untangle.cpp build_map.cpp
-  mesh_io.cpp scene_import.cpp offset_surface.cpp decimate.cpp shrink_wrap.cpp nonrigid_icp.cpp)
+  mesh_io.cpp scene_import.cpp offset_surface.cpp decimate.cpp shrink_wrap.cpp nonrigid_icp.cpp
+  rigid_icp.cpp clean.cpp progress.cpp pair_spec.cpp pair_pipeline.cpp)
 add_library(hoi::preprocess ALIAS hoi_preprocess)
 target_link_libraries(hoi_preprocess
   PUBLIC hoi::map hoi::geometry
-  PRIVATE hoi_tetgen_mesher OpenMeshCore OpenMeshTools assimp::assimp ${CHOLMOD_LIBRARY} hoi_warnings)
+  PRIVATE hoi_tetgen_mesher OpenMeshCore OpenMeshTools assimp::assimp yaml-cpp ${CHOLMOD_LIBRARY} hoi_warnings)
 target_include_directories(hoi_preprocess PRIVATE ${CHOLMOD_INCLUDE_DIR})
 
 add_executable(hoi-preprocess main.cpp)

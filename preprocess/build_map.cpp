@@ -17,6 +17,7 @@ Result<map::MapData> build_map(const geo::TriMesh& inner_source, const geo::TriM
   using Clock = std::chrono::steady_clock;
   const auto t_start = Clock::now();
   HOI_RETURN_IF_ERROR(options.validate());
+  report_progress(options.progress, 0.0, "interaction space (TetGen)");
   HOI_ASSIGN_OR_RETURN(InteractionSpace space,
                        build_interaction_space(inner_source, inner_target, options.space));
 
@@ -37,14 +38,18 @@ Result<map::MapData> build_map(const geo::TriMesh& inner_source, const geo::TriM
   }
   for (std::size_t v = 0; v < ni; ++v) values[v] = space.inner_target[v];
 
+  report_progress(options.progress, 0.3, "harmonic solve, " + std::to_string(space.mesh.tets.size()) + " tets");
   const auto t_solve = Clock::now();
   const Eigen::SparseMatrix<double> k = stiffness_matrix(space.mesh);
   HOI_ASSIGN_OR_RETURN(std::vector<Vec3> target, solve_harmonic(k, fixed, values));
   const double solve_s = std::chrono::duration<double>(Clock::now() - t_solve).count();
 
   UntangleSummary untangled;
+  report_progress(options.progress, 0.4, "fold-free stage");
   if (options.untangle_enabled) {
-    untangled = untangle(space.mesh, fixed, &target, options.untangle);
+    UntangleOptions untangle_options = options.untangle;
+    untangle_options.progress = sub_progress(options.progress, 0.4, 1.0);
+    untangled = untangle(space.mesh, fixed, &target, untangle_options);
   } else {
     const std::vector<double> dets = jacobian_determinants(space.mesh, target);
     untangled.min_det_before = untangled.min_det_after = *std::min_element(dets.begin(), dets.end());
@@ -94,6 +99,7 @@ Result<map::MapData> build_map(const geo::TriMesh& inner_source, const geo::TriM
   s.timings.solve_s = solve_s;
   s.timings.untangle_s = untangled.seconds;
   s.timings.total_s = std::chrono::duration<double>(Clock::now() - t_start).count();
+  report_progress(options.progress, 1.0, std::to_string(s.tets) + " tets, " + std::to_string(s.inverted_tets_after) + " inverted");
   return d;
 }
 

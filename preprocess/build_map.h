@@ -17,6 +17,9 @@ struct BuildMapOptions {
   UntangleOptions untangle;
   std::string source_name;  ///< recorded in the file, informational
   std::string target_name;
+  /// Optional: TetGen 0–0.3, harmonic solve 0.3–0.4, fold-free stage 0.4–1 (its share of
+  /// the untangle time budget).
+  ProgressFn progress{};
 
   Status validate() const;
 };

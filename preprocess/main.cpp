@@ -1,6 +1,10 @@
 // hoi-preprocess: the offline stage. Licence: AGPL-3.0-or-later as a whole, since it links
 // TetGen (see README "Licences").
+#include <unistd.h>
+
+#include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -15,10 +19,11 @@
 #include "core/map/spatial_map.h"
 #include "preprocess/build_map.h"
 #include "preprocess/mesh_io.h"
-#include "preprocess/decimate.h"
+#include "preprocess/clean.h"
 #include "preprocess/nonrigid_icp.h"
-#include "preprocess/offset_surface.h"
-#include "preprocess/shrink_wrap.h"
+#include "preprocess/pair_pipeline.h"
+#include "preprocess/pair_spec.h"
+#include "preprocess/progress.h"
 #include "preprocess/scene_import.h"
 
 namespace {
@@ -130,6 +135,170 @@ int run_query(const std::string& map_path, const std::string& points, const std:
   return 0;
 }
 
+// `pair`: how progress is shown. Bar: one line per stage on stderr, redrawn in place. JSON: one
+// line per event on stdout ({"stage", "fraction", "message"}), ending with a "done" or "error"
+// line; the daemon reads these from its child process.
+enum class ProgressMode { kNone, kBar, kJson };
+
+class ProgressPrinter {
+ public:
+  explicit ProgressPrinter(ProgressMode mode) : mode_(mode) {}
+
+  void event(std::string_view stage, double fraction, std::string_view message) {
+    using Clock = std::chrono::steady_clock;
+    const auto now = Clock::now();
+    const bool new_stage = stage != stage_;
+    // Throttled to steps of 1% or one line a second; a stage's first and last events always
+    // show, so fractions stay monotone per stage and every stage is seen to finish.
+    const bool due = new_stage || fraction >= last_fraction_ + 0.01 || (fraction >= 1.0 && last_fraction_ < 1.0) ||
+                     now - last_time_ >= std::chrono::seconds(1);
+    if (!due) return;
+    if (new_stage && mode_ == ProgressMode::kBar && !stage_.empty()) std::fputc('\n', stderr);
+    stage_ = std::string(stage);
+    last_fraction_ = fraction;
+    last_time_ = now;
+    if (mode_ == ProgressMode::kJson) {
+      std::printf("%s\n", hoi::pre::progress_json_line(stage, fraction, message).c_str());
+      std::fflush(stdout);
+    } else if (mode_ == ProgressMode::kBar) {
+      constexpr int kWidth = 30;
+      const int filled = static_cast<int>(fraction * kWidth + 0.5);
+      std::string bar(static_cast<std::size_t>(filled), '#');
+      bar.resize(kWidth, '.');
+      std::string msg(message.substr(0, 60));
+      std::fprintf(stderr, "\r%-13s [%s] %3d%% %-60s", stage_.c_str(), bar.c_str(), static_cast<int>(fraction * 100 + 0.5),
+                   msg.c_str());
+      std::fflush(stderr);
+    }
+  }
+
+  /// The last line: {"stage":"done",...} with the outcome's fields appended.
+  void done(const std::string& message, const std::string& extra_fields) {
+    finish_bar();
+    if (mode_ != ProgressMode::kJson) return;
+    std::string line = hoi::pre::progress_json_line("done", 1.0, message);
+    line.pop_back();
+    std::printf("%s%s}\n", line.c_str(), extra_fields.c_str());
+    std::fflush(stdout);
+  }
+
+  void error(const std::string& message, const std::string& failed_stage, int exit_code) {
+    finish_bar();
+    if (mode_ != ProgressMode::kJson) return;
+    std::printf("{\"stage\":\"error\",\"message\":%s,\"failed_stage\":%s,\"exit_code\":%d}\n",
+                hoi::pre::json_quote(message).c_str(), hoi::pre::json_quote(failed_stage).c_str(), exit_code);
+    std::fflush(stdout);
+  }
+
+  bool json() const { return mode_ == ProgressMode::kJson; }
+
+ private:
+  void finish_bar() {
+    if (mode_ == ProgressMode::kBar && !stage_.empty()) std::fputc('\n', stderr);
+    stage_.clear();
+  }
+
+  ProgressMode mode_;
+  std::string stage_;
+  double last_fraction_ = 0.0;
+  std::chrono::steady_clock::time_point last_time_{};
+};
+
+struct PairArgs {
+  std::string spec, out, report, progress, keep_intermediate;
+  bool allow_folds = false;
+};
+
+// Exit codes: 0 a fold-free map was written; 2 bad spec or input (before any work, or a mesh
+// that cannot be read); 3 the map still has inverted tets after the fold-free stage (not
+// written unless --allow-folds); 1 any other failure.
+int run_pair(const PairArgs& a) {
+  ProgressMode mode = isatty(fileno(stderr)) ? ProgressMode::kBar : ProgressMode::kNone;
+  if (a.progress == "json") {
+    mode = ProgressMode::kJson;
+  } else if (a.progress == "bar") {
+    mode = ProgressMode::kBar;
+  } else if (a.progress == "none") {
+    mode = ProgressMode::kNone;
+  } else if (!a.progress.empty()) {
+    std::fprintf(stderr, "hoi-preprocess: --progress must be json, bar or none\n");
+    return 2;
+  }
+  ProgressPrinter printer(mode);
+  FILE* const info = printer.json() ? stderr : stdout;  // stdout carries only JSON lines then
+  auto refuse = [&](const Status& st, const std::string& stage) {
+    const int code = fail(st);
+    printer.error(st.message(), stage, code);
+    return code;
+  };
+  auto spec = hoi::pre::load_pair_spec(a.spec);
+  if (!spec.ok()) return refuse(spec.status(), "spec");
+  // Outputs must be writable before 30 s of work are spent on them.
+  for (const std::string* path : {&a.out, &a.report}) {
+    if (path->empty()) continue;
+    const std::filesystem::path p = std::filesystem::absolute(*path);
+    std::error_code ec;
+    if (std::filesystem::is_directory(p, ec)) return refuse(hoi::invalid_argument(*path + " is a directory"), "spec");
+    if (!std::filesystem::is_directory(p.parent_path(), ec)) {
+      return refuse(hoi::not_found("the directory of " + *path + " does not exist"), "spec");
+    }
+  }
+  hoi::pre::PairRunOptions options;
+  options.keep_intermediate_dir = a.keep_intermediate;
+  if (mode != ProgressMode::kNone) {
+    options.progress = [&printer](std::string_view stage, double f, std::string_view m) { printer.event(stage, f, m); };
+  }
+  hoi::pre::PairSummary summary;
+  auto built = hoi::pre::run_pair(*spec, options, &summary);
+  Status status = built.ok() ? Status{} : built.status();
+  int code = 0;
+  if (built.ok() && !summary.fold_free() && !a.allow_folds) {
+    status = hoi::failed_precondition(
+        "the map still has " + std::to_string(summary.map_stats.inverted_tets_after) +
+        " inverted tets after the fold-free stage (of " + std::to_string(summary.map_stats.tets) +
+        "); not written. The correspondence is not good enough for a fold-free map: add landmarks, "
+        "raise map.untangle_time_limit_s, or pass --allow-folds to write it anyway");
+    summary.failed_stage = "build_map";
+    code = 3;
+  }
+  if (status.ok()) {
+    if (Status w = hoi::map::write_map_file(a.out, *built); !w.ok()) {
+      status = w;
+      summary.failed_stage = "write";
+    }
+  }
+  if (!a.report.empty()) {
+    if (Status w = write_text(a.report, hoi::pre::pair_report_json(*spec, summary, status)); !w.ok()) {
+      if (status.ok()) status = w;
+    }
+  }
+  if (!status.ok()) {
+    if (code == 0) code = status.code() == hoi::StatusCode::kInvalidArgument || status.code() == hoi::StatusCode::kNotFound ? 2 : 1;
+    std::fprintf(stderr, "hoi-preprocess: %s\n", status.to_string().c_str());
+    printer.error(status.message(), summary.failed_stage, code);
+    return code;
+  }
+  const hoi::map::MapStats& m = summary.map_stats;
+  const hoi::pre::NicpSummary& c = summary.correspond;
+  const hoi::pre::PairTimings& t = summary.timings;
+  std::fprintf(info,
+               "%s: %u tets, inverted %u -> %u; clean offsets (mean/max) source %.4f/%.4f m, target %.4f/%.4f m; "
+               "residuals O1''->O2' %.4f/%.4f m, O2'->O1'' %.4f/%.4f m; %d flipped triangles\n"
+               "timings: import %.2f s, clean source %.2f s, clean target %.2f s, correspond %.2f s, build-map %.2f s, "
+               "total %.2f s\n",
+               a.out.c_str(), m.tets, m.inverted_tets_before, m.inverted_tets_after, summary.source.clean.shrink.mean_offset_m,
+               summary.source.clean.shrink.max_offset_m, summary.target.clean.shrink.mean_offset_m,
+               summary.target.clean.shrink.max_offset_m, c.mean_residual_m, c.max_residual_m, c.mean_back_residual_m,
+               c.max_back_residual_m, c.flipped_triangles, t.import_s, t.clean_source_s, t.clean_target_s, t.correspond_s,
+               t.build_map_s, t.total_s);
+  char extra[256];
+  std::snprintf(extra, sizeof extra, ",\"out\":%s,\"fold_free\":%s,\"tets\":%u,\"inverted_tets\":%u,\"seconds\":%.3f",
+                hoi::pre::json_quote(a.out).c_str(), summary.fold_free() ? "true" : "false", m.tets, m.inverted_tets_after,
+                t.total_s);
+  printer.done("wrote " + a.out, extra);
+  return 0;
+}
+
 int run_inspect(const std::string& map_path) {
   auto data = hoi::map::read_map_file(map_path);
   if (!data.ok()) return fail(data.status());
@@ -232,12 +401,23 @@ int main(int argc, char** argv) {
   co->add_option("--report", co_report, "Write a JSON report");
   bool co_floor = false;
   co->add_flag("--floor", co_floor, "Keep the floor: O1'' stays on and above y = 0 (floor-mode pairs)");
+  bool co_no_rigid = false;
+  co->add_flag("--no-rigid-icp", co_no_rigid, "Skip the rigid ICP after the bounding-box alignment (for comparison)");
+  PairArgs pair;
+  auto* pa = app.add_subcommand("pair", "Raw meshes + pair spec -> .hoimap: clean x2, correspond, build-map");
+  pa->add_option("--spec", pair.spec, "Pair spec (YAML; see README \"Pair spec\" and config/pairs/)")->required();
+  pa->add_option("--out", pair.out, "Output .hoimap file (written only if the whole pipeline succeeds)")->required();
+  pa->add_option("--report", pair.report, "Write a JSON report (also on failure)");
+  pa->add_option("--progress", pair.progress, "json|bar|none (default: bar on a terminal, else none)");
+  pa->add_option("--keep-intermediate", pair.keep_intermediate, "Write every stage's meshes (OBJ) into this directory");
+  pa->add_flag("--allow-folds", pair.allow_folds, "Write the map even if inverted tets remain (exit 0)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
   if (b->parsed()) return run_build_map(build);
+  if (pa->parsed()) return run_pair(pair);
   if (co->parsed()) {
     auto src = hoi::pre::read_tri_mesh(co_source);
     if (!src.ok()) return fail(src.status());
@@ -265,16 +445,20 @@ int main(int argc, char** argv) {
     hoi::pre::NicpSummary ns;
     hoi::pre::NicpOptions nicp;
     nicp.floor = co_floor;
+    nicp.rigid_icp = !co_no_rigid;
     auto out = hoi::pre::nonrigid_icp(*src, *dst, marks, nicp, &ns);
     if (!out.ok()) return fail(out.status());
     if (Status st = hoi::pre::write_tri_mesh(co_out, *out); !st.ok()) return fail(st);
-    char buf[512];
+    char buf[1024];
     std::snprintf(buf, sizeof buf,
                   "{\n  \"mean_residual_m\": %.6g,\n  \"max_residual_m\": %.6g,\n  \"mean_back_residual_m\": %.6g,\n"
                   "  \"max_back_residual_m\": %.6g,\n  \"flipped_triangles\": %d,\n  \"landmarks\": %zu,\n"
-                  "  \"solves\": %d,\n  \"seconds\": %.4f\n}\n",
+                  "  \"solves\": %d,\n  \"stopped_by_flip\": %s,\n  \"frozen_vertices\": %d,\n  \"shortened_steps\": %d,\n"
+                  "  \"rigid_icp\": {\"ran\": %s, \"angle_deg\": %.6g, \"translation_m\": %.6g, \"final_rms_m\": %.6g},\n"
+                  "  \"seconds\": %.4f\n}\n",
                   ns.mean_residual_m, ns.max_residual_m, ns.mean_back_residual_m, ns.max_back_residual_m, ns.flipped_triangles,
-                  marks.size(), ns.solves, ns.seconds);
+                  marks.size(), ns.solves, ns.stopped_by_flip ? "true" : "false", ns.frozen_vertices, ns.shortened_steps,
+                  ns.rigid_ran ? "true" : "false", ns.rigid.angle_deg, ns.rigid.translation_m, ns.rigid.final_rms_m, ns.seconds);
     if (!co_report.empty()) {
       if (Status st = write_text(co_report, buf); !st.ok()) return fail(st);
     }
@@ -290,15 +474,15 @@ int main(int argc, char** argv) {
     if (clean_up != "file" && clean_up != "y" && clean_up != "z") return fail(hoi::invalid_argument("--up must be file, y or z"));
     auto raw = hoi::pre::import_scene(clean_in, io);
     if (!raw.ok()) return fail(raw.status());
-    hoi::pre::OffsetSummary s;
-    auto offset_surface = hoi::pre::genus0_offset_surface(*raw, clean_opt, &s);
-    if (!offset_surface.ok()) return fail(offset_surface.status());
-    hoi::pre::DecimateSummary ds;
-    auto decimated = hoi::pre::decimate(*offset_surface, clean_target, &ds);
-    if (!decimated.ok()) return fail(decimated.status());
-    hoi::pre::ShrinkSummary ss;
-    auto out = hoi::pre::shrink_wrap(*decimated, *raw, {}, &ss);
+    hoi::pre::CleanOptions clean_options;
+    clean_options.offset = clean_opt;
+    clean_options.target_vertices = clean_target;
+    hoi::pre::CleanSummary cs;
+    auto out = hoi::pre::clean_mesh(*raw, clean_options, &cs);
     if (!out.ok()) return fail(out.status());
+    const hoi::pre::OffsetSummary& s = cs.offset;
+    const hoi::pre::DecimateSummary& ds = cs.decimate;
+    const hoi::pre::ShrinkSummary& ss = cs.shrink;
     if (Status st = hoi::pre::write_tri_mesh(clean_out, *out); !st.ok()) return fail(st);
     char buf[768];
     std::snprintf(buf, sizeof buf,

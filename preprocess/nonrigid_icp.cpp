@@ -1,6 +1,7 @@
 #include "preprocess/nonrigid_icp.h"
 
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <numbers>
 #include <set>
@@ -46,14 +47,15 @@ Status NicpOptions::validate() const {
   for (double s : stiffness) {
     if (!(s > 0)) return invalid_argument("NICP stiffnesses must be positive");
   }
-  if (iterations_per_stiffness < 1 || !(landmark_weight >= 0) || !(gamma > 0) || !(max_match_distance > 0)) {
+  if (iterations_per_stiffness < 1 || !(landmark_weight >= 0) || !(gamma > 0) || !(max_match_distance > 0) ||
+      !(max_normal_angle_deg > 0 && max_normal_angle_deg <= 180)) {
     return invalid_argument("NICP options out of range");
   }
-  return {};
+  return rigid.validate();
 }
 
 geo::TriMesh initial_alignment(const geo::TriMesh& source, const geo::TriMesh& target,
-                               const std::vector<Landmark>& landmarks) {
+                               const std::vector<Landmark>& landmarks, bool floor) {
   geo::TriMesh out = source;
   if (landmarks.size() >= 3) {
     Eigen::Matrix3Xd a(3, static_cast<Eigen::Index>(landmarks.size())), b(3, static_cast<Eigen::Index>(landmarks.size()));
@@ -68,6 +70,10 @@ geo::TriMesh initial_alignment(const geo::TriMesh& source, const geo::TriMesh& t
   const Eigen::AlignedBox3d sb = geo::bounding_box(source), tb = geo::bounding_box(target);
   const Vec3 scale = tb.sizes().cwiseQuotient(sb.sizes().cwiseMax(1e-12));
   for (Vec3& p : out.positions) p = tb.min() + (p - sb.min()).cwiseProduct(scale);
+  if (floor && sb.max().y() > 0.0 && tb.max().y() > 0.0) {
+    const double sy = tb.max().y() / sb.max().y();
+    for (std::size_t i = 0; i < out.positions.size(); ++i) out.positions[i].y() = sy * source.positions[i].y();
+  }
   return out;
 }
 
@@ -90,7 +96,20 @@ Result<geo::TriMesh> nonrigid_icp(const geo::TriMesh& source, const geo::TriMesh
   }();
   const double max_distance = options.max_match_distance * geo::bounding_box(target).diagonal().norm();
   const double min_cos = std::cos(options.max_normal_angle_deg * std::numbers::pi / 180.0);
-  const geo::TriMesh aligned = initial_alignment(source, target, landmarks);
+  geo::TriMesh aligned = initial_alignment(source, target, landmarks, options.floor);
+  report_progress(options.progress, 0.0, "initial alignment");
+  if (landmarks.size() < 3 && options.rigid_icp) {
+    RigidIcpOptions rigid = options.rigid;
+    rigid.yaw_only = rigid.yaw_only || options.floor;
+    HOI_ASSIGN_OR_RETURN(const Eigen::Isometry3d motion, rigid_icp(aligned, target, rigid, &local.rigid));
+    for (Vec3& p : aligned.positions) p = motion * p;
+    local.rigid_ran = true;
+    char msg[96];
+    std::snprintf(msg, sizeof msg, "rigid ICP: turned %.2f deg, moved %.4f m", local.rigid.angle_deg, local.rigid.translation_m);
+    report_progress(options.progress, 0.1, msg);
+  }
+  const int planned_iterations = static_cast<int>(options.stiffness.size()) * options.iterations_per_stiffness;
+  int done_iterations = 0;
   const auto n = static_cast<Eigen::Index>(source.positions.size());
   std::set<std::pair<int, int>> edge_set;
   for (const auto& t : source.triangles) {
@@ -114,75 +133,147 @@ Result<geo::TriMesh> nonrigid_icp(const geo::TriMesh& source, const geo::TriMesh
     }
     marks.emplace_back(best, l.target);
   }
-  // X: 4n × 3, one affine transform (transposed) per vertex, starting at the identity.
-  Eigen::MatrixXd x = Eigen::MatrixXd::Zero(4 * n, 3);
-  for (Eigen::Index i = 0; i < n; ++i) x.block<3, 3>(4 * i, 0).setIdentity();
+  // Each solve yields X (4n × 3, one transposed affine transform per vertex) from scratch,
+  // acting on the aligned source; only the deformed positions carry over between solves.
   geo::TriMesh current = aligned;
+  // Floor mode: build-map cuts I1 at y = 0 and needs every kept vertex (source y >= 0) to stay
+  // on or above the floor in I2, and source vertices on the floor to stay on it: both are
+  // projected onto the floor after each step (a projection that flips or intersects freezes
+  // vertices like any other step). Vertices below the floor in the source are cut away, so
+  // they stay free: projecting them too flattened a cleaned surface's underside into
+  // overlapping triangles.
+  auto keep_floor = [&](std::size_t i, Vec3& q) {
+    const double y_source = source.positions[i].y();
+    if (std::abs(y_source) <= 1e-9 || (y_source > 0.0 && q.y() < 0.0)) q.y() = 0.0;
+  };
   if (options.floor) {
-    for (std::size_t i = 0; i < current.positions.size(); ++i) {
-      Vec3& q = current.positions[i];
-      if (q.y() < 0.0 || std::abs(source.positions[i].y()) <= 1e-9) q.y() = 0.0;
-    }
+    for (std::size_t i = 0; i < current.positions.size(); ++i) keep_floor(i, current.positions[i]);
   }
+  // Triangles a step would flip or make intersect: their vertices are frozen (pinned to where
+  // they are) and the step is solved again, as the shrink does (shrink_wrap.h) — cleaned
+  // surfaces have thin triangles and parts a few millimetres apart, where a global step
+  // otherwise fails as a whole and ends the iteration at the start.
+  auto bad_triangles = [&](const geo::TriMesh& m) {
+    std::vector<std::size_t> bad;
+    for (std::size_t f = 0; f < m.triangles.size(); ++f) {
+      const auto& t = m.triangles[f];
+      auto normal = [&](const geo::TriMesh& mm) {
+        const Vec3& p = mm.positions[static_cast<std::size_t>(t[0])];
+        return Vec3((mm.positions[static_cast<std::size_t>(t[1])] - p).cross(mm.positions[static_cast<std::size_t>(t[2])] - p));
+      };
+      if (normal(source).dot(normal(m)) <= 0.0) bad.push_back(f);
+    }
+    if (bad.empty()) {
+      for (const auto& [fa, fb] : geo::find_self_intersections(m, {.max_reported = 256})) {
+        bad.push_back(static_cast<std::size_t>(fa));
+        bad.push_back(static_cast<std::size_t>(fb));
+      }
+    }
+    return bad;
+  };
+  std::vector<char> frozen(source.positions.size(), 0);
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
   for (double alpha : options.stiffness) {
     for (int it = 0; it < options.iterations_per_stiffness; ++it) {
       const std::vector<Vec3> normals = vertex_normals(current);
-      std::vector<Eigen::Triplet<double>> trip;
-      std::vector<Eigen::RowVector3d> rhs_rows;
-      int row = 0;
-      // Stiffness rows: α (X_i − X_j) G, four rows per edge.
-      for (const auto& [a, b] : edge_set) {
-        for (int k = 0; k < 4; ++k) {
-          const double g = k == 3 ? options.gamma : 1.0;
-          trip.emplace_back(row, 4 * a + k, alpha * g);
-          trip.emplace_back(row, 4 * b + k, -alpha * g);
-          rhs_rows.emplace_back(Eigen::RowVector3d::Zero());
-          ++row;
-        }
-      }
-      // Data rows: w_i (v_iᵀ X_i − u_i).
+      // Matches of this iteration: closest points on O2', rejected when too far or when the
+      // normals disagree.
+      std::vector<std::pair<Eigen::Index, Vec3>> matches;
       for (Eigen::Index i = 0; i < n; ++i) {
         const Vec3& p = current.positions[static_cast<std::size_t>(i)];
         const geo::ClosestPoint c = target_tree.closest(p);
         const bool ok = c.distance <= max_distance &&
                         normals[static_cast<std::size_t>(i)].dot(target_face_normals[static_cast<std::size_t>(c.triangle)]) >= min_cos;
-        if (!ok) continue;
-        const Vec3& v = aligned.positions[static_cast<std::size_t>(i)];
-        for (int k = 0; k < 4; ++k) trip.emplace_back(row, 4 * i + k, k < 3 ? v[k] : 1.0);
-        rhs_rows.emplace_back(c.point.transpose());
-        ++row;
+        if (ok) matches.emplace_back(i, c.point);
       }
-      for (const auto& [i, u] : marks) {
-        const Vec3& v = aligned.positions[static_cast<std::size_t>(i)];
-        for (int k = 0; k < 4; ++k) trip.emplace_back(row, 4 * i + k, options.landmark_weight * (k < 3 ? v[k] : 1.0));
-        rhs_rows.emplace_back(options.landmark_weight * u.transpose());
-        ++row;
+      bool accepted = false;
+      geo::TriMesh next;
+      for (int round = 0; round < 30 && !accepted; ++round) {
+        std::vector<Eigen::Triplet<double>> trip;
+        std::vector<Eigen::RowVector3d> rhs_rows;
+        int row = 0;
+        // Stiffness rows: α (X_i − X_j) G, four rows per edge.
+        for (const auto& [a, b] : edge_set) {
+          for (int k = 0; k < 4; ++k) {
+            const double g = k == 3 ? options.gamma : 1.0;
+            trip.emplace_back(row, 4 * a + k, alpha * g);
+            trip.emplace_back(row, 4 * b + k, -alpha * g);
+            rhs_rows.emplace_back(Eigen::RowVector3d::Zero());
+            ++row;
+          }
+        }
+        // Data rows: w_i (v_iᵀ X_i − u_i); a frozen vertex's u_i is where it is now, with the
+        // landmark weight.
+        auto data_row = [&](Eigen::Index i, const Vec3& u, double w) {
+          const Vec3& v = aligned.positions[static_cast<std::size_t>(i)];
+          for (int k = 0; k < 4; ++k) trip.emplace_back(row, 4 * i + k, w * (k < 3 ? v[k] : 1.0));
+          rhs_rows.emplace_back(w * u.transpose());
+          ++row;
+        };
+        for (const auto& [i, u] : matches) {
+          if (!frozen[static_cast<std::size_t>(i)]) data_row(i, u, 1.0);
+        }
+        const double pin = std::max(options.landmark_weight, 10.0);
+        for (Eigen::Index i = 0; i < n; ++i) {
+          if (frozen[static_cast<std::size_t>(i)]) data_row(i, current.positions[static_cast<std::size_t>(i)], pin);
+        }
+        for (const auto& [i, u] : marks) data_row(i, u, options.landmark_weight);
+        Eigen::SparseMatrix<double> a(row, 4 * n);
+        a.setFromTriplets(trip.begin(), trip.end());
+        Eigen::MatrixXd b(row, 3);
+        for (int r = 0; r < row; ++r) b.row(r) = rhs_rows[static_cast<std::size_t>(r)];
+        const Eigen::SparseMatrix<double> ata = a.transpose() * a;
+        solver.compute(ata);
+        if (solver.info() != Eigen::Success) return internal_error("NICP: the normal equations could not be factored");
+        const Eigen::MatrixXd x_new = solver.solve(a.transpose() * b);
+        ++local.solves;
+        if (!x_new.allFinite()) break;
+        next = current;
+        for (Eigen::Index i = 0; i < n; ++i) {
+          const Vec3& v = aligned.positions[static_cast<std::size_t>(i)];
+          Vec3& q = next.positions[static_cast<std::size_t>(i)];
+          q = (v.homogeneous().transpose() * x_new.block<4, 3>(4 * i, 0)).transpose();
+          if (options.floor) keep_floor(static_cast<std::size_t>(i), q);
+          // Frozen means frozen: the pin above keeps the neighbours consistent, this keeps a
+          // thin triangle whose vertices all froze from flipping by the pin's slack. Since the
+          // current surface is valid, every round either freezes a new vertex or succeeds.
+          if (frozen[static_cast<std::size_t>(i)]) q = current.positions[static_cast<std::size_t>(i)];
+        }
+        // The deformation must stay flip-free and free of self-intersections (O1'' is I2,
+        // which TetGen meshes).
+        const std::vector<std::size_t> bad = bad_triangles(next);
+        if (bad.empty()) {
+          accepted = true;
+          break;
+        }
+        for (std::size_t f : bad) {
+          for (std::int32_t v : source.triangles[f]) {
+            local.frozen_vertices += frozen[static_cast<std::size_t>(v)] ? 0 : 1;
+            frozen[static_cast<std::size_t>(v)] = 1;
+          }
+        }
       }
-      Eigen::SparseMatrix<double> a(row, 4 * n);
-      a.setFromTriplets(trip.begin(), trip.end());
-      Eigen::MatrixXd b(row, 3);
-      for (int r = 0; r < row; ++r) b.row(r) = rhs_rows[static_cast<std::size_t>(r)];
-      const Eigen::SparseMatrix<double> ata = a.transpose() * a;
-      solver.compute(ata);
-      if (solver.info() != Eigen::Success) return internal_error("NICP: the normal equations could not be factored");
-      const Eigen::MatrixXd x_new = solver.solve(a.transpose() * b);
-      ++local.solves;
-      geo::TriMesh next = current;
-      for (Eigen::Index i = 0; i < n; ++i) {
-        const Vec3& v = aligned.positions[static_cast<std::size_t>(i)];
-        Vec3& q = next.positions[static_cast<std::size_t>(i)];
-        q = (v.homogeneous().transpose() * x_new.block<4, 3>(4 * i, 0)).transpose();
-        if (options.floor && (q.y() < 0.0 || std::abs(source.positions[static_cast<std::size_t>(i)].y()) <= 1e-9)) q.y() = 0.0;
+      // Last resort: a shorter step towards the last solution.
+      for (double t = 0.5; !accepted && !next.positions.empty() && t >= 0.125; t *= 0.5) {
+        geo::TriMesh shorter = current;
+        for (std::size_t i = 0; i < shorter.positions.size(); ++i) {
+          shorter.positions[i] += t * (next.positions[i] - current.positions[i]);
+        }
+        if (bad_triangles(shorter).empty()) {
+          next = std::move(shorter);
+          accepted = true;
+          ++local.shortened_steps;
+        }
       }
-      // The deformation must stay flip-free and free of self-intersections (O1'' is I2, which
-      // TetGen meshes).
-      if (!x_new.allFinite() || flipped(source, next) > 0 ||
-          !geo::find_self_intersections(next, {.max_reported = 1}).empty()) {
+      if (options.progress) {
+        char msg[96];
+        std::snprintf(msg, sizeof msg, "NICP iteration %d/%d, stiffness %g", ++done_iterations, planned_iterations, alpha);
+        options.progress(0.1 + 0.9 * done_iterations / planned_iterations, msg);
+      }
+      if (!accepted) {
         local.stopped_by_flip = true;
         break;
       }
-      x = x_new;
       current = std::move(next);
     }
     if (local.stopped_by_flip) break;
@@ -191,6 +282,7 @@ Result<geo::TriMesh> nonrigid_icp(const geo::TriMesh& source, const geo::TriMesh
   geo::vertex_distance_stats(current, target_tree, &local.mean_residual_m, &local.max_residual_m);
   geo::vertex_distance_stats(target, geo::TriangleTree(current), &local.mean_back_residual_m, &local.max_back_residual_m);
   local.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  report_progress(options.progress, 1.0, local.stopped_by_flip ? "NICP stopped before a flip" : "NICP done");
   if (summary != nullptr) *summary = local;
   return current;
 }

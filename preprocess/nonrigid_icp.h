@@ -19,6 +19,8 @@
 
 #include "core/common/status.h"
 #include "core/geometry/tri_mesh.h"
+#include "preprocess/progress.h"
+#include "preprocess/rigid_icp.h"
 
 namespace hoi::pre {
 
@@ -38,9 +40,16 @@ struct NicpOptions {
   double max_match_distance = 0.1;
   /// Matches whose normals differ by more than this angle are dropped, degrees.
   double max_normal_angle_deg = 60.0;
-  /// Floor mode: O1'' keeps the floor — vertices of O1' on y = 0 stay on it and none goes
-  /// below it (projected after each step), as build-map's floor cut requires.
+  /// Floor mode: O1'' keeps the floor — vertices of O1' on y = 0 stay on it and none of those
+  /// above it goes below it (projected after each step), as build-map's floor cut requires;
+  /// vertices below the floor in O1' (cut away by build-map) are left free.
   bool floor = false;
+  /// Without landmarks (fewer than three), rigid ICP refines the bounding-box alignment
+  /// before the non-rigid stage (rigid_icp.h; yaw and a shift along the floor in floor mode).
+  bool rigid_icp = true;
+  RigidIcpOptions rigid{};
+  /// Optional: rigid ICP 0–0.1, then once per NICP solve.
+  ProgressFn progress{};
 
   Status validate() const;
 };
@@ -53,14 +62,21 @@ struct NicpSummary {
   int flipped_triangles = 0;      ///< of O1'' against O1'; always 0 by construction
   int solves = 0;
   bool stopped_by_flip = false;  ///< a flip or self-intersection ended the iteration
+  int frozen_vertices = 0;       ///< vertices pinned where a step would flip or self-intersect
+  int shortened_steps = 0;       ///< steps shortened to avoid a flip or self-intersection
+  bool rigid_ran = false;        ///< rigid ICP refined the initial alignment
+  RigidIcpSummary rigid;         ///< when rigid_ran
   double seconds = 0.0;
 };
 
 /// The initial alignment: from landmarks (a similarity transform, Umeyama 1991) when three or
 /// more are given, else the per-axis scaling and translation that maps O1's bounding box onto
-/// O2's (both objects in their object frames, so axes already agree).
+/// O2's (both objects in their object frames, so axes already agree); with `floor` the
+/// vertical scale is about y = 0 (top onto top), so what stands on the floor stays there.
+/// nonrigid_icp follows the bounding-box alignment with rigid ICP unless
+/// NicpOptions::rigid_icp is off.
 geo::TriMesh initial_alignment(const geo::TriMesh& source, const geo::TriMesh& target,
-                               const std::vector<Landmark>& landmarks);
+                               const std::vector<Landmark>& landmarks, bool floor = false);
 
 /// Deforms `source` (O1') onto `target` (O2'); returns O1'' (source's connectivity).
 Result<geo::TriMesh> nonrigid_icp(const geo::TriMesh& source, const geo::TriMesh& target,

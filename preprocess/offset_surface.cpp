@@ -60,7 +60,8 @@ int triangle_components(const geo::TriMesh& mesh, std::vector<int>* comp) {
 // One grid with the given padding (a fraction of the longest side); tries growing offsets
 // until the padding is used up. Fails when no offset that fits reached genus 0.
 Result<geo::TriMesh> offset_on_grid(const geo::TriMesh& raw, const OffsetOptions& options, double longest,
-                                    const Eigen::AlignedBox3d& box, double pad_fraction, OffsetSummary& local) {
+                                    const Eigen::AlignedBox3d& box, double pad_fraction, OffsetSummary& local,
+                                    const ProgressFn& progress) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   const double h = longest / options.resolution;
@@ -79,20 +80,22 @@ Result<geo::TriMesh> offset_on_grid(const geo::TriMesh& raw, const OffsetOptions
   std::vector<double> dist(total);
   const geo::TriangleTree tree(raw);
   {
-    // Unsigned distances, split over the cores by z-slabs.
+    // Unsigned distances, split over the cores by z-slabs; the calling thread takes a share
+    // and reports progress (callbacks run on the caller's thread only).
     const unsigned threads = std::max(1u, std::min(4u, std::thread::hardware_concurrency()));
-    std::vector<std::thread> pool;
-    for (unsigned t = 0; t < threads; ++t) {
-      pool.emplace_back([&, t] {
-        for (int k = static_cast<int>(t); k < n.z(); k += static_cast<int>(threads)) {
-          for (int j = 0; j < n.y(); ++j) {
-            for (int i = 0; i < n.x(); ++i) {
-              dist[idx(i, j, k)] = tree.closest(origin + h * Vec3(i, j, k)).distance;
-            }
+    auto slabs = [&](unsigned t, bool report) {
+      for (int k = static_cast<int>(t); k < n.z(); k += static_cast<int>(threads)) {
+        for (int j = 0; j < n.y(); ++j) {
+          for (int i = 0; i < n.x(); ++i) {
+            dist[idx(i, j, k)] = tree.closest(origin + h * Vec3(i, j, k)).distance;
           }
         }
-      });
-    }
+        if (report) report_progress(progress, 0.5 * (k + 1) / n.z(), "distance grid");
+      }
+    };
+    std::vector<std::thread> pool;
+    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(slabs, t, false);
+    slabs(0, true);
     for (auto& th : pool) th.join();
   }
   const geo::FastWindingNumber winding(raw);
@@ -106,6 +109,8 @@ Result<geo::TriMesh> offset_on_grid(const geo::TriMesh& raw, const OffsetOptions
     // The offset solid must stay inside the grid, or its surface would be cut open.
     if (offset > pad - 1.5 * h) break;
     local.attempts = attempt;
+    report_progress(progress, 0.5 + 0.5 * (attempt - 1) / options.max_attempts,
+                    "offset " + std::to_string(offset) + " m, attempt " + std::to_string(attempt));
     // Regions of grid points farther than the offset; one winding number per region.
     std::fill(region.begin(), region.end(), -1);
     std::vector<char> region_inside;
@@ -244,8 +249,9 @@ Result<geo::TriMesh> genus0_offset_surface(const geo::TriMesh& raw, const Offset
   if (!(longest > 0)) return invalid_argument("the mesh is degenerate (zero extent)");
   // A small margin first (fast: most objects need a voxel or two of offset), a wide one
   // when holes need a large offset to close (a torus needs its hole's radius).
-  Result<geo::TriMesh> out = offset_on_grid(raw, options, longest, box, 0.25, local);
-  if (!out.ok()) out = offset_on_grid(raw, options, longest, box, 0.75, local);
+  Result<geo::TriMesh> out = offset_on_grid(raw, options, longest, box, 0.25, local, sub_progress(options.progress, 0.0, 0.5));
+  if (!out.ok()) out = offset_on_grid(raw, options, longest, box, 0.75, local, sub_progress(options.progress, 0.5, 1.0));
+  if (out.ok()) report_progress(options.progress, 1.0, "genus-0 offset surface");
   if (out.ok() && summary != nullptr) *summary = local;
   return out;
 }

@@ -12,11 +12,11 @@
 /// values. The offset grows until the largest component of that boundary is genus 0 (Euler
 /// characteristic 2); smaller components (stray triangles far away) are dropped and counted.
 ///
-/// Not here yet: decimation to a target vertex count and the non-rigid ICP shrink back onto
-/// the raw mesh (issue 3).
+/// Decimation and the shrink back onto the raw mesh follow in clean.h (clean_mesh).
 
 #include "core/common/status.h"
 #include "core/geometry/tri_mesh.h"
+#include "preprocess/progress.h"
 
 namespace hoi::pre {
 
@@ -27,6 +27,8 @@ struct OffsetOptions {
   double initial_offset_voxels = 1.5;
   double growth = 1.5;
   int max_attempts = 10;
+  /// Optional: called from the calling thread per slab of the distance grid and per attempt.
+  ProgressFn progress{};
 
   Status validate() const;
 };

@@ -153,12 +153,15 @@ Result<geo::TriMesh> shrink_wrap(const geo::TriMesh& surface, const geo::TriMesh
       }
     }
     ++local.steps;
+    report_progress(options.progress, static_cast<double>(local.steps) / options.max_steps,
+                    "shrink step " + std::to_string(local.steps) + "/" + std::to_string(options.max_steps));
     if (!accepted) break;
     const double moved = disp.rowwise().norm().maxCoeff();
     cur = std::move(next);
     if (moved < options.converged_m) break;
   }
   geo::vertex_distance_stats(cur, tree, &local.mean_offset_m, &local.max_offset_m);
+  report_progress(options.progress, 1.0, "shrink done");
   local.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (summary != nullptr) *summary = local;
   return cur;

@@ -14,6 +14,7 @@
 
 #include "core/common/status.h"
 #include "core/geometry/tri_mesh.h"
+#include "preprocess/progress.h"
 
 namespace hoi::pre {
 
@@ -23,6 +24,8 @@ struct ShrinkOptions {
   double stiffness_end = 0.2;
   /// Stop when no vertex moves more than this in a step, metres.
   double converged_m = 2e-5;
+  /// Optional: called once per step (fraction = steps done / max_steps).
+  ProgressFn progress{};
 
   Status validate() const;
 };

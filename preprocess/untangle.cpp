@@ -340,8 +340,10 @@ UntangleSummary untangle(const geo::TetMesh& reference, const FixedMask& fixed,
       const double e = problem.energy(x, eps, nullptr);
       const bool converged = options.polish ? std::abs(e_prev - e) <= 1e-4 * std::abs(e) : true;
       e_prev = e;
-      if (inverted == 0 && converged) break;
       const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      report_progress(options.progress, std::min(elapsed / options.time_limit_s, 0.99),
+                      std::to_string(inverted) + " inverted tets, " + std::to_string(free_vertices) + " free vertices");
+      if (inverted == 0 && converged) break;
       if (elapsed > options.time_limit_s) break;
     }
     if (inverted == 0 || global) {
@@ -363,6 +365,7 @@ UntangleSummary untangle(const geo::TetMesh& reference, const FixedMask& fixed,
     rings = rings >= 12 ? 1000 : rings * 2;
   }
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  report_progress(options.progress, 1.0, std::to_string(summary.inverted_after) + " inverted tets left");
   return summary;
 }
 

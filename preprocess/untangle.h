@@ -22,6 +22,7 @@
 #include "core/common/status.h"
 #include "core/geometry/tet_mesh.h"
 #include "preprocess/harmonic_map.h"
+#include "preprocess/progress.h"
 
 namespace hoi::pre {
 
@@ -39,6 +40,9 @@ struct UntangleOptions {
   /// Wall-clock budget. Where no fold-free map exists (an inverted tet whose vertices are all
   /// fixed), the search otherwise widens to the whole mesh and runs for minutes.
   double time_limit_s = 20.0;
+  /// Optional: called after every outer iteration; the fraction is the share of the time
+  /// budget used (the work left is not known in advance), 1 when done.
+  ProgressFn progress{};
 
   Status validate() const;
 };

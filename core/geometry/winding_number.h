@@ -12,7 +12,9 @@ namespace hoi::geo {
 
 /// Signed solid angle (steradians) of triangle (a, b, c) seen from p (Van Oosterom and
 /// Strackee 1983); positive when p lies behind the triangle (on the side opposite its
-/// right-hand normal), so points inside an outward-oriented closed mesh sum to +4π.
+/// right-hand normal), so points inside an outward-oriented closed mesh sum to +4π. On the
+/// triangle itself (in its plane, within 1e-12 relative, and inside it) it is 0, the mean of
+/// the limits ±2π from either side, so the winding number on a closed surface is 1/2.
 double solid_angle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
 
 /// Winding number of `mesh` at `p` (dimensionless).

@@ -1,10 +1,25 @@
 hoi_add_test(preprocess_test
   SOURCES harmonic_map_test.cpp untangle_test.cpp interaction_space_test.cpp build_map_test.cpp
           mesh_io_test.cpp tetgen_mesher_test.cpp scene_import_test.cpp offset_surface_test.cpp nonrigid_icp_test.cpp
-  LIBS hoi::preprocess hoi::assets hoi::map hoi_tetgen_mesher)
+          rigid_icp_test.cpp pair_spec_test.cpp
+  LIBS hoi::preprocess hoi::assets hoi::map hoi_tetgen_mesher GTest::gmock)
 target_include_directories(preprocess_test PRIVATE ${PROJECT_SOURCE_DIR})
 
 # The CLI end to end: real binary, real files, bad input.
 add_test(NAME preprocess_cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:hoi-preprocess>)
 set_tests_properties(preprocess_cli PROPERTIES TIMEOUT 300)
+
+# `pair` end to end on template chairs: the example spec, progress JSON, report, bad specs.
+add_test(NAME preprocess_pair_cli
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pair_cli_test.sh $<TARGET_FILE:hoi-preprocess> ${PROJECT_SOURCE_DIR})
+set_tests_properties(preprocess_pair_cli PROPERTIES TIMEOUT 400)
+
+# `pair` on the real objects of ../shared/data (skipped when absent), in three groups so that
+# none runs much over a few minutes; the figures go to the test log.
+foreach(group chairs_a chairs_b chairs_c)
+  add_test(NAME preprocess_pair_real_${group}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pair_real_test.sh $<TARGET_FILE:hoi-preprocess>
+            ${PROJECT_SOURCE_DIR}/../shared/data ${group})
+  set_tests_properties(preprocess_pair_real_${group} PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+endforeach()

@@ -181,3 +181,51 @@ TEST(WindingNumber, TiltedChairSeatAndLegsAreInside) {
 
 }  // namespace
 }  // namespace hoi::geo
+
+namespace hoi::geo {
+namespace {
+
+// On the surface the winding number is 1/2: the mean of the limits from either side. At a face
+// centroid the face itself contributes its principal value 0, the rest of a closed surface half
+// of the full sphere.
+Vec3 centroid(const TriMesh& m, const std::array<std::int32_t, 3>& t) {
+  return (m.positions[static_cast<std::size_t>(t[0])] + m.positions[static_cast<std::size_t>(t[1])] +
+          m.positions[static_cast<std::size_t>(t[2])]) / 3.0;
+}
+
+TEST(WindingNumber, HalfAtEveryFaceCentroidOfAClosedMesh) {
+  for (const TriMesh& mesh : {test::cube(), assets::make_chair({}, {true, 2}).value()}) {
+    double worst = 0.0;
+    for (const auto& t : mesh.triangles) worst = std::max(worst, std::abs(winding_number(mesh, centroid(mesh, t)) - 0.5));
+    EXPECT_LT(worst, 1e-9) << mesh.triangles.size() << " triangles";
+  }
+}
+
+// Solid angle of the unit square {x = 1, 0 <= y, z <= 1} seen from p (x < 1), by the closed form
+// for a rectangle seen from above one corner, atan(ab / (d sqrt(a² + b² + d²))), combined over
+// the four corners with signs (inclusion–exclusion); independent of solid_angle().
+double unit_square_solid_angle(const Vec3& p) {
+  const double d = 1.0 - p.x();
+  auto corner = [&](double a, double b) { return std::atan(a * b / (d * std::sqrt(a * a + b * b + d * d))); };
+  const double y0 = -p.y(), y1 = 1.0 - p.y(), z0 = -p.z(), z1 = 1.0 - p.z();
+  return corner(y1, z1) - corner(y0, z1) - corner(y1, z0) + corner(y0, z0);
+}
+
+// A cube without its x = 1 face: at a centroid of the remaining faces the value is 1/2 minus
+// what the missing face would have added, Ω/4π.
+TEST(WindingNumber, OnTheSurfaceOfAMeshWithAHole) {
+  TriMesh open = test::cube();
+  open.triangles.erase(open.triangles.begin() + 2, open.triangles.begin() + 4);  // the x = 1 quad
+  int tested = 0;
+  for (const auto& t : open.triangles) {
+    const Vec3 c = centroid(open, t);
+    const double expected = 0.5 - unit_square_solid_angle(c) / (4.0 * kPi);
+    EXPECT_NEAR(winding_number(open, c), expected, 1e-9) << c.transpose();
+    EXPECT_GT(unit_square_solid_angle(c), 0.1);  // the hole is seen: not just 1/2 again
+    ++tested;
+  }
+  EXPECT_EQ(tested, 10);
+}
+
+}  // namespace
+}  // namespace hoi::geo

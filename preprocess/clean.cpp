@@ -1,0 +1,30 @@
+#include "preprocess/clean.h"
+
+#include <chrono>
+
+namespace hoi::pre {
+
+Status CleanOptions::validate() const {
+  HOI_RETURN_IF_ERROR(offset.validate());
+  if (target_vertices < 8) return invalid_argument("target_vertices must be at least 8");
+  return shrink.validate();
+}
+
+Result<geo::TriMesh> clean_mesh(const geo::TriMesh& raw, const CleanOptions& options, CleanSummary* summary) {
+  const auto t0 = std::chrono::steady_clock::now();
+  HOI_RETURN_IF_ERROR(options.validate());
+  CleanSummary local;
+  OffsetOptions offset = options.offset;
+  if (options.progress) offset.progress = sub_progress(options.progress, 0.0, 0.45);
+  HOI_ASSIGN_OR_RETURN(const geo::TriMesh offset_surface, genus0_offset_surface(raw, offset, &local.offset));
+  report_progress(options.progress, 0.45, "decimating " + std::to_string(offset_surface.num_vertices()) + " vertices");
+  HOI_ASSIGN_OR_RETURN(const geo::TriMesh decimated, decimate(offset_surface, options.target_vertices, &local.decimate));
+  ShrinkOptions shrink = options.shrink;
+  if (options.progress) shrink.progress = sub_progress(options.progress, 0.5, 1.0);
+  HOI_ASSIGN_OR_RETURN(geo::TriMesh out, shrink_wrap(decimated, raw, shrink, &local.shrink));
+  local.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (summary != nullptr) *summary = local;
+  return out;
+}
+
+}  // namespace hoi::pre

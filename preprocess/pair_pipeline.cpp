@@ -1,0 +1,267 @@
+#include "preprocess/pair_pipeline.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "core/map/map_file.h"
+#include "preprocess/mesh_io.h"
+#include "preprocess/progress.h"
+
+namespace hoi::pre {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// Forwards a stage's progress, keeping its fractions non-decreasing (a stage that retries,
+// such as the offset surface on a wider grid, must not make a bar run backwards).
+class StageProgress {
+ public:
+  StageProgress(const PairProgressFn& sink, std::string_view stage) : sink_(sink), stage_(stage) {}
+  void operator()(double fraction, std::string_view message) {
+    if (!sink_) return;
+    last_ = std::max(last_, std::clamp(fraction, 0.0, 1.0));
+    sink_(stage_, last_, message);
+  }
+  ProgressFn fn() {
+    if (!sink_) return {};
+    return [this](double f, std::string_view m) { (*this)(f, m); };
+  }
+
+ private:
+  const PairProgressFn& sink_;
+  std::string stage_;
+  double last_ = 0.0;
+};
+
+Status write_intermediate(const PairRunOptions& options, const std::string& file, const geo::TriMesh& mesh,
+                          PairSummary* summary) {
+  if (options.keep_intermediate_dir.empty()) return {};
+  const std::string path = (std::filesystem::path(options.keep_intermediate_dir) / file).string();
+  HOI_RETURN_IF_ERROR(write_tri_mesh(path, mesh).with_context("--keep-intermediate"));
+  summary->intermediate_files.push_back(path);
+  return {};
+}
+
+Result<geo::TriMesh> import_object(const PairObjectSpec& object, PairObjectSummary* out) {
+  ImportSummary imported;
+  HOI_ASSIGN_OR_RETURN(geo::TriMesh mesh, import_scene(object.mesh, object.import, &imported));
+  apply_placement(object.placement, &mesh);
+  out->mesh = object.mesh;
+  out->raw_vertices = mesh.num_vertices();
+  out->raw_triangles = mesh.num_triangles();
+  out->metres_per_unit = imported.metres_per_unit;
+  out->extent_m = geo::bounding_box(mesh).sizes();
+  return mesh;
+}
+
+std::string num(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.6g", std::isfinite(v) ? v : 0.0);
+  return buf;
+}
+std::string vec(const Vec3& v) { return "[" + num(v.x()) + ", " + num(v.y()) + ", " + num(v.z()) + "]"; }
+const char* boolean(bool b) { return b ? "true" : "false"; }
+
+std::string object_json(const PairObjectSummary& o, const std::string& indent) {
+  std::string s = "{\n";
+  s += indent + "  \"mesh\": " + json_quote(o.mesh) + ",\n";
+  s += indent + "  \"raw_vertices\": " + std::to_string(o.raw_vertices) + ",\n";
+  s += indent + "  \"raw_triangles\": " + std::to_string(o.raw_triangles) + ",\n";
+  s += indent + "  \"metres_per_unit\": " + num(o.metres_per_unit) + ",\n";
+  s += indent + "  \"extent_m\": " + vec(o.extent_m);
+  if (o.cleaned) {
+    const CleanSummary& c = o.clean;
+    s += ",\n" + indent + "  \"clean\": {\n";
+    s += indent + "    \"vertices\": " + std::to_string(o.clean_vertices) + ",\n";
+    s += indent + "    \"voxel_m\": " + num(c.offset.voxel_m) + ",\n";
+    s += indent + "    \"offset_m\": " + num(c.offset.offset_m) + ",\n";
+    s += indent + "    \"attempts\": " + std::to_string(c.offset.attempts) + ",\n";
+    s += indent + "    \"dropped_components\": " + std::to_string(c.offset.dropped_components) + ",\n";
+    s += indent + "    \"vertices_before_decimation\": " + std::to_string(c.decimate.vertices_before) + ",\n";
+    s += indent + "    \"shrink_steps\": " + std::to_string(c.shrink.steps) + ",\n";
+    s += indent + "    \"stopped_by_guard\": " + boolean(c.shrink.stopped_by_guard) + ",\n";
+    s += indent + "    \"initial_mean_offset_m\": " + num(c.shrink.initial_mean_offset_m) + ",\n";
+    s += indent + "    \"mean_offset_m\": " + num(c.shrink.mean_offset_m) + ",\n";
+    s += indent + "    \"max_offset_m\": " + num(c.shrink.max_offset_m) + ",\n";
+    s += indent + "    \"timings\": {\"grid_s\": " + num(c.offset.grid_s) + ", \"extract_s\": " + num(c.offset.extract_s) +
+         ", \"decimate_s\": " + num(c.decimate.seconds) + ", \"shrink_s\": " + num(c.shrink.seconds) +
+         ", \"total_s\": " + num(c.seconds) + "}\n";
+    s += indent + "  }";
+  }
+  return s + "\n" + indent + "}";
+}
+
+}  // namespace
+
+Result<map::MapData> run_pair(const PairSpec& spec, const PairRunOptions& options, PairSummary* summary) {
+  const auto t_start = Clock::now();
+  PairSummary local_summary;
+  PairSummary& s = summary != nullptr ? *summary : local_summary;
+  s = PairSummary{};
+  auto failed = [&](std::string_view stage, const Status& status) {
+    s.failed_stage = std::string(stage);
+    s.timings.total_s = seconds_since(t_start);
+    return status.with_context(stage);
+  };
+  if (!options.keep_intermediate_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(options.keep_intermediate_dir, ec);
+    if (ec) return failed("import", invalid_argument("cannot create " + options.keep_intermediate_dir + ": " + ec.message()));
+  }
+
+  // import
+  auto t0 = Clock::now();
+  StageProgress import_progress(options.progress, "import");
+  import_progress(0.0, "reading " + spec.source.mesh);
+  Result<geo::TriMesh> raw_source = import_object(spec.source, &s.source);
+  if (!raw_source.ok()) return failed("import", raw_source.status().with_context("source"));
+  import_progress(0.5, "reading " + spec.target.mesh);
+  Result<geo::TriMesh> raw_target = import_object(spec.target, &s.target);
+  if (!raw_target.ok()) return failed("import", raw_target.status().with_context("target"));
+  if (spec.floor) {
+    // Floor mode cuts the objects at y = 0; one placed wholly below or above the floor would
+    // lose everything or float, which is a spec mistake (placement, up axis) worth naming.
+    for (int k = 0; k < 2; ++k) {
+      const char* name = k == 0 ? "source" : "target";
+      const Eigen::AlignedBox3d box = geo::bounding_box(k == 0 ? *raw_source : *raw_target);
+      const double tol = 0.05 * box.sizes().maxCoeff();
+      if (box.max().y() <= 0.0 || box.min().y() > tol) {
+        return failed("import", invalid_argument(std::string(name) + " spans y = " + num(box.min().y()) + ".." +
+                                                 num(box.max().y()) + " m: in floor mode it must stand on y = 0 "
+                                                 "(check placement and up)"));
+      }
+    }
+  }
+  if (Status w = write_intermediate(options, "source_imported.obj", *raw_source, &s); !w.ok()) return failed("import", w);
+  if (Status w = write_intermediate(options, "target_imported.obj", *raw_target, &s); !w.ok()) return failed("import", w);
+  s.timings.import_s = seconds_since(t0);
+  import_progress(1.0, "imported " + std::to_string(s.source.raw_triangles) + " + " +
+                           std::to_string(s.target.raw_triangles) + " triangles");
+
+  // clean_source, clean_target
+  geo::TriMesh cleaned[2];
+  const char* stage_names[2] = {"clean_source", "clean_target"};
+  const char* clean_files[2] = {"source_clean.obj", "target_clean.obj"};
+  const PairObjectSpec* objects[2] = {&spec.source, &spec.target};
+  PairObjectSummary* object_summaries[2] = {&s.source, &s.target};
+  const geo::TriMesh* raws[2] = {&*raw_source, &*raw_target};
+  for (int k = 0; k < 2; ++k) {
+    t0 = Clock::now();
+    StageProgress progress(options.progress, stage_names[k]);
+    progress(0.0, "cleaning " + std::to_string(raws[k]->num_triangles()) + " triangles");
+    CleanOptions clean = objects[k]->clean;
+    clean.progress = progress.fn();
+    Result<geo::TriMesh> out = clean_mesh(*raws[k], clean, &object_summaries[k]->clean);
+    if (!out.ok()) return failed(stage_names[k], out.status());
+    cleaned[k] = std::move(out).value();
+    object_summaries[k]->cleaned = true;
+    object_summaries[k]->clean_vertices = cleaned[k].num_vertices();
+    if (Status w = write_intermediate(options, clean_files[k], cleaned[k], &s); !w.ok()) return failed(stage_names[k], w);
+    (k == 0 ? s.timings.clean_source_s : s.timings.clean_target_s) = seconds_since(t0);
+    char msg[128];
+    std::snprintf(msg, sizeof msg, "%zu vertices, mean offset %.4f m", cleaned[k].num_vertices(),
+                  object_summaries[k]->clean.shrink.mean_offset_m);
+    progress(1.0, msg);
+  }
+
+  if (spec.floor && spec.floor_sink_m > 0.0) {
+    for (geo::TriMesh& m : cleaned) {
+      for (Vec3& p : m.positions) p.y() -= spec.floor_sink_m;
+    }
+  }
+
+  // correspond
+  t0 = Clock::now();
+  StageProgress correspond_progress(options.progress, "correspond");
+  NicpOptions nicp = spec.correspond;
+  nicp.progress = correspond_progress.fn();
+  Result<geo::TriMesh> deformed = nonrigid_icp(cleaned[0], cleaned[1], spec.landmarks, nicp, &s.correspond);
+  if (!deformed.ok()) return failed("correspond", deformed.status());
+  s.corresponded = true;
+  if (Status w = write_intermediate(options, "source_deformed.obj", *deformed, &s); !w.ok()) return failed("correspond", w);
+  s.timings.correspond_s = seconds_since(t0);
+  {
+    char msg[128];
+    std::snprintf(msg, sizeof msg, "residual mean %.4f m, back %.4f m", s.correspond.mean_residual_m,
+                  s.correspond.mean_back_residual_m);
+    correspond_progress(1.0, msg);
+  }
+
+  // build_map
+  t0 = Clock::now();
+  StageProgress map_progress(options.progress, "build_map");
+  BuildMapOptions map_options = spec.map;
+  map_options.source_name = std::filesystem::path(spec.source.mesh).filename().string();
+  map_options.target_name = std::filesystem::path(spec.target.mesh).filename().string();
+  map_options.progress = map_progress.fn();
+  Result<map::MapData> built = build_map(cleaned[0], *deformed, map_options);
+  if (!built.ok()) return failed("build_map", built.status());
+  s.map_built = true;
+  s.map_stats = built->stats;
+  if (!options.keep_intermediate_dir.empty()) {
+    geo::TriMesh i1, i2;
+    i1.positions = built->inner_source_positions;
+    i2.positions = built->inner_target_positions;
+    i1.triangles = i2.triangles = built->inner_triangles;
+    if (Status w = write_intermediate(options, "I1.obj", i1, &s); !w.ok()) return failed("build_map", w);
+    if (Status w = write_intermediate(options, "I2.obj", i2, &s); !w.ok()) return failed("build_map", w);
+  }
+  s.timings.build_map_s = seconds_since(t0);
+  map_progress(1.0, std::to_string(s.map_stats.tets) + " tets, " + std::to_string(s.map_stats.inverted_tets_after) +
+                        " inverted after the fold-free stage");
+  s.timings.total_s = seconds_since(t_start);
+  return built;
+}
+
+std::string pair_report_json(const PairSpec& spec, const PairSummary& s, const Status& status) {
+  std::string j = "{\n";
+  j += "  \"ok\": " + std::string(boolean(status.ok())) + ",\n";
+  if (!status.ok()) {
+    j += "  \"error\": " + json_quote(status.message()) + ",\n";
+    j += "  \"failed_stage\": " + json_quote(s.failed_stage) + ",\n";
+  }
+  j += "  \"spec\": " + json_quote(spec.spec_path) + ",\n";
+  j += "  \"floor\": " + std::string(boolean(spec.floor)) + ",\n";
+  j += "  \"landmarks\": " + std::to_string(spec.landmarks.size()) + ",\n";
+  j += "  \"fold_free\": " + std::string(boolean(s.fold_free())) + ",\n";
+  const PairTimings& t = s.timings;
+  j += "  \"timings\": {\"import_s\": " + num(t.import_s) + ", \"clean_source_s\": " + num(t.clean_source_s) +
+       ", \"clean_target_s\": " + num(t.clean_target_s) + ", \"correspond_s\": " + num(t.correspond_s) +
+       ", \"build_map_s\": " + num(t.build_map_s) + ", \"total_s\": " + num(t.total_s) + "},\n";
+  j += "  \"source\": " + object_json(s.source, "  ") + ",\n";
+  j += "  \"target\": " + object_json(s.target, "  ");
+  if (s.corresponded) {
+    const NicpSummary& c = s.correspond;
+    j += ",\n  \"correspond\": {\n";
+    j += "    \"rigid_icp\": {\"ran\": " + std::string(boolean(c.rigid_ran)) + ", \"iterations\": " +
+         std::to_string(c.rigid.iterations) + ", \"angle_deg\": " + num(c.rigid.angle_deg) + ", \"translation_m\": " +
+         num(c.rigid.translation_m) + ", \"initial_rms_m\": " + num(c.rigid.initial_rms_m) + ", \"final_rms_m\": " +
+         num(c.rigid.final_rms_m) + "},\n";
+    j += "    \"mean_residual_m\": " + num(c.mean_residual_m) + ",\n";
+    j += "    \"max_residual_m\": " + num(c.max_residual_m) + ",\n";
+    j += "    \"mean_back_residual_m\": " + num(c.mean_back_residual_m) + ",\n";
+    j += "    \"max_back_residual_m\": " + num(c.max_back_residual_m) + ",\n";
+    j += "    \"flipped_triangles\": " + std::to_string(c.flipped_triangles) + ",\n";
+    j += "    \"solves\": " + std::to_string(c.solves) + ",\n";
+    j += "    \"stopped_by_flip\": " + std::string(boolean(c.stopped_by_flip)) + ",\n";
+    j += "    \"frozen_vertices\": " + std::to_string(c.frozen_vertices) + ",\n";
+    j += "    \"shortened_steps\": " + std::to_string(c.shortened_steps) + ",\n";
+    j += "    \"seconds\": " + num(c.seconds) + "\n  }";
+  }
+  if (s.map_built) j += ",\n  \"map\": " + map::map_stats_json(s.map_stats);
+  if (!s.intermediate_files.empty()) {
+    j += ",\n  \"intermediate_files\": [";
+    for (std::size_t i = 0; i < s.intermediate_files.size(); ++i) {
+      j += (i ? ", " : "") + json_quote(s.intermediate_files[i]);
+    }
+    j += "]";
+  }
+  return j + "\n}\n";
+}
+
+}  // namespace hoi::pre

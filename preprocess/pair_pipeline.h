@@ -1,0 +1,85 @@
+#pragma once
+/// \file
+/// The whole offline stage for one object pair (DESIGN.md step 1; issue 3): import both raw
+/// meshes into their object frames, clean each (clean.h), deform O1' onto O2' (nonrigid_icp.h),
+/// and build the spatial map from I1 = O1' and I2 = O1'' (build_map.h). `hoi-preprocess pair`
+/// runs it from a pair spec; the daemon runs that as a child process and follows its progress.
+///
+/// Stages, in order, with the names progress events carry (documented in the README):
+///   import        both meshes read, converted to metres and +Y up, placed
+///   clean_source  O1' from the source's raw mesh
+///   clean_target  O2' from the target's raw mesh
+///   correspond    O1'' (rigid ICP without landmarks, then NICP)
+///   build_map     interaction space, harmonic map, fold-free stage
+/// Within a stage the fraction never decreases.
+
+#include <functional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/map/map_data.h"
+#include "preprocess/pair_spec.h"
+
+namespace hoi::pre {
+
+/// One progress event: the stage's name, its fraction done (0..1, non-decreasing within the
+/// stage), and a message.
+using PairProgressFn = std::function<void(std::string_view stage, double fraction, std::string_view message)>;
+
+struct PairRunOptions {
+  PairProgressFn progress;  ///< optional; called on the calling thread
+  /// When set, every stage's mesh output is written there as OBJ: source_imported.obj and
+  /// target_imported.obj (raw, in the object frames), source_clean.obj (O1'),
+  /// target_clean.obj (O2'), source_deformed.obj (O1''), and I1.obj / I2.obj (the map's inner
+  /// surfaces, cut at the floor in floor mode). The directory is created if needed.
+  std::string keep_intermediate_dir;
+};
+
+struct PairObjectSummary {
+  std::string mesh;
+  std::size_t raw_vertices = 0;
+  std::size_t raw_triangles = 0;
+  double metres_per_unit = 1.0;
+  Vec3 extent_m = Vec3::Zero();  ///< bounding box of the placed raw mesh
+  bool cleaned = false;
+  std::size_t clean_vertices = 0;
+  CleanSummary clean;
+};
+
+struct PairTimings {
+  double import_s = 0.0;
+  double clean_source_s = 0.0;
+  double clean_target_s = 0.0;
+  double correspond_s = 0.0;
+  double build_map_s = 0.0;
+  double total_s = 0.0;
+};
+
+struct PairSummary {
+  PairObjectSummary source;
+  PairObjectSummary target;
+  bool corresponded = false;
+  NicpSummary correspond;
+  bool map_built = false;
+  map::MapStats map_stats;
+  PairTimings timings;
+  std::string failed_stage;  ///< empty when every stage ran
+  std::vector<std::string> intermediate_files;
+
+  /// The map was built and has no inverted tet.
+  bool fold_free() const { return map_built && map_stats.inverted_tets_after == 0; }
+};
+
+/// Runs every stage. On failure the Status names the stage ("clean_target: ...") and
+/// `summary` holds what the stages before it measured. A built map is returned even when it
+/// still has inverted tets (summary->fold_free() is false); the caller decides what to do.
+Result<map::MapData> run_pair(const PairSpec& spec, const PairRunOptions& options = {},
+                              PairSummary* summary = nullptr);
+
+/// The report as JSON: per-stage timings, clean offsets per object, correspondence residuals
+/// both ways, flipped triangles, rigid ICP figures and the map's stats (map_stats_json), plus
+/// "ok" and, on failure, "error" and "failed_stage".
+std::string pair_report_json(const PairSpec& spec, const PairSummary& summary, const Status& status);
+
+}  // namespace hoi::pre

@@ -1,0 +1,416 @@
+#include "preprocess/pair_spec.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <initializer_list>
+#include <numbers>
+#include <set>
+#include <sstream>
+#include <string_view>
+
+#include <yaml-cpp/yaml.h>
+
+namespace hoi::pre {
+namespace {
+
+// Collects every problem of a spec with its key path and position; the spec is refused if any.
+class SpecReader {
+ public:
+  explicit SpecReader(std::string name) : name_(std::move(name)) {}
+
+  const std::vector<std::string>& errors() const { return errors_; }
+  bool only_missing_files() const { return !errors_.empty() && missing_files_ == errors_.size(); }
+
+  void error(const YAML::Mark& mark, const std::string& path, const std::string& what) {
+    std::string where = name_;
+    if (mark.line >= 0) where += ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+    errors_.push_back(where + ": " + (path.empty() ? std::string() : path + ": ") + what);
+  }
+  void missing_file(const YAML::Mark& mark, const std::string& path, const std::string& what) {
+    error(mark, path, what);
+    ++missing_files_;
+  }
+
+  /// Checks that `node` is a map whose keys are all in `allowed` (and none repeats).
+  bool expect_map(const YAML::Node& node, const std::string& path, std::initializer_list<std::string_view> allowed) {
+    if (!node.IsMap()) {
+      error(node.Mark(), path, "expected a map of " + join(allowed) + ", got " + describe(node));
+      return false;
+    }
+    std::set<std::string> seen;
+    for (const auto& kv : node) {
+      const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string();
+      const std::string key_path = path.empty() ? key : path + "." + key;
+      if (!kv.first.IsScalar()) {
+        error(kv.first.Mark(), path, "keys must be plain names");
+        continue;
+      }
+      bool known = false;
+      for (std::string_view a : allowed) known = known || a == key;
+      if (!known) {
+        error(kv.first.Mark(), key_path, "unknown key (expected one of " + join(allowed) + ")");
+      } else if (!seen.insert(key).second) {
+        error(kv.first.Mark(), key_path, "duplicate key");
+      }
+    }
+    return true;
+  }
+
+  /// Reads a number in [lo, hi] (inclusive) when present. False when absent or wrong.
+  bool number(const YAML::Node& node, const std::string& path, double lo, double hi, double* out) {
+    if (!node) return false;
+    double v = 0;
+    if (!parse_number(node, &v)) {
+      error(node.Mark(), path, "expected a number, got " + describe(node));
+      return false;
+    }
+    if (!(v >= lo && v <= hi)) {
+      error(node.Mark(), path, "must lie in [" + format(lo) + ", " + format(hi) + "], got " + node.Scalar());
+      return false;
+    }
+    *out = v;
+    return true;
+  }
+
+  /// A number in [lo, hi], or the word "auto" (stored as 0).
+  bool number_or_auto(const YAML::Node& node, const std::string& path, double lo, double hi, double* out) {
+    if (!node) return false;
+    if (node.IsScalar() && node.Scalar() == "auto") {
+      *out = 0.0;
+      return true;
+    }
+    double v = 0;
+    if (!parse_number(node, &v)) {
+      error(node.Mark(), path, "expected a number or \"auto\", got " + describe(node));
+      return false;
+    }
+    return number(node, path, lo, hi, out);
+  }
+
+  bool integer(const YAML::Node& node, const std::string& path, long lo, long hi, int* out) {
+    if (!node) return false;
+    long v = 0;
+    const std::string s = node.IsScalar() ? node.Scalar() : std::string();
+    char* end = nullptr;
+    errno = 0;
+    if (node.IsScalar() && plain(node) && !s.empty()) v = std::strtol(s.c_str(), &end, 10);
+    if (end == nullptr || *end != '\0' || errno != 0) {
+      error(node.Mark(), path, "expected an integer, got " + describe(node));
+      return false;
+    }
+    if (v < lo || v > hi) {
+      error(node.Mark(), path, "must lie in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + s);
+      return false;
+    }
+    *out = static_cast<int>(v);
+    return true;
+  }
+
+  bool boolean(const YAML::Node& node, const std::string& path, bool* out) {
+    if (!node) return false;
+    if (node.IsScalar() && plain(node) && (node.Scalar() == "true" || node.Scalar() == "false")) {
+      *out = node.Scalar() == "true";
+      return true;
+    }
+    error(node.Mark(), path, "expected true or false, got " + describe(node));
+    return false;
+  }
+
+  bool string(const YAML::Node& node, const std::string& path, std::string* out) {
+    if (!node) return false;
+    if (!node.IsScalar() || node.Scalar().empty()) {
+      error(node.Mark(), path, "expected a non-empty string, got " + describe(node));
+      return false;
+    }
+    *out = node.Scalar();
+    return true;
+  }
+
+  bool vec3(const YAML::Node& node, const std::string& path, Vec3* out) {
+    if (!node) return false;
+    if (!node.IsSequence() || node.size() != 3) {
+      error(node.Mark(), path, "expected three numbers [x, y, z], got " + describe(node));
+      return false;
+    }
+    Vec3 v;
+    for (std::size_t i = 0; i < 3; ++i) {
+      if (!parse_number(node[i], &v[static_cast<Eigen::Index>(i)])) {
+        error(node[i].Mark(), path + "[" + std::to_string(i) + "]", "expected a number, got " + describe(node[i]));
+        return false;
+      }
+    }
+    *out = v;
+    return true;
+  }
+
+  static std::string describe(const YAML::Node& node) {
+    switch (node.Type()) {
+      case YAML::NodeType::Null: return "nothing (null)";
+      case YAML::NodeType::Sequence: return "a list of " + std::to_string(node.size());
+      case YAML::NodeType::Map: return "a map";
+      case YAML::NodeType::Scalar: return plain(node) ? "'" + node.Scalar() + "'" : "the quoted string \"" + node.Scalar() + "\"";
+      case YAML::NodeType::Undefined: break;
+    }
+    return "nothing";
+  }
+
+ private:
+  // Quoted scalars are strings even when they look like numbers ("0.5"): yaml-cpp tags plain
+  // scalars "?" and quoted ones "!".
+  static bool plain(const YAML::Node& node) { return node.Tag() != "!"; }
+
+  static bool parse_number(const YAML::Node& node, double* out) {
+    if (!node.IsScalar() || !plain(node) || node.Scalar().empty()) return false;
+    const std::string& s = node.Scalar();
+    char* end = nullptr;
+    errno = 0;
+    const double v = std::strtod(s.c_str(), &end);
+    if (*end != '\0' || errno != 0 || !std::isfinite(v)) return false;
+    *out = v;
+    return true;
+  }
+
+  static std::string join(std::initializer_list<std::string_view> names) {
+    std::string out;
+    for (std::string_view n : names) out += (out.empty() ? "" : ", ") + std::string(n);
+    return out;
+  }
+  static std::string format(double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+  }
+
+  std::string name_;
+  std::vector<std::string> errors_;
+  std::size_t missing_files_ = 0;
+};
+
+void read_clean(SpecReader& r, const YAML::Node& node, const std::string& path, CleanOptions* clean) {
+  if (!node) return;
+  if (!r.expect_map(node, path, {"resolution", "target_vertices", "offset_attempts", "shrink_steps"})) return;
+  r.integer(node["resolution"], path + ".resolution", 8, 512, &clean->offset.resolution);
+  r.integer(node["target_vertices"], path + ".target_vertices", 100, 200000, &clean->target_vertices);
+  r.integer(node["offset_attempts"], path + ".offset_attempts", 1, 30, &clean->offset.max_attempts);
+  r.integer(node["shrink_steps"], path + ".shrink_steps", 1, 10000, &clean->shrink.max_steps);
+}
+
+void read_object(SpecReader& r, const YAML::Node& node, const std::string& path, const std::filesystem::path& base_dir,
+                 const CleanOptions& clean, PairObjectSpec* object) {
+  object->clean = clean;
+  if (!r.expect_map(node, path, {"mesh", "units", "up", "placement", "clean"})) return;
+  std::string mesh;
+  const YAML::Node mesh_node = node["mesh"];
+  if (!mesh_node) {
+    r.error(node.Mark(), path, "missing required key 'mesh' (the raw mesh file)");
+  } else if (r.string(mesh_node, path + ".mesh", &mesh)) {
+    std::filesystem::path p(mesh);
+    if (p.is_relative()) p = base_dir / p;
+    object->mesh = p.lexically_normal().string();
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(p, ec)) {
+      r.missing_file(mesh_node.Mark(), path + ".mesh", "mesh file " + object->mesh + " does not exist");
+    }
+  }
+  r.number_or_auto(node["units"], path + ".units", 1e-6, 1e6, &object->import.metres_per_unit);
+  if (const YAML::Node up = node["up"]) {
+    const std::string s = up.IsScalar() ? up.Scalar() : std::string();
+    if (s == "file") {
+      object->import.up = UpAxis::kFromFile;
+    } else if (s == "y") {
+      object->import.up = UpAxis::kY;
+    } else if (s == "z") {
+      object->import.up = UpAxis::kZ;
+    } else {
+      r.error(up.Mark(), path + ".up", "expected file, y or z, got " + SpecReader::describe(up));
+    }
+  }
+  if (const YAML::Node pl = node["placement"]) {
+    const std::string pp = path + ".placement";
+    if (pl.IsScalar() && pl.Scalar() == "auto") {
+      object->placement.mode = Placement::Mode::kAuto;
+    } else if (pl.IsScalar() && pl.Scalar() == "file") {
+      object->placement.mode = Placement::Mode::kFile;
+    } else if (pl.IsMap()) {
+      object->placement.mode = Placement::Mode::kExplicit;
+      if (r.expect_map(pl, pp, {"translation", "yaw_deg"})) {
+        r.vec3(pl["translation"], pp + ".translation", &object->placement.translation_m);
+        r.number(pl["yaw_deg"], pp + ".yaw_deg", -360.0, 360.0, &object->placement.yaw_deg);
+      }
+    } else {
+      r.error(pl.Mark(), pp, "expected auto, file or a map {translation: [x, y, z], yaw_deg: d}, got " +
+                                 SpecReader::describe(pl));
+    }
+  }
+  read_clean(r, node["clean"], path + ".clean", &object->clean);
+}
+
+void read_landmarks(SpecReader& r, const YAML::Node& node, std::vector<Landmark>* out) {
+  if (!node) return;
+  if (!node.IsSequence()) {
+    r.error(node.Mark(), "landmarks", "expected a list of {name, source, target}, got " + SpecReader::describe(node));
+    return;
+  }
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    const YAML::Node l = node[i];
+    const std::string path = "landmarks[" + std::to_string(i) + "]";
+    if (!r.expect_map(l, path, {"name", "source", "target"})) continue;
+    Landmark mark;
+    bool ok = true;
+    for (const char* key : {"name", "source", "target"}) {
+      if (!l[key]) {
+        r.error(l.Mark(), path, std::string("missing required key '") + key + "'");
+        ok = false;
+      }
+    }
+    if (!ok) continue;
+    ok = r.string(l["name"], path + ".name", &mark.name);
+    ok = r.vec3(l["source"], path + ".source", &mark.source) && ok;
+    ok = r.vec3(l["target"], path + ".target", &mark.target) && ok;
+    if (ok && !names.insert(mark.name).second) {
+      r.error(l["name"].Mark(), path + ".name", "landmark '" + mark.name + "' is named twice");
+      ok = false;
+    }
+    if (ok) out->push_back(mark);
+  }
+}
+
+void read_correspond(SpecReader& r, const YAML::Node& node, NicpOptions* nicp) {
+  if (!node) return;
+  if (!r.expect_map(node, "correspond",
+                    {"rigid_icp", "rigid_iterations", "rigid_trim_fraction", "stiffness", "iterations_per_stiffness",
+                     "landmark_weight", "max_match_distance", "max_normal_angle_deg"})) {
+    return;
+  }
+  r.boolean(node["rigid_icp"], "correspond.rigid_icp", &nicp->rigid_icp);
+  r.integer(node["rigid_iterations"], "correspond.rigid_iterations", 1, 1000, &nicp->rigid.max_iterations);
+  r.number(node["rigid_trim_fraction"], "correspond.rigid_trim_fraction", 0.05, 1.0, &nicp->rigid.trim_fraction);
+  if (const YAML::Node s = node["stiffness"]) {
+    if (!s.IsSequence() || s.size() == 0) {
+      r.error(s.Mark(), "correspond.stiffness", "expected a non-empty list of positive numbers, got " + SpecReader::describe(s));
+    } else {
+      std::vector<double> values;
+      for (std::size_t i = 0; i < s.size(); ++i) {
+        double v = 0;
+        if (r.number(s[i], "correspond.stiffness[" + std::to_string(i) + "]", 1e-6, 1e6, &v)) values.push_back(v);
+      }
+      if (values.size() == s.size()) nicp->stiffness = values;
+    }
+  }
+  r.integer(node["iterations_per_stiffness"], "correspond.iterations_per_stiffness", 1, 100, &nicp->iterations_per_stiffness);
+  r.number(node["landmark_weight"], "correspond.landmark_weight", 0.0, 1e6, &nicp->landmark_weight);
+  r.number(node["max_match_distance"], "correspond.max_match_distance", 1e-4, 10.0, &nicp->max_match_distance);
+  r.number(node["max_normal_angle_deg"], "correspond.max_normal_angle_deg", 1.0, 180.0, &nicp->max_normal_angle_deg);
+}
+
+void read_map(SpecReader& r, const YAML::Node& node, BuildMapOptions* map, double* floor_sink_m) {
+  if (!node) return;
+  if (!r.expect_map(node, "map",
+                    {"radius_m", "quality", "max_tet_volume_m3", "outer_edge_m", "floor_sink_m", "untangle",
+                     "untangle_time_limit_s"})) {
+    return;
+  }
+  r.number_or_auto(node["radius_m"], "map.radius_m", 1e-3, 1e3, &map->space.outer_radius_m);
+  r.number(node["quality"], "map.quality", 1.1, 10.0, &map->space.radius_edge_ratio);
+  r.number(node["max_tet_volume_m3"], "map.max_tet_volume_m3", 0.0, 1e3, &map->space.max_tet_volume_m3);
+  r.number_or_auto(node["outer_edge_m"], "map.outer_edge_m", 1e-3, 1e3, &map->space.outer_edge_m);
+  r.number(node["floor_sink_m"], "map.floor_sink_m", 0.0, 0.05, floor_sink_m);
+  r.boolean(node["untangle"], "map.untangle", &map->untangle_enabled);
+  r.number(node["untangle_time_limit_s"], "map.untangle_time_limit_s", 0.1, 3600.0, &map->untangle.time_limit_s);
+}
+
+}  // namespace
+
+Result<PairSpec> parse_pair_spec(const std::string& yaml_text, const std::string& name,
+                                 const std::filesystem::path& base_dir) {
+  SpecReader r(name);
+  YAML::Node loaded;
+  try {
+    loaded = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    r.error(e.mark, "", "not valid YAML: " + e.msg);
+    return invalid_argument(r.errors().front());
+  }
+  // Read through a const node: a non-const operator[] would insert the keys it looks up.
+  const YAML::Node& root = loaded;
+  PairSpec spec;
+  spec.spec_path = name;
+  // yaml-cpp reports conversion errors by exception; every read above checks types first, so
+  // one here is a bug in this reader, reported as such rather than as the user's mistake.
+  try {
+    if (!r.expect_map(root, "", {"version", "source", "target", "floor", "landmarks", "clean", "correspond", "map"})) {
+      return invalid_argument(r.errors().front());
+    }
+    int version = 1;
+    if (r.integer(root["version"], "version", 0, 1000, &version) && version != 1) {
+      r.error(root["version"].Mark(), "version", "unsupported spec version " + std::to_string(version) + " (this tool reads 1)");
+    }
+    CleanOptions clean;
+    read_clean(r, root["clean"], "clean", &clean);
+    for (const char* key : {"source", "target"}) {
+      const YAML::Node object = root[key];
+      if (!object) {
+        r.error(root.Mark(), "", std::string("missing required key '") + key + "'");
+        continue;
+      }
+      read_object(r, object, key, base_dir, clean, std::string_view(key) == "source" ? &spec.source : &spec.target);
+    }
+    r.boolean(root["floor"], "floor", &spec.floor);
+    read_landmarks(r, root["landmarks"], &spec.landmarks);
+    read_correspond(r, root["correspond"], &spec.correspond);
+    read_map(r, root["map"], &spec.map, &spec.floor_sink_m);
+  } catch (const YAML::Exception& e) {
+    return internal_error(name + ": the spec reader failed on valid YAML: " + e.what());
+  }
+  spec.correspond.floor = spec.floor;
+  spec.map.space.floor_mode = spec.floor;
+  if (!r.errors().empty()) {
+    std::string all;
+    for (const std::string& e : r.errors()) all += (all.empty() ? "" : "\n") + e;
+    return r.only_missing_files() ? not_found(all) : invalid_argument(all);
+  }
+  // Every range the options check themselves is also checked above with a key path; this is
+  // the backstop for combinations.
+  for (const PairObjectSpec* o : {&spec.source, &spec.target}) {
+    HOI_RETURN_IF_ERROR(o->clean.validate().with_context(name));
+    HOI_RETURN_IF_ERROR(o->import.validate().with_context(name));
+  }
+  HOI_RETURN_IF_ERROR(spec.correspond.validate().with_context(name));
+  HOI_RETURN_IF_ERROR(spec.map.validate().with_context(name));
+  return spec;
+}
+
+Result<PairSpec> load_pair_spec(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return not_found("pair spec " + path + " does not exist");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return not_found("pair spec " + path + " cannot be read");
+  std::ostringstream text;
+  text << in.rdbuf();
+  const std::filesystem::path base = std::filesystem::absolute(std::filesystem::path(path)).parent_path();
+  return parse_pair_spec(text.str(), path, base);
+}
+
+void apply_placement(const Placement& placement, geo::TriMesh* mesh) {
+  switch (placement.mode) {
+    case Placement::Mode::kFile:
+      return;
+    case Placement::Mode::kAuto: {
+      const Eigen::AlignedBox3d box = geo::bounding_box(*mesh);
+      if (box.isEmpty()) return;
+      const Vec3 shift(-box.center().x(), -box.min().y(), -box.center().z());
+      for (Vec3& p : mesh->positions) p += shift;
+      return;
+    }
+    case Placement::Mode::kExplicit: {
+      const Mat3 r = Eigen::AngleAxisd(placement.yaw_deg * std::numbers::pi / 180.0, Vec3::UnitY()).toRotationMatrix();
+      for (Vec3& p : mesh->positions) p = r * p + placement.translation_m;
+      return;
+    }
+  }
+}
+
+}  // namespace hoi::pre

@@ -1,0 +1,126 @@
+#!/usr/bin/env bash
+# End-to-end test of `hoi-preprocess pair` on procedural template chairs: the real binary, the
+# example spec of config/pairs/, progress as JSON lines, the report, and malformed specs.
+#   pair_cli_test.sh HOI_PREPROCESS SOURCE_DIR
+set -euo pipefail
+bin="$1"
+src="$2"
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+cd "$dir"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+# The example spec of the template chairs names template_source.obj and template_target.obj
+# next to itself (relative paths resolve against the spec's directory).
+mkdir specs
+cp "$src/config/pairs/template_chairs.yaml" specs/
+"$bin" template chair --out specs/template_source.obj --resolution 1 >/dev/null
+"$bin" template chair --out specs/template_target.obj --resolution 1 >/dev/null
+
+# 1. Two copies of one chair: the map must come out fold-free (the identity), with every
+#    progress line parseable and monotone per stage, a "done" line last, and a full report.
+"$bin" pair --spec specs/template_chairs.yaml --out same.hoimap --report same.json --progress=json \
+  --keep-intermediate inter > progress.jsonl
+[ -s same.hoimap ] || fail "no map written"
+python3 - progress.jsonl same.json <<'PY'
+import json, sys
+lines = [json.loads(l) for l in open(sys.argv[1])]
+assert lines, "no progress lines"
+stages = ["import", "clean_source", "clean_target", "correspond", "build_map"]
+seen, last = [], {}
+for e in lines[:-1]:
+    s, f = e["stage"], e["fraction"]
+    assert s in stages, e
+    assert isinstance(e["message"], str), e
+    assert 0.0 <= f <= 1.0, e
+    assert f >= last.get(s, 0.0), ("fraction went back", e, last.get(s))
+    last[s] = f
+    if not seen or seen[-1] != s:
+        assert s not in seen, ("stage came back", s, seen)
+        seen.append(s)
+assert seen == stages, seen
+assert all(last[s] == 1.0 for s in stages), last
+done = lines[-1]
+assert done["stage"] == "done" and done["fold_free"] is True and done["inverted_tets"] == 0, done
+r = json.load(open(sys.argv[2]))
+assert r["ok"] is True and r["fold_free"] is True, r
+for k in ("import_s", "clean_source_s", "clean_target_s", "correspond_s", "build_map_s", "total_s"):
+    assert r["timings"][k] >= 0, (k, r["timings"])
+assert r["timings"]["total_s"] > 0
+for o in ("source", "target"):
+    c = r[o]["clean"]
+    assert 0 <= c["mean_offset_m"] <= c["max_offset_m"] < 0.05, c
+c = r["correspond"]
+for k in ("mean_residual_m", "max_residual_m", "mean_back_residual_m", "max_back_residual_m"):
+    assert 0 <= c[k] < 1e-6, (k, c)  # identical cleaned surfaces: nothing to deform
+assert c["flipped_triangles"] == 0, c
+m = r["map"]
+assert m["inverted_tets_after"] == 0 and m["tets"] > 1000 and m["min_jacobian_det"] > 0, m
+for f in ("source_imported", "target_imported", "source_clean", "target_clean", "source_deformed", "I1", "I2"):
+    assert any(p.endswith(f + ".obj") for p in r["intermediate_files"]), (f, r["intermediate_files"])
+PY
+for f in source_imported target_imported source_clean target_clean source_deformed I1 I2; do
+  [ -s "inter/$f.obj" ] || fail "--keep-intermediate did not write $f.obj"
+done
+"$bin" inspect --map same.hoimap | python3 -c "import json,sys; r=json.load(sys.stdin); assert r['stats']['inverted_tets_after']==0, r"
+
+# 2. A lower seat (0.45 m -> 0.42 m). The cleaned surfaces' correspondence is not yet good
+#    enough for a fold-free map here (README, "hoi-preprocess pair"), and the tool must say so:
+#    exit 3, the count of inverted tets in the message and the report, no file at --out. With
+#    --allow-folds the map is written and the report says it is not fold-free. If the pipeline
+#    improves and this pair becomes fold-free, the test says so and the README must be updated.
+"$bin" template chair --out specs/template_target.obj --resolution 1 --seat-height 0.42 >/dev/null
+set +e
+"$bin" pair --spec specs/template_chairs.yaml --out lower.hoimap --report lower.json --progress=json > lower.jsonl 2> lower.err
+rc=$?
+set -e
+if [ $rc -eq 0 ]; then
+  python3 -c "import json; r=json.load(open('lower.json')); assert r['fold_free'] and r['map']['inverted_tets_after']==0, r"
+  echo "NOTE: the 0.45 -> 0.42 m template pair is now fold-free; update the README and this test"
+else
+  [ $rc -eq 3 ] || fail "lower seat: exit $rc, want 3 (not fold-free) or 0: $(cat lower.err)"
+  [ ! -e lower.hoimap ] || fail "a map with inverted tets was written without --allow-folds"
+  grep -q "inverted tets" lower.err || fail "message lacks the inverted tets: $(cat lower.err)"
+  python3 - lower.json lower.err lower.jsonl <<'PY'
+import json, re, sys
+r = json.load(open(sys.argv[1]))
+n = r["map"]["inverted_tets_after"]
+assert r["ok"] is False and r["fold_free"] is False and n > 0, r
+assert r["failed_stage"] == "build_map", r
+assert re.search(r"still has %d inverted tets" % n, open(sys.argv[2]).read()), (n, open(sys.argv[2]).read())
+last = json.loads(open(sys.argv[3]).read().splitlines()[-1])
+assert last["stage"] == "error" and last["exit_code"] == 3 and str(n) in last["message"], last
+print("lower seat: %d inverted tets of %d reported, exit 3" % (n, r["map"]["tets"]))
+PY
+  "$bin" pair --spec specs/template_chairs.yaml --out lower.hoimap --report lower2.json --progress=none --allow-folds \
+    > /dev/null 2>&1 || fail "--allow-folds did not write the map"
+  [ -s lower.hoimap ] || fail "--allow-folds: no map"
+  python3 -c "import json; r=json.load(open('lower2.json')); assert r['ok'] and not r['fold_free'], r"
+fi
+
+# 3. Malformed specs: exit 2 before any work, message with the key path and line:column, and
+#    in JSON mode a final "error" line. Nothing is written at --out.
+expect_spec_error() {
+  local name="$1" want="$2"
+  set +e
+  "$bin" pair --spec "$name" --out bad.hoimap --progress=json > bad.jsonl 2> bad.err
+  local rc=$?
+  set -e
+  [ $rc -eq 2 ] || fail "$name: exit $rc, want 2: $(cat bad.err)"
+  grep -qF -- "$want" bad.err || fail "$name: message lacks '$want': $(cat bad.err)"
+  python3 -c "import json,sys; e=json.loads(open('bad.jsonl').read().splitlines()[-1]); assert e['stage']=='error' and e['exit_code']==2, e"
+  [ ! -e bad.hoimap ] || fail "$name: wrote a map"
+}
+printf 'source:\n  mesh: template_source.obj\n  colour: red\ntarget:\n  mesh: template_target.obj\n' > specs/unknown.yaml
+expect_spec_error specs/unknown.yaml "unknown.yaml:3:3: source.colour: unknown key"
+printf 'source:\n  mesh: template_source.obj\ntarget:\n  mesh: template_target.obj\nclean:\n  resolution: fine\n' > specs/type.yaml
+expect_spec_error specs/type.yaml "type.yaml:6:15: clean.resolution: expected an integer"
+printf 'source:\n  mesh: template_source.obj\ntarget:\n  mesh: no_such_chair.obj\n' > specs/missing.yaml
+expect_spec_error specs/missing.yaml "missing.yaml:4:9: target.mesh: mesh file"
+expect_spec_error specs/nothing_here.yaml "does not exist"
+set +e
+"$bin" pair --spec specs/template_chairs.yaml --out no_such_dir/x.hoimap > /dev/null 2> out.err
+rc=$?
+set -e
+[ $rc -eq 2 ] && grep -q "does not exist" out.err || fail "unwritable --out: exit $rc: $(cat out.err)"
+echo "pair_cli_test: all passed"

@@ -1,0 +1,110 @@
+#!/usr/bin/env bash
+# Real data: `hoi-preprocess pair` on the third-party objects of ../shared/data/objects (units
+# and up axes from its SOURCES.md), every chair with every other chair, and the two glasses.
+# Records the figures (timings, offsets, residuals, inverted tets) in the test log. Exits 77
+# (ctest SKIP_RETURN_CODE) when the data is absent.
+#   pair_real_test.sh HOI_PREPROCESS DATA_DIR GROUP      GROUP: chairs_a | chairs_b | chairs_c
+#
+# Each pair must end one of two ways, and the test checks which is true:
+#   - exit 0: the map is written, fold-free (0 inverted tets), with a complete report;
+#   - exit 3: the map still has inverted tets, the message and the report give their count,
+#     and nothing is written at --out.
+# Pairs listed in WORKS must end the first way. The README lists which pairs work.
+set -uo pipefail
+bin="$1"
+data="$2/objects"
+group="$3"
+[ -d "$data" ] || { echo "no shared data at $data: skipped"; exit 77; }
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+
+# name | mesh (relative to objects/) | units | up | floor
+object() {
+  case "$1" in
+    chairA) echo "chairs/aws_ChairA_01/aws_ChairA_01_visual.dae|auto|file|true" ;;   # COLLADA: cm, Z up, in the file
+    chairD) echo "chairs/aws_ChairD_01/aws_ChairD_01_visual.dae|auto|file|true" ;;
+    sofaB) echo "chairs/aws_SofaB_01/aws_SofaB_01_visual.dae|auto|file|true" ;;      # the one-seat armchair
+    stool) echo "chairs/polyhaven_painted_wooden_stool/painted_wooden_stool_1k.gltf|auto|file|true" ;;  # glTF: m, Y up
+    mug) echo "glasses/ycb_025_mug/textured.obj|0.01|z|false" ;;                      # YCB OBJ: cm, Z up
+    wine) echo "glasses/rpt_wine_glass/wine_glass.obj|0.1|y|false" ;;                  # decimetres, Y up
+  esac
+}
+case "$group" in
+  chairs_a) pairs="chairA:chairD chairA:sofaB chairA:stool" ;;
+  chairs_b) pairs="chairD:sofaB chairD:stool" ;;
+  chairs_c) pairs="sofaB:stool mug:wine" ;;
+  *) echo "unknown group $group"; exit 1 ;;
+esac
+# Pairs that produce a fold-free map today (measured; README "hoi-preprocess pair").
+WORKS=""
+
+status=0
+for p in $pairs; do
+  s="${p%%:*}"; t="${p##*:}"
+  IFS='|' read -r s_mesh s_units s_up floor <<< "$(object "$s")"
+  IFS='|' read -r t_mesh t_units t_up _ <<< "$(object "$t")"
+  if [ ! -f "$data/$s_mesh" ] || [ ! -f "$data/$t_mesh" ]; then
+    echo "$s -> $t: data missing, skipped"
+    continue
+  fi
+  spec="$dir/$s-$t.yaml"
+  cat > "$spec" <<EOF
+source:
+  mesh: $data/$s_mesh
+  units: $s_units
+  up: $s_up
+target:
+  mesh: $data/$t_mesh
+  units: $t_units
+  up: $t_up
+floor: $floor
+EOF
+  out="$dir/$s-$t.hoimap"
+  report="$dir/$s-$t.json"
+  "$bin" pair --spec "$spec" --out "$out" --report "$report" --progress=none > "$dir/out.txt" 2> "$dir/err.txt"
+  rc=$?
+  python3 - "$report" "$s -> $t" "$rc" <<'PY' || status=1
+import json, sys
+r = json.load(open(sys.argv[1]))
+name, rc = sys.argv[2], int(sys.argv[3])
+t = r["timings"]
+line = "%-16s exit %d, %6.1f s (import %.1f, clean %.1f + %.1f, correspond %.1f, build-map %.1f)" % (
+    name, rc, t["total_s"], t["import_s"], t["clean_source_s"], t["clean_target_s"], t["correspond_s"], t["build_map_s"])
+for o in ("source", "target"):
+    if "clean" in r[o]:
+        c = r[o]["clean"]
+        line += "\n    %s clean: %d vertices, offset %.4f m -> mean %.4f / max %.4f m" % (
+            o, c["vertices"], c["offset_m"], c["mean_offset_m"], c["max_offset_m"])
+if "correspond" in r:
+    c = r["correspond"]
+    line += "\n    residuals O1''->O2' %.4f / %.4f m, O2'->O1'' %.4f / %.4f m, %d flipped, %d frozen vertices" % (
+        c["mean_residual_m"], c["max_residual_m"], c["mean_back_residual_m"], c["max_back_residual_m"],
+        c["flipped_triangles"], c["frozen_vertices"])
+if "map" in r:
+    m = r["map"]
+    line += "\n    map: %d tets, inverted %d -> %d, min det J %.3g" % (
+        m["tets"], m["inverted_tets_before"], m["inverted_tets_after"], m["min_jacobian_det"])
+if not r["ok"]:
+    line += "\n    error (%s): %s" % (r.get("failed_stage"), r["error"])
+print(line)
+PY
+  case $rc in
+    0)
+      [ -s "$out" ] || { echo "FAIL $s -> $t: exit 0 but no map"; status=1; }
+      python3 -c "import json,sys; r=json.load(open(sys.argv[1])); assert r['ok'] and r['fold_free'] and r['map']['inverted_tets_after']==0, r" "$report" \
+        || { echo "FAIL $s -> $t: exit 0 without a fold-free map"; status=1; }
+      case " $WORKS " in *" $s:$t "*) ;; *) echo "NOTE $s -> $t now works: add it to WORKS and the README" ;; esac
+      ;;
+    3)
+      [ ! -e "$out" ] || { echo "FAIL $s -> $t: a map with folds was written"; status=1; }
+      n=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['map']['inverted_tets_after'])" "$report")
+      grep -q "still has $n inverted tets" "$dir/err.txt" || { echo "FAIL $s -> $t: message lacks the count $n: $(cat "$dir/err.txt")"; status=1; }
+      case " $WORKS " in *" $s:$t "*) echo "FAIL $s -> $t: listed as working but has $n inverted tets"; status=1 ;; esac
+      ;;
+    *)
+      echo "FAIL $s -> $t: exit $rc: $(cat "$dir/err.txt")"
+      status=1
+      ;;
+  esac
+done
+exit $status
