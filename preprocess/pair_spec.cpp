@@ -235,12 +235,13 @@ void read_object(SpecReader& r, const YAML::Node& node, const std::string& path,
       object->placement.mode = Placement::Mode::kFile;
     } else if (pl.IsMap()) {
       object->placement.mode = Placement::Mode::kExplicit;
-      if (r.expect_map(pl, pp, {"translation", "yaw_deg"})) {
-        r.vec3(pl["translation"], pp + ".translation", &object->placement.translation_m);
+      if (r.expect_map(pl, pp, {"center", "yaw_deg", "translation"})) {
+        r.boolean(pl["center"], pp + ".center", &object->placement.center);
         r.number(pl["yaw_deg"], pp + ".yaw_deg", -360.0, 360.0, &object->placement.yaw_deg);
+        r.vec3(pl["translation"], pp + ".translation", &object->placement.translation_m);
       }
     } else {
-      r.error(pl.Mark(), pp, "expected auto, file or a map {translation: [x, y, z], yaw_deg: d}, got " +
+      r.error(pl.Mark(), pp, "expected auto, file or a map {center: true|false, yaw_deg: d, translation: [x, y, z]}, got " +
                                  SpecReader::describe(pl));
     }
   }
@@ -406,6 +407,7 @@ void apply_placement(const Placement& placement, geo::TriMesh* mesh) {
       return;
     }
     case Placement::Mode::kExplicit: {
+      if (placement.center) apply_placement({}, mesh);
       const Mat3 r = Eigen::AngleAxisd(placement.yaw_deg * std::numbers::pi / 180.0, Vec3::UnitY()).toRotationMatrix();
       for (Vec3& p : mesh->positions) p = r * p + placement.translation_m;
       return;

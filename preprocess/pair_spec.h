@@ -30,11 +30,13 @@ struct Placement {
   enum class Mode : std::uint8_t {
     kAuto,      ///< centre the bounding box in x and z on the origin, its bottom on y = 0
     kFile,      ///< keep the file's coordinates
-    kExplicit,  ///< p -> Ry(yaw) p + translation
+    kExplicit,  ///< p -> Ry(yaw) p + translation, after centring when `center` is set
   };
   Mode mode = Mode::kAuto;
   Vec3 translation_m = Vec3::Zero();
   double yaw_deg = 0.0;  ///< about +Y, counter-clockwise seen from above
+  /// kExplicit: centre on the floor first, as kAuto does (for a model whose front is not +Z).
+  bool center = false;
 };
 
 /// One object of the pair.

@@ -18,15 +18,17 @@ group="$3"
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 
-# name | mesh (relative to objects/) | units | up | floor
+# name | mesh (relative to objects/) | units | up | yaw (degrees, front to +Z) | floor
+# The AWS models face along X (ChairA's back is at +X, ChairD's and SofaB's at -X), so each is
+# turned to face +Z, the object-frame convention; the stool and the glasses are symmetric enough.
 object() {
   case "$1" in
-    chairA) echo "chairs/aws_ChairA_01/aws_ChairA_01_visual.dae|auto|file|true" ;;   # COLLADA: cm, Z up, in the file
-    chairD) echo "chairs/aws_ChairD_01/aws_ChairD_01_visual.dae|auto|file|true" ;;
-    sofaB) echo "chairs/aws_SofaB_01/aws_SofaB_01_visual.dae|auto|file|true" ;;      # the one-seat armchair
-    stool) echo "chairs/polyhaven_painted_wooden_stool/painted_wooden_stool_1k.gltf|auto|file|true" ;;  # glTF: m, Y up
-    mug) echo "glasses/ycb_025_mug/textured.obj|0.01|z|false" ;;                      # YCB OBJ: cm, Z up
-    wine) echo "glasses/rpt_wine_glass/wine_glass.obj|0.1|y|false" ;;                  # decimetres, Y up
+    chairA) echo "chairs/aws_ChairA_01/aws_ChairA_01_visual.dae|auto|file|90|true" ;;   # COLLADA: cm, Z up, in the file
+    chairD) echo "chairs/aws_ChairD_01/aws_ChairD_01_visual.dae|auto|file|-90|true" ;;
+    sofaB) echo "chairs/aws_SofaB_01/aws_SofaB_01_visual.dae|auto|file|-90|true" ;;     # the one-seat armchair
+    stool) echo "chairs/polyhaven_painted_wooden_stool/painted_wooden_stool_1k.gltf|auto|file|0|true" ;;  # glTF: m, Y up
+    mug) echo "glasses/ycb_025_mug/textured.obj|0.01|z|0|false" ;;                      # YCB OBJ: cm, Z up
+    wine) echo "glasses/rpt_wine_glass/wine_glass.obj|0.1|y|0|false" ;;                  # decimetres, Y up
   esac
 }
 case "$group" in
@@ -41,8 +43,8 @@ WORKS=""
 status=0
 for p in $pairs; do
   s="${p%%:*}"; t="${p##*:}"
-  IFS='|' read -r s_mesh s_units s_up floor <<< "$(object "$s")"
-  IFS='|' read -r t_mesh t_units t_up _ <<< "$(object "$t")"
+  IFS='|' read -r s_mesh s_units s_up s_yaw floor <<< "$(object "$s")"
+  IFS='|' read -r t_mesh t_units t_up t_yaw _ <<< "$(object "$t")"
   if [ ! -f "$data/$s_mesh" ] || [ ! -f "$data/$t_mesh" ]; then
     echo "$s -> $t: data missing, skipped"
     continue
@@ -53,10 +55,12 @@ source:
   mesh: $data/$s_mesh
   units: $s_units
   up: $s_up
+  placement: {center: true, yaw_deg: $s_yaw}
 target:
   mesh: $data/$t_mesh
   units: $t_units
   up: $t_up
+  placement: {center: true, yaw_deg: $t_yaw}
 floor: $floor
 EOF
   out="$dir/$s-$t.hoimap"

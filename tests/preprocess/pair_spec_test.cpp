@@ -52,7 +52,7 @@ source:
   mesh: a.obj
   units: 0.01
   up: z
-  placement: {translation: [0.1, 0, -0.2], yaw_deg: 90}
+  placement: {center: true, yaw_deg: 90, translation: [0.1, 0, -0.2]}
   clean: {resolution: 80}
 target:
   mesh: b.obj
@@ -92,6 +92,8 @@ map:
   EXPECT_EQ(s.source.placement.mode, Placement::Mode::kExplicit);
   EXPECT_EQ(s.source.placement.translation_m, Vec3(0.1, 0, -0.2));
   EXPECT_EQ(s.source.placement.yaw_deg, 90.0);
+  EXPECT_TRUE(s.source.placement.center);
+  EXPECT_FALSE(s.target.placement.center);
   EXPECT_EQ(s.source.clean.offset.resolution, 80);      // the object's own override
   EXPECT_EQ(s.source.clean.target_vertices, 1200);      // from the shared block
   EXPECT_EQ(s.target.clean.offset.resolution, 40);
@@ -225,6 +227,11 @@ TEST(Placement, AutoCentresOnTheFloorAndExplicitTurnsAboutY) {
   apply_placement({.mode = Placement::Mode::kExplicit, .translation_m = Vec3(0, 0, 1), .yaw_deg = 90}, &n);
   // (1, 0, 0) turned 90° counter-clockwise seen from above goes to (0, 0, -1), then + (0, 0, 1).
   EXPECT_LT((n.positions[0] - Vec3(0, 0, 0)).norm(), 1e-12);
+  // Centred first, then turned: the box's centre stays on the axis.
+  geo::TriMesh c = test::box_mesh(Vec3(1, 2, 3), Vec3(2, 4, 5));
+  apply_placement({.mode = Placement::Mode::kExplicit, .yaw_deg = 90, .center = true}, &c);
+  const auto cbox = geo::bounding_box(c);
+  EXPECT_LT((cbox.min() - Vec3(-1, 0, -0.5)).norm(), 1e-12);
   geo::TriMesh f = test::box_mesh(Vec3(1, 2, 3), Vec3(2, 4, 5));
   apply_placement({.mode = Placement::Mode::kFile}, &f);
   EXPECT_EQ(f.positions, test::box_mesh(Vec3(1, 2, 3), Vec3(2, 4, 5)).positions);
