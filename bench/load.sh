@@ -41,7 +41,7 @@ OUT_DIR="${OUT_DIR:-}"
 CHECK="${CHECK:-0}"
 BUILD_DIR="${BUILD_DIR:-$repo/build/release}"
 
-usage() { sed -n '2,27p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "${BASH_SOURCE[0]}"; }
 while [ $# -gt 0 ]; do
   case "$1" in
     --performers) PERFORMERS="$2"; shift 2 ;;
