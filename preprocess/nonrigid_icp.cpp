@@ -161,7 +161,7 @@ Result<geo::TriMesh> nonrigid_icp(const geo::TriMesh& source, const geo::TriMesh
         const Vec3& p = mm.positions[static_cast<std::size_t>(t[0])];
         return Vec3((mm.positions[static_cast<std::size_t>(t[1])] - p).cross(mm.positions[static_cast<std::size_t>(t[2])] - p));
       };
-      if (normal(source).dot(normal(m)) <= 0.0) bad.push_back(f);
+      if (normal(aligned).dot(normal(m)) <= 0.0) bad.push_back(f);
     }
     if (bad.empty()) {
       for (const auto& [fa, fb] : geo::find_self_intersections(m, {.max_reported = 256})) {
@@ -278,7 +278,7 @@ Result<geo::TriMesh> nonrigid_icp(const geo::TriMesh& source, const geo::TriMesh
     }
     if (local.stopped_by_flip) break;
   }
-  local.flipped_triangles = flipped(source, current);
+  local.flipped_triangles = flipped(aligned, current);
   geo::vertex_distance_stats(current, target_tree, &local.mean_residual_m, &local.max_residual_m);
   geo::vertex_distance_stats(target, geo::TriangleTree(current), &local.mean_back_residual_m, &local.max_back_residual_m);
   local.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -59,7 +59,7 @@ struct NicpSummary {
   double max_residual_m = 0.0;
   double mean_back_residual_m = 0.0;  ///< O2' vertices to O1''
   double max_back_residual_m = 0.0;
-  int flipped_triangles = 0;      ///< of O1'' against O1'; always 0 by construction
+  int flipped_triangles = 0;      ///< of O1'' against the aligned O1' (rigid motions do not count); 0 by construction
   int solves = 0;
   bool stopped_by_flip = false;  ///< a flip or self-intersection ended the iteration
   int frozen_vertices = 0;       ///< vertices pinned where a step would flip or self-intersect

@@ -238,7 +238,8 @@ std::string pair_report_json(const PairSpec& spec, const PairSummary& s, const S
   if (s.corresponded) {
     const NicpSummary& c = s.correspond;
     j += ",\n  \"correspond\": {\n";
-    j += "    \"rigid_icp\": {\"ran\": " + std::string(boolean(c.rigid_ran)) + ", \"iterations\": " +
+    j += "    \"rigid_icp\": {\"ran\": " + std::string(boolean(c.rigid_ran)) + ", \"rejected\": " +
+         std::string(boolean(c.rigid.rejected)) + ", \"iterations\": " +
          std::to_string(c.rigid.iterations) + ", \"angle_deg\": " + num(c.rigid.angle_deg) + ", \"translation_m\": " +
          num(c.rigid.translation_m) + ", \"initial_rms_m\": " + num(c.rigid.initial_rms_m) + ", \"final_rms_m\": " +
          num(c.rigid.final_rms_m) + "},\n";

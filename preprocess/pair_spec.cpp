@@ -282,13 +282,15 @@ void read_landmarks(SpecReader& r, const YAML::Node& node, std::vector<Landmark>
 void read_correspond(SpecReader& r, const YAML::Node& node, NicpOptions* nicp) {
   if (!node) return;
   if (!r.expect_map(node, "correspond",
-                    {"rigid_icp", "rigid_iterations", "rigid_trim_fraction", "stiffness", "iterations_per_stiffness",
+                    {"rigid_icp", "rigid_iterations", "rigid_trim_fraction", "rigid_max_angle_deg", "stiffness",
+                     "iterations_per_stiffness",
                      "landmark_weight", "max_match_distance", "max_normal_angle_deg"})) {
     return;
   }
   r.boolean(node["rigid_icp"], "correspond.rigid_icp", &nicp->rigid_icp);
   r.integer(node["rigid_iterations"], "correspond.rigid_iterations", 1, 1000, &nicp->rigid.max_iterations);
   r.number(node["rigid_trim_fraction"], "correspond.rigid_trim_fraction", 0.05, 1.0, &nicp->rigid.trim_fraction);
+  r.number(node["rigid_max_angle_deg"], "correspond.rigid_max_angle_deg", 0.1, 180.0, &nicp->rigid.max_angle_deg);
   if (const YAML::Node s = node["stiffness"]) {
     if (!s.IsSequence() || s.size() == 0) {
       r.error(s.Mark(), "correspond.stiffness", "expected a non-empty list of positive numbers, got " + SpecReader::describe(s));

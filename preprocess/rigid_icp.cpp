@@ -44,6 +44,7 @@ Status RigidIcpOptions::validate() const {
     return invalid_argument("rigid ICP: max_normal_angle_deg must lie in (0, 180]");
   }
   if (!(converged_rad >= 0.0) || !(converged_m >= 0.0)) return invalid_argument("rigid ICP: convergence bounds must be >= 0");
+  if (!(max_angle_deg > 0.0)) return invalid_argument("rigid ICP: max_angle_deg must be positive");
   return {};
 }
 
@@ -152,6 +153,11 @@ Result<Eigen::Isometry3d> rigid_icp(const geo::TriMesh& source, const geo::TriMe
   local.final_rms_m = best_rms;
   local.angle_deg = Eigen::AngleAxisd(best.linear()).angle() * 180.0 / std::numbers::pi;
   local.translation_m = best.translation().norm();
+  if (local.angle_deg > options.max_angle_deg) {
+    local.rejected = true;
+    local.final_rms_m = local.initial_rms_m;
+    best = Eigen::Isometry3d::Identity();
+  }
   if (summary != nullptr) *summary = local;
   return best;
 }

@@ -32,6 +32,10 @@ struct RigidIcpOptions {
   /// `converged_m` (metres).
   double converged_rad = 1e-7;
   double converged_m = 1e-7;
+  /// Two objects in their object frames already agree roughly; a result turning more than this
+  /// is a wrong local minimum between dissimilar shapes (measured: a mug onto a wine glass
+  /// turned upside down, 147°) and is rejected in favour of the identity. Degrees.
+  double max_angle_deg = 30.0;
 
   Status validate() const;
 };
@@ -43,12 +47,14 @@ struct RigidIcpSummary {
   double final_rms_m = 0.0;        ///< and after the last
   double angle_deg = 0.0;          ///< rotation angle of the result
   double translation_m = 0.0;      ///< length of the result's translation
+  bool rejected = false;           ///< turned more than max_angle_deg: the identity is returned
 };
 
 /// The rigid motion target_from_source (applied to `source`'s positions) that best fits
 /// `source` onto `target` by trimmed point-to-plane ICP, starting from the identity. Both
 /// meshes in metres, in the same frame. Fails on empty meshes or invalid options; never
-/// returns a motion worse than the identity (by the trimmed RMS).
+/// returns a motion worse than the identity (by the trimmed RMS) or one turning more than
+/// max_angle_deg (then the identity, with `rejected` set).
 Result<Eigen::Isometry3d> rigid_icp(const geo::TriMesh& source, const geo::TriMesh& target,
                                     const RigidIcpOptions& options = {},
                                     RigidIcpSummary* summary = nullptr);

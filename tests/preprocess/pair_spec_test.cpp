@@ -70,6 +70,7 @@ correspond:
   rigid_icp: false
   rigid_iterations: 12
   rigid_trim_fraction: 0.8
+  rigid_max_angle_deg: 45
   stiffness: [30, 3]
   iterations_per_stiffness: 2
   landmark_weight: 5
@@ -111,6 +112,7 @@ map:
   EXPECT_FALSE(s.correspond.rigid_icp);
   EXPECT_EQ(s.correspond.rigid.max_iterations, 12);
   EXPECT_EQ(s.correspond.rigid.trim_fraction, 0.8);
+  EXPECT_EQ(s.correspond.rigid.max_angle_deg, 45.0);
   EXPECT_EQ(s.correspond.stiffness, (std::vector<double>{30, 3}));
   EXPECT_EQ(s.correspond.iterations_per_stiffness, 2);
   EXPECT_EQ(s.correspond.landmark_weight, 5.0);

@@ -102,6 +102,23 @@ TEST(RigidIcp, LetsNicpAlignATurnedTargetWithoutLandmarks) {
   EXPECT_LT(with, 0.5 * without);
 }
 
+// A motion beyond max_angle_deg is a wrong minimum for objects in their object frames: the
+// identity comes back, flagged.
+TEST(RigidIcp, RejectsATurnBeyondTheLimit) {
+  const geo::TriMesh source = test::chair({}, 2);
+  const Mat3 r = Eigen::AngleAxisd(40.0 * kDeg, Vec3::UnitY()).toRotationMatrix();
+  const geo::TriMesh target = test::transformed(source, r, Vec3::Zero());
+  RigidIcpSummary s;
+  auto wide = rigid_icp(source, target, {.max_angle_deg = 60.0}, &s);
+  ASSERT_TRUE(wide.ok());
+  EXPECT_FALSE(s.rejected);
+  EXPECT_LT(Eigen::AngleAxisd(wide->linear() * r.transpose()).angle(), 0.01 * kDeg);
+  auto narrow = rigid_icp(source, target, {.max_angle_deg = 20.0}, &s);
+  ASSERT_TRUE(narrow.ok());
+  EXPECT_TRUE(s.rejected);
+  EXPECT_LT((narrow->matrix() - Eigen::Matrix4d::Identity()).norm(), 1e-15);
+}
+
 TEST(RigidIcp, BadInput) {
   const geo::TriMesh box = test::box_mesh(Vec3(0, 0, 0), Vec3(1, 1, 1));
   EXPECT_FALSE(rigid_icp(geo::TriMesh{}, box).ok());
