@@ -1,47 +1,64 @@
 #!/usr/bin/env bash
-# The main job on the embedded default: builds hoi, makes the demo room's two template chairs
-# (the remote person's chair and a lower, wider, more reclined local chair), builds their
-# spatial map into the local store (./store), and maps a scripted sit-down path of the pelvis
-# through it. Installs missing Debian packages first.
-#
-# Then it retargets the scripted sit-down motion onto the local chair with hoi-retarget. Until
-# hoi-serverd lands (issue 4), this is the offline and online stages without the network; the
-# daemon will take over this script's last step.
+# The main job on the embedded default (README "The two commands"): builds hoi, starts
+# hoi-serverd without a config (the demo room: two template chairs — the remote person's and a
+# lower, wider, more reclined local one — whose map the daemon builds into ./store on first
+# start), streams a scripted sit-down motion into it with hoi-rig as a capture rig would, and
+# receives the retargeted avatar with hoi-sub (as an AR client would), over TCP and WebSocket.
+# Prints what arrived and the latency, then stops the daemon. Installs missing Debian packages
+# first. HOI_STORE overrides the store directory; HOI_DEMO_KEEP=1 leaves the daemon running.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 cmake --preset release >/dev/null
-cmake --build --preset release --target hoi-preprocess hoi-retarget
-bin=build/release/preprocess/hoi-preprocess
-store="${HOI_STORE:-store}"
+cmake --build --preset release --target hoi-serverd hoi-preprocess hoi-rig hoi-sub hoi-retarget
+bin=build/release
+store="$(realpath -m "${HOI_STORE:-store}")"
 mkdir -p "$store"
-"$bin" template chair --out "$store/remote_chair.obj"
-"$bin" template chair --out "$store/local_chair.obj" --seat-height 0.38 --seat-width 0.56 \
-  --back-angle 0.3
-"$bin" build-map --source "$store/remote_chair.obj" --target "$store/local_chair.obj" --floor \
-  --out "$store/demo.hoimap" --report "$store/demo_report.json"
-# The pelvis walks in front of the chair and sits down on it: 0.9 m high at 0.6 m in front,
-# down to the remote seat (0.45 m + 0.1 m pelvis offset).
-python3 - "$store/sit_path.csv" <<'PY'
-import sys
-with open(sys.argv[1], "w") as f:
-    for i in range(21):
-        s = i / 20
-        f.write(f"0,{0.95 - s * (0.95 - 0.55):.4f},{0.6 - s * 0.55:.4f}\n")
-PY
-"$bin" query --map "$store/demo.hoimap" --points "$store/sit_path.csv" --out "$store/sit_path_mapped.csv"
-echo "pelvis path on the remote chair -> on the local chair (x,y,z,region):"
-paste -d'|' "$store/sit_path.csv" "$store/sit_path_mapped.csv" | sed -n '1p;6p;11p;16p;21p' |
-  awk -F'|' '{printf "  %-22s -> %s\n", $1, $2}'
-# The whole scripted sit-down, retargeted onto the local chair (BVH out, metrics JSON).
-"$bin" template sit-motion --out "$store/sit_remote.bvh" --seat-height 0.45
-build/release/clients/hoi_retarget/hoi-retarget --motion "$store/sit_remote.bvh" --map "$store/demo.hoimap" \
-  --out "$store/sit_local.bvh" --metrics "$store/sit_metrics.json"
-python3 - "$store/sit_metrics.json" <<'PY'
+run="$(mktemp -d)"
+daemon_pid=""
+cleanup() {
+  if [[ -n "$daemon_pid" && -z "${HOI_DEMO_KEEP:-}" ]]; then kill -TERM "$daemon_pid" 2>/dev/null || true; wait "$daemon_pid" 2>/dev/null || true; fi
+  rm -rf "$run"
+}
+trap cleanup EXIT
+
+echo "== hoi-serverd (embedded demo room, store $store)"
+"$bin/server/hoi-serverd" --store "$store" --ready-file "$run/ready" 2> >(tee "$run/daemon.log" >&2) &
+daemon_pid=$!
+for _ in $(seq 1 600); do [[ -s "$run/ready" ]] && break; kill -0 "$daemon_pid" 2>/dev/null || { echo "hoi-serverd failed to start" >&2; exit 1; }; sleep 0.1; done
+[[ -s "$run/ready" ]] || { echo "hoi-serverd did not become ready" >&2; exit 1; }
+ingest=$(awk '$1=="ingest_tcp"{print $2}' "$run/ready")
+subscribe=$(awk '$1=="subscribe_tcp"{print $2}' "$run/ready")
+http=$(awk '$1=="http"{print $2}' "$run/ready")
+
+"$bin/preprocess/hoi-preprocess" template sit-motion --out "$store/demo/sit_remote.bvh" --seat-height 0.45 >/dev/null
+frames=150
+# Latest frame wins: a frame that arrives while the previous one is still being solved replaces
+# it, so a loaded machine may deliver a few poses fewer than frames; --idle-exit ends the wait.
+"$bin/clients/hoi_sub/hoi-sub" --server "$subscribe" --count "$frames" --idle-exit 3 --stats --quiet \
+  --bvh "$store/demo/sit_local_avatar.bvh" --record "$store/demo/sit_local_avatar.hoirec" > "$run/sub_tcp.json" &
+sub_tcp=$!
+"$bin/clients/hoi_sub/hoi-sub" --server "ws://$http/v1/stream" --count "$frames" --idle-exit 3 --stats --quiet > "$run/sub_ws.json" &
+sub_ws=$!
+# Wait until both subscribers are in (the metrics endpoint counts them).
+for _ in $(seq 1 100); do
+  n=$(curl -s "http://$http/metrics" | awk '$1=="hoi_subscribers"{print $2}')
+  [[ "${n:-0}" -ge 2 ]] && break
+  sleep 0.05
+done
+echo "== hoi-rig: the remote person sits down (150 frames at 30 Hz)"
+"$bin/clients/hoi_rig/hoi-rig" --server "$ingest" --motion "$store/demo/sit_remote.bvh" --performer remote_person
+wait "$sub_tcp" "$sub_ws"
+python3 - "$run/sub_tcp.json" "$run/sub_ws.json" "$store/demo/sit_local_avatar.hoirec" <<'PY'
 import json, sys
-m = json.load(open(sys.argv[1]))
-print(f"retargeted {m['frames']} frames: solve median {m['solve_time']['median_ms']:.3f} ms, "
-      f"p99 {m['solve_time']['p99_ms']:.3f} ms; contact distance error {m['contact_distance_error_cm']['mean']:.2f} cm; "
-      f"penetration max {m['penetration_cm']['max']:.2f} cm; balance agreement {m['balance_agreement']:.2f}")
+for name, path in (("TCP", sys.argv[1]), ("WebSocket", sys.argv[2])):
+    m = json.load(open(path))
+    print(f"{name:9s} subscriber: {m['poses']} poses at {m['rate_hz']:.1f} Hz, {m['sequence_gaps']} lost; "
+          f"end-to-end latency p50 {m['latency_ms']['p50']:.2f} ms, p99 {m['latency_ms']['p99']:.2f} ms "
+          f"(daemon p50 {m['server_ms']['p50']:.2f} ms)")
 PY
-echo "map: $store/demo.hoimap  report: $store/demo_report.json  motion: $store/sit_local.bvh"
+echo "== daemon metrics"
+curl -s "http://$http/metrics" | grep -E '^hoi_(frames_in_total|frames_solved_total|poses_out_total|drops_total)' | sed 's/^/  /'
+echo "avatar on the local chair: $store/demo/sit_local_avatar.bvh (BVH), $store/demo/sit_local_avatar.hoirec"
+echo "map: $store/demo/demo_chairs.hoimap  (build report $store/demo/demo_chairs_report.json)"
+if [[ -n "${HOI_DEMO_KEEP:-}" ]]; then echo "hoi-serverd keeps running (pid $daemon_pid): $(tr '\n' ' ' < "$run/ready")"; daemon_pid=""; fi

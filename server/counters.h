@@ -48,6 +48,7 @@ struct Counters {
   C drop_bad_datagram{0};     ///< undecodable, oversized or not a frame
   C drop_subscriber_queue{0};  ///< a slow subscriber's oldest queued pose was dropped
   C drop_frame_queue{0};      ///< lossless pairs: the per-performer queue overflowed
+  C drop_early{0};            ///< frames sent before the Welcome (the performer did not exist yet)
   C solve_failed{0};
   C bad_messages{0};          ///< undecodable or out-of-protocol messages (connection closed)
   C oversized_messages{0};

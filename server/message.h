@@ -16,6 +16,7 @@ namespace hoi::srv {
 struct OutMessage {
   std::string bytes;
   std::size_t prefix = 0;  ///< length of the varint size prefix
+  bool is_pose = false;    ///< counted as hoi_drops_total{reason="subscriber_queue"} when dropped
   bool droppable = false;  ///< poses, echoes and non-fatal errors may drop from a full queue; the rest never
 
   std::string_view framed() const { return bytes; }
@@ -24,7 +25,7 @@ struct OutMessage {
 using OutMessagePtr = std::shared_ptr<const OutMessage>;
 
 /// Serializes `envelope` (with its size prefix).
-OutMessagePtr make_message(const hoi::v1::Envelope& envelope, bool droppable = false);
+OutMessagePtr make_message(const hoi::v1::Envelope& envelope, bool droppable = false, bool is_pose = false);
 
 /// Something that receives room messages: a subscriber connection.
 class PoseSink {

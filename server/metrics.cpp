@@ -55,6 +55,7 @@ std::string prometheus_metrics(const Counters& c, const Room& room, std::int64_t
       {"bad_datagram", c.drop_bad_datagram.load()},
       {"subscriber_queue", c.drop_subscriber_queue.load()},
       {"frame_queue", c.drop_frame_queue.load()},
+      {"early", c.drop_early.load()},
   };
   char line[128];
   for (const auto& [reason, v] : drops) {

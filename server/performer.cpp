@@ -165,7 +165,7 @@ void Performer::run() {
     const std::int64_t send = now_us();
     pose->set_server_send_time_us(send);
     counters_->server_latency.observe(static_cast<double>(send - work_.receive_us));
-    room_->publish(*this, make_message(envelope_, /*droppable=*/true));
+    room_->publish(*this, make_message(envelope_, /*droppable=*/true, /*is_pose=*/true));
     std::lock_guard lock(mu_);
     ++stats_.solved;
     stats_.last_solve_us = fs.solve_us;

@@ -36,45 +36,61 @@ Result<std::shared_ptr<Performer>> Room::attach_rig(const std::string& name, con
                                                     const std::string& joint_map, const std::string& pair_id,
                                                     std::uint64_t session, bool* resumed) {
   *resumed = false;
-  std::unique_lock lock(mu_);
-  // Which pair: the Hello's, else the config's assignment, else the only pair.
-  std::string want = pair_id;
-  if (want.empty()) {
-    for (const PerformerConfig& p : config_.performers) {
-      if (p.name == name) want = p.pair;
+  const std::string map_name = joint_map.empty() ? "auto" : joint_map;
+  std::shared_ptr<const PairRuntime> pair;
+  {
+    std::lock_guard lock(mu_);
+    // Which pair: the Hello's, else the config's assignment, else the only pair.
+    std::string want = pair_id;
+    if (want.empty()) {
+      for (const PerformerConfig& p : config_.performers) {
+        if (p.name == name) want = p.pair;
+      }
+    }
+    if (want.empty()) {
+      if (pairs_.size() != 1) {
+        return not_found("the room has " + std::to_string(pairs_.size()) +
+                         " pairs; name one in Hello.pair_id (or assign the performer in the config)");
+      }
+      want = pairs_.begin()->first;
+    }
+    auto pit = pairs_.find(want);
+    if (pit == pairs_.end()) return not_found("pair '" + want + "' is not loaded in room '" + config_.room + "'");
+    pair = pit->second;
+    if (auto it = performers_.find(name); it != performers_.end()) {
+      std::shared_ptr<Performer> p = it->second.performer;
+      if (&p->pair() == pair.get() && proto::same_skeleton(p->skeleton(), skeleton) && p->joint_map() == map_name) {
+        HOI_RETURN_IF_ERROR(p->attach(session));
+        *resumed = true;
+        // Subscribers learn that the stream restarts (its sequence numbers start afresh).
+        broadcast_locked(*p, p->info(true));
+        return p;
+      }
+      if (p->detached_since() < 0) {
+        return Status(StatusCode::kAlreadyExists, "performer '" + name + "' is driven by another live rig");
+      }
+    } else if (static_cast<int>(performers_.size()) >= config_.limits.max_performers) {
+      return Status(StatusCode::kResourceExhausted, "the room has its maximum of " +
+                                                         std::to_string(config_.limits.max_performers) + " performers");
     }
   }
-  if (want.empty()) {
-    if (pairs_.size() != 1) {
-      return not_found("the room has " + std::to_string(pairs_.size()) +
-                       " pairs; name one in Hello.pair_id (or assign the performer in the config)");
-    }
-    want = pairs_.begin()->first;
-  }
-  auto pit = pairs_.find(want);
-  if (pit == pairs_.end()) return not_found("pair '" + want + "' is not loaded in room '" + config_.room + "'");
+  // Build the performer (and its retargeter) without holding the lock: publish() needs it.
+  const int queue = pair->config.latest_frame_wins ? 1 : config_.limits.frame_queue;
+  HOI_ASSIGN_OR_RETURN(auto p, Performer::create(name, skeleton, map_name, pair, queue, this, counters_));
+  HOI_RETURN_IF_ERROR(p->attach(session));
+  std::lock_guard lock(mu_);
   if (auto it = performers_.find(name); it != performers_.end()) {
-    std::shared_ptr<Performer> p = it->second.performer;
-    if (&p->pair() == pit->second.get() && proto::same_skeleton(p->skeleton(), skeleton) &&
-        p->joint_map() == (joint_map.empty() ? "auto" : joint_map)) {
-      HOI_RETURN_IF_ERROR(p->attach(session));
-      *resumed = true;
-      return p;
-    }
-    if (p->detached_since() < 0) {
+    if (it->second.performer->detached_since() < 0) {
       return Status(StatusCode::kAlreadyExists, "performer '" + name + "' is driven by another live rig");
     }
-    // A different skeleton or pair: the old performer leaves, a new one starts.
-    broadcast_locked(*p, p->info(false));
+    // A different skeleton or pair: the old performer leaves, the new one starts.
+    broadcast_locked(*it->second.performer, it->second.performer->info(false));
     performers_.erase(it);
   }
   if (static_cast<int>(performers_.size()) >= config_.limits.max_performers) {
     return Status(StatusCode::kResourceExhausted, "the room has its maximum of " +
                                                        std::to_string(config_.limits.max_performers) + " performers");
   }
-  const int queue = pit->second->config.latest_frame_wins ? 1 : config_.limits.frame_queue;
-  HOI_ASSIGN_OR_RETURN(auto p, Performer::create(name, skeleton, joint_map, pit->second, queue, this, counters_));
-  HOI_RETURN_IF_ERROR(p->attach(session));
   performers_[name] = PerformerEntry{p, nullptr};
   broadcast_locked(*p, p->info(true));
   return p;
@@ -132,6 +148,8 @@ void Room::publish(const Performer& performer, const OutMessagePtr& pose) {
 void Room::schedule(std::shared_ptr<Performer> performer) {
   boost::asio::post(*workers_, [p = std::move(performer)] { p->run(); });
 }
+
+void Room::run_on_worker(std::function<void()> task) { boost::asio::post(*workers_, std::move(task)); }
 
 SessionToken Room::issue_token(const std::shared_ptr<Performer>& performer) {
   SessionToken t{};

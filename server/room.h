@@ -8,6 +8,7 @@
 /// registries; publish() holds it only to read the subscriber list and store the latest pose.
 
 #include <array>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -53,6 +54,8 @@ class Room {
   void publish(const Performer& performer, const OutMessagePtr& pose);
   /// Schedules a performer's solve on the worker pool.
   void schedule(std::shared_ptr<Performer> performer);
+  /// Runs slow work (creating a performer) on the worker pool, off the I/O strands.
+  void run_on_worker(std::function<void()> task);
 
   /// UDP session tokens: valid while the rig's connection lives.
   SessionToken issue_token(const std::shared_ptr<Performer>& performer);

@@ -61,9 +61,9 @@ void Session::deliver(const OutMessagePtr& message) {
       // Drop the oldest droppable message: a slow subscriber sees gaps, never stalls others.
       auto it = std::find_if(queue_.begin(), queue_.end(), [](const OutMessagePtr& m) { return m->droppable; });
       if (it != queue_.end()) {
+        if ((*it)->is_pose) ctx_->counters->drop_subscriber_queue.fetch_add(1, std::memory_order_relaxed);
         queue_.erase(it);
         --queued_poses_;
-        ctx_->counters->drop_subscriber_queue.fetch_add(1, std::memory_order_relaxed);
       }
     }
     ++queued_poses_;
@@ -178,6 +178,11 @@ bool Session::on_message(std::string_view bytes) {
       handle_hello(in_.hello());
       break;
     case hoi::v1::Envelope::kFrame: {
+      if (state_ == State::kAttaching) {
+        // Sent before the Welcome: there is no performer to take it yet.
+        ctx_->counters->drop_early.fetch_add(1, std::memory_order_relaxed);
+        break;
+      }
       if (state_ != State::kRig) {
         ctx_->counters->bad_messages.fetch_add(1, std::memory_order_relaxed);
         fail(Error::BAD_MESSAGE, "SkeletonFrame before a rig Hello", true);
@@ -250,34 +255,60 @@ void Session::handle_hello(const hoi::v1::Hello& hello) {
       fail(Error::INVALID_ARGUMENT, "Hello.skeleton: " + skeleton.status().message(), true);
       return;
     }
-    bool resumed = false;
-    auto performer = ctx_->room->attach_rig(hello.performer(), *skeleton, hello.skeleton().joint_map(),
-                                            hello.pair_id(), id_, &resumed);
-    if (!performer.ok()) {
-      const StatusCode c = performer.status().code();
-      const Error::Code code = c == StatusCode::kNotFound        ? Error::NOT_FOUND
-                               : c == StatusCode::kAlreadyExists  ? Error::ALREADY_EXISTS
-                               : c == StatusCode::kResourceExhausted ? Error::RESOURCE_EXHAUSTED
-                                                                     : Error::INVALID_ARGUMENT;
-      fail(code, performer.status().message(), true);
-      return;
-    }
-    performer_ = *performer;
-    token_ = ctx_->room->issue_token(performer_);
-    has_token_ = true;
-    w->set_session_token(token_.data(), token_.size());
-    w->set_pair_id(performer_->pair().config.id);
-    w->set_udp_port(ctx_->udp_port);
-    w->set_resumed(resumed);
-    state_ = State::kRig;
-    spdlog::info("rig {} over {} (session {}, '{}'): performer '{}' on pair '{}'{}, {} joints", peer_, transport_, id_,
-                 hello.client_name(), performer_->name(), performer_->pair().config.id, resumed ? " (resumed)" : "",
-                 performer_->skeleton().num_joints());
+    // Creating a performer builds its retargeter (about 1 ms): done on the worker pool, so
+    // this connection's strand and the room's lock never wait for it.
+    state_ = State::kAttaching;
+    auto self = shared_from_this();
+    ctx_->room->run_on_worker([self, name = hello.performer(), skeleton = std::move(skeleton).value(),
+                               joint_map = hello.skeleton().joint_map(), pair = hello.pair_id(),
+                               client = hello.client_name()]() mutable {
+      auto resumed = std::make_shared<bool>(false);
+      auto performer = self->ctx_->room->attach_rig(name, skeleton, joint_map, pair, self->id_, resumed.get());
+      boost::asio::post(self->strand_, [self, performer = std::move(performer), resumed, client]() mutable {
+        self->finish_attach(std::move(performer), *resumed, client);
+      });
+    });
+    return;
   } else {
     state_ = State::kAwaitSubscribe;
   }
   w->set_server_time_us(now_us());
   send(make_message(e));
+}
+
+void Session::finish_attach(Result<std::shared_ptr<Performer>> performer, bool resumed, const std::string& client) {
+  if (state_ != State::kAttaching) {
+    // The connection closed meanwhile: let the performer linger as after any disconnect.
+    if (performer.ok()) ctx_->room->detach_rig(*performer, id_);
+    return;
+  }
+  if (!performer.ok()) {
+    const StatusCode c = performer.status().code();
+    const Error::Code code = c == StatusCode::kNotFound            ? Error::NOT_FOUND
+                             : c == StatusCode::kAlreadyExists     ? Error::ALREADY_EXISTS
+                             : c == StatusCode::kResourceExhausted ? Error::RESOURCE_EXHAUSTED
+                                                                   : Error::INVALID_ARGUMENT;
+    fail(code, performer.status().message(), true);
+    return;
+  }
+  performer_ = *performer;
+  token_ = ctx_->room->issue_token(performer_);
+  has_token_ = true;
+  hoi::v1::Envelope e;
+  hoi::v1::Welcome* w = e.mutable_welcome();
+  w->mutable_version()->set_major(proto::kProtocolMajor);
+  w->mutable_version()->set_minor(proto::kProtocolMinor);
+  w->set_room(ctx_->room->id());
+  w->set_session_token(token_.data(), token_.size());
+  w->set_pair_id(performer_->pair().config.id);
+  w->set_udp_port(ctx_->udp_port);
+  w->set_resumed(resumed);
+  w->set_server_time_us(now_us());
+  state_ = State::kRig;
+  send(make_message(e));
+  spdlog::info("rig {} over {} (session {}, '{}'): performer '{}' on pair '{}'{}, {} joints", peer_, transport_, id_,
+               client, performer_->name(), performer_->pair().config.id, resumed ? " (resumed)" : "",
+               performer_->skeleton().num_joints());
 }
 
 void Session::handle_subscribe(const hoi::v1::Subscribe& subscribe) {

@@ -45,13 +45,14 @@ int main(int argc, char** argv) {
   std::string server, record, bvh, stats_json, token, room;
   std::vector<std::string> performers;
   long count = 0;
-  double duration = 0, frame_time = 1.0 / 60.0, bvh_units = 0.01;
+  double duration = 0, frame_time = 1.0 / 60.0, bvh_units = 0.01, idle_exit = 0;
   bool stats = false, quiet = false;
   app.add_option("--server", server, "Subscribe endpoint HOST:PORT, or ws://HOST:PORT/v1/stream")->required();
   app.add_option("--performer", performers, "Only these performers (repeatable; default all)");
   app.add_option("--room", room, "Room id (default: the daemon's)");
   app.add_option("--count", count, "Stop after N poses");
   app.add_option("--duration", duration, "Stop after S seconds");
+  app.add_option("--idle-exit", idle_exit, "Stop S seconds after the last pose (once one arrived)");
   app.add_flag("--stats", stats, "Print a rate and latency summary at the end");
   app.add_option("--stats-json", stats_json, "Write the summary as JSON");
   app.add_option("--record", record, "Record PerformerInfo and AvatarPose envelopes (.hoirec)");
@@ -104,6 +105,7 @@ int main(int argc, char** argv) {
     const std::int64_t now = now_us();
     if (count > 0 && poses >= count) break;
     if (duration > 0 && now - start >= static_cast<std::int64_t>(duration * 1e6)) break;
+    if (idle_exit > 0 && last_pose > 0 && now - last_pose >= static_cast<std::int64_t>(idle_exit * 1e6)) break;
     if (now - last_heartbeat > 2'000'000) {
       hoi::v1::Envelope hb;
       hb.mutable_heartbeat()->set_time_us(now);
