@@ -38,7 +38,9 @@ if(HOI_SANITIZE_ADDRESS)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(HOI_SANITIZE_THREAD)
-  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  # -Wno-tsan: Asio's fenced blocks use atomic_thread_fence, which TSan does not model; GCC
+  # warns about each (an error under HOI_WERROR). Asio's own synchronization is mutex-based.
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer -Wno-tsan)
   add_link_options(-fsanitize=thread)
 endif()
 
