@@ -13,7 +13,7 @@ Status BuildMapOptions::validate() const {
 }
 
 Result<map::MapData> build_map(const geo::TriMesh& inner_source, const geo::TriMesh& inner_target,
-                               const BuildMapOptions& options) {
+                               const BuildMapOptions& options, UntangleSummary* untangle_summary) {
   using Clock = std::chrono::steady_clock;
   const auto t_start = Clock::now();
   HOI_RETURN_IF_ERROR(options.validate());
@@ -57,6 +57,7 @@ Result<map::MapData> build_map(const geo::TriMesh& inner_source, const geo::TriM
         static_cast<int>(std::count_if(dets.begin(), dets.end(), [](double d) { return d <= 0.0; }));
   }
 
+  if (untangle_summary != nullptr) *untangle_summary = untangled;
   map::MapData d;
   d.generator = "hoi-preprocess 0.1.0";
   d.source_name = options.source_name;

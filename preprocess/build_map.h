@@ -25,8 +25,9 @@ struct BuildMapOptions {
 };
 
 /// Builds the map f_M from I1 (`inner_source`) to I2 (`inner_target`); the stats and
-/// timings are in the returned MapData's `stats`.
+/// timings are in the returned MapData's `stats`, the fold-free stage's own summary (with
+/// the count of inverted tets no motion can fix) in `untangle_summary` if given.
 Result<map::MapData> build_map(const geo::TriMesh& inner_source, const geo::TriMesh& inner_target,
-                               const BuildMapOptions& options);
+                               const BuildMapOptions& options, UntangleSummary* untangle_summary = nullptr);
 
 }  // namespace hoi::pre

@@ -245,6 +245,7 @@ int run_pair(const PairArgs& a) {
   }
   hoi::pre::PairRunOptions options;
   options.keep_intermediate_dir = a.keep_intermediate;
+  options.stop_if_unfixable = !a.allow_folds;
   if (mode != ProgressMode::kNone) {
     options.progress = [&printer](std::string_view stage, double f, std::string_view m) { printer.event(stage, f, m); };
   }
@@ -255,9 +256,14 @@ int run_pair(const PairArgs& a) {
   if (built.ok() && !summary.fold_free() && !a.allow_folds) {
     status = hoi::failed_precondition(
         "the map still has " + std::to_string(summary.map_stats.inverted_tets_after) +
-        " inverted tets after the fold-free stage (of " + std::to_string(summary.map_stats.tets) +
-        "); not written. The correspondence is not good enough for a fold-free map: add landmarks, "
-        "raise map.untangle_time_limit_s, or pass --allow-folds to write it anyway");
+        " inverted tets after the fold-free stage (of " + std::to_string(summary.map_stats.tets) + ")" +
+        (summary.unfixable_tets > 0
+             ? ", " + std::to_string(summary.unfixable_tets) +
+                   " of them with all four vertices on the fixed surfaces I and E, which no untangling can move"
+                   "; not written. The correspondence is not good enough for a fold-free map: add landmarks, "
+                   "or pass --allow-folds to write it anyway"
+             : "; not written. The correspondence is not good enough for a fold-free map: add landmarks, "
+               "raise map.untangle_time_limit_s, or pass --allow-folds to write it anyway"));
     summary.failed_stage = "build_map";
     code = 3;
   }

@@ -199,10 +199,13 @@ Result<map::MapData> run_pair(const PairSpec& spec, const PairRunOptions& option
   map_options.source_name = std::filesystem::path(spec.source.mesh).filename().string();
   map_options.target_name = std::filesystem::path(spec.target.mesh).filename().string();
   map_options.progress = map_progress.fn();
-  Result<map::MapData> built = build_map(cleaned[0], *deformed, map_options);
+  map_options.untangle.stop_if_unfixable = options.stop_if_unfixable;
+  UntangleSummary untangled;
+  Result<map::MapData> built = build_map(cleaned[0], *deformed, map_options, &untangled);
   if (!built.ok()) return failed("build_map", built.status());
   s.map_built = true;
   s.map_stats = built->stats;
+  s.unfixable_tets = untangled.unfixable;
   if (!options.keep_intermediate_dir.empty()) {
     geo::TriMesh i1, i2;
     i1.positions = built->inner_source_positions;
@@ -254,7 +257,10 @@ std::string pair_report_json(const PairSpec& spec, const PairSummary& s, const S
     j += "    \"shortened_steps\": " + std::to_string(c.shortened_steps) + ",\n";
     j += "    \"seconds\": " + num(c.seconds) + "\n  }";
   }
-  if (s.map_built) j += ",\n  \"map\": " + map::map_stats_json(s.map_stats);
+  if (s.map_built) {
+    j += ",\n  \"unfixable_inverted_tets\": " + std::to_string(s.unfixable_tets);
+    j += ",\n  \"map\": " + map::map_stats_json(s.map_stats);
+  }
   if (!s.intermediate_files.empty()) {
     j += ",\n  \"intermediate_files\": [";
     for (std::size_t i = 0; i < s.intermediate_files.size(); ++i) {

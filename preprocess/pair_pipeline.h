@@ -34,6 +34,10 @@ struct PairRunOptions {
   /// target_clean.obj (O2'), source_deformed.obj (O1''), and I1.obj / I2.obj (the map's inner
   /// surfaces, cut at the floor in floor mode). The directory is created if needed.
   std::string keep_intermediate_dir;
+  /// Skip the fold-free stage's search when some inverted tet has all its vertices fixed (no
+  /// fold-free map exists; the search would spend its whole time budget). Off when the caller
+  /// will keep a map with folds anyway and wants as few as possible.
+  bool stop_if_unfixable = true;
 };
 
 struct PairObjectSummary {
@@ -63,6 +67,9 @@ struct PairSummary {
   NicpSummary correspond;
   bool map_built = false;
   map::MapStats map_stats;
+  /// Inverted tets after the harmonic solve whose four vertices are all fixed (on I or E):
+  /// no fold-free map exists for this I1/I2 when it is positive.
+  int unfixable_tets = 0;
   PairTimings timings;
   std::string failed_stage;  ///< empty when every stage ran
   std::vector<std::string> intermediate_files;

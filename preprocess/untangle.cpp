@@ -261,6 +261,19 @@ UntangleSummary untangle(const geo::TetMesh& reference, const FixedMask& fixed,
   summary.inverted_after = summary.inverted_before;
   summary.min_det_after = summary.min_det_before;
   if (summary.inverted_before == 0) return summary;
+  for (std::size_t t = 0; t < nt; ++t) {
+    if (dets[t] > 0.0) continue;
+    bool all_fixed = true;
+    for (std::int32_t v : reference.tets[t]) {
+      const auto w = static_cast<std::size_t>(v);
+      all_fixed = all_fixed && fixed[0][w] && fixed[1][w] && fixed[2][w];
+    }
+    summary.unfixable += all_fixed ? 1 : 0;
+  }
+  if (summary.unfixable > 0 && options.stop_if_unfixable) {
+    summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return summary;
+  }
 
   // Vertex -> tets, for growing the free region ring by ring.
   std::vector<std::vector<std::int32_t>> vertex_tets(nv);

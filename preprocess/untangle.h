@@ -40,6 +40,9 @@ struct UntangleOptions {
   /// Wall-clock budget. Where no fold-free map exists (an inverted tet whose vertices are all
   /// fixed), the search otherwise widens to the whole mesh and runs for minutes.
   double time_limit_s = 20.0;
+  /// Return at once when some inverted tet has every coordinate of its four vertices fixed
+  /// (on I or E): no fold-free map exists then, and the search would only spend its budget.
+  bool stop_if_unfixable = false;
   /// Optional: called after every outer iteration; the fraction is the share of the time
   /// budget used (the work left is not known in advance), 1 when done.
   ProgressFn progress{};
@@ -55,6 +58,8 @@ struct UntangleSummary {
   int outer_iterations = 0;
   int energy_evaluations = 0;
   int free_vertices = 0;       ///< vertices the last attempt could move
+  /// Inverted tets (before) whose four vertices are all fully fixed: no motion can fix them.
+  int unfixable = 0;
   double seconds = 0.0;
 };
 
