@@ -6,7 +6,7 @@
 //
 // Pairs: two template chairs (seat 0.45 -> 0.42 m, the example spec's settings) and, when DIR
 // (default ../shared/data next to the source tree) holds the objects, AWS ChairA -> ChairD at
-// default settings. The goal (issue 3) is a whole pair in <= 60 s on the 2-core machine.
+// default settings (turned to face +Z). The goal (issue 3) is a whole pair in <= 60 s on the 2-core machine.
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -87,8 +87,10 @@ int main(int argc, char** argv) {
       dir, repeats);
   const std::filesystem::path chairs = data / "objects" / "chairs";
   if (std::filesystem::exists(chairs / "aws_ChairA_01" / "aws_ChairA_01_visual.dae")) {
+    // The AWS models face along X, ChairA opposite to ChairD: both are turned to face +Z.
     run("AWS ChairA -> ChairD",
-        "source: {mesh: aws_ChairA_01/aws_ChairA_01_visual.dae}\ntarget: {mesh: aws_ChairD_01/aws_ChairD_01_visual.dae}\n",
+        "source: {mesh: aws_ChairA_01/aws_ChairA_01_visual.dae, placement: {center: true, yaw_deg: 90}}\n"
+        "target: {mesh: aws_ChairD_01/aws_ChairD_01_visual.dae, placement: {center: true, yaw_deg: -90}}\n",
         chairs, repeats);
   } else {
     std::printf("no real chairs under %s: skipped\n", chairs.c_str());

@@ -3,8 +3,12 @@
 # this file's directory. Every field and its default: README, "Pair spec".
 #
 #   hoi-preprocess template chair --out template_source.obj --resolution 1
-#   hoi-preprocess template chair --out template_target.obj --resolution 1 --seat-height 0.42
+#   hoi-preprocess template chair --out template_target.obj --resolution 1
 #   hoi-preprocess pair --spec template_chairs.yaml --out chairs.hoimap --report chairs.json
+#
+# Two copies of one chair give a fold-free map (exit 0; about 20 s). A different target chair
+# (say --seat-height 0.42) is refused today with exit 3: the correspondence of the two cleaned
+# surfaces leaves inverted tets (README, "hoi-preprocess pair"); --allow-folds writes it anyway.
 version: 1
 source:
   mesh: template_source.obj
