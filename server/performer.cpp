@@ -146,16 +146,8 @@ void Performer::run() {
     pose->set_source_sequence(work_.sequence);
     pose->set_capture_time_us(work_.capture_us);
     pose->set_server_receive_time_us(work_.receive_us);
-    pose->clear_root_position_m();
-    pose->clear_local_rotations();
+    proto::encode_pose_arrays(out_, pose->mutable_root_position_m(), pose->mutable_local_rotations());
     pose->clear_joint_positions_m();
-    for (int k = 0; k < 3; ++k) pose->add_root_position_m(static_cast<float>(out_.root_position[k]));
-    for (const Eigen::Quaterniond& q : out_.local_rotations) {
-      pose->add_local_rotations(static_cast<float>(q.x()));
-      pose->add_local_rotations(static_cast<float>(q.y()));
-      pose->add_local_rotations(static_cast<float>(q.z()));
-      pose->add_local_rotations(static_cast<float>(q.w()));
-    }
     for (const Vec3& p : fk_.positions) {
       for (int k = 0; k < 3; ++k) pose->add_joint_positions_m(static_cast<float>(p[k]));
     }

@@ -31,13 +31,7 @@ hoi::Result<hoi::body::Motion> load_recording(const std::string& path, const std
   hoi::body::Motion m;
   HOI_ASSIGN_OR_RETURN(m.skeleton, hoi::proto::decode_skeleton(rec.skeleton));
   m.frame_time_s = rec.frame_time_s;
-  using hoi::body::Channel;
-  for (int j = 0; j < m.skeleton.num_joints(); ++j) {
-    std::vector<Channel> ch;
-    if (j == 0) ch = {Channel::kXpos, Channel::kYpos, Channel::kZpos};
-    ch.insert(ch.end(), {Channel::kZrot, Channel::kXrot, Channel::kYrot});
-    m.channels.push_back(std::move(ch));
-  }
+  m.channels = hoi::body::zxy_channels(m.skeleton);
   hoi::body::Pose pose = hoi::body::Pose::rest(m.skeleton);
   for (std::size_t i = 0; i < rec.frames.size(); ++i) {
     if (Status s = hoi::proto::decode_frame(rec.frames[i], m.skeleton.num_joints(), &pose); !s.ok()) {

@@ -187,14 +187,7 @@ int main(int argc, char** argv) {
         m.skeleton = *skeleton;
         m.frame_time_s = frame_time;
         m.frames = t->frames;
-        // Root: position and rotation; other joints rotation; all in ZXY order (as CMU).
-        using hoi::body::Channel;
-        for (int j = 0; j < m.skeleton.num_joints(); ++j) {
-          std::vector<Channel> ch;
-          if (j == 0) ch = {Channel::kXpos, Channel::kYpos, Channel::kZpos};
-          ch.insert(ch.end(), {Channel::kZrot, Channel::kXrot, Channel::kYrot});
-          m.channels.push_back(std::move(ch));
-        }
+        m.channels = hoi::body::zxy_channels(m.skeleton);
         if (auto s = hoi::body::write_bvh(bvh, m, bvh_units); !s.ok()) {
           std::fprintf(stderr, "hoi-sub: %s\n", s.message().c_str());
           exit_code = 1;

@@ -318,4 +318,15 @@ double guess_metres_per_unit(const Skeleton& s) {
   return best;
 }
 
+std::vector<std::vector<Channel>> zxy_channels(const Skeleton& skeleton) {
+  std::vector<std::vector<Channel>> out;
+  for (int j = 0; j < skeleton.num_joints(); ++j) {
+    std::vector<Channel> ch;
+    if (j == 0) ch = {Channel::kXpos, Channel::kYpos, Channel::kZpos};
+    ch.insert(ch.end(), {Channel::kZrot, Channel::kXrot, Channel::kYrot});
+    out.push_back(std::move(ch));
+  }
+  return out;
+}
+
 }  // namespace hoi::body

@@ -23,6 +23,10 @@ struct Motion {
   double frame_time_s = 1.0 / 30.0;
 };
 
+/// Channels for writing a motion that has none (one from the network): the root gets
+/// X/Y/Z position and Z/X/Y rotation, every other joint Z/X/Y rotation (CMU's order).
+std::vector<std::vector<Channel>> zxy_channels(const Skeleton& skeleton);
+
 /// Parses BVH text. `metres_per_unit` scales offsets and positions (0.056444 for CMU BVH,
 /// 0.01 for centimetres). Errors name the line.
 Result<Motion> parse_bvh(std::string_view text, double metres_per_unit);

@@ -92,16 +92,21 @@ Status decode_frame(const hoi::v1::SkeletonFrame& frame, int num_joints, body::P
   return Status();
 }
 
-void encode_frame(const body::Pose& pose, hoi::v1::SkeletonFrame* frame) {
-  frame->clear_root_position_m();
-  frame->clear_local_rotations();
-  for (int k = 0; k < 3; ++k) frame->add_root_position_m(static_cast<float>(pose.root_position[k]));
+void encode_pose_arrays(const body::Pose& pose, google::protobuf::RepeatedField<float>* root_position_m,
+                        google::protobuf::RepeatedField<float>* local_rotations) {
+  root_position_m->Clear();
+  local_rotations->Clear();
+  for (int k = 0; k < 3; ++k) root_position_m->Add(static_cast<float>(pose.root_position[k]));
   for (const Eigen::Quaterniond& r : pose.local_rotations) {
-    frame->add_local_rotations(static_cast<float>(r.x()));
-    frame->add_local_rotations(static_cast<float>(r.y()));
-    frame->add_local_rotations(static_cast<float>(r.z()));
-    frame->add_local_rotations(static_cast<float>(r.w()));
+    local_rotations->Add(static_cast<float>(r.x()));
+    local_rotations->Add(static_cast<float>(r.y()));
+    local_rotations->Add(static_cast<float>(r.z()));
+    local_rotations->Add(static_cast<float>(r.w()));
   }
+}
+
+void encode_frame(const body::Pose& pose, hoi::v1::SkeletonFrame* frame) {
+  encode_pose_arrays(pose, frame->mutable_root_position_m(), frame->mutable_local_rotations());
 }
 
 Status check_version(const hoi::v1::Hello& hello) {

@@ -150,13 +150,7 @@ std::vector<hoi::v1::AvatarPose> offline_poses(const Motion& m, std::size_t fram
     retarget::FrameStats st;
     EXPECT_TRUE((*rt)->step(person, &avatar, &st).ok());
     hoi::v1::AvatarPose p;
-    for (int k = 0; k < 3; ++k) p.add_root_position_m(static_cast<float>(avatar.root_position[k]));
-    for (const auto& q : avatar.local_rotations) {
-      p.add_local_rotations(static_cast<float>(q.x()));
-      p.add_local_rotations(static_cast<float>(q.y()));
-      p.add_local_rotations(static_cast<float>(q.z()));
-      p.add_local_rotations(static_cast<float>(q.w()));
-    }
+    proto::encode_pose_arrays(avatar, p.mutable_root_position_m(), p.mutable_local_rotations());
     body::forward_kinematics(*skeleton, avatar, &fk);
     for (const Vec3& x : fk.positions) {
       for (int k = 0; k < 3; ++k) p.add_joint_positions_m(static_cast<float>(x[k]));
