@@ -4,6 +4,7 @@
 #include <signal.h>
 
 #include <filesystem>
+#include <random>
 #include <fstream>
 #include <thread>
 
@@ -438,6 +439,78 @@ TEST(Daemon, MalformedInputIsAnsweredCountedAndHarmless) {
   EXPECT_GE(daemon.metric("hoi_drops_total{reason=\"bad_frame\"}"), 2);
   EXPECT_GE(daemon.metric("hoi_version_mismatches_total"), 1);
   EXPECT_GE(daemon.metric("hoi_oversized_messages_total"), 1);
+  EXPECT_TRUE(daemon.alive());
+  EXPECT_EQ(daemon.stop(), 0) << daemon.log();
+}
+
+// Seeded random bytes, and mutations of valid conversations, thrown at every listener of a
+// live daemon: it must keep serving.
+TEST(Daemon, SurvivesAStormOfMutatedInput) {
+  auto d = Daemon::start("storm", pair_yaml(true));
+  ASSERT_TRUE(d.ok()) << d.status().to_string();
+  Daemon& daemon = **d;
+  std::mt19937 rng(2026);
+  // A valid rig conversation to mutate.
+  std::string valid;
+  {
+    Envelope h;
+    h.mutable_hello()->mutable_version()->set_major(1);
+    h.mutable_hello()->set_role(hoi::v1::ROLE_RIG);
+    h.mutable_hello()->set_performer("storm");
+    *h.mutable_hello()->mutable_skeleton() = sit_motion().skeleton;
+    proto::append_delimited(h, &valid);
+    for (std::uint64_t i = 1; i <= 5; ++i) {
+      Envelope f;
+      *f.mutable_frame() = sit_motion().frames[i];
+      f.mutable_frame()->set_sequence(i);
+      proto::append_delimited(f, &valid);
+    }
+  }
+  auto mutate = [&](std::string bytes) {
+    const int ops = 1 + static_cast<int>(rng() % 8);
+    for (int k = 0; k < ops && !bytes.empty(); ++k) {
+      const std::size_t at = rng() % bytes.size();
+      switch (rng() % 4) {
+        case 0: bytes[at] = static_cast<char>(rng()); break;
+        case 1: bytes.erase(at, 1 + rng() % 16); break;
+        case 2: bytes.insert(at, std::string(1 + rng() % 16, static_cast<char>(rng()))); break;
+        default: bytes.resize(at); break;
+      }
+    }
+    return bytes;
+  };
+  const std::vector<std::string> tcp = {daemon.endpoint("ingest_tcp"), daemon.endpoint("subscribe_tcp"),
+                                        "ws://" + daemon.endpoint("http") + "/v1/stream"};
+  for (int i = 0; i < 120; ++i) {
+    auto c = StreamClient::connect(tcp[static_cast<std::size_t>(i) % tcp.size()]);
+    ASSERT_TRUE(c.ok()) << "connection " << i << ": " << c.status().to_string();
+    std::string bytes = i % 3 == 0 ? std::string(rng() % 300, '\0') : mutate(valid);
+    for (char& b : bytes) {
+      if (i % 3 == 0) b = static_cast<char>(rng());
+    }
+    (void)(*c)->send_raw(bytes);
+    Envelope e;
+    (void)(*c)->receive(&e, 0.01);
+  }
+  {
+    boost::asio::io_context io;
+    boost::asio::ip::udp::socket u(io, boost::asio::ip::udp::v4());
+    const boost::asio::ip::udp::endpoint to(boost::asio::ip::make_address("127.0.0.1"), daemon.port("ingest_udp"));
+    for (int i = 0; i < 500; ++i) {
+      const std::string dgram = mutate(valid.substr(0, std::min<std::size_t>(valid.size(), 1 + rng() % 1400)));
+      boost::system::error_code ec;
+      u.send_to(boost::asio::buffer(dgram), to, 0, ec);
+    }
+  }
+  // Still serving: a fresh rig and subscriber work.
+  auto s = subscriber(daemon.endpoint("subscribe_tcp"), {"after"});
+  ASSERT_TRUE(s);
+  ASSERT_TRUE(daemon.wait_metric("hoi_subscribers", 1));
+  auto r = rig(daemon, "after");
+  ASSERT_TRUE(r);
+  ASSERT_TRUE(send_frame(r.get(), 1, 1).ok());
+  Envelope e;
+  EXPECT_TRUE(receive_until(s.get(), &e, [](const Envelope& x) { return x.has_pose(); }));
   EXPECT_TRUE(daemon.alive());
   EXPECT_EQ(daemon.stop(), 0) << daemon.log();
 }
