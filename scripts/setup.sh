@@ -21,6 +21,7 @@ packages=(
   libgtest-dev libgmock-dev
   libbenchmark-dev
   python3 python3-protobuf
+  curl prometheus
 )
 
 missing=()

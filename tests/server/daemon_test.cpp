@@ -515,6 +515,31 @@ TEST(Daemon, SurvivesAStormOfMutatedInput) {
   EXPECT_EQ(daemon.stop(), 0) << daemon.log();
 }
 
+// /metrics parses with Prometheus' own checker (Debian's prometheus package).
+TEST(Daemon, MetricsPassPromtool) {
+  if (!std::filesystem::exists("/usr/bin/promtool")) GTEST_SKIP() << "promtool not installed (Debian: prometheus)";
+  auto d = Daemon::start("promtool", pair_yaml(true));
+  ASSERT_TRUE(d.ok()) << d.status().to_string();
+  auto r = rig(**d, "ivy");
+  ASSERT_TRUE(r);
+  for (std::uint64_t s = 1; s <= 20; ++s) ASSERT_TRUE(send_frame(r.get(), s, s).ok());
+  ASSERT_TRUE((*d)->wait_metric("hoi_frames_in_total", 20));
+  const std::string response = http_get((*d)->endpoint("http"), "/metrics");
+  ASSERT_NE(response.find("200 OK"), std::string::npos);
+  ASSERT_NE(response.find("text/plain; version=0.0.4"), std::string::npos);
+  const std::string body = response.substr(response.find("\r\n\r\n") + 4);
+  const std::string file = (*d)->dir() + "/metrics.txt";
+  std::ofstream(file) << body;
+  const std::string log = (*d)->dir() + "/promtool.log";
+  EXPECT_EQ(run_process({"/bin/sh", "-c", "/usr/bin/promtool check metrics < " + file}, 60, log), 0);
+  std::ifstream in(log);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  EXPECT_EQ(ss.str(), "") << "promtool: " << ss.str();  // no lint findings either
+  EXPECT_NE(body.find("hoi_solve_seconds_bucket{le=\"+Inf\"} "), std::string::npos);
+  EXPECT_EQ((*d)->stop(), 0);
+}
+
 TEST(Daemon, StuckSubscriberDoesNotDelayOthers) {
   auto d = Daemon::start("slow", pair_yaml(false, "  send_buffer_bytes: 4096\n  subscriber_queue: 256\n"));
   ASSERT_TRUE(d.ok()) << d.status().to_string();
