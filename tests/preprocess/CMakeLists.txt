@@ -16,10 +16,14 @@ add_test(NAME preprocess_pair_cli
 set_tests_properties(preprocess_pair_cli PROPERTIES TIMEOUT 400)
 
 # `pair` on the real objects of ../shared/data (skipped when absent), in three groups so that
-# none runs much over a few minutes; the figures go to the test log.
-foreach(group chairs_a chairs_b chairs_c)
-  add_test(NAME preprocess_pair_real_${group}
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pair_real_test.sh $<TARGET_FILE:hoi-preprocess>
-            ${PROJECT_SOURCE_DIR}/../shared/data ${group})
-  set_tests_properties(preprocess_pair_real_${group} PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
-endforeach()
+# none runs much over a few minutes; the figures go to the test log. Optimised builds only: a
+# group takes 1.5–3.5 minutes in the release preset, and sanitizer builds at -O0 are several
+# times slower, beyond the timeout (the template-chair test above covers the same code there).
+if(NOT HOI_SANITIZE_ADDRESS AND NOT HOI_SANITIZE_THREAD)
+  foreach(group chairs_a chairs_b chairs_c)
+    add_test(NAME preprocess_pair_real_${group}
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pair_real_test.sh $<TARGET_FILE:hoi-preprocess>
+              ${PROJECT_SOURCE_DIR}/../shared/data ${group})
+    set_tests_properties(preprocess_pair_real_${group} PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+  endforeach()
+endif()
