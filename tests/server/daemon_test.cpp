@@ -561,15 +561,17 @@ TEST(Daemon, StuckSubscriberDoesNotDelayOthers) {
       ++received;
     }
   });
-  // 1 kHz: far above capture rates, and well within what one reader absorbs.
+  // 200 Hz: above capture rates, and within what the solver keeps up with even under
+  // ThreadSanitizer (a faster rig would overflow the pair's frame queue instead).
   auto next = std::chrono::steady_clock::now();
   for (std::uint64_t s = 1; s <= kFrames; ++s) {
-    std::this_thread::sleep_until(next += std::chrono::milliseconds(1));
+    std::this_thread::sleep_until(next += std::chrono::milliseconds(5));
     ASSERT_TRUE(send_frame(r.get(), s, s).ok());
   }
   reader.join();
   EXPECT_EQ(received, kFrames);
   EXPECT_TRUE(in_order);
+  EXPECT_EQ((*d)->metric("hoi_drops_total{reason=\"frame_queue\"}"), 0);
   // The stuck one lost its oldest poses instead of holding anyone up.
   EXPECT_GT((*d)->metric("hoi_drops_total{reason=\"subscriber_queue\"}"), 0);
   EXPECT_EQ((*d)->stop(), 0);
