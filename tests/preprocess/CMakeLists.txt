@@ -14,6 +14,9 @@ set_tests_properties(preprocess_cli PROPERTIES TIMEOUT 300)
 add_test(NAME preprocess_pair_cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pair_cli_test.sh $<TARGET_FILE:hoi-preprocess> ${PROJECT_SOURCE_DIR})
 set_tests_properties(preprocess_pair_cli PROPERTIES TIMEOUT 400)
+if(HOI_SANITIZE_ADDRESS OR HOI_SANITIZE_THREAD)
+  set_tests_properties(preprocess_pair_cli PROPERTIES ENVIRONMENT HOI_PAIR_TEST_QUICK=1 TIMEOUT 1200)
+endif()
 
 # `pair` on the real objects of ../shared/data (skipped when absent), in three groups so that
 # none runs much over a few minutes; the figures go to the test log. Optimised builds only: a

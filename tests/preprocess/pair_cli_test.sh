@@ -14,6 +14,11 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 # next to itself (relative paths resolve against the spec's directory).
 mkdir specs
 cp "$src/config/pairs/template_chairs.yaml" specs/
+# Sanitizer builds (-O0) run the same checks on coarser cleanups, to stay within the timeout.
+if [ "${HOI_PAIR_TEST_QUICK:-0}" = 1 ]; then
+  sed -i 's/resolution: 48/resolution: 24/; s/target_vertices: 1500/target_vertices: 400/' specs/template_chairs.yaml
+  grep -q "resolution: 24" specs/template_chairs.yaml || fail "the example spec changed; update the quick mode"
+fi
 "$bin" template chair --out specs/template_source.obj --resolution 1 >/dev/null
 "$bin" template chair --out specs/template_target.obj --resolution 1 >/dev/null
 
