@@ -267,6 +267,9 @@ RoomConfig parse(const YAML::Node& root, const std::string& base_dir, bool check
       PerformerConfig pc;
       read_string(n, "name", p, &pc.name);
       check_id(n["name"] ? n["name"] : n, join(p, "name"), pc.name);
+      for (const PerformerConfig& other : c.performers) {
+        if (other.name == pc.name) fail(join(p, "name"), n["name"], "performer '" + pc.name + "' is assigned twice");
+      }
       read_string(n, "pair", p, &pc.pair);
       if (c.find_pair(pc.pair) == nullptr) fail(join(p, "pair"), n["pair"] ? n["pair"] : n, "names no pair in 'pairs'");
       c.performers.push_back(pc);

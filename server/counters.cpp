@@ -1,10 +1,12 @@
 #include "server/counters.h"
 
+#include <cmath>
 #include <cstdio>
 
 namespace hoi::srv {
 
 void Histogram::observe(double value_us) {
+  if (!std::isfinite(value_us) || value_us < 0) value_us = 0;
   std::size_t i = 0;
   while (i < kBoundsUs.size() && value_us > kBoundsUs[i]) ++i;
   buckets_[i].fetch_add(1, std::memory_order_relaxed);

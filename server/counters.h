@@ -24,7 +24,7 @@ class Histogram {
  public:
   static constexpr std::array<double, 14> kBoundsUs = {50,   100,  200,   500,   1000,  2000,   5000,
                                                        10000, 20000, 50000, 100000, 200000, 500000, 1000000};
-  void observe(double value_us);
+  void observe(double value_us);  ///< non-finite or negative values count as 0
   /// Prometheus text lines for `name` (…_bucket{le=…}, …_sum, …_count), values in seconds.
   std::string prometheus(const std::string& name, const std::string& help) const;
   std::uint64_t count() const { return count_.load(std::memory_order_relaxed); }
@@ -56,6 +56,7 @@ struct Counters {
   C auth_failures{0};
   C version_mismatches{0};
   C idle_timeouts{0};
+  C queue_overflows{0};       ///< connections closed for leaving over 8 MiB of messages unread
   C connections_opened{0};
   C connections_closed{0};
   Histogram solve_time;   ///< retarget solve per frame

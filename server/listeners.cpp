@@ -22,7 +22,8 @@ Result<asio::ip::address> parse_address(const Endpoint& e) {
 }  // namespace
 
 TcpListener::TcpListener(asio::io_context& io, ServerContext* ctx, Handler handler)
-    : io_(io), ctx_(ctx), handler_(std::move(handler)), acceptor_(asio::make_strand(io)) {}
+    : io_(io), ctx_(ctx), handler_(std::move(handler)), acceptor_(asio::make_strand(io)),
+      backoff_(acceptor_.get_executor()) {}
 
 Status TcpListener::open(const Endpoint& endpoint) {
   HOI_ASSIGN_OR_RETURN(const asio::ip::address addr, parse_address(endpoint));
@@ -42,6 +43,7 @@ void TcpListener::close() {
   asio::post(acceptor_.get_executor(), [self = shared_from_this()] {
     boost::system::error_code ec;
     self->acceptor_.close(ec);
+    self->backoff_.cancel();
   });
 }
 
@@ -58,14 +60,31 @@ void TcpListener::accept() {
     if (!ec) {
       const bool over = self->active_->load() >= self->ctx_->config->limits.max_connections;
       self->handler_(std::move(socket), over, self->active_);
-    } else {
-      spdlog::warn("accept failed: {}", ec.message());  // e.g. out of file descriptors
+      self->accept();
+      return;
     }
-    self->accept();
+    // E.g. out of file descriptors: retrying at once would spin; wait a little.
+    self->ctx_->warn.warn("accept", "accept failed: " + ec.message() + "; retrying in 100 ms");
+    self->backoff_.expires_after(std::chrono::milliseconds(100));
+    self->backoff_.async_wait([self](const boost::system::error_code& e) {
+      if (!e && self->acceptor_.is_open()) self->accept();
+    });
   });
 }
 
-UdpIngest::UdpIngest(asio::io_context& io, ServerContext* ctx) : ctx_(ctx), socket_(asio::make_strand(io)) {}
+namespace {
+constexpr std::size_t kArenaBlockBytes = 64 * 1024;
+std::unique_ptr<google::protobuf::Arena> make_arena(char* block) {
+  google::protobuf::ArenaOptions options;
+  options.initial_block = block;
+  options.initial_block_size = kArenaBlockBytes;
+  return std::make_unique<google::protobuf::Arena>(options);
+}
+}  // namespace
+
+UdpIngest::UdpIngest(asio::io_context& io, ServerContext* ctx)
+    : ctx_(ctx), socket_(asio::make_strand(io)), arena_block_(new char[kArenaBlockBytes]),
+      arena_(make_arena(arena_block_.get())) {}
 
 Status UdpIngest::open(const Endpoint& endpoint) {
   HOI_ASSIGN_OR_RETURN(const asio::ip::address addr, parse_address(endpoint));
@@ -104,17 +123,19 @@ void UdpIngest::receive() {
 
 void UdpIngest::handle(std::size_t n) {
   Counters& c = *ctx_->counters;
-  if (n > proto::kMaxDatagramBytes || !in_.ParseFromArray(buffer_.data(), static_cast<int>(n)) ||
-      in_.body_case() != hoi::v1::Envelope::kFrame) {
+  arena_->Reset();
+  auto* in = google::protobuf::Arena::CreateMessage<hoi::v1::Envelope>(arena_.get());
+  if (n > proto::kMaxDatagramBytes || !in->ParseFromArray(buffer_.data(), static_cast<int>(n)) ||
+      in->body_case() != hoi::v1::Envelope::kFrame) {
     c.drop_bad_datagram.fetch_add(1, std::memory_order_relaxed);
     return;
   }
-  std::shared_ptr<Performer> p = ctx_->room->find_token(in_.session_token());
+  std::shared_ptr<Performer> p = ctx_->room->find_token(in->session_token());
   if (!p) {
     c.drop_unknown_token.fetch_add(1, std::memory_order_relaxed);
     return;
   }
-  if (Status s = p->submit(in_.frame(), now_us()); !s.ok()) {
+  if (Status s = p->submit(in->frame(), now_us()); !s.ok()) {
     ctx_->warn.warn("bad_udp_frame", "UDP frame for performer '" + p->name() + "' refused: " + s.message());
     return;
   }

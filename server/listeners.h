@@ -11,6 +11,8 @@
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/ip/udp.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <google/protobuf/arena.h>
 
 #include "server/context.h"
 
@@ -37,6 +39,7 @@ class TcpListener : public std::enable_shared_from_this<TcpListener> {
   ServerContext* ctx_;
   Handler handler_;
   boost::asio::ip::tcp::acceptor acceptor_;
+  boost::asio::steady_timer backoff_;  // after an accept error (e.g. out of descriptors)
   std::shared_ptr<std::atomic<int>> active_ = std::make_shared<std::atomic<int>>(0);
 };
 
@@ -56,7 +59,9 @@ class UdpIngest : public std::enable_shared_from_this<UdpIngest> {
   boost::asio::ip::udp::socket socket_;
   boost::asio::ip::udp::endpoint sender_;
   std::array<char, 2048> buffer_{};
-  hoi::v1::Envelope in_;  // reused for every datagram
+  // Datagrams are parsed on an arena reset per datagram: no heap allocation per frame.
+  std::unique_ptr<char[]> arena_block_;
+  std::unique_ptr<google::protobuf::Arena> arena_;
 };
 
 }  // namespace hoi::srv

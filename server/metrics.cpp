@@ -69,6 +69,8 @@ std::string prometheus_metrics(const Counters& c, const Room& room, std::int64_t
   counter(&out, "hoi_version_mismatches_total", "Hellos with an unsupported protocol version.",
           c.version_mismatches.load());
   counter(&out, "hoi_idle_timeouts_total", "Connections closed for silence.", c.idle_timeouts.load());
+  counter(&out, "hoi_queue_overflows_total", "Connections closed for leaving too much unread.",
+          c.queue_overflows.load());
   counter(&out, "hoi_connections_opened_total", "Stream connections opened.", c.connections_opened.load());
   counter(&out, "hoi_connections_closed_total", "Stream connections closed.", c.connections_closed.load());
   out += c.solve_time.prometheus("hoi_solve_seconds", "Retarget solve time per frame.");

@@ -83,8 +83,10 @@ Status Performer::attach(std::uint64_t session) {
   }
   session_ = session;
   detached_since_us_ = -1;
-  // A new connection numbers its frames afresh.
+  // A new connection numbers its frames afresh; unsolved frames of the old one are dropped
+  // so no old-numbered pose follows the PerformerInfo that announces the restart.
   has_sequence_ = false;
+  count_ = 0;
   return Status();
 }
 

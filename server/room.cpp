@@ -62,6 +62,7 @@ Result<std::shared_ptr<Performer>> Room::attach_rig(const std::string& name, con
       if (&p->pair() == pair.get() && proto::same_skeleton(p->skeleton(), skeleton) && p->joint_map() == map_name) {
         HOI_RETURN_IF_ERROR(p->attach(session));
         *resumed = true;
+        it->second.latest_pose = nullptr;  // late joiners must not get the old stream's pose
         // Subscribers learn that the stream restarts (its sequence numbers start afresh).
         broadcast_locked(*p, p->info(true));
         return p;
@@ -147,6 +148,13 @@ void Room::publish(const Performer& performer, const OutMessagePtr& pose) {
 
 void Room::schedule(std::shared_ptr<Performer> performer) {
   boost::asio::post(*workers_, [p = std::move(performer)] { p->run(); });
+}
+
+void Room::drop_all() {
+  std::lock_guard lock(mu_);
+  sinks_ = std::make_shared<const std::vector<std::shared_ptr<PoseSink>>>();
+  performers_.clear();
+  tokens_.clear();
 }
 
 void Room::run_on_worker(std::function<void()> task) { boost::asio::post(*workers_, std::move(task)); }

@@ -54,6 +54,9 @@ class Room {
   void publish(const Performer& performer, const OutMessagePtr& pose);
   /// Schedules a performer's solve on the worker pool.
   void schedule(std::shared_ptr<Performer> performer);
+  /// At shutdown, after the I/O threads have stopped: drops every subscriber and performer,
+  /// so no session outlives the io_context its sockets belong to.
+  void drop_all();
   /// Runs slow work (creating a performer) on the worker pool, off the I/O strands.
   void run_on_worker(std::function<void()> task);
 

@@ -3,7 +3,9 @@
 #include <fstream>
 #include <thread>
 
+#include <boost/asio/dispatch.hpp>
 #include <boost/asio/io_context.hpp>
+#include <boost/asio/strand.hpp>
 #include <boost/asio/signal_set.hpp>
 #include <boost/asio/steady_timer.hpp>
 #include <boost/asio/thread_pool.hpp>
@@ -47,9 +49,11 @@ struct Server::Impl {
   Room room;
   ServerContext ctx;
   asio::io_context io;
-  asio::signal_set signals{io};
-  asio::steady_timer sweep_timer{io};
-  asio::steady_timer drain_timer{io};
+  // Signals, timers and shutdown run on one strand (several I/O threads may run io).
+  asio::strand<asio::io_context::executor_type> strand{asio::make_strand(io)};
+  asio::signal_set signals{strand};
+  asio::steady_timer sweep_timer{strand};
+  asio::steady_timer drain_timer{strand};
   std::shared_ptr<TcpListener> ingest_tcp, subscribe_tcp, http;
   std::shared_ptr<UdpIngest> ingest_udp;
   HttpHooks hooks;
@@ -104,7 +108,6 @@ struct Server::Impl {
     signals.cancel();
     const std::size_t live = ctx.session_count();
     spdlog::info("closing {} session(s)", live);
-    ctx.on_all_closed = [this] { asio::post(io, [this] { drain_timer.cancel(); }); };
     ctx.for_each_session([](const std::shared_ptr<Session>& s) { s->notify_shutdown(); });
     // Sessions close once their last message is written; a stuck peer gets 3 s.
     drain_timer.expires_after(std::chrono::seconds(3));
@@ -122,7 +125,7 @@ Server::Server(RoomConfig config, ServerOptions options)
 Server::~Server() = default;
 
 void Server::stop() {
-  asio::post(impl_->io, [this] { impl_->begin_shutdown(); });
+  asio::post(impl_->strand, [this] { impl_->begin_shutdown(); });
 }
 
 int Server::run() {
@@ -143,7 +146,7 @@ int Server::run() {
         m.io, ctx, [ctx, accept](asio::ip::tcp::socket socket, bool over, std::shared_ptr<std::atomic<int>> active) {
           auto s = std::make_shared<TcpSession>(ctx, accept, std::move(socket));
           s->hold_slot(std::move(active));
-          s->start(over);
+          asio::dispatch(s->strand(), [s, over] { s->start(over); });
         });
     HOI_RETURN_IF_ERROR(l->open(e));
     const auto ep = l->local_endpoint();
@@ -182,7 +185,7 @@ int Server::run() {
           }
           auto s = std::make_shared<HttpSession>(ctx, hooks, std::move(socket));
           s->hold_slot(std::move(active));
-          s->start();
+          s->start();  // its first operation is an async read on its own strand
         });
     if (Status s = m.http->open(c.http); !s.ok()) return fail(s);
     const auto ep = m.http->local_endpoint();
@@ -192,6 +195,8 @@ int Server::run() {
     if (*l) (*l)->start();
   }
   if (m.ingest_udp) m.ingest_udp->start();
+  // Set before anything can stop: remove_session() calls it once stopping.
+  m.ctx.on_all_closed = [&m] { asio::post(m.strand, [&m] { m.drain_timer.cancel(); }); };
   m.signals.add(SIGINT);
   m.signals.add(SIGTERM);
   m.signals.add(SIGHUP);
@@ -217,6 +222,7 @@ int Server::run() {
   m.io.run();
   for (auto& t : io_threads) t.join();
   m.workers.join();
+  m.room.drop_all();
   const Counters& k = m.counters;
   spdlog::info("stopped: {} frames in ({} over UDP), {} solved, {} poses out; dropped {} stale, {} out of order, {} bad, "
                "{} unknown-token datagrams, {} subscriber-queue",

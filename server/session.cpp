@@ -12,12 +12,28 @@ namespace hoi::srv {
 namespace asio = boost::asio;
 using hoi::v1::Error;
 
+namespace {
+// Client-chosen text for the log: printable ASCII only (no log injection).
+std::string printable(const std::string& text) {
+  std::string out = text;
+  for (char& c : out) {
+    if (c < 0x20 || c > 0x7e) c = '?';
+  }
+  return out;
+}
+}  // namespace
+
 Session::Session(ServerContext* ctx, Accept accept, std::string peer, const asio::any_io_executor& strand,
                  const char* transport)
     : ctx_(ctx), strand_(strand), peer_(std::move(peer)), transport_(transport), accept_(accept),
       id_(ctx->next_session.fetch_add(1)), max_poses_(static_cast<std::size_t>(ctx->config->limits.subscriber_queue)),
       idle_timer_(strand), close_timer_(strand), last_read_us_(now_us()) {
   batch_.reserve(64);
+  arena_block_.reset(new char[kArenaBlockBytes]);
+  google::protobuf::ArenaOptions options;
+  options.initial_block = arena_block_.get();
+  options.initial_block_size = kArenaBlockBytes;
+  arena_ = std::make_unique<google::protobuf::Arena>(options);
 }
 
 Session::~Session() = default;
@@ -54,64 +70,94 @@ bool Session::wants(std::string_view performer) const {
 }
 
 void Session::deliver(const OutMessagePtr& message) {
-  std::lock_guard lock(qmu_);
-  if (closed_ || close_after_write_) return;
-  if (message->droppable) {
-    if (queued_poses_ >= max_poses_) {
-      // Drop the oldest droppable message: a slow subscriber sees gaps, never stalls others.
-      auto it = std::find_if(queue_.begin(), queue_.end(), [](const OutMessagePtr& m) { return m->droppable; });
-      if (it != queue_.end()) {
-        if ((*it)->is_pose) ctx_->counters->drop_subscriber_queue.fetch_add(1, std::memory_order_relaxed);
-        queue_.erase(it);
-        --queued_poses_;
+  bool start = false;
+  {
+    std::lock_guard lock(qmu_);
+    if (closed_ || close_after_write_ || overflowed_) return;
+    if (message->droppable) {
+      if (queued_poses_ >= max_poses_) {
+        // Drop the oldest droppable message: a slow subscriber sees gaps, never stalls others.
+        auto it = std::find_if(queue_.begin(), queue_.end(), [](const OutMessagePtr& m) { return m->droppable; });
+        if (it != queue_.end()) {
+          if ((*it)->is_pose) ctx_->counters->drop_subscriber_queue.fetch_add(1, std::memory_order_relaxed);
+          queued_bytes_ -= (*it)->bytes.size();
+          queue_.erase(it);
+          --queued_poses_;
+        }
       }
+      ++queued_poses_;
+    } else if (queued_bytes_ + message->bytes.size() > kMaxQueuedBytes) {
+      // Messages that are never dropped (PerformerInfo, Welcome, fatal Errors) piling up
+      // behind a peer that does not read (or floods Subscribes): the connection goes.
+      overflowed_ = true;
+      queue_.clear();
+      queued_bytes_ = 0;
+      queued_poses_ = 0;
+      asio::post(strand_, [self = shared_from_this()] { self->on_overflow(); });
+      return;
     }
-    ++queued_poses_;
+    queued_bytes_ += message->bytes.size();
+    queue_.push_back(message);
+    if (!writing_) {
+      writing_ = true;
+      start = true;
+    }
   }
-  queue_.push_back(message);
-  if (!writing_) {
-    writing_ = true;
-    asio::post(strand_, [self = shared_from_this()] {
-      std::unique_lock l(self->qmu_);
-      self->start_write_locked();
-    });
-  }
+  if (start) asio::post(strand_, [self = shared_from_this()] { self->pump(); });
 }
 
-// Takes everything queued into one batch (one syscall on TCP). Expects qmu_ held via the
-// caller's lock; releases nothing itself.
-void Session::start_write_locked() {
-  if (closed_) {
-    writing_ = false;
+void Session::on_overflow() {
+  ctx_->counters->queue_overflows.fetch_add(1, std::memory_order_relaxed);
+  ctx_->warn.warn("queue_overflow", fmt::format("{} {} (session {}): over {} MiB queued for a peer that does not read; "
+                                                "closing",
+                                                transport_, peer_, id_, kMaxQueuedBytes >> 20));
+  finish();
+}
+
+// On the strand: takes everything queued into one batch (one syscall on TCP) and writes it
+// outside the queue lock, so workers delivering to this session never wait on a syscall.
+void Session::pump() {
+  bool close = false;
+  {
+    std::lock_guard lock(qmu_);
+    if (closed_) {
+      writing_ = false;
+      return;
+    }
+    if (queue_.empty()) {
+      writing_ = false;
+      close = close_after_write_;
+    } else {
+      batch_.clear();
+      while (!queue_.empty()) {
+        batch_.push_back(std::move(queue_.front()));
+        queue_.pop_front();
+      }
+      queued_poses_ = 0;
+      queued_bytes_ = 0;
+    }
+  }
+  if (close) {
+    finish();
     return;
   }
-  if (queue_.empty()) {
-    writing_ = false;
-    if (close_after_write_) asio::post(strand_, [self = shared_from_this()] { self->finish(); });
-    return;
-  }
-  batch_.clear();
-  while (!queue_.empty()) {
-    batch_.push_back(std::move(queue_.front()));
-    queue_.pop_front();
-  }
-  queued_poses_ = 0;
-  // write() only starts an asynchronous operation; it never calls back inline.
-  write(batch_);
+  // batch_ is touched only here and in the transport until on_written(): writing_ stays set.
+  if (!batch_.empty()) write(batch_);
 }
 
 void Session::on_written(bool ok) {
+  batch_.clear();
   if (!ok) {
     on_transport_closed();
     return;
   }
-  std::unique_lock lock(qmu_);
-  start_write_locked();
+  pump();
 }
 
 void Session::send(const OutMessagePtr& message) { deliver(message); }
 
 void Session::send_error(Error::Code code, const std::string& message, bool fatal) {
+  if (state_ == State::kClosing || state_ == State::kClosed) return;  // already on its way out
   hoi::v1::Envelope e;
   Error* err = e.mutable_error();
   err->set_code(code);
@@ -119,17 +165,16 @@ void Session::send_error(Error::Code code, const std::string& message, bool fata
   err->set_fatal(fatal);
   deliver(make_message(e, /*droppable=*/!fatal));
   if (fatal) {
+    bool start = false;
     {
       std::lock_guard lock(qmu_);
       close_after_write_ = true;
       if (!writing_) {
         writing_ = true;
-        asio::post(strand_, [self = shared_from_this()] {
-          std::unique_lock l(self->qmu_);
-          self->start_write_locked();
-        });
+        start = true;
       }
     }
+    if (start) asio::post(strand_, [self = shared_from_this()] { self->pump(); });
     state_ = State::kClosing;
     // A peer that never reads must not keep us: close within 2 s regardless.
     close_timer_.expires_after(std::chrono::seconds(2));
@@ -163,6 +208,10 @@ void Session::arm_idle_timer() {
 bool Session::on_message(std::string_view bytes) {
   if (state_ == State::kClosing || state_ == State::kClosed) return false;
   last_read_us_ = now_us();
+  // Parsed on an arena reset per message: no heap allocation per frame (a plain reused
+  // Envelope would free and re-allocate its oneof body every time).
+  arena_->Reset();
+  hoi::v1::Envelope& in_ = *google::protobuf::Arena::CreateMessage<hoi::v1::Envelope>(arena_.get());
   if (!in_.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) {
     ctx_->counters->bad_messages.fetch_add(1, std::memory_order_relaxed);
     fail(Error::BAD_MESSAGE, "undecodable Envelope", true);
@@ -203,6 +252,11 @@ bool Session::on_message(std::string_view bytes) {
       handle_subscribe(in_.subscribe());
       break;
     case hoi::v1::Envelope::kHeartbeat: {
+      if (state_ == State::kHello) {
+        ctx_->counters->bad_messages.fetch_add(1, std::memory_order_relaxed);
+        fail(Error::BAD_MESSAGE, "the first message must be a Hello", true);
+        return false;
+      }
       hoi::v1::Envelope e;
       e.mutable_heartbeat()->set_time_us(now_us());
       send(make_message(e, /*droppable=*/true));
@@ -224,6 +278,10 @@ void Session::handle_hello(const hoi::v1::Hello& hello) {
   }
   if (hello.client_name().size() > 64) {
     fail(Error::INVALID_ARGUMENT, "client_name is longer than 64 characters", true);
+    return;
+  }
+  if (!hello.pair_id().empty() && !proto::valid_name(hello.pair_id())) {
+    fail(Error::INVALID_ARGUMENT, "Hello.pair_id must be 1-64 characters of [A-Za-z0-9_.-]", true);
     return;
   }
   const bool rig = hello.role() == hoi::v1::ROLE_RIG;
@@ -261,7 +319,7 @@ void Session::handle_hello(const hoi::v1::Hello& hello) {
     auto self = shared_from_this();
     ctx_->room->run_on_worker([self, name = hello.performer(), skeleton = std::move(skeleton).value(),
                                joint_map = hello.skeleton().joint_map(), pair = hello.pair_id(),
-                               client = hello.client_name()]() mutable {
+                               client = printable(hello.client_name())]() mutable {
       auto resumed = std::make_shared<bool>(false);
       auto performer = self->ctx_->room->attach_rig(name, skeleton, joint_map, pair, self->id_, resumed.get());
       boost::asio::post(self->strand_, [self, performer = std::move(performer), resumed, client]() mutable {

@@ -17,6 +17,7 @@
 
 #include <boost/asio/any_io_executor.hpp>
 #include <boost/asio/steady_timer.hpp>
+#include <google/protobuf/arena.h>
 
 #include "server/context.h"
 #include "server/message.h"
@@ -44,6 +45,7 @@ class Session : public PoseSink, public std::enable_shared_from_this<Session> {
   bool wants(std::string_view performer) const override;
 
   std::uint64_t id() const { return id_; }
+  const boost::asio::any_io_executor& strand() const { return strand_; }
   /// Occupies one of the listener's connection slots for the session's life.
   void hold_slot(std::shared_ptr<std::atomic<int>> active) { slot_ = std::make_unique<ConnectionSlot>(std::move(active)); }
   void adopt_slot(std::unique_ptr<ConnectionSlot> slot) { slot_ = std::move(slot); }
@@ -75,14 +77,17 @@ class Session : public PoseSink, public std::enable_shared_from_this<Session> {
   void finish_attach(Result<std::shared_ptr<Performer>> performer, bool resumed, const std::string& client);
   void send(const OutMessagePtr& message);
   void send_error(hoi::v1::Error::Code code, const std::string& message, bool fatal);
-  void start_write_locked();
+  void pump();
+  void on_overflow();
   void arm_idle_timer();
   void finish();
 
   Accept accept_;
   std::uint64_t id_;
   State state_ = State::kHello;
-  hoi::v1::Envelope in_;  // reused for every received message
+  static constexpr std::size_t kArenaBlockBytes = 16 * 1024;
+  std::unique_ptr<char[]> arena_block_;            // the arena's first block, ours
+  std::unique_ptr<google::protobuf::Arena> arena_;  // received messages, reset per message
 
   // Rig.
   std::shared_ptr<Performer> performer_;
@@ -97,6 +102,10 @@ class Session : public PoseSink, public std::enable_shared_from_this<Session> {
   mutable std::mutex qmu_;
   std::deque<OutMessagePtr> queue_;
   std::size_t queued_poses_ = 0;
+  std::size_t queued_bytes_ = 0;
+  bool overflowed_ = false;
+  /// Bytes of never-dropped messages a peer may leave unread before it is disconnected.
+  static constexpr std::size_t kMaxQueuedBytes = 8u << 20;
   std::size_t max_poses_;
   bool writing_ = false;
   bool close_after_write_ = false;

@@ -515,6 +515,31 @@ TEST(Daemon, SurvivesAStormOfMutatedInput) {
   EXPECT_EQ(daemon.stop(), 0) << daemon.log();
 }
 
+// A subscriber that floods Subscribes and never reads piles up PerformerInfos (never
+// dropped): past 8 MiB unread it is disconnected, and the daemon goes on serving.
+TEST(Daemon, UnreadNeverDroppedMessagesCloseTheConnection) {
+  auto d = Daemon::start("flood", pair_yaml(true));
+  ASSERT_TRUE(d.ok()) << d.status().to_string();
+  auto r = rig(**d, "jade");
+  ASSERT_TRUE(r);
+  auto flood = subscriber((*d)->endpoint("subscribe_tcp"));
+  ASSERT_TRUE(flood);
+  Envelope sub;
+  sub.mutable_subscribe();
+  std::string one;
+  proto::append_delimited(sub, &one);
+  std::string many;
+  for (int i = 0; i < 30000; ++i) many += one;
+  (void)flood->send_raw(many);
+  EXPECT_TRUE((*d)->wait_metric("hoi_queue_overflows_total", 1)) << (*d)->log();
+  auto s = subscriber((*d)->endpoint("subscribe_tcp"));
+  ASSERT_TRUE(s);
+  Envelope e;
+  EXPECT_TRUE(receive_until(s.get(), &e, [](const Envelope& x) { return x.has_performer_info(); }));
+  EXPECT_TRUE((*d)->alive());
+  EXPECT_EQ((*d)->stop(), 0);
+}
+
 // /metrics parses with Prometheus' own checker (Debian's prometheus package).
 TEST(Daemon, MetricsPassPromtool) {
   if (!std::filesystem::exists("/usr/bin/promtool")) GTEST_SKIP() << "promtool not installed (Debian: prometheus)";
