@@ -303,7 +303,9 @@ TEST(Daemon, LateJoinerGetsInfoAndLatestPoseAtOnce) {
 }
 
 TEST(Daemon, MalformedInputIsAnsweredCountedAndHarmless) {
-  auto d = Daemon::start("bad", pair_yaml(false));
+  // Two I/O threads: sessions, listeners and shutdown must hold up under real concurrency
+  // (this test also runs under the tsan preset).
+  auto d = Daemon::start("bad", pair_yaml(false) + "threads: {io: 2, workers: 2}\n");
   ASSERT_TRUE(d.ok()) << d.status().to_string();
   Daemon& daemon = **d;
   auto good_sub = subscriber(daemon.endpoint("subscribe_tcp"), {"good"});
@@ -446,7 +448,7 @@ TEST(Daemon, MalformedInputIsAnsweredCountedAndHarmless) {
 // Seeded random bytes, and mutations of valid conversations, thrown at every listener of a
 // live daemon: it must keep serving.
 TEST(Daemon, SurvivesAStormOfMutatedInput) {
-  auto d = Daemon::start("storm", pair_yaml(true));
+  auto d = Daemon::start("storm", pair_yaml(true) + "threads: {io: 2, workers: 2}\n");
   ASSERT_TRUE(d.ok()) << d.status().to_string();
   Daemon& daemon = **d;
   std::mt19937 rng(2026);
