@@ -129,7 +129,6 @@ void Performer::run() {
   work_.pose.local_rotations[0] = cs.rotation.conjugate() * work_.pose.local_rotations[0];
   retarget::FrameStats fs;
   const Status st = retargeter_->step(work_.pose, &avatar_, &fs);
-  bool publish = st.ok();
   if (!st.ok()) {
     counters_->drop_bad_frame.fetch_add(1, std::memory_order_relaxed);
   } else {
@@ -137,7 +136,7 @@ void Performer::run() {
     if (!fs.solved) counters_->solve_failed.fetch_add(1, std::memory_order_relaxed);
     counters_->solve_time.observe(fs.solve_us);
   }
-  if (publish) {
+  if (st.ok()) {
     // The target object's frame → the room.
     const Placement& rt = pair_->room_from_target;
     out_.root_position = rt.rotation * avatar_.root_position + rt.translation;

@@ -185,6 +185,8 @@ void Session::send_error(Error::Code code, const std::string& message, bool fata
 }
 
 void Session::fail(Error::Code code, const std::string& message, bool fatal) {
+  // Every protocol violation is counted here, whoever detects it.
+  if (code == Error::BAD_MESSAGE) ctx_->counters->bad_messages.fetch_add(1, std::memory_order_relaxed);
   ctx_->warn.warn("bad_input", fmt::format("{} {} (session {}): {}", transport_, peer_, id_, message));
   send_error(code, message, fatal);
 }
@@ -213,14 +215,12 @@ bool Session::on_message(std::string_view bytes) {
   arena_->Reset();
   hoi::v1::Envelope& in_ = *google::protobuf::Arena::CreateMessage<hoi::v1::Envelope>(arena_.get());
   if (!in_.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) {
-    ctx_->counters->bad_messages.fetch_add(1, std::memory_order_relaxed);
     fail(Error::BAD_MESSAGE, "undecodable Envelope", true);
     return false;
   }
   switch (in_.body_case()) {
     case hoi::v1::Envelope::kHello:
       if (state_ != State::kHello) {
-        ctx_->counters->bad_messages.fetch_add(1, std::memory_order_relaxed);
         fail(Error::BAD_MESSAGE, "a second Hello on one connection", true);
         return false;
       }
@@ -233,7 +233,6 @@ bool Session::on_message(std::string_view bytes) {
         break;
       }
       if (state_ != State::kRig) {
-        ctx_->counters->bad_messages.fetch_add(1, std::memory_order_relaxed);
         fail(Error::BAD_MESSAGE, "SkeletonFrame before a rig Hello", true);
         return false;
       }
@@ -245,7 +244,6 @@ bool Session::on_message(std::string_view bytes) {
     }
     case hoi::v1::Envelope::kSubscribe:
       if (state_ != State::kAwaitSubscribe && state_ != State::kSubscriber) {
-        ctx_->counters->bad_messages.fetch_add(1, std::memory_order_relaxed);
         fail(Error::BAD_MESSAGE, "Subscribe before a subscriber Hello", true);
         return false;
       }
@@ -253,7 +251,6 @@ bool Session::on_message(std::string_view bytes) {
       break;
     case hoi::v1::Envelope::kHeartbeat: {
       if (state_ == State::kHello) {
-        ctx_->counters->bad_messages.fetch_add(1, std::memory_order_relaxed);
         fail(Error::BAD_MESSAGE, "the first message must be a Hello", true);
         return false;
       }
@@ -263,7 +260,6 @@ bool Session::on_message(std::string_view bytes) {
       break;
     }
     default:
-      ctx_->counters->bad_messages.fetch_add(1, std::memory_order_relaxed);
       fail(Error::BAD_MESSAGE, "unexpected message from a client", true);
       return false;
   }
@@ -287,22 +283,15 @@ void Session::handle_hello(const hoi::v1::Hello& hello) {
   const bool rig = hello.role() == hoi::v1::ROLE_RIG;
   const bool sub = hello.role() == hoi::v1::ROLE_SUBSCRIBER;
   if (!rig && !sub) {
-    ctx_->counters->bad_messages.fetch_add(1, std::memory_order_relaxed);
     fail(Error::BAD_MESSAGE, "Hello.role must be ROLE_RIG or ROLE_SUBSCRIBER", true);
     return;
   }
   if ((rig && accept_ == Accept::kSubscriber) || (sub && accept_ == Accept::kRig)) {
-    ctx_->counters->bad_messages.fetch_add(1, std::memory_order_relaxed);
     fail(Error::BAD_MESSAGE, std::string("this endpoint serves ") + (accept_ == Accept::kRig ? "rigs" : "subscribers") +
                                  " only",
          true);
     return;
   }
-  hoi::v1::Envelope e;
-  hoi::v1::Welcome* w = e.mutable_welcome();
-  w->mutable_version()->set_major(proto::kProtocolMajor);
-  w->mutable_version()->set_minor(proto::kProtocolMinor);
-  w->set_room(ctx_->room->id());
   if (rig) {
     if (!proto::valid_name(hello.performer())) {
       fail(Error::INVALID_ARGUMENT, "Hello.performer must be 1-64 characters of [A-Za-z0-9_.-]", true);
@@ -327,11 +316,19 @@ void Session::handle_hello(const hoi::v1::Hello& hello) {
       });
     });
     return;
-  } else {
-    state_ = State::kAwaitSubscribe;
   }
+  state_ = State::kAwaitSubscribe;
+  send(make_message(welcome()));
+}
+
+hoi::v1::Envelope Session::welcome() const {
+  hoi::v1::Envelope e;
+  hoi::v1::Welcome* w = e.mutable_welcome();
+  w->mutable_version()->set_major(proto::kProtocolMajor);
+  w->mutable_version()->set_minor(proto::kProtocolMinor);
+  w->set_room(ctx_->room->id());
   w->set_server_time_us(now_us());
-  send(make_message(e));
+  return e;
 }
 
 void Session::finish_attach(Result<std::shared_ptr<Performer>> performer, bool resumed, const std::string& client) {
@@ -352,16 +349,12 @@ void Session::finish_attach(Result<std::shared_ptr<Performer>> performer, bool r
   performer_ = *performer;
   token_ = ctx_->room->issue_token(performer_);
   has_token_ = true;
-  hoi::v1::Envelope e;
+  hoi::v1::Envelope e = welcome();
   hoi::v1::Welcome* w = e.mutable_welcome();
-  w->mutable_version()->set_major(proto::kProtocolMajor);
-  w->mutable_version()->set_minor(proto::kProtocolMinor);
-  w->set_room(ctx_->room->id());
   w->set_session_token(token_.data(), token_.size());
   w->set_pair_id(performer_->pair().config.id);
   w->set_udp_port(ctx_->udp_port);
   w->set_resumed(resumed);
-  w->set_server_time_us(now_us());
   state_ = State::kRig;
   send(make_message(e));
   spdlog::info("rig {} over {} (session {}, '{}'): performer '{}' on pair '{}'{}, {} joints", peer_, transport_, id_,

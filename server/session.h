@@ -74,6 +74,8 @@ class Session : public PoseSink, public std::enable_shared_from_this<Session> {
   enum class State : std::uint8_t { kHello, kAttaching, kRig, kAwaitSubscribe, kSubscriber, kClosing, kClosed };
   void handle_hello(const hoi::v1::Hello& hello);
   void handle_subscribe(const hoi::v1::Subscribe& subscribe);
+  /// A Welcome with the version, room and server time (rigs add their session fields).
+  hoi::v1::Envelope welcome() const;
   void finish_attach(Result<std::shared_ptr<Performer>> performer, bool resumed, const std::string& client);
   void send(const OutMessagePtr& message);
   void send_error(hoi::v1::Error::Code code, const std::string& message, bool fatal);

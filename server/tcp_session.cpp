@@ -41,8 +41,8 @@ void TcpSession::read_more() {
       auto got = self->reader_.next(&msg);
       if (!got.ok()) {
         const bool size = got.status().code() == StatusCode::kResourceExhausted;
-        (size ? self->ctx_->counters->oversized_messages : self->ctx_->counters->bad_messages)
-            .fetch_add(1, std::memory_order_relaxed);
+        // fail() counts BAD_MESSAGE itself; an oversized message has its own counter.
+        if (size) self->ctx_->counters->oversized_messages.fetch_add(1, std::memory_order_relaxed);
         self->fail(size ? hoi::v1::Error::RESOURCE_EXHAUSTED : hoi::v1::Error::BAD_MESSAGE, got.status().message(),
                    true);
         return;
