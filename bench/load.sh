@@ -105,32 +105,12 @@ failures=()
 fail() { failures+=("$*"); log "FAIL: $*"; }
 
 # --- assets and config ------------------------------------------------------------------
-"$HOI_PREPROCESS" template chair --out "$OUT_DIR/remote_chair.obj" >/dev/null
-"$HOI_PREPROCESS" template chair --out "$OUT_DIR/local_chair.obj" --seat-height 0.38 --seat-width 0.56 \
-  --back-angle 0.3 >/dev/null
-"$HOI_PREPROCESS" build-map --source "$OUT_DIR/remote_chair.obj" --target "$OUT_DIR/local_chair.obj" --floor \
-  --out "$OUT_DIR/chairs.hoimap" >/dev/null
+. "$repo/scripts/lib/test_room.sh"
+hoi_test_room "$OUT_DIR" "$HOI_PREPROCESS" load
 "$HOI_PREPROCESS" template sit-motion --out "$OUT_DIR/sit.bvh" --seat-height 0.45 >/dev/null
 
-cat >"$OUT_DIR/room.yaml" <<EOF
-# bench/load.sh: every listener on a kernel-chosen port; limits at their defaults except
-# idle_timeout_s (subscriber_queue stays at its default).
-room: load
-listen:
-  ingest_tcp: 127.0.0.1:0
-  ingest_udp: 127.0.0.1:0
-  subscribe_tcp: 127.0.0.1:0
-  http: 127.0.0.1:0
-store: store
-objects:
-  - id: local_chair
-    mesh: local_chair.obj
-pairs:
-  - id: chairs
-    map: chairs.hoimap
-    target_object: local_chair
-    source_object: template chair (seat 0.45 m)
-    preset: chair
+# Limits at their defaults except idle_timeout_s and room for every client of the run.
+cat >>"$OUT_DIR/room.yaml" <<EOF
 limits:
   idle_timeout_s: 30
   max_performers: $((PERFORMERS > 64 ? PERFORMERS : 64))

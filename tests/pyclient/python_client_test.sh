@@ -52,30 +52,11 @@ trap cleanup EXIT
 mkdir -p "$tmp/pb"
 protoc --proto_path="$repo/proto" --python_out="$tmp/pb" "$repo/proto/hoi/v1/stream.proto"
 
-# The map: the template chair and a lower, wider, reclined one (as the embedded demo room).
-"$preprocess" template chair --out "$tmp/remote_chair.obj" >/dev/null
-"$preprocess" template chair --out "$tmp/local_chair.obj" --seat-height 0.38 --seat-width 0.56 --back-angle 0.3 >/dev/null
-"$preprocess" build-map --source "$tmp/remote_chair.obj" --target "$tmp/local_chair.obj" --floor \
-  --out "$tmp/chairs.hoimap" >/dev/null
-
-cat >"$tmp/room.yaml" <<EOF
-room: pyclient
-listen:
-  ingest_tcp: 127.0.0.1:0
-  ingest_udp: 127.0.0.1:0
-  subscribe_tcp: 127.0.0.1:0
-  http: 127.0.0.1:0
-store: store
+# The demo room's chairs and map, every listener on a kernel-chosen port.
+. "$repo/scripts/lib/test_room.sh"
+hoi_test_room "$tmp" "$preprocess" pyclient
+cat >>"$tmp/room.yaml" <<EOF
 threads: {io: 1, workers: 2}
-objects:
-  - id: local_chair
-    mesh: local_chair.obj
-pairs:
-  - id: chairs
-    map: chairs.hoimap
-    target_object: local_chair
-    source_object: template chair (seat 0.45 m)
-    preset: chair
 limits:
   idle_timeout_s: 30
 EOF
