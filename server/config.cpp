@@ -173,7 +173,7 @@ void check_id(const YAML::Node& node, const std::string& path, const std::string
 RoomConfig parse(const YAML::Node& root, const std::string& base_dir, bool check_files) {
   RoomConfig c;
   if (!root || root.IsNull()) return c;
-  check_keys(root, "", {"room", "listen", "store", "log", "threads", "objects", "pairs", "performers", "limits"});
+  check_keys(root, "", {"room", "listen", "store", "log", "threads", "objects", "pairs", "performers", "limits", "auth"});
   read_string(root, "room", "", &c.room);
   check_id(root["room"], "room", c.room);
 
@@ -273,6 +273,14 @@ RoomConfig parse(const YAML::Node& root, const std::string& base_dir, bool check
       read_string(n, "pair", p, &pc.pair);
       if (c.find_pair(pc.pair) == nullptr) fail(join(p, "pair"), n["pair"] ? n["pair"] : n, "names no pair in 'pairs'");
       c.performers.push_back(pc);
+    }
+  }
+  if (const YAML::Node a = root["auth"]; a && !a.IsNull()) {
+    check_keys(a, "auth", {"admin_token_file"});
+    read_string(a, "admin_token_file", "auth", &c.auth.admin_token_file);
+    c.auth.admin_token_file = resolve(base_dir, c.auth.admin_token_file);
+    if (check_files && !c.auth.admin_token_file.empty()) {
+      check_readable("auth.admin_token_file", a["admin_token_file"], c.auth.admin_token_file);
     }
   }
   if (const YAML::Node l = root["limits"]; l && !l.IsNull()) {

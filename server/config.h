@@ -77,6 +77,12 @@ struct LogConfig {
   int max_files = 5;
 };
 
+struct AuthConfig {
+  /// File holding the admin RPC's bearer token (absolute path). Empty: STORE/admin.token,
+  /// created (mode 0600) on first start. The admin RPC is never open without a token.
+  std::string admin_token_file;
+};
+
 struct RoomConfig {
   std::string room = "room";
   Endpoint ingest_tcp{true, "127.0.0.1", 7400};
@@ -91,6 +97,7 @@ struct RoomConfig {
   std::vector<PairConfig> pairs;
   std::vector<PerformerConfig> performers;
   LimitsConfig limits;
+  AuthConfig auth;
   std::string source_path;  ///< where it was read from ("<embedded>" for the default)
 
   const PairConfig* find_pair(std::string_view id) const;

@@ -59,6 +59,7 @@ struct Counters {
   C queue_overflows{0};       ///< connections closed for leaving over 8 MiB of messages unread
   C connections_opened{0};
   C connections_closed{0};
+  C admin_requests{0};
   Histogram solve_time;   ///< retarget solve per frame
   Histogram server_latency;  ///< frame received → pose handed to the subscriber queues
 };

@@ -51,6 +51,18 @@ void HttpSession::handle() {
     ws->run(std::move(req));
     return;
   }
+  if (req.method() == http::verb::post && target.rfind("/twirp/", 0) == 0 && hooks_->admin != nullptr) {
+    // The call may read and validate a whole map: off the I/O strand, on the worker pool.
+    auto self = shared_from_this();
+    ctx_->room->run_on_worker([self, target, type = std::string(req[http::field::content_type]),
+                               auth = std::string(req[http::field::authorization]), body = std::move(req.body())] {
+      HttpReply r = self->hooks_->admin->handle(target, type, auth, body);
+      asio::post(self->stream_.get_executor(), [self, r = std::move(r)]() mutable {
+        self->reply(static_cast<http::status>(r.status), std::move(r.body), r.content_type.c_str());
+      });
+    });
+    return;
+  }
   if (req.method() != http::verb::get && req.method() != http::verb::head) {
     reply(http::status::method_not_allowed, "only GET here\n", "text/plain");
     return;
@@ -70,6 +82,7 @@ void HttpSession::handle() {
 
 void HttpSession::reply(http::status status, std::string body, const char* content_type) {
   response_ = std::make_shared<http::response<http::string_body>>(status, 11);
+  if (status == http::status::unauthorized) response_->set(http::field::www_authenticate, "Bearer");
   response_->set(http::field::server, "hoi-serverd");
   response_->set(http::field::content_type, content_type);
   response_->body() = std::move(body);

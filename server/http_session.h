@@ -13,6 +13,7 @@
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 
+#include "server/admin.h"
 #include "server/context.h"
 
 namespace hoi::srv {
@@ -21,6 +22,7 @@ namespace hoi::srv {
 struct HttpHooks {
   std::function<std::string()> metrics;  ///< Prometheus text
   std::function<bool()> ready;           ///< maps loaded and listeners up
+  AdminService* admin = nullptr;         ///< POST /twirp/hoi.v1.Admin/* (null: 404)
 };
 
 class HttpSession : public std::enable_shared_from_this<HttpSession> {

@@ -73,6 +73,9 @@ std::string prometheus_metrics(const Counters& c, const Room& room, std::int64_t
           c.queue_overflows.load());
   counter(&out, "hoi_connections_opened_total", "Stream connections opened.", c.connections_opened.load());
   counter(&out, "hoi_connections_closed_total", "Stream connections closed.", c.connections_closed.load());
+  counter(&out, "hoi_admin_requests_total", "Admin RPC calls.", c.admin_requests.load());
+  counter(&out, "hoi_auth_failures_total", "Calls and Hellos refused for a missing or wrong token.",
+          c.auth_failures.load());
   out += c.solve_time.prometheus("hoi_solve_seconds", "Retarget solve time per frame.");
   out += c.server_latency.prometheus("hoi_server_latency_seconds",
                                      "Frame received to pose handed to the subscriber queues.");

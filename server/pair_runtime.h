@@ -26,6 +26,9 @@ struct PairRuntime {
   retarget::RetargetOptions options;
   Placement capture_from_source;
   Placement room_from_target;
+  /// Registered over the admin RPC (with the stored map's hash), or from room.yaml.
+  bool from_registry = false;
+  std::string map_sha256;
 
   /// Reads and validates the map file, builds the options. The map's checksum and contents
   /// are checked (map::read_map_file); a bad file is an error naming it.

@@ -199,6 +199,44 @@ void Room::sweep(std::int64_t now) {
   }
 }
 
+Status Room::add_pair(std::shared_ptr<const PairRuntime> pair) {
+  std::lock_guard lock(mu_);
+  if (pairs_.count(pair->config.id) != 0) {
+    return Status(StatusCode::kAlreadyExists, "pair '" + pair->config.id + "' already exists in room '" + config_.room + "'");
+  }
+  pairs_[pair->config.id] = std::move(pair);
+  return Status();
+}
+
+Status Room::remove_pair(const std::string& id) {
+  std::lock_guard lock(mu_);
+  if (pairs_.erase(id) == 0) return not_found("pair '" + id + "' is not loaded");
+  return Status();
+}
+
+std::vector<Room::PairView> Room::pairs() const {
+  std::lock_guard lock(mu_);
+  std::vector<PairView> out;
+  for (const auto& [id, p] : pairs_) {
+    PairView v{p, 0};
+    for (const auto& [name, e] : performers_) {
+      if (&e.performer->pair() == p.get()) ++v.performers;
+    }
+    out.push_back(std::move(v));
+  }
+  return out;
+}
+
+std::vector<Room::PerformerView> Room::performers() const {
+  std::lock_guard lock(mu_);
+  std::vector<PerformerView> out;
+  for (const auto& [name, e] : performers_) {
+    out.push_back(PerformerView{name, e.performer->pair().config.id, e.performer->detached_since() < 0,
+                                e.performer->stats()});
+  }
+  return out;
+}
+
 std::vector<std::string> Room::pair_ids() const {
   std::lock_guard lock(mu_);
   std::vector<std::string> out;

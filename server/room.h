@@ -69,6 +69,22 @@ class Room {
   /// an inactive PerformerInfo). Called by a periodic timer.
   void sweep(std::int64_t now);
 
+  /// Pairs added and removed while serving (admin RPC). add_pair: already_exists if the id
+  /// is taken. remove_pair: new rigs can no longer choose it; performers on it keep it.
+  Status add_pair(std::shared_ptr<const PairRuntime> pair);
+  Status remove_pair(const std::string& id);
+  struct PairView {
+    std::shared_ptr<const PairRuntime> pair;
+    std::uint32_t performers = 0;
+  };
+  std::vector<PairView> pairs() const;
+  struct PerformerView {
+    std::string name, pair_id;
+    bool attached = false;
+    Performer::Stats stats;
+  };
+  std::vector<PerformerView> performers() const;
+
   /// Fatal Errors to every sink at shutdown are sent by the sessions themselves; this lists
   /// the names of the loaded pairs and performers for logs and admin.
   std::vector<std::string> pair_ids() const;

@@ -13,7 +13,9 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include "server/admin.h"
 #include "server/http_session.h"
+#include "server/registry.h"
 #include "server/listeners.h"
 #include "server/metrics.h"
 #include "server/tcp_session.h"
@@ -48,6 +50,9 @@ struct Server::Impl {
   asio::thread_pool workers;
   Room room;
   ServerContext ctx;
+  // Before io: destroyed after every handler that may reach them.
+  std::unique_ptr<Registry> registry;
+  std::unique_ptr<AdminService> admin;
   asio::io_context io;
   // Signals, timers and shutdown run on one strand (several I/O threads may run io).
   asio::strand<asio::io_context::executor_type> strand{asio::make_strand(io)};
@@ -136,6 +141,18 @@ int Server::run() {
     spdlog::warn("{} of {} pairs loaded; serving those", m.loaded_pairs, c.pairs.size());
   }
   ServerContext* ctx = &m.ctx;
+  // The store: pairs registered over the admin RPC come back after a restart.
+  m.registry = std::make_unique<Registry>(c.store);
+  std::string created;
+  auto token = load_admin_token(c.auth.admin_token_file, c.store, &created);
+  if (!token.ok()) {
+    spdlog::critical("{}", token.status().message());
+    return 2;
+  }
+  if (!created.empty()) spdlog::info("admin token created in {} (mode 0600)", created);
+  m.admin = std::make_unique<AdminService>(ctx, m.registry.get(), *token);
+  m.loaded_pairs += m.admin->restore();
+  m.hooks.admin = m.admin.get();
   m.hooks.metrics = [&m] { return prometheus_metrics(m.counters, m.room, m.started_us); };
   m.hooks.ready = [&m] { return m.ready.load() && m.loaded_pairs > 0; };
 
