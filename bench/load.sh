@@ -115,6 +115,7 @@ limits:
   idle_timeout_s: 30
   max_performers: $((PERFORMERS > 64 ? PERFORMERS : 64))
   max_connections: $((PERFORMERS * SUBS_PER_PERFORMER + PERFORMERS + 64))
+  max_connections_per_address: 0  # every client of the run comes from 127.0.0.1
 EOF
 
 load_before="$(cut -d' ' -f1-3 /proc/loadavg)"

@@ -64,3 +64,23 @@ limits:
   frame_queue: 256              # frames queued per performer when latest_frame_wins is false
   max_performers: 64            # performers per room
   send_buffer_bytes: 0          # SO_SNDBUF of subscriber sockets; 0 = kernel autotuning
+  max_connections_per_address: 32  # per listener and source address; 0 = no limit
+  max_frame_rate_hz: 240        # frames/s per performer (1 s burst); more are dropped; 0 = off
+
+# Access control. Tokens live in files (one line each), are compared in constant time and
+# never logged. Without admin_token_file the daemon makes STORE/admin.token (mode 0600) on
+# first start and logs its path; the admin RPC never runs open.
+auth:
+  admin_token_file: ""          # admin RPC (POST /twirp/hoi.v1.Admin/*)
+  rig_token_file: ""            # Hello as rig (TCP, WebSocket); UDP needs the Welcome's token
+  subscriber_token_file: ""     # Hello as subscriber (TCP, WebSocket)
+  allow_open: false             # empty rig/subscriber tokens are refused unless every listener
+                                # is on loopback; true allows open access on any address
+
+# Background jobs of the admin RPC (RegisterPair from a pair spec): hoi-preprocess pair runs
+# as a child process, one job at a time.
+jobs:
+  preprocess: ""                # the hoi-preprocess binary; empty: next to hoi-serverd
+  time_limit_s: 900             # a job running longer is killed and fails
+  nice: 10                      # the child's niceness: serving poses comes first
+  max_queued: 8                 # jobs waiting behind the running one

@@ -29,6 +29,9 @@ unsigned http_status(StatusCode code) {
     case StatusCode::kUnavailable: return 503;
     case StatusCode::kDeadlineExceeded: return 408;
     case StatusCode::kUnimplemented: return 501;
+    case StatusCode::kUnauthenticated: return 401;
+    case StatusCode::kPermissionDenied: return 403;
+    case StatusCode::kCancelled: return 408;
     default: return 500;
   }
 }
@@ -58,7 +61,7 @@ bool token_matches(const std::string& header, const std::string& token) {
   static constexpr char kPrefix[] = "Bearer ";
   if (token.empty() || header.size() != sizeof(kPrefix) - 1 + token.size()) return false;
   if (header.compare(0, sizeof(kPrefix) - 1, kPrefix) != 0) return false;
-  return CRYPTO_memcmp(header.data() + sizeof(kPrefix) - 1, token.data(), token.size()) == 0;
+  return token_equal(std::string_view(header).substr(sizeof(kPrefix) - 1), token);
 }
 
 }  // namespace
@@ -70,14 +73,7 @@ HttpReply twirp_error(const Status& status) {
 Result<std::string> load_admin_token(const std::string& file, const std::string& store, std::string* created_path) {
   const std::string path = file.empty() ? store + "/admin.token" : file;
   std::error_code ec;
-  if (fs::exists(path, ec)) {
-    std::ifstream in(path);
-    std::string token;
-    std::getline(in, token);
-    while (!token.empty() && (token.back() == '\r' || token.back() == ' ')) token.pop_back();
-    if (token.size() < 16) return invalid_argument("the admin token in " + path + " is shorter than 16 characters");
-    return token;
-  }
+  if (fs::exists(path, ec)) return read_token_file(path);
   if (!file.empty()) return not_found("admin token file " + file + " does not exist");
   unsigned char raw[32];
   if (RAND_bytes(raw, sizeof raw) != 1) return internal_error("no randomness for the admin token");
@@ -94,42 +90,20 @@ Result<std::string> load_admin_token(const std::string& file, const std::string&
   return token;
 }
 
-int AdminService::restore() {
-  auto entries = registry_->load();
-  if (!entries.ok()) {
-    spdlog::error("{}", entries.status().message());
-    return 0;
-  }
-  int restored = 0;
-  for (const auto& e : *entries) {
-    PairConfig pc;
-    pc.id = e.pair().pair_id();
-    pc.map = registry_->map_path(e.map_sha256());
-    pc.target_object = e.pair().target_object();
-    pc.source_object = e.pair().source_object();
-    pc.preset = e.pair().preset().empty() ? "chair" : e.pair().preset();
-    if (e.pair().follow() > 0) pc.follow = e.pair().follow();
-    if (e.pair().contact_distance_m() > 0) pc.contact_distance_m = e.pair().contact_distance_m();
-    pc.latest_frame_wins = e.pair().latest_frame_wins();
-    auto rt = PairRuntime::load(pc, *ctx_->config);
-    if (!rt.ok()) {
-      spdlog::error("registered pair '{}' not restored: {}", pc.id, rt.status().message());
-      continue;
-    }
-    auto mutable_rt = std::const_pointer_cast<PairRuntime>(*rt);
-    mutable_rt->from_registry = true;
-    mutable_rt->map_sha256 = e.map_sha256();
-    if (Status s = ctx_->room->add_pair(*rt); !s.ok()) {
-      spdlog::error("registered pair '{}' not restored: {}", pc.id, s.message());
-      continue;
-    }
-    spdlog::info("registered pair '{}' restored from {}", pc.id, pc.map);
-    ++restored;
-  }
-  return restored;
-}
-
 namespace {
+
+PairConfig pair_config(const hoi::v1::RegisterPairRequest& r, const std::string& map) {
+  PairConfig pc;
+  pc.id = r.pair_id();
+  pc.map = map;
+  pc.target_object = r.target_object();
+  pc.source_object = r.source_object();
+  pc.preset = r.preset().empty() ? "chair" : r.preset();
+  if (r.follow() > 0) pc.follow = r.follow();
+  if (r.contact_distance_m() > 0) pc.contact_distance_m = r.contact_distance_m();
+  pc.latest_frame_wins = r.latest_frame_wins();
+  return pc;
+}
 
 void fill_pair(const Room::PairView& v, hoi::v1::Pair* out) {
   const PairRuntime& p = *v.pair;
@@ -147,6 +121,221 @@ void fill_pair(const Room::PairView& v, hoi::v1::Pair* out) {
 }
 
 }  // namespace
+
+AdminService::AdminService(ServerContext* ctx, Registry* registry, std::string admin_token, std::string config_path)
+    : ctx_(ctx), registry_(registry), token_(std::move(admin_token)), config_path_(std::move(config_path)),
+      current_(*ctx->config) {
+  for (const PairConfig& pc : current_.pairs) config_signatures_[pc.id] = signature(pc, current_);
+}
+
+std::string AdminService::signature(const PairConfig& p, const RoomConfig& room) {
+  std::ostringstream s;
+  s.precision(17);
+  s << p.id << '\n' << p.map << '\n' << p.target_object << '\n' << p.source_object << '\n'
+    << p.capture_from_source.position.transpose() << ' ' << p.capture_from_source.yaw_deg << '\n'
+    << p.preset << ' ' << p.follow << ' ' << p.contact_distance_m << ' ' << p.smoothness << ' '
+    << p.latest_frame_wins << '\n';
+  if (const ObjectConfig* o = room.find_object(p.target_object)) {
+    s << o->room_from_object.position.transpose() << ' ' << o->room_from_object.yaw_deg << '\n';
+  }
+  std::error_code ec;
+  const auto size = fs::file_size(p.map, ec);
+  const auto mtime = fs::last_write_time(p.map, ec);
+  s << size << ' ' << mtime.time_since_epoch().count();
+  return s.str();
+}
+
+int AdminService::restore() {
+  auto entries = registry_->load();
+  if (!entries.ok()) {
+    spdlog::error("{}", entries.status().message());
+    ctx_->counters->map_load_failures.fetch_add(1, std::memory_order_relaxed);
+    return 0;
+  }
+  if (const int n = registry_->collect_garbage(); n > 0) {
+    spdlog::info("store: removed {} file(s) no registry entry names (left by an interrupted registration)", n);
+  }
+  int restored = 0;
+  for (const auto& e : *entries) {
+    const PairConfig pc = pair_config(e.pair(), registry_->map_path(e.map_sha256()));
+    auto rt = PairRuntime::load(pc, current_);
+    Status s = rt.ok() ? Status() : rt.status();
+    if (s.ok()) {
+      auto mutable_rt = std::const_pointer_cast<PairRuntime>(*rt);
+      mutable_rt->from_registry = true;
+      mutable_rt->map_sha256 = e.map_sha256();
+      s = ctx_->room->add_pair(*rt);
+    }
+    if (!s.ok()) {
+      spdlog::error("registered pair '{}' not restored: {}", pc.id, s.message());
+      ctx_->counters->map_load_failures.fetch_add(1, std::memory_order_relaxed);
+      std::lock_guard lock(mu_);
+      unrestored_[pc.id] = s.message();
+      continue;
+    }
+    spdlog::info("registered pair '{}' restored from {}", pc.id, pc.map);
+    ++restored;
+  }
+  return restored;
+}
+
+Result<hoi::v1::Pair> AdminService::find_pair(const std::string& id) const {
+  for (const auto& v : ctx_->room->pairs()) {
+    if (v.pair->config.id == id) {
+      hoi::v1::Pair res;
+      fill_pair(v, &res);
+      return res;
+    }
+  }
+  return not_found("pair '" + id + "' is not loaded");
+}
+
+Status AdminService::validate(const hoi::v1::RegisterPairRequest& req) {
+  if (!proto::valid_name(req.pair_id())) return invalid_argument("pair_id must be 1-64 characters of [A-Za-z0-9_.-]");
+  const int sources = !req.map_path().empty() + !req.spec_path().empty() + !req.spec_yaml().empty();
+  if (sources != 1) return invalid_argument("give exactly one of map_path, spec_path and spec_yaml");
+  for (const std::string* path : {&req.map_path(), &req.spec_path()}) {
+    if (path->empty()) continue;
+    if (!fs::path(*path).is_absolute()) return invalid_argument("'" + *path + "' must be an absolute path on the daemon's host");
+    std::error_code ec;
+    if (!fs::is_regular_file(*path, ec)) return not_found(*path + " does not exist on the daemon's host");
+  }
+  const std::string preset = req.preset().empty() ? "chair" : req.preset();
+  if (preset != "chair" && preset != "bike" && preset != "hand-glass") {
+    return invalid_argument("preset must be chair, bike or hand-glass");
+  }
+  if (!(req.follow() >= 0 && req.follow() <= 1) || !(req.contact_distance_m() >= 0 && req.contact_distance_m() <= 1)) {
+    return invalid_argument("follow must lie in (0, 1] (0: default) and contact_distance_m in [0, 1]");
+  }
+  if (!req.target_object().empty() && current_.find_object(req.target_object()) == nullptr) {
+    return not_found("object '" + req.target_object() + "' is not in the room");
+  }
+  for (const auto& v : ctx_->room->pairs()) {
+    if (v.pair->config.id != req.pair_id()) continue;
+    if (!v.pair->from_registry) {
+      return failed_precondition("pair '" + req.pair_id() + "' comes from the room config; edit room.yaml and ReloadConfig");
+    }
+    if (!req.replace()) {
+      return Status(StatusCode::kAlreadyExists, "pair '" + req.pair_id() + "' already exists (set replace to give it a new map)");
+    }
+  }
+  return Status();
+}
+
+Result<hoi::v1::Pair> AdminService::install(const hoi::v1::RegisterPairRequest& req_in, const std::string& map_path) {
+  std::lock_guard lock(mu_);
+  hoi::v1::RegisterPairRequest req = req_in;
+  if (req.preset().empty()) req.set_preset("chair");
+  HOI_RETURN_IF_ERROR(validate_existing_locked(req));
+  HOI_ASSIGN_OR_RETURN(const std::string sha, registry_->store_map(map_path));
+  const PairConfig pc = pair_config(req, registry_->map_path(sha));
+  HOI_ASSIGN_OR_RETURN(auto rt, PairRuntime::load(pc, current_));
+  auto mutable_rt = std::const_pointer_cast<PairRuntime>(rt);
+  mutable_rt->from_registry = true;
+  mutable_rt->map_sha256 = sha;
+  hoi::v1::RegistryEntry entry;
+  *entry.mutable_pair() = req;
+  // The registry keeps what the pair is, not where its map came from.
+  entry.mutable_pair()->clear_map_path();
+  entry.mutable_pair()->clear_spec_path();
+  entry.mutable_pair()->clear_spec_yaml();
+  entry.mutable_pair()->clear_replace();
+  entry.mutable_pair()->clear_allow_folds();
+  entry.set_map_sha256(sha);
+  // The registry first: a pair is served only once it will survive a restart.
+  HOI_RETURN_IF_ERROR(registry_->add(entry, /*replace=*/true));
+  if (Status s = ctx_->room->add_pair(rt, /*replace=*/true); !s.ok()) {
+    (void)registry_->remove(req.pair_id());
+    return s;
+  }
+  unrestored_.erase(req.pair_id());
+  spdlog::info("admin: pair '{}' {} (map {}, {} tets)", pc.id, req.replace() ? "registered or replaced" : "registered",
+               pc.map, rt->map->data().tets.size());
+  return find_pair(pc.id);
+}
+
+Status AdminService::validate_existing_locked(const hoi::v1::RegisterPairRequest& req) {
+  for (const auto& v : ctx_->room->pairs()) {
+    if (v.pair->config.id != req.pair_id()) continue;
+    if (!v.pair->from_registry) return failed_precondition("pair '" + req.pair_id() + "' comes from the room config");
+    if (!req.replace()) return Status(StatusCode::kAlreadyExists, "pair '" + req.pair_id() + "' already exists");
+  }
+  return Status();
+}
+
+Result<hoi::v1::ReloadConfigResponse> AdminService::reload() {
+  if (config_path_.empty()) {
+    return failed_precondition("the daemon runs the embedded default room; start it with --config to reload one");
+  }
+  HOI_ASSIGN_OR_RETURN(RoomConfig fresh, load_room_config(config_path_));
+  std::lock_guard lock(mu_);
+  hoi::v1::ReloadConfigResponse res;
+  const RoomConfig& old = current_;
+  auto differs = [&](const char* key, bool changed) {
+    if (changed) res.add_restart_required(key);
+  };
+  auto ep = [](const Endpoint& e) { return e.to_string(); };
+  differs("room", fresh.room != old.room);
+  differs("listen", ep(fresh.ingest_tcp) != ep(old.ingest_tcp) || ep(fresh.ingest_udp) != ep(old.ingest_udp) ||
+                        ep(fresh.subscribe_tcp) != ep(old.subscribe_tcp) || ep(fresh.http) != ep(old.http));
+  differs("store", fresh.store != old.store);
+  differs("log", fresh.log.level != old.log.level || fresh.log.file != old.log.file ||
+                     fresh.log.max_file_bytes != old.log.max_file_bytes || fresh.log.max_files != old.log.max_files);
+  differs("threads", fresh.io_threads != old.io_threads || fresh.worker_threads != old.worker_threads);
+  const LimitsConfig &a = fresh.limits, &b = old.limits;
+  differs("limits", a.max_connections != b.max_connections || a.max_message_bytes != b.max_message_bytes ||
+                        a.idle_timeout_s != b.idle_timeout_s || a.subscriber_queue != b.subscriber_queue ||
+                        a.performer_linger_s != b.performer_linger_s || a.frame_queue != b.frame_queue ||
+                        a.max_performers != b.max_performers || a.send_buffer_bytes != b.send_buffer_bytes ||
+                        a.max_connections_per_address != b.max_connections_per_address ||
+                        a.max_frame_rate_hz != b.max_frame_rate_hz);
+  differs("auth", fresh.auth.admin_token_file != old.auth.admin_token_file ||
+                      fresh.auth.rig_token_file != old.auth.rig_token_file ||
+                      fresh.auth.subscriber_token_file != old.auth.subscriber_token_file ||
+                      fresh.auth.allow_open != old.auth.allow_open);
+  differs("jobs", fresh.jobs.preprocess != old.jobs.preprocess || fresh.jobs.time_limit_s != old.jobs.time_limit_s ||
+                      fresh.jobs.nice != old.jobs.nice || fresh.jobs.max_queued != old.jobs.max_queued);
+
+  std::map<std::string, std::shared_ptr<const PairRuntime>> loaded;
+  for (const auto& v : ctx_->room->pairs()) loaded[v.pair->config.id] = v.pair;
+  std::map<std::string, std::string> signatures;
+  for (const PairConfig& pc : fresh.pairs) {
+    const std::string sig = signature(pc, fresh);
+    auto it = loaded.find(pc.id);
+    if (it != loaded.end() && it->second->from_registry) {
+      res.add_errors("pair '" + pc.id + "' is registered over the admin RPC; remove it there first");
+      continue;
+    }
+    if (it != loaded.end() && config_signatures_[pc.id] == sig) {
+      signatures[pc.id] = sig;
+      continue;  // unchanged
+    }
+    auto rt = PairRuntime::load(pc, fresh);
+    if (!rt.ok()) {
+      ctx_->counters->map_load_failures.fetch_add(1, std::memory_order_relaxed);
+      res.add_errors("pair '" + pc.id + "': " + rt.status().message());
+      if (it != loaded.end()) signatures[pc.id] = config_signatures_[pc.id];  // keeps serving the old one
+      continue;
+    }
+    (void)ctx_->room->add_pair(*rt, /*replace=*/true);
+    (it == loaded.end() ? res.add_added() : res.add_replaced())->assign(pc.id);
+    signatures[pc.id] = sig;
+  }
+  for (const auto& [id, rt] : loaded) {
+    if (rt->from_registry || fresh.find_pair(id) != nullptr) continue;
+    (void)ctx_->room->remove_pair(id);
+    res.add_removed(id);
+  }
+  ctx_->room->set_assignments(fresh.performers);
+  config_signatures_ = std::move(signatures);
+  current_.objects = fresh.objects;
+  current_.pairs = fresh.pairs;
+  current_.performers = fresh.performers;
+  spdlog::info("config reloaded from {}: {} added, {} removed, {} replaced, {} error(s){}", config_path_,
+               res.added_size(), res.removed_size(), res.replaced_size(), res.errors_size(),
+               res.restart_required_size() > 0 ? "; some changes wait for a restart" : "");
+  return res;
+}
 
 HttpReply AdminService::handle(const std::string& path, const std::string& content_type,
                                const std::string& authorization, const std::string& body) {
@@ -188,6 +377,7 @@ HttpReply AdminService::handle(const std::string& path, const std::string& conte
     return r;
   };
   auto malformed = [](const Status& s) { return error_reply(400, "malformed", s.message()); };
+  auto result = [&](const auto& r) { return r.ok() ? reply(*r) : twirp_error(r.status()); };
   Room& room = *ctx_->room;
 
   if (method == "ListPairs") {
@@ -200,92 +390,72 @@ HttpReply AdminService::handle(const std::string& path, const std::string& conte
   if (method == "GetPair") {
     hoi::v1::GetPairRequest req;
     if (Status s = parse(&req); !s.ok()) return malformed(s);
-    for (const auto& v : room.pairs()) {
-      if (v.pair->config.id == req.pair_id()) {
-        hoi::v1::Pair res;
-        fill_pair(v, &res);
-        return reply(res);
+    auto p = find_pair(req.pair_id());
+    if (!p.ok()) {
+      std::lock_guard lock(mu_);
+      if (auto it = unrestored_.find(req.pair_id()); it != unrestored_.end()) {
+        return twirp_error(data_loss("pair '" + req.pair_id() + "' is registered but its map could not be loaded: " +
+                                     it->second));
       }
     }
-    return twirp_error(not_found("pair '" + req.pair_id() + "' is not loaded"));
+    return result(p);
   }
   if (method == "RegisterPair") {
     hoi::v1::RegisterPairRequest req;
     if (Status s = parse(&req); !s.ok()) return malformed(s);
-    if (!proto::valid_name(req.pair_id())) {
-      return twirp_error(invalid_argument("pair_id must be 1-64 characters of [A-Za-z0-9_.-]"));
+    {
+      std::lock_guard lock(mu_);
+      if (Status s = validate(req); !s.ok()) return twirp_error(s);
     }
-    if (req.map_path().empty()) {
-      return twirp_error(Status(StatusCode::kUnimplemented,
-                                "registering from meshes and a pair spec is not implemented yet; give map_path"));
+    hoi::v1::RegisterPairResponse res;
+    if (!req.map_path().empty()) {
+      auto p = install(req, req.map_path());
+      if (!p.ok()) return twirp_error(p.status());
+      *res.mutable_pair() = *p;
+      return reply(res);
     }
-    for (const auto& v : room.pairs()) {
-      if (v.pair->config.id == req.pair_id()) {
-        return twirp_error(Status(StatusCode::kAlreadyExists, "pair '" + req.pair_id() + "' already exists"));
-      }
+    if (jobs_ == nullptr) return twirp_error(Status(StatusCode::kUnavailable, "background jobs are not available"));
+    auto id = jobs_->submit(req);
+    if (!id.ok()) return twirp_error(id.status());
+    spdlog::info("admin: {} queued to build pair '{}'", *id, req.pair_id());
+    res.set_job_id(*id);
+    return reply(res);
+  }
+  if (method == "GetJob" || method == "CancelJob") {
+    hoi::v1::GetJobRequest req;  // CancelJobRequest has the same shape
+    if (Status s = parse(&req); !s.ok()) return malformed(s);
+    if (jobs_ == nullptr) return twirp_error(not_found("no job '" + req.job_id() + "'"));
+    return result(method == "GetJob" ? jobs_->get(req.job_id()) : jobs_->cancel(req.job_id()));
+  }
+  if (method == "ListJobs") {
+    hoi::v1::ListJobsRequest req;
+    if (Status s = parse(&req); !s.ok()) return malformed(s);
+    hoi::v1::ListJobsResponse res;
+    if (jobs_ != nullptr) {
+      for (auto& j : jobs_->list()) *res.add_jobs() = std::move(j);
     }
-    const std::string preset = req.preset().empty() ? "chair" : req.preset();
-    if (preset != "chair" && preset != "bike" && preset != "hand-glass") {
-      return twirp_error(invalid_argument("preset must be chair, bike or hand-glass"));
-    }
-    if (req.follow() < 0 || req.follow() > 1 || req.contact_distance_m() < 0 || req.contact_distance_m() > 1) {
-      return twirp_error(invalid_argument("follow must lie in (0, 1] and contact_distance_m in [0, 1]"));
-    }
-    if (!req.target_object().empty() && ctx_->config->find_object(req.target_object()) == nullptr) {
-      return twirp_error(not_found("object '" + req.target_object() + "' is not in the room"));
-    }
-    auto sha = registry_->store_map(req.map_path());
-    if (!sha.ok()) return twirp_error(sha.status());
-    PairConfig pc;
-    pc.id = req.pair_id();
-    pc.map = registry_->map_path(*sha);
-    pc.target_object = req.target_object();
-    pc.source_object = req.source_object();
-    pc.preset = preset;
-    if (req.follow() > 0) pc.follow = req.follow();
-    if (req.contact_distance_m() > 0) pc.contact_distance_m = req.contact_distance_m();
-    pc.latest_frame_wins = req.latest_frame_wins();
-    auto rt = PairRuntime::load(pc, *ctx_->config);
-    if (!rt.ok()) return twirp_error(rt.status());
-    auto mutable_rt = std::const_pointer_cast<PairRuntime>(*rt);
-    mutable_rt->from_registry = true;
-    mutable_rt->map_sha256 = *sha;
-    hoi::v1::RegistryEntry entry;
-    *entry.mutable_pair() = req;
-    entry.mutable_pair()->set_preset(preset);
-    entry.set_map_sha256(*sha);
-    // The registry first: a pair is served only once it will survive a restart.
-    if (Status s = registry_->add(entry); !s.ok()) return twirp_error(s);
-    if (Status s = room.add_pair(*rt); !s.ok()) {
-      (void)registry_->remove(req.pair_id());
-      return twirp_error(s);
-    }
-    spdlog::info("admin: pair '{}' registered (map {}, {} tets)", pc.id, pc.map, (*rt)->map->data().tets.size());
-    for (const auto& v : room.pairs()) {
-      if (v.pair->config.id == pc.id) {
-        hoi::v1::Pair res;
-        fill_pair(v, &res);
-        return reply(res);
-      }
-    }
-    return twirp_error(internal_error("the pair vanished"));
+    return reply(res);
   }
   if (method == "RemovePair") {
     hoi::v1::RemovePairRequest req;
     if (Status s = parse(&req); !s.ok()) return malformed(s);
-    bool from_registry = false, found = false;
-    for (const auto& v : room.pairs()) {
-      if (v.pair->config.id == req.pair_id()) {
-        found = true;
-        from_registry = v.pair->from_registry;
+    std::lock_guard lock(mu_);
+    auto p = find_pair(req.pair_id());
+    if (!p.ok()) {
+      // A registered pair whose map failed to load can still be removed from the registry.
+      if (unrestored_.erase(req.pair_id()) != 0) {
+        if (Status s = registry_->remove(req.pair_id()); !s.ok()) return twirp_error(s);
+        spdlog::info("admin: unloadable pair '{}' removed from the registry", req.pair_id());
+        return reply(hoi::v1::RemovePairResponse());
       }
+      return twirp_error(p.status());
     }
-    if (!found) return twirp_error(not_found("pair '" + req.pair_id() + "' is not loaded"));
-    if (!from_registry) {
+    if (p->origin() != "registry") {
       return twirp_error(failed_precondition("pair '" + req.pair_id() + "' comes from the room config; edit room.yaml"));
     }
     if (Status s = registry_->remove(req.pair_id()); !s.ok()) return twirp_error(s);
     (void)room.remove_pair(req.pair_id());
+    (void)registry_->collect_garbage();
     spdlog::info("admin: pair '{}' removed", req.pair_id());
     return reply(hoi::v1::RemovePairResponse());
   }
@@ -306,6 +476,11 @@ HttpReply AdminService::handle(const std::string& path, const std::string& conte
     res.set_subscribers(static_cast<std::uint32_t>(room.subscriber_count()));
     res.set_connections(static_cast<std::uint32_t>(ctx_->session_count()));
     return reply(res);
+  }
+  if (method == "ReloadConfig") {
+    hoi::v1::ReloadConfigRequest req;
+    if (Status s = parse(&req); !s.ok()) return malformed(s);
+    return result(reload());
   }
   return error_reply(404, "bad_route", "no such method: " + method);
 }

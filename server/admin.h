@@ -8,9 +8,12 @@
 /// Thread safety: handle() may run on any thread (the HTTP session posts it to the worker
 /// pool: registering a pair reads and validates a whole map).
 
+#include <map>
+#include <mutex>
 #include <string>
 
 #include "server/context.h"
+#include "server/jobs.h"
 #include "server/registry.h"
 
 namespace hoi::srv {
@@ -23,8 +26,10 @@ struct HttpReply {
 
 class AdminService {
  public:
-  AdminService(ServerContext* ctx, Registry* registry, std::string admin_token)
-      : ctx_(ctx), registry_(registry), token_(std::move(admin_token)) {}
+  /// `config_path`: the room.yaml ReloadConfig re-reads (empty: the embedded default, which
+  /// cannot be reloaded). `jobs` may be set later (set_jobs), before serving.
+  AdminService(ServerContext* ctx, Registry* registry, std::string admin_token, std::string config_path);
+  void set_jobs(JobRunner* jobs) { jobs_ = jobs; }
 
   /// `path` is the request target (/twirp/hoi.v1.Admin/Method), `authorization` the header.
   HttpReply handle(const std::string& path, const std::string& content_type, const std::string& authorization,
@@ -34,10 +39,34 @@ class AdminService {
   /// (corrupt or missing map), so the daemon serves the others.
   int restore();
 
+  /// Stores, registers and serves a finished map for `req` (RegisterPair from map_path, and
+  /// finished jobs). The map is stored before the registry names it and the registry is
+  /// written before the room serves the pair, so a kill at any point leaves a consistent
+  /// store. With req.replace, performers on the pair switch at their next frame boundary.
+  Result<hoi::v1::Pair> install(const hoi::v1::RegisterPairRequest& req, const std::string& map_path);
+
  private:
+  /// Checks a request before anything starts (under mu_).
+  Status validate(const hoi::v1::RegisterPairRequest& req);
+  /// At install time (under mu_): the id may have been taken while a job ran.
+  Status validate_existing_locked(const hoi::v1::RegisterPairRequest& req);
+  Result<hoi::v1::ReloadConfigResponse> reload();
+  Result<hoi::v1::Pair> find_pair(const std::string& id) const;
+  /// A config pair's identity for ReloadConfig: its fields, its object's placement, and its
+  /// map file's size and modification time.
+  static std::string signature(const PairConfig& pair, const RoomConfig& room);
+
   ServerContext* ctx_;
   Registry* registry_;
+  JobRunner* jobs_ = nullptr;
   std::string token_;
+  std::string config_path_;
+  // Serializes install / remove / reload, so the registry and the room agree.
+  std::mutex mu_;
+  RoomConfig current_;  // the config as last (re)loaded: objects, pairs
+  std::map<std::string, std::string> config_signatures_;
+  // Registered pairs whose map failed to load at start: id → why (GetPair reports it).
+  std::map<std::string, std::string> unrestored_;
 };
 
 /// The Twirp error body and HTTP status for a Status.

@@ -173,7 +173,7 @@ void check_id(const YAML::Node& node, const std::string& path, const std::string
 RoomConfig parse(const YAML::Node& root, const std::string& base_dir, bool check_files) {
   RoomConfig c;
   if (!root || root.IsNull()) return c;
-  check_keys(root, "", {"room", "listen", "store", "log", "threads", "objects", "pairs", "performers", "limits", "auth"});
+  check_keys(root, "", {"room", "listen", "store", "log", "threads", "objects", "pairs", "performers", "limits", "auth", "jobs"});
   read_string(root, "room", "", &c.room);
   check_id(root["room"], "room", c.room);
 
@@ -276,16 +276,29 @@ RoomConfig parse(const YAML::Node& root, const std::string& base_dir, bool check
     }
   }
   if (const YAML::Node a = root["auth"]; a && !a.IsNull()) {
-    check_keys(a, "auth", {"admin_token_file"});
-    read_string(a, "admin_token_file", "auth", &c.auth.admin_token_file);
-    c.auth.admin_token_file = resolve(base_dir, c.auth.admin_token_file);
-    if (check_files && !c.auth.admin_token_file.empty()) {
-      check_readable("auth.admin_token_file", a["admin_token_file"], c.auth.admin_token_file);
+    check_keys(a, "auth", {"admin_token_file", "rig_token_file", "subscriber_token_file", "allow_open"});
+    for (auto [key, field] : {std::pair{"admin_token_file", &c.auth.admin_token_file},
+                              std::pair{"rig_token_file", &c.auth.rig_token_file},
+                              std::pair{"subscriber_token_file", &c.auth.subscriber_token_file}}) {
+      read_string(a, key, "auth", field);
+      *field = resolve(base_dir, *field);
+      if (check_files && !field->empty()) check_readable(std::string("auth.") + key, a[key], *field);
     }
+    read_bool(a, "allow_open", "auth", &c.auth.allow_open);
+  }
+  if (const YAML::Node j = root["jobs"]; j && !j.IsNull()) {
+    check_keys(j, "jobs", {"preprocess", "time_limit_s", "nice", "max_queued"});
+    read_string(j, "preprocess", "jobs", &c.jobs.preprocess);
+    c.jobs.preprocess = resolve(base_dir, c.jobs.preprocess);
+    if (check_files && !c.jobs.preprocess.empty()) check_readable("jobs.preprocess", j["preprocess"], c.jobs.preprocess);
+    read_double(j, "time_limit_s", "jobs", &c.jobs.time_limit_s, 1.0, 86400.0);
+    read_int(j, "nice", "jobs", &c.jobs.nice, 0, 19);
+    read_int(j, "max_queued", "jobs", &c.jobs.max_queued, 0, 1000);
   }
   if (const YAML::Node l = root["limits"]; l && !l.IsNull()) {
     check_keys(l, "limits", {"max_connections", "max_message_bytes", "idle_timeout_s", "subscriber_queue",
-                             "performer_linger_s", "frame_queue", "max_performers", "send_buffer_bytes"});
+                             "performer_linger_s", "frame_queue", "max_performers", "send_buffer_bytes",
+                             "max_connections_per_address", "max_frame_rate_hz"});
     read_int(l, "max_connections", "limits", &c.limits.max_connections, 1, 100000);
     int bytes = static_cast<int>(c.limits.max_message_bytes);
     read_int(l, "max_message_bytes", "limits", &bytes, 1024, 64 << 20);
@@ -296,6 +309,22 @@ RoomConfig parse(const YAML::Node& root, const std::string& base_dir, bool check
     read_int(l, "frame_queue", "limits", &c.limits.frame_queue, 1, 100000);
     read_int(l, "max_performers", "limits", &c.limits.max_performers, 1, 100000);
     read_int(l, "send_buffer_bytes", "limits", &c.limits.send_buffer_bytes, 0, 64 << 20);
+    read_int(l, "max_connections_per_address", "limits", &c.limits.max_connections_per_address, 0, 100000);
+    read_double(l, "max_frame_rate_hz", "limits", &c.limits.max_frame_rate_hz, 0.0, 100000.0);
+  }
+  // Open rig/subscriber access only where nobody else can reach it, or when asked for.
+  auto loopback = [](const Endpoint& e) {
+    return !e.enabled || e.host == "127.0.0.1" || e.host == "::1" || e.host == "localhost";
+  };
+  if (!c.auth.allow_open) {
+    if (c.auth.rig_token_file.empty() && (!loopback(c.ingest_tcp) || !loopback(c.ingest_udp) || !loopback(c.http))) {
+      fail("auth.rig_token_file", root["auth"] ? root["auth"] : root,
+           "is required when ingest listeners are not on loopback (or set auth.allow_open: true)");
+    }
+    if (c.auth.subscriber_token_file.empty() && (!loopback(c.subscribe_tcp) || !loopback(c.http))) {
+      fail("auth.subscriber_token_file", root["auth"] ? root["auth"] : root,
+           "is required when subscriber listeners are not on loopback (or set auth.allow_open: true)");
+    }
   }
   return c;
 }

@@ -68,6 +68,11 @@ struct LimitsConfig {
   /// bounds what a stuck subscriber holds in the kernel and makes the daemon's own
   /// drop-oldest queue take over sooner.
   int send_buffer_bytes = 0;
+  /// Connections one source address may hold on each listener (0: no per-address limit).
+  int max_connections_per_address = 32;
+  /// Frames per second a performer's rig may send; more are dropped and counted (token bucket
+  /// with a burst of one second's worth). 0: no limit.
+  double max_frame_rate_hz = 240.0;
 };
 
 struct LogConfig {
@@ -81,6 +86,20 @@ struct AuthConfig {
   /// File holding the admin RPC's bearer token (absolute path). Empty: STORE/admin.token,
   /// created (mode 0600) on first start. The admin RPC is never open without a token.
   std::string admin_token_file;
+  /// Files holding the room's tokens for rigs (Hello as rig) and subscribers. Empty: that
+  /// role needs no token — allowed only when the ingest/subscribe listeners are on loopback
+  /// or `allow_open` is set, and logged at start.
+  std::string rig_token_file;
+  std::string subscriber_token_file;
+  bool allow_open = false;
+};
+
+/// Background preprocessing jobs (admin RegisterPair from a pair spec).
+struct JobsConfig {
+  std::string preprocess;     ///< hoi-preprocess binary; empty: next to hoi-serverd, then PATH
+  double time_limit_s = 900;  ///< a job running longer is killed and fails
+  int nice = 10;              ///< the child's niceness (0-19): serving comes first
+  int max_queued = 8;         ///< jobs waiting; more is resource_exhausted
 };
 
 struct RoomConfig {
@@ -98,6 +117,7 @@ struct RoomConfig {
   std::vector<PerformerConfig> performers;
   LimitsConfig limits;
   AuthConfig auth;
+  JobsConfig jobs;
   std::string source_path;  ///< where it was read from ("<embedded>" for the default)
 
   const PairConfig* find_pair(std::string_view id) const;

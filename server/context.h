@@ -10,6 +10,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <string_view>
 #include <unordered_map>
 
 #include "server/config.h"
@@ -36,23 +37,49 @@ class RateLimitedWarn {
 };
 
 /// Holds one of a listener's connection slots while alive.
+/// Connections per source address on one listener (limits.max_connections_per_address).
+class AddressTable {
+ public:
+  /// Counts one more connection from `address`; returns the count including it.
+  int acquire(const std::string& address);
+  void release(const std::string& address);
+
+ private:
+  std::mutex mu_;
+  std::unordered_map<std::string, int> counts_;
+};
+
+/// Holds one of a listener's connection slots (and its source address's) while alive.
 class ConnectionSlot {
  public:
-  explicit ConnectionSlot(std::shared_ptr<std::atomic<int>> active) : active_(std::move(active)) {
+  explicit ConnectionSlot(std::shared_ptr<std::atomic<int>> active, std::shared_ptr<AddressTable> table = nullptr,
+                          std::string address = {})
+      : active_(std::move(active)), table_(std::move(table)), address_(std::move(address)) {
     if (active_) active_->fetch_add(1);
   }
   ~ConnectionSlot() {
     if (active_) active_->fetch_sub(1);
+    if (table_) table_->release(address_);
   }
   ConnectionSlot(const ConnectionSlot&) = delete;
   ConnectionSlot& operator=(const ConnectionSlot&) = delete;
 
  private:
   std::shared_ptr<std::atomic<int>> active_;
+  std::shared_ptr<AddressTable> table_;  // acquired by the listener for this connection
+  std::string address_;
 };
+
+/// Constant-time token comparison (the time depends on the lengths only). An empty
+/// `expected` matches nothing.
+bool token_equal(std::string_view given, std::string_view expected);
+/// Reads a token file (the first line, trailing whitespace dropped; at least 16 characters).
+Result<std::string> read_token_file(const std::string& path);
 
 struct ServerContext {
   const RoomConfig* config = nullptr;
+  /// Room tokens (empty: that role needs none). Never logged.
+  std::string rig_token, subscriber_token;
   Room* room = nullptr;
   Counters* counters = nullptr;
   std::uint16_t udp_port = 0;

@@ -29,7 +29,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
  public:
   HttpSession(ServerContext* ctx, const HttpHooks* hooks, boost::asio::ip::tcp::socket socket);
   void start();
-  void hold_slot(std::shared_ptr<std::atomic<int>> active) { slot_ = std::make_unique<ConnectionSlot>(std::move(active)); }
+  void adopt_slot(std::unique_ptr<ConnectionSlot> slot) { slot_ = std::move(slot); }
 
  private:
   void read_request();

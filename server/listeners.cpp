@@ -58,8 +58,22 @@ void TcpListener::accept() {
                                                                               tcp::socket socket) {
     if (ec == asio::error::operation_aborted || !self->acceptor_.is_open()) return;
     if (!ec) {
-      const bool over = self->active_->load() >= self->ctx_->config->limits.max_connections;
-      self->handler_(std::move(socket), over, self->active_);
+      const LimitsConfig& lim = self->ctx_->config->limits;
+      bool over = self->active_->load() >= lim.max_connections;
+      if (over) self->ctx_->counters->refused_connections.fetch_add(1, std::memory_order_relaxed);
+      boost::system::error_code peer_ec;
+      const auto peer = socket.remote_endpoint(peer_ec);
+      const std::string address = peer_ec ? std::string("?") : peer.address().to_string();
+      const int from_address = self->addresses_->acquire(address);
+      auto slot = std::make_unique<ConnectionSlot>(self->active_, self->addresses_, address);
+      if (!over && lim.max_connections_per_address > 0 && from_address > lim.max_connections_per_address) {
+        over = true;
+        self->ctx_->counters->refused_per_address.fetch_add(1, std::memory_order_relaxed);
+        self->ctx_->warn.warn("per_address", "connection from " + address + " refused: it holds " +
+                                                 std::to_string(from_address - 1) +
+                                                 " (limits.max_connections_per_address)");
+      }
+      self->handler_(std::move(socket), over, std::move(slot));
       self->accept();
       return;
     }

@@ -20,10 +20,10 @@ namespace hoi::srv {
 
 class TcpListener : public std::enable_shared_from_this<TcpListener> {
  public:
-  /// `on_accept(socket, over_limit, active)` takes the connection; the session holds a
-  /// ConnectionSlot on `active` for its life.
-  using Handler =
-      std::function<void(boost::asio::ip::tcp::socket, bool over_limit, std::shared_ptr<std::atomic<int>> active)>;
+  /// `on_accept(socket, over_limit, slot)` takes the connection; the session keeps `slot`
+  /// (its share of the listener's and its address's connection counts) for its life.
+  /// over_limit: limits.max_connections or max_connections_per_address is reached.
+  using Handler = std::function<void(boost::asio::ip::tcp::socket, bool over_limit, std::unique_ptr<ConnectionSlot> slot)>;
   TcpListener(boost::asio::io_context& io, ServerContext* ctx, Handler handler);
   /// Binds and listens; the error names the endpoint.
   Status open(const Endpoint& endpoint);
@@ -41,6 +41,7 @@ class TcpListener : public std::enable_shared_from_this<TcpListener> {
   boost::asio::ip::tcp::acceptor acceptor_;
   boost::asio::steady_timer backoff_;  // after an accept error (e.g. out of descriptors)
   std::shared_ptr<std::atomic<int>> active_ = std::make_shared<std::atomic<int>>(0);
+  std::shared_ptr<AddressTable> addresses_ = std::make_shared<AddressTable>();
 };
 
 /// Frames over UDP: one Envelope per datagram with a live session token.

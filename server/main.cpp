@@ -126,6 +126,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   spdlog::info("hoi-serverd starting with {}", config->source_path);
-  hoi::srv::Server server(std::move(config).value(), hoi::srv::ServerOptions{ready_file});
+  hoi::srv::ServerOptions options;
+  options.ready_file = ready_file;
+  options.config_path = config_path.empty() ? "" : fs::absolute(config_path).string();
+  options.preprocess = config->jobs.preprocess.empty() ? find_preprocess() : config->jobs.preprocess;
+  hoi::srv::Server server(std::move(config).value(), options);
   return server.run();
 }

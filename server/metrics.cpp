@@ -56,6 +56,7 @@ std::string prometheus_metrics(const Counters& c, const Room& room, std::int64_t
       {"subscriber_queue", c.drop_subscriber_queue.load()},
       {"frame_queue", c.drop_frame_queue.load()},
       {"early", c.drop_early.load()},
+      {"rate_limit", c.drop_rate_limit.load()},
   };
   char line[128];
   for (const auto& [reason, v] : drops) {
@@ -66,6 +67,12 @@ std::string prometheus_metrics(const Counters& c, const Room& room, std::int64_t
   counter(&out, "hoi_oversized_messages_total", "Messages over limits.max_message_bytes.", c.oversized_messages.load());
   counter(&out, "hoi_refused_connections_total", "Connections refused at limits.max_connections.",
           c.refused_connections.load());
+  counter(&out, "hoi_refused_per_address_total", "Connections refused at limits.max_connections_per_address.",
+          c.refused_per_address.load());
+  counter(&out, "hoi_slow_requests_total", "HTTP requests not complete within their deadline (slow headers or body).",
+          c.slow_requests.load());
+  counter(&out, "hoi_map_load_failures_total", "Maps refused at start, on reload or after a job.",
+          c.map_load_failures.load());
   counter(&out, "hoi_version_mismatches_total", "Hellos with an unsupported protocol version.",
           c.version_mismatches.load());
   counter(&out, "hoi_idle_timeouts_total", "Connections closed for silence.", c.idle_timeouts.load());
@@ -86,6 +93,15 @@ std::string prometheus_metrics(const Counters& c, const Room& room, std::int64_t
   gauge(&out, "hoi_process_resident_memory_bytes", "Resident set size.", resident_bytes());
   gauge(&out, "hoi_uptime_seconds", "Seconds since start.", static_cast<double>(now_us() - started_us) * 1e-6);
   return out;
+}
+
+void append_job_metrics(std::string* out, const std::map<hoi::v1::Job::State, int>& counts) {
+  *out += "# HELP hoi_jobs Preprocessing jobs remembered by the daemon, by state.\n# TYPE hoi_jobs gauge\n";
+  for (const auto& [state, n] : counts) {
+    std::string name = hoi::v1::Job::State_Name(state);
+    for (char& ch : name) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    *out += "hoi_jobs{state=\"" + name + "\"} " + std::to_string(n) + "\n";
+  }
 }
 
 }  // namespace hoi::srv

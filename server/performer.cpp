@@ -10,12 +10,14 @@ Result<std::shared_ptr<Performer>> Performer::create(std::string name, body::Ske
                                                      std::shared_ptr<const PairRuntime> pair, int queue, Room* room,
                                                      Counters* counters) {
   HOI_ASSIGN_OR_RETURN(body::JointMap roles, body::make_smpl_joint_map(skeleton, joint_map.empty() ? "auto" : joint_map));
-  HOI_ASSIGN_OR_RETURN(auto rt, retarget::Retargeter::create(skeleton, retarget::smpl_roles(roles), pair->map,
-                                                             pair->options));
+  const retarget::RoleSet role_set = retarget::smpl_roles(roles);
+  HOI_ASSIGN_OR_RETURN(auto rt, retarget::Retargeter::create(skeleton, role_set, pair->map, pair->options));
   std::shared_ptr<Performer> p(new Performer());
   p->name_ = std::move(name);
   p->skeleton_ = std::move(skeleton);
   p->joint_map_ = joint_map.empty() ? "auto" : std::move(joint_map);
+  p->pair_id_ = pair->config.id;
+  p->roles_ = role_set;
   p->pair_ = std::move(pair);
   p->room_ = room;
   p->counters_ = counters;
@@ -38,8 +40,39 @@ Result<std::shared_ptr<Performer>> Performer::create(std::string name, body::Ske
   return p;
 }
 
+std::shared_ptr<const PairRuntime> Performer::pair() const {
+  std::lock_guard lock(mu_);
+  return pair_;
+}
+
+Status Performer::switch_pair(std::shared_ptr<const PairRuntime> pair) {
+  if (pair->config.id != pair_id_) return invalid_argument("switch_pair: another pair's runtime");
+  HOI_ASSIGN_OR_RETURN(auto rt, retarget::Retargeter::create(skeleton_, roles_, pair->map, pair->options));
+  std::lock_guard lock(mu_);
+  pending_pair_ = std::move(pair);
+  pending_retargeter_ = std::move(rt);
+  return Status();
+}
+
+void Performer::set_rate_limit(double hz) {
+  std::lock_guard lock(mu_);
+  rate_hz_ = hz;
+  bucket_ = hz;
+  bucket_us_ = now_us();
+}
+
 Status Performer::submit(const hoi::v1::SkeletonFrame& frame, std::int64_t receive_us) {
   std::unique_lock lock(mu_);
+  if (rate_hz_ > 0) {
+    bucket_ = std::min(rate_hz_, bucket_ + rate_hz_ * static_cast<double>(std::max<std::int64_t>(receive_us - bucket_us_, 0)) * 1e-6);
+    bucket_us_ = receive_us;
+    if (bucket_ < 1.0) {
+      counters_->drop_rate_limit.fetch_add(1, std::memory_order_relaxed);
+      ++stats_.dropped;
+      return Status();
+    }
+    bucket_ -= 1.0;
+  }
   if (has_sequence_ && frame.sequence() <= last_sequence_) {
     counters_->drop_out_of_order.fetch_add(1, std::memory_order_relaxed);
     ++stats_.dropped;
@@ -110,6 +143,10 @@ Performer::Stats Performer::stats() const {
 void Performer::run() {
   {
     std::lock_guard lock(mu_);
+    if (pending_retargeter_) {  // a replaced map: switch between two frames
+      retargeter_ = std::move(pending_retargeter_);
+      pair_ = std::move(pending_pair_);
+    }
     if (count_ == 0) {
       scheduled_ = false;
       return;
@@ -174,12 +211,13 @@ void Performer::run() {
 }
 
 OutMessagePtr Performer::info(bool active) const {
+  const std::shared_ptr<const PairRuntime> pair_rt = pair();
   hoi::v1::Envelope e;
   hoi::v1::PerformerInfo* info = e.mutable_performer_info();
   info->set_performer(name_);
-  info->set_pair_id(pair_->config.id);
+  info->set_pair_id(pair_id_);
   proto::encode_skeleton(skeleton_, joint_map_, info->mutable_skeleton());
-  info->set_object_id(pair_->config.target_object);
+  info->set_object_id(pair_rt->config.target_object);
   info->set_active(active);
   return make_message(e);
 }

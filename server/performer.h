@@ -39,11 +39,21 @@ class Performer : public std::enable_shared_from_this<Performer> {
   const std::string& name() const { return name_; }
   const body::Skeleton& skeleton() const { return skeleton_; }
   const std::string& joint_map() const { return joint_map_; }
-  const PairRuntime& pair() const { return *pair_; }
+  /// The pair's id never changes; its runtime (map, options, placements) may (switch_pair).
+  const std::string& pair_id() const { return pair_id_; }
+  std::shared_ptr<const PairRuntime> pair() const;
+
+  /// Gives the performer a new runtime of its pair (a replaced map): builds the new
+  /// retargeter here, on the caller's thread, and hands it to the worker, which switches at
+  /// the next frame boundary. Queued frames stay queued: none is lost.
+  Status switch_pair(std::shared_ptr<const PairRuntime> pair);
 
   /// I/O side: validates and queues a frame. invalid_argument for a refused frame (the
   /// caller answers with an Error), ok otherwise (including counted drops).
   Status submit(const hoi::v1::SkeletonFrame& frame, std::int64_t receive_us);
+
+  /// At most `hz` frames per second (a token bucket holding one second's worth); 0: none.
+  void set_rate_limit(double hz);
 
   /// Rig lifecycle. attach fails (already_exists) while another live rig drives it.
   Status attach(std::uint64_t session);
@@ -75,6 +85,10 @@ class Performer : public std::enable_shared_from_this<Performer> {
   std::string name_;
   body::Skeleton skeleton_;
   std::string joint_map_;
+  std::string pair_id_;
+  retarget::RoleSet roles_;
+  // Written by the worker under mu_ (at a switch), read by it without the lock, by others
+  // with it.
   std::shared_ptr<const PairRuntime> pair_;
   Room* room_ = nullptr;
   Counters* counters_ = nullptr;
@@ -89,6 +103,10 @@ class Performer : public std::enable_shared_from_this<Performer> {
   std::uint64_t session_ = 0;  // attached rig, 0 when none
   std::int64_t detached_since_us_ = -1;
   Stats stats_;
+  double rate_hz_ = 0, bucket_ = 0;
+  std::int64_t bucket_us_ = 0;
+  std::shared_ptr<const PairRuntime> pending_pair_;
+  std::unique_ptr<retarget::Retargeter> pending_retargeter_;
 
   // Worker-only state (one worker at a time).
   Slot work_;

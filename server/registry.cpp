@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include <google/protobuf/util/json_util.h>
@@ -127,15 +128,20 @@ Status Registry::write_locked(const std::vector<hoi::v1::RegistryEntry>& entries
   return write_file_atomically(dir_ + "/registry.json", json);
 }
 
-Status Registry::add(const hoi::v1::RegistryEntry& entry) {
+Status Registry::add(const hoi::v1::RegistryEntry& entry, bool replace) {
   std::lock_guard lock(mu_);
   std::vector<hoi::v1::RegistryEntry> next = entries_;
-  for (const auto& e : next) {
+  bool replaced = false;
+  for (auto& e : next) {
     if (e.pair().pair_id() == entry.pair().pair_id()) {
-      return Status(StatusCode::kAlreadyExists, "pair '" + entry.pair().pair_id() + "' is already registered");
+      if (!replace) {
+        return Status(StatusCode::kAlreadyExists, "pair '" + entry.pair().pair_id() + "' is already registered");
+      }
+      e = entry;
+      replaced = true;
     }
   }
-  next.push_back(entry);
+  if (!replaced) next.push_back(entry);
   HOI_RETURN_IF_ERROR(write_locked(next));
   entries_ = std::move(next);
   return Status();
@@ -156,6 +162,30 @@ Status Registry::remove(const std::string& pair_id) {
   HOI_RETURN_IF_ERROR(write_locked(next));
   entries_ = std::move(next);
   return Status();
+}
+
+}  // namespace hoi::srv
+
+namespace hoi::srv {
+
+int Registry::collect_garbage() {
+  std::lock_guard lock(mu_);
+  if (corrupt_ || !loaded_) return 0;  // without a trustworthy registry, keep everything
+  std::set<std::string> keep;
+  for (const auto& e : entries_) keep.insert(e.map_sha256() + ".hoimap");
+  int removed = 0;
+  std::error_code ec;
+  for (const auto& f : fs::directory_iterator(dir_ + "/maps", ec)) {
+    const std::string name = f.path().filename().string();
+    if (keep.count(name) != 0) continue;
+    if (name.size() > 4 && (name.ends_with(".hoimap") || name.ends_with(".tmp"))) {
+      std::error_code rm;
+      if (fs::remove(f.path(), rm)) ++removed;
+    }
+  }
+  std::error_code rm;
+  if (fs::remove(dir_ + "/registry.json.tmp", rm)) ++removed;
+  return removed;
 }
 
 }  // namespace hoi::srv

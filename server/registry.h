@@ -33,10 +33,14 @@ class Registry {
 
   /// Adds (or, for remove, drops) one entry and rewrites the registry atomically. The
   /// in-memory list changes only if the write succeeded (disk full → error, registry intact).
-  Status add(const hoi::v1::RegistryEntry& entry);
+  Status add(const hoi::v1::RegistryEntry& entry, bool replace = false);
   Status remove(const std::string& pair_id);
 
   const std::string& dir() const { return dir_; }
+
+  /// Deletes map files no entry names (a daemon killed between storing a map and writing
+  /// the registry leaves one) and stale temp files. Returns how many were removed.
+  int collect_garbage();
 
  private:
   Status write_locked(const std::vector<hoi::v1::RegistryEntry>& entries);

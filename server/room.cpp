@@ -59,7 +59,7 @@ Result<std::shared_ptr<Performer>> Room::attach_rig(const std::string& name, con
     pair = pit->second;
     if (auto it = performers_.find(name); it != performers_.end()) {
       std::shared_ptr<Performer> p = it->second.performer;
-      if (&p->pair() == pair.get() && proto::same_skeleton(p->skeleton(), skeleton) && p->joint_map() == map_name) {
+      if (p->pair_id() == pair->config.id && proto::same_skeleton(p->skeleton(), skeleton) && p->joint_map() == map_name) {
         HOI_RETURN_IF_ERROR(p->attach(session));
         *resumed = true;
         it->second.latest_pose = nullptr;  // late joiners must not get the old stream's pose
@@ -78,6 +78,7 @@ Result<std::shared_ptr<Performer>> Room::attach_rig(const std::string& name, con
   // Build the performer (and its retargeter) without holding the lock: publish() needs it.
   const int queue = pair->config.latest_frame_wins ? 1 : config_.limits.frame_queue;
   HOI_ASSIGN_OR_RETURN(auto p, Performer::create(name, skeleton, map_name, pair, queue, this, counters_));
+  p->set_rate_limit(config_.limits.max_frame_rate_hz);
   HOI_RETURN_IF_ERROR(p->attach(session));
   std::lock_guard lock(mu_);
   if (auto it = performers_.find(name); it != performers_.end()) {
@@ -199,13 +200,31 @@ void Room::sweep(std::int64_t now) {
   }
 }
 
-Status Room::add_pair(std::shared_ptr<const PairRuntime> pair) {
-  std::lock_guard lock(mu_);
-  if (pairs_.count(pair->config.id) != 0) {
-    return Status(StatusCode::kAlreadyExists, "pair '" + pair->config.id + "' already exists in room '" + config_.room + "'");
+Status Room::add_pair(std::shared_ptr<const PairRuntime> pair, bool replace) {
+  std::vector<std::shared_ptr<Performer>> on_pair;
+  {
+    std::lock_guard lock(mu_);
+    if (!replace && pairs_.count(pair->config.id) != 0) {
+      return Status(StatusCode::kAlreadyExists,
+                    "pair '" + pair->config.id + "' already exists in room '" + config_.room + "'");
+    }
+    pairs_[pair->config.id] = pair;
+    // Performers on this pair id (live or lingering, e.g. after a remove and re-add) switch.
+    for (const auto& [name, e] : performers_) {
+      if (e.performer->pair_id() == pair->config.id && e.performer->pair() != pair) on_pair.push_back(e.performer);
+    }
   }
-  pairs_[pair->config.id] = std::move(pair);
+  for (const auto& p : on_pair) {
+    if (Status s = p->switch_pair(pair); !s.ok()) {
+      spdlog::error("performer '{}' keeps its old map of pair '{}': {}", p->name(), pair->config.id, s.message());
+    }
+  }
   return Status();
+}
+
+void Room::set_assignments(std::vector<PerformerConfig> performers) {
+  std::lock_guard lock(mu_);
+  config_.performers = std::move(performers);
 }
 
 Status Room::remove_pair(const std::string& id) {
@@ -220,7 +239,7 @@ std::vector<Room::PairView> Room::pairs() const {
   for (const auto& [id, p] : pairs_) {
     PairView v{p, 0};
     for (const auto& [name, e] : performers_) {
-      if (&e.performer->pair() == p.get()) ++v.performers;
+      if (e.performer->pair_id() == id) ++v.performers;
     }
     out.push_back(std::move(v));
   }
@@ -231,7 +250,7 @@ std::vector<Room::PerformerView> Room::performers() const {
   std::lock_guard lock(mu_);
   std::vector<PerformerView> out;
   for (const auto& [name, e] : performers_) {
-    out.push_back(PerformerView{name, e.performer->pair().config.id, e.performer->detached_since() < 0,
+    out.push_back(PerformerView{name, e.performer->pair_id(), e.performer->detached_since() < 0,
                                 e.performer->stats()});
   }
   return out;

@@ -69,9 +69,13 @@ class Room {
   /// an inactive PerformerInfo). Called by a periodic timer.
   void sweep(std::int64_t now);
 
-  /// Pairs added and removed while serving (admin RPC). add_pair: already_exists if the id
-  /// is taken. remove_pair: new rigs can no longer choose it; performers on it keep it.
-  Status add_pair(std::shared_ptr<const PairRuntime> pair);
+  /// Pairs added, replaced and removed while serving (admin RPC, ReloadConfig). add_pair:
+  /// already_exists if the id is taken, unless `replace`; performers on that pair id switch
+  /// to the new runtime at their next frame boundary. remove_pair: new rigs can no longer
+  /// choose it; performers on it keep it.
+  Status add_pair(std::shared_ptr<const PairRuntime> pair, bool replace = false);
+  /// ReloadConfig: the performers → pair assignments.
+  void set_assignments(std::vector<PerformerConfig> performers);
   Status remove_pair(const std::string& id);
   struct PairView {
     std::shared_ptr<const PairRuntime> pair;

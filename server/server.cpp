@@ -43,6 +43,23 @@ Status setup_logging(const LogConfig& log) {
   return Status();
 }
 
+namespace {
+
+/// Says at start who may do what, without ever printing a token.
+void log_access_policy(const RoomConfig& c) {
+  for (auto [role, file] : {std::pair{"rigs", &c.auth.rig_token_file}, std::pair{"subscribers", &c.auth.subscriber_token_file}}) {
+    if (file->empty()) {
+      spdlog::warn("{} need no token (auth.{}_token_file unset){}", role, role[0] == 'r' ? "rig" : "subscriber",
+                   c.auth.allow_open ? " and auth.allow_open is set: anyone who reaches the port may connect"
+                                     : ": acceptable on loopback only");
+    } else {
+      spdlog::info("{} authenticate with the token in {}", role, *file);
+    }
+  }
+}
+
+}  // namespace
+
 struct Server::Impl {
   RoomConfig config;
   ServerOptions options;
@@ -53,6 +70,7 @@ struct Server::Impl {
   // Before io: destroyed after every handler that may reach them.
   std::unique_ptr<Registry> registry;
   std::unique_ptr<AdminService> admin;
+  std::unique_ptr<JobRunner> jobs;
   asio::io_context io;
   // Signals, timers and shutdown run on one strand (several I/O threads may run io).
   asio::strand<asio::io_context::executor_type> strand{asio::make_strand(io)};
@@ -141,6 +159,17 @@ int Server::run() {
     spdlog::warn("{} of {} pairs loaded; serving those", m.loaded_pairs, c.pairs.size());
   }
   ServerContext* ctx = &m.ctx;
+  log_access_policy(c);
+  for (auto [file, out] : {std::pair{&c.auth.rig_token_file, &m.ctx.rig_token},
+                           std::pair{&c.auth.subscriber_token_file, &m.ctx.subscriber_token}}) {
+    if (file->empty()) continue;
+    auto t = read_token_file(*file);
+    if (!t.ok()) {
+      spdlog::critical("{}", t.status().message());
+      return 2;
+    }
+    *out = *t;
+  }
   // The store: pairs registered over the admin RPC come back after a restart.
   m.registry = std::make_unique<Registry>(c.store);
   std::string created;
@@ -150,19 +179,27 @@ int Server::run() {
     return 2;
   }
   if (!created.empty()) spdlog::info("admin token created in {} (mode 0600)", created);
-  m.admin = std::make_unique<AdminService>(ctx, m.registry.get(), *token);
+  m.admin = std::make_unique<AdminService>(ctx, m.registry.get(), *token, m.options.config_path);
   m.loaded_pairs += m.admin->restore();
+  m.jobs = std::make_unique<JobRunner>(
+      c.jobs, m.options.preprocess, c.store + "/jobs",
+      [&m](const hoi::v1::RegisterPairRequest& req, const std::string& map) { return m.admin->install(req, map); });
+  m.admin->set_jobs(m.jobs.get());
   m.hooks.admin = m.admin.get();
-  m.hooks.metrics = [&m] { return prometheus_metrics(m.counters, m.room, m.started_us); };
+  m.hooks.metrics = [&m] {
+    std::string out = prometheus_metrics(m.counters, m.room, m.started_us);
+    append_job_metrics(&out, m.jobs->counts());
+    return out;
+  };
   m.hooks.ready = [&m] { return m.ready.load() && m.loaded_pairs > 0; };
 
   std::vector<std::pair<std::string, std::string>> bound;
   auto tcp_listener = [&](const Endpoint& e, const char* role, Accept accept) -> Result<std::shared_ptr<TcpListener>> {
     if (!e.enabled) return std::shared_ptr<TcpListener>();
     auto l = std::make_shared<TcpListener>(
-        m.io, ctx, [ctx, accept](asio::ip::tcp::socket socket, bool over, std::shared_ptr<std::atomic<int>> active) {
+        m.io, ctx, [ctx, accept](asio::ip::tcp::socket socket, bool over, std::unique_ptr<ConnectionSlot> slot) {
           auto s = std::make_shared<TcpSession>(ctx, accept, std::move(socket));
-          s->hold_slot(std::move(active));
+          s->adopt_slot(std::move(slot));
           asio::dispatch(s->strand(), [s, over] { s->start(over); });
         });
     HOI_RETURN_IF_ERROR(l->open(e));
@@ -195,13 +232,10 @@ int Server::run() {
   if (c.http.enabled) {
     const HttpHooks* hooks = &m.hooks;
     m.http = std::make_shared<TcpListener>(
-        m.io, ctx, [ctx, hooks](asio::ip::tcp::socket socket, bool over, std::shared_ptr<std::atomic<int>> active) {
-          if (over) {
-            ctx->counters->refused_connections.fetch_add(1, std::memory_order_relaxed);
-            return;  // the socket closes here
-          }
+        m.io, ctx, [ctx, hooks](asio::ip::tcp::socket socket, bool over, std::unique_ptr<ConnectionSlot> slot) {
+          if (over) return;  // counted by the listener; the socket closes here
           auto s = std::make_shared<HttpSession>(ctx, hooks, std::move(socket));
-          s->hold_slot(std::move(active));
+          s->adopt_slot(std::move(slot));
           s->start();  // its first operation is an async read on its own strand
         });
     if (Status s = m.http->open(c.http); !s.ok()) return fail(s);
@@ -238,6 +272,7 @@ int Server::run() {
   for (int i = 1; i < c.io_threads; ++i) io_threads.emplace_back([&m] { m.io.run(); });
   m.io.run();
   for (auto& t : io_threads) t.join();
+  m.jobs->shutdown();  // kills a running child; its pair is not registered
   m.workers.join();
   m.room.drop_all();
   const Counters& k = m.counters;

@@ -16,6 +16,8 @@ namespace hoi::srv {
 
 struct ServerOptions {
   std::string ready_file;  ///< written once every listener is up: "ROLE HOST:PORT" lines
+  std::string config_path;  ///< the room.yaml ReloadConfig re-reads (empty: embedded default)
+  std::string preprocess;   ///< the hoi-preprocess binary background jobs run
 };
 
 class Server {

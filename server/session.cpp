@@ -42,10 +42,10 @@ void Session::start(bool refuse) {
   ctx_->counters->connections_opened.fetch_add(1, std::memory_order_relaxed);
   ctx_->add_session(id_, shared_from_this());
   registered_ = true;
-  if (refuse) {
-    ctx_->counters->refused_connections.fetch_add(1, std::memory_order_relaxed);
-    ctx_->warn.warn("refused", fmt::format("{} connection from {} refused: listener at its limit of {} connections",
-                                           transport_, peer_, ctx_->config->limits.max_connections));
+  if (refuse) {  // counted by the listener
+    ctx_->warn.warn("refused", fmt::format("{} connection from {} refused: listener at its connection limit "
+                                           "(limits.max_connections or max_connections_per_address)",
+                                           transport_, peer_));
     send_error(Error::RESOURCE_EXHAUSTED, "the daemon is at its connection limit", true);
     return;
   }
@@ -292,6 +292,15 @@ void Session::handle_hello(const hoi::v1::Hello& hello) {
          true);
     return;
   }
+  if (const std::string& want = rig ? ctx_->rig_token : ctx_->subscriber_token;
+      !want.empty() && !token_equal(hello.auth_token(), want)) {
+    ctx_->counters->auth_failures.fetch_add(1, std::memory_order_relaxed);
+    ctx_->warn.warn("stream_auth", std::string("a ") + (rig ? "rig" : "subscriber") + " Hello without the room's token from " +
+                                       peer_);
+    send_error(Error::UNAUTHENTICATED, std::string("Hello.auth_token is missing or wrong for a ") + (rig ? "rig" : "subscriber"),
+         true);
+    return;
+  }
   if (rig) {
     if (!proto::valid_name(hello.performer())) {
       fail(Error::INVALID_ARGUMENT, "Hello.performer must be 1-64 characters of [A-Za-z0-9_.-]", true);
@@ -352,13 +361,13 @@ void Session::finish_attach(Result<std::shared_ptr<Performer>> performer, bool r
   hoi::v1::Envelope e = welcome();
   hoi::v1::Welcome* w = e.mutable_welcome();
   w->set_session_token(token_.data(), token_.size());
-  w->set_pair_id(performer_->pair().config.id);
+  w->set_pair_id(performer_->pair_id());
   w->set_udp_port(ctx_->udp_port);
   w->set_resumed(resumed);
   state_ = State::kRig;
   send(make_message(e));
   spdlog::info("rig {} over {} (session {}, '{}'): performer '{}' on pair '{}'{}, {} joints", peer_, transport_, id_,
-               client, performer_->name(), performer_->pair().config.id, resumed ? " (resumed)" : "",
+               client, performer_->name(), performer_->pair_id(), resumed ? " (resumed)" : "",
                performer_->skeleton().num_joints());
 }
 

@@ -47,7 +47,6 @@ class Session : public PoseSink, public std::enable_shared_from_this<Session> {
   std::uint64_t id() const { return id_; }
   const boost::asio::any_io_executor& strand() const { return strand_; }
   /// Occupies one of the listener's connection slots for the session's life.
-  void hold_slot(std::shared_ptr<std::atomic<int>> active) { slot_ = std::make_unique<ConnectionSlot>(std::move(active)); }
   void adopt_slot(std::unique_ptr<ConnectionSlot> slot) { slot_ = std::move(slot); }
 
  protected:

@@ -19,6 +19,7 @@ class ConfigTest : public ::testing::Test {
     fs::create_directories(dir_ / "maps");
     std::ofstream(dir_ / "maps" / "a.hoimap") << "x";
     std::ofstream(dir_ / "chair.obj") << "v 0 0 0\n";
+    std::ofstream(dir_ / "rig.token") << "0123456789abcdef0123\n";
   }
   void TearDown() override { fs::remove_all(dir_); }
   Result<RoomConfig> parse(const std::string& text) { return parse_room_config(text, dir_.string(), "room.yaml"); }
@@ -57,7 +58,10 @@ pairs:
 performers:
   - {name: alice, pair: p1}
 limits: {max_connections: 10, max_message_bytes: 2048, idle_timeout_s: 5, subscriber_queue: 8,
-         performer_linger_s: 1, frame_queue: 16, max_performers: 4, send_buffer_bytes: 16384}
+         performer_linger_s: 1, frame_queue: 16, max_performers: 4, send_buffer_bytes: 16384,
+         max_connections_per_address: 3, max_frame_rate_hz: 90}
+auth: {rig_token_file: rig.token}
+jobs: {preprocess: chair.obj, time_limit_s: 60, nice: 5, max_queued: 2}
 )";
 
 TEST_F(ConfigTest, FullConfigParses) {
@@ -91,8 +95,24 @@ TEST_F(ConfigTest, FullConfigParses) {
   ASSERT_EQ(c.performers.size(), 1u);
   EXPECT_EQ(c.limits.max_message_bytes, 2048u);
   EXPECT_EQ(c.limits.send_buffer_bytes, 16384);
+  EXPECT_EQ(c.limits.max_connections_per_address, 3);
+  EXPECT_DOUBLE_EQ(c.limits.max_frame_rate_hz, 90);
+  EXPECT_EQ(c.auth.rig_token_file, (dir_ / "rig.token").string());
+  EXPECT_TRUE(c.auth.subscriber_token_file.empty());  // subscribers on loopback only
+  EXPECT_EQ(c.jobs.preprocess, (dir_ / "chair.obj").string());
+  EXPECT_DOUBLE_EQ(c.jobs.time_limit_s, 60);
+  EXPECT_EQ(c.jobs.nice, 5);
+  EXPECT_EQ(c.jobs.max_queued, 2);
   EXPECT_EQ(c.find_pair("p1"), &c.pairs[0]);
   EXPECT_EQ(c.find_object("nope"), nullptr);
+}
+
+TEST_F(ConfigTest, OpenAccessOffLoopbackNeedsAllowOpen) {
+  EXPECT_EQ(error("listen: {ingest_tcp: 0.0.0.0:1, subscribe_tcp: 0.0.0.0:2, http: 0.0.0.0:3}\n"
+                  "auth: {allow_open: true}\n"),
+            "");
+  EXPECT_EQ(error("listen: {ingest_tcp: 0.0.0.0:1, ingest_udp: \"\", http: \"\"}\nauth: {rig_token_file: rig.token}\n"), "");
+  EXPECT_EQ(error("listen: {ingest_tcp: \"[::1]:1\", subscribe_tcp: localhost:2}\n"), "");
 }
 
 TEST_F(ConfigTest, EmptyConfigTakesDefaults) {
@@ -114,6 +134,15 @@ TEST_F(ConfigTest, MistakesNameTheKeyAndPosition) {
   };
   const std::vector<Case> cases = {
       {"rooom: x\n", {"rooom", "line 1", "unknown key"}},
+      {"listen: {ingest_tcp: 0.0.0.0:1}\n", {"auth.rig_token_file", "is required", "allow_open"}},
+      {"listen: {subscribe_tcp: \"[::]:1\"}\n", {"auth.subscriber_token_file", "is required"}},
+      {"auth: {rig_token_file: nope.token}\n", {"auth.rig_token_file", "does not exist"}},
+      {"auth: {allow_open: maybe}\n", {"auth.allow_open", "true or false"}},
+      {"auth: {admin_token: x}\n", {"auth.admin_token", "unknown key"}},
+      {"jobs: {nice: 20}\n", {"jobs.nice", "[0, 19]"}},
+      {"jobs: {time_limit_s: 0}\n", {"jobs.time_limit_s"}},
+      {"jobs: {preprocess: /no/such/tool}\n", {"jobs.preprocess", "does not exist"}},
+      {"limits: {max_frame_rate_hz: -1}\n", {"limits.max_frame_rate_hz"}},
       {"listen:\n  ingest_tcp: 1.2.3.4\n", {"listen.ingest_tcp", "line 2", "HOST:PORT"}},
       {"listen:\n  http: 127.0.0.1:70000\n", {"listen.http", "0..65535"}},
       {"threads: {io: many}\n", {"threads.io", "integer", "many"}},
