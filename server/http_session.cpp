@@ -19,7 +19,9 @@ void HttpSession::read_request() {
   parser_.emplace();
   parser_->header_limit(8192);
   parser_->body_limit(ctx_->config->limits.max_message_bytes);
-  stream_.expires_after(std::chrono::seconds(10));
+  // Slow-header (and slow-body) protection: the whole request within min(10 s, idle timeout).
+  const double limit_s = std::min(10.0, ctx_->config->limits.idle_timeout_s);
+  stream_.expires_after(std::chrono::milliseconds(static_cast<long>(limit_s * 1000)));
   http::async_read(stream_, buffer_, *parser_, [self = shared_from_this()](beast::error_code ec, std::size_t) {
     if (ec) {
       if (ec == http::error::header_limit || ec == http::error::body_limit) {
@@ -27,7 +29,10 @@ void HttpSession::read_request() {
         self->reply(http::status::payload_too_large, "request too large\n", "text/plain");
         return;
       }
-      if (ec != http::error::end_of_stream && ec != beast::error::timeout && ec != asio::error::eof) {
+      if (ec == beast::error::timeout) {
+        // A request begun and not finished in time (an idle keep-alive connection is not one).
+        if (self->parser_->got_some()) self->ctx_->counters->slow_requests.fetch_add(1, std::memory_order_relaxed);
+      } else if (ec != http::error::end_of_stream && ec != asio::error::eof) {
         self->ctx_->counters->bad_messages.fetch_add(1, std::memory_order_relaxed);
       }
       beast::error_code ignored;

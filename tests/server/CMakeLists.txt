@@ -10,3 +10,11 @@ target_compile_definitions(server_daemon_test PRIVATE
   HOI_SUB_BIN="$<TARGET_FILE:hoi-sub>"
   HOI_RETARGET_BIN="$<TARGET_FILE:hoi-retarget>")
 add_dependencies(server_daemon_test hoi-serverd hoi-preprocess hoi-rig hoi-sub hoi-retarget)
+hoi_add_test(server_admin_test SOURCES admin_test.cpp daemon_harness.cpp
+  LIBS hoi::server hoi::stream_client Boost::headers)
+target_include_directories(server_admin_test PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(server_admin_test PRIVATE
+  HOI_SERVERD_BIN="$<TARGET_FILE:hoi-serverd>"
+  HOI_PREPROCESS_BIN="$<TARGET_FILE:hoi-preprocess>"
+  HOI_RIG_BIN="$<TARGET_FILE:hoi-rig>")
+add_dependencies(server_admin_test hoi-serverd hoi-preprocess hoi-rig)

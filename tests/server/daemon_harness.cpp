@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -74,12 +75,26 @@ const TestAssets& test_assets() {
   static TestAssets assets;
   static std::once_flag once;
   std::call_once(once, [] {
-    assets.dir = (fs::path(temp_root()) / ("hoi_daemon_assets_" + std::to_string(getpid()))).string();
+    // Built once per build of hoi-preprocess and shared by every test process (ctest runs each
+    // test in its own process, several at a time): a lock file serializes the first build.
+    std::error_code ec;
+    const auto stamp = fs::last_write_time(HOI_PREPROCESS_BIN, ec).time_since_epoch().count();
+    assets.dir = std::string(HOI_BINARY_DIR) + "/tests/daemon_assets_" + std::to_string(stamp);
     fs::create_directories(assets.dir);
+    const int lock = ::open((assets.dir + ".lock").c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
+    if (lock >= 0) ::flock(lock, LOCK_EX);
+    struct Unlock {
+      int fd;
+      ~Unlock() {
+        if (fd >= 0) ::close(fd);  // releases the flock
+      }
+    } unlock{lock};
     assets.remote_chair = assets.dir + "/remote_chair.obj";
     assets.local_chair = assets.dir + "/local_chair.obj";
     assets.map = assets.dir + "/chairs.hoimap";
     assets.sit_bvh = assets.dir + "/sit.bvh";
+    assets.identity_map = assets.dir + "/identity.hoimap";
+    if (fs::exists(assets.dir + "/complete")) return;
     const std::string log = assets.dir + "/preprocess.log";
     const std::string bin = HOI_PREPROCESS_BIN;
     run_process({bin, "template", "chair", "--out", assets.remote_chair}, 60, log);
@@ -89,7 +104,13 @@ const TestAssets& test_assets() {
     run_process({bin, "build-map", "--source", assets.remote_chair, "--target", assets.local_chair, "--floor", "--out",
                  assets.map},
                 300, log);
-    run_process({bin, "template", "sit-motion", "--out", assets.sit_bvh, "--seat-height", "0.45"}, 60, log);
+    run_process({bin, "build-map", "--source", assets.remote_chair, "--target", assets.remote_chair, "--floor", "--out",
+                 assets.identity_map},
+                300, log);
+    if (run_process({bin, "template", "sit-motion", "--out", assets.sit_bvh, "--seat-height", "0.45"}, 60, log) == 0 &&
+        fs::exists(assets.map) && fs::exists(assets.identity_map)) {
+      std::ofstream(assets.dir + "/complete") << "ok\n";
+    }
   });
   return assets;
 }
@@ -113,11 +134,47 @@ std::string http_get(const std::string& host_port, const std::string& target) {
   }
 }
 
-Result<std::unique_ptr<Daemon>> Daemon::start(const std::string& name, const std::string& yaml, double timeout_s) {
+HttpResponse http_call(const std::string& host_port, const std::string& method, const std::string& target,
+                       const std::vector<std::string>& headers, const std::string& body) {
+  namespace asio = boost::asio;
+  HttpResponse r;
+  try {
+    asio::io_context io;
+    asio::ip::tcp::socket s(io);
+    const auto colon = host_port.rfind(':');
+    s.connect(asio::ip::tcp::endpoint(asio::ip::make_address(host_port.substr(0, colon)),
+                                      static_cast<std::uint16_t>(std::stoi(host_port.substr(colon + 1)))));
+    std::string req = method + " " + target + " HTTP/1.1\r\nHost: " + host_port + "\r\nConnection: close\r\n";
+    for (const auto& h : headers) req += h + "\r\n";
+    req += "Content-Length: " + std::to_string(body.size()) + "\r\n\r\n" + body;
+    asio::write(s, asio::buffer(req));
+    std::string out;
+    boost::system::error_code ec;
+    asio::read(s, asio::dynamic_buffer(out), ec);
+    const auto end = out.find("\r\n\r\n");
+    if (out.rfind("HTTP/1.1 ", 0) != 0 || end == std::string::npos) return r;
+    r.status = std::stoi(out.substr(9, 3));
+    std::istringstream head(out.substr(0, end));
+    std::string line;
+    while (std::getline(head, line)) {
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      std::string lower = line;
+      for (char& ch : lower) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+      if (lower.rfind("content-type:", 0) == 0) r.content_type = line.substr(line.find(':') + 2);
+    }
+    r.body = out.substr(end + 4);
+  } catch (const std::exception&) {
+  }
+  return r;
+}
+
+Result<std::unique_ptr<Daemon>> Daemon::start(const std::string& name, const std::string& yaml, double timeout_s,
+                                              bool fresh) {
   std::unique_ptr<Daemon> d(new Daemon());
   d->dir_ = (fs::path(temp_root()) / ("hoi_daemon_" + name + "_" + std::to_string(getpid()))).string();
-  fs::remove_all(d->dir_);
+  if (fresh) fs::remove_all(d->dir_);
   fs::create_directories(d->dir_);
+  fs::remove(d->dir_ + "/ready");
   const std::string config = d->dir_ + "/room.yaml";
   {
     std::ofstream out(config);
@@ -162,6 +219,13 @@ int Daemon::stop(double timeout_s) {
   const int rc = wait_process(pid_, timeout_s);
   pid_ = -1;
   return rc;
+}
+
+void Daemon::kill_hard() {
+  if (pid_ <= 0) return;
+  kill(pid_, SIGKILL);
+  waitpid(pid_, nullptr, 0);
+  pid_ = -1;
 }
 
 void Daemon::signal(int sig) const {

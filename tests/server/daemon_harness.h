@@ -24,17 +24,28 @@ int wait_process(pid_t pid, double timeout_s);
 /// Template chairs and their map, built once per test binary with hoi-preprocess.
 struct TestAssets {
   std::string dir, remote_chair, local_chair, map, sit_bvh;
+  std::string identity_map;  ///< the remote chair onto itself (a second, different map)
 };
 const TestAssets& test_assets();
 
 /// A plain HTTP GET on 127.0.0.1; the status line + headers + body, or "" on failure.
 std::string http_get(const std::string& host_port, const std::string& target);
 
+struct HttpResponse {
+  int status = 0;  ///< 0: no response
+  std::string content_type, body;
+};
+/// One HTTP/1.1 request with `headers` ("Name: value"); the parsed response.
+HttpResponse http_call(const std::string& host_port, const std::string& method, const std::string& target,
+                       const std::vector<std::string>& headers, const std::string& body);
+
 class Daemon {
  public:
   /// `yaml` is the room config minus `listen:` and `store:` (added here with port 0).
+  /// `fresh`: start from an empty directory; false keeps the directory (and store) of an
+  /// earlier daemon of the same name, to test restarts.
   static Result<std::unique_ptr<Daemon>> start(const std::string& name, const std::string& yaml,
-                                               double timeout_s = 30.0);
+                                               double timeout_s = 30.0, bool fresh = true);
   ~Daemon();
 
   /// "ingest_tcp", "ingest_udp", "subscribe_tcp", "http" → "127.0.0.1:PORT".
@@ -44,6 +55,8 @@ class Daemon {
   int stop(double timeout_s = 15.0);
   bool alive();
   void signal(int sig) const;
+  /// SIGKILL and reap (a crash).
+  void kill_hard();
   std::string log() const;
   /// A metric's value from /metrics (the full name with labels), or -1 if absent.
   double metric(const std::string& name) const;

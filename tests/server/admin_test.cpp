@@ -1,0 +1,638 @@
+// Integration tests of the admin RPC, the store, background jobs, access control and limits:
+// the real hoi-serverd (and hoi-preprocess as its job child) over loopback. Waits are on
+// events with deadlines.
+#include <signal.h>
+#include <sys/stat.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include <boost/asio/connect.hpp>
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/read.hpp>
+#include <boost/asio/write.hpp>
+#include <google/protobuf/struct.pb.h>
+#include <google/protobuf/util/json_util.h>
+#include <gtest/gtest.h>
+
+#include "hoi/v1/admin.pb.h"
+#include "tests/server/daemon_harness.h"
+#include "tests/server/stream_helpers.h"
+
+namespace hoi::test {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string admin_token(const Daemon& d) {
+  std::string t = read_file(d.dir() + "/store/admin.token");
+  while (!t.empty() && t.back() == '\n') t.pop_back();
+  return t;
+}
+
+// One admin call with a JSON body; the response (body is JSON).
+HttpResponse call(const Daemon& d, const std::string& method, const std::string& json, const std::string& token) {
+  std::vector<std::string> headers = {"Content-Type: application/json"};
+  if (!token.empty()) headers.push_back("Authorization: Bearer " + token);
+  return http_call(d.endpoint("http"), "POST", "/twirp/hoi.v1.Admin/" + method, headers, json);
+}
+HttpResponse call(const Daemon& d, const std::string& method, const std::string& json = "{}") {
+  return call(d, method, json, admin_token(d));
+}
+
+template <class M>
+M parse(const HttpResponse& r) {
+  M m;
+  const auto st = google::protobuf::util::JsonStringToMessage(r.body, &m);
+  EXPECT_TRUE(st.ok()) << r.body;
+  return m;
+}
+
+// The Twirp error code of a response ("" if none).
+std::string twirp_code(const HttpResponse& r) {
+  google::protobuf::Struct s;
+  if (!google::protobuf::util::JsonStringToMessage(r.body, &s).ok() || s.fields().count("code") == 0) return "";
+  return s.fields().at("code").string_value();
+}
+
+std::string register_json(const std::string& id, const std::string& map, const std::string& extra = "") {
+  return R"({"pair_id":")" + id + R"(","map_path":")" + map + R"(","target_object":"local_chair")" + extra + "}";
+}
+
+hoi::v1::Job wait_job(const Daemon& d, const std::string& id, double timeout_s = 120) {
+  const auto deadline = Clock::now() + std::chrono::milliseconds(static_cast<long>(timeout_s * 1000));
+  hoi::v1::Job job;
+  while (Clock::now() < deadline) {
+    const HttpResponse r = call(d, "GetJob", R"({"job_id":")" + id + "\"}");
+    EXPECT_EQ(r.status, 200) << r.body;
+    job = parse<hoi::v1::Job>(r);
+    if (job.state() == hoi::v1::Job::SUCCEEDED || job.state() == hoi::v1::Job::FAILED ||
+        job.state() == hoi::v1::Job::CANCELLED) {
+      return job;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ADD_FAILURE() << "job " << id << " did not finish: " << job.DebugString();
+  return job;
+}
+
+std::set<std::string> pair_ids(const Daemon& d) {
+  std::set<std::string> out;
+  const auto list = parse<hoi::v1::ListPairsResponse>(call(d, "ListPairs"));
+  for (const auto& p : list.pairs()) out.insert(p.pair_id());
+  return out;
+}
+
+// A pair spec of two copies of the template chair at coarse settings (a few seconds).
+std::string write_template_spec(const std::string& dir) {
+  fs::create_directories(dir);
+  const std::string bin = HOI_PREPROCESS_BIN;
+  EXPECT_EQ(run_process({bin, "template", "chair", "--out", dir + "/a.obj", "--resolution", "1"}, 60), 0);
+  EXPECT_EQ(run_process({bin, "template", "chair", "--out", dir + "/b.obj", "--resolution", "1"}, 60), 0);
+  std::ofstream(dir + "/pair.yaml") << "version: 1\nsource: {mesh: a.obj, units: 1, up: y}\n"
+                                       "target: {mesh: b.obj, units: 1, up: y}\nfloor: true\n"
+                                       "clean: {resolution: 24, target_vertices: 400}\n"
+                                       "map: {quality: 1.6, untangle_time_limit_s: 20}\n";
+  return dir + "/pair.yaml";
+}
+
+// Streams `n` frames at about `hz` on a rig connection.
+void stream_frames(StreamClient* c, std::size_t n, double hz, std::uint64_t first_seq = 1) {
+  for (std::size_t i = 0; i < n; ++i) {
+    ASSERT_TRUE(send_frame(c, i, first_seq + i).ok());
+    std::this_thread::sleep_for(std::chrono::microseconds(static_cast<long>(1e6 / hz)));
+  }
+}
+
+TEST(Admin, EveryCallNeedsTheAdminToken) {
+  auto d = Daemon::start("admin_auth", pair_yaml(true));
+  ASSERT_TRUE(d.ok()) << d.status().to_string();
+  const std::string token = admin_token(**d);
+  ASSERT_GE(token.size(), 32u);
+  struct stat st {};
+  ASSERT_EQ(::stat(((*d)->dir() + "/store/admin.token").c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 0777, 0600u);
+  for (const char* method : {"ListPairs", "RegisterPair", "RemovePair", "GetJob", "ReloadConfig", "Nope"}) {
+    for (const std::string& wrong :
+         std::vector<std::string>{std::string(), token.substr(1), token + "x", std::string(token.size(), 'a')}) {
+      const HttpResponse r = call(**d, method, "{}", wrong);
+      EXPECT_EQ(r.status, 401) << method;
+      EXPECT_EQ(twirp_code(r), "unauthenticated") << r.body;
+      EXPECT_EQ(r.content_type, "application/json");
+    }
+  }
+  // Basic instead of Bearer, and a lower-case scheme: refused too.
+  auto r = http_call((*d)->endpoint("http"), "POST", "/twirp/hoi.v1.Admin/ListPairs",
+                     {"Content-Type: application/json", "Authorization: Basic " + token}, "{}");
+  EXPECT_EQ(r.status, 401);
+  EXPECT_GE((*d)->metric("hoi_auth_failures_total"), 25);
+  EXPECT_EQ(call(**d, "ListPairs").status, 200);
+  // The token is never logged; its path is.
+  const std::string log = (*d)->log();
+  EXPECT_EQ(log.find(token), std::string::npos);
+  EXPECT_NE(log.find("admin.token"), std::string::npos);
+}
+
+TEST(Admin, RegisterListGetRemoveInJsonAndProtobuf) {
+  auto d = Daemon::start("admin_crud", pair_yaml(true));
+  ASSERT_TRUE(d.ok()) << d.status().to_string();
+  const TestAssets& a = test_assets();
+  HttpResponse r = call(**d, "RegisterPair", register_json("reg1", a.identity_map, R"(,"preset":"chair")"));
+  ASSERT_EQ(r.status, 200) << r.body;
+  const auto reg = parse<hoi::v1::RegisterPairResponse>(r);
+  EXPECT_EQ(reg.pair().pair_id(), "reg1");
+  EXPECT_EQ(reg.pair().origin(), "registry");
+  EXPECT_EQ(reg.pair().map_sha256().size(), 64u);
+  EXPECT_GT(reg.pair().map_tets(), 0u);
+  EXPECT_TRUE(fs::exists((*d)->dir() + "/store/maps/" + reg.pair().map_sha256() + ".hoimap"));
+  EXPECT_EQ(pair_ids(**d), (std::set<std::string>{"chairs", "reg1"}));
+
+  // The same call in binary protobuf.
+  hoi::v1::GetPairRequest get;
+  get.set_pair_id("reg1");
+  r = http_call((*d)->endpoint("http"), "POST", "/twirp/hoi.v1.Admin/GetPair",
+                {"Content-Type: application/protobuf", "Authorization: Bearer " + admin_token(**d)},
+                get.SerializeAsString());
+  ASSERT_EQ(r.status, 200);
+  EXPECT_EQ(r.content_type, "application/protobuf");
+  hoi::v1::Pair pair;
+  ASSERT_TRUE(pair.ParseFromString(r.body));
+  EXPECT_EQ(pair.map_sha256(), reg.pair().map_sha256());
+
+  // Mistakes, each with its Twirp code.
+  struct Case {
+    std::string method, body, code;
+    int status;
+  };
+  const std::vector<Case> cases = {
+      {"RegisterPair", register_json("reg1", a.identity_map), "already_exists", 409},
+      {"RegisterPair", register_json("chairs", a.identity_map, R"(,"replace":true)"), "failed_precondition", 412},
+      {"RegisterPair", register_json("bad id!", a.identity_map), "invalid_argument", 400},
+      {"RegisterPair", register_json("x", "relative.hoimap"), "invalid_argument", 400},
+      {"RegisterPair", register_json("x", "/no/such/file.hoimap"), "not_found", 404},
+      {"RegisterPair", register_json("x", a.local_chair), "invalid_argument", 400},  // not a map
+      {"RegisterPair", register_json("x", a.map, R"(,"preset":"sofa")"), "invalid_argument", 400},
+      {"RegisterPair", register_json("x", a.map, R"(,"follow":2)"), "invalid_argument", 400},
+      {"RegisterPair", R"({"pair_id":"x"})", "invalid_argument", 400},
+      {"RegisterPair", R"({"pair_id":"x","map_path":")" + a.map + R"(","target_object":"nope"})", "not_found", 404},
+      {"RegisterPair", R"({"pair_id": 5, )", "malformed", 400},
+      {"RegisterPair", R"({"no_such_field": 1})", "malformed", 400},
+      {"GetPair", R"({"pair_id":"nope"})", "not_found", 404},
+      {"RemovePair", R"({"pair_id":"chairs"})", "failed_precondition", 412},
+      {"RemovePair", R"({"pair_id":"nope"})", "not_found", 404},
+      {"GetJob", R"({"job_id":"job-99"})", "not_found", 404},
+      {"ReloadConfig", "[]", "malformed", 400},
+      {"DropTables", "{}", "bad_route", 404},
+  };
+  for (const Case& c : cases) {
+    r = call(**d, c.method, c.body);
+    EXPECT_EQ(r.status, c.status) << c.method << " " << c.body << " -> " << r.body;
+    EXPECT_EQ(twirp_code(r), c.code) << c.method << " " << c.body << " -> " << r.body;
+  }
+  r = http_call((*d)->endpoint("http"), "POST", "/twirp/hoi.v1.Admin/ListPairs",
+                {"Content-Type: text/plain", "Authorization: Bearer " + admin_token(**d)}, "{}");
+  EXPECT_EQ(twirp_code(r), "malformed");
+  EXPECT_EQ(pair_ids(**d), (std::set<std::string>{"chairs", "reg1"}));  // nothing changed
+
+  // A rig on the registered pair is served.
+  auto sub = subscriber((*d)->endpoint("subscribe_tcp"));
+  auto rig_conn = rig(**d, "bob", nullptr, "reg1");
+  ASSERT_TRUE(sub && rig_conn);
+  stream_frames(rig_conn.get(), 5, 100);
+  Envelope e;
+  ASSERT_TRUE(receive_until(sub.get(), &e, [](const Envelope& m) { return m.has_pose(); }));
+  EXPECT_EQ(e.pose().pair_id(), "reg1");
+  const auto sessions = parse<hoi::v1::ListSessionsResponse>(call(**d, "ListSessions"));
+  ASSERT_EQ(sessions.performers_size(), 1);
+  EXPECT_EQ(sessions.performers(0).performer(), "bob");
+  EXPECT_EQ(sessions.performers(0).pair_id(), "reg1");
+  EXPECT_GE(sessions.subscribers(), 1u);
+
+  r = call(**d, "RemovePair", R"({"pair_id":"reg1"})");
+  EXPECT_EQ(r.status, 200) << r.body;
+  EXPECT_EQ(pair_ids(**d), (std::set<std::string>{"chairs"}));
+  // Its stored map goes with it (no other pair names it).
+  EXPECT_FALSE(fs::exists((*d)->dir() + "/store/maps/" + reg.pair().map_sha256() + ".hoimap"));
+  EXPECT_EQ((*d)->stop(), 0);
+}
+
+TEST(Admin, RestartRestoresRegisteredPairsAndNothingElse) {
+  const TestAssets& a = test_assets();
+  std::string sha_kept;
+  {
+    auto d = Daemon::start("admin_restart", pair_yaml(true));
+    ASSERT_TRUE(d.ok()) << d.status().to_string();
+    ASSERT_EQ(call(**d, "RegisterPair", register_json("kept", a.identity_map)).status, 200);
+    ASSERT_EQ(call(**d, "RegisterPair", register_json("gone", a.map)).status, 200);
+    ASSERT_EQ(call(**d, "RemovePair", R"({"pair_id":"gone"})").status, 200);
+    sha_kept = parse<hoi::v1::Pair>(call(**d, "GetPair", R"({"pair_id":"kept"})")).map_sha256();
+    (*d)->kill_hard();  // no orderly shutdown: the store must already be complete
+  }
+  auto d = Daemon::start("admin_restart", pair_yaml(true), 30, /*fresh=*/false);
+  ASSERT_TRUE(d.ok()) << d.status().to_string();
+  EXPECT_EQ(pair_ids(**d), (std::set<std::string>{"chairs", "kept"}));
+  const auto kept = parse<hoi::v1::Pair>(call(**d, "GetPair", R"({"pair_id":"kept"})"));
+  EXPECT_EQ(kept.origin(), "registry");
+  EXPECT_EQ(kept.map_sha256(), sha_kept);
+  std::size_t maps = 0;
+  for (const auto& f : fs::directory_iterator((*d)->dir() + "/store/maps")) maps += f.path().extension() == ".hoimap";
+  EXPECT_EQ(maps, 1u);
+  (*d)->kill_hard();
+  // An orphan map and a stale temp file (a kill between the map's and the registry's write).
+  fs::copy_file(a.map, (*d)->dir() + "/store/maps/" + std::string(64, 'a') + ".hoimap");
+  std::ofstream((*d)->dir() + "/store/registry.json.tmp") << "{\"version\": 1, \"entries\": [";
+  d = Daemon::start("admin_restart", pair_yaml(true), 30, false);
+  ASSERT_TRUE(d.ok()) << d.status().to_string();
+  EXPECT_EQ(pair_ids(**d), (std::set<std::string>{"chairs", "kept"}));
+  EXPECT_FALSE(fs::exists((*d)->dir() + "/store/maps/" + std::string(64, 'a') + ".hoimap"));
+  EXPECT_FALSE(fs::exists((*d)->dir() + "/store/registry.json.tmp"));
+}
+
+TEST(Admin, CorruptStoreEntriesAreRefusedAndTheRestServes) {
+  const TestAssets& a = test_assets();
+  std::string bad_sha, dir;
+  {
+    auto d = Daemon::start("admin_corrupt", pair_yaml(true));
+    ASSERT_TRUE(d.ok()) << d.status().to_string();
+    dir = (*d)->dir();
+    ASSERT_EQ(call(**d, "RegisterPair", register_json("good", a.identity_map)).status, 200);
+    const auto r = call(**d, "RegisterPair", register_json("bad", a.map));
+    ASSERT_EQ(r.status, 200);
+    bad_sha = parse<hoi::v1::RegisterPairResponse>(r).pair().map_sha256();
+    EXPECT_EQ((*d)->stop(), 0);
+  }
+  // Truncate the stored map of "bad".
+  {
+    const std::string path = dir + "/store/maps/" + bad_sha + ".hoimap";
+    const std::string bytes = read_file(path);
+    ASSERT_GT(bytes.size(), 100u);
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes.substr(0, bytes.size() / 2);
+  }
+  auto d = Daemon::start("admin_corrupt", pair_yaml(true), 30, false);
+  ASSERT_TRUE(d.ok()) << d.status().to_string();
+  EXPECT_EQ(pair_ids(**d), (std::set<std::string>{"chairs", "good"}));
+  HttpResponse r = call(**d, "GetPair", R"({"pair_id":"bad"})");
+  EXPECT_EQ(twirp_code(r), "data_loss") << r.body;
+  EXPECT_NE(r.body.find("could not be loaded"), std::string::npos) << r.body;
+  EXPECT_NE((*d)->log().find("registered pair 'bad' not restored"), std::string::npos);
+  EXPECT_GE((*d)->metric("hoi_map_load_failures_total"), 1);
+  // Serving goes on, and the broken entry can be removed.
+  auto rig_conn = rig(**d, "carol", nullptr, "good");
+  ASSERT_TRUE(rig_conn);
+  EXPECT_EQ(call(**d, "RemovePair", R"({"pair_id":"bad"})").status, 200);
+  EXPECT_EQ(twirp_code(call(**d, "GetPair", R"({"pair_id":"bad"})")), "not_found");
+  EXPECT_EQ((*d)->stop(), 0);
+
+  // A corrupt registry: config pairs serve, registry writes are refused, the file is kept.
+  std::ofstream((*d)->dir() + "/store/registry.json", std::ios::trunc) << "{\"version\": 1, \"entr";
+  d = Daemon::start("admin_corrupt", pair_yaml(true), 30, false);
+  ASSERT_TRUE(d.ok()) << d.status().to_string();
+  EXPECT_EQ(pair_ids(**d), (std::set<std::string>{"chairs"}));
+  r = call(**d, "RegisterPair", register_json("new", a.identity_map));
+  EXPECT_EQ(twirp_code(r), "failed_precondition") << r.body;
+  EXPECT_EQ(read_file((*d)->dir() + "/store/registry.json"), "{\"version\": 1, \"entr");
+  EXPECT_NE((*d)->log().find("registry.json is corrupt"), std::string::npos);
+}
+
+TEST(Admin, JobBuildsAPairFromASpecAndServesIt) {
+  auto d = Daemon::start("admin_job", pair_yaml(true));
+  ASSERT_TRUE(d.ok()) << d.status().to_string();
+  const std::string spec = write_template_spec((*d)->dir() + "/spec");
+  HttpResponse r = call(**d, "RegisterPair", R"({"pair_id":"built","spec_path":")" + spec +
+                                                 R"(","target_object":"local_chair"})");
+  ASSERT_EQ(r.status, 200) << r.body;
+  const std::string job_id = parse<hoi::v1::RegisterPairResponse>(r).job_id();
+  ASSERT_FALSE(job_id.empty());
+  // A second job for the same pair while the first runs: refused.
+  r = call(**d, "RegisterPair", R"({"pair_id":"built","spec_path":")" + spec + "\"}");
+  EXPECT_EQ(twirp_code(r), "already_exists") << r.body;
+  // Progress is visible while it runs.
+  std::set<std::string> stages;
+  hoi::v1::Job job;
+  const auto deadline = Clock::now() + std::chrono::seconds(120);
+  while (Clock::now() < deadline) {
+    job = parse<hoi::v1::Job>(call(**d, "GetJob", R"({"job_id":")" + job_id + "\"}"));
+    if (!job.stage().empty()) stages.insert(job.stage());
+    EXPECT_GE(job.fraction(), 0.0);
+    EXPECT_LE(job.fraction(), 1.0);
+    if (job.state() == hoi::v1::Job::SUCCEEDED || job.state() == hoi::v1::Job::FAILED) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_EQ(job.state(), hoi::v1::Job::SUCCEEDED) << job.DebugString();
+  EXPECT_EQ(job.exit_code(), 0);
+  EXPECT_EQ(job.stage(), "done");
+  EXPECT_GE(stages.size(), 2u);
+  EXPECT_GT(job.finished_unix_ms(), job.started_unix_ms() - 1);
+  EXPECT_EQ(job.pair().pair_id(), "built");
+  EXPECT_NE(job.report_json().find("\"fold_free\": true"), std::string::npos) << job.report_json();
+  EXPECT_EQ(pair_ids(**d), (std::set<std::string>{"chairs", "built"}));
+  EXPECT_EQ((*d)->metric("hoi_jobs{state=\"succeeded\"}"), 1);
+  // The job's directory is cleaned up; the pair survives a restart.
+  EXPECT_TRUE(fs::is_empty((*d)->dir() + "/store/jobs"));
+  EXPECT_EQ(parse<hoi::v1::ListJobsResponse>(call(**d, "ListJobs")).jobs_size(), 1);
+  auto rig_conn = rig(**d, "dave", nullptr, "built");
+  ASSERT_TRUE(rig_conn);
+  rig_conn.reset();
+  EXPECT_EQ((*d)->stop(), 0);
+  d = Daemon::start("admin_job", pair_yaml(true), 30, false);
+  ASSERT_TRUE(d.ok());
+  EXPECT_EQ(pair_ids(**d), (std::set<std::string>{"chairs", "built"}));
+
+  // Inline spec text with a missing mesh: the tool's own message comes back.
+  r = call(**d, "RegisterPair", R"({"pair_id":"broken","spec_yaml":"version: 1\nsource: {mesh: /nope/a.obj}\ntarget: {mesh: /nope/b.obj}\n"})");
+  ASSERT_EQ(r.status, 200) << r.body;
+  job = wait_job(**d, parse<hoi::v1::RegisterPairResponse>(r).job_id());
+  EXPECT_EQ(job.state(), hoi::v1::Job::FAILED);
+  EXPECT_NE(job.exit_code(), 0);
+  EXPECT_NE(job.error().find("/nope/a.obj"), std::string::npos) << job.DebugString();
+  EXPECT_EQ(pair_ids(**d), (std::set<std::string>{"chairs", "built"}));
+}
+
+// A stand-in for hoi-preprocess whose behaviour the test picks by the spec's first line:
+// hang, crash, or print progress and then fail like the real tool.
+std::string write_fake_tool(const std::string& dir) {
+  const std::string path = dir + "/fake-preprocess.sh";
+  std::ofstream(path) << R"(#!/bin/sh
+spec=""
+while [ $# -gt 0 ]; do [ "$1" = --spec ] && spec="$2"; shift; done
+mode=$(head -n1 "$spec")
+echo '{"stage":"import","fraction":0.5,"message":"reading"}'
+echo "fake tool: mode $mode" >&2
+case "$mode" in
+  hang) exec sleep 1000 ;;
+  crash) kill -SEGV $$ ;;
+  ignore-term) trap '' TERM; while :; do sleep 1; done ;;
+esac
+exit 1
+)";
+  fs::permissions(path, fs::perms::owner_all);
+  return path;
+}
+
+TEST(Admin, JobsThatHangCrashOrAreCancelledCannotHurtTheDaemon) {
+  const std::string tools = (fs::path(test_assets().dir) / "fake_tools").string();
+  fs::create_directories(tools);
+  const std::string fake = write_fake_tool(tools);
+  auto d = Daemon::start("admin_jobfail", pair_yaml(true) + "jobs: {preprocess: " + fake + ", time_limit_s: 2}\n");
+  ASSERT_TRUE(d.ok()) << d.status().to_string();
+  auto submit = [&](const std::string& id, const std::string& mode) {
+    const HttpResponse r = call(**d, "RegisterPair", R"({"pair_id":")" + id + R"(","spec_yaml":")" + mode + "\\n\"}");
+    EXPECT_EQ(r.status, 200) << r.body;
+    return parse<hoi::v1::RegisterPairResponse>(r).job_id();
+  };
+  // The rig keeps being served throughout.
+  auto sub = subscriber((*d)->endpoint("subscribe_tcp"));
+  auto rig_conn = rig(**d, "erin");
+  ASSERT_TRUE(sub && rig_conn);
+
+  const auto t0 = Clock::now();
+  hoi::v1::Job hang = wait_job(**d, submit("p_hang", "hang"), 30);
+  EXPECT_EQ(hang.state(), hoi::v1::Job::FAILED);
+  EXPECT_NE(hang.error().find("time limit of 2 s"), std::string::npos) << hang.DebugString();
+  EXPECT_LT(Clock::now() - t0, std::chrono::seconds(15));
+  ASSERT_GE(hang.log_tail_size(), 1);
+  EXPECT_EQ(hang.log_tail(0), "fake tool: mode hang");
+  EXPECT_EQ(hang.stage(), "import");
+
+  hoi::v1::Job crash = wait_job(**d, submit("p_crash", "crash"), 30);
+  EXPECT_EQ(crash.state(), hoi::v1::Job::FAILED);
+  EXPECT_EQ(crash.exit_code(), -SIGSEGV);
+  EXPECT_NE(crash.error().find("signal 11"), std::string::npos) << crash.DebugString();
+
+  hoi::v1::Job plain = wait_job(**d, submit("p_fail", "fail"), 30);
+  EXPECT_EQ(plain.exit_code(), 1);
+  EXPECT_NE(plain.error().find("fake tool: mode fail"), std::string::npos) << plain.DebugString();
+
+  // Cancel one that ignores SIGTERM (SIGKILL follows), and one still queued behind it.
+  const std::string stubborn = submit("p_stubborn", "ignore-term");
+  const std::string queued = submit("p_queued", "hang");
+  EXPECT_EQ(parse<hoi::v1::Job>(call(**d, "GetJob", R"({"job_id":")" + queued + "\"}")).state(), hoi::v1::Job::QUEUED);
+  EXPECT_EQ(call(**d, "CancelJob", R"({"job_id":")" + queued + "\"}").status, 200);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // let the stubborn one start
+  EXPECT_EQ(call(**d, "CancelJob", R"({"job_id":")" + stubborn + "\"}").status, 200);
+  EXPECT_EQ(wait_job(**d, stubborn, 20).state(), hoi::v1::Job::CANCELLED);
+  EXPECT_EQ(wait_job(**d, queued, 5).state(), hoi::v1::Job::CANCELLED);
+  EXPECT_EQ((*d)->metric("hoi_jobs{state=\"failed\"}"), 3);
+  EXPECT_EQ((*d)->metric("hoi_jobs{state=\"cancelled\"}"), 2);
+  EXPECT_EQ(pair_ids(**d), (std::set<std::string>{"chairs"}));
+
+  stream_frames(rig_conn.get(), 5, 100);
+  Envelope e;
+  EXPECT_TRUE(receive_until(sub.get(), &e, [](const Envelope& m) { return m.has_pose(); }));
+  EXPECT_TRUE((*d)->alive());
+
+  // A daemon killed while its job runs takes the child with it.
+  const std::string running = submit("p_orphan", "hang");
+  const auto until = Clock::now() + std::chrono::seconds(10);
+  while (Clock::now() < until &&
+         parse<hoi::v1::Job>(call(**d, "GetJob", R"({"job_id":")" + running + "\"}")).state() != hoi::v1::Job::RUNNING) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  (*d)->kill_hard();
+  bool child_alive = true;
+  for (int i = 0; i < 100 && child_alive; ++i) {
+    child_alive = run_process({"/usr/bin/pgrep", "-f", "sleep 1000"}, 5) == 0;
+    if (child_alive) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  EXPECT_FALSE(child_alive) << "the job's child outlived the daemon";
+  d = Daemon::start("admin_jobfail", pair_yaml(true) + "jobs: {preprocess: " + fake + ", time_limit_s: 2}\n", 30, false);
+  ASSERT_TRUE(d.ok());
+  EXPECT_EQ(pair_ids(**d), (std::set<std::string>{"chairs"}));
+  EXPECT_EQ(twirp_code(call(**d, "GetJob", R"({"job_id":")" + running + "\"}")), "not_found");
+}
+
+TEST(Admin, ReplacedMapReachesPerformersAtAFrameBoundaryWithoutLoss) {
+  auto d = Daemon::start("admin_swap", pair_yaml(true));
+  ASSERT_TRUE(d.ok()) << d.status().to_string();
+  const TestAssets& a = test_assets();
+  ASSERT_EQ(call(**d, "RegisterPair", register_json("live", a.map, R"(,"latest_frame_wins":false)")).status, 200);
+  auto sub = subscriber((*d)->endpoint("subscribe_tcp"));
+  auto rig_conn = rig(**d, "frank", nullptr, "live");
+  ASSERT_TRUE(sub && rig_conn);
+  constexpr std::size_t kFrames = 300;
+  std::thread sender([&] { stream_frames(rig_conn.get(), kFrames, 200); });
+  // Swap twice while frames flow.
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  HttpResponse r = call(**d, "RegisterPair", register_json("live", a.identity_map, R"(,"latest_frame_wins":false,"replace":true)"));
+  EXPECT_EQ(r.status, 200) << r.body;
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  r = call(**d, "RegisterPair", register_json("live", a.map, R"(,"latest_frame_wins":false,"replace":true)"));
+  EXPECT_EQ(r.status, 200) << r.body;
+  sender.join();
+  std::vector<std::uint64_t> seqs;
+  Envelope e;
+  while (seqs.size() < kFrames && receive_until(sub.get(), &e, [](const Envelope& m) { return m.has_pose(); }, 10)) {
+    seqs.push_back(e.pose().source_sequence());
+    EXPECT_TRUE(e.pose().solved());
+  }
+  ASSERT_EQ(seqs.size(), kFrames);
+  for (std::size_t i = 0; i < kFrames; ++i) EXPECT_EQ(seqs[i], i + 1);
+  EXPECT_EQ((*d)->metric("hoi_drops_total{reason=\"frame_queue\"}"), 0);
+  const auto p = parse<hoi::v1::Pair>(call(**d, "GetPair", R"({"pair_id":"live"})"));
+  EXPECT_EQ(p.performers(), 1u);
+  EXPECT_NE((*d)->log().find("registered or replaced"), std::string::npos);
+}
+
+TEST(Admin, ReloadConfigAppliesPairsAndReportsWhatNeedsARestart) {
+  const TestAssets& a = test_assets();
+  auto d = Daemon::start("admin_reload", pair_yaml(true));
+  ASSERT_TRUE(d.ok()) << d.status().to_string();
+  const std::string path = (*d)->dir() + "/room.yaml";
+  const std::string original = read_file(path);
+  // A broken file changes nothing.
+  std::ofstream(path, std::ios::trunc) << original << "pairs: [oops\n";
+  HttpResponse r = call(**d, "ReloadConfig");
+  EXPECT_EQ(twirp_code(r), "invalid_argument") << r.body;
+  EXPECT_EQ(pair_ids(**d), (std::set<std::string>{"chairs"}));
+  // Pair "chairs" goes, "second" comes, and a limit change waits for a restart.
+  std::string next = original;
+  next.replace(next.find("  - id: chairs"), 14, "  - id: second");
+  next.replace(next.find("idle_timeout_s: 30"), 18, "idle_timeout_s: 20");
+  std::ofstream(path, std::ios::trunc) << next;
+  r = call(**d, "ReloadConfig");
+  ASSERT_EQ(r.status, 200) << r.body;
+  auto res = parse<hoi::v1::ReloadConfigResponse>(r);
+  EXPECT_EQ(std::vector<std::string>(res.added().begin(), res.added().end()), std::vector<std::string>{"second"});
+  EXPECT_EQ(std::vector<std::string>(res.removed().begin(), res.removed().end()), std::vector<std::string>{"chairs"});
+  EXPECT_EQ(std::vector<std::string>(res.restart_required().begin(), res.restart_required().end()),
+            std::vector<std::string>{"limits"});
+  EXPECT_EQ(pair_ids(**d), (std::set<std::string>{"second"}));
+  // The map of "second" changes under the same path: replaced.
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  fs::copy_file(a.identity_map, (*d)->dir() + "/swapped.hoimap");
+  next.replace(next.find(a.map), a.map.size(), (*d)->dir() + "/swapped.hoimap");
+  std::ofstream(path, std::ios::trunc) << next;
+  res = parse<hoi::v1::ReloadConfigResponse>(call(**d, "ReloadConfig"));
+  EXPECT_EQ(std::vector<std::string>(res.replaced().begin(), res.replaced().end()), std::vector<std::string>{"second"});
+  res = parse<hoi::v1::ReloadConfigResponse>(call(**d, "ReloadConfig"));  // nothing new
+  EXPECT_EQ(res.added_size() + res.removed_size() + res.replaced_size() + res.errors_size(), 0);
+}
+
+TEST(Access, RoomTokensGuardEveryStreamEndpoint) {
+  const std::string dir = (fs::path(test_assets().dir) / "tokens").string();
+  fs::create_directories(dir);
+  const std::string rig_token = "rig-token-0123456789abcdef", sub_token = "sub-token-0123456789abcdef";
+  std::ofstream(dir + "/rig.token") << rig_token << "\n";
+  std::ofstream(dir + "/sub.token") << sub_token << "\n";
+  auto d = Daemon::start("access", pair_yaml(true) + "auth: {rig_token_file: " + dir +
+                                       "/rig.token, subscriber_token_file: " + dir + "/sub.token}\n");
+  ASSERT_TRUE(d.ok()) << d.status().to_string();
+  // Wrong or missing tokens, on TCP and WebSocket, for both roles: a fatal UNAUTHENTICATED.
+  for (const std::string& address :
+       std::vector<std::string>{(*d)->endpoint("ingest_tcp"), "ws://" + (*d)->endpoint("http") + "/v1/stream"}) {
+    for (const std::string& token : std::vector<std::string>{std::string(), sub_token, rig_token + "x"}) {
+      auto c = connect_or_die(address);
+      ASSERT_TRUE(c);
+      hoi::v1::Hello h;
+      h.set_role(hoi::v1::ROLE_RIG);
+      h.set_performer("mallory");
+      h.set_auth_token(token);
+      *h.mutable_skeleton() = sit_motion().skeleton;
+      auto w = c->hello(h);
+      ASSERT_FALSE(w.ok()) << address;
+      EXPECT_NE(w.status().message().find("UNAUTHENTICATED"), std::string::npos) << w.status().to_string();
+    }
+  }
+  for (const std::string& address :
+       std::vector<std::string>{(*d)->endpoint("subscribe_tcp"), "ws://" + (*d)->endpoint("http") + "/v1/stream"}) {
+    auto c = connect_or_die(address);
+    hoi::v1::Hello h;
+    h.set_role(hoi::v1::ROLE_SUBSCRIBER);
+    h.set_auth_token(rig_token);  // the other role's token grants nothing here
+    auto w = c->hello(h);
+    ASSERT_FALSE(w.ok());
+    EXPECT_NE(w.status().message().find("UNAUTHENTICATED"), std::string::npos) << w.status().to_string();
+  }
+  EXPECT_GE((*d)->metric("hoi_auth_failures_total"), 8);
+  EXPECT_EQ((*d)->metric("hoi_performers"), 0);
+  // The right tokens: served, over TCP and over UDP with the Welcome's session token.
+  auto sub = subscriber((*d)->endpoint("subscribe_tcp"), {}, sub_token);
+  hoi::v1::Welcome welcome;
+  auto rig_conn = rig(**d, "alice", &welcome, "", rig_token);
+  ASSERT_TRUE(sub && rig_conn);
+  stream_frames(rig_conn.get(), 3, 100);
+  Envelope e;
+  EXPECT_TRUE(receive_until(sub.get(), &e, [](const Envelope& m) { return m.has_pose(); }));
+  // hoi-rig with a wrong token fails and says why.
+  const std::string log = dir + "/rig.log";
+  EXPECT_NE(run_process({HOI_RIG_BIN, "--server", (*d)->endpoint("ingest_tcp"), "--motion", test_assets().sit_bvh,
+                         "--performer", "x", "--token", "wrong-token-0123456789"},
+                        30, log),
+            0);
+  EXPECT_NE(read_file(log).find("UNAUTHENTICATED"), std::string::npos) << read_file(log);
+  EXPECT_EQ((*d)->log().find(rig_token), std::string::npos);
+  EXPECT_EQ((*d)->log().find(sub_token), std::string::npos);
+}
+
+TEST(Access, PerAddressConnectionAndFrameRateLimitsHold) {
+  auto d = Daemon::start("limits_addr", pair_yaml(true, "  max_connections_per_address: 2\n  max_frame_rate_hz: 50\n"));
+  ASSERT_TRUE(d.ok()) << d.status().to_string();
+  auto a = connect_or_die((*d)->endpoint("subscribe_tcp"));
+  auto b = connect_or_die((*d)->endpoint("subscribe_tcp"));
+  auto c = connect_or_die((*d)->endpoint("subscribe_tcp"));
+  ASSERT_TRUE(a && b && c);
+  auto err = expect_error(c.get());
+  ASSERT_TRUE(err.ok()) << err.status().to_string();
+  EXPECT_EQ(err->code(), Error::RESOURCE_EXHAUSTED);
+  EXPECT_EQ((*d)->metric("hoi_refused_per_address_total"), 1);
+  // Another listener has its own count.
+  auto rig_conn = rig(**d, "fast");
+  ASSERT_TRUE(rig_conn);
+  // 400 frames at ~400 Hz against a 50 Hz limit (1 s burst): most are dropped and counted.
+  stream_frames(rig_conn.get(), 400, 400);
+  ASSERT_TRUE((*d)->wait_metric("hoi_drops_total{reason=\"rate_limit\"}", 200));
+  EXPECT_LE((*d)->metric("hoi_frames_in_total"), 150);
+  // A connection slot frees when its connection ends.
+  a.reset();
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  auto again = subscriber((*d)->endpoint("subscribe_tcp"));
+  ASSERT_TRUE(again);
+  EXPECT_EQ((*d)->metric("hoi_refused_per_address_total"), 1);
+}
+
+TEST(Access, StalledHalfMessagesAndSlowHeadersAreClosed) {
+  std::string yaml = pair_yaml(true);
+  yaml.replace(yaml.find("idle_timeout_s: 30"), 18, "idle_timeout_s: 1");
+  auto d = Daemon::start("stalls", yaml);
+  ASSERT_TRUE(d.ok()) << d.status().to_string();
+  auto sub = subscriber((*d)->endpoint("subscribe_tcp"));
+  auto rig_conn = rig(**d, "steady");
+  ASSERT_TRUE(sub && rig_conn);
+  // Half a message (a length prefix promising 100 bytes, then 10) and silence.
+  auto half = connect_or_die((*d)->endpoint("ingest_tcp"));
+  ASSERT_TRUE(half->send_raw(std::string("\x64", 1) + std::string(10, 'x')).ok());
+  // Half an HTTP request header.
+  namespace asio = boost::asio;
+  asio::io_context io;
+  asio::ip::tcp::socket slow(io);
+  slow.connect(asio::ip::tcp::endpoint(asio::ip::make_address("127.0.0.1"), (*d)->port("http")));
+  asio::write(slow, asio::buffer(std::string("GET /metrics HTTP/1.1\r\nHost: x\r\n")));
+  // Meanwhile the rig streams and its poses flow (the subscriber, silent, has 1 s).
+  stream_frames(rig_conn.get(), 20, 60);
+  Envelope e;
+  EXPECT_TRUE(receive_until(sub.get(), &e, [](const Envelope& m) { return m.has_pose(); }));
+  auto err = expect_error(half.get(), 5);
+  ASSERT_TRUE(err.ok()) << err.status().to_string();
+  EXPECT_EQ(err->code(), Error::UNAVAILABLE);  // idle timeout
+  std::string rest;
+  boost::system::error_code ec;
+  asio::read(slow, asio::dynamic_buffer(rest), ec);  // the daemon closes it
+  EXPECT_TRUE(ec == asio::error::eof || ec == asio::error::connection_reset) << ec.message();
+  EXPECT_GE((*d)->metric("hoi_slow_requests_total"), 1);
+  EXPECT_GE((*d)->metric("hoi_idle_timeouts_total"), 1);
+}
+
+}  // namespace
+}  // namespace hoi::test
