@@ -28,3 +28,36 @@ pairs:
     preset: chair
 YAML
 }
+
+# Starts hoi-serverd on CONFIG in the background and waits (30 s at most) for its ready file
+# DIR/ready; sets HOI_DAEMON_PID. Its output goes to DIR/daemon.log.
+#   hoi_start_daemon SERVERD CONFIG DIR
+hoi_start_daemon() {
+  local serverd="$1" config="$2" dir="$3"
+  rm -f "$dir/ready"
+  "$serverd" --config "$config" --ready-file "$dir/ready" >"$dir/daemon.log" 2>&1 &
+  HOI_DAEMON_PID=$!
+  local deadline=$((SECONDS + 30))
+  until [ -s "$dir/ready" ]; do
+    if ! kill -0 "$HOI_DAEMON_PID" 2>/dev/null; then
+      echo "hoi-serverd exited before it was ready:" >&2
+      tail -n 20 "$dir/daemon.log" >&2
+      HOI_DAEMON_PID=""
+      return 1
+    fi
+    if [ "$SECONDS" -ge "$deadline" ]; then echo "hoi-serverd not ready after 30 s" >&2; return 1; fi
+    sleep 0.05
+  done
+}
+
+# SIGTERM, then SIGKILL after 5 s; returns the daemon's exit code (0 for a clean stop).
+hoi_stop_daemon() {
+  [ -n "${HOI_DAEMON_PID:-}" ] || return 0
+  local pid="$HOI_DAEMON_PID" rc=0
+  HOI_DAEMON_PID=""
+  kill -TERM "$pid" 2>/dev/null || true
+  for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+  kill -KILL "$pid" 2>/dev/null || true
+  wait "$pid" || rc=$?
+  return "$rc"
+}

@@ -15,3 +15,9 @@ set_tests_properties(bench.load_short PROPERTIES
   TIMEOUT 120
   LABELS "bench;server"
   ENVIRONMENT "DURATION=5;PERFORMERS=4;SUBS_PER_PERFORMER=4;OUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/load_short;HOI_SERVERD=$<TARGET_FILE:hoi-serverd>;HOI_RIG=$<TARGET_FILE:hoi-rig>;HOI_SUB=$<TARGET_FILE:hoi-sub>;HOI_PREPROCESS=$<TARGET_FILE:hoi-preprocess>")
+
+# server.hoi_ctl: hoi-ctl's every command and plain curl against the real daemon.
+add_test(NAME server.hoi_ctl
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ctl_test.sh $<TARGET_FILE:hoi-serverd> $<TARGET_FILE:hoi-preprocess>
+          $<TARGET_FILE:hoi-ctl> $<TARGET_FILE:hoi-rig>)
+set_tests_properties(server.hoi_ctl PROPERTIES TIMEOUT 120 LABELS "server")
