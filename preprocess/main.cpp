@@ -2,6 +2,7 @@
 // TetGen (see README "Licences").
 #include <unistd.h>
 
+#include <bit>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -14,6 +15,7 @@
 
 #include "core/assets/chair_template.h"
 #include "core/assets/glass_template.h"
+#include "core/assets/grasp_motion.h"
 #include "core/assets/sit_motion.h"
 #include "core/map/map_file.h"
 #include "core/map/spatial_map.h"
@@ -379,6 +381,21 @@ int main(int argc, char** argv) {
   ts->add_option("--seat-height", sit.seat_height_m, "metres (default 0.45)");
   ts->add_option("--body-height", sit.body_height_m, "metres (default 1.75)");
   ts->add_option("--units", sit_scale, "metres per BVH unit (default 0.01: centimetres)");
+  hoi::assets::GlassParams grasp_glass;
+  hoi::assets::GraspParams grasp;
+  std::string grasp_out;
+  double grasp_scale = 0.01;
+  auto* tgm = tmpl->add_subcommand("grasp-motion", "Scripted MANO-16 hand grasping a template glass and sliding on it (BVH)");
+  tgm->add_option("--out", grasp_out, "Output BVH file")->required();
+  tgm->add_option("--height", grasp_glass.height_m, "the glass's height, metres (as template glass)");
+  tgm->add_option("--bottom-radius", grasp_glass.bottom_radius_m, "metres");
+  tgm->add_option("--top-radius", grasp_glass.top_radius_m, "metres");
+  tgm->add_option("--wall", grasp_glass.wall_thickness_m, "metres");
+  tgm->add_option("--base", grasp_glass.base_thickness_m, "metres");
+  tgm->add_option("--grasp-height", grasp.grasp_height_m, "centre of the slide along the glass, metres");
+  tgm->add_option("--slide", grasp.slide_m, "slide amplitude, metres");
+  tgm->add_option("--frames", grasp.frames, "number of frames (30 fps)");
+  tgm->add_option("--units", grasp_scale, "metres per BVH unit (default 0.01: centimetres)");
   std::string imp_in, imp_out, imp_up = "file";
   double imp_units = 0.0;
   auto* imp = app.add_subcommand("import", "Load a raw mesh of any format (Assimp) as metres, +Y up, and write it");
@@ -543,5 +560,16 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (tg->parsed()) return write_template(hoi::assets::make_glass(glass, glass_tmpl), glass_out);
+  if (tgm->parsed()) {
+    auto g = hoi::assets::make_glass(grasp_glass);
+    if (!g.ok()) return fail(g.status());
+    if (grasp.frames < 3) return fail(hoi::invalid_argument("--frames must be at least 3"));
+    const hoi::assets::GraspMotion m = hoi::assets::make_grasp_motion(*g, grasp);
+    if (Status st = hoi::body::write_bvh(grasp_out, m.motion, grasp_scale); !st.ok()) return fail(st);
+    int touching = 0;
+    for (const std::uint8_t t : m.touching) touching += std::popcount(static_cast<unsigned>(t));
+    std::printf("%s: %zu frames, %d fingertip contacts\n", grasp_out.c_str(), m.motion.frames.size(), touching);
+    return 0;
+  }
   return 0;
 }

@@ -20,7 +20,7 @@ packages=(
   libssl-dev
   libgtest-dev libgmock-dev
   libbenchmark-dev
-  python3 python3-protobuf
+  python3 python3-protobuf python3-numpy python3-yaml python3-matplotlib
   curl prometheus
 )
 

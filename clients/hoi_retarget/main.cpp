@@ -1,6 +1,7 @@
 // hoi-retarget: retargets a motion file through a spatial map, without the network.
 //   hoi-retarget --motion in.bvh [--map pair.hoimap] --out out.bvh [--metrics m.json] ...
 // Links core only (no TetGen). See README "hoi-retarget".
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -86,7 +87,14 @@ int main(int argc, char** argv) {
   app.add_option("--follow", follow, "w of Eq. 2 in (0, 1]; 1 turns the follower off");
   app.add_option("--smoothness", smoothness, "follow-person (identity-preserving) or paper");
   app.add_option("--contact-distance", contact, "Contact distance in metres (default 0.12)");
-  app.add_option("--out", out_path, "Output BVH (the input's hierarchy, units and frame rate)")->required();
+  app.add_option("--out", out_path, "Output BVH (the input's hierarchy, units and frame rate)");
+  std::string baseline = "ours", frames_path, positions_path;
+  app.add_option("--baseline", baseline,
+                 "ours (default) | copy: the unretargeted motion | no-ik: every joint through f_M, no solve "
+                 "(bone lengths not kept; no BVH)");
+  app.add_option("--frames", frames_path, "Write per-frame measurements as CSV");
+  app.add_option("--positions", positions_path,
+                 "Write joint positions as CSV: person in the source object's frame, avatar in the target's");
   double out_units = 0.0;
   app.add_option("--out-units", out_units, "Metres per unit of the output BVH (default: the input's)");
   app.add_option("--metrics", metrics_path, "Write quality metrics as JSON");
@@ -94,6 +102,15 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  }
+  if (baseline != "ours" && baseline != "copy" && baseline != "no-ik") {
+    return fail(hoi::invalid_argument("--baseline must be ours, copy or no-ik, got '" + baseline + "'"));
+  }
+  if (baseline == "no-ik" && !out_path.empty()) {
+    return fail(hoi::invalid_argument("--baseline no-ik has no joint rotations to write as BVH; drop --out"));
+  }
+  if (out_path.empty() && metrics_path.empty() && frames_path.empty() && positions_path.empty()) {
+    return fail(hoi::invalid_argument("nothing to write: give --out, --metrics, --frames or --positions"));
   }
   const std::string ext = motion_path.size() >= 4 ? motion_path.substr(motion_path.size() - 4) : "";
   const bool amc = ext == ".amc" || ext == ".AMC";
@@ -116,7 +133,7 @@ int main(int argc, char** argv) {
   std::vector<std::pair<std::string, std::string>> overrides;
   std::string table = joint_map;
   if (joint_map != "cmu" && joint_map != "mixamo" && joint_map != "unity" && joint_map != "cc" &&
-      joint_map != "asf" && joint_map != "smpl" && joint_map != "auto") {
+      joint_map != "asf" && joint_map != "smpl" && joint_map != "auto" && joint_map != "mano") {
     std::ifstream in(joint_map);
     if (!in) return fail(hoi::not_found("joint map file " + joint_map + " does not exist"));
     std::stringstream ss;
@@ -126,7 +143,25 @@ int main(int argc, char** argv) {
     overrides = *parsed;
     table = "auto";
   }
-  auto roles = hoi::body::make_smpl_joint_map(motion->skeleton, table, overrides);
+  // MANO-16 hands (e.g. hoi-preprocess template grasp-motion) have no SMPL roles: joint i
+  // must be MANO role i.
+  const bool mano = joint_map == "mano";
+  if (mano) {
+    if (motion->skeleton.num_joints() != hoi::body::kManoJoints) {
+      return fail(hoi::invalid_argument("--joint-map mano needs a 16-joint MANO hand, got " +
+                                        std::to_string(motion->skeleton.num_joints()) + " joints"));
+    }
+    for (int j = 0; j < hoi::body::kManoJoints; ++j) {
+      if (motion->skeleton.name(j) != hoi::body::mano_name(j)) {
+        return fail(hoi::invalid_argument("--joint-map mano: joint " + std::to_string(j) + " is '" +
+                                          motion->skeleton.name(j) + "', expected '" +
+                                          std::string(hoi::body::mano_name(j)) + "'"));
+      }
+    }
+    table = "auto";
+  }
+  auto roles = mano ? hoi::Result<hoi::body::JointMap>(hoi::body::JointMap{})
+                    : hoi::body::make_smpl_joint_map(motion->skeleton, table, overrides);
   if (!roles.ok()) return fail(roles.status());
   std::shared_ptr<const hoi::map::SpatialMap> map;
   if (!map_path.empty()) {
@@ -152,16 +187,32 @@ int main(int argc, char** argv) {
   if (!source_pose.ok()) return fail(source_pose.status());
   auto target_pose = parse_pose(target_pose_text.empty() ? source_pose_text : target_pose_text, "--target-pose");
   if (!target_pose.ok()) return fail(target_pose.status());
-  const hoi::retarget::RoleSet role_set = hoi::retarget::smpl_roles(*roles);
+  const hoi::retarget::RoleSet role_set = mano ? hoi::retarget::mano_roles() : hoi::retarget::smpl_roles(*roles);
   auto rt = hoi::retarget::Retargeter::create(motion->skeleton, role_set, map, opt);
   if (!rt.ok()) return fail(rt.status());
 
   const hoi::geo::TriMesh i1 = map ? map->data().inner_source() : hoi::geo::TriMesh{};
   const hoi::geo::TriMesh i2 = map ? map->data().inner_target() : hoi::geo::TriMesh{};
-  hoi::cli::Metrics metrics(motion->skeleton, role_set, map ? &i1 : nullptr, map ? &i2 : nullptr,
-                            opt.contact_distance_m, motion->frame_time_s);
+  hoi::cli::Metrics metrics(motion->skeleton, role_set, role_set.smpl ? &(*rt)->mass_model() : nullptr,
+                            map ? &i1 : nullptr, map ? &i2 : nullptr, opt.contact_distance_m,
+                            motion->frame_time_s, opt.floor_contacts);
   hoi::body::Motion out = *motion;
   hoi::body::Pose person, avatar;
+  const int nj = motion->skeleton.num_joints();
+  hoi::body::FkState person_fk;
+  person_fk.resize(nj);
+  std::vector<hoi::Vec3> mapped(static_cast<std::size_t>(nj));
+  std::vector<std::int32_t> hints(static_cast<std::size_t>(nj), -1);
+  std::vector<hoi::map::Region> regions(static_cast<std::size_t>(nj));
+  std::string positions_csv;
+  if (!positions_path.empty()) positions_csv = "frame,joint,name,parent,role,px,py,pz,ax,ay,az\n";
+  std::vector<std::string> role_of(static_cast<std::size_t>(nj));
+  for (std::size_t r = 0; r < role_set.joint.size(); ++r) {
+    if (role_set.joint[r] < 0) continue;
+    role_of[static_cast<std::size_t>(role_set.joint[r])] =
+        mano ? std::string(hoi::body::mano_name(static_cast<int>(r)))
+             : std::string(hoi::body::smpl_name(static_cast<hoi::body::Smpl>(r)));
+  }
   long rejected = 0;
   for (std::size_t f = 0; f < motion->frames.size(); ++f) {
     // motion frame -> source object frame.
@@ -169,28 +220,75 @@ int main(int argc, char** argv) {
     person.root_position = source_pose->r.conjugate() * (person.root_position - source_pose->t);
     person.local_rotations[0] = source_pose->r.conjugate() * person.local_rotations[0];
     hoi::retarget::FrameStats stats;
-    const Status s = (*rt)->step(person, &avatar, &stats);
-    if (!s.ok()) {
-      ++rejected;
-      std::fprintf(stderr, "hoi-retarget: frame %zu skipped: %s\n", f, s.message().c_str());
-      continue;
+    const std::vector<hoi::Vec3>* avatar_positions = nullptr;
+    if (baseline == "ours") {
+      const Status s = (*rt)->step(person, &avatar, &stats);
+      if (!s.ok()) {
+        ++rejected;
+        std::fprintf(stderr, "hoi-retarget: frame %zu skipped: %s\n", f, s.message().c_str());
+        continue;
+      }
+      metrics.add_frame(person, avatar, (*rt)->targets(), stats);
+    } else {
+      // Baselines: no solve. copy keeps the person's joints; no-ik sends each through f_M.
+      hoi::body::forward_kinematics(motion->skeleton, person, &person_fk);
+      stats.solved = true;
+      const auto t0 = std::chrono::steady_clock::now();
+      if (baseline == "copy" || !map) {
+        mapped = person_fk.positions;
+      } else {
+        map->map_points(person_fk.positions, mapped, regions, hints);
+      }
+      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      metrics.add_frame(person_fk.positions, mapped, nullptr, stats, baseline == "copy" ? 0.0 : ms);
+      avatar = person;
+      avatar_positions = &mapped;
     }
-    metrics.add_frame(person, avatar, (*rt)->targets(), stats);
+    if (!positions_path.empty()) {
+      hoi::body::FkState pf, af;
+      pf.resize(nj);
+      af.resize(nj);
+      hoi::body::forward_kinematics(motion->skeleton, person, &pf);
+      hoi::body::forward_kinematics(motion->skeleton, avatar, &af);
+      const std::vector<hoi::Vec3>& ap = avatar_positions != nullptr ? *avatar_positions : af.positions;
+      char line[512];
+      for (int j = 0; j < nj; ++j) {
+        const auto jj = static_cast<std::size_t>(j);
+        std::snprintf(line, sizeof line, "%zu,%d,%s,%d,%s,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", f, j,
+                      motion->skeleton.name(j).c_str(), motion->skeleton.parent(j), role_of[jj].c_str(),
+                      pf.positions[jj].x(), pf.positions[jj].y(), pf.positions[jj].z(), ap[jj].x(), ap[jj].y(),
+                      ap[jj].z());
+        positions_csv += line;
+      }
+    }
     // target object frame -> output frame.
     hoi::body::Pose& o = out.frames[f];
     o = avatar;
     o.root_position = target_pose->r * avatar.root_position + target_pose->t;
     o.local_rotations[0] = target_pose->r * avatar.local_rotations[0];
   }
-  if (Status w = hoi::body::write_bvh(out_path, out, out_units > 0 ? out_units : metres_per_unit); !w.ok()) return fail(w);
+  if (!out_path.empty()) {
+    if (Status w = hoi::body::write_bvh(out_path, out, out_units > 0 ? out_units : metres_per_unit); !w.ok()) return fail(w);
+  }
+  auto write_text = [](const std::string& path, const std::string& text) -> Status {
+    std::ofstream m(path);
+    m << text;
+    if (!m) return hoi::Status(hoi::StatusCode::kUnavailable, "cannot write " + path);
+    return Status();
+  };
   if (!metrics_path.empty()) {
-    std::ofstream m(metrics_path);
-    m << metrics.json();
-    if (!m) return fail(hoi::Status(hoi::StatusCode::kUnavailable, "cannot write " + metrics_path));
+    if (Status w = write_text(metrics_path, metrics.json(baseline)); !w.ok()) return fail(w);
+  }
+  if (!frames_path.empty()) {
+    if (Status w = write_text(frames_path, metrics.frames_csv()); !w.ok()) return fail(w);
+  }
+  if (!positions_path.empty()) {
+    if (Status w = write_text(positions_path, positions_csv); !w.ok()) return fail(w);
   }
   const auto& c = (*rt)->counters();
-  std::printf("%s: %zu frames retargeted (%ld rejected, %llu failed solves)\n", out_path.c_str(),
-              motion->frames.size() - static_cast<std::size_t>(rejected), rejected,
+  std::printf("%s: %zu frames retargeted (%s; %ld rejected, %llu failed solves)\n",
+              out_path.empty() ? "(no BVH)" : out_path.c_str(),
+              motion->frames.size() - static_cast<std::size_t>(rejected), baseline.c_str(), rejected,
               static_cast<unsigned long long>(c.failed_solves));
   return 0;
 }

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <numbers>
 
+#include "core/common/check.h"
+#include "core/geometry/polygon_2d.h"
 #include "core/geometry/winding_number.h"
 
 namespace hoi::cli {
@@ -22,13 +24,19 @@ double mean(const std::vector<double>& v) {
   return s / static_cast<double>(v.size());
 }
 double maxv(const std::vector<double>& v) { return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()); }
+double ratio(long a, long b) { return b > 0 ? static_cast<double>(a) / static_cast<double>(b) : 1.0; }
 
 }  // namespace
 
-Metrics::Metrics(const body::Skeleton& skeleton, const retarget::RoleSet& roles,
+Metrics::Metrics(const body::Skeleton& skeleton, const retarget::RoleSet& roles, const body::MassModel* mass,
                  const geo::TriMesh* source_surface, const geo::TriMesh* target_surface,
-                 double contact_distance_m, double frame_time_s)
-    : skeleton_(skeleton), roles_(roles), contact_distance_m_(contact_distance_m), dt_(frame_time_s) {
+                 double contact_distance_m, double frame_time_s, bool floor_contacts)
+    : skeleton_(skeleton),
+      roles_(roles),
+      mass_(mass),
+      contact_distance_m_(contact_distance_m),
+      dt_(frame_time_s),
+      floor_contacts_(floor_contacts) {
   if (source_surface != nullptr) source_tree_ = geo::TriangleTree(*source_surface);
   if (target_surface != nullptr) {
     target_tree_ = geo::TriangleTree(*target_surface);
@@ -40,45 +48,90 @@ Metrics::Metrics(const body::Skeleton& skeleton, const retarget::RoleSet& roles,
   last_foot_contact_.assign(roles.joint.size(), false);
 }
 
+bool Metrics::statically_balanced(const body::MassModel& mass, const retarget::RoleSet& roles,
+                                  const std::vector<Vec3>& positions, const geo::TriangleTree* surface,
+                                  bool floor, double contact_distance_m) {
+  if (mass.segments.empty()) return false;
+  std::vector<Eigen::Vector2d> points, hull;
+  for (const int k : roles.joint) {
+    if (k < 0) continue;
+    const Vec3& p = positions[static_cast<std::size_t>(k)];
+    const bool on_floor = floor && p.y() < contact_distance_m;
+    const bool on_object = surface != nullptr && !surface->empty() && surface->closest(p).distance < contact_distance_m;
+    if (on_floor || on_object) points.emplace_back(p.x(), p.z());
+  }
+  if (points.empty()) return false;
+  hull.reserve(points.size() + 1);
+  geo::convex_hull_2d(&points, &hull);
+  const Vec3 c = body::center_of_mass(mass, positions);
+  return geo::signed_distance_to_convex(hull, Eigen::Vector2d(c.x(), c.z())) <= 1e-3;
+}
+
 void Metrics::add_frame(const body::Pose& person, const body::Pose& avatar, const std::vector<Vec3>& targets,
                         const retarget::FrameStats& stats) {
-  ++frames_;
-  if (!stats.solved) ++failed_;
-  solve_ms_.push_back(stats.solve_us / 1000.0);
-  iterations_ += stats.iterations;
-  if (stats.person_balanced) {
-    ++balanced_source_;
-    if (stats.avatar_balanced) ++balanced_both_;
-  }
   body::forward_kinematics(skeleton_, person, &fp_);
   body::forward_kinematics(skeleton_, avatar, &fa_);
-  for (int j = 1; j < skeleton_.num_joints(); ++j) {
-    const double l = (fa_.positions[static_cast<std::size_t>(j)] - fa_.positions[static_cast<std::size_t>(skeleton_.parent(j))]).norm();
-    bone_error_m_ = std::max(bone_error_m_, std::abs(l - skeleton_.offset(j).norm()));
+  const std::vector<Vec3> p = fp_.positions, a = fa_.positions;
+  add_frame(p, a, &targets, stats, stats.solve_us / 1000.0);
+}
+
+void Metrics::add_frame(const std::vector<Vec3>& person, const std::vector<Vec3>& avatar,
+                        const std::vector<Vec3>* targets, const retarget::FrameStats& stats, double method_ms) {
+  HOI_CHECK(person.size() == static_cast<std::size_t>(skeleton_.num_joints()) && avatar.size() == person.size());
+  ++frames_;
+  FrameRecord rec;
+  rec.solved = stats.solved;
+  rec.solve_ms = method_ms;
+  rec.iterations = stats.iterations;
+  if (!stats.solved) ++failed_;
+  solve_ms_.push_back(method_ms);
+  iterations_ += stats.iterations;
+  if (stats.person_balanced) {
+    ++solver_balanced_source_;
+    if (stats.avatar_balanced) ++solver_balanced_both_;
   }
+  for (int j = 1; j < skeleton_.num_joints(); ++j) {
+    const auto jj = static_cast<std::size_t>(j);
+    const double l = (avatar[jj] - avatar[static_cast<std::size_t>(skeleton_.parent(j))]).norm();
+    rec.bone_error_m = std::max(rec.bone_error_m, std::abs(l - skeleton_.offset(j).norm()));
+  }
+  bone_error_m_ = std::max(bone_error_m_, rec.bone_error_m);
+  bone_err_frame_m_.push_back(rec.bone_error_m);
+  double contact_sum = 0;
   for (std::size_t r = 0; r < roles_.joint.size(); ++r) {
     const int k = roles_.joint[r];
     if (k < 0) continue;
-    const Vec3& pp = fp_.positions[static_cast<std::size_t>(k)];
-    const Vec3& pa = fa_.positions[static_cast<std::size_t>(k)];
-    const bool contact = (stats.contacts >> r) & 1u;
-    const double ep = 100.0 * (pa - targets[r]).norm();
-    (roles_.end_effector[r] ? ep_end_cm_ : contact ? ep_contact_cm_ : ep_other_cm_).push_back(ep);
+    const Vec3& pp = person[static_cast<std::size_t>(k)];
+    const Vec3& pa = avatar[static_cast<std::size_t>(k)];
+    if (r == 0) {
+      rec.pelvis_y_person_m = pp.y();
+      rec.pelvis_y_avatar_m = pa.y();
+    }
+    if (targets != nullptr) {
+      const bool contact = (stats.contacts >> r) & 1u;
+      const double ep = 100.0 * (pa - (*targets)[r]).norm();
+      (roles_.end_effector[r] ? ep_end_cm_ : contact ? ep_contact_cm_ : ep_other_cm_).push_back(ep);
+    }
     if (!source_tree_.empty() && !target_tree_.empty()) {
       const double d1 = source_tree_.closest(pp).distance;
       if (d1 < contact_distance_m_) {
-        contact_err_cm_.push_back(100.0 * std::abs(target_tree_.closest(pa).distance - d1));
+        const double e = 100.0 * std::abs(target_tree_.closest(pa).distance - d1);
+        contact_err_cm_.push_back(e);
+        contact_sum += e;
+        ++rec.contact_joints;
       }
     }
     if (!target_mesh_.triangles.empty() && geo::winding_number(target_mesh_, pa) > 0.5) {
-      penetration_cm_.push_back(100.0 * target_tree_.closest(pa).distance);
+      const double depth = 100.0 * target_tree_.closest(pa).distance;
+      penetration_cm_.push_back(depth);
+      rec.penetration_cm = std::max(rec.penetration_cm, depth);
     }
     const int pr = roles_.parent_role[r];
     if (pr >= 0 && roles_.joint[static_cast<std::size_t>(pr)] >= 0 &&
-        (pp - fp_.positions[static_cast<std::size_t>(roles_.joint[static_cast<std::size_t>(pr)])]).norm() > 1e-6) {
-      const int pk = roles_.joint[static_cast<std::size_t>(pr)];
-      const Vec3 da = (pa - fa_.positions[static_cast<std::size_t>(pk)]).normalized();
-      const Vec3 dp = (pp - fp_.positions[static_cast<std::size_t>(pk)]).normalized();
+        (pp - person[static_cast<std::size_t>(roles_.joint[static_cast<std::size_t>(pr)])]).norm() > 1e-6) {
+      const auto pk = static_cast<std::size_t>(roles_.joint[static_cast<std::size_t>(pr)]);
+      const Vec3 da = (pa - avatar[pk]).normalized();
+      const Vec3 dp = (pp - person[pk]).normalized();
       dir_err_deg_.push_back(std::acos(std::clamp(da.dot(dp), -1.0, 1.0)) * 180.0 / std::numbers::pi);
     }
     // Foot sliding: horizontal motion of an avatar foot joint between consecutive frames in
@@ -97,47 +150,82 @@ void Metrics::add_frame(const body::Pose& person, const body::Pose& avatar, cons
       }
     }
   }
+  if (rec.contact_joints > 0) rec.contact_error_cm = contact_sum / rec.contact_joints;
+  if (mass_ != nullptr && roles_.smpl) {
+    rec.person_balanced = statically_balanced(*mass_, roles_, person, source_tree_.empty() ? nullptr : &source_tree_,
+                                              floor_contacts_, contact_distance_m_);
+    rec.avatar_balanced = statically_balanced(*mass_, roles_, avatar, target_tree_.empty() ? nullptr : &target_tree_,
+                                              floor_contacts_, contact_distance_m_);
+    if (rec.person_balanced) {
+      ++balanced_source_;
+      if (rec.avatar_balanced) ++balanced_both_;
+    }
+  }
   // Jitter: mean joint acceleration (second differences), avatar and person.
-  avatar_history_.push_back(fa_.positions);
-  person_history_.push_back(fp_.positions);
+  avatar_history_.push_back(avatar);
+  person_history_.push_back(person);
   if (avatar_history_.size() > 3) {
     avatar_history_.erase(avatar_history_.begin());
     person_history_.erase(person_history_.begin());
   }
   if (avatar_history_.size() == 3) {
     double sa = 0, sp = 0;
-    for (std::size_t j = 0; j < fa_.positions.size(); ++j) {
+    for (std::size_t j = 0; j < avatar.size(); ++j) {
       sa += (avatar_history_[2][j] - 2 * avatar_history_[1][j] + avatar_history_[0][j]).norm() / (dt_ * dt_);
       sp += (person_history_[2][j] - 2 * person_history_[1][j] + person_history_[0][j]).norm() / (dt_ * dt_);
     }
-    accel_avatar_.push_back(sa / static_cast<double>(fa_.positions.size()));
-    accel_person_.push_back(sp / static_cast<double>(fa_.positions.size()));
+    accel_avatar_.push_back(sa / static_cast<double>(avatar.size()));
+    accel_person_.push_back(sp / static_cast<double>(avatar.size()));
   }
+  records_.push_back(rec);
 }
 
-std::string Metrics::json() const {
+std::string Metrics::json(const std::string& method) const {
+  char solver_balance[64] = "null";
+  if (method == "ours") std::snprintf(solver_balance, sizeof solver_balance, "%.4f", ratio(solver_balanced_both_, solver_balanced_source_));
   char buf[4096];
   std::snprintf(
       buf, sizeof buf,
       "{\n"
+      "  \"method\": \"%s\",\n"
       "  \"frames\": %ld,\n  \"failed_solves\": %ld,\n"
       "  \"solve_time\": {\"median_ms\": %.4f, \"p99_ms\": %.4f, \"max_ms\": %.4f, \"mean_iterations\": %.2f},\n"
-      "  \"contact_distance_error_cm\": {\"count\": %zu, \"mean\": %.3f, \"p95\": %.3f},\n"
+      "  \"contact_distance_error_cm\": {\"count\": %zu, \"mean\": %.3f, \"p95\": %.3f, \"max\": %.3f},\n"
       "  \"ep_residual_cm\": {\"end_effectors\": %.3f, \"contacts\": %.3f, \"others\": %.3f},\n"
       "  \"direction_error_deg\": {\"mean\": %.3f, \"p95\": %.3f},\n"
       "  \"penetration_cm\": {\"max\": %.3f, \"mean\": %.3f, \"joint_frames\": %zu},\n"
       "  \"balance_agreement\": %.4f,\n  \"balanced_source_frames\": %ld,\n"
+      "  \"solver_balance_agreement\": %s,\n"
       "  \"jitter_m_per_s2\": {\"avatar\": %.4f, \"source\": %.4f},\n"
       "  \"bone_length_error_m\": %.3g,\n"
+      "  \"bone_length_error_mean_m\": %.3g,\n"
       "  \"foot_sliding_cm_per_contact_frame\": %.4f\n"
       "}\n",
-      frames_, failed_, percentile(solve_ms_, 0.5), percentile(solve_ms_, 0.99), maxv(solve_ms_),
+      method.c_str(), frames_, failed_, percentile(solve_ms_, 0.5), percentile(solve_ms_, 0.99), maxv(solve_ms_),
       frames_ > 0 ? iterations_ / static_cast<double>(frames_) : 0.0, contact_err_cm_.size(), mean(contact_err_cm_),
-      percentile(contact_err_cm_, 0.95), mean(ep_end_cm_), mean(ep_contact_cm_), mean(ep_other_cm_),
-      mean(dir_err_deg_), percentile(dir_err_deg_, 0.95), maxv(penetration_cm_), mean(penetration_cm_),
-      penetration_cm_.size(), balanced_source_ > 0 ? static_cast<double>(balanced_both_) / static_cast<double>(balanced_source_) : 1.0,
-      balanced_source_, mean(accel_avatar_), mean(accel_person_), bone_error_m_, mean(slide_cm_));
+      percentile(contact_err_cm_, 0.95), maxv(contact_err_cm_), mean(ep_end_cm_), mean(ep_contact_cm_),
+      mean(ep_other_cm_), mean(dir_err_deg_), percentile(dir_err_deg_, 0.95), maxv(penetration_cm_),
+      mean(penetration_cm_), penetration_cm_.size(), ratio(balanced_both_, balanced_source_), balanced_source_,
+      solver_balance, mean(accel_avatar_), mean(accel_person_), bone_error_m_, mean(bone_err_frame_m_),
+      mean(slide_cm_));
   return buf;
+}
+
+std::string Metrics::frames_csv() const {
+  std::string out =
+      "frame,solved,solve_ms,iterations,contact_error_cm,contact_joints,pelvis_y_person_m,pelvis_y_avatar_m,"
+      "bone_error_m,penetration_cm,person_balanced,avatar_balanced\n";
+  char line[512];
+  for (std::size_t f = 0; f < records_.size(); ++f) {
+    const FrameRecord& r = records_[f];
+    char ce[32] = "nan";
+    if (!std::isnan(r.contact_error_cm)) std::snprintf(ce, sizeof ce, "%.4f", r.contact_error_cm);
+    std::snprintf(line, sizeof line, "%zu,%d,%.5f,%d,%s,%d,%.5f,%.5f,%.3e,%.4f,%d,%d\n", f, r.solved ? 1 : 0,
+                  r.solve_ms, r.iterations, ce, r.contact_joints, r.pelvis_y_person_m, r.pelvis_y_avatar_m,
+                  r.bone_error_m, r.penetration_cm, r.person_balanced ? 1 : 0, r.avatar_balanced ? 1 : 0);
+    out += line;
+  }
+  return out;
 }
 
 }  // namespace hoi::cli
