@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# The evaluation (README "Evaluation"): runs scenario files through hoi-preprocess and
+# hoi-retarget and writes eval/<scenario>/ (report.md, metrics.json, plots, key frames).
+#
+#   scripts/eval.sh --all                      every eval/scenarios/*.yaml + the ground-truth
+#                                              comparisons, then eval/index.md
+#   scripts/eval.sh eval/scenarios/x.yaml ...  the given scenarios
+#   scripts/eval.sh groundtruth --clip-a A.bvh --seat-a H|auto --clip-b B.bvh --seat-b H|auto [--name N]
+#
+# Options (before the rest): --out DIR (default eval/). Environment: HOI_BIN (build tree with
+# hoi-preprocess and hoi-retarget; default build/release, built here unless HOI_EVAL_NO_BUILD=1),
+# HOI_DATA (real data, default ../shared/data; scenarios that need it are skipped without it).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+out_args=()
+if [[ "${1:-}" == "--out" ]]; then out_args=(--out "$2"); shift 2; fi
+if [[ $# -eq 0 ]]; then
+  sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'
+  exit 2
+fi
+py=/usr/bin/python3  # Debian's interpreter: the packages below are Debian's
+if ! "$py" -c 'import numpy, yaml, matplotlib' 2>/dev/null; then bash scripts/setup.sh; fi
+if [[ -z "${HOI_BIN:-}" && -z "${HOI_EVAL_NO_BUILD:-}" ]]; then
+  cmake --preset release >/dev/null
+  cmake --build --preset release --target hoi-preprocess hoi-retarget
+fi
+case "$1" in
+  --all) shift; exec "$py" scripts/hoi_eval.py "${out_args[@]}" all "$@" ;;
+  groundtruth) shift; exec "$py" scripts/hoi_eval.py "${out_args[@]}" groundtruth "$@" ;;
+  *) exec "$py" scripts/hoi_eval.py "${out_args[@]}" run "$@" ;;
+esac
