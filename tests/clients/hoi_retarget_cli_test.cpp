@@ -1,4 +1,5 @@
 // hoi-retarget end to end: the real binaries, real files, bad input.
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -100,6 +101,54 @@ TEST_F(RetargetCli, BadInputGivesClearErrors) {
   EXPECT_NE(out.find("--skeleton"), std::string::npos) << out;
   EXPECT_EQ(run(bin + " --motion x.amc --skeleton x.asf --out " + path("x.bvh"), &out), 2);
   EXPECT_NE(out.find("cannot open"), std::string::npos) << out;
+  EXPECT_EQ(run(bin + " --motion " + path("sit.bvh") + " --out " + path("x.bvh") + " --baseline none", &out), 2);
+  EXPECT_NE(out.find("--baseline"), std::string::npos) << out;
+  EXPECT_EQ(run(bin + " --motion " + path("sit.bvh") + " --out " + path("x.bvh") + " --baseline no-ik", &out), 2);
+  EXPECT_NE(out.find("no joint rotations"), std::string::npos) << out;
+  EXPECT_EQ(run(bin + " --motion " + path("sit.bvh"), &out), 2);
+  EXPECT_NE(out.find("nothing to write"), std::string::npos) << out;
+  EXPECT_EQ(run(bin + " --motion " + path("sit.bvh") + " --joint-map mano --metrics " + path("m.json"), &out), 2);
+  EXPECT_NE(out.find("16-joint MANO hand"), std::string::npos) << out;
+}
+
+// The evaluation's outputs: per-frame CSV and joint positions, and the baselines. With the
+// identity map, copy and ours agree; the grasp motion runs through --joint-map mano.
+TEST_F(RetargetCli, FramesPositionsAndBaselines) {
+  const std::string bin = HOI_RETARGET_BIN;
+  ASSERT_EQ(run(std::string(HOI_PREPROCESS_BIN) + " template sit-motion --out " + path("sit.bvh")), 0);
+  std::string out;
+  for (const char* b : {"ours", "copy", "no-ik"}) {
+    ASSERT_EQ(run(bin + " --motion " + path("sit.bvh") + " --baseline " + b + " --frames " + path(std::string(b) + ".csv") +
+                      " --positions " + path(std::string(b) + "_pos.csv"), &out), 0) << out;
+  }
+  auto lines = [&](const std::string& f) {
+    std::ifstream in(path(f));
+    std::vector<std::string> v;
+    for (std::string l; std::getline(in, l);) v.push_back(l);
+    return v;
+  };
+  const auto frames = lines("ours.csv");
+  ASSERT_EQ(frames.size(), 151u);  // header + 150 frames
+  EXPECT_EQ(frames[0].rfind("frame,solved,solve_ms", 0), 0u);
+  const auto pos = lines("ours_pos.csv");
+  ASSERT_EQ(pos.size(), 1u + 150u * 22u);
+  EXPECT_EQ(pos[1].rfind("0,0,pelvis,-1,pelvis,", 0), 0u) << pos[1];
+  // Identity map: every method puts the avatar where the person is (ours to solver precision).
+  for (const char* b : {"ours", "copy", "no-ik"}) {
+    const auto p = lines(std::string(b) + "_pos.csv");
+    ASSERT_EQ(p.size(), pos.size());
+    double worst = 0;
+    for (std::size_t i = 1; i < p.size(); ++i) {
+      double v[6];
+      const std::size_t c = p[i].find(',', p[i].find(',', p[i].find(',', p[i].find(',', p[i].find(',') + 1) + 1) + 1) + 1);
+      ASSERT_EQ(std::sscanf(p[i].c_str() + c + 1, "%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2], &v[3], &v[4], &v[5]), 6);
+      for (int k = 0; k < 3; ++k) worst = std::max(worst, std::abs(v[k] - v[k + 3]));
+    }
+    EXPECT_LT(worst, 1e-3) << b;
+  }
+  ASSERT_EQ(run(std::string(HOI_PREPROCESS_BIN) + " template grasp-motion --out " + path("grasp.bvh"), &out), 0) << out;
+  ASSERT_EQ(run(bin + " --motion " + path("grasp.bvh") + " --scale 0.01 --joint-map mano --preset hand-glass --out " +
+                    path("g.bvh") + " --metrics " + path("g.json"), &out), 0) << out;
 }
 
 }  // namespace

@@ -1,0 +1,115 @@
+// Unit tests of hoi-retarget's metrics (clients/hoi_retarget/metrics.h): bone length error,
+// contact distance error, penetration and the geometric balance rule, on hand-built joint
+// positions with known answers.
+#include "clients/hoi_retarget/metrics.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "core/assets/chair_template.h"
+#include "core/body/joint_map.h"
+
+namespace hoi::cli {
+namespace {
+
+using body::Smpl;
+
+class MetricsTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    skeleton_ = body::smpl_skeleton();
+    auto jm = body::make_smpl_joint_map(skeleton_, "smpl");
+    ASSERT_TRUE(jm.ok());
+    joint_map_ = *jm;
+    roles_ = retarget::smpl_roles(joint_map_);
+    mass_ = body::smpl_mass_model(skeleton_, joint_map_);
+    body::FkState fk;
+    fk.resize(skeleton_.num_joints());
+    body::forward_kinematics(skeleton_, body::Pose::rest(skeleton_), &fk);
+    rest_ = fk.positions;
+    solved_.solved = true;
+  }
+  static std::size_t j(Smpl s) { return static_cast<std::size_t>(s); }
+
+  body::Skeleton skeleton_;
+  body::JointMap joint_map_;
+  retarget::RoleSet roles_;
+  body::MassModel mass_;
+  std::vector<Vec3> rest_;
+  retarget::FrameStats solved_;
+};
+
+TEST_F(MetricsTest, BoneLengthErrorIsZeroForRigidMotionAndMeasuresAStretch) {
+  Metrics m(skeleton_, roles_, &mass_, nullptr, nullptr, 0.12, 1.0 / 30);
+  std::vector<Vec3> moved = rest_;
+  const Eigen::Quaterniond q(Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()));
+  for (auto& p : moved) p = q * p + Vec3(0.3, 0.1, -2.0);
+  m.add_frame(rest_, moved, nullptr, solved_, 0.0);
+  EXPECT_LT(m.records()[0].bone_error_m, 1e-12);
+  // Move the left wrist 3 cm along its forearm: that bone is 3 cm longer, nothing else changes.
+  std::vector<Vec3> stretched = rest_;
+  const Vec3 forearm = (rest_[j(Smpl::kLeftWrist)] - rest_[j(Smpl::kLeftElbow)]).normalized();
+  stretched[j(Smpl::kLeftWrist)] += 0.03 * forearm;
+  m.add_frame(rest_, stretched, nullptr, solved_, 0.0);
+  EXPECT_NEAR(m.records()[1].bone_error_m, 0.03, 1e-9);
+  EXPECT_NE(m.json("no-ik").find("\"bone_length_error_m\": 0.03"), std::string::npos) << m.json("no-ik");
+}
+
+TEST_F(MetricsTest, ContactErrorComparesDistancesToEachSurface) {
+  const geo::TriMesh i1 = assets::make_chair({.seat_height_m = 0.45}).value();
+  const geo::TriMesh i2 = assets::make_chair({.seat_height_m = 0.40}).value();
+  Metrics m(skeleton_, roles_, &mass_, &i1, &i2, 0.12, 1.0 / 30);
+  // Every joint 3 m up (no contact) except the pelvis, 5 cm above the source seat's centre.
+  std::vector<Vec3> person(rest_.size(), Vec3(0, 3, 0));
+  person[j(Smpl::kPelvis)] = Vec3(0, 0.50, 0);
+  // copy: the same point is 10 cm above the lower seat -> 5 cm error.
+  m.add_frame(person, person, nullptr, solved_, 0.0);
+  // on the lower seat at the same offset -> no error.
+  std::vector<Vec3> avatar = person;
+  avatar[j(Smpl::kPelvis)] = Vec3(0, 0.45, 0);
+  m.add_frame(person, avatar, nullptr, solved_, 0.0);
+  ASSERT_EQ(m.records().size(), 2u);
+  EXPECT_EQ(m.records()[0].contact_joints, 1);
+  EXPECT_NEAR(m.records()[0].contact_error_cm, 5.0, 1e-6);
+  EXPECT_NEAR(m.records()[1].contact_error_cm, 0.0, 1e-6);
+  EXPECT_NEAR(m.records()[0].pelvis_y_avatar_m, 0.50, 1e-12);
+  EXPECT_NEAR(m.records()[1].pelvis_y_avatar_m, 0.45, 1e-12);
+  // Inside the target seat: penetration measured, 2 cm deep below its top.
+  avatar[j(Smpl::kPelvis)] = Vec3(0, 0.38, 0);
+  m.add_frame(person, avatar, nullptr, solved_, 0.0);
+  EXPECT_NEAR(m.records()[2].penetration_cm, 2.0, 1e-6);
+  // No joint near I1: no contact, NaN in the record and "nan" in the CSV.
+  std::vector<Vec3> far(rest_.size(), Vec3(0, 3, 0));
+  m.add_frame(far, far, nullptr, solved_, 0.0);
+  EXPECT_TRUE(std::isnan(m.records()[3].contact_error_cm));
+  EXPECT_NE(m.frames_csv().find(",nan,0,"), std::string::npos);
+}
+
+TEST_F(MetricsTest, StaticBalanceNeedsTheCentreOfMassOverTheSupport) {
+  // Feet at the corners of a 20 cm square on the floor, the rest of the body above its centre.
+  std::vector<Vec3> body(rest_.size(), Vec3(0, 1.0, 0));
+  body[j(Smpl::kLeftAnkle)] = Vec3(0.1, 0.05, -0.1);
+  body[j(Smpl::kRightAnkle)] = Vec3(-0.1, 0.05, -0.1);
+  body[j(Smpl::kLeftFoot)] = Vec3(0.1, 0.02, 0.1);
+  body[j(Smpl::kRightFoot)] = Vec3(-0.1, 0.02, 0.1);
+  EXPECT_TRUE(Metrics::statically_balanced(mass_, roles_, body, nullptr, true, 0.12));
+  // The upper body 1 m forward: the CoM leaves the square.
+  std::vector<Vec3> leaning = body;
+  for (std::size_t k = 0; k < leaning.size(); ++k) {
+    if (leaning[k].y() > 0.5) leaning[k].x() += 1.0;
+  }
+  EXPECT_FALSE(Metrics::statically_balanced(mass_, roles_, leaning, nullptr, true, 0.12));
+  // Without the floor as a support nothing touches: not balanced.
+  EXPECT_FALSE(Metrics::statically_balanced(mass_, roles_, body, nullptr, false, 0.12));
+  // The agreement counts only frames where the person is balanced.
+  Metrics m(skeleton_, roles_, &mass_, nullptr, nullptr, 0.12, 1.0 / 30);
+  m.add_frame(body, body, nullptr, solved_, 0.0);
+  m.add_frame(body, leaning, nullptr, solved_, 0.0);
+  m.add_frame(leaning, leaning, nullptr, solved_, 0.0);
+  EXPECT_NE(m.json().find("\"balance_agreement\": 0.5000"), std::string::npos) << m.json();
+  EXPECT_NE(m.json().find("\"balanced_source_frames\": 2"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace hoi::cli

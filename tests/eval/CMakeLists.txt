@@ -1,0 +1,9 @@
+# The evaluation (scripts/eval.sh) end to end: a procedural scenario always, the ground-truth
+# tool on real clips when ../shared/data exists. Each runs in a few seconds.
+add_test(NAME eval_chair_lower
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/eval_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(eval_chair_lower PROPERTIES TIMEOUT 120 LABELS eval)
+add_test(NAME eval_groundtruth_real
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/eval_groundtruth_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+          ${PROJECT_SOURCE_DIR}/../shared/data)
+set_tests_properties(eval_groundtruth_real PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77 LABELS eval)

@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# ctest eval_groundtruth_real: the ground-truth tool on CMU 75_17 (low seat) -> 143_18's seat;
+# skipped (77) without ../shared/data. Checks that the retargeted hips land at the real sitter's
+# height above the seat far better than the unretargeted clip. Usage: BUILD_DIR SOURCE_DIR DATA
+set -euo pipefail
+build="$1"; src="$2"; data="$3/motions/cmu_sit"
+[[ -f "$data/75_17_30fps.bvh" && -f "$data/143_18_30fps.bvh" ]] || { echo "skip: $data absent"; exit 77; }
+out="$(mktemp -d)"
+trap 'rm -rf "$out"' EXIT
+HOI_BIN="$build" bash "$src/scripts/eval.sh" --out "$out" groundtruth --clip-a "$data/75_17_30fps.bvh" --seat-a auto \
+  --clip-b "$data/143_18_30fps.bvh" --seat-b auto --name gt
+[[ -s "$out/gt/report.md" && -s "$out/gt/pelvis_vs_real.png" ]] || { echo "missing outputs" >&2; exit 1; }
+/usr/bin/python3 - "$out/gt/metrics.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+e = r["error_vs_real_b"]
+ours, copy = abs(e["ours"]["hips_above_seat_m"]), abs(e["copy"]["hips_above_seat_m"])
+print(f"hips above seat vs real: ours {ours:.3f} m, copy {copy:.3f} m")
+ok = ours < 0.03 and ours < 0.25 * copy and r["seated_frames_a"] > 10 and r["seated_frames_b"] > 10
+sys.exit(0 if ok else 1)
+PY
