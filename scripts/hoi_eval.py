@@ -302,8 +302,9 @@ def run_scenario(path, out_root):
         src_mesh, tgt_mesh = os.path.join(keep, "I1.obj"), os.path.join(keep, "I2.obj")
         with open(report) as fh:
             rep = json.load(fh)
-        info["map"] = rep.get("map", {})
+        info["map"] = dict(rep.get("map", {}))
         info["map"]["fold_free"] = rep.get("fold_free")
+        info["pair_report"] = {k: rep.get(k) for k in ("timings", "unfixable_inverted_tets", "correspond")}
     else:
         src_mesh, tgt_mesh = os.path.join(work, "source.obj"), os.path.join(work, "target.obj")
         run([pre, "template"] + template_args(src_spec) + ["--out", src_mesh], log)
@@ -315,14 +316,21 @@ def run_scenario(path, out_root):
         with open(report) as fh:
             info["map"] = json.load(fh)
     info["offline_s"] = time.monotonic() - t0
-    info["source_seat_m"], info["target_seat_m"] = seat_height(src_spec), seat_height(sc.get("target"))
+    info["source_seat_m"] = sc.get("source_seat_height", seat_height(src_spec))
+    info["target_seat_m"] = sc.get("target_seat_height", seat_height(sc.get("target")))
 
     # The three methods.
     results = {}
-    for method in METHODS:
+    variants = {v["name"]: v for v in sc.get("variants") or []}
+    for v in variants.values():
+        METHOD_LABEL.setdefault(v["name"], v.get("label", v["name"]))
+        METHOD_COLOR.setdefault(v["name"], v.get("color", "tab:green"))
+    for method in METHODS + list(variants):
         tag = method.replace("-", "_")
+        extra = [str(a) for a in variants[method].get("args", [])] if method in variants else []
         cmd = [ret, "--motion", motion, "--map", hoimap, "--source-pose", pose_text(sp), "--target-pose",
-               pose_text(tp), "--baseline", method, "--metrics", os.path.join(work, f"{tag}_metrics.json"),
+               pose_text(tp), "--baseline", "ours" if method in variants else method] + extra + [
+               "--metrics", os.path.join(work, f"{tag}_metrics.json"),
                "--frames", os.path.join(work, f"{tag}_frames.csv"),
                "--positions", os.path.join(work, f"{tag}_positions.csv")] + retarget_args
         if method != "no-ik":
@@ -390,7 +398,7 @@ def make_plots(results, info, out):
     plots = []
     t = results["ours"]["frames"]["frame"]
     fig, ax = plt.subplots(figsize=(8, 3.6))
-    for m in METHODS:
+    for m in results:
         f = results[m]["frames"]
         ax.plot(f["frame"], f["contact_error_cm"], label=METHOD_LABEL[m], color=METHOD_COLOR[m])
     ax.set_xlabel("frame")
@@ -405,7 +413,7 @@ def make_plots(results, info, out):
 
     fig, ax = plt.subplots(figsize=(8, 3.6))
     ax.plot(t, results["ours"]["frames"]["pelvis_y_person_m"], label="person (source)", color="k", ls="--")
-    for m in METHODS:
+    for m in results:
         f = results[m]["frames"]
         ax.plot(f["frame"], f["pelvis_y_avatar_m"], label=METHOD_LABEL[m], color=METHOD_COLOR[m])
     if info.get("source_seat_m") is not None:
@@ -434,7 +442,7 @@ def make_plots(results, info, out):
     plots.append(("Solve time histogram", "solve_time.png"))
 
     fig, ax = plt.subplots(figsize=(8, 3.2))
-    for m in METHODS:
+    for m in results:
         f = results[m]["frames"]
         ax.plot(f["frame"], 100 * f["bone_error_m"], label=METHOD_LABEL[m], color=METHOD_COLOR[m])
     ax.set_xlabel("frame")
@@ -489,7 +497,7 @@ def render_key_frames(results, info, src_mesh, tgt_mesh, out, requested, view=No
     frame and the avatar lives in the target's, so the columns are directly comparable."""
     keys = pick_key_frames(results, requested)
     parents = results["ours"]["positions"].parents
-    pts = np.concatenate([results[m]["positions"].avatar[keys].reshape(-1, 3) for m in METHODS] +
+    pts = np.concatenate([results[m]["positions"].avatar[keys].reshape(-1, 3) for m in results] +
                          [results["ours"]["positions"].person[keys].reshape(-1, 3), src_mesh[0], tgt_mesh[0]])
     lo, hi = pts.min(axis=0), pts.max(axis=0)
     pad = 0.05 * float((hi - lo).max())
@@ -499,7 +507,7 @@ def render_key_frames(results, info, src_mesh, tgt_mesh, out, requested, view=No
     limits = ((lo[0], hi[0]), (lo[2], hi[2]), (lo[1], hi[1]))
     if not view:
         view = (8, 25) if info["kind"] != "glass" else (20, -60)
-    cols = [("source: person on I1", None)] + [(METHOD_LABEL[m], m) for m in METHODS]
+    cols = [("source: person on I1", None)] + [(METHOD_LABEL[m], m) for m in results]
     fig = plt.figure(figsize=(3.2 * len(cols), 3.4 * len(keys)))
     for r, k in enumerate(keys):
         for c, (title, m) in enumerate(cols):
@@ -531,6 +539,7 @@ def fmt(x, nd=2):
 
 def metric_rows(summary):
     M = summary["methods"]
+    methods = list(M)
     D = summary.get("derived", {})
 
     def g(m, *path):
@@ -540,32 +549,32 @@ def metric_rows(summary):
         return v
 
     rows = [
-        ("contact distance error, mean (cm)", [g(m, "contact_distance_error_cm", "mean") for m in METHODS], 2),
-        ("contact distance error, p95 (cm)", [g(m, "contact_distance_error_cm", "p95") for m in METHODS], 2),
+        ("contact distance error, mean (cm)", [g(m, "contact_distance_error_cm", "mean") for m in methods], 2),
+        ("contact distance error, p95 (cm)", [g(m, "contact_distance_error_cm", "p95") for m in methods], 2),
     ]
     if summary["kind"] == "chair":
         rows += [
-            ("contact distance error, seated phase (cm)", [D.get(m, {}).get("contact_error_seated_cm") for m in METHODS], 2),
-            ("pelvis height, seated phase (m)", [D.get(m, {}).get("pelvis_y_seated_m") for m in METHODS], 3),
+            ("contact distance error, seated phase (cm)", [D.get(m, {}).get("contact_error_seated_cm") for m in methods], 2),
+            ("pelvis height, seated phase (m)", [D.get(m, {}).get("pelvis_y_seated_m") for m in methods], 3),
         ]
         if summary.get("target_seat_m") is not None:
             rows.append((f"hip joints above target seat, seated (m; person above source seat: "
                          f"{fmt(D.get('person_hips_above_source_seat_m'), 3)})",
-                         [D.get(m, {}).get("hips_above_target_seat_m") for m in METHODS], 3))
+                         [D.get(m, {}).get("hips_above_target_seat_m") for m in methods], 3))
         rows.append((f"knee separation, seated (m; person: {fmt(D.get('person_knee_separation_seated_m'), 3)})",
-                     [D.get(m, {}).get("knee_separation_seated_m") for m in METHODS], 3))
+                     [D.get(m, {}).get("knee_separation_seated_m") for m in methods], 3))
     rows += [
-        ("bone length error, max (m)", [g(m, "bone_length_error_m") for m in METHODS], 4),
-        ("bone length error, mean of per-frame max (m)", [g(m, "bone_length_error_mean_m") for m in METHODS], 4),
-        ("body-part direction error, mean (deg)", [g(m, "direction_error_deg", "mean") for m in METHODS], 2),
-        ("penetration into I2, max (cm)", [g(m, "penetration_cm", "max") for m in METHODS], 2),
-        ("penetrating joint-frames", [g(m, "penetration_cm", "joint_frames") for m in METHODS], 0),
+        ("bone length error, max (m)", [g(m, "bone_length_error_m") for m in methods], 4),
+        ("bone length error, mean of per-frame max (m)", [g(m, "bone_length_error_mean_m") for m in methods], 4),
+        ("body-part direction error, mean (deg)", [g(m, "direction_error_deg", "mean") for m in methods], 2),
+        ("penetration into I2, max (cm)", [g(m, "penetration_cm", "max") for m in methods], 2),
+        ("penetrating joint-frames", [g(m, "penetration_cm", "joint_frames") for m in methods], 0),
         ("balance agreement (balanced source frames kept balanced)",
-         [g(m, "balance_agreement") if g(m, "balanced_source_frames") else None for m in METHODS], 3),
-        ("foot sliding (cm per floor-contact frame)", [g(m, "foot_sliding_cm_per_contact_frame") for m in METHODS], 3),
-        ("jitter, mean joint acceleration (m/s²)", [g(m, "jitter_m_per_s2", "avatar") for m in METHODS], 2),
-        ("time per frame, median (ms)", [g(m, "solve_time", "median_ms") for m in METHODS], 3),
-        ("time per frame, p99 (ms)", [g(m, "solve_time", "p99_ms") for m in METHODS], 3),
+         [g(m, "balance_agreement") if g(m, "balanced_source_frames") else None for m in methods], 3),
+        ("foot sliding (cm per floor-contact frame)", [g(m, "foot_sliding_cm_per_contact_frame") for m in methods], 3),
+        ("jitter, mean joint acceleration (m/s²)", [g(m, "jitter_m_per_s2", "avatar") for m in methods], 2),
+        ("time per frame, median (ms)", [g(m, "solve_time", "median_ms") for m in methods], 3),
+        ("time per frame, p99 (ms)", [g(m, "solve_time", "p99_ms") for m in methods], 3),
     ]
     return rows
 
@@ -594,13 +603,23 @@ def write_report(sc, summary, plots, keys, out):
              f"{mp.get('inverted_tets_after', '?')} after the fold-free stage"
              + (f" (fold-free: {mp.get('fold_free')})" if "fold_free" in mp else "")
              + f"; offline {summary['offline_s']:.1f} s (objects + map)")
+    pr = summary.get("pair_report")
+    if pr:
+        c = pr.get("correspond") or {}
+        L.append(f"- raw-mesh pipeline (hoi-preprocess pair --allow-folds): the map's target surface I2 is the source "
+                 f"surface deformed onto the cleaned target (O1''), {fmt(100 * (c.get('mean_residual_m') or 0))} cm from "
+                 f"it on average (max {fmt(100 * (c.get('max_residual_m') or 0))} cm, back "
+                 f"{fmt(100 * (c.get('mean_back_residual_m') or 0))} / {fmt(100 * (c.get('max_back_residual_m') or 0))} cm), "
+                 f"{c.get('frozen_vertices', '?')} vertices frozen by the flip guard; {pr.get('unfixable_inverted_tets', '?')} "
+                 "of the inverted tets are unfixable. The key frames and every metric use this I2, so they show the "
+                 "target as the map sees it, not the raw target mesh.")
     D = summary.get("derived", {})
     if summary["kind"] == "chair":
         L.append(f"- seated phase (person's pelvis within 3 cm of its lowest): {D.get('seated_frames', 0)} frames from "
                  f"frame {D.get('seated_first_frame', '—')}")
     L += ["", "## Metrics (baselines side by side)", "",
-          "| metric | " + " | ".join(METHOD_LABEL[m] for m in METHODS) + " |",
-          "|---|" + "---|" * len(METHODS)]
+          "| metric | " + " | ".join(METHOD_LABEL[m] for m in summary["methods"]) + " |",
+          "|---|" + "---|" * len(summary["methods"])]
     for label, vals, nd in metric_rows(summary):
         L.append(f"| {label} | " + " | ".join(fmt(v, nd) for v in vals) + " |")
     L += ["", "Definitions: contact error is |d(avatar, I2) − d(person, I1)| for the joints within the contact "

@@ -84,6 +84,8 @@ int main(int argc, char** argv) {
   app.add_option("--source-pose", source_pose_text, "Source object in the motion's frame: X,Y,Z,YAW");
   app.add_option("--target-pose", target_pose_text, "Target object in the output's frame (default: as the source)");
   app.add_option("--preset", preset, "Energy weights: chair|bike|hand-glass");
+  std::string weights_text;
+  app.add_option("--weights", weights_text, "λp,λd,λθ,λb of Eq. 3, overriding the preset's (e.g. 1.3,1,0.9,0: no balance)");
   app.add_option("--follow", follow, "w of Eq. 2 in (0, 1]; 1 turns the follower off");
   app.add_option("--smoothness", smoothness, "follow-person (identity-preserving) or paper");
   app.add_option("--contact-distance", contact, "Contact distance in metres (default 0.12)");
@@ -175,6 +177,16 @@ int main(int argc, char** argv) {
   auto weights = hoi::retarget::preset_weights(preset);
   if (!weights.ok()) return fail(weights.status());
   opt.weights = *weights;
+  if (!weights_text.empty()) {
+    double w[4];
+    char tail = 0;
+    if (std::sscanf(weights_text.c_str(), "%lf,%lf,%lf,%lf%c", &w[0], &w[1], &w[2], &w[3], &tail) != 4 ||
+        !(w[0] >= 0 && w[1] >= 0 && w[2] >= 0 && w[3] >= 0 && std::isfinite(w[0] + w[1] + w[2] + w[3]))) {
+      return fail(hoi::invalid_argument("--weights must be four non-negative numbers LP,LD,LT,LB, got '" +
+                                        weights_text + "'"));
+    }
+    opt.weights = {w[0], w[1], w[2], w[3]};
+  }
   opt.follow = follow;
   if (contact >= 0) opt.contact_distance_m = contact;
   if (smoothness == "paper") {

@@ -14,3 +14,9 @@ target: {template: chair, params: {seat_height: 0.42, back_angle: 0.5, seat_dept
 motion: {procedural: sit, params: {seat_height: 0.45}}
 source_pose: [0, 0, 0, 0]
 preset: chair
+# Ablation: the same solve without the balance term, to see what Eb does here.
+variants:
+  - name: ours-no-balance
+    label: "ours without Eb (λb = 0)"
+    color: tab:green
+    args: [--weights, "1.3,1.0,0.9,0"]
