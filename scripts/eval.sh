@@ -15,7 +15,7 @@ cd "$(dirname "$0")/.."
 out_args=()
 if [[ "${1:-}" == "--out" ]]; then out_args=(--out "$2"); shift 2; fi
 if [[ $# -eq 0 ]]; then
-  sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'
+  sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'
   exit 2
 fi
 py=/usr/bin/python3  # Debian's interpreter: the packages below are Debian's

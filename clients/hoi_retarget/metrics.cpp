@@ -23,14 +23,19 @@ double mean(const std::vector<double>& v) {
   for (double x : v) s += x;
   return s / static_cast<double>(v.size());
 }
-double maxv(const std::vector<double>& v) { return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()); }
-double ratio(long a, long b) { return b > 0 ? static_cast<double>(a) / static_cast<double>(b) : 1.0; }
+double maxv(const std::vector<double>& v) {
+  return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
+}
+double ratio(long a, long b) {
+  return b > 0 ? static_cast<double>(a) / static_cast<double>(b) : 1.0;
+}
 
 }  // namespace
 
-Metrics::Metrics(const body::Skeleton& skeleton, const retarget::RoleSet& roles, const body::MassModel* mass,
-                 const geo::TriMesh* source_surface, const geo::TriMesh* target_surface,
-                 double contact_distance_m, double frame_time_s, bool floor_contacts)
+Metrics::Metrics(const body::Skeleton& skeleton, const retarget::RoleSet& roles,
+                 const body::MassModel* mass, const geo::TriMesh* source_surface,
+                 const geo::TriMesh* target_surface, double contact_distance_m, double frame_time_s,
+                 bool floor_contacts)
     : skeleton_(skeleton),
       roles_(roles),
       mass_(mass),
@@ -49,15 +54,17 @@ Metrics::Metrics(const body::Skeleton& skeleton, const retarget::RoleSet& roles,
 }
 
 bool Metrics::statically_balanced(const body::MassModel& mass, const retarget::RoleSet& roles,
-                                  const std::vector<Vec3>& positions, const geo::TriangleTree* surface,
-                                  bool floor, double contact_distance_m) {
+                                  const std::vector<Vec3>& positions,
+                                  const geo::TriangleTree* surface, bool floor,
+                                  double contact_distance_m) {
   if (mass.segments.empty()) return false;
   std::vector<Eigen::Vector2d> points, hull;
   for (const int k : roles.joint) {
     if (k < 0) continue;
     const Vec3& p = positions[static_cast<std::size_t>(k)];
     const bool on_floor = floor && p.y() < contact_distance_m;
-    const bool on_object = surface != nullptr && !surface->empty() && surface->closest(p).distance < contact_distance_m;
+    const bool on_object = surface != nullptr && !surface->empty() &&
+                           surface->closest(p).distance < contact_distance_m;
     if (on_floor || on_object) points.emplace_back(p.x(), p.z());
   }
   if (points.empty()) return false;
@@ -67,8 +74,8 @@ bool Metrics::statically_balanced(const body::MassModel& mass, const retarget::R
   return geo::signed_distance_to_convex(hull, Eigen::Vector2d(c.x(), c.z())) <= 1e-3;
 }
 
-void Metrics::add_frame(const body::Pose& person, const body::Pose& avatar, const std::vector<Vec3>& targets,
-                        const retarget::FrameStats& stats) {
+void Metrics::add_frame(const body::Pose& person, const body::Pose& avatar,
+                        const std::vector<Vec3>& targets, const retarget::FrameStats& stats) {
   body::forward_kinematics(skeleton_, person, &fp_);
   body::forward_kinematics(skeleton_, avatar, &fa_);
   const std::vector<Vec3> p = fp_.positions, a = fa_.positions;
@@ -76,8 +83,10 @@ void Metrics::add_frame(const body::Pose& person, const body::Pose& avatar, cons
 }
 
 void Metrics::add_frame(const std::vector<Vec3>& person, const std::vector<Vec3>& avatar,
-                        const std::vector<Vec3>* targets, const retarget::FrameStats& stats, double method_ms) {
-  HOI_CHECK(person.size() == static_cast<std::size_t>(skeleton_.num_joints()) && avatar.size() == person.size());
+                        const std::vector<Vec3>* targets, const retarget::FrameStats& stats,
+                        double method_ms) {
+  HOI_CHECK(person.size() == static_cast<std::size_t>(skeleton_.num_joints()) &&
+            avatar.size() == person.size());
   ++frames_;
   FrameRecord rec;
   rec.solved = stats.solved;
@@ -128,11 +137,13 @@ void Metrics::add_frame(const std::vector<Vec3>& person, const std::vector<Vec3>
     }
     const int pr = roles_.parent_role[r];
     if (pr >= 0 && roles_.joint[static_cast<std::size_t>(pr)] >= 0 &&
-        (pp - person[static_cast<std::size_t>(roles_.joint[static_cast<std::size_t>(pr)])]).norm() > 1e-6) {
+        (pp - person[static_cast<std::size_t>(roles_.joint[static_cast<std::size_t>(pr)])]).norm() >
+            1e-6) {
       const auto pk = static_cast<std::size_t>(roles_.joint[static_cast<std::size_t>(pr)]);
       const Vec3 da = (pa - avatar[pk]).normalized();
       const Vec3 dp = (pp - person[pk]).normalized();
-      dir_err_deg_.push_back(std::acos(std::clamp(da.dot(dp), -1.0, 1.0)) * 180.0 / std::numbers::pi);
+      dir_err_deg_.push_back(std::acos(std::clamp(da.dot(dp), -1.0, 1.0)) * 180.0 /
+                             std::numbers::pi);
     }
     // Foot sliding: horizontal motion of an avatar foot joint between consecutive frames in
     // which the person's foot is on the floor.
@@ -143,7 +154,9 @@ void Metrics::add_frame(const std::vector<Vec3>& person, const std::vector<Vec3>
       if (foot) {
         const bool on_floor = pp.y() < contact_distance_m_;
         if (on_floor && last_foot_contact_[r]) {
-          slide_cm_.push_back(100.0 * Eigen::Vector2d(pa.x() - last_foot_[r].x(), pa.z() - last_foot_[r].z()).norm());
+          slide_cm_.push_back(
+              100.0 *
+              Eigen::Vector2d(pa.x() - last_foot_[r].x(), pa.z() - last_foot_[r].z()).norm());
         }
         last_foot_[r] = pa;
         last_foot_contact_[r] = on_floor;
@@ -152,10 +165,12 @@ void Metrics::add_frame(const std::vector<Vec3>& person, const std::vector<Vec3>
   }
   if (rec.contact_joints > 0) rec.contact_error_cm = contact_sum / rec.contact_joints;
   if (mass_ != nullptr && roles_.smpl) {
-    rec.person_balanced = statically_balanced(*mass_, roles_, person, source_tree_.empty() ? nullptr : &source_tree_,
-                                              floor_contacts_, contact_distance_m_);
-    rec.avatar_balanced = statically_balanced(*mass_, roles_, avatar, target_tree_.empty() ? nullptr : &target_tree_,
-                                              floor_contacts_, contact_distance_m_);
+    rec.person_balanced =
+        statically_balanced(*mass_, roles_, person, source_tree_.empty() ? nullptr : &source_tree_,
+                            floor_contacts_, contact_distance_m_);
+    rec.avatar_balanced =
+        statically_balanced(*mass_, roles_, avatar, target_tree_.empty() ? nullptr : &target_tree_,
+                            floor_contacts_, contact_distance_m_);
     if (rec.person_balanced) {
       ++balanced_source_;
       if (rec.avatar_balanced) ++balanced_both_;
@@ -171,8 +186,10 @@ void Metrics::add_frame(const std::vector<Vec3>& person, const std::vector<Vec3>
   if (avatar_history_.size() == 3) {
     double sa = 0, sp = 0;
     for (std::size_t j = 0; j < avatar.size(); ++j) {
-      sa += (avatar_history_[2][j] - 2 * avatar_history_[1][j] + avatar_history_[0][j]).norm() / (dt_ * dt_);
-      sp += (person_history_[2][j] - 2 * person_history_[1][j] + person_history_[0][j]).norm() / (dt_ * dt_);
+      sa += (avatar_history_[2][j] - 2 * avatar_history_[1][j] + avatar_history_[0][j]).norm() /
+            (dt_ * dt_);
+      sp += (person_history_[2][j] - 2 * person_history_[1][j] + person_history_[0][j]).norm() /
+            (dt_ * dt_);
     }
     accel_avatar_.push_back(sa / static_cast<double>(avatar.size()));
     accel_person_.push_back(sp / static_cast<double>(avatar.size()));
@@ -182,15 +199,19 @@ void Metrics::add_frame(const std::vector<Vec3>& person, const std::vector<Vec3>
 
 std::string Metrics::json(const std::string& method) const {
   char solver_balance[64] = "null";
-  if (method == "ours") std::snprintf(solver_balance, sizeof solver_balance, "%.4f", ratio(solver_balanced_both_, solver_balanced_source_));
+  if (method == "ours")
+    std::snprintf(solver_balance, sizeof solver_balance, "%.4f",
+                  ratio(solver_balanced_both_, solver_balanced_source_));
   char buf[4096];
   std::snprintf(
       buf, sizeof buf,
       "{\n"
       "  \"method\": \"%s\",\n"
       "  \"frames\": %ld,\n  \"failed_solves\": %ld,\n"
-      "  \"solve_time\": {\"median_ms\": %.4f, \"p99_ms\": %.4f, \"max_ms\": %.4f, \"mean_iterations\": %.2f},\n"
-      "  \"contact_distance_error_cm\": {\"count\": %zu, \"mean\": %.3f, \"p95\": %.3f, \"max\": %.3f},\n"
+      "  \"solve_time\": {\"median_ms\": %.4f, \"p99_ms\": %.4f, \"max_ms\": %.4f, "
+      "\"mean_iterations\": %.2f},\n"
+      "  \"contact_distance_error_cm\": {\"count\": %zu, \"mean\": %.3f, \"p95\": %.3f, \"max\": "
+      "%.3f},\n"
       "  \"ep_residual_cm\": {\"end_effectors\": %.3f, \"contacts\": %.3f, \"others\": %.3f},\n"
       "  \"direction_error_deg\": {\"mean\": %.3f, \"p95\": %.3f},\n"
       "  \"penetration_cm\": {\"max\": %.3f, \"mean\": %.3f, \"joint_frames\": %zu},\n"
@@ -201,28 +222,31 @@ std::string Metrics::json(const std::string& method) const {
       "  \"bone_length_error_mean_m\": %.3g,\n"
       "  \"foot_sliding_cm_per_contact_frame\": %.4f\n"
       "}\n",
-      method.c_str(), frames_, failed_, percentile(solve_ms_, 0.5), percentile(solve_ms_, 0.99), maxv(solve_ms_),
-      frames_ > 0 ? iterations_ / static_cast<double>(frames_) : 0.0, contact_err_cm_.size(), mean(contact_err_cm_),
-      percentile(contact_err_cm_, 0.95), maxv(contact_err_cm_), mean(ep_end_cm_), mean(ep_contact_cm_),
-      mean(ep_other_cm_), mean(dir_err_deg_), percentile(dir_err_deg_, 0.95), maxv(penetration_cm_),
-      mean(penetration_cm_), penetration_cm_.size(), ratio(balanced_both_, balanced_source_), balanced_source_,
-      solver_balance, mean(accel_avatar_), mean(accel_person_), bone_error_m_, mean(bone_err_frame_m_),
-      mean(slide_cm_));
+      method.c_str(), frames_, failed_, percentile(solve_ms_, 0.5), percentile(solve_ms_, 0.99),
+      maxv(solve_ms_), frames_ > 0 ? iterations_ / static_cast<double>(frames_) : 0.0,
+      contact_err_cm_.size(), mean(contact_err_cm_), percentile(contact_err_cm_, 0.95),
+      maxv(contact_err_cm_), mean(ep_end_cm_), mean(ep_contact_cm_), mean(ep_other_cm_),
+      mean(dir_err_deg_), percentile(dir_err_deg_, 0.95), maxv(penetration_cm_),
+      mean(penetration_cm_), penetration_cm_.size(), ratio(balanced_both_, balanced_source_),
+      balanced_source_, solver_balance, mean(accel_avatar_), mean(accel_person_), bone_error_m_,
+      mean(bone_err_frame_m_), mean(slide_cm_));
   return buf;
 }
 
 std::string Metrics::frames_csv() const {
   std::string out =
-      "frame,solved,solve_ms,iterations,contact_error_cm,contact_joints,pelvis_y_person_m,pelvis_y_avatar_m,"
+      "frame,solved,solve_ms,iterations,contact_error_cm,contact_joints,pelvis_y_person_m,pelvis_y_"
+      "avatar_m,"
       "bone_error_m,penetration_cm,person_balanced,avatar_balanced\n";
   char line[512];
   for (std::size_t f = 0; f < records_.size(); ++f) {
     const FrameRecord& r = records_[f];
     char ce[32] = "nan";
     if (!std::isnan(r.contact_error_cm)) std::snprintf(ce, sizeof ce, "%.4f", r.contact_error_cm);
-    std::snprintf(line, sizeof line, "%zu,%d,%.5f,%d,%s,%d,%.5f,%.5f,%.3e,%.4f,%d,%d\n", f, r.solved ? 1 : 0,
-                  r.solve_ms, r.iterations, ce, r.contact_joints, r.pelvis_y_person_m, r.pelvis_y_avatar_m,
-                  r.bone_error_m, r.penetration_cm, r.person_balanced ? 1 : 0, r.avatar_balanced ? 1 : 0);
+    std::snprintf(line, sizeof line, "%zu,%d,%.5f,%d,%s,%d,%.5f,%.5f,%.3e,%.4f,%d,%d\n", f,
+                  r.solved ? 1 : 0, r.solve_ms, r.iterations, ce, r.contact_joints,
+                  r.pelvis_y_person_m, r.pelvis_y_avatar_m, r.bone_error_m, r.penetration_cm,
+                  r.person_balanced ? 1 : 0, r.avatar_balanced ? 1 : 0);
     out += line;
   }
   return out;

@@ -35,10 +35,10 @@ struct FrameRecord {
   int contact_joints = 0;
   double pelvis_y_person_m = 0.0;  ///< height above the floor of the pelvis role joint
   double pelvis_y_avatar_m = 0.0;
-  double bone_error_m = 0.0;      ///< max over bones of |length − rest length| this frame
-  double penetration_cm = 0.0;    ///< deepest avatar role joint inside I2 (0: none)
-  bool person_balanced = false;   ///< CoM projection inside the person's support polygon
-  bool avatar_balanced = false;   ///< the same for the avatar (I2 and floor contacts)
+  double bone_error_m = 0.0;     ///< max over bones of |length − rest length| this frame
+  double penetration_cm = 0.0;   ///< deepest avatar role joint inside I2 (0: none)
+  bool person_balanced = false;  ///< CoM projection inside the person's support polygon
+  bool avatar_balanced = false;  ///< the same for the avatar (I2 and floor contacts)
 };
 
 class Metrics {
@@ -46,18 +46,20 @@ class Metrics {
   /// `skeleton`, `roles` and `mass` (may be null: no balance) must outlive this object.
   /// `source_surface` is I1 and `target_surface` I2 (both null without a map: floor only).
   /// `floor_contacts`: whether y = 0 counts as a support and contact surface.
-  Metrics(const body::Skeleton& skeleton, const retarget::RoleSet& roles, const body::MassModel* mass,
-          const geo::TriMesh* source_surface, const geo::TriMesh* target_surface,
-          double contact_distance_m, double frame_time_s, bool floor_contacts = true);
+  Metrics(const body::Skeleton& skeleton, const retarget::RoleSet& roles,
+          const body::MassModel* mass, const geo::TriMesh* source_surface,
+          const geo::TriMesh* target_surface, double contact_distance_m, double frame_time_s,
+          bool floor_contacts = true);
 
   /// One frame from joint positions (one per skeleton joint, metres). `targets` (may be null)
   /// are the solver's Ep targets per role, for the Ep residual. `stats` gives the solve's
   /// success and iterations; `method_ms` the time the method took for the frame.
   void add_frame(const std::vector<Vec3>& person, const std::vector<Vec3>& avatar,
-                 const std::vector<Vec3>* targets, const retarget::FrameStats& stats, double method_ms);
+                 const std::vector<Vec3>* targets, const retarget::FrameStats& stats,
+                 double method_ms);
   /// The same from poses (forward kinematics first); method_ms = stats.solve_us / 1000.
-  void add_frame(const body::Pose& person, const body::Pose& avatar, const std::vector<Vec3>& targets,
-                 const retarget::FrameStats& stats);
+  void add_frame(const body::Pose& person, const body::Pose& avatar,
+                 const std::vector<Vec3>& targets, const retarget::FrameStats& stats);
 
   /// `method` is written as the "method" field ("ours", "copy", "no-ik").
   std::string json(const std::string& method = "ours") const;
@@ -71,8 +73,9 @@ class Metrics {
   /// within `contact_distance_m` of `surface` (may be null) or, with `floor`, of y = 0.
   /// Tolerance 1 mm. False when nothing is in contact or there is no mass model.
   static bool statically_balanced(const body::MassModel& mass, const retarget::RoleSet& roles,
-                                  const std::vector<Vec3>& positions, const geo::TriangleTree* surface,
-                                  bool floor, double contact_distance_m);
+                                  const std::vector<Vec3>& positions,
+                                  const geo::TriangleTree* surface, bool floor,
+                                  double contact_distance_m);
 
  private:
   const body::Skeleton& skeleton_;

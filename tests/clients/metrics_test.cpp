@@ -3,9 +3,9 @@
 // positions with known answers.
 #include "clients/hoi_retarget/metrics.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "core/assets/chair_template.h"
 #include "core/body/joint_map.h"
@@ -53,7 +53,8 @@ TEST_F(MetricsTest, BoneLengthErrorIsZeroForRigidMotionAndMeasuresAStretch) {
   stretched[j(Smpl::kLeftWrist)] += 0.03 * forearm;
   m.add_frame(rest_, stretched, nullptr, solved_, 0.0);
   EXPECT_NEAR(m.records()[1].bone_error_m, 0.03, 1e-9);
-  EXPECT_NE(m.json("no-ik").find("\"bone_length_error_m\": 0.03"), std::string::npos) << m.json("no-ik");
+  EXPECT_NE(m.json("no-ik").find("\"bone_length_error_m\": 0.03"), std::string::npos)
+      << m.json("no-ik");
 }
 
 TEST_F(MetricsTest, ContactErrorComparesDistancesToEachSurface) {

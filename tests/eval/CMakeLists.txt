@@ -7,3 +7,6 @@ add_test(NAME eval_groundtruth_real
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/eval_groundtruth_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
           ${PROJECT_SOURCE_DIR}/../shared/data)
 set_tests_properties(eval_groundtruth_real PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77 LABELS eval)
+# The measures hoi_eval.py computes itself (seated phase, seat placement, angles).
+add_test(NAME eval_python_unit COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/hoi_eval_test.py)
+set_tests_properties(eval_python_unit PROPERTIES TIMEOUT 60 LABELS eval)
