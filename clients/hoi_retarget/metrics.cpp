@@ -78,8 +78,8 @@ void Metrics::add_frame(const body::Pose& person, const body::Pose& avatar,
                         const std::vector<Vec3>& targets, const retarget::FrameStats& stats) {
   body::forward_kinematics(skeleton_, person, &fp_);
   body::forward_kinematics(skeleton_, avatar, &fa_);
-  const std::vector<Vec3> p = fp_.positions, a = fa_.positions;
-  add_frame(p, a, &targets, stats, stats.solve_us / 1000.0);
+  // The positions overload reads fp_ and fa_ only through these references.
+  add_frame(fp_.positions, fa_.positions, &targets, stats, stats.solve_us / 1000.0);
 }
 
 void Metrics::add_frame(const std::vector<Vec3>& person, const std::vector<Vec3>& avatar,
