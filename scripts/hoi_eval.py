@@ -179,14 +179,33 @@ def seated_phase(pelvis_y, tolerance_m=0.03, skip=1):
     return mask
 
 
-def derive_seat_placement(pos):
+def parse_window(text, n):
+    """'START:END' (frame indices, END exclusive, either may be empty) -> boolean mask."""
+    mask = np.ones(n, dtype=bool)
+    if text:
+        a, _, b = text.partition(":")
+        mask[:] = False
+        mask[int(a) if a else 0:int(b) if b else n] = True
+    return mask
+
+
+def derive_seat_placement(pos, window=None):
     """Where to put a template chair under a real sitter, from the identity pass's person
     joints (motion frame, metres): over the seated phase (seated_phase on the pelvis), the mean
     of the two hip joints gives the seat: its top HIP_ABOVE_SEAT_M below them, its centre
     HIP_BEHIND_SEAT_CENTRE_M in front of them; the chair's front (+Z) faces the way the
-    pelvis faces (left hip minus right hip, crossed with +Y). Returns (x, z, yaw_deg,
+    pelvis faces (left hip minus right hip, crossed with +Y). `window` (a boolean mask over
+    frames, or None) limits where the seated phase is looked for. Returns (x, z, yaw_deg,
     seat_height_m, mask)."""
-    mask = seated_phase(pos.role("person", "pelvis")[:, 1])
+    y = pos.role("person", "pelvis")[:, 1]
+    if window is None:
+        mask = seated_phase(y)
+    else:
+        # Frames outside the window are made "high" so that they never count as seated.
+        masked = np.where(window, y, np.inf)
+        mask = seated_phase(masked) & window
+    if not mask.any():
+        raise ValueError("no seated phase found (give a frame window that contains the sit)")
     hips = 0.5 * (pos.role("person", "left_hip") + pos.role("person", "right_hip"))[mask]
     lr = (pos.role("person", "left_hip") - pos.role("person", "right_hip"))[mask].mean(axis=0)
     fwd = np.cross(lr, [0.0, 1.0, 0.0])
@@ -742,12 +761,19 @@ def groundtruth(args):
     os.makedirs(work)
     log = os.path.join(out, "commands.log")
     common = ["--preset", "chair"] + (["--joint-map", args.joint_map] if args.joint_map else [])
+    skel = {"a": ["--skeleton", args.skeleton_a] if args.skeleton_a else [],
+            "b": ["--skeleton", args.skeleton_b] if args.skeleton_b else []}
     clips = {}
     for tag, clip, seat in (("a", args.clip_a, args.seat_a), ("b", args.clip_b, args.seat_b)):
         ident = os.path.join(work, f"{tag}_identity.csv")
-        run([ret, "--motion", clip, "--positions", ident] + common, log)
+        run([ret, "--motion", clip, "--positions", ident] + skel[tag] + common, log)
         pos = Positions(ident)
-        x, z, yaw, est, mask = derive_seat_placement(pos)
+        window = getattr(args, f"frames_{tag}", "")
+        x, z, yaw, est, mask = derive_seat_placement(pos, parse_window(window, len(pos.frames)) if window else None)
+        if seat == "auto" and est < 0.05:
+            raise ValueError(f"clip {tag.upper()} ({clip}): the lowest pelvis phase puts the seat at {est:.3f} m, "
+                             f"i.e. on the floor (frames {int(np.argmax(mask))}..{int(np.argmax(mask)) + int(mask.sum())}); "
+                             f"give --frames-{tag} START:END around the seated part, or --seat-{tag} in metres")
         clips[tag] = {"clip": clip, "pos": pos, "x": x, "z": z, "yaw": yaw, "seat_estimate_m": est,
                       "seat_m": est if seat == "auto" else float(seat), "mask": mask}
     a, b = clips["a"], clips["b"]
@@ -765,7 +791,7 @@ def groundtruth(args):
         posf = os.path.join(work, f"{tag}_positions.csv")
         cmd = [ret, "--motion", args.clip_a, "--map", hoimap, "--source-pose", sp, "--target-pose", "0,0,0,0",
                "--baseline", method, "--positions", posf, "--metrics", os.path.join(work, f"{tag}_metrics.json")]
-        run(cmd + common, log)
+        run(cmd + skel["a"] + common, log)
         runs[method] = Positions(posf)
     # Measures in each seat's frame: the retargeted avatars are in the target chair's frame
     # already (origin below the seat centre, +Z its front); B's person is moved into B's seat
@@ -857,7 +883,11 @@ def main():
     g.add_argument("--seat-a", required=True, help="metres, or 'auto' (from the clip's seated hips)")
     g.add_argument("--clip-b", required=True)
     g.add_argument("--seat-b", required=True, help="metres, or 'auto'")
-    g.add_argument("--joint-map", default="")
+    g.add_argument("--joint-map", default="", help="hoi-retarget --joint-map for both clips (default auto)")
+    g.add_argument("--frames-a", default="", help="START:END frames of A to look for the seated phase in")
+    g.add_argument("--frames-b", default="", help="START:END frames of B to look for the seated phase in")
+    g.add_argument("--skeleton-a", default="", help="ASF skeleton when clip A is an AMC")
+    g.add_argument("--skeleton-b", default="", help="ASF skeleton when clip B is an AMC")
     g.add_argument("--name", default="groundtruth")
     args = ap.parse_args()
     os.makedirs(args.out, exist_ok=True)
@@ -867,6 +897,9 @@ def main():
         except Skip as e:
             print(f"skip: {e}")
             return 0
+        except (ValueError, RuntimeError) as e:
+            print(f"hoi_eval groundtruth: {e}", file=sys.stderr)
+            return 1
         print(json.dumps(res["error_vs_real_b"]["ours"], indent=1))
         print(f"report: {os.path.join(args.out, args.name, 'report.md')}")
         return 0
@@ -915,7 +948,8 @@ def groundtruth_defaults(out_root):
     for name, a, b in (("groundtruth_75_17_to_143_18", "75_17_30fps.bvh", "143_18_30fps.bvh"),
                        ("groundtruth_75_17_to_75_20", "75_17_30fps.bvh", "75_20_30fps.bvh")):
         out.append(argparse.Namespace(clip_a=os.path.join(d, a), seat_a="auto", clip_b=os.path.join(d, b),
-                                      seat_b="auto", joint_map="", name=name,
+                                      seat_b="auto", joint_map="", skeleton_a="", skeleton_b="", frames_a="", frames_b="",
+                                      name=name,
                                       out=out_root))
     return out
 
