@@ -431,7 +431,7 @@ def make_plots(results, info, out):
     plots.append(("Per-frame contact error", "contact_error.png"))
 
     fig, ax = plt.subplots(figsize=(8, 3.6))
-    ax.plot(t, results["ours"]["frames"]["pelvis_y_person_m"], label="person (source)", color="k", ls="--")
+    ax.plot(t, results["ours"]["frames"]["pelvis_y_person_m"], label="person (source)", color="k", ls="--", zorder=5)
     for m in results:
         f = results[m]["frames"]
         ax.plot(f["frame"], f["pelvis_y_avatar_m"], label=METHOD_LABEL[m], color=METHOD_COLOR[m])
@@ -441,13 +441,14 @@ def make_plots(results, info, out):
         ax.axhline(info["target_seat_m"], color="tab:red", lw=0.8, ls=":", label="target seat top")
     ax.set_xlabel("frame")
     ax.set_ylabel("height (m)")
-    ax.set_title("pelvis (root role joint) height vs seat height")
+    ax.set_title("pelvis (root role joint) height vs seat height" if info["kind"] == "chair"
+                 else "wrist (root role joint) height")
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "pelvis_height.png"), dpi=110)
     plt.close(fig)
-    plots.append(("Pelvis height vs seat height", "pelvis_height.png"))
+    plots.append(("Pelvis height vs seat height" if info["kind"] == "chair" else "Wrist height", "pelvis_height.png"))
 
     fig, ax = plt.subplots(figsize=(6, 3.4))
     ms = results["ours"]["frames"]["solve_ms"]
