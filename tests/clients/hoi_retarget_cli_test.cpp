@@ -109,6 +109,11 @@ TEST_F(RetargetCli, BadInputGivesClearErrors) {
   EXPECT_NE(out.find("nothing to write"), std::string::npos) << out;
   EXPECT_EQ(run(bin + " --motion " + path("sit.bvh") + " --joint-map mano --metrics " + path("m.json"), &out), 2);
   EXPECT_NE(out.find("16-joint MANO hand"), std::string::npos) << out;
+  EXPECT_EQ(run(bin + " --motion " + path("sit.bvh") + " --out " + path("x.bvh") + " --weights 1,2,3", &out), 2);
+  EXPECT_NE(out.find("LP,LD,LT,LB"), std::string::npos) << out;
+  EXPECT_EQ(run(bin + " --motion " + path("sit.bvh") + " --out " + path("x.bvh") + " --weights 1,1,1,-1", &out), 2);
+  EXPECT_EQ(run(bin + " --motion " + path("sit.bvh") + " --out " + path("x.bvh") + " --weights 1.3,1,0.9,0", &out), 0)
+      << out;
 }
 
 // The evaluation's outputs: per-frame CSV and joint positions, and the baselines. With the
