@@ -135,11 +135,13 @@ void UdpIngest::receive() {
                              });
 }
 
-void UdpIngest::handle(std::size_t n) {
+void UdpIngest::handle(std::size_t n) { handle_datagram(ctx_, arena_.get(), buffer_.data(), n); }
+
+void handle_datagram(ServerContext* ctx_, google::protobuf::Arena* arena, const char* data, std::size_t n) {
   Counters& c = *ctx_->counters;
-  arena_->Reset();
-  auto* in = google::protobuf::Arena::CreateMessage<hoi::v1::Envelope>(arena_.get());
-  if (n > proto::kMaxDatagramBytes || !in->ParseFromArray(buffer_.data(), static_cast<int>(n)) ||
+  arena->Reset();
+  auto* in = google::protobuf::Arena::CreateMessage<hoi::v1::Envelope>(arena);
+  if (n > proto::kMaxDatagramBytes || !in->ParseFromArray(data, static_cast<int>(n)) ||
       in->body_case() != hoi::v1::Envelope::kFrame) {
     c.drop_bad_datagram.fetch_add(1, std::memory_order_relaxed);
     return;

@@ -44,6 +44,10 @@ class TcpListener : public std::enable_shared_from_this<TcpListener> {
   std::shared_ptr<AddressTable> addresses_ = std::make_shared<AddressTable>();
 };
 
+/// One UDP datagram: an Envelope with a frame and a live session token goes to its performer;
+/// anything else is dropped and counted. `arena` is reset first (no heap allocation).
+void handle_datagram(ServerContext* ctx, google::protobuf::Arena* arena, const char* data, std::size_t n);
+
 /// Frames over UDP: one Envelope per datagram with a live session token.
 class UdpIngest : public std::enable_shared_from_this<UdpIngest> {
  public:

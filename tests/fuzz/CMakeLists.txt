@@ -22,3 +22,6 @@ hoi_add_fuzz(fuzz_map_payload map_payload_fuzz.cpp map_decoder_fuzz.cpp hoi::map
 target_compile_definitions(fuzz_map_payload PRIVATE HOI_MAP_PAYLOAD_FUZZ)
 hoi_add_fuzz(fuzz_stream stream_fuzz.cpp "" hoi::protocol hoi::body)
 hoi_add_fuzz(fuzz_room_config room_config_fuzz.cpp "" hoi::server)
+hoi_add_fuzz(fuzz_bvh bvh_fuzz.cpp "" hoi::body)
+hoi_add_fuzz(fuzz_admin admin_fuzz.cpp "" hoi::server)
+hoi_add_fuzz(fuzz_udp udp_fuzz.cpp "" hoi::server GTest::gtest)

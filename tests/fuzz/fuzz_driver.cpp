@@ -3,13 +3,24 @@
 // bounded number of iterations, and feeds every input to the target. A crash, sanitizer
 // report or HOI_CHECK failure fails the ctest.
 //   fuzz_x [iterations=20000] [seed=1]
+//   fuzz_x --write-seeds DIR    writes the seeds as files (the libFuzzer seed corpus)
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <fstream>
 #include <random>
 
 #include "tests/fuzz/fuzz_driver.h"
 
 int main(int argc, char** argv) {
+  if (argc == 3 && std::strcmp(argv[1], "--write-seeds") == 0) {
+    int i = 0;
+    for (const std::string& s : hoi_fuzz_seeds()) {
+      std::ofstream(std::string(argv[2]) + "/seed-" + std::to_string(i++), std::ios::binary) << s;
+    }
+    std::printf("%d seeds written to %s\n", i, argv[2]);
+    return 0;
+  }
   const long iterations = argc > 1 ? std::atol(argv[1]) : 20000;
   const unsigned seed = argc > 2 ? static_cast<unsigned>(std::atol(argv[2])) : 1u;
   std::mt19937_64 rng(seed);

@@ -1,0 +1,93 @@
+// Fuzz target: the admin RPC's request handling — Twirp routing, JSON and binary protobuf
+// bodies of every method, validation — on a real room and store (a temp directory). With
+// the right token, since a wrong one stops at the door (tested elsewhere). Nothing may crash
+// and every reply is a status the Twirp mapping knows, with a JSON error body on failure.
+#include <unistd.h>
+
+#include <array>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+
+#include <boost/asio/thread_pool.hpp>
+#include <google/protobuf/stubs/logging.h>
+
+#include "server/admin.h"
+#include "tests/fuzz/fuzz_driver.h"
+
+namespace {
+
+constexpr char kToken[] = "fuzz-admin-token-0123456789abcdef";
+
+struct World {
+  hoi::srv::RoomConfig config;
+  hoi::srv::Counters counters;
+  boost::asio::thread_pool workers{1};
+  std::unique_ptr<hoi::srv::Room> room;
+  hoi::srv::ServerContext ctx;
+  std::unique_ptr<hoi::srv::Registry> registry;
+  std::unique_ptr<hoi::srv::AdminService> admin;
+  World() {
+    google::protobuf::SetLogHandler(nullptr);
+    char tmpl[] = "/tmp/hoi-fuzz-admin-XXXXXX";
+    const char* dir = ::mkdtemp(tmpl);
+    config.store = dir != nullptr ? dir : "/tmp";
+    hoi::srv::ObjectConfig obj;
+    obj.id = "chair";
+    config.objects.push_back(obj);
+    room = std::make_unique<hoi::srv::Room>(config, &counters, &workers);
+    ctx.config = &config;
+    ctx.room = room.get();
+    ctx.counters = &counters;
+    registry = std::make_unique<hoi::srv::Registry>(config.store);
+    (void)registry->load();
+    admin = std::make_unique<hoi::srv::AdminService>(&ctx, registry.get(), kToken, "");
+  }
+};
+
+World& world() {
+  static World* w = new World();  // outlives every input; never torn down mid-run
+  return *w;
+}
+
+constexpr std::array<const char*, 11> kMethods = {"RegisterPair", "GetJob",       "CancelJob", "ListJobs",
+                                                  "ListPairs",    "GetPair",      "RemovePair", "ListSessions",
+                                                  "ReloadConfig", "NoSuchMethod", ""};
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  if (size < 2) return 0;
+  World& w = world();
+  const std::string method = kMethods[data[0] % kMethods.size()];
+  const char* type = (data[1] & 1) != 0 ? "application/protobuf" : "application/json";
+  const std::string body(reinterpret_cast<const char*>(data) + 2, size - 2);
+  const hoi::srv::HttpReply r =
+      w.admin->handle("/twirp/hoi.v1.Admin/" + method, type, std::string("Bearer ") + kToken, body);
+  static const std::array<unsigned, 12> known = {200, 400, 401, 403, 404, 408, 409, 412, 429, 500, 501, 503};
+  bool ok = false;
+  for (unsigned s : known) ok = ok || r.status == s;
+  if (!ok) __builtin_trap();
+  if (r.status != 200 && (r.content_type != "application/json" || r.body.rfind("{\"code\":\"", 0) != 0)) __builtin_trap();
+  return 0;
+}
+
+std::vector<std::string> hoi_fuzz_seeds() {
+  auto seed = [](int method, bool binary, const std::string& body) {
+    return std::string(1, static_cast<char>(method)) + std::string(1, binary ? '\1' : '\0') + body;
+  };
+  return {
+      seed(0, false, R"({"pair_id":"p","map_path":"/nonexistent.hoimap","target_object":"chair","preset":"bike"})"),
+      seed(0, false, R"({"pair_id":"q","spec_yaml":"version: 1\n","allow_folds":true,"replace":true})"),
+      seed(0, false, R"({"pair_id":"r","spec_path":"/tmp","follow":0.5,"contact_distance_m":0.1})"),
+      seed(1, false, R"({"job_id":"job-1"})"),
+      seed(2, false, R"({"job_id":"job-2"})"),
+      seed(4, false, "{}"),
+      seed(5, false, R"({"pair_id":"p"})"),
+      seed(6, false, R"({"pair_id":"p"})"),
+      seed(7, false, ""),
+      seed(8, false, "{}"),
+      seed(5, true, std::string("\x0a\x01p", 3)),
+      seed(0, true, std::string("\x0a\x01q\x12\x05/tmp/", 10)),
+  };
+}
