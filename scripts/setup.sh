@@ -21,7 +21,8 @@ packages=(
   libgtest-dev libgmock-dev
   libbenchmark-dev
   python3 python3-protobuf python3-numpy python3-yaml python3-matplotlib
-  curl prometheus
+  curl prometheus procps
+  clang-14 libclang-rt-14-dev
 )
 
 missing=()

@@ -173,7 +173,7 @@ void check_id(const YAML::Node& node, const std::string& path, const std::string
 RoomConfig parse(const YAML::Node& root, const std::string& base_dir, bool check_files) {
   RoomConfig c;
   if (!root || root.IsNull()) return c;
-  check_keys(root, "", {"room", "listen", "store", "log", "threads", "objects", "pairs", "performers", "limits", "auth", "jobs"});
+  check_keys(root, "", {"room", "listen", "store", "log", "threads", "objects", "pairs", "performers", "limits", "auth", "jobs", "tls"});
   read_string(root, "room", "", &c.room);
   check_id(root["room"], "room", c.room);
 
@@ -285,6 +285,31 @@ RoomConfig parse(const YAML::Node& root, const std::string& base_dir, bool check
       if (check_files && !field->empty()) check_readable(std::string("auth.") + key, a[key], *field);
     }
     read_bool(a, "allow_open", "auth", &c.auth.allow_open);
+  }
+  if (const YAML::Node t = root["tls"]; t && !t.IsNull()) {
+    check_keys(t, "tls", {"cert_file", "key_file", "listeners"});
+    read_string(t, "cert_file", "tls", &c.tls.cert_file);
+    read_string(t, "key_file", "tls", &c.tls.key_file);
+    c.tls.cert_file = resolve(base_dir, c.tls.cert_file);
+    c.tls.key_file = resolve(base_dir, c.tls.key_file);
+    if (c.tls.cert_file.empty() != c.tls.key_file.empty()) {
+      fail(c.tls.cert_file.empty() ? "tls.cert_file" : "tls.key_file", t, "give both cert_file and key_file");
+    }
+    if (check_files && !c.tls.cert_file.empty()) {
+      check_readable("tls.cert_file", t["cert_file"], c.tls.cert_file);
+      check_readable("tls.key_file", t["key_file"], c.tls.key_file);
+    }
+    if (const YAML::Node l = t["listeners"]; l) {
+      if (!l.IsSequence()) fail("tls.listeners", l, "must be a list of ingest_tcp, subscribe_tcp, http");
+      c.tls.listeners.clear();
+      for (std::size_t i = 0; i < l.size(); ++i) {
+        const std::string name = scalar<std::string>(l[i], "tls.listeners[" + std::to_string(i) + "]", "a string");
+        if (name != "ingest_tcp" && name != "subscribe_tcp" && name != "http") {
+          fail("tls.listeners[" + std::to_string(i) + "]", l[i], "must be ingest_tcp, subscribe_tcp or http");
+        }
+        c.tls.listeners.push_back(name);
+      }
+    }
   }
   if (const YAML::Node j = root["jobs"]; j && !j.IsNull()) {
     check_keys(j, "jobs", {"preprocess", "time_limit_s", "nice", "max_queued"});

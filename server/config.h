@@ -94,6 +94,21 @@ struct AuthConfig {
   bool allow_open = false;
 };
 
+/// TLS on the TCP stream listeners and the HTTP port (Asio + OpenSSL). Off when cert_file is
+/// empty. `listeners` names which: ingest_tcp, subscribe_tcp, http (default: all three).
+struct TlsConfig {
+  std::string cert_file;  ///< PEM certificate chain, absolute path
+  std::string key_file;   ///< PEM private key, absolute path
+  std::vector<std::string> listeners = {"ingest_tcp", "subscribe_tcp", "http"};
+  bool on(std::string_view listener) const {
+    if (cert_file.empty()) return false;
+    for (const auto& l : listeners) {
+      if (l == listener) return true;
+    }
+    return false;
+  }
+};
+
 /// Background preprocessing jobs (admin RegisterPair from a pair spec).
 struct JobsConfig {
   std::string preprocess;     ///< hoi-preprocess binary; empty: next to hoi-serverd, then PATH
@@ -118,6 +133,7 @@ struct RoomConfig {
   LimitsConfig limits;
   AuthConfig auth;
   JobsConfig jobs;
+  TlsConfig tls;
   std::string source_path;  ///< where it was read from ("<embedded>" for the default)
 
   const PairConfig* find_pair(std::string_view id) const;

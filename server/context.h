@@ -17,6 +17,10 @@
 #include "server/counters.h"
 #include "server/room.h"
 
+namespace boost::asio::ssl {
+class context;
+}
+
 namespace hoi::srv {
 
 class Session;
@@ -78,6 +82,8 @@ Result<std::string> read_token_file(const std::string& path);
 
 struct ServerContext {
   const RoomConfig* config = nullptr;
+  /// TLS (tls: in room.yaml): the server certificate and key, or null.
+  boost::asio::ssl::context* tls = nullptr;
   /// Room tokens (empty: that role needs none). Never logged.
   std::string rig_token, subscriber_token;
   Room* room = nullptr;

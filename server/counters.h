@@ -63,7 +63,8 @@ struct Counters {
   C map_load_failures{0};     ///< maps refused at start, on ReloadConfig or by a job's install
   C drop_rate_limit{0};       ///< frames over limits.max_frame_rate_hz of their performer
   C refused_per_address{0};   ///< connections over limits.max_connections_per_address
-  C slow_requests{0};         ///< HTTP requests not complete within their header/body deadline
+  C slow_requests{0};
+  C tls_handshake_failures{0};         ///< HTTP requests not complete within their header/body deadline
   Histogram solve_time;   ///< retarget solve per frame
   Histogram server_latency;  ///< frame received → pose handed to the subscriber queues
 };

@@ -71,6 +71,8 @@ std::string prometheus_metrics(const Counters& c, const Room& room, std::int64_t
           c.refused_per_address.load());
   counter(&out, "hoi_slow_requests_total", "HTTP requests not complete within their deadline (slow headers or body).",
           c.slow_requests.load());
+  counter(&out, "hoi_tls_handshake_failures_total", "TLS handshakes that failed or timed out.",
+          c.tls_handshake_failures.load());
   counter(&out, "hoi_map_load_failures_total", "Maps refused at start, on reload or after a job.",
           c.map_load_failures.load());
   counter(&out, "hoi_version_mismatches_total", "Hellos with an unsupported protocol version.",

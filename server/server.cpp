@@ -7,6 +7,7 @@
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/strand.hpp>
 #include <boost/asio/signal_set.hpp>
+#include <boost/asio/ssl/context.hpp>
 #include <boost/asio/steady_timer.hpp>
 #include <boost/asio/thread_pool.hpp>
 #include <spdlog/sinks/rotating_file_sink.h>
@@ -71,6 +72,7 @@ struct Server::Impl {
   std::unique_ptr<Registry> registry;
   std::unique_ptr<AdminService> admin;
   std::unique_ptr<JobRunner> jobs;
+  std::unique_ptr<asio::ssl::context> tls;
   asio::io_context io;
   // Signals, timers and shutdown run on one strand (several I/O threads may run io).
   asio::strand<asio::io_context::executor_type> strand{asio::make_strand(io)};
@@ -160,6 +162,23 @@ int Server::run() {
   }
   ServerContext* ctx = &m.ctx;
   log_access_policy(c);
+  if (!c.tls.cert_file.empty()) {
+    try {
+      m.tls = std::make_unique<asio::ssl::context>(asio::ssl::context::tls_server);
+      m.tls->set_options(asio::ssl::context::default_workarounds | asio::ssl::context::no_sslv2 |
+                         asio::ssl::context::no_sslv3 | asio::ssl::context::no_tlsv1 | asio::ssl::context::no_tlsv1_1 |
+                         asio::ssl::context::single_dh_use);
+      m.tls->use_certificate_chain_file(c.tls.cert_file);
+      m.tls->use_private_key_file(c.tls.key_file, asio::ssl::context::pem);
+    } catch (const boost::system::system_error& e) {
+      spdlog::critical("tls: cannot load {} / {}: {}", c.tls.cert_file, c.tls.key_file, e.code().message());
+      return 2;
+    }
+    m.ctx.tls = m.tls.get();
+    std::string which;
+    for (const auto& l : c.tls.listeners) which += (which.empty() ? "" : ", ") + l;
+    spdlog::info("TLS on {} (certificate {})", which, c.tls.cert_file);
+  }
   for (auto [file, out] : {std::pair{&c.auth.rig_token_file, &m.ctx.rig_token},
                            std::pair{&c.auth.subscriber_token_file, &m.ctx.subscriber_token}}) {
     if (file->empty()) continue;
@@ -196,11 +215,18 @@ int Server::run() {
   std::vector<std::pair<std::string, std::string>> bound;
   auto tcp_listener = [&](const Endpoint& e, const char* role, Accept accept) -> Result<std::shared_ptr<TcpListener>> {
     if (!e.enabled) return std::shared_ptr<TcpListener>();
+    const bool tls = c.tls.on(role);
     auto l = std::make_shared<TcpListener>(
-        m.io, ctx, [ctx, accept](asio::ip::tcp::socket socket, bool over, std::unique_ptr<ConnectionSlot> slot) {
-          auto s = std::make_shared<TcpSession>(ctx, accept, std::move(socket));
-          s->adopt_slot(std::move(slot));
-          asio::dispatch(s->strand(), [s, over] { s->start(over); });
+        m.io, ctx, [ctx, accept, tls](asio::ip::tcp::socket socket, bool over, std::unique_ptr<ConnectionSlot> slot) {
+          auto run = [&](auto session) {
+            session->adopt_slot(std::move(slot));
+            asio::dispatch(session->strand(), [session, over] { session->open(over); });
+          };
+          if (tls) {
+            run(std::make_shared<TlsTcpSession>(ctx, accept, std::move(socket)));
+          } else {
+            run(std::make_shared<TcpSession>(ctx, accept, std::move(socket)));
+          }
         });
     HOI_RETURN_IF_ERROR(l->open(e));
     const auto ep = l->local_endpoint();
