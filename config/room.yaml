@@ -11,7 +11,13 @@ listen:
   ingest_tcp: 127.0.0.1:7400    # rigs: Hello + SkeletonFrames over TCP
   ingest_udp: 127.0.0.1:7401    # rigs: SkeletonFrames over UDP, with the Welcome's token
   subscribe_tcp: 127.0.0.1:7402 # AR clients: Hello + Subscribe, then poses
-  http: 127.0.0.1:7480          # /healthz, /readyz, /metrics, WebSocket /v1/stream
+  http: 127.0.0.1:7480          # /healthz, /readyz, /metrics, WebSocket /v1/stream, the viewer
+
+# The browser viewer (README "Viewer"), served on the `listen.http` endpoint at `/` together
+# with GET /v1/room and /v1/objects/{id}/mesh. Files are read once at start.
+http:
+  web_root: ""                  # the built viewer (clients/web); "" = web/ next to hoi-serverd
+                                # (the build puts it there: build/<preset>/server/web)
 
 # The store directory (maps, registry; created if missing).
 store: ../store                 # default: store

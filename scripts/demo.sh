@@ -4,13 +4,16 @@
 # lower, wider, more reclined local one — whose map the daemon builds into ./store on first
 # start), streams a scripted sit-down motion into it with hoi-rig as a capture rig would, and
 # receives the retargeted avatar with hoi-sub (as an AR client would), over TCP and WebSocket.
-# Prints what arrived and the latency, then stops the daemon. Installs missing Debian packages
-# first. HOI_STORE overrides the store directory; HOI_DEMO_KEEP=1 leaves the daemon running.
+# Prints what arrived and the latency and the viewer's URL (the browser viewer, served by the
+# daemon at http://127.0.0.1:7480/), then stops the daemon. Installs missing Debian and npm
+# packages first. HOI_STORE overrides the store directory; HOI_DEMO_KEEP=1 leaves the daemon
+# running with `hoi-rig --loop` replaying the sit-down, so the viewer keeps showing it (stop
+# both with the kill command printed at the end).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 cmake --preset release >/dev/null
-cmake --build --preset release --target hoi-serverd hoi-preprocess hoi-rig hoi-sub hoi-retarget
+cmake --build --preset release --target hoi-serverd hoi-preprocess hoi-rig hoi-sub hoi-retarget hoi-web
 bin=build/release
 store="$(realpath -m "${HOI_STORE:-store}")"
 mkdir -p "$store"
@@ -61,4 +64,17 @@ echo "== daemon metrics"
 curl -s "http://$http/metrics" | grep -E '^hoi_(frames_in_total|frames_solved_total|poses_out_total|drops_total)' | sed 's/^/  /'
 echo "avatar on the local chair: $store/demo/sit_local_avatar.bvh (BVH), $store/demo/sit_local_avatar.hoirec"
 echo "map: $store/demo/demo_chairs.hoimap  (build report $store/demo/demo_chairs_report.json)"
-if [[ -n "${HOI_DEMO_KEEP:-}" ]]; then echo "hoi-serverd keeps running (pid $daemon_pid): $(tr '\n' ' ' < "$run/ready")"; daemon_pid=""; fi
+if [[ -f "$bin/server/web/index.html" ]]; then
+  echo "viewer: http://$http/  (the local chair and the avatar; GET /v1/room, /v1/objects/local_chair/mesh)"
+else
+  echo "viewer: not built (scripts/setup.sh runs npm ci; then cmake --build --preset release --target hoi-web)"
+fi
+if [[ -n "${HOI_DEMO_KEEP:-}" ]]; then
+  # The viewer keeps showing the avatar: the sit-down replays in a loop until stopped.
+  nohup "$bin/clients/hoi_rig/hoi-rig" --server "$ingest" --motion "$store/demo/sit_remote.bvh" \
+    --performer remote_person --loop >"$store/demo/rig_loop.log" 2>&1 &
+  rig_pid=$!
+  echo "hoi-serverd keeps running (pid $daemon_pid): $(tr '\n' ' ' < "$run/ready")"
+  echo "hoi-rig --loop keeps streaming (pid $rig_pid); open http://$http/ ; stop with: kill $rig_pid $daemon_pid"
+  daemon_pid=""
+fi

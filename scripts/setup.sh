@@ -1,8 +1,12 @@
 #!/usr/bin/env bash
-# Installs every Debian package that hoi's build, tests, benchmarks and tools need.
-# Idempotent: packages already present are skipped; `apt-get update` runs only when something
-# is missing. Needs root (or sudo) when it has something to install.
+# Installs every Debian package that hoi's build, tests, benchmarks and tools need, and the
+# web viewer's npm packages (clients/web: `npm ci` from its package-lock.json; CMake's hoi-web
+# target then builds the viewer with vite into build/<preset>/server/web, where hoi-serverd
+# finds it). Idempotent: packages already present are skipped; `apt-get update` runs only when
+# something is missing; `npm ci` only when node_modules is missing or older than the lock
+# file. Needs root (or sudo) when it has something to install.
 set -euo pipefail
+cd "$(dirname "$0")/.."
 
 packages=(
   build-essential cmake ninja-build ccache pkg-config git
@@ -22,7 +26,11 @@ packages=(
   libbenchmark-dev
   python3 python3-protobuf
   curl prometheus
+  chromium
 )
+# The viewer's build needs node >= 20.19 (vite); this machine kind ships it. Debian's own
+# nodejs is older, so it is only a fallback when node is missing altogether.
+if ! command -v node >/dev/null || ! command -v npm >/dev/null; then packages+=(nodejs npm); fi
 
 missing=()
 for p in "${packages[@]}"; do
@@ -33,13 +41,22 @@ done
 
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup: all ${#packages[@]} packages present"
-  exit 0
+else
+  echo "setup: installing ${missing[*]}"
+  sudo_cmd=()
+  if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
+  export DEBIAN_FRONTEND=noninteractive
+  "${sudo_cmd[@]}" apt-get update -q
+  "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
+  echo "setup: packages done"
 fi
 
-echo "setup: installing ${missing[*]}"
-sudo_cmd=()
-if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
-export DEBIAN_FRONTEND=noninteractive
-"${sudo_cmd[@]}" apt-get update -q
-"${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
-echo "setup: done"
+# The viewer's npm packages (three, protobufjs; vite, playwright-core and pngjs for the build
+# and its test). playwright-core never downloads a browser: the test drives /usr/bin/chromium.
+web=clients/web
+if [ "$web/node_modules/.package-lock.json" -nt "$web/package-lock.json" ]; then
+  echo "setup: $web/node_modules up to date"
+else
+  echo "setup: npm ci in $web"
+  (cd "$web" && npm ci --no-audit --no-fund --loglevel=error)
+fi

@@ -2,7 +2,7 @@
 add_subdirectory(protocol)
 
 add_library(hoi_server config.cpp context.cpp counters.cpp http_session.cpp listeners.cpp message.cpp
-  metrics.cpp pair_runtime.cpp performer.cpp room.cpp server.cpp session.cpp tcp_session.cpp ws_session.cpp)
+  metrics.cpp pair_runtime.cpp performer.cpp room.cpp server.cpp session.cpp tcp_session.cpp web_routes.cpp ws_session.cpp)
 add_library(hoi::server ALIAS hoi_server)
 target_link_libraries(hoi_server
   PUBLIC hoi::protocol hoi::retarget hoi::map Boost::headers spdlog::spdlog

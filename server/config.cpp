@@ -173,7 +173,8 @@ void check_id(const YAML::Node& node, const std::string& path, const std::string
 RoomConfig parse(const YAML::Node& root, const std::string& base_dir, bool check_files) {
   RoomConfig c;
   if (!root || root.IsNull()) return c;
-  check_keys(root, "", {"room", "listen", "store", "log", "threads", "objects", "pairs", "performers", "limits"});
+  check_keys(root, "",
+             {"room", "listen", "http", "store", "log", "threads", "objects", "pairs", "performers", "limits"});
   read_string(root, "room", "", &c.room);
   check_id(root["room"], "room", c.room);
 
@@ -183,6 +184,17 @@ RoomConfig parse(const YAML::Node& root, const std::string& base_dir, bool check
     c.ingest_udp = parse_endpoint(l, "ingest_udp", "listen", c.ingest_udp);
     c.subscribe_tcp = parse_endpoint(l, "subscribe_tcp", "listen", c.subscribe_tcp);
     c.http = parse_endpoint(l, "http", "listen", c.http);
+  }
+  if (const YAML::Node h = root["http"]; h && !h.IsNull()) {
+    check_keys(h, "http", {"web_root"});
+    read_string(h, "web_root", "http", &c.web_root);
+    c.web_root = resolve(base_dir, c.web_root);
+    if (check_files && !c.web_root.empty()) {
+      std::error_code ec;
+      if (!fs::is_directory(c.web_root, ec)) {
+        fail("http.web_root", h["web_root"], "directory '" + c.web_root + "' does not exist");
+      }
+    }
   }
   read_string(root, "store", "", &c.store);
   if (c.store.empty()) fail("store", root["store"], "must name a directory");

@@ -84,6 +84,9 @@ struct RoomConfig {
   Endpoint subscribe_tcp{true, "127.0.0.1", 7402};
   Endpoint http{true, "127.0.0.1", 7480};
   std::string store = "store";  ///< absolute path
+  /// http.web_root: the built viewer (clients/web) served at `/` on the HTTP listener,
+  /// absolute path. Empty: `web/` next to the hoi-serverd executable (default_web_root()).
+  std::string web_root;
   LogConfig log;
   int io_threads = 1;
   int worker_threads = 0;  ///< 0: one per core

@@ -63,18 +63,30 @@ void HttpSession::handle() {
           "text/plain");
   } else if (target == "/metrics") {
     reply(http::status::ok, hooks_->metrics ? hooks_->metrics() : std::string(), "text/plain; version=0.0.4");
+  } else if (hooks_->web != nullptr) {
+    auto r = hooks_->web->handle(target, req.method() == http::verb::head, req[http::field::if_none_match]);
+    if (r) {
+      send(std::move(*r));
+    } else {
+      reply(http::status::not_found, "not found\n", "text/plain");
+    }
   } else {
     reply(http::status::not_found, "not found\n", "text/plain");
   }
 }
 
 void HttpSession::reply(http::status status, std::string body, const char* content_type) {
-  response_ = std::make_shared<http::response<http::string_body>>(status, 11);
+  http::response<http::string_body> r(status, 11);
+  r.set(http::field::content_type, content_type);
+  r.body() = std::move(body);
+  r.prepare_payload();
+  send(std::move(r));
+}
+
+void HttpSession::send(http::response<http::string_body> response) {
+  response_ = std::make_shared<http::response<http::string_body>>(std::move(response));
   response_->set(http::field::server, "hoi-serverd");
-  response_->set(http::field::content_type, content_type);
-  response_->body() = std::move(body);
   response_->keep_alive(false);
-  response_->prepare_payload();
   http::async_write(stream_, *response_, [self = shared_from_this()](beast::error_code, std::size_t) {
     beast::error_code ignored;
     self->stream_.socket().shutdown(asio::ip::tcp::socket::shutdown_both, ignored);

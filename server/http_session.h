@@ -1,7 +1,8 @@
 #pragma once
 /// \file
 /// One HTTP/1.1 connection on the daemon's HTTP port (Boost.Beast): GET /healthz, /readyz,
-/// /metrics, and the WebSocket upgrade at /v1/stream. Slow-header protection: a request must
+/// /metrics, the WebSocket upgrade at /v1/stream, and the viewer routes of WebRoutes (`/`,
+/// `/v1/room`, `/v1/objects/{id}/mesh`). Slow-header protection: a request must
 /// arrive whole within 10 s; headers are limited to 8 KiB and bodies to
 /// limits.max_message_bytes.
 
@@ -14,6 +15,7 @@
 #include <boost/beast/http.hpp>
 
 #include "server/context.h"
+#include "server/web_routes.h"
 
 namespace hoi::srv {
 
@@ -21,6 +23,7 @@ namespace hoi::srv {
 struct HttpHooks {
   std::function<std::string()> metrics;  ///< Prometheus text
   std::function<bool()> ready;           ///< maps loaded and listeners up
+  const WebRoutes* web = nullptr;        ///< the viewer and its API; null: not served
 };
 
 class HttpSession : public std::enable_shared_from_this<HttpSession> {
@@ -33,6 +36,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   void read_request();
   void handle();
   void reply(boost::beast::http::status status, std::string body, const char* content_type);
+  void send(boost::beast::http::response<boost::beast::http::string_body> response);
 
   ServerContext* ctx_;
   const HttpHooks* hooks_;

@@ -16,6 +16,7 @@ Result<std::shared_ptr<Performer>> Performer::create(std::string name, body::Ske
   p->name_ = std::move(name);
   p->skeleton_ = std::move(skeleton);
   p->joint_map_ = joint_map.empty() ? "auto" : std::move(joint_map);
+  p->role_joints_ = roles.role_to_joint;
   p->pair_ = std::move(pair);
   p->room_ = room;
   p->counters_ = counters;
@@ -180,6 +181,7 @@ OutMessagePtr Performer::info(bool active) const {
   info->set_pair_id(pair_->config.id);
   proto::encode_skeleton(skeleton_, joint_map_, info->mutable_skeleton());
   info->set_object_id(pair_->config.target_object);
+  for (const int j : role_joints_) info->add_role_joints(j);
   info->set_active(active);
   return make_message(e);
 }

@@ -75,6 +75,7 @@ class Performer : public std::enable_shared_from_this<Performer> {
   std::string name_;
   body::Skeleton skeleton_;
   std::string joint_map_;
+  std::vector<int> role_joints_;  ///< SMPL-22 role → skeleton joint (-1: none), for PerformerInfo
   std::shared_ptr<const PairRuntime> pair_;
   Room* room_ = nullptr;
   Counters* counters_ = nullptr;

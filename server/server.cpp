@@ -17,6 +17,7 @@
 #include "server/listeners.h"
 #include "server/metrics.h"
 #include "server/tcp_session.h"
+#include "server/web_routes.h"
 
 namespace hoi::srv {
 
@@ -57,6 +58,7 @@ struct Server::Impl {
   std::shared_ptr<TcpListener> ingest_tcp, subscribe_tcp, http;
   std::shared_ptr<UdpIngest> ingest_udp;
   HttpHooks hooks;
+  std::unique_ptr<WebRoutes> web;
   std::atomic<bool> ready{false};
   int loaded_pairs = 0;
   std::int64_t started_us = now_us();
@@ -138,6 +140,11 @@ int Server::run() {
   ServerContext* ctx = &m.ctx;
   m.hooks.metrics = [&m] { return prometheus_metrics(m.counters, m.room, m.started_us); };
   m.hooks.ready = [&m] { return m.ready.load() && m.loaded_pairs > 0; };
+  if (c.http.enabled) {
+    // Files are read here, once: no request reads the disk on an I/O strand.
+    m.web = std::make_unique<WebRoutes>(c, c.web_root.empty() ? default_web_root() : c.web_root, &m.room);
+    m.hooks.web = m.web.get();
+  }
 
   std::vector<std::pair<std::string, std::string>> bound;
   auto tcp_listener = [&](const Endpoint& e, const char* role, Accept accept) -> Result<std::shared_ptr<TcpListener>> {

@@ -10,3 +10,11 @@ target_compile_definitions(server_daemon_test PRIVATE
   HOI_SUB_BIN="$<TARGET_FILE:hoi-sub>"
   HOI_RETARGET_BIN="$<TARGET_FILE:hoi-retarget>")
 add_dependencies(server_daemon_test hoi-serverd hoi-preprocess hoi-rig hoi-sub hoi-retarget)
+
+# The viewer's routes (server/web_routes.h): unit tests of WebRoutes, then the real daemon.
+hoi_add_test(server_web_test SOURCES web_routes_test.cpp daemon_harness.cpp LIBS hoi::server Boost::headers)
+target_include_directories(server_web_test PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(server_web_test PRIVATE
+  HOI_SERVERD_BIN="$<TARGET_FILE:hoi-serverd>"
+  HOI_PREPROCESS_BIN="$<TARGET_FILE:hoi-preprocess>")
+add_dependencies(server_web_test hoi-serverd hoi-preprocess)

@@ -19,6 +19,7 @@ class ConfigTest : public ::testing::Test {
     fs::create_directories(dir_ / "maps");
     std::ofstream(dir_ / "maps" / "a.hoimap") << "x";
     std::ofstream(dir_ / "chair.obj") << "v 0 0 0\n";
+    fs::create_directories(dir_ / "web");
   }
   void TearDown() override { fs::remove_all(dir_); }
   Result<RoomConfig> parse(const std::string& text) { return parse_room_config(text, dir_.string(), "room.yaml"); }
@@ -36,6 +37,7 @@ listen:
   ingest_udp: "[::1]:9001"
   subscribe_tcp: 127.0.0.1:0
   http: ""
+http: {web_root: web}
 store: st
 log: {level: debug, file: logs/hoi.log, max_files: 3}
 threads: {io: 2, workers: 3}
@@ -72,6 +74,7 @@ TEST_F(ConfigTest, FullConfigParses) {
   EXPECT_EQ(c.ingest_udp.to_string(), "[::1]:9001");
   EXPECT_EQ(c.subscribe_tcp.port, 0);
   EXPECT_FALSE(c.http.enabled);
+  EXPECT_EQ(c.web_root, (dir_ / "web").string());
   EXPECT_EQ(c.store, (dir_ / "st").string());
   EXPECT_EQ(c.log.level, "debug");
   EXPECT_EQ(c.log.file, (dir_ / "logs" / "hoi.log").string());
@@ -105,6 +108,7 @@ TEST_F(ConfigTest, EmptyConfigTakesDefaults) {
   EXPECT_EQ(r->ingest_tcp.host, "127.0.0.1");  // loopback unless told otherwise
   EXPECT_EQ(r->limits.max_connections, 256);
   EXPECT_TRUE(r->pairs.empty());
+  EXPECT_TRUE(r->web_root.empty());  // the server then looks next to its executable
 }
 
 TEST_F(ConfigTest, MistakesNameTheKeyAndPosition) {
@@ -133,6 +137,11 @@ TEST_F(ConfigTest, MistakesNameTheKeyAndPosition) {
       {"performers:\n  - {name: a, pair: none}\n", {"performers[0].pair", "no pair"}},
       {"limits: {max_message_bytes: 10}\n", {"limits.max_message_bytes", "[1024"}},
       {"limits: {idle: 3}\n", {"limits.idle", "unknown key", "idle_timeout_s"}},
+      {"http: {root: web}\n", {"http.root", "line 1", "unknown key", "web_root"}},
+      {"http:\n  web_root: nowhere\n", {"http.web_root", "line 2", "nowhere", "does not exist"}},
+      {"http:\n  web_root: chair.obj\n", {"http.web_root", "does not exist"}},
+      {"http: {web_root: [a]}\n", {"http.web_root", "a string"}},
+      {"http: [web]\n", {"http", "mapping"}},
       {"room: [1, 2\n", {"line", "column"}},  // YAML syntax error
       {"- a\n- b\n", {"top level", "mapping"}},
   };

@@ -297,6 +297,13 @@ TEST(Daemon, LateJoinerGetsInfoAndLatestPoseAtOnce) {
   EXPECT_EQ(e.performer_info().performer(), "carol");
   EXPECT_TRUE(e.performer_info().active());
   EXPECT_EQ(e.performer_info().skeleton().names_size(), sit_motion().skeleton.names_size());
+  // Every SMPL-22 role is played by a joint of the sit-down's skeleton, pelvis by the root.
+  ASSERT_EQ(e.performer_info().role_joints_size(), 22);
+  EXPECT_EQ(e.performer_info().role_joints(0), 0);
+  for (const int j : e.performer_info().role_joints()) {
+    EXPECT_GE(j, 0);
+    EXPECT_LT(j, sit_motion().skeleton.names_size());
+  }
   ASSERT_TRUE(receive_until(s.get(), &e, [](const Envelope& x) { return x.has_pose(); }));
   EXPECT_EQ(e.pose().source_sequence(), 10u);  // the latest, without waiting for a new frame
   EXPECT_EQ((*d)->stop(), 0);

@@ -1,0 +1,337 @@
+#include "server/web_routes.h"
+
+#include <cctype>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <spdlog/spdlog.h>
+
+#include "core/common/sha256.h"
+#include "server/room.h"
+
+namespace hoi::srv {
+
+namespace fs = std::filesystem;
+namespace http = boost::beast::http;
+
+namespace {
+
+std::string lower_extension(std::string_view name) {
+  const auto slash = name.rfind('/');
+  const auto dot = name.rfind('.');
+  if (dot == std::string_view::npos || (slash != std::string_view::npos && dot < slash)) return "";
+  std::string ext(name.substr(dot + 1));
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+std::string etag_of(const std::string& bytes) {
+  Sha256 h;
+  h.update(bytes);
+  const Sha256Digest d = h.finish();
+  static const char* hex = "0123456789abcdef";
+  std::string tag = "\"";
+  for (std::size_t i = 0; i < 12; ++i) {
+    tag += hex[d[i] >> 4];
+    tag += hex[d[i] & 15];
+  }
+  return tag + "\"";
+}
+
+// Reads a whole regular file of at most `limit` bytes; nullopt (and *why) otherwise.
+std::optional<std::string> read_small_file(const fs::path& path, std::size_t limit, std::string* why) {
+  std::error_code ec;
+  const auto size = fs::file_size(path, ec);
+  if (ec) {
+    *why = ec.message();
+    return std::nullopt;
+  }
+  if (size > limit) {
+    *why = std::to_string(size) + " bytes, over the limit of " + std::to_string(limit);
+    return std::nullopt;
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    *why = "cannot be read";
+    return std::nullopt;
+  }
+  std::string bytes(static_cast<std::size_t>(size), '\0');
+  in.read(bytes.data(), static_cast<std::streamsize>(size));
+  if (static_cast<std::size_t>(in.gcount()) != size) {
+    *why = "changed while being read";
+    return std::nullopt;
+  }
+  return bytes;
+}
+
+void json_string(std::ostringstream& out, std::string_view s) {
+  out << '"';
+  for (const char ch : s) {
+    const auto c = static_cast<unsigned char>(ch);
+    switch (c) {
+      case '"': out << "\\\""; break;
+      case '\\': out << "\\\\"; break;
+      case '\n': out << "\\n"; break;
+      case '\r': out << "\\r"; break;
+      case '\t': out << "\\t"; break;
+      default:
+        if (c < 0x20 || c == 0x7f) {
+          static const char* hex = "0123456789abcdef";
+          out << "\\u00" << hex[c >> 4] << hex[c & 15];
+        } else {
+          out << ch;
+        }
+    }
+  }
+  out << '"';
+}
+
+WebResponse text_response(http::status status, std::string body) {
+  WebResponse r(status, 11);
+  r.set(http::field::content_type, "text/plain; charset=utf-8");
+  r.set(http::field::cache_control, "no-store");
+  r.body() = std::move(body);
+  r.prepare_payload();
+  return r;
+}
+
+}  // namespace
+
+std::string default_web_root() {
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) return "";
+  return (self.parent_path() / "web").lexically_normal().string();
+}
+
+bool WebRoutes::safe_path(std::string_view path) {
+  if (path.empty() || path.front() != '/' || path.size() > 1024) return false;
+  std::size_t seg_start = 1;
+  for (std::size_t i = 1; i <= path.size(); ++i) {
+    if (i == path.size() || path[i] == '/') {
+      const std::string_view seg = path.substr(seg_start, i - seg_start);
+      // An empty segment is allowed only at the very end ("/" or "/dir/").
+      if (seg.empty() && i != path.size()) return false;
+      if (!seg.empty() && seg.front() == '.') return false;  // ".", "..", hidden files
+      seg_start = i + 1;
+      continue;
+    }
+    const char c = path[i];
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+                    c == '-' || c == '.' || c == '~';
+    if (!ok) return false;  // '%', '\\', ':', NUL, spaces, non-ASCII ...
+  }
+  return true;
+}
+
+const char* WebRoutes::content_type_for(std::string_view name) {
+  static const std::map<std::string, const char*, std::less<>> types = {
+      {"html", "text/html; charset=utf-8"},
+      {"htm", "text/html; charset=utf-8"},
+      {"js", "text/javascript; charset=utf-8"},
+      {"mjs", "text/javascript; charset=utf-8"},
+      {"css", "text/css; charset=utf-8"},
+      {"json", "application/json"},
+      {"map", "application/json"},
+      {"txt", "text/plain; charset=utf-8"},
+      {"proto", "text/plain; charset=utf-8"},
+      {"svg", "image/svg+xml"},
+      {"png", "image/png"},
+      {"jpg", "image/jpeg"},
+      {"jpeg", "image/jpeg"},
+      {"gif", "image/gif"},
+      {"webp", "image/webp"},
+      {"ico", "image/x-icon"},
+      {"wasm", "application/wasm"},
+      {"woff", "font/woff"},
+      {"woff2", "font/woff2"},
+      {"obj", "model/obj"},
+      {"stl", "model/stl"},
+      {"ply", "application/octet-stream"},
+      {"glb", "model/gltf-binary"},
+      {"gltf", "model/gltf+json"},
+  };
+  const auto it = types.find(lower_extension(name));
+  return it == types.end() ? "application/octet-stream" : it->second;
+}
+
+WebRoutes::WebRoutes(const RoomConfig& config, std::string web_root, const Room* room)
+    : web_root_(std::move(web_root)), config_(&config), room_(room) {
+  std::error_code ec;
+  if (!web_root_.empty() && fs::is_directory(web_root_, ec)) {
+    std::size_t total = 0;
+    // Regular files only: symlinks are neither followed nor served, so nothing outside the
+    // web root can be reached through one.
+    fs::recursive_directory_iterator it(web_root_, fs::directory_options::none, ec), end;
+    for (; !ec && it != end; it.increment(ec)) {
+      const fs::directory_entry& e = *it;
+      if (e.is_symlink(ec) || !e.is_regular_file(ec)) continue;
+      const std::string rel = "/" + fs::relative(e.path(), web_root_, ec).generic_string();
+      if (ec || !safe_path(rel)) continue;  // names we would refuse to serve are not loaded
+      if (files_.size() >= kMaxWebFiles) {
+        spdlog::warn("web root {}: more than {} files; the rest are not served", web_root_, kMaxWebFiles);
+        break;
+      }
+      std::string why;
+      auto bytes = read_small_file(e.path(), kMaxFileBytes, &why);
+      if (!bytes) {
+        spdlog::warn("web root: {} not served: {}", e.path().string(), why);
+        continue;
+      }
+      total += bytes->size();
+      if (total > kMaxWebBytes) {
+        spdlog::warn("web root {}: over {} bytes; the rest are not served", web_root_, kMaxWebBytes);
+        break;
+      }
+      File f;
+      f.content_type = content_type_for(rel);
+      f.etag = etag_of(*bytes);
+      // vite names its bundles by content hash under assets/: safe to cache for good.
+      f.cache_control = rel.rfind("/assets/", 0) == 0 ? "public, max-age=31536000, immutable" : "no-cache";
+      f.bytes = std::move(*bytes);
+      files_.emplace(rel, std::move(f));
+    }
+    if (ec) spdlog::warn("web root {}: {}", web_root_, ec.message());
+  }
+  if (viewer_available()) {
+    spdlog::info("viewer: serving {} file(s) from {}", files_.size(), web_root_);
+  } else {
+    spdlog::info("viewer: not built (no index.html in '{}'); / answers 404", web_root_);
+  }
+  for (const ObjectConfig& o : config.objects) {
+    if (o.mesh.empty()) continue;
+    std::string why;
+    auto bytes = read_small_file(o.mesh, kMaxFileBytes, &why);
+    if (!bytes) {
+      spdlog::warn("object '{}': mesh {} not served: {}", o.id, o.mesh, why);
+      continue;
+    }
+    File f;
+    f.content_type = content_type_for(o.mesh);
+    f.etag = etag_of(*bytes);
+    f.cache_control = "no-cache";
+    f.bytes = std::move(*bytes);
+    meshes_.emplace(o.id, std::move(f));
+  }
+}
+
+WebResponse WebRoutes::file_response(const File& f, bool head, std::string_view if_none_match) const {
+  const bool not_modified = !if_none_match.empty() && if_none_match.find(f.etag) != std::string_view::npos;
+  WebResponse r(not_modified ? http::status::not_modified : http::status::ok, 11);
+  r.set(http::field::content_type, f.content_type);
+  r.set(http::field::etag, f.etag);
+  r.set(http::field::cache_control, f.cache_control);
+  r.set("X-Content-Type-Options", "nosniff");
+  if (not_modified) return r;
+  if (head) {
+    r.content_length(f.bytes.size());
+  } else {
+    r.body() = f.bytes;
+    r.prepare_payload();
+  }
+  return r;
+}
+
+WebResponse WebRoutes::room_json() const {
+  std::vector<std::string> loaded;
+  if (room_ != nullptr) loaded = room_->pair_ids();
+  std::ostringstream out;
+  out.precision(9);
+  out << "{\"room\":";
+  json_string(out, config_->room);
+  out << ",\"viewer\":" << (viewer_available() ? "true" : "false") << ",\"objects\":[";
+  for (std::size_t i = 0; i < config_->objects.size(); ++i) {
+    const ObjectConfig& o = config_->objects[i];
+    const auto mesh = meshes_.find(o.id);
+    out << (i ? "," : "") << "{\"id\":";
+    json_string(out, o.id);
+    if (mesh != meshes_.end()) {
+      out << ",\"mesh_url\":";
+      json_string(out, "/v1/objects/" + o.id + "/mesh");
+      out << ",\"mesh_format\":";
+      json_string(out, lower_extension(o.mesh));
+    } else {
+      out << ",\"mesh_url\":null,\"mesh_format\":null";
+    }
+    const FloorPose& p = o.room_from_object;
+    out << ",\"room_from_object\":{\"position\":[" << p.position.x() << "," << p.position.y() << ","
+        << p.position.z() << "],\"yaw_deg\":" << p.yaw_deg << "}}";
+  }
+  out << "],\"pairs\":[";
+  for (std::size_t i = 0; i < config_->pairs.size(); ++i) {
+    const PairConfig& pc = config_->pairs[i];
+    bool is_loaded = false;
+    for (const std::string& id : loaded) is_loaded = is_loaded || id == pc.id;
+    out << (i ? "," : "") << "{\"id\":";
+    json_string(out, pc.id);
+    out << ",\"target_object\":";
+    json_string(out, pc.target_object);
+    out << ",\"source_object\":";
+    json_string(out, pc.source_object);
+    out << ",\"preset\":";
+    json_string(out, pc.preset);
+    out << ",\"loaded\":" << (is_loaded ? "true" : "false") << "}";
+  }
+  out << "],\"performers\":[";
+  for (std::size_t i = 0; i < config_->performers.size(); ++i) {
+    out << (i ? "," : "") << "{\"name\":";
+    json_string(out, config_->performers[i].name);
+    out << ",\"pair\":";
+    json_string(out, config_->performers[i].pair);
+    out << "}";
+  }
+  out << "],\"stream\":\"/v1/stream\"}\n";
+  WebResponse r(http::status::ok, 11);
+  r.set(http::field::content_type, "application/json");
+  r.set(http::field::cache_control, "no-store");
+  r.body() = out.str();
+  r.prepare_payload();
+  return r;
+}
+
+std::optional<WebResponse> WebRoutes::handle(std::string_view target, bool head, std::string_view if_none_match) const {
+  const std::string_view path = target.substr(0, target.find('?'));
+  if (path == "/v1/room") {
+    WebResponse r = room_json();
+    if (head) {
+      const std::size_t n = r.body().size();
+      r.body().clear();
+      r.content_length(n);
+    }
+    return r;
+  }
+  constexpr std::string_view kObjects = "/v1/objects/";
+  constexpr std::string_view kMesh = "/mesh";
+  if (path.rfind(kObjects, 0) == 0) {
+    const bool shaped = path.size() > kObjects.size() + kMesh.size() &&
+                        path.substr(path.size() - kMesh.size()) == kMesh;
+    if (!shaped) return text_response(http::status::not_found, "not found (objects: GET /v1/objects/{id}/mesh)\n");
+    const std::string_view id = path.substr(kObjects.size(), path.size() - kObjects.size() - kMesh.size());
+    const auto it = meshes_.find(id);
+    if (it == meshes_.end()) {
+      const bool known = config_->find_object(id) != nullptr;
+      return text_response(http::status::not_found,
+                           known ? "this object has no mesh (set objects[].mesh in room.yaml)\n"
+                                 : "no such object (see GET /v1/room)\n");
+    }
+    return file_response(it->second, head, if_none_match);
+  }
+  if (path.rfind("/v1/", 0) == 0) return std::nullopt;  // the API's other routes, or the caller's 404
+  if (!safe_path(path)) return text_response(http::status::bad_request, "bad path\n");
+  std::string key(path);
+  if (key.back() == '/') key += "index.html";
+  const auto it = files_.find(key);
+  if (it == files_.end()) {
+    if (key == "/index.html") {
+      return text_response(http::status::not_found,
+                           "The hoi viewer is not built, or hoi-serverd cannot find it (looked in '" + web_root_ +
+                               "'). Run scripts/setup.sh (npm ci and the vite build of clients/web), or set "
+                               "http.web_root in room.yaml.\n");
+    }
+    return text_response(http::status::not_found, "not found\n");
+  }
+  return file_response(it->second, head, if_none_match);
+}
+
+}  // namespace hoi::srv

@@ -1,0 +1,91 @@
+#pragma once
+/// \file
+/// The daemon's browser-facing GET routes on its HTTP port (README "Viewer"):
+///   - `/` and the files under it: the built web viewer (clients/web), from the directory
+///     `http.web_root` of room.yaml names (default: `web/` next to the hoi-serverd binary);
+///   - `/v1/room`: the room as JSON (objects with their placement and mesh URL, pairs,
+///     configured performer assignments);
+///   - `/v1/objects/{id}/mesh`: an object's surface (the `objects[].mesh` file as it is: OBJ,
+///     STL or PLY, which three.js loads), in the object's own frame.
+///
+/// Every file is read once, at construction (the viewer is a few hundred KiB; meshes are
+/// bounded by kMaxFileBytes), so a request never touches the disk on an I/O strand and a
+/// path from a client never reaches the file system: it is only a key into the in-memory
+/// table. Paths are still checked strictly (no `..`, no `.`-prefixed segments, no percent
+/// escapes, no backslashes or empty segments) and refused with 400, so a traversal attempt
+/// is told apart from a missing file (404). A viewer rebuilt while the daemon runs is served
+/// after a restart.
+///
+/// Thread safety: immutable after construction; handle() may be called from any thread.
+
+#include <cstddef>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <boost/beast/http.hpp>
+
+#include "server/config.h"
+
+namespace hoi::srv {
+
+class Room;
+
+/// A response ready to write (keep-alive and the Server header are set by the session).
+using WebResponse = boost::beast::http::response<boost::beast::http::string_body>;
+
+class WebRoutes {
+ public:
+  /// No file served by these routes may exceed this (a larger mesh is left out and logged).
+  static constexpr std::size_t kMaxFileBytes = 64u << 20;
+  /// At most this many files and bytes are loaded from the web root.
+  static constexpr std::size_t kMaxWebFiles = 2000;
+  static constexpr std::size_t kMaxWebBytes = 128u << 20;
+
+  /// Loads the web root `web_root` (may be empty or missing: then `/` answers a 404 that
+  /// says the viewer is not built) and every object's mesh of `config`. `room` (may be null)
+  /// says which pairs are loaded; it must outlive this object.
+  WebRoutes(const RoomConfig& config, std::string web_root, const Room* room);
+
+  /// The response for a GET or HEAD of `target` (path and optional query), or nullopt when
+  /// the target is not one of these routes (`/healthz` and the others stay with the caller).
+  /// `if_none_match` is the request's If-None-Match header (an ETag match answers 304).
+  std::optional<WebResponse> handle(std::string_view target, bool head, std::string_view if_none_match) const;
+
+  /// True when the web root held an index.html.
+  bool viewer_available() const { return files_.count("/index.html") != 0; }
+  const std::string& web_root() const { return web_root_; }
+  std::size_t file_count() const { return files_.size(); }
+
+  /// Whether `path` (the part of a request target before any '?') is an acceptable static
+  /// path: starts with '/', segments of [A-Za-z0-9_.~-] not starting with '.', no empty
+  /// segment except a trailing one. Exposed for tests.
+  static bool safe_path(std::string_view path);
+  /// The Content-Type for a file name, by extension (application/octet-stream if unknown).
+  static const char* content_type_for(std::string_view name);
+
+ private:
+  struct File {
+    std::string bytes;
+    std::string content_type;
+    std::string etag;           ///< quoted, from the content's SHA-256
+    std::string cache_control;  ///< immutable for vite's hashed assets, no-cache otherwise
+  };
+  WebResponse file_response(const File& f, bool head, std::string_view if_none_match) const;
+  WebResponse room_json() const;
+
+  std::string web_root_;
+  std::map<std::string, File, std::less<>> files_;   // URL path ("/index.html") → file
+  std::map<std::string, File, std::less<>> meshes_;  // object id → its mesh file
+  const RoomConfig* config_;
+  const Room* room_;
+};
+
+/// The default web root: `web/` next to the running executable (where the build puts the
+/// viewer: build/<preset>/server/web), or "" when the executable's path is unknown.
+std::string default_web_root();
+
+}  // namespace hoi::srv
