@@ -64,7 +64,8 @@ void HttpSession::handle() {
   } else if (target == "/metrics") {
     reply(http::status::ok, hooks_->metrics ? hooks_->metrics() : std::string(), "text/plain; version=0.0.4");
   } else if (hooks_->web != nullptr) {
-    auto r = hooks_->web->handle(target, req.method() == http::verb::head, req[http::field::if_none_match]);
+    const beast::string_view inm = req[http::field::if_none_match];
+    auto r = hooks_->web->handle(target, req.method() == http::verb::head, std::string_view(inm.data(), inm.size()));
     if (r) {
       send(std::move(*r));
     } else {

@@ -26,6 +26,8 @@ const stats = {
   meshes: {},        // object id -> 'loading' | 'loaded' | 'failed: ...' | 'none'
   performers: {},    // name -> { pair, object, poses, sequence, rate_hz, latency_ms, daemon_ms, contacts, root, active }
   frames: 0,         // rendered frames
+  render_hz: 0,      // rendered frames per second (a software-rendered page draws slowly, and
+                     // its messages wait behind each frame: part of the end-to-end latency)
   webgl: true,
 };
 window.hoiViewer = { stats };
@@ -241,7 +243,8 @@ const fmt = (x, digits = 1) => (x === null || x === undefined || !Number.isFinit
 
 function drawOverlay() {
   if (stats.connected) {
-    statusEl.textContent = `room ${roomName} · ${wsUrl} · ${avatars.size} performer(s) · ${stats.poses} poses`;
+    statusEl.textContent = `room ${roomName} · ${wsUrl} · ${avatars.size} performer(s) · ${stats.poses} poses · ` +
+      `drawing at ${fmt(stats.render_hz, 0)} fps`;
     statusEl.className = '';
   } else {
     statusEl.textContent = `disconnected from ${wsUrl}; reconnecting…`;
@@ -266,14 +269,17 @@ function escapeHtml(text) {
 }
 
 let lastOverlayUs = 0;
+let framesAtOverlay = 0;
 function frame() {
   requestAnimationFrame(frame);
   controls.update();
   renderer.render(scene, camera);
   stats.frames += 1;
   const now = localNowUs();
-  if (now - lastOverlayUs > 200e3) {
+  if (now - lastOverlayUs > 250e3) {
+    if (lastOverlayUs > 0) stats.render_hz = ((stats.frames - framesAtOverlay) * 1e6) / (now - lastOverlayUs);
     lastOverlayUs = now;
+    framesAtOverlay = stats.frames;
     drawOverlay();
   }
 }

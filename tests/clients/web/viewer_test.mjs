@@ -28,6 +28,7 @@ function args() {
   const a = process.argv.slice(2);
   for (let i = 0; i < a.length; i += 2) out[a[i].replace(/^--/, '')] = a[i + 1];
   for (const k of ['serverd', 'preprocess', 'rig', 'web-root', 'web-dir', 'artifacts']) {
+    if (out[k]) out[k] = path.resolve(out[k]);
     if (!out[k]) {
       console.error(`viewer_test: --${k} is required`);
       process.exit(2);
