@@ -1,11 +1,11 @@
 #include "server/web_routes.h"
 
+#include <spdlog/spdlog.h>
+
 #include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-
-#include <spdlog/spdlog.h>
 
 #include "core/common/sha256.h"
 #include "server/room.h"
@@ -40,7 +40,8 @@ std::string etag_of(const std::string& bytes) {
 }
 
 // Reads a whole regular file of at most `limit` bytes; nullopt (and *why) otherwise.
-std::optional<std::string> read_small_file(const fs::path& path, std::size_t limit, std::string* why) {
+std::optional<std::string> read_small_file(const fs::path& path, std::size_t limit,
+                                           std::string* why) {
   std::error_code ec;
   const auto size = fs::file_size(path, ec);
   if (ec) {
@@ -70,11 +71,21 @@ void json_string(std::ostringstream& out, std::string_view s) {
   for (const char ch : s) {
     const auto c = static_cast<unsigned char>(ch);
     switch (c) {
-      case '"': out << "\\\""; break;
-      case '\\': out << "\\\\"; break;
-      case '\n': out << "\\n"; break;
-      case '\r': out << "\\r"; break;
-      case '\t': out << "\\t"; break;
+      case '"':
+        out << "\\\"";
+        break;
+      case '\\':
+        out << "\\\\";
+        break;
+      case '\n':
+        out << "\\n";
+        break;
+      case '\r':
+        out << "\\r";
+        break;
+      case '\t':
+        out << "\\t";
+        break;
       default:
         if (c < 0x20 || c == 0x7f) {
           static const char* hex = "0123456789abcdef";
@@ -118,8 +129,8 @@ bool WebRoutes::safe_path(std::string_view path) {
       continue;
     }
     const char c = path[i];
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
-                    c == '-' || c == '.' || c == '~';
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '_' || c == '-' || c == '.' || c == '~';
     if (!ok) return false;  // '%', '\\', ':', NUL, spaces, non-ASCII ...
   }
   return true;
@@ -170,7 +181,8 @@ WebRoutes::WebRoutes(const RoomConfig& config, std::string web_root, const Room*
       const std::string rel = "/" + fs::relative(e.path(), web_root_, ec).generic_string();
       if (ec || !safe_path(rel)) continue;  // names we would refuse to serve are not loaded
       if (files_.size() >= kMaxWebFiles) {
-        spdlog::warn("web root {}: more than {} files; the rest are not served", web_root_, kMaxWebFiles);
+        spdlog::warn("web root {}: more than {} files; the rest are not served", web_root_,
+                     kMaxWebFiles);
         break;
       }
       std::string why;
@@ -181,14 +193,16 @@ WebRoutes::WebRoutes(const RoomConfig& config, std::string web_root, const Room*
       }
       total += bytes->size();
       if (total > kMaxWebBytes) {
-        spdlog::warn("web root {}: over {} bytes; the rest are not served", web_root_, kMaxWebBytes);
+        spdlog::warn("web root {}: over {} bytes; the rest are not served", web_root_,
+                     kMaxWebBytes);
         break;
       }
       File f;
       f.content_type = content_type_for(rel);
       f.etag = etag_of(*bytes);
       // vite names its bundles by content hash under assets/: safe to cache for good.
-      f.cache_control = rel.rfind("/assets/", 0) == 0 ? "public, max-age=31536000, immutable" : "no-cache";
+      f.cache_control =
+          rel.rfind("/assets/", 0) == 0 ? "public, max-age=31536000, immutable" : "no-cache";
       f.bytes = std::move(*bytes);
       files_.emplace(rel, std::move(f));
     }
@@ -216,8 +230,10 @@ WebRoutes::WebRoutes(const RoomConfig& config, std::string web_root, const Room*
   }
 }
 
-WebResponse WebRoutes::file_response(const File& f, bool head, std::string_view if_none_match) const {
-  const bool not_modified = !if_none_match.empty() && if_none_match.find(f.etag) != std::string_view::npos;
+WebResponse WebRoutes::file_response(const File& f, bool head,
+                                     std::string_view if_none_match) const {
+  const bool not_modified =
+      !if_none_match.empty() && if_none_match.find(f.etag) != std::string_view::npos;
   WebResponse r(not_modified ? http::status::not_modified : http::status::ok, 11);
   r.set(http::field::content_type, f.content_type);
   r.set(http::field::etag, f.etag);
@@ -290,7 +306,8 @@ WebResponse WebRoutes::room_json() const {
   return r;
 }
 
-std::optional<WebResponse> WebRoutes::handle(std::string_view target, bool head, std::string_view if_none_match) const {
+std::optional<WebResponse> WebRoutes::handle(std::string_view target, bool head,
+                                             std::string_view if_none_match) const {
   const std::string_view path = target.substr(0, target.find('?'));
   if (path == "/v1/room") {
     WebResponse r = room_json();
@@ -306,8 +323,11 @@ std::optional<WebResponse> WebRoutes::handle(std::string_view target, bool head,
   if (path.rfind(kObjects, 0) == 0) {
     const bool shaped = path.size() > kObjects.size() + kMesh.size() &&
                         path.substr(path.size() - kMesh.size()) == kMesh;
-    if (!shaped) return text_response(http::status::not_found, "not found (objects: GET /v1/objects/{id}/mesh)\n");
-    const std::string_view id = path.substr(kObjects.size(), path.size() - kObjects.size() - kMesh.size());
+    if (!shaped)
+      return text_response(http::status::not_found,
+                           "not found (objects: GET /v1/objects/{id}/mesh)\n");
+    const std::string_view id =
+        path.substr(kObjects.size(), path.size() - kObjects.size() - kMesh.size());
     const auto it = meshes_.find(id);
     if (it == meshes_.end()) {
       const bool known = config_->find_object(id) != nullptr;
@@ -317,17 +337,19 @@ std::optional<WebResponse> WebRoutes::handle(std::string_view target, bool head,
     }
     return file_response(it->second, head, if_none_match);
   }
-  if (path.rfind("/v1/", 0) == 0) return std::nullopt;  // the API's other routes, or the caller's 404
+  if (path.rfind("/v1/", 0) == 0)
+    return std::nullopt;  // the API's other routes, or the caller's 404
   if (!safe_path(path)) return text_response(http::status::bad_request, "bad path\n");
   std::string key(path);
   if (key.back() == '/') key += "index.html";
   const auto it = files_.find(key);
   if (it == files_.end()) {
     if (key == "/index.html") {
-      return text_response(http::status::not_found,
-                           "The hoi viewer is not built, or hoi-serverd cannot find it (looked in '" + web_root_ +
-                               "'). Run scripts/setup.sh (npm ci and the vite build of clients/web), or set "
-                               "http.web_root in room.yaml.\n");
+      return text_response(
+          http::status::not_found,
+          "The hoi viewer is not built, or hoi-serverd cannot find it (looked in '" + web_root_ +
+              "'). Run scripts/setup.sh (npm ci and the vite build of clients/web), or set "
+              "http.web_root in room.yaml.\n");
     }
     return text_response(http::status::not_found, "not found\n");
   }

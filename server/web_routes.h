@@ -18,6 +18,7 @@
 ///
 /// Thread safety: immutable after construction; handle() may be called from any thread.
 
+#include <boost/beast/http.hpp>
 #include <cstddef>
 #include <map>
 #include <memory>
@@ -25,8 +26,6 @@
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <boost/beast/http.hpp>
 
 #include "server/config.h"
 
@@ -53,7 +52,8 @@ class WebRoutes {
   /// The response for a GET or HEAD of `target` (path and optional query), or nullopt when
   /// the target is not one of these routes (`/healthz` and the others stay with the caller).
   /// `if_none_match` is the request's If-None-Match header (an ETag match answers 304).
-  std::optional<WebResponse> handle(std::string_view target, bool head, std::string_view if_none_match) const;
+  std::optional<WebResponse> handle(std::string_view target, bool head,
+                                    std::string_view if_none_match) const;
 
   /// True when the web root held an index.html.
   bool viewer_available() const { return files_.count("/index.html") != 0; }

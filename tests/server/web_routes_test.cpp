@@ -4,15 +4,15 @@
 // them away) and the not-built 404.
 #include "server/web_routes.h"
 
-#include <filesystem>
-#include <fstream>
+#include <gtest/gtest.h>
 
 #include <boost/asio/connect.hpp>
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/read.hpp>
 #include <boost/asio/write.hpp>
-#include <gtest/gtest.h>
+#include <filesystem>
+#include <fstream>
 
 #include "tests/server/daemon_harness.h"
 
@@ -32,7 +32,8 @@ void write_file(const fs::path& p, const std::string& text) {
 struct WebRoot {
   fs::path dir, outside;
   explicit WebRoot(const std::string& name) {
-    const fs::path base = fs::temp_directory_path() / ("hoi_web_" + name + "_" + std::to_string(getpid()));
+    const fs::path base =
+        fs::temp_directory_path() / ("hoi_web_" + name + "_" + std::to_string(getpid()));
     fs::remove_all(base);
     dir = base / "web";
     outside = base / "secret.txt";
@@ -68,12 +69,14 @@ srv::RoomConfig room_with_mesh(const std::string& mesh) {
 }
 
 TEST(WebRoutes, SafePathRules) {
-  for (const char* ok : {"/", "/index.html", "/assets/index-abc123.js", "/a/b/", "/x~y_z-1.2.txt"}) {
+  for (const char* ok :
+       {"/", "/index.html", "/assets/index-abc123.js", "/a/b/", "/x~y_z-1.2.txt"}) {
     EXPECT_TRUE(WebRoutes::safe_path(ok)) << ok;
   }
-  for (const char* bad : {"", "index.html", "/..", "/../etc/passwd", "/assets/../../secret.txt", "/./index.html",
-                          "/.hidden", "//etc/passwd", "/assets//x.js", "/%2e%2e/secret.txt", "/..%2fsecret.txt",
-                          "/a\\..\\b", "/a b", "/a:b", "/\xc3\xa9", "http://host/index.html", "*"}) {
+  for (const char* bad :
+       {"", "index.html", "/..", "/../etc/passwd", "/assets/../../secret.txt", "/./index.html",
+        "/.hidden", "//etc/passwd", "/assets//x.js", "/%2e%2e/secret.txt", "/..%2fsecret.txt",
+        "/a\\..\\b", "/a b", "/a:b", "/\xc3\xa9", "http://host/index.html", "*"}) {
     EXPECT_FALSE(WebRoutes::safe_path(bad)) << bad;
   }
   EXPECT_FALSE(WebRoutes::safe_path(std::string_view("/a\0b", 4)));
@@ -139,9 +142,10 @@ TEST(WebRoutes, RefusesTraversalHiddenFilesAndSymlinks) {
   WebRoot root("refuse");
   const srv::RoomConfig c = room_with_mesh("");
   const WebRoutes web(c, root.dir.string(), nullptr);
-  for (const char* bad : {"/../secret.txt", "/assets/../../secret.txt", "/%2e%2e/secret.txt", "/%2E%2E%2Fsecret.txt",
-                          "/.hidden", "//secret.txt", "/assets\\..\\..\\secret.txt", "/./index.html",
-                          "http://localhost/index.html"}) {
+  for (const char* bad :
+       {"/../secret.txt", "/assets/../../secret.txt", "/%2e%2e/secret.txt", "/%2E%2E%2Fsecret.txt",
+        "/.hidden", "//secret.txt", "/assets\\..\\..\\secret.txt", "/./index.html",
+        "http://localhost/index.html"}) {
     auto r = web.handle(bad, false, "");
     ASSERT_TRUE(r) << bad;
     EXPECT_EQ(r->result(), http::status::bad_request) << bad;
@@ -187,10 +191,13 @@ TEST(WebRoutes, RoomJsonAndMeshEndpoint) {
   EXPECT_EQ((*room)[http::field::content_type], "application/json");
   const std::string& j = room->body();
   EXPECT_NE(j.find("\"room\":\"webtest\""), std::string::npos) << j;
-  EXPECT_NE(j.find("\"id\":\"local_chair\",\"mesh_url\":\"/v1/objects/local_chair/mesh\",\"mesh_format\":\"obj\""),
+  EXPECT_NE(j.find("\"id\":\"local_chair\",\"mesh_url\":\"/v1/objects/local_chair/"
+                   "mesh\",\"mesh_format\":\"obj\""),
             std::string::npos)
       << j;
-  EXPECT_NE(j.find("\"room_from_object\":{\"position\":[1,0,-0.5],\"yaw_deg\":90}"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"room_from_object\":{\"position\":[1,0,-0.5],\"yaw_deg\":90}"),
+            std::string::npos)
+      << j;
   EXPECT_NE(j.find("\"id\":\"no_mesh\",\"mesh_url\":null"), std::string::npos) << j;
   // Free text is escaped.
   EXPECT_NE(j.find("\"source_object\":\"a \\\"quoted\\\" chair\\n\""), std::string::npos) << j;
@@ -202,9 +209,12 @@ TEST(WebRoutes, RoomJsonAndMeshEndpoint) {
   EXPECT_EQ(m->body(), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
   EXPECT_EQ((*m)[http::field::content_type], "model/obj");
 
-  const auto status_of = [&](const char* target) { return web.handle(target, false, "")->result(); };
+  const auto status_of = [&](const char* target) {
+    return web.handle(target, false, "")->result();
+  };
   EXPECT_EQ(status_of("/v1/objects/no_mesh/mesh"), http::status::not_found);
-  EXPECT_NE(web.handle("/v1/objects/no_mesh/mesh", false, "")->body().find("has no mesh"), std::string::npos);
+  EXPECT_NE(web.handle("/v1/objects/no_mesh/mesh", false, "")->body().find("has no mesh"),
+            std::string::npos);
   EXPECT_EQ(status_of("/v1/objects/unknown/mesh"), http::status::not_found);
   EXPECT_EQ(status_of("/v1/objects/../../etc/passwd/mesh"), http::status::not_found);
   EXPECT_EQ(status_of("/v1/objects/local_chair"), http::status::not_found);
@@ -219,8 +229,9 @@ std::string raw_http(const std::string& host_port, const std::string& request) {
     asio::io_context io;
     asio::ip::tcp::socket s(io);
     const auto colon = host_port.rfind(':');
-    s.connect(asio::ip::tcp::endpoint(asio::ip::make_address(host_port.substr(0, colon)),
-                                      static_cast<std::uint16_t>(std::stoi(host_port.substr(colon + 1)))));
+    s.connect(asio::ip::tcp::endpoint(
+        asio::ip::make_address(host_port.substr(0, colon)),
+        static_cast<std::uint16_t>(std::stoi(host_port.substr(colon + 1)))));
     asio::write(s, asio::buffer(request));
     std::string out;
     boost::system::error_code ec;
@@ -231,20 +242,25 @@ std::string raw_http(const std::string& host_port, const std::string& request) {
   }
 }
 
-std::string get(const std::string& host_port, const std::string& target, const std::string& extra = "",
-                const std::string& method = "GET") {
-  return raw_http(host_port, method + " " + target + " HTTP/1.1\r\nHost: x\r\nConnection: close\r\n" + extra + "\r\n");
+std::string get(const std::string& host_port, const std::string& target,
+                const std::string& extra = "", const std::string& method = "GET") {
+  return raw_http(host_port, method + " " + target +
+                                 " HTTP/1.1\r\nHost: x\r\nConnection: close\r\n" + extra + "\r\n");
 }
 
-std::string status_line(const std::string& response) { return response.substr(0, response.find("\r\n")); }
+std::string status_line(const std::string& response) {
+  return response.substr(0, response.find("\r\n"));
+}
 
 TEST(DaemonWeb, ServesTheViewerMeshAndRoomAndRefusesTraversal) {
   WebRoot root("daemon");
   const TestAssets& a = test_assets();
-  const std::string yaml = "room: webtest\nhttp:\n  web_root: " + root.dir.string() +
-                           "\nobjects:\n  - id: local_chair\n    mesh: " + a.local_chair +
-                           "\n    room_from_object: {position: [0.5, 0, 0], yaw_deg: 30}\npairs:\n  - id: chairs\n"
-                           "    map: " + a.map + "\n    target_object: local_chair\n";
+  const std::string yaml =
+      "room: webtest\nhttp:\n  web_root: " + root.dir.string() +
+      "\nobjects:\n  - id: local_chair\n    mesh: " + a.local_chair +
+      "\n    room_from_object: {position: [0.5, 0, 0], yaw_deg: 30}\npairs:\n  - id: chairs\n"
+      "    map: " +
+      a.map + "\n    target_object: local_chair\n";
   auto d = Daemon::start("web", yaml);
   ASSERT_TRUE(d.ok()) << d.status().to_string();
   const std::string ep = (*d)->endpoint("http");
@@ -268,14 +284,15 @@ TEST(DaemonWeb, ServesTheViewerMeshAndRoomAndRefusesTraversal) {
   EXPECT_NE(head.find("Content-Length: 19"), std::string::npos) << head;
   EXPECT_EQ(head.find("console.log"), std::string::npos) << head;
 
-  for (const char* bad : {"/../secret.txt", "/assets/../../secret.txt", "/%2e%2e/secret.txt", "/%2e%2e%2fsecret.txt",
-                          "/.hidden", "//secret.txt", "/..\\secret.txt"}) {
+  for (const char* bad : {"/../secret.txt", "/assets/../../secret.txt", "/%2e%2e/secret.txt",
+                          "/%2e%2e%2fsecret.txt", "/.hidden", "//secret.txt", "/..\\secret.txt"}) {
     const std::string r = get(ep, bad);
     EXPECT_EQ(status_line(r), "HTTP/1.1 400 Bad Request") << bad << "\n" << r;
     EXPECT_EQ(r.find("top secret"), std::string::npos) << bad;
   }
   // The absolute path of a file on the machine, in absolute-form and as a path.
-  for (const std::string& bad : {"http://x" + root.outside.string(), root.outside.string(), std::string("/link.txt")}) {
+  for (const std::string& bad :
+       {"http://x" + root.outside.string(), root.outside.string(), std::string("/link.txt")}) {
     const std::string r = get(ep, bad);
     EXPECT_NE(status_line(r).find(" 40"), std::string::npos) << bad << "\n" << r;
     EXPECT_EQ(r.find("top secret"), std::string::npos) << bad;
@@ -286,8 +303,11 @@ TEST(DaemonWeb, ServesTheViewerMeshAndRoomAndRefusesTraversal) {
   const std::string room = get(ep, "/v1/room");
   EXPECT_EQ(status_line(room), "HTTP/1.1 200 OK");
   EXPECT_NE(room.find("Content-Type: application/json"), std::string::npos);
-  EXPECT_NE(room.find("\"room_from_object\":{\"position\":[0.5,0,0],\"yaw_deg\":30}"), std::string::npos) << room;
-  EXPECT_NE(room.find("\"id\":\"chairs\",\"target_object\":\"local_chair\""), std::string::npos) << room;
+  EXPECT_NE(room.find("\"room_from_object\":{\"position\":[0.5,0,0],\"yaw_deg\":30}"),
+            std::string::npos)
+      << room;
+  EXPECT_NE(room.find("\"id\":\"chairs\",\"target_object\":\"local_chair\""), std::string::npos)
+      << room;
   EXPECT_NE(room.find("\"loaded\":true"), std::string::npos) << room;
 
   const std::string mesh = get(ep, "/v1/objects/local_chair/mesh");
@@ -309,8 +329,8 @@ TEST(DaemonWeb, NoViewerBuiltAnswersAClear404) {
   const TestAssets& a = test_assets();
   const fs::path empty = fs::temp_directory_path() / ("hoi_web_empty_" + std::to_string(getpid()));
   fs::create_directories(empty);
-  auto d = Daemon::start("web_empty", "http:\n  web_root: " + empty.string() + "\npairs:\n  - id: chairs\n    map: " +
-                                          a.map + "\n");
+  auto d = Daemon::start("web_empty", "http:\n  web_root: " + empty.string() +
+                                          "\npairs:\n  - id: chairs\n    map: " + a.map + "\n");
   ASSERT_TRUE(d.ok()) << d.status().to_string();
   const std::string r = get((*d)->endpoint("http"), "/");
   EXPECT_EQ(status_line(r), "HTTP/1.1 404 Not Found");
