@@ -29,6 +29,9 @@ const stats = {
   render_hz: 0,      // rendered frames per second (a software-rendered page draws slowly, and
                      // its messages wait behind each frame: part of the end-to-end latency)
   webgl: true,
+  // Round trip of the best heartbeat, ms: the clock offset behind latency_ms is known to
+  // within half of it.
+  clock_rtt_ms: null,
 };
 window.hoiViewer = { stats };
 
@@ -131,7 +134,13 @@ async function loadRoom() {
 
 // --- performers -----------------------------------------------------------------------------
 const avatars = new Map();  // name -> { avatar, info, times: [localUs], latencies: [ms], daemon: [ms] }
-let colorIndex = 0;
+
+// A performer keeps its colour across reconnects: picked by its name.
+function colorOf(name) {
+  let h = 0;
+  for (let i = 0; i < name.length; ++i) h = (h * 31 + name.charCodeAt(i)) >>> 0;
+  return new THREE.Color(kPalette[h % kPalette.length]);
+}
 
 function performerStats(name) {
   if (!stats.performers[name]) {
@@ -164,8 +173,7 @@ function onInfo(info) {
     entry.info = info;
     entry.times.length = 0;
   } else {
-    const color = new THREE.Color(kPalette[colorIndex++ % kPalette.length]);
-    entry = { avatar: new Avatar(info, color), info, times: [], latencies: [], daemon: [] };
+    entry = { avatar: new Avatar(info, colorOf(name)), info, times: [], latencies: [], daemon: [] };
     avatars.set(name, entry);
     scene.add(entry.avatar.group);
   }
@@ -186,6 +194,7 @@ function onPose(pose, localUs) {
   // arrival here, read on the daemon's clock through the measured offset. Daemon: receive
   // to send, both on its clock (AvatarPose.server_*_time_us).
   const serverNow = client.serverUs(localUs);
+  stats.clock_rtt_ms = Number.isFinite(client.bestRttUs) ? client.bestRttUs / 1000 : null;
   const latencyMs = serverNow === null ? null : (serverNow - num(pose.capture_time_us)) / 1000;
   const daemonMs = (num(pose.server_send_time_us) - num(pose.server_receive_time_us)) / 1000;
   entry.times.push(localUs);
@@ -256,7 +265,9 @@ function drawOverlay() {
     const swatch = `<span class="swatch" style="background:#${entry.avatar.color.getHexString()}"></span>`;
     rows.push(
       `<tr><td>${swatch}${escapeHtml(name)}</td><td>${escapeHtml(s.pair)} → ${escapeHtml(s.object)}</td>` +
-        `<td>${fmt(s.rate_hz)} Hz</td><td>${fmt(s.latency_ms, 2)} ms</td><td>${fmt(s.daemon_ms, 2)} ms</td>` +
+        `<td>${fmt(s.rate_hz)} Hz</td>` +
+        `<td>${fmt(s.latency_ms, 1)} ms${stats.clock_rtt_ms === null ? '' : ` ±${fmt(stats.clock_rtt_ms / 2, 1)}`}</td>` +
+        `<td>${fmt(s.daemon_ms, 2)} ms</td>` +
         `<td class="contacts">${s.contacts.length ? escapeHtml(s.contacts.join(', ')) : '–'}` +
         `${s.solved ? '' : ' (solve failed: last good pose)'}</td></tr>`,
     );
