@@ -172,6 +172,8 @@ function onInfo(info) {
     entry.avatar.setSkeleton(info);  // a resumed rig: the skeleton may be the same or new
     entry.info = info;
     entry.times.length = 0;
+    entry.latencies.length = 0;
+    entry.daemon.length = 0;
   } else {
     entry = { avatar: new Avatar(info, colorOf(name)), info, times: [], latencies: [], daemon: [] };
     avatars.set(name, entry);
