@@ -338,6 +338,27 @@ TEST(DaemonWeb, NoViewerBuiltAnswersAClear404) {
   EXPECT_EQ((*d)->stop(), 0) << (*d)->log();
 }
 
+// Without http.web_root the daemon serves web/ next to its executable, where the build's
+// hoi-web target puts the viewer: the viewer when it is built there, the not-built 404
+// naming that directory otherwise.
+TEST(DaemonWeb, DefaultWebRootIsNextToTheExecutable) {
+  const TestAssets& a = test_assets();
+  auto d = Daemon::start("web_default", "pairs:\n  - id: chairs\n    map: " + a.map + "\n");
+  ASSERT_TRUE(d.ok()) << d.status().to_string();
+  const fs::path web = fs::path(HOI_SERVERD_BIN).parent_path() / "web";
+  const std::string r = get((*d)->endpoint("http"), "/");
+  if (fs::exists(web / "index.html")) {
+    EXPECT_EQ(status_line(r), "HTTP/1.1 200 OK") << r;
+    std::ifstream in(web / "index.html", std::ios::binary);
+    const std::string index((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_EQ(r.substr(r.find("\r\n\r\n") + 4), index);
+  } else {
+    EXPECT_EQ(status_line(r), "HTTP/1.1 404 Not Found") << r;
+    EXPECT_NE(r.find(web.lexically_normal().string()), std::string::npos) << r;
+  }
+  EXPECT_EQ((*d)->stop(), 0) << (*d)->log();
+}
+
 TEST(DaemonWeb, WebRootThatIsNotADirectoryStopsTheStart) {
   auto d = Daemon::start("web_bad", "http:\n  web_root: /nonexistent/hoi/web\n");
   ASSERT_FALSE(d.ok());
