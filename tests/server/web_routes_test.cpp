@@ -46,6 +46,12 @@ struct WebRoot {
     write_file(outside, "top secret");
     fs::create_symlink(outside, dir / "link.txt");
   }
+  ~WebRoot() {
+    std::error_code ec;
+    fs::remove_all(dir.parent_path(), ec);
+  }
+  WebRoot(const WebRoot&) = delete;
+  WebRoot& operator=(const WebRoot&) = delete;
 };
 
 srv::RoomConfig room_with_mesh(const std::string& mesh) {
@@ -336,6 +342,7 @@ TEST(DaemonWeb, NoViewerBuiltAnswersAClear404) {
   EXPECT_EQ(status_line(r), "HTTP/1.1 404 Not Found");
   EXPECT_NE(r.find("viewer is not built"), std::string::npos) << r;
   EXPECT_EQ((*d)->stop(), 0) << (*d)->log();
+  fs::remove_all(empty);
 }
 
 // Without http.web_root the daemon serves web/ next to its executable, where the build's
