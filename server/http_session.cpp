@@ -80,19 +80,32 @@ void HttpSession::handle() {
           "text/plain");
   } else if (target == "/metrics") {
     reply(http::status::ok, hooks_->metrics ? hooks_->metrics() : std::string(), "text/plain; version=0.0.4");
+  } else if (hooks_->web != nullptr) {
+    const beast::string_view inm = req[http::field::if_none_match];
+    auto r = hooks_->web->handle(target, req.method() == http::verb::head, std::string_view(inm.data(), inm.size()));
+    if (r) {
+      send(std::move(*r));
+    } else {
+      reply(http::status::not_found, "not found\n", "text/plain");
+    }
   } else {
     reply(http::status::not_found, "not found\n", "text/plain");
   }
 }
 
 void HttpSession::reply(http::status status, std::string body, const char* content_type) {
-  response_ = std::make_shared<http::response<http::string_body>>(status, 11);
-  if (status == http::status::unauthorized) response_->set(http::field::www_authenticate, "Bearer");
+  http::response<http::string_body> r(status, 11);
+  r.set(http::field::content_type, content_type);
+  if (status == http::status::unauthorized) r.set(http::field::www_authenticate, "Bearer");
+  r.body() = std::move(body);
+  r.prepare_payload();
+  send(std::move(r));
+}
+
+void HttpSession::send(http::response<http::string_body> response) {
+  response_ = std::make_shared<http::response<http::string_body>>(std::move(response));
   response_->set(http::field::server, "hoi-serverd");
-  response_->set(http::field::content_type, content_type);
-  response_->body() = std::move(body);
   response_->keep_alive(false);
-  response_->prepare_payload();
   http::async_write(stream_, *response_, [self = shared_from_this()](beast::error_code, std::size_t) {
     beast::error_code ignored;
     self->stream_.socket().shutdown(asio::ip::tcp::socket::shutdown_both, ignored);

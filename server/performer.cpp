@@ -18,6 +18,7 @@ Result<std::shared_ptr<Performer>> Performer::create(std::string name, body::Ske
   p->joint_map_ = joint_map.empty() ? "auto" : std::move(joint_map);
   p->pair_id_ = pair->config.id;
   p->roles_ = role_set;
+  p->role_joints_ = roles.role_to_joint;
   p->pair_ = std::move(pair);
   p->room_ = room;
   p->counters_ = counters;
@@ -218,6 +219,7 @@ OutMessagePtr Performer::info(bool active) const {
   info->set_pair_id(pair_id_);
   proto::encode_skeleton(skeleton_, joint_map_, info->mutable_skeleton());
   info->set_object_id(pair_rt->config.target_object);
+  for (const int j : role_joints_) info->add_role_joints(j);
   info->set_active(active);
   return make_message(e);
 }

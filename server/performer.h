@@ -89,6 +89,7 @@ class Performer : public std::enable_shared_from_this<Performer> {
   retarget::RoleSet roles_;
   // Written by the worker under mu_ (at a switch), read by it without the lock, by others
   // with it.
+  std::vector<int> role_joints_;  ///< SMPL-22 role → skeleton joint (-1: none), for PerformerInfo
   std::shared_ptr<const PairRuntime> pair_;
   Room* room_ = nullptr;
   Counters* counters_ = nullptr;

@@ -110,6 +110,11 @@ Result<Motion> parse_bvh(std::string_view text, double scale) {
             if (tok == kNames[c]) found = c;
           }
           if (found < 0) return error_at(lx, "unknown channel '" + std::string(tok) + "'");
+          // Each channel at most once per joint (so at most three rotations: the writer and
+          // the Euler decomposition rely on it; found by fuzz_bvh).
+          for (Channel prev : ch) {
+            if (prev == static_cast<Channel>(found)) return error_at(lx, "channel '" + std::string(tok) + "' repeated");
+          }
           ch.push_back(static_cast<Channel>(found));
         }
         total_channels += static_cast<int>(n);

@@ -80,6 +80,10 @@ TEST(Bvh, MalformedFilesAreRefusedWithTheLine) {
       "HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 1 Xrotation\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\nnan\n",
       "HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 1 Xrotation\n\nMOTION\nFrames: 1\nFrame Time: 0.1\n1\n",
       "HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 1 Xrotation\n}\nMOTION\nFrames: 1\nFrame Time: -1\n1\n",
+      // A repeated channel (four rotations): found by fuzz_bvh, format_bvh overran its Euler
+      // angles on it.
+      "HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 4 Yrotation Zrotation Xrotation Yrotation\n}\nMOTION\n"
+      "Frames: 1\nFrame Time: 0.1\n1 2 3 4\n",
   };
   for (const std::string& t : bad) {
     auto m = parse_bvh(t, 1.0);
