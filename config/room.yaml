@@ -90,3 +90,11 @@ jobs:
   time_limit_s: 900             # a job running longer is killed and fails
   nice: 10                      # the child's niceness: serving poses comes first
   max_queued: 8                 # jobs waiting behind the running one
+
+# TLS (Asio + OpenSSL, TLS 1.2 and newer) on the TCP stream listeners and the HTTP port
+# (HTTPS, wss://). Off without cert_file. Clients: hoi-rig/hoi-sub --server tls://HOST:PORT
+# [--tls-ca ca.pem], curl --cacert ca.pem https://HOST:PORT/...
+tls:
+  cert_file: ""                 # PEM certificate chain
+  key_file: ""                  # PEM private key (keep it 0600)
+  listeners: [ingest_tcp, subscribe_tcp, http]   # which listeners speak TLS

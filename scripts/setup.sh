@@ -25,7 +25,7 @@ packages=(
   libgtest-dev libgmock-dev
   libbenchmark-dev
   python3 python3-protobuf python3-numpy python3-yaml python3-matplotlib
-  curl prometheus procps
+  curl prometheus procps openssl
   clang-14 libclang-rt-14-dev
   chromium
 )

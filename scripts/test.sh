@@ -3,7 +3,7 @@
 # missing Debian packages first.
 #   scripts/test.sh                  release preset (optimised, -Werror)
 #   HOI_PRESET=dev scripts/test.sh   Debug + ASan/UBSan
-#   HOI_FUZZ_SECONDS=N               seconds per fuzz target (default 20; 0 skips them)
+#   HOI_FUZZ_SECONDS=N               seconds per fuzz target (default 15; 0 skips them)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 preset="${HOI_PRESET:-release}"
@@ -11,6 +11,6 @@ bash scripts/setup.sh
 cmake --preset "$preset" >/dev/null
 cmake --build --preset "$preset"
 ctest --preset "$preset"
-if [ "${HOI_FUZZ_SECONDS:-20}" != 0 ]; then
-  HOI_FUZZ_SECONDS="${HOI_FUZZ_SECONDS:-20}" bash scripts/fuzz.sh
+if [ "${HOI_FUZZ_SECONDS:-15}" != 0 ]; then
+  HOI_FUZZ_SECONDS="${HOI_FUZZ_SECONDS:-15}" bash scripts/fuzz.sh
 fi

@@ -1,6 +1,8 @@
 #include "server/http_session.h"
 
+#include <boost/asio/ssl.hpp>
 #include <boost/beast/websocket.hpp>
+#include <boost/beast/websocket/ssl.hpp>
 
 #include "server/ws_session.h"
 
@@ -10,19 +12,55 @@ namespace asio = boost::asio;
 namespace beast = boost::beast;
 namespace http = beast::http;
 
-HttpSession::HttpSession(ServerContext* ctx, const HttpHooks* hooks, asio::ip::tcp::socket socket)
-    : ctx_(ctx), hooks_(hooks), stream_(std::move(socket)) {}
+using Plain = beast::tcp_stream;
+using Tls = beast::ssl_stream<beast::tcp_stream>;
 
-void HttpSession::start() { read_request(); }
+namespace {
+template <class Stream>
+Stream make_stream(ServerContext* ctx, asio::ip::tcp::socket socket);
+template <>
+Plain make_stream<Plain>(ServerContext*, asio::ip::tcp::socket socket) {
+  return Plain(std::move(socket));
+}
+template <>
+Tls make_stream<Tls>(ServerContext* ctx, asio::ip::tcp::socket socket) {
+  return Tls(Plain(std::move(socket)), *ctx->tls);
+}
+}  // namespace
 
-void HttpSession::read_request() {
+template <class Stream>
+HttpSessionT<Stream>::HttpSessionT(ServerContext* ctx, const HttpHooks* hooks, asio::ip::tcp::socket socket)
+    : ctx_(ctx), hooks_(hooks), stream_(make_stream<Stream>(ctx, std::move(socket))) {}
+
+template <class Stream>
+void HttpSessionT<Stream>::start() {
+  if constexpr (std::is_same_v<Stream, Plain>) {
+    read_request();
+  } else {
+    const double limit_s = std::min(10.0, ctx_->config->limits.idle_timeout_s);
+    beast::get_lowest_layer(stream_).expires_after(std::chrono::milliseconds(static_cast<long>(limit_s * 1000)));
+    stream_.async_handshake(asio::ssl::stream_base::server, [self = this->shared_from_this()](beast::error_code ec) {
+      if (ec) {
+        self->ctx_->counters->tls_handshake_failures.fetch_add(1, std::memory_order_relaxed);
+        self->ctx_->warn.warn("tls", "HTTPS handshake failed: " + ec.message());
+        beast::error_code ignored;
+        beast::get_lowest_layer(self->stream_).socket().close(ignored);
+        return;
+      }
+      self->read_request();
+    });
+  }
+}
+
+template <class Stream>
+void HttpSessionT<Stream>::read_request() {
   parser_.emplace();
   parser_->header_limit(8192);
   parser_->body_limit(ctx_->config->limits.max_message_bytes);
   // Slow-header (and slow-body) protection: the whole request within min(10 s, idle timeout).
   const double limit_s = std::min(10.0, ctx_->config->limits.idle_timeout_s);
-  stream_.expires_after(std::chrono::milliseconds(static_cast<long>(limit_s * 1000)));
-  http::async_read(stream_, buffer_, *parser_, [self = shared_from_this()](beast::error_code ec, std::size_t) {
+  beast::get_lowest_layer(stream_).expires_after(std::chrono::milliseconds(static_cast<long>(limit_s * 1000)));
+  http::async_read(stream_, buffer_, *parser_, [self = this->shared_from_this()](beast::error_code ec, std::size_t) {
     if (ec) {
       if (ec == http::error::header_limit || ec == http::error::body_limit) {
         self->ctx_->counters->oversized_messages.fetch_add(1, std::memory_order_relaxed);
@@ -36,14 +74,15 @@ void HttpSession::read_request() {
         self->ctx_->counters->bad_messages.fetch_add(1, std::memory_order_relaxed);
       }
       beast::error_code ignored;
-      self->stream_.socket().shutdown(asio::ip::tcp::socket::shutdown_both, ignored);
+      beast::get_lowest_layer(self->stream_).socket().shutdown(asio::ip::tcp::socket::shutdown_both, ignored);
       return;
     }
     self->handle();
   });
 }
 
-void HttpSession::handle() {
+template <class Stream>
+void HttpSessionT<Stream>::handle() {
   http::request<http::string_body> req = parser_->release();
   const std::string target(req.target());
   if (beast::websocket::is_upgrade(req)) {
@@ -51,14 +90,14 @@ void HttpSession::handle() {
       reply(http::status::not_found, "WebSocket endpoint is /v1/stream\n", "text/plain");
       return;
     }
-    auto ws = std::make_shared<WsSession>(ctx_, std::move(stream_));
+    auto ws = std::make_shared<WsSessionT<Stream>>(ctx_, std::move(stream_));
     ws->adopt_slot(std::move(slot_));
     ws->run(std::move(req));
     return;
   }
   if (req.method() == http::verb::post && target.rfind("/twirp/", 0) == 0 && hooks_->admin != nullptr) {
     // The call may read and validate a whole map: off the I/O strand, on the worker pool.
-    auto self = shared_from_this();
+    auto self = this->shared_from_this();
     ctx_->room->run_on_worker([self, target, type = std::string(req[http::field::content_type]),
                                auth = std::string(req[http::field::authorization]), body = std::move(req.body())] {
       HttpReply r = self->hooks_->admin->handle(target, type, auth, body);
@@ -93,7 +132,8 @@ void HttpSession::handle() {
   }
 }
 
-void HttpSession::reply(http::status status, std::string body, const char* content_type) {
+template <class Stream>
+void HttpSessionT<Stream>::reply(http::status status, std::string body, const char* content_type) {
   http::response<http::string_body> r(status, 11);
   r.set(http::field::content_type, content_type);
   if (status == http::status::unauthorized) r.set(http::field::www_authenticate, "Bearer");
@@ -102,14 +142,18 @@ void HttpSession::reply(http::status status, std::string body, const char* conte
   send(std::move(r));
 }
 
-void HttpSession::send(http::response<http::string_body> response) {
+template <class Stream>
+void HttpSessionT<Stream>::send(http::response<http::string_body> response) {
   response_ = std::make_shared<http::response<http::string_body>>(std::move(response));
   response_->set(http::field::server, "hoi-serverd");
   response_->keep_alive(false);
-  http::async_write(stream_, *response_, [self = shared_from_this()](beast::error_code, std::size_t) {
+  http::async_write(stream_, *response_, [self = this->shared_from_this()](beast::error_code, std::size_t) {
     beast::error_code ignored;
-    self->stream_.socket().shutdown(asio::ip::tcp::socket::shutdown_both, ignored);
+    beast::get_lowest_layer(self->stream_).socket().shutdown(asio::ip::tcp::socket::shutdown_both, ignored);
   });
 }
+
+template class HttpSessionT<Plain>;
+template class HttpSessionT<Tls>;
 
 }  // namespace hoi::srv

@@ -265,11 +265,18 @@ int Server::run() {
   if (c.http.enabled) {
     const HttpHooks* hooks = &m.hooks;
     m.http = std::make_shared<TcpListener>(
-        m.io, ctx, [ctx, hooks](asio::ip::tcp::socket socket, bool over, std::unique_ptr<ConnectionSlot> slot) {
+        m.io, ctx, [ctx, hooks, https = c.tls.on("http")](asio::ip::tcp::socket socket, bool over,
+                                                          std::unique_ptr<ConnectionSlot> slot) {
           if (over) return;  // counted by the listener; the socket closes here
-          auto s = std::make_shared<HttpSession>(ctx, hooks, std::move(socket));
-          s->adopt_slot(std::move(slot));
-          s->start();  // its first operation is an async read on its own strand
+          auto run = [&](auto s) {
+            s->adopt_slot(std::move(slot));
+            s->start();  // its first operation is async, on its own strand
+          };
+          if (https) {
+            run(std::make_shared<HttpsSession>(ctx, hooks, std::move(socket)));
+          } else {
+            run(std::make_shared<HttpSession>(ctx, hooks, std::move(socket)));
+          }
         });
     if (Status s = m.http->open(c.http); !s.ok()) return fail(s);
     const auto ep = m.http->local_endpoint();

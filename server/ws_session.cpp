@@ -1,5 +1,8 @@
 #include "server/ws_session.h"
 
+#include <boost/asio/ssl.hpp>
+#include <boost/beast/websocket/ssl.hpp>
+
 namespace hoi::srv {
 
 namespace asio = boost::asio;
@@ -7,18 +10,23 @@ namespace beast = boost::beast;
 namespace websocket = beast::websocket;
 
 namespace {
-std::string peer_of(beast::tcp_stream& s) {
+template <class Stream>
+std::string peer_of(Stream& s) {
   boost::system::error_code ec;
-  const auto ep = s.socket().remote_endpoint(ec);
+  const auto ep = beast::get_lowest_layer(s).socket().remote_endpoint(ec);
   if (ec) return "?";
   return ep.address().to_string() + ":" + std::to_string(ep.port());
 }
 }  // namespace
 
-WsSession::WsSession(ServerContext* ctx, beast::tcp_stream stream)
-    : Session(ctx, Accept::kAny, peer_of(stream), stream.get_executor(), "websocket"), ws_(std::move(stream)) {}
+template <class Stream>
+WsSessionT<Stream>::WsSessionT(ServerContext* ctx, Stream stream)
+    : Session(ctx, Accept::kAny, peer_of(stream), stream.get_executor(),
+              std::is_same_v<Stream, beast::tcp_stream> ? "websocket" : "websocket-tls"),
+      ws_(std::move(stream)) {}
 
-void WsSession::run(beast::http::request<beast::http::string_body> request) {
+template <class Stream>
+void WsSessionT<Stream>::run(beast::http::request<beast::http::string_body> request) {
   beast::get_lowest_layer(ws_).expires_never();
   beast::error_code option_ec;
   beast::get_lowest_layer(ws_).socket().set_option(asio::ip::tcp::no_delay(true), option_ec);
@@ -32,7 +40,7 @@ void WsSession::run(beast::http::request<beast::http::string_body> request) {
   ws_.read_message_max(ctx_->config->limits.max_message_bytes);
   ws_.binary(true);
   auto req = std::make_shared<beast::http::request<beast::http::string_body>>(std::move(request));
-  ws_.async_accept(*req, [self = std::static_pointer_cast<WsSession>(shared_from_this()), req](beast::error_code ec) {
+  ws_.async_accept(*req, [self = std::static_pointer_cast<WsSessionT>(shared_from_this()), req](beast::error_code ec) {
     if (ec) {
       self->ctx_->counters->bad_messages.fetch_add(1, std::memory_order_relaxed);
       return;  // a failed handshake: nothing was registered, the socket closes with us
@@ -41,10 +49,12 @@ void WsSession::run(beast::http::request<beast::http::string_body> request) {
   });
 }
 
-void WsSession::start_reading() { read_more(); }
+template <class Stream>
+void WsSessionT<Stream>::start_reading() { read_more(); }
 
-void WsSession::read_more() {
-  ws_.async_read(buffer_, [self = std::static_pointer_cast<WsSession>(shared_from_this())](beast::error_code ec,
+template <class Stream>
+void WsSessionT<Stream>::read_more() {
+  ws_.async_read(buffer_, [self = std::static_pointer_cast<WsSessionT>(shared_from_this())](beast::error_code ec,
                                                                                           std::size_t) {
     if (ec) {
       if (ec == websocket::error::message_too_big) {
@@ -61,19 +71,21 @@ void WsSession::read_more() {
   });
 }
 
-void WsSession::write(const std::vector<OutMessagePtr>& batch) {
+template <class Stream>
+void WsSessionT<Stream>::write(const std::vector<OutMessagePtr>& batch) {
   batch_ = &batch;
   write_next(0);
 }
 
-void WsSession::write_next(std::size_t index) {
+template <class Stream>
+void WsSessionT<Stream>::write_next(std::size_t index) {
   if (index >= batch_->size()) {
     on_written(true);
     return;
   }
   const std::string_view env = (*batch_)[index]->envelope();
   ws_.async_write(asio::buffer(env.data(), env.size()),
-                  [self = std::static_pointer_cast<WsSession>(shared_from_this()), index](beast::error_code ec,
+                  [self = std::static_pointer_cast<WsSessionT>(shared_from_this()), index](beast::error_code ec,
                                                                                          std::size_t) {
                     if (ec) {
                       self->on_written(false);
@@ -83,10 +95,14 @@ void WsSession::write_next(std::size_t index) {
                   });
 }
 
-void WsSession::close_transport() {
+template <class Stream>
+void WsSessionT<Stream>::close_transport() {
   beast::error_code ec;
   beast::get_lowest_layer(ws_).socket().shutdown(asio::ip::tcp::socket::shutdown_both, ec);
   beast::get_lowest_layer(ws_).socket().close(ec);
 }
+
+template class WsSessionT<beast::tcp_stream>;
+template class WsSessionT<beast::ssl_stream<beast::tcp_stream>>;
 
 }  // namespace hoi::srv

@@ -4,15 +4,18 @@
 
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
+#include <boost/beast/ssl/ssl_stream.hpp>
 #include <boost/beast/websocket.hpp>
 
 #include "server/session.h"
 
 namespace hoi::srv {
 
-class WsSession final : public Session {
+/// `Stream`: beast::tcp_stream, or beast::ssl_stream<beast::tcp_stream> (wss://).
+template <class Stream>
+class WsSessionT final : public Session {
  public:
-  WsSession(ServerContext* ctx, boost::beast::tcp_stream stream);
+  WsSessionT(ServerContext* ctx, Stream stream);
   /// Completes the upgrade `request` and starts the session.
   void run(boost::beast::http::request<boost::beast::http::string_body> request);
 
@@ -23,9 +26,11 @@ class WsSession final : public Session {
   void read_more();
   void write_next(std::size_t index);
 
-  boost::beast::websocket::stream<boost::beast::tcp_stream> ws_;
+  boost::beast::websocket::stream<Stream> ws_;
   boost::beast::flat_buffer buffer_;
   const std::vector<OutMessagePtr>* batch_ = nullptr;
 };
+
+using WsSession = WsSessionT<boost::beast::tcp_stream>;
 
 }  // namespace hoi::srv

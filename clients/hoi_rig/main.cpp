@@ -63,7 +63,7 @@ hoi::Result<Source> load(const std::string& path, double scale, const std::strin
 }
 
 struct Args {
-  std::string server, performer, token, pair, record;
+  std::string server, performer, token, pair, record, tls_ca;
   bool udp = false, loop = false;
   double rate = 0, duration = 0;
 };
@@ -74,7 +74,7 @@ struct Result {
 };
 
 void run_performer(const Args& a, const Source& src, const std::string& name, Result* out) {
-  auto client = hoi::cli::StreamClient::connect(a.server);
+  auto client = hoi::cli::StreamClient::connect(a.server, 5.0, a.tls_ca);
   if (!client.ok()) {
     std::fprintf(stderr, "hoi-rig %s: %s\n", name.c_str(), client.status().message().c_str());
     out->failed = true;
@@ -208,7 +208,7 @@ int main(int argc, char** argv) {
   std::string motion, joint_map;
   double scale = 0;
   int performers = 1;
-  app.add_option("--server", a.server, "The daemon's ingest TCP endpoint HOST:PORT")->required();
+  app.add_option("--server", a.server, "The daemon's ingest TCP endpoint HOST:PORT (tls://HOST:PORT with TLS)")->required();
   app.add_option("--motion", motion, "BVH file, or a .hoirec recording (rig or subscriber)")->required();
   app.add_option("--performer", a.performer, "Performer name")->default_val("performer");
   app.add_option("--joint-map", joint_map, "Joint table: auto|cmu|mixamo|unity|cc|asf|smpl (default auto)");
@@ -219,6 +219,7 @@ int main(int argc, char** argv) {
   app.add_option("--performers", performers, "Independent streams NAME-0..NAME-(N-1)")->check(CLI::Range(1, 1024));
   app.add_option("--duration", a.duration, "Stop after this many seconds");
   app.add_option("--token", a.token, "Room token for rigs");
+  app.add_option("--tls-ca", a.tls_ca, "With tls://HOST:PORT: CA certificate to verify the daemon (default $HOI_TLS_CA, system)");
   app.add_option("--pair", a.pair, "Object pair id (default: the room's assignment)");
   app.add_option("--record", a.record, "Record the frames sent (.hoirec; NAME-i suffixes with --performers)");
   try {

@@ -42,12 +42,12 @@ struct PerformerTrack {
 
 int main(int argc, char** argv) {
   CLI::App app{"hoi-sub: subscribe to hoi-serverd's avatar poses"};
-  std::string server, record, bvh, stats_json, token, room;
+  std::string server, record, bvh, stats_json, token, room, tls_ca;
   std::vector<std::string> performers;
   long count = 0;
   double duration = 0, frame_time = 1.0 / 60.0, bvh_units = 0.01, idle_exit = 0;
   bool stats = false, quiet = false;
-  app.add_option("--server", server, "Subscribe endpoint HOST:PORT, or ws://HOST:PORT/v1/stream")->required();
+  app.add_option("--server", server, "Subscribe endpoint HOST:PORT, tls://HOST:PORT, or ws://HOST:PORT/v1/stream")->required();
   app.add_option("--performer", performers, "Only these performers (repeatable; default all)");
   app.add_option("--room", room, "Room id (default: the daemon's)");
   app.add_option("--count", count, "Stop after N poses");
@@ -60,13 +60,14 @@ int main(int argc, char** argv) {
   app.add_option("--bvh-units", bvh_units, "Metres per BVH unit (default 0.01: centimetres)");
   app.add_option("--frame-time", frame_time, "BVH frame time in seconds (default 1/60)");
   app.add_option("--token", token, "Room token for subscribers");
+  app.add_option("--tls-ca", tls_ca, "With tls://HOST:PORT: CA certificate to verify the daemon (default $HOI_TLS_CA, system)");
   app.add_flag("--quiet", quiet, "No per-performer lines");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
-  auto client = hoi::cli::StreamClient::connect(server);
+  auto client = hoi::cli::StreamClient::connect(server, 5.0, tls_ca);
   if (!client.ok()) {
     std::fprintf(stderr, "hoi-sub: %s\n", client.status().message().c_str());
     return 1;

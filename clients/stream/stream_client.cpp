@@ -6,6 +6,7 @@
 #include <boost/asio/connect.hpp>
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/ssl.hpp>
 #include <boost/asio/write.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/websocket.hpp>
@@ -48,6 +49,9 @@ struct StreamClient::Impl {
   asio::io_context io;
   std::optional<tcp::socket> socket;
   std::optional<beast::websocket::stream<tcp::socket>> ws;
+  // TLS over `socket` (tls://): reads and writes go through it.
+  std::optional<asio::ssl::context> ssl_ctx;
+  std::optional<asio::ssl::stream<tcp::socket&>> tls;
   proto::DelimitedReader reader{64 << 20};
   beast::flat_buffer ws_buffer;
   std::array<char, 65536> buffer{};
@@ -92,11 +96,14 @@ StreamClient::~StreamClient() { close(); }
 
 bool StreamClient::websocket() const { return impl_->ws.has_value(); }
 
-Result<std::unique_ptr<StreamClient>> StreamClient::connect(const std::string& address, double timeout_s) {
+Result<std::unique_ptr<StreamClient>> StreamClient::connect(const std::string& address, double timeout_s,
+                                                            const std::string& ca_file) {
   std::unique_ptr<StreamClient> c(new StreamClient());
   Impl& m = *c->impl_;
   std::string hostport = address, path;
   const bool ws = address.rfind("ws://", 0) == 0;
+  const bool tls = address.rfind("tls://", 0) == 0;
+  if (tls) hostport = address.substr(6);
   if (ws) {
     hostport = address.substr(5);
     const auto slash = hostport.find('/');
@@ -120,6 +127,29 @@ Result<std::unique_ptr<StreamClient>> StreamClient::connect(const std::string& a
   if (!m.run_until(done, timeout_s)) return Status(StatusCode::kUnavailable, "connecting to " + address + " timed out");
   if (result) return Status(StatusCode::kUnavailable, "cannot connect to " + address + ": " + result.message());
   m.socket->set_option(tcp::no_delay(true), ec);
+  if (tls) {
+    m.ssl_ctx.emplace(asio::ssl::context::tls_client);
+    m.ssl_ctx->set_verify_mode(asio::ssl::verify_peer);
+    const char* env = std::getenv("HOI_TLS_CA");
+    const std::string ca = !ca_file.empty() ? ca_file : (env != nullptr ? env : "");
+    if (!ca.empty()) {
+      m.ssl_ctx->load_verify_file(ca, ec);
+      if (ec) return invalid_argument("cannot load the CA file " + ca + ": " + ec.message());
+    } else {
+      m.ssl_ctx->set_default_verify_paths(ec);
+    }
+    m.tls.emplace(*m.socket, *m.ssl_ctx);
+    m.tls->set_verify_callback(asio::ssl::host_name_verification(host));
+    // SNI (SSL_set_tlsext_host_name is a macro with an old-style cast).
+    SSL_ctrl(m.tls->native_handle(), SSL_CTRL_SET_TLSEXT_HOSTNAME, TLSEXT_NAMETYPE_host_name, host.data());
+    done = false;
+    m.tls->async_handshake(asio::ssl::stream_base::client, [&](const boost::system::error_code& e) {
+      result = e;
+      done = true;
+    });
+    if (!m.run_until(done, timeout_s)) return Status(StatusCode::kUnavailable, "TLS handshake timed out");
+    if (result) return Status(StatusCode::kUnavailable, "TLS handshake with " + address + " failed: " + result.message());
+  }
   if (ws) {
     m.ws.emplace(std::move(*m.socket));
     m.socket.reset();
@@ -155,6 +185,8 @@ Status StreamClient::send_raw(const std::string& bytes) {
   boost::system::error_code ec;
   if (m.ws) {
     m.ws->write(asio::buffer(bytes), ec);
+  } else if (m.tls) {
+    asio::write(*m.tls, asio::buffer(bytes), ec);
   } else {
     asio::write(*m.socket, asio::buffer(bytes), ec);
   }
@@ -185,6 +217,8 @@ Result<bool> StreamClient::receive(hoi::v1::Envelope* out, double timeout_s) {
       };
       if (m.ws) {
         m.ws->async_read(m.ws_buffer, handler);
+      } else if (m.tls) {
+        m.tls->async_read_some(asio::buffer(m.buffer), handler);
       } else {
         m.socket->async_read_some(asio::buffer(m.buffer), handler);
       }
@@ -249,6 +283,7 @@ void StreamClient::close() {
     impl_->ws->next_layer().close(ec);
     impl_->ws.reset();
   }
+  impl_->tls.reset();
   if (impl_->socket) {
     impl_->socket->shutdown(tcp::socket::shutdown_both, ec);
     impl_->socket->close(ec);

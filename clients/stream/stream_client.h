@@ -1,7 +1,9 @@
 #pragma once
 /// \file
 /// A blocking client connection to hoi-serverd for tools and tests: TCP with the delimited
-/// framing, or WebSocket (ws://HOST:PORT/v1/stream). Every wait has a deadline.
+/// framing (HOST:PORT, or tls://HOST:PORT inside TLS), or WebSocket (ws://HOST:PORT/v1/stream).
+/// Every wait has a deadline. TLS verifies the daemon's certificate and host name against
+/// `ca_file`, else $HOI_TLS_CA, else the system's trust store.
 ///
 /// Thread safety: one StreamClient per thread.
 
@@ -15,8 +17,10 @@ namespace hoi::cli {
 
 class StreamClient {
  public:
-  /// `address`: "HOST:PORT" (TCP) or "ws://HOST:PORT/PATH" (WebSocket).
-  static Result<std::unique_ptr<StreamClient>> connect(const std::string& address, double timeout_s = 5.0);
+  /// `address`: "HOST:PORT" (TCP), "tls://HOST:PORT" (TCP in TLS) or "ws://HOST:PORT/PATH"
+  /// (WebSocket).
+  static Result<std::unique_ptr<StreamClient>> connect(const std::string& address, double timeout_s = 5.0,
+                                                       const std::string& ca_file = "");
   ~StreamClient();
   StreamClient(const StreamClient&) = delete;
   StreamClient& operator=(const StreamClient&) = delete;

@@ -634,5 +634,96 @@ TEST(Access, StalledHalfMessagesAndSlowHeadersAreClosed) {
   EXPECT_GE((*d)->metric("hoi_idle_timeouts_total"), 1);
 }
 
+// A self-signed certificate for 127.0.0.1 / localhost, made with the openssl tool.
+std::string make_certificate(const std::string& dir) {
+  fs::create_directories(dir);
+  const int rc = run_process({"/usr/bin/openssl", "req", "-x509", "-newkey", "rsa:2048", "-nodes", "-days", "2", "-subj",
+                              "/CN=localhost", "-addext", "subjectAltName=IP:127.0.0.1,DNS:localhost", "-keyout",
+                              dir + "/key.pem", "-out", dir + "/cert.pem"},
+                             60, dir + "/openssl.log");
+  EXPECT_EQ(rc, 0) << read_file(dir + "/openssl.log");
+  return dir;
+}
+
+TEST(Access, TlsOnTheStreamListeners) {
+  if (!fs::exists("/usr/bin/openssl")) GTEST_SKIP() << "openssl not installed";
+  const std::string certs = make_certificate((fs::path(test_assets().dir) / ("tls_" + std::to_string(::getpid()))).string());
+  auto d = Daemon::start("tls", pair_yaml(true) + "tls: {cert_file: " + certs + "/cert.pem, key_file: " + certs +
+                                    "/key.pem, listeners: [ingest_tcp, subscribe_tcp]}\n");
+  ASSERT_TRUE(d.ok()) << d.status().to_string();
+  const std::string ca = certs + "/cert.pem";
+  // Rig and subscriber through TLS, the certificate verified against our CA.
+  auto sub_c = StreamClient::connect("tls://" + (*d)->endpoint("subscribe_tcp"), 5, ca);
+  ASSERT_TRUE(sub_c.ok()) << sub_c.status().to_string();
+  hoi::v1::Hello sh;
+  sh.set_role(hoi::v1::ROLE_SUBSCRIBER);
+  ASSERT_TRUE((*sub_c)->hello(sh).ok());
+  Envelope subscribe;
+  subscribe.mutable_subscribe();
+  ASSERT_TRUE((*sub_c)->send(subscribe).ok());
+  auto rig_c = StreamClient::connect("tls://" + (*d)->endpoint("ingest_tcp"), 5, ca);
+  ASSERT_TRUE(rig_c.ok()) << rig_c.status().to_string();
+  hoi::v1::Hello rh;
+  rh.set_role(hoi::v1::ROLE_RIG);
+  rh.set_performer("secure");
+  *rh.mutable_skeleton() = sit_motion().skeleton;
+  ASSERT_TRUE((*rig_c)->hello(rh).ok());
+  stream_frames(rig_c->get(), 5, 100);
+  Envelope e;
+  EXPECT_TRUE(receive_until(sub_c->get(), &e, [](const Envelope& m) { return m.has_pose(); }));
+  // The real tools, end to end.
+  const std::string log = certs + "/rig.log";
+  EXPECT_EQ(run_process({HOI_RIG_BIN, "--server", "tls://" + (*d)->endpoint("ingest_tcp"), "--tls-ca", ca, "--motion",
+                         test_assets().sit_bvh, "--performer", "tool", "--rate", "200"},
+                        60, log),
+            0)
+      << read_file(log);
+  // Plain TCP on a TLS port: the handshake fails, counted; no Welcome.
+  auto plain = connect_or_die((*d)->endpoint("ingest_tcp"));
+  hoi::v1::Hello ph = rh;
+  ph.set_performer("plain");
+  EXPECT_FALSE(plain->hello(ph, 3).ok());
+  EXPECT_TRUE((*d)->wait_metric("hoi_tls_handshake_failures_total", 1));
+  // A client that does not trust the certificate refuses the daemon.
+  const std::string other = make_certificate(certs + "_other");
+  auto untrusted = StreamClient::connect("tls://" + (*d)->endpoint("ingest_tcp"), 5, other + "/cert.pem");
+  EXPECT_FALSE(untrusted.ok());
+  auto system_store = StreamClient::connect("tls://" + (*d)->endpoint("ingest_tcp"), 5);
+  EXPECT_FALSE(system_store.ok());
+  EXPECT_EQ((*d)->metric("hoi_performers"), 2);  // secure and tool; plain never got in
+  EXPECT_EQ((*d)->stop(), 0);
+
+  // TLS on every listener, the HTTP port included: curl with our CA gets /healthz and the
+  // admin RPC over HTTPS; plain HTTP on that port gets nothing.
+  if (fs::exists("/usr/bin/curl")) {
+    auto all = Daemon::start("tls_all", pair_yaml(true) + "tls: {cert_file: " + certs + "/cert.pem, key_file: " +
+                                            certs + "/key.pem}\n");
+    ASSERT_TRUE(all.ok()) << all.status().to_string();
+    const std::string https = "https://" + (*all)->endpoint("http");
+    const std::string out = certs + "/curl.out";
+    EXPECT_EQ(run_process({"/usr/bin/curl", "-sf", "--cacert", ca, "-o", out, https + "/healthz"}, 20), 0);
+    EXPECT_EQ(read_file(out), "ok\n");
+    EXPECT_EQ(run_process({"/usr/bin/curl", "-sf", "--cacert", ca, "-o", out, "-X", "POST", "-H",
+                           "Authorization: Bearer " + admin_token(**all), "-H", "Content-Type: application/json", "-d",
+                           "{}", https + "/twirp/hoi.v1.Admin/ListPairs"},
+                          20),
+              0);
+    EXPECT_NE(read_file(out).find("\"pair_id\":\"chairs\""), std::string::npos) << read_file(out);
+    EXPECT_NE(run_process({"/usr/bin/curl", "-sf", "-m", "5", "http://" + (*all)->endpoint("http") + "/healthz"}, 20), 0);
+    EXPECT_NE(run_process({"/usr/bin/curl", "-sf", "-m", "5", https + "/healthz"}, 20), 0);  // untrusted without the CA
+    auto rig_tls = StreamClient::connect("tls://" + (*all)->endpoint("ingest_tcp"), 5, ca);
+    EXPECT_TRUE(rig_tls.ok()) << rig_tls.status().to_string();
+    EXPECT_EQ((*all)->stop(), 0);
+  }
+
+  // A key that is not a key: the daemon refuses to start, naming the files.
+  std::ofstream(certs + "/bad.pem") << "not a key\n";
+  auto bad = Daemon::start("tls_bad", pair_yaml(true) + "tls: {cert_file: " + certs + "/cert.pem, key_file: " + certs +
+                                          "/bad.pem}\n",
+                           10);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("bad.pem"), std::string::npos) << bad.status().to_string();
+}
+
 }  // namespace
 }  // namespace hoi::test

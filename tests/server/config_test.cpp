@@ -118,6 +118,17 @@ TEST_F(ConfigTest, OpenAccessOffLoopbackNeedsAllowOpen) {
   EXPECT_EQ(error("listen: {ingest_tcp: \"[::1]:1\", subscribe_tcp: localhost:2}\n"), "");
 }
 
+TEST_F(ConfigTest, TlsNamesItsListeners) {
+  auto r = parse("tls: {cert_file: chair.obj, key_file: chair.obj, listeners: [http]}\n");
+  ASSERT_TRUE(r.ok()) << r.status().to_string();
+  EXPECT_TRUE(r->tls.on("http"));
+  EXPECT_FALSE(r->tls.on("ingest_tcp"));
+  r = parse("tls: {cert_file: chair.obj, key_file: chair.obj}\n");
+  ASSERT_TRUE(r.ok());
+  EXPECT_TRUE(r->tls.on("ingest_tcp") && r->tls.on("subscribe_tcp") && r->tls.on("http"));
+  EXPECT_FALSE(parse("")->tls.on("http"));
+}
+
 TEST_F(ConfigTest, EmptyConfigTakesDefaults) {
   auto r = parse("");
   ASSERT_TRUE(r.ok());
@@ -144,6 +155,10 @@ TEST_F(ConfigTest, MistakesNameTheKeyAndPosition) {
       {"auth: {allow_open: maybe}\n", {"auth.allow_open", "true or false"}},
       {"auth: {admin_token: x}\n", {"auth.admin_token", "unknown key"}},
       {"jobs: {nice: 20}\n", {"jobs.nice", "[0, 19]"}},
+      {"tls: {cert_file: chair.obj}\n", {"tls.key_file", "give both"}},
+      {"tls: {cert_file: chair.obj, key_file: none.pem}\n", {"tls.key_file", "does not exist"}},
+      {"tls: {cert_file: chair.obj, key_file: chair.obj, listeners: [ingest_udp]}\n", {"tls.listeners[0]", "must be"}},
+      {"tls: {cert_file: chair.obj, key_file: chair.obj, listeners: http}\n", {"tls.listeners", "a list"}},
       {"jobs: {time_limit_s: 0}\n", {"jobs.time_limit_s"}},
       {"jobs: {preprocess: /no/such/tool}\n", {"jobs.preprocess", "does not exist"}},
       {"limits: {max_frame_rate_hz: -1}\n", {"limits.max_frame_rate_hz"}},
