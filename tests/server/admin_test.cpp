@@ -711,6 +711,15 @@ TEST(Access, TlsOnTheStreamListeners) {
     EXPECT_NE(read_file(out).find("\"pair_id\":\"chairs\""), std::string::npos) << read_file(out);
     EXPECT_NE(run_process({"/usr/bin/curl", "-sf", "-m", "5", "http://" + (*all)->endpoint("http") + "/healthz"}, 20), 0);
     EXPECT_NE(run_process({"/usr/bin/curl", "-sf", "-m", "5", https + "/healthz"}, 20), 0);  // untrusted without the CA
+    // wss://: the WebSocket upgrade inside TLS answers 101 (openssl s_client as the client).
+    const std::string upgrade = certs + "/upgrade.out";
+    const std::string cmd =
+        "printf 'GET /v1/stream HTTP/1.1\\r\\nHost: localhost\\r\\nUpgrade: websocket\\r\\nConnection: Upgrade\\r\\n"
+        "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\\r\\nSec-WebSocket-Version: 13\\r\\n\\r\\n'; sleep 1) | "
+        "/usr/bin/timeout 3 /usr/bin/openssl s_client -quiet -verify_return_error -CAfile " + ca + " -connect " + (*all)->endpoint("http") +
+        " > " + upgrade + " 2>/dev/null";
+    run_process({"/bin/bash", "-c", "(" + cmd}, 20);
+    EXPECT_NE(read_file(upgrade).find("101 Switching Protocols"), std::string::npos) << read_file(upgrade);
     auto rig_tls = StreamClient::connect("tls://" + (*all)->endpoint("ingest_tcp"), 5, ca);
     EXPECT_TRUE(rig_tls.ok()) << rig_tls.status().to_string();
     EXPECT_EQ((*all)->stop(), 0);
