@@ -4,7 +4,9 @@
 #include <signal.h>
 #include <sys/stat.h>
 
+#include <atomic>
 #include <filesystem>
+#include <random>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -732,6 +734,51 @@ TEST(Access, TlsOnTheStreamListeners) {
                            10);
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.status().message().find("bad.pem"), std::string::npos) << bad.status().to_string();
+}
+
+// SIGKILL at random moments while registrations (map copies, registry rewrites) are in flight:
+// after each restart the registry parses, every entry's map is there, and the daemon serves
+// exactly the registered pairs.
+TEST(Admin, KillDuringRegistrationsLeavesAConsistentStore) {
+  const TestAssets& a = test_assets();
+  std::mt19937 rng(7);
+  int registered_total = 0;
+  for (int round = 0; round < 4; ++round) {
+    auto d = Daemon::start("admin_kill", pair_yaml(true), 30, /*fresh=*/round == 0);
+    ASSERT_TRUE(d.ok()) << d.status().to_string();
+    // What survived the last kill is served, and only that.
+    const std::string registry = read_file((*d)->dir() + "/store/registry.json");
+    hoi::v1::RegistryFile file;
+    if (!registry.empty()) {
+      ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(registry, &file).ok()) << registry;
+    }
+    std::set<std::string> want = {"chairs"};
+    for (const auto& e : file.entries()) {
+      want.insert(e.pair().pair_id());
+      EXPECT_TRUE(fs::exists((*d)->dir() + "/store/maps/" + e.map_sha256() + ".hoimap")) << e.DebugString();
+    }
+    EXPECT_EQ(pair_ids(**d), want) << "round " << round;
+    std::error_code ec;  // no maps directory before the first registration
+    for (const auto& f : fs::directory_iterator((*d)->dir() + "/store/maps", ec)) {
+      EXPECT_EQ(f.path().extension(), ".hoimap") << f.path();  // no temp file left behind
+    }
+    // Registrations (two different maps, so both copies and rewrites happen) until killed.
+    std::atomic<bool> stop{false};
+    std::thread client([&] {
+      for (int i = 0; !stop.load(); ++i) {
+        const std::string id = "r" + std::to_string(round) + "_" + std::to_string(i);
+        if (call(**d, "RegisterPair", register_json(id, i % 2 == 0 ? a.map : a.identity_map)).status == 200) {
+          ++registered_total;
+        }
+        if (i % 3 == 2) (void)call(**d, "RemovePair", R"({"pair_id":")" + id + "\"}");
+      }
+    });
+    std::this_thread::sleep_for(std::chrono::milliseconds(100 + rng() % 400));
+    (*d)->kill_hard();
+    stop = true;
+    client.join();
+  }
+  EXPECT_GT(registered_total, 4);
 }
 
 }  // namespace
