@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
-# Builds hoi and runs every test (ctest), then the libFuzzer runs (scripts/fuzz.sh). Installs
-# missing Debian packages first.
+# Builds hoi and runs every test (ctest), then the daemon's integration tests under
+# ThreadSanitizer, then the libFuzzer runs (scripts/fuzz.sh). Installs missing Debian packages
+# first.
 #   scripts/test.sh                  release preset (optimised, -Werror)
 #   HOI_PRESET=dev scripts/test.sh   Debug + ASan/UBSan
+#   HOI_TSAN=0                       skip the ThreadSanitizer run (release preset only)
 #   HOI_FUZZ_SECONDS=N               seconds per fuzz target (default 15; 0 skips them)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -11,6 +13,14 @@ bash scripts/setup.sh
 cmake --preset "$preset" >/dev/null
 cmake --build --preset "$preset"
 ctest --preset "$preset"
+if [ "$preset" = release ] && [ "${HOI_TSAN:-1}" != 0 ]; then
+  # The daemon and its clients under TSan; the offline tool (not what is checked here) is the
+  # release build's, so it is not built a second time.
+  cmake --preset tsan -DHOI_PREPROCESS_FOR_TESTS="$PWD/build/release/preprocess/hoi-preprocess" >/dev/null
+  cmake --build --preset tsan --target server_daemon_test server_admin_test hoi-serverd hoi-rig hoi-sub \
+    hoi-retarget hoi-ctl
+  ctest --preset tsan -R '^(Daemon|Admin|Access)\.'
+fi
 if [ "${HOI_FUZZ_SECONDS:-15}" != 0 ]; then
   HOI_FUZZ_SECONDS="${HOI_FUZZ_SECONDS:-15}" bash scripts/fuzz.sh
 fi

@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -15,7 +16,6 @@
 #include <fstream>
 #include <sstream>
 
-#include <google/protobuf/struct.pb.h>
 #include <google/protobuf/util/json_util.h>
 #include <spdlog/spdlog.h>
 
@@ -359,21 +359,22 @@ void JobRunner::supervise(const std::string& id, const std::string& dir) {
   bool reaped = false;
   char buf[4096];
   auto on_stdout = [&](const std::string& line) {
-    google::protobuf::Struct ev;
-    if (line.empty() || !google::protobuf::util::JsonStringToMessage(line, &ev).ok()) return;
-    const auto& f = ev.fields();
-    auto str = [&](const char* k) { return f.count(k) ? f.at(k).string_value() : std::string(); };
+    // A typed message, not google.protobuf.Struct: Struct's Map is header code whose layout
+    // differs between sanitizer-instrumented code and the uninstrumented libprotobuf.
+    hoi::v1::PreprocessProgress ev;
+    google::protobuf::util::JsonParseOptions opt;
+    opt.ignore_unknown_fields = true;
+    if (line.empty() || !google::protobuf::util::JsonStringToMessage(line, &ev, opt).ok()) return;
     std::lock_guard lock(mu_);
     Entry* e = find_locked(id);
     if (e == nullptr) return;
-    if (str("stage") == "error") {
-      tool_error = str("message");
-      if (!str("failed_stage").empty()) tool_error = str("failed_stage") + ": " + tool_error;
+    if (ev.stage() == "error") {
+      tool_error = ev.failed_stage().empty() ? ev.message() : ev.failed_stage() + ": " + ev.message();
       return;
     }
-    e->job.set_stage(clip(str("stage")));
-    if (f.count("fraction")) e->job.set_fraction(f.at("fraction").number_value());
-    e->job.set_message(clip(str("message")));
+    e->job.set_stage(clip(ev.stage()));
+    e->job.set_fraction(std::clamp(ev.fraction(), 0.0, 1.0));
+    e->job.set_message(clip(ev.message()));
   };
   auto on_stderr = [&](const std::string& line) {
     if (line.empty()) return;

@@ -26,7 +26,6 @@
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <CLI/CLI.hpp>
-#include <google/protobuf/struct.pb.h>
 #include <google/protobuf/util/json_util.h>
 
 #include "hoi/v1/admin.pb.h"
@@ -96,11 +95,13 @@ void rpc(const Options& o, const std::string& method, const google::protobuf::Me
     http::response<http::string_body> reply;
     http::read(stream, buf, reply);
     if (reply.result() != http::status::ok) {
-      google::protobuf::Struct err;
+      hoi::v1::TwirpError err;
       std::string code = "http " + std::to_string(reply.result_int()), msg = reply.body();
-      if (google::protobuf::util::JsonStringToMessage(reply.body(), &err).ok()) {
-        if (err.fields().count("code")) code = err.fields().at("code").string_value();
-        if (err.fields().count("msg")) msg = err.fields().at("msg").string_value();
+      google::protobuf::util::JsonParseOptions opt;
+      opt.ignore_unknown_fields = true;
+      if (google::protobuf::util::JsonStringToMessage(reply.body(), &err, opt).ok() && !err.code().empty()) {
+        code = err.code();
+        msg = err.msg();
       }
       throw RpcError{1, method + ": " + code + ": " + msg};
     }

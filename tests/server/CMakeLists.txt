@@ -1,3 +1,15 @@
+# The daemon tests make their assets (and run jobs) with hoi-preprocess. HOI_PREPROCESS_FOR_TESTS
+# points them at a prebuilt one instead of this tree's (scripts/test.sh's ThreadSanitizer run
+# uses the release build's, so the offline stage need not be built again under TSan; the
+# daemon is what is checked there).
+set(HOI_PREPROCESS_FOR_TESTS "" CACHE FILEPATH "Prebuilt hoi-preprocess for the daemon tests")
+if(HOI_PREPROCESS_FOR_TESTS)
+  set(HOI_TEST_PREPROCESS "${HOI_PREPROCESS_FOR_TESTS}")
+  set(HOI_TEST_PREPROCESS_TARGET "")
+else()
+  set(HOI_TEST_PREPROCESS "$<TARGET_FILE:hoi-preprocess>")
+  set(HOI_TEST_PREPROCESS_TARGET hoi-preprocess)
+endif()
 hoi_add_test(server_protocol_test SOURCES protocol_test.cpp LIBS hoi::protocol hoi::body)
 hoi_add_test(server_config_test SOURCES config_test.cpp LIBS hoi::server)
 hoi_add_test(server_daemon_test SOURCES daemon_test.cpp daemon_harness.cpp
@@ -5,24 +17,24 @@ hoi_add_test(server_daemon_test SOURCES daemon_test.cpp daemon_harness.cpp
 target_include_directories(server_daemon_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(server_daemon_test PRIVATE
   HOI_SERVERD_BIN="$<TARGET_FILE:hoi-serverd>"
-  HOI_PREPROCESS_BIN="$<TARGET_FILE:hoi-preprocess>"
+  HOI_PREPROCESS_BIN="${HOI_TEST_PREPROCESS}"
   HOI_RIG_BIN="$<TARGET_FILE:hoi-rig>"
   HOI_SUB_BIN="$<TARGET_FILE:hoi-sub>"
   HOI_RETARGET_BIN="$<TARGET_FILE:hoi-retarget>")
-add_dependencies(server_daemon_test hoi-serverd hoi-preprocess hoi-rig hoi-sub hoi-retarget)
+add_dependencies(server_daemon_test hoi-serverd hoi-rig hoi-sub hoi-retarget ${HOI_TEST_PREPROCESS_TARGET})
 hoi_add_test(server_admin_test SOURCES admin_test.cpp daemon_harness.cpp
   LIBS hoi::server hoi::stream_client Boost::headers)
 target_include_directories(server_admin_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(server_admin_test PRIVATE
   HOI_SERVERD_BIN="$<TARGET_FILE:hoi-serverd>"
-  HOI_PREPROCESS_BIN="$<TARGET_FILE:hoi-preprocess>"
+  HOI_PREPROCESS_BIN="${HOI_TEST_PREPROCESS}"
   HOI_RIG_BIN="$<TARGET_FILE:hoi-rig>")
-add_dependencies(server_admin_test hoi-serverd hoi-preprocess hoi-rig)
+add_dependencies(server_admin_test hoi-serverd hoi-rig ${HOI_TEST_PREPROCESS_TARGET})
 
 # The viewer's routes (server/web_routes.h): unit tests of WebRoutes, then the real daemon.
 hoi_add_test(server_web_test SOURCES web_routes_test.cpp daemon_harness.cpp LIBS hoi::server Boost::headers)
 target_include_directories(server_web_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(server_web_test PRIVATE
   HOI_SERVERD_BIN="$<TARGET_FILE:hoi-serverd>"
-  HOI_PREPROCESS_BIN="$<TARGET_FILE:hoi-preprocess>")
-add_dependencies(server_web_test hoi-serverd hoi-preprocess)
+  HOI_PREPROCESS_BIN="${HOI_TEST_PREPROCESS}")
+add_dependencies(server_web_test hoi-serverd ${HOI_TEST_PREPROCESS_TARGET})

@@ -17,7 +17,6 @@
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/read.hpp>
 #include <boost/asio/write.hpp>
-#include <google/protobuf/struct.pb.h>
 #include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
 
@@ -64,9 +63,9 @@ M parse(const HttpResponse& r) {
 
 // The Twirp error code of a response ("" if none).
 std::string twirp_code(const HttpResponse& r) {
-  google::protobuf::Struct s;
-  if (!google::protobuf::util::JsonStringToMessage(r.body, &s).ok() || s.fields().count("code") == 0) return "";
-  return s.fields().at("code").string_value();
+  hoi::v1::TwirpError e;
+  if (!google::protobuf::util::JsonStringToMessage(r.body, &e).ok()) return "";
+  return e.code();
 }
 
 std::string register_json(const std::string& id, const std::string& map, const std::string& extra = "") {
@@ -742,7 +741,7 @@ TEST(Access, TlsOnTheStreamListeners) {
 TEST(Admin, KillDuringRegistrationsLeavesAConsistentStore) {
   const TestAssets& a = test_assets();
   std::mt19937 rng(7);
-  int registered_total = 0;
+  std::atomic<int> registered_total{0};
   for (int round = 0; round < 4; ++round) {
     auto d = Daemon::start("admin_kill", pair_yaml(true), 30, /*fresh=*/round == 0);
     ASSERT_TRUE(d.ok()) << d.status().to_string();
@@ -773,12 +772,19 @@ TEST(Admin, KillDuringRegistrationsLeavesAConsistentStore) {
         if (i % 3 == 2) (void)call(**d, "RemovePair", R"({"pair_id":")" + id + "\"}");
       }
     });
-    std::this_thread::sleep_for(std::chrono::milliseconds(100 + rng() % 400));
+    // Kill at a random moment after the round's first registration (registrations take a
+    // few milliseconds, many more under ThreadSanitizer).
+    const int before = registered_total.load();
+    const auto deadline = Clock::now() + std::chrono::seconds(30);
+    while (registered_total.load() == before && Clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(rng() % 300));
     (*d)->kill_hard();
     stop = true;
     client.join();
   }
-  EXPECT_GT(registered_total, 4);
+  EXPECT_GE(registered_total.load(), 4);
 }
 
 }  // namespace

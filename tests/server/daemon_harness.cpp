@@ -184,6 +184,8 @@ Result<std::unique_ptr<Daemon>> Daemon::start(const std::string& name, const std
   }
   d->log_path_ = d->dir_ + "/daemon.log";
   const std::string ready = d->dir_ + "/ready";
+  // The daemon's jobs and demo bootstrap run the same hoi-preprocess as the tests.
+  ::setenv("HOI_PREPROCESS", HOI_PREPROCESS_BIN, 1);
   d->pid_ = spawn_process({HOI_SERVERD_BIN, "--config", config, "--ready-file", ready}, d->log_path_);
   const auto deadline = Clock::now() + std::chrono::milliseconds(static_cast<long>(timeout_s * 1000));
   while (!fs::exists(ready)) {

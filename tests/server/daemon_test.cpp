@@ -476,7 +476,10 @@ TEST(Daemon, MetricsPassPromtool) {
 }
 
 TEST(Daemon, StuckSubscriberDoesNotDelayOthers) {
-  auto d = Daemon::start("slow", pair_yaml(false, "  send_buffer_bytes: 4096\n  subscriber_queue: 256\n"));
+  // frame_queue holds the whole run: under ThreadSanitizer, with another test's daemon on the
+  // other core, the solver may fall behind for a while; no frame may be lost for that.
+  auto d = Daemon::start("slow", pair_yaml(false, "  send_buffer_bytes: 4096\n  subscriber_queue: 256\n"
+                                                  "  frame_queue: 2000\n"));
   ASSERT_TRUE(d.ok()) << d.status().to_string();
   auto stuck = subscriber((*d)->endpoint("subscribe_tcp"));  // never reads again
   auto good = subscriber((*d)->endpoint("subscribe_tcp"));
