@@ -1,5 +1,7 @@
 #include "server/listeners.h"
 
+#include <sys/socket.h>
+
 #include <boost/asio/strand.hpp>
 #include <spdlog/spdlog.h>
 
@@ -107,8 +109,12 @@ Status UdpIngest::open(const Endpoint& endpoint) {
   socket_.open(ep.protocol(), ec);
   if (!ec) socket_.bind(ep, ec);
   if (ec) return Status(StatusCode::kUnavailable, "cannot bind UDP " + endpoint.to_string() + ": " + ec.message());
-  // Room for bursts from many rigs.
-  socket_.set_option(asio::socket_base::receive_buffer_size(1 << 20), ec);
+  // Room for bursts from many rigs (and for a stalled I/O thread): 4 MiB where the process
+  // may exceed net.core.rmem_max (root: SO_RCVBUFFORCE), else as much as the kernel allows.
+  const int want = 4 << 20;
+  if (::setsockopt(socket_.native_handle(), SOL_SOCKET, SO_RCVBUFFORCE, &want, sizeof want) != 0) {
+    socket_.set_option(asio::socket_base::receive_buffer_size(want), ec);
+  }
   return Status();
 }
 

@@ -97,6 +97,14 @@ std::string prometheus_metrics(const Counters& c, const Room& room, std::int64_t
   return out;
 }
 
+void append_queue_metrics(std::string* out, std::size_t out_messages, std::size_t out_bytes, std::size_t frames) {
+  gauge(out, "hoi_outbound_queued_messages", "Messages waiting in connections' outbound queues.",
+        static_cast<double>(out_messages));
+  gauge(out, "hoi_outbound_queued_bytes", "Bytes waiting in connections' outbound queues.",
+        static_cast<double>(out_bytes));
+  gauge(out, "hoi_frames_queued", "Frames waiting for the solver, all performers.", static_cast<double>(frames));
+}
+
 void append_job_metrics(std::string* out, const std::map<hoi::v1::Job::State, int>& counts) {
   *out += "# HELP hoi_jobs Preprocessing jobs remembered by the daemon, by state.\n# TYPE hoi_jobs gauge\n";
   for (const auto& [state, n] : counts) {

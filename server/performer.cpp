@@ -138,7 +138,9 @@ std::int64_t Performer::detached_since() const {
 
 Performer::Stats Performer::stats() const {
   std::lock_guard lock(mu_);
-  return stats_;
+  Stats s = stats_;
+  s.queued = count_;
+  return s;
 }
 
 void Performer::run() {

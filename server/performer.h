@@ -70,6 +70,7 @@ class Performer : public std::enable_shared_from_this<Performer> {
   struct Stats {
     std::uint64_t frames = 0, solved = 0, dropped = 0;
     double last_solve_us = 0;
+    std::size_t queued = 0;  ///< frames waiting for the solver now
   };
   Stats stats() const;
 

@@ -210,6 +210,15 @@ int Server::run() {
   m.hooks.metrics = [&m] {
     std::string out = prometheus_metrics(m.counters, m.room, m.started_us);
     append_job_metrics(&out, m.jobs->counts());
+    std::size_t messages = 0, bytes = 0;
+    m.ctx.for_each_session([&](const std::shared_ptr<Session>& s) {
+      const auto [n, b] = s->queued();
+      messages += n;
+      bytes += b;
+    });
+    std::size_t frames = 0;
+    for (const auto& p : m.room.performers()) frames += p.stats.queued;
+    append_queue_metrics(&out, messages, bytes, frames);
     return out;
   };
   m.hooks.ready = [&m] { return m.ready.load() && m.loaded_pairs > 0; };

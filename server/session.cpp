@@ -38,6 +38,11 @@ Session::Session(ServerContext* ctx, Accept accept, std::string peer, const asio
 
 Session::~Session() = default;
 
+std::pair<std::size_t, std::size_t> Session::queued() const {
+  std::lock_guard lock(qmu_);
+  return {queue_.size(), queued_bytes_};
+}
+
 void Session::start(bool refuse) {
   ctx_->counters->connections_opened.fetch_add(1, std::memory_order_relaxed);
   ctx_->add_session(id_, shared_from_this());

@@ -45,6 +45,8 @@ class Session : public PoseSink, public std::enable_shared_from_this<Session> {
   bool wants(std::string_view performer) const override;
 
   std::uint64_t id() const { return id_; }
+  /// Outbound messages and bytes queued right now (for /metrics).
+  std::pair<std::size_t, std::size_t> queued() const;
   const boost::asio::any_io_executor& strand() const { return strand_; }
   /// Occupies one of the listener's connection slots for the session's life.
   void adopt_slot(std::unique_ptr<ConnectionSlot> slot) { slot_ = std::move(slot); }

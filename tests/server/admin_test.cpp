@@ -787,5 +787,42 @@ TEST(Admin, KillDuringRegistrationsLeavesAConsistentStore) {
   EXPECT_GE(registered_total.load(), 4);
 }
 
+// Disk full: the registry's temp file is a link to /dev/full, so its write fails with ENOSPC.
+// The call fails (unavailable, naming the file), the registry and the served pairs stay as
+// they were, and the next registration, with space again, succeeds.
+TEST(Admin, DiskFullFailsTheCallAndKeepsTheRegistry) {
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  const TestAssets& a = test_assets();
+  auto d = Daemon::start("admin_full", pair_yaml(true));
+  ASSERT_TRUE(d.ok()) << d.status().to_string();
+  ASSERT_EQ(call(**d, "RegisterPair", register_json("first", a.map)).status, 200);
+  const std::string registry = (*d)->dir() + "/store/registry.json";
+  const std::string before = read_file(registry);
+  fs::create_symlink("/dev/full", registry + ".tmp");
+  HttpResponse r = call(**d, "RegisterPair", register_json("second", a.identity_map));
+  EXPECT_EQ(twirp_code(r), "unavailable") << r.body;
+  EXPECT_NE(r.body.find("registry.json.tmp"), std::string::npos) << r.body;
+  EXPECT_EQ(read_file(registry), before);
+  EXPECT_EQ(pair_ids(**d), (std::set<std::string>{"chairs", "first"}));
+  // The failed write removed its temp file (the link); the disk fills up again.
+  EXPECT_FALSE(fs::exists(fs::symlink_status(registry + ".tmp")));
+  fs::create_symlink("/dev/full", registry + ".tmp");
+  r = call(**d, "RemovePair", R"({"pair_id":"first"})");  // a removal cannot be written either
+  EXPECT_EQ(twirp_code(r), "unavailable") << r.body;
+  EXPECT_EQ(pair_ids(**d), (std::set<std::string>{"chairs", "first"}));
+  EXPECT_EQ(read_file(registry), before);
+  // Space again.
+  EXPECT_FALSE(fs::exists(fs::symlink_status(registry + ".tmp")));
+  EXPECT_EQ(call(**d, "RegisterPair", register_json("second", a.identity_map)).status, 200);
+  EXPECT_EQ(pair_ids(**d), (std::set<std::string>{"chairs", "first", "second"}));
+  EXPECT_EQ((*d)->stop(), 0);
+  d = Daemon::start("admin_full", pair_yaml(true), 30, false);
+  ASSERT_TRUE(d.ok());
+  EXPECT_EQ(pair_ids(**d), (std::set<std::string>{"chairs", "first", "second"}));
+  // The queue-depth gauges are there (and the metrics stay valid Prometheus text).
+  EXPECT_GE((*d)->metric("hoi_outbound_queued_messages"), 0);
+  EXPECT_GE((*d)->metric("hoi_frames_queued"), 0);
+}
+
 }  // namespace
 }  // namespace hoi::test

@@ -115,7 +115,7 @@ const TestAssets& test_assets() {
   return assets;
 }
 
-std::string http_get(const std::string& host_port, const std::string& target) {
+std::string http_exchange(const std::string& host_port, const std::string& request) {
   namespace asio = boost::asio;
   try {
     asio::io_context io;
@@ -123,8 +123,7 @@ std::string http_get(const std::string& host_port, const std::string& target) {
     const auto colon = host_port.rfind(':');
     s.connect(asio::ip::tcp::endpoint(asio::ip::make_address(host_port.substr(0, colon)),
                                       static_cast<std::uint16_t>(std::stoi(host_port.substr(colon + 1)))));
-    const std::string req = "GET " + target + " HTTP/1.1\r\nHost: " + host_port + "\r\nConnection: close\r\n\r\n";
-    asio::write(s, asio::buffer(req));
+    asio::write(s, asio::buffer(request));
     std::string out;
     boost::system::error_code ec;
     asio::read(s, asio::dynamic_buffer(out), ec);
@@ -134,37 +133,29 @@ std::string http_get(const std::string& host_port, const std::string& target) {
   }
 }
 
+std::string http_get(const std::string& host_port, const std::string& target) {
+  return http_exchange(host_port, "GET " + target + " HTTP/1.1\r\nHost: " + host_port + "\r\nConnection: close\r\n\r\n");
+}
+
 HttpResponse http_call(const std::string& host_port, const std::string& method, const std::string& target,
                        const std::vector<std::string>& headers, const std::string& body) {
-  namespace asio = boost::asio;
+  std::string req = method + " " + target + " HTTP/1.1\r\nHost: " + host_port + "\r\nConnection: close\r\n";
+  for (const auto& h : headers) req += h + "\r\n";
+  req += "Content-Length: " + std::to_string(body.size()) + "\r\n\r\n" + body;
+  const std::string out = http_exchange(host_port, req);
   HttpResponse r;
-  try {
-    asio::io_context io;
-    asio::ip::tcp::socket s(io);
-    const auto colon = host_port.rfind(':');
-    s.connect(asio::ip::tcp::endpoint(asio::ip::make_address(host_port.substr(0, colon)),
-                                      static_cast<std::uint16_t>(std::stoi(host_port.substr(colon + 1)))));
-    std::string req = method + " " + target + " HTTP/1.1\r\nHost: " + host_port + "\r\nConnection: close\r\n";
-    for (const auto& h : headers) req += h + "\r\n";
-    req += "Content-Length: " + std::to_string(body.size()) + "\r\n\r\n" + body;
-    asio::write(s, asio::buffer(req));
-    std::string out;
-    boost::system::error_code ec;
-    asio::read(s, asio::dynamic_buffer(out), ec);
-    const auto end = out.find("\r\n\r\n");
-    if (out.rfind("HTTP/1.1 ", 0) != 0 || end == std::string::npos) return r;
-    r.status = std::stoi(out.substr(9, 3));
-    std::istringstream head(out.substr(0, end));
-    std::string line;
-    while (std::getline(head, line)) {
-      if (!line.empty() && line.back() == '\r') line.pop_back();
-      std::string lower = line;
-      for (char& ch : lower) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-      if (lower.rfind("content-type:", 0) == 0) r.content_type = line.substr(line.find(':') + 2);
-    }
-    r.body = out.substr(end + 4);
-  } catch (const std::exception&) {
+  const auto end = out.find("\r\n\r\n");
+  if (out.rfind("HTTP/1.1 ", 0) != 0 || end == std::string::npos) return r;
+  r.status = std::stoi(out.substr(9, 3));
+  std::istringstream head(out.substr(0, end));
+  std::string line;
+  while (std::getline(head, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::string lower = line;
+    for (char& ch : lower) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    if (lower.rfind("content-type:", 0) == 0) r.content_type = line.substr(line.find(':') + 2);
   }
+  r.body = out.substr(end + 4);
   return r;
 }
 

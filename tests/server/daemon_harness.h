@@ -28,6 +28,9 @@ struct TestAssets {
 };
 const TestAssets& test_assets();
 
+/// Sends `request` (a whole HTTP/1.1 request, sent as is) to 127.0.0.1 and returns everything
+/// the server answered until it closed, or "" if it could not connect.
+std::string http_exchange(const std::string& host_port, const std::string& request);
 /// A plain HTTP GET on 127.0.0.1; the status line + headers + body, or "" on failure.
 std::string http_get(const std::string& host_port, const std::string& target);
 

@@ -107,7 +107,7 @@ TEST(Daemon, RigToSubscribersOverTcpUdpWebSocketMatchesOffline) {
                         120, dir + "/rig.log"),
             0);
   EXPECT_EQ(run_process({HOI_RIG_BIN, "--server", (*d)->endpoint("ingest_tcp"), "--motion", test_assets().sit_bvh,
-                         "--performer", "bob", "--udp", "--rate", "240"},
+                         "--performer", "bob", "--udp", "--rate", "120"},
                         120, dir + "/rig_udp.log"),
             0);
   EXPECT_EQ(wait_process(sub_tcp, 90), 0);

@@ -228,24 +228,9 @@ TEST(WebRoutes, RoomJsonAndMeshEndpoint) {
   EXPECT_EQ(status_of("/v1/objects/mesh"), http::status::not_found);
 }
 
-// A raw HTTP exchange: `request` is sent as is; the whole response comes back.
+// A raw HTTP exchange (the harness's): `request` is sent as is; the whole response comes back.
 std::string raw_http(const std::string& host_port, const std::string& request) {
-  namespace asio = boost::asio;
-  try {
-    asio::io_context io;
-    asio::ip::tcp::socket s(io);
-    const auto colon = host_port.rfind(':');
-    s.connect(asio::ip::tcp::endpoint(
-        asio::ip::make_address(host_port.substr(0, colon)),
-        static_cast<std::uint16_t>(std::stoi(host_port.substr(colon + 1)))));
-    asio::write(s, asio::buffer(request));
-    std::string out;
-    boost::system::error_code ec;
-    asio::read(s, asio::dynamic_buffer(out), ec);
-    return out;
-  } catch (const std::exception&) {
-    return "";
-  }
+  return http_exchange(host_port, request);
 }
 
 std::string get(const std::string& host_port, const std::string& target,
