@@ -19,10 +19,21 @@ Scenario YAML (eval/scenarios/*.yaml; every key documented in README "Evaluation
   pair_spec                  instead of templates: a hoi-preprocess pair spec (raw meshes +
                              landmarks), run with --allow-folds (folds are reported)
   motion                     {procedural: sit, params: {...}} | {procedural: grasp,
-                             params: {...}} | {file: PATH, scale: S, joint_map: cmu}
-                             PATH may start with $HOI_DATA (default ../shared/data)
+                             params: {...}} | {file: PATH, skeleton: ASF, scale: S,
+                             joint_map: cmu}; PATH (and ASF, for an AMC clip) may start
+                             with $HOI_DATA (default ../shared/data)
   source_pose                [x, y, z, yaw_deg] or "seat-under-pelvis" (derived, see
                              derive_seat_placement)
+  seat_window                [START, END): frames in which the seated phase is looked for
+                             (placement, seated metrics, key frames); default the whole clip
+  floor_height               "auto" or metres: the motion frame's floor height (the source
+                             object stands on it); default 0. auto: the 5th percentile of
+                             each frame's lowest joint
+  source_seat_centre_z       pair_spec with seat-under-pelvis: the seat centre's z in the
+                             source object frame (m, before scaling); default 0
+  scale_source_to_seat       pair_spec with seat-under-pelvis: true scales the source mesh
+                             (its units) so that its seat top (source_seat_height) comes to
+                             the derived seat height
   target_pose                [x, y, z, yaw_deg] or "same" (default)
   preset, contact_distance   hoi-retarget options
   requires_data              true: skipped cleanly when $HOI_DATA is absent
@@ -189,14 +200,23 @@ def parse_window(text, n):
     return mask
 
 
-def derive_seat_placement(pos, window=None):
+def floor_height_auto(pos):
+    """The motion frame's floor: the 5th percentile over frames of the lowest joint's height
+    (a percentile, not the minimum, so that a toe that dips below the floor in one frame does
+    not set it; frames spent climbing are above it and do not lower it)."""
+    return float(np.percentile(pos.person[:, :, 1].min(axis=1), 5))
+
+
+def derive_seat_placement(pos, window=None, floor_y=0.0, seat_centre_z=0.0):
     """Where to put a template chair under a real sitter, from the identity pass's person
     joints (motion frame, metres): over the seated phase (seated_phase on the pelvis), the mean
     of the two hip joints gives the seat: its top HIP_ABOVE_SEAT_M below them, its centre
     HIP_BEHIND_SEAT_CENTRE_M in front of them; the chair's front (+Z) faces the way the
     pelvis faces (left hip minus right hip, crossed with +Y). `window` (a boolean mask over
-    frames, or None) limits where the seated phase is looked for. Returns (x, z, yaw_deg,
-    seat_height_m, mask)."""
+    frames, or None) limits where the seated phase is looked for; `floor_y` is the motion
+    frame's floor (the seat height is measured from it); `seat_centre_z` is where the seat
+    centre lies in front of the object's origin (0 for the template chair), so the origin is
+    put that far behind the seat centre. Returns (x, z, yaw_deg, seat_height_m, mask)."""
     y = pos.role("person", "pelvis")[:, 1]
     if window is None:
         mask = seated_phase(y)
@@ -212,9 +232,9 @@ def derive_seat_placement(pos, window=None):
     fwd[1] = 0.0
     fwd /= np.linalg.norm(fwd)
     centre = hips.mean(axis=0)
-    origin = centre + HIP_BEHIND_SEAT_CENTRE_M * fwd
+    origin = centre + (HIP_BEHIND_SEAT_CENTRE_M - seat_centre_z) * fwd
     yaw = math.degrees(math.atan2(fwd[0], fwd[2]))
-    return float(origin[0]), float(origin[2]), yaw, float(centre[1] - HIP_ABOVE_SEAT_M), mask
+    return float(origin[0]), float(origin[2]), yaw, float(centre[1] - HIP_ABOVE_SEAT_M - floor_y), mask
 
 
 # ----------------------------------------------------------------------------- the pipeline
@@ -242,6 +262,30 @@ def seat_height(spec):
 
 def pose_text(p):
     return ",".join(f"{float(x):.6f}" for x in p)
+
+
+def scaled_pair_spec(path, scale, work):
+    """A copy of a pair spec in `work` with the source mesh scaled by `scale` (its units
+    multiplied; placement translations too) and mesh paths made absolute, so that a raw source
+    seat can be brought to the height the clip's seated pelvis implies."""
+    with open(path) as fh:
+        spec = yaml.safe_load(fh)
+    base = os.path.dirname(os.path.abspath(path))
+    for side in ("source", "target"):
+        spec[side]["mesh"] = os.path.normpath(os.path.join(base, spec[side]["mesh"]))
+    src = spec["source"]
+    if src.get("units", "auto") == "auto":
+        raise ValueError("scale_source_to_seat needs the source's units in the pair spec (not auto)")
+    src["units"] = float(src["units"]) * scale
+    pl = src.get("placement")
+    if isinstance(pl, dict) and "translation" in pl:
+        pl["translation"] = [float(t) * scale for t in pl["translation"]]
+    for lm in spec.get("landmarks") or []:
+        lm["source"] = [float(t) * scale for t in lm["source"]]
+    out = os.path.join(work, "pair_spec_scaled.yaml")
+    with open(out, "w") as fh:
+        yaml.safe_dump(spec, fh, sort_keys=False)
+    return out
 
 
 def run_scenario(path, out_root):
@@ -284,6 +328,11 @@ def run_scenario(path, out_root):
         motion = expand(m["file"], base)
         if not os.path.exists(motion):
             raise Skip(f"{name}: motion {motion} absent")
+        if m.get("skeleton"):
+            skel = expand(m["skeleton"], base)
+            if not os.path.exists(skel):
+                raise Skip(f"{name}: skeleton {skel} absent")
+            retarget_args += ["--skeleton", skel]
         if m.get("scale"):
             retarget_args += ["--scale", str(m["scale"])]
         if m.get("joint_map"):
@@ -296,15 +345,46 @@ def run_scenario(path, out_root):
     # Source placement (before the objects: a derived placement also fixes the seat height).
     src_spec = sc.get("source")
     sp = sc.get("source_pose", [0, 0, 0, 0])
-    if sp == "seat-under-pelvis":
+    window = None
+    pair_spec_path = expand(sc["pair_spec"], base) if "pair_spec" in sc else None
+    if sp == "seat-under-pelvis" or sc.get("floor_height") == "auto" or sc.get("seat_window"):
         ident = os.path.join(work, "identity_positions.csv")
         run([ret, "--motion", motion, "--positions", ident] + retarget_args, log)
-        x, z, yaw, seat, _ = derive_seat_placement(Positions(ident))
-        sp = [x, 0.0, z, yaw]
-        src_spec = dict(src_spec)
-        src_spec["params"] = dict(src_spec.get("params") or {})
-        src_spec["params"]["seat_height"] = round(seat, 4)
-        info["derived_placement"] = {"x_m": x, "z_m": z, "yaw_deg": yaw, "seat_height_m": seat}
+        ident_pos = Positions(ident)
+        if sc.get("seat_window"):
+            a, b = sc["seat_window"]
+            window = parse_window(f"{a}:{b}", len(ident_pos.frames))
+            info["seat_window"] = [int(a), int(b)]
+    floor_y = sc.get("floor_height", 0.0)
+    if floor_y == "auto":
+        floor_y = floor_height_auto(ident_pos)
+        info["floor_height_m"] = floor_y
+    floor_y = float(floor_y)
+    if sp == "seat-under-pelvis":
+        scale = 1.0
+        seat_z = float(sc.get("source_seat_centre_z", 0.0))
+        # For a raw source mesh scaled to the derived seat, the seat centre moves with the scale;
+        # the derived height does not depend on it, so it is found first with the unscaled offset.
+        _, _, _, seat, _ = derive_seat_placement(ident_pos, window, floor_y, seat_z)
+        if pair_spec_path and sc.get("scale_source_to_seat"):
+            scale = seat / float(sc["source_seat_height"])
+        x, z, yaw, seat, _ = derive_seat_placement(ident_pos, window, floor_y, seat_z * scale)
+        sp = [x, floor_y, z, yaw]
+        info["derived_placement"] = {"x_m": x, "z_m": z, "yaw_deg": yaw, "seat_height_m": seat,
+                                     "floor_height_m": floor_y}
+        if pair_spec_path:
+            info["derived_placement"]["source_scale"] = scale
+            info["derived_placement"]["seat_centre_z_m"] = seat_z * scale
+            if scale != 1.0:
+                pair_spec_path = scaled_pair_spec(pair_spec_path, scale, work)
+                sc = dict(sc)
+                sc["source_seat_height"] = float(sc["source_seat_height"]) * scale
+        else:
+            src_spec = dict(src_spec)
+            src_spec["params"] = dict(src_spec.get("params") or {})
+            src_spec["params"]["seat_height"] = round(seat, 4)
+    elif floor_y != 0.0:
+        sp = [sp[0], floor_y, sp[2], sp[3]]
     tp = sc.get("target_pose", "same")
     tp = sp if tp == "same" else tp
     info["source_pose"], info["target_pose"] = sp, tp
@@ -313,8 +393,8 @@ def run_scenario(path, out_root):
     t0 = time.monotonic()
     hoimap = os.path.join(work, "pair.hoimap")
     report = os.path.join(work, "map_report.json")
-    if "pair_spec" in sc:
-        spec = expand(sc["pair_spec"], base)
+    if pair_spec_path:
+        spec = pair_spec_path
         keep = os.path.join(work, "intermediate")
         run([pre, "pair", "--spec", spec, "--out", hoimap, "--report", report, "--progress=none",
              "--keep-intermediate", keep, "--allow-folds"], log)
@@ -361,10 +441,11 @@ def run_scenario(path, out_root):
                            "positions": Positions(os.path.join(work, f"{tag}_positions.csv"))}
     src_v, src_f = read_obj(src_mesh)
     tgt_v, tgt_f = read_obj(tgt_mesh)
-    derived = derive_metrics(results, info)
+    derived = derive_metrics(results, info, window)
     info["derived"] = derived
     plots = make_plots(results, info, out)
-    keys = render_key_frames(results, info, (src_v, src_f), (tgt_v, tgt_f), out, sc.get("key_frames"), sc.get("view"))
+    keys = render_key_frames(results, info, (src_v, src_f), (tgt_v, tgt_f), out, sc.get("key_frames"), sc.get("view"),
+                             window)
     summary = {**info, "methods": {k: v["metrics"] for k, v in results.items()}}
     with open(os.path.join(out, "metrics.json"), "w") as fh:
         json.dump(summary, fh, indent=2, default=float)
@@ -372,13 +453,21 @@ def run_scenario(path, out_root):
     return summary
 
 
-def derive_metrics(results, info):
-    """Seated-phase figures from the per-frame CSVs (phase detected on the person's pelvis)."""
+def windowed_seated_phase(pelvis_y, window):
+    """seated_phase, looked for only inside `window` (boolean mask or None)."""
+    if window is None:
+        return seated_phase(pelvis_y)
+    return seated_phase(np.where(window, pelvis_y, np.inf)) & window
+
+
+def derive_metrics(results, info, window=None):
+    """Seated-phase figures from the per-frame CSVs (phase detected on the person's pelvis,
+    inside `window` when given)."""
     d = {}
     fr = results["ours"]["frames"]
     if len(fr["frame"]) == 0:
         return d
-    mask = seated_phase(fr["pelvis_y_person_m"])
+    mask = windowed_seated_phase(fr["pelvis_y_person_m"], window)
     d["seated_frames"] = int(mask.sum())
     d["seated_first_frame"] = int(np.argmax(mask)) if mask.any() else -1
     pos = results["ours"]["positions"]
@@ -476,12 +565,12 @@ def make_plots(results, info, out):
     return plots
 
 
-def pick_key_frames(results, requested):
+def pick_key_frames(results, requested, window=None):
     n = len(results["ours"]["frames"]["frame"])
     if requested:
         return [min(max(0, int(k)), n - 1) for k in requested]
     y = results["ours"]["frames"]["pelvis_y_person_m"]
-    mask = seated_phase(y)
+    mask = windowed_seated_phase(y, window)
     first = int(np.argmax(mask)) if mask.any() else n // 2
     start = 1 if n > 1 else 0
     mid = (start + first) // 2
@@ -511,11 +600,11 @@ def draw(ax, mesh, joints, parents, color, title, limits, view):
     ax.set_zticks([])
 
 
-def render_key_frames(results, info, src_mesh, tgt_mesh, out, requested, view=None):
+def render_key_frames(results, info, src_mesh, tgt_mesh, out, requested, view=None, window=None):
     """Key frames with matplotlib's 3-D axes: the source person on I1, then the target object
     I2 with each method's avatar. Object frames; the person is moved into the source object's
     frame and the avatar lives in the target's, so the columns are directly comparable."""
-    keys = pick_key_frames(results, requested)
+    keys = pick_key_frames(results, requested, window)
     parents = results["ours"]["positions"].parents
     pts = np.concatenate([results[m]["positions"].avatar[keys].reshape(-1, 3) for m in results] +
                          [results["ours"]["positions"].person[keys].reshape(-1, 3), src_mesh[0], tgt_mesh[0]])
