@@ -441,7 +441,7 @@ def run_scenario(path, out_root):
                            "positions": Positions(os.path.join(work, f"{tag}_positions.csv"))}
     src_v, src_f = read_obj(src_mesh)
     tgt_v, tgt_f = read_obj(tgt_mesh)
-    derived = derive_metrics(results, info, window)
+    derived = derive_metrics(results, info, window, ((src_v, src_f), (tgt_v, tgt_f)) if kind == "chair" else None)
     info["derived"] = derived
     plots = make_plots(results, info, out)
     keys = render_key_frames(results, info, (src_v, src_f), (tgt_v, tgt_f), out, sc.get("key_frames"), sc.get("view"),
@@ -460,9 +460,34 @@ def windowed_seated_phase(pelvis_y, window):
     return seated_phase(np.where(window, pelvis_y, np.inf)) & window
 
 
-def derive_metrics(results, info, window=None):
+def surface_below(mesh, points):
+    """For each point (n x 3, +Y up), the height of the highest surface of `mesh` ((V, F):
+    V #V x 3 positions, F #F x 3 indices) straight below it, or NaN when nothing is below:
+    the seat a seated pelvis rests on, measured on the surface the map actually uses (I1,
+    I2) rather than on a documented seat height."""
+    v, f = mesh
+    a, b, c = v[f[:, 0]], v[f[:, 1]], v[f[:, 2]]
+    out = np.full(len(points), np.nan)
+    for i, p in enumerate(points):
+        # Barycentric coordinates of p's ground projection in each triangle's xz projection.
+        d0, d1, dp = b[:, [0, 2]] - a[:, [0, 2]], c[:, [0, 2]] - a[:, [0, 2]], p[[0, 2]] - a[:, [0, 2]]
+        den = d0[:, 0] * d1[:, 1] - d0[:, 1] * d1[:, 0]
+        ok = np.abs(den) > 1e-14
+        den = np.where(ok, den, 1.0)
+        u = (dp[:, 0] * d1[:, 1] - dp[:, 1] * d1[:, 0]) / den
+        w = (d0[:, 0] * dp[:, 1] - d0[:, 1] * dp[:, 0]) / den
+        inside = ok & (u >= 0) & (w >= 0) & (u + w <= 1)
+        y = a[:, 1] + u * (b[:, 1] - a[:, 1]) + w * (c[:, 1] - a[:, 1])
+        y = y[inside & (y <= p[1])]
+        if len(y):
+            out[i] = y.max()
+    return out
+
+
+def derive_metrics(results, info, window=None, meshes=None):
     """Seated-phase figures from the per-frame CSVs (phase detected on the person's pelvis,
-    inside `window` when given)."""
+    inside `window` when given). `meshes` = (I1, I2) as (V, F) adds the height of the surface
+    below the seated hip joints, person on I1 and each method's avatar on I2."""
     d = {}
     fr = results["ours"]["frames"]
     if len(fr["frame"]) == 0:
@@ -484,6 +509,12 @@ def derive_metrics(results, info, window=None):
                 p = r["positions"]
                 hips = 0.5 * (p.role("avatar", "left_hip") + p.role("avatar", "right_hip"))[mask]
                 e["hips_above_target_seat_m"] = float(hips[:, 1].mean() - info["target_seat_m"])
+            if hip_roles and meshes is not None:
+                p = r["positions"]
+                hips = 0.5 * (p.role("avatar", "left_hip") + p.role("avatar", "right_hip"))[mask]
+                below = surface_below(meshes[1], hips)
+                e["hips_above_i2_below_m"] = float(np.nanmean(hips[:, 1] - below)) if np.isfinite(below).any() else None
+                e["i2_below_hips_m"] = float(np.nanmean(below)) if np.isfinite(below).any() else None
             if "left_knee" in pos.role_to_joint:
                 p = r["positions"]
                 e["knee_separation_seated_m"] = float(np.linalg.norm(
@@ -492,6 +523,13 @@ def derive_metrics(results, info, window=None):
     if mask.any() and "left_knee" in pos.role_to_joint:
         d["person_knee_separation_seated_m"] = float(np.linalg.norm(
             pos.role("person", "left_knee") - pos.role("person", "right_knee"), axis=1)[mask].mean())
+    if mask.any() and hip_roles and meshes is not None:
+        p = results["ours"]["positions"]
+        hips = 0.5 * (p.role("person", "left_hip") + p.role("person", "right_hip"))[mask]
+        below = surface_below(meshes[0], hips)
+        if np.isfinite(below).any():
+            d["person_hips_above_i1_below_m"] = float(np.nanmean(hips[:, 1] - below))
+            d["i1_below_person_hips_m"] = float(np.nanmean(below))
     if mask.any() and hip_roles and info.get("source_seat_m") is not None:
         p = results["ours"]["positions"]
         hips = 0.5 * (p.role("person", "left_hip") + p.role("person", "right_hip"))[mask]
@@ -670,6 +708,13 @@ def metric_rows(summary):
             rows.append((f"hip joints above target seat, seated (m; person above source seat: "
                          f"{fmt(D.get('person_hips_above_source_seat_m'), 3)})",
                          [D.get(m, {}).get("hips_above_target_seat_m") for m in methods], 3))
+        if "person_hips_above_i1_below_m" in D:
+            rows.append((f"surface of I2 below the seated hips (m; I1 below the person's: "
+                         f"{fmt(D.get('i1_below_person_hips_m'), 3)})",
+                         [D.get(m, {}).get("i2_below_hips_m") for m in methods], 3))
+            rows.append((f"hip joints above the surface of I2 below them, seated (m; person above I1: "
+                         f"{fmt(D.get('person_hips_above_i1_below_m'), 3)})",
+                         [D.get(m, {}).get("hips_above_i2_below_m") for m in methods], 3))
         rows.append((f"knee separation, seated (m; person: {fmt(D.get('person_knee_separation_seated_m'), 3)})",
                      [D.get(m, {}).get("knee_separation_seated_m") for m in methods], 3))
     rows += [
@@ -706,6 +751,15 @@ def write_report(sc, summary, plots, keys, out):
         L.append(f"- source chair derived from the clip's seated phase (hip joints {HIP_ABOVE_SEAT_M} m above the "
                  f"seat top, {HIP_BEHIND_SEAT_CENTRE_M} m behind its centre, front along the pelvis's facing): seat "
                  f"height {d['seat_height_m']:.3f} m, origin ({d['x_m']:.3f}, {d['z_m']:.3f}) m, yaw {d['yaw_deg']:.1f}°")
+        if d.get("floor_height_m"):
+            L.append(f"- the clip's floor is at y = {d['floor_height_m']:.3f} m (5th percentile of each frame's lowest "
+                     "joint); the seat height is measured from it and the source object stands on it")
+        if "source_scale" in d:
+            L.append(f"- raw source mesh: scaled by {d['source_scale']:.4f} so that its seat top comes to the derived "
+                     f"height; its seat centre {d['seat_centre_z_m']:.3f} m in front of its origin (after scaling)")
+    if summary.get("seat_window"):
+        L.append(f"- seated phase looked for in frames {summary['seat_window'][0]}..{summary['seat_window'][1]} "
+                 "(seat_window)")
     if summary.get("source_seat_m") is not None:
         L.append(f"- seat heights: source {summary['source_seat_m']:.3f} m, target {summary['target_seat_m']:.3f} m")
     L.append(f"- spatial map: {mp.get('tets', '?')} tets, inverted tets {mp.get('inverted_tets_before', '?')} → "
