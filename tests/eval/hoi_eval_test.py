@@ -73,6 +73,77 @@ class SeatPlacement(unittest.TestCase):
             np.testing.assert_allclose(local[:, 2], -hoi_eval.HIP_BEHIND_SEAT_CENTRE_M, atol=1e-9)
 
 
+class PlacementOnARaisedFloor(unittest.TestCase):
+    def test_floor_and_seat_centre_offset(self):
+        # The same sitter in a clip whose floor is at y = -0.95: the seat height is measured from
+        # that floor; a raw seat whose centre lies 0.06 m in front of its origin puts the origin
+        # 0.06 m further back.
+        roles, fwd = sitter(40, slice(10, 30), 0.52 - 0.95, 30.0, (0.5, 0.5))
+        x0, z0, _, seat0, _ = hoi_eval.derive_seat_placement(FakePositions(roles), floor_y=-0.95)
+        self.assertAlmostEqual(seat0, 0.52 - hoi_eval.HIP_ABOVE_SEAT_M, places=9)
+        x1, z1, _, seat1, _ = hoi_eval.derive_seat_placement(FakePositions(roles), floor_y=-0.95, seat_centre_z=0.06)
+        self.assertAlmostEqual(seat1, seat0, places=12)
+        np.testing.assert_allclose([x0 - x1, z0 - z1], 0.06 * fwd[[0, 2]], atol=1e-12)
+
+    def test_floor_auto_is_a_low_percentile_of_the_lowest_joint(self):
+        rng = np.random.default_rng(7)
+        person = rng.uniform(0.0, 1.0, size=(200, 5, 3))
+        person[:, 0, 1] = -0.95                 # a foot on the floor in every frame ...
+        person[150:, :, 1] += 1.5               # ... except while climbing (25% of the frames)
+        person[3, 0, 1] = -1.3                  # one toe glitch below the floor
+        pos = type("P", (), {"person": person})()
+        self.assertAlmostEqual(hoi_eval.floor_height_auto(pos), -0.95, places=9)
+
+
+class WindowedPhase(unittest.TestCase):
+    def test_lowest_phase_outside_the_window_is_ignored(self):
+        y = np.array([0.2] + [0.9] * 4 + [0.78] * 6 + [0.9] * 2 + [0.05] * 5)
+        self.assertEqual(int(np.argmax(hoi_eval.seated_phase(y))), 13)
+        w = hoi_eval.parse_window("1:13", len(y))
+        mask = hoi_eval.windowed_seated_phase(y, w)
+        self.assertEqual(list(np.nonzero(mask)[0]), list(range(5, 11)))
+
+
+class SurfaceBelow(unittest.TestCase):
+    def test_highest_face_below_each_point_invariant_under_xz_motion(self):
+        # Two horizontal squares (1 x 1 m) at y = 0.2 and y = 0.45, and a point above, between
+        # and beside them.
+        v = np.array([[0, 0.2, 0], [1, 0.2, 0], [1, 0.2, 1], [0, 0.2, 1],
+                      [0, 0.45, 0], [1, 0.45, 0], [1, 0.45, 1], [0, 0.45, 1]], dtype=float)
+        f = np.array([[0, 1, 2], [0, 2, 3], [4, 5, 6], [4, 6, 7]])
+        pts = np.array([[0.3, 0.6, 0.4], [0.7, 0.3, 0.2], [0.5, 0.1, 0.5], [2.0, 0.6, 0.5]])
+        rng = np.random.default_rng(3)
+        for _ in range(5):
+            yaw = rng.uniform(-math.pi, math.pi)
+            t = np.array([rng.uniform(-2, 2), 0.0, rng.uniform(-2, 2)])
+            r = np.array([[math.cos(yaw), 0, math.sin(yaw)], [0, 1, 0], [-math.sin(yaw), 0, math.cos(yaw)]])
+            got = hoi_eval.surface_below((v @ r.T + t, f), pts @ r.T + t)
+            np.testing.assert_allclose(got[:3], [0.45, 0.2, np.nan], atol=1e-12)
+            self.assertTrue(np.isnan(got[3]))
+
+
+class ScaledPairSpec(unittest.TestCase):
+    def test_units_translation_and_landmarks_scale(self):
+        import tempfile
+        import yaml
+        with tempfile.TemporaryDirectory() as d:
+            spec = os.path.join(d, "p.yaml")
+            with open(spec, "w") as fh:
+                yaml.safe_dump({"version": 1, "source": {"mesh": "a.obj", "units": 2.0,
+                                                         "placement": {"center": True, "translation": [0.1, 0, -0.2]}},
+                                "target": {"mesh": "sub/b.obj"}, "floor": True,
+                                "landmarks": [{"name": "k", "source": [1, 2, 3], "target": [1, 1, 1]}]}, fh)
+            out = hoi_eval.scaled_pair_spec(spec, 0.5, d)
+            with open(out) as fh:
+                got = yaml.safe_load(fh)
+        self.assertAlmostEqual(got["source"]["units"], 1.0)
+        np.testing.assert_allclose(got["source"]["placement"]["translation"], [0.05, 0, -0.1])
+        np.testing.assert_allclose(got["landmarks"][0]["source"], [0.5, 1, 1.5])
+        np.testing.assert_allclose(got["landmarks"][0]["target"], [1, 1, 1])
+        self.assertEqual(got["source"]["mesh"], os.path.join(d, "a.obj"))
+        self.assertEqual(got["target"]["mesh"], os.path.join(d, "sub", "b.obj"))
+
+
 class JointAngles(unittest.TestCase):
     def test_right_angles_and_straight_legs(self):
         n = 2
