@@ -10,7 +10,8 @@ set_tests_properties(eval_groundtruth_real PROPERTIES TIMEOUT 120 SKIP_RETURN_CO
 # The measures hoi_eval.py computes itself (seated phase, seat placement, angles).
 add_test(NAME eval_python_unit COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/hoi_eval_test.py)
 set_tests_properties(eval_python_unit PROPERTIES TIMEOUT 60 LABELS eval)
-# The quick real-clip scenarios (about 20 s together); the raw-mesh ones only in eval.sh --all.
+# The quick real-clip scenarios (about 20 s together); the raw-mesh ones (40-80 s each) only in
+# scripts/eval.sh --all.
 add_test(NAME eval_real_clips
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/eval_real_clips_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
           ${PROJECT_SOURCE_DIR}/../shared/data)

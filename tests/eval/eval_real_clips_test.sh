@@ -3,7 +3,7 @@
 # 001_08's seated phase with a seat window and the clip's own floor) end to end; skipped (77)
 # without ../shared/data. The checks compare measured figures between methods and with the
 # person, not with numbers from a previous run. The raw-mesh scenarios (SofaB -> stool, mug ->
-# wine glass) take 45-80 s of preprocessing each and run only in scripts/eval.sh --all.
+# sofa 03, mug -> wine glass) take 40-80 s of preprocessing each and run only in eval.sh --all.
 # Usage: BUILD_DIR SOURCE_DIR DATA
 set -euo pipefail
 build="$1"; src="$2"; data="$3"
