@@ -2,7 +2,7 @@
 # ctest eval_real_clips: the two quick real-clip scenarios (HDM05 squat from AMC + ASF, CMU
 # 001_08's seated phase with a seat window and the clip's own floor) end to end; skipped (77)
 # without ../shared/data. The checks compare measured figures between methods and with the
-# person, not with numbers from a previous run. The raw-mesh scenarios (SofaB -> stool, mug ->
+# person, not with numbers from a previous run. The raw-mesh scenarios (SofaB -> stool, SofaB ->
 # sofa 03, mug -> wine glass) take 40-80 s of preprocessing each and run only in eval.sh --all.
 # Usage: BUILD_DIR SOURCE_DIR DATA
 set -euo pipefail
