@@ -4,6 +4,8 @@
 // reach frame validation and the solver on the worker pool. Nothing may crash.
 #include <unistd.h>
 
+#include <cstdlib>
+#include <filesystem>
 #include <memory>
 
 #include <boost/asio/thread_pool.hpp>
@@ -27,10 +29,13 @@ struct World {
   hoi::srv::ServerContext ctx;
   google::protobuf::Arena arena;
   std::string token;
+  std::string dir;
   World() {
     google::protobuf::SetLogHandler(nullptr);
     char tmpl[] = "/tmp/hoi-fuzz-udp-XXXXXX";
-    const std::string dir = ::mkdtemp(tmpl);
+    const char* made = ::mkdtemp(tmpl);
+    if (made == nullptr) std::abort();
+    dir = made;
     hoi::srv::PairConfig pc;
     pc.id = "p";
     pc.map = dir + "/grid.hoimap";
@@ -54,8 +59,22 @@ struct World {
   }
 };
 
+// The world's temp directory, removed at exit (the World itself is never torn down).
+std::string& temp_dir() {
+  static std::string dir;
+  return dir;
+}
+
 World& world() {
-  static World* w = new World();
+  static World* w = [] {
+    auto* made = new World();
+    temp_dir() = made->dir;
+    std::atexit([] {
+      std::error_code ec;
+      if (!temp_dir().empty()) std::filesystem::remove_all(temp_dir(), ec);
+    });
+    return made;
+  }();
   return *w;
 }
 
