@@ -22,17 +22,7 @@ tmp="$(mktemp -d "${TMPDIR:-/tmp}/hoi-admin-bench.XXXXXX")"
 . "$repo/scripts/lib/test_room.sh"
 trap 'hoi_stop_daemon || true; rm -rf "$tmp"' EXIT
 hoi_test_room "$tmp" "$HOI_PREPROCESS" bench
-mkdir "$tmp/spec"
-"$HOI_PREPROCESS" template chair --out "$tmp/spec/a.obj" --resolution 1 >/dev/null
-cp "$tmp/spec/a.obj" "$tmp/spec/b.obj"
-cat >"$tmp/spec/pair.yaml" <<YAML
-version: 1
-source: {mesh: $tmp/spec/a.obj, units: 1, up: y}
-target: {mesh: $tmp/spec/b.obj, units: 1, up: y}
-floor: true
-clean: {resolution: 24, target_vertices: 400}
-map: {quality: 1.6, untangle_time_limit_s: 20}
-YAML
+hoi_quick_pair_spec "$tmp/spec" "$HOI_PREPROCESS"
 hoi_start_daemon "$HOI_SERVERD" "$tmp/room.yaml" "$tmp"
 http=$(awk '$1 == "http" {print $2}' "$tmp/ready")
 auth="Authorization: Bearer $(cat "$tmp/store/admin.token")"

@@ -210,16 +210,7 @@ Status AdminService::validate(const hoi::v1::RegisterPairRequest& req) {
   if (!req.target_object().empty() && current_.find_object(req.target_object()) == nullptr) {
     return not_found("object '" + req.target_object() + "' is not in the room");
   }
-  for (const auto& v : ctx_->room->pairs()) {
-    if (v.pair->config.id != req.pair_id()) continue;
-    if (!v.pair->from_registry) {
-      return failed_precondition("pair '" + req.pair_id() + "' comes from the room config; edit room.yaml and ReloadConfig");
-    }
-    if (!req.replace()) {
-      return Status(StatusCode::kAlreadyExists, "pair '" + req.pair_id() + "' already exists (set replace to give it a new map)");
-    }
-  }
-  return Status();
+  return validate_existing_locked(req);
 }
 
 Result<hoi::v1::Pair> AdminService::install(const hoi::v1::RegisterPairRequest& req_in, const std::string& map_path) {
@@ -257,8 +248,12 @@ Result<hoi::v1::Pair> AdminService::install(const hoi::v1::RegisterPairRequest& 
 Status AdminService::validate_existing_locked(const hoi::v1::RegisterPairRequest& req) {
   for (const auto& v : ctx_->room->pairs()) {
     if (v.pair->config.id != req.pair_id()) continue;
-    if (!v.pair->from_registry) return failed_precondition("pair '" + req.pair_id() + "' comes from the room config");
-    if (!req.replace()) return Status(StatusCode::kAlreadyExists, "pair '" + req.pair_id() + "' already exists");
+    if (!v.pair->from_registry) {
+      return failed_precondition("pair '" + req.pair_id() + "' comes from the room config; edit room.yaml and ReloadConfig");
+    }
+    if (!req.replace()) {
+      return Status(StatusCode::kAlreadyExists, "pair '" + req.pair_id() + "' already exists (set replace to give it a new map)");
+    }
   }
   return Status();
 }

@@ -48,7 +48,8 @@ class AdminService {
  private:
   /// Checks a request before anything starts (under mu_).
   Status validate(const hoi::v1::RegisterPairRequest& req);
-  /// At install time (under mu_): the id may have been taken while a job ran.
+  /// Whether the id is free (or replaceable); also at install time, since the id may have been
+  /// taken while a job ran. Under mu_.
   Status validate_existing_locked(const hoi::v1::RegisterPairRequest& req);
   Result<hoi::v1::ReloadConfigResponse> reload();
   Result<hoi::v1::Pair> find_pair(const std::string& id) const;

@@ -223,7 +223,7 @@ void JobRunner::run_one(const std::string& id) {
     return;
   }
   spdlog::info("job {}: building pair '{}' with {}", id, req.pair_id(), preprocess_);
-  supervise(id, dir);
+  supervise(id, req, dir);
 
   // The report, whatever happened (a failed stage still writes what it measured).
   if (std::ifstream in(dir + "/report.json", std::ios::binary); in) {
@@ -268,7 +268,7 @@ void JobRunner::run_one(const std::string& id) {
   }
 }
 
-void JobRunner::supervise(const std::string& id, const std::string& dir) {
+void JobRunner::supervise(const std::string& id, const hoi::v1::RegisterPairRequest& req, const std::string& dir) {
   auto set_error = [&](const std::string& error, int exit_code) {
     std::lock_guard lock(mu_);
     if (Entry* e = find_locked(id)) {
@@ -276,11 +276,6 @@ void JobRunner::supervise(const std::string& id, const std::string& dir) {
       e->job.set_exit_code(exit_code);
     }
   };
-  hoi::v1::RegisterPairRequest req;
-  {
-    std::lock_guard lock(mu_);
-    req = find_locked(id)->req;
-  }
   std::string spec = req.spec_path();
   if (!req.spec_yaml().empty()) {
     spec = dir + "/spec.yaml";

@@ -61,7 +61,7 @@ class JobRunner {
   void run_loop();
   void run_one(const std::string& id);
   /// Runs the child to completion, updating the job as it reports; fills exit code/error.
-  void supervise(const std::string& id, const std::string& dir);
+  void supervise(const std::string& id, const hoi::v1::RegisterPairRequest& req, const std::string& dir);
   Entry* find_locked(const std::string& id);
   const Entry* find_locked(const std::string& id) const;
 

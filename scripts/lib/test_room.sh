@@ -1,4 +1,4 @@
-# Sourced by bench/load.sh and tests/pyclient/python_client_test.sh: the demo room's assets
+# Sourced by bench/load.sh, bench/admin.sh and the tests/pyclient scripts: the demo room's assets
 # (the template chair and a lower, wider, reclined one, and their map) and a room.yaml with
 # every listener on a kernel-chosen port. Callers append their own `threads:`/`limits:`.
 #   hoi_test_room DIR PREPROCESS ROOM_ID   -> DIR/{remote_chair,local_chair}.obj, chairs.hoimap, room.yaml
@@ -26,6 +26,24 @@ pairs:
     target_object: local_chair
     source_object: template chair (seat 0.45 m)
     preset: chair
+YAML
+}
+
+# A pair spec of two copies of the template chair at coarse settings (a job of a few seconds):
+# DIR/a.obj, DIR/b.obj and DIR/pair.yaml with absolute mesh paths.
+#   hoi_quick_pair_spec DIR PREPROCESS
+hoi_quick_pair_spec() {
+  local dir="$1" preprocess="$2"
+  mkdir -p "$dir"
+  "$preprocess" template chair --out "$dir/a.obj" --resolution 1 >/dev/null
+  cp "$dir/a.obj" "$dir/b.obj"
+  cat >"$dir/pair.yaml" <<YAML
+version: 1
+source: {mesh: $dir/a.obj, units: 1, up: y}
+target: {mesh: $dir/b.obj, units: 1, up: y}
+floor: true
+clean: {resolution: 24, target_vertices: 400}
+map: {quality: 1.6, untangle_time_limit_s: 20}
 YAML
 }
 

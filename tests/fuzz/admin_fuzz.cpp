@@ -29,10 +29,7 @@ struct World {
   std::unique_ptr<hoi::srv::AdminService> admin;
   World() {
     google::protobuf::SetLogHandler(nullptr);
-    char tmpl[] = "/tmp/hoi-fuzz-admin-XXXXXX";
-    const char* dir = ::mkdtemp(tmpl);
-    if (dir == nullptr) std::abort();
-    config.store = dir;
+    config.store = hoi_fuzz_temp_dir("admin");
     hoi::srv::ObjectConfig obj;
     obj.id = "chair";
     config.objects.push_back(obj);
@@ -46,22 +43,8 @@ struct World {
   }
 };
 
-// The world's temp directory, removed at exit (the World itself is never torn down).
-std::string& temp_dir() {
-  static std::string dir;
-  return dir;
-}
-
 World& world() {
-  static World* w = [] {
-    auto* made = new World();
-    temp_dir() = made->config.store;
-    std::atexit([] {
-      std::error_code ec;
-      if (!temp_dir().empty()) std::filesystem::remove_all(temp_dir(), ec);
-    });
-    return made;
-  }();  // outlives every input; never torn down mid-run
+  static World* w = new World();  // outlives every input; never torn down mid-run
   return *w;
 }
 

@@ -29,13 +29,9 @@ struct World {
   hoi::srv::ServerContext ctx;
   google::protobuf::Arena arena;
   std::string token;
-  std::string dir;
   World() {
     google::protobuf::SetLogHandler(nullptr);
-    char tmpl[] = "/tmp/hoi-fuzz-udp-XXXXXX";
-    const char* made = ::mkdtemp(tmpl);
-    if (made == nullptr) std::abort();
-    dir = made;
+    const std::string dir = hoi_fuzz_temp_dir("udp");
     hoi::srv::PairConfig pc;
     pc.id = "p";
     pc.map = dir + "/grid.hoimap";
@@ -59,22 +55,8 @@ struct World {
   }
 };
 
-// The world's temp directory, removed at exit (the World itself is never torn down).
-std::string& temp_dir() {
-  static std::string dir;
-  return dir;
-}
-
 World& world() {
-  static World* w = [] {
-    auto* made = new World();
-    temp_dir() = made->dir;
-    std::atexit([] {
-      std::error_code ec;
-      if (!temp_dir().empty()) std::filesystem::remove_all(temp_dir(), ec);
-    });
-    return made;
-  }();
+  static World* w = new World();  // outlives every input; never torn down mid-run
   return *w;
 }
 

@@ -25,17 +25,7 @@ hoi_test_room "$tmp" "$preprocess" ctl
 "$preprocess" build-map --source "$tmp/remote_chair.obj" --target "$tmp/remote_chair.obj" --floor \
   --out "$tmp/same.hoimap" >/dev/null
 "$preprocess" template sit-motion --out "$tmp/sit.bvh" --seat-height 0.45 >/dev/null
-mkdir "$tmp/spec"
-"$preprocess" template chair --out "$tmp/spec/a.obj" --resolution 1 >/dev/null
-cp "$tmp/spec/a.obj" "$tmp/spec/b.obj"
-cat >"$tmp/spec/pair.yaml" <<YAML
-version: 1
-source: {mesh: $tmp/spec/a.obj, units: 1, up: y}
-target: {mesh: $tmp/spec/b.obj, units: 1, up: y}
-floor: true
-clean: {resolution: 24, target_vertices: 400}
-map: {quality: 1.6, untangle_time_limit_s: 20}
-YAML
+hoi_quick_pair_spec "$tmp/spec" "$preprocess"
 hoi_start_daemon "$serverd" "$tmp/room.yaml" "$tmp"
 http=$(awk '$1 == "http" {print $2}' "$tmp/ready")
 ingest=$(awk '$1 == "ingest_tcp" {print $2}' "$tmp/ready")
