@@ -1,7 +1,11 @@
 #include "preprocess/scene_import.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 
 #include <assimp/Importer.hpp>
@@ -9,6 +13,42 @@
 #include <assimp/scene.h>
 
 namespace hoi::pre {
+
+ColladaAsset read_collada_asset(const std::string& path) {
+  ColladaAsset asset;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return asset;
+  // <asset> comes first in a COLLADA document; 256 KiB covers it with any sane header.
+  std::string head(256 * 1024, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  const std::size_t asset_begin = head.find("<asset");
+  if (asset_begin == std::string::npos) return asset;
+  const std::size_t asset_end = std::min(head.find("</asset>", asset_begin), head.size());
+  const std::string_view block(head.data() + asset_begin, asset_end - asset_begin);
+  if (const std::size_t u = block.find("<unit"); u != std::string_view::npos) {
+    const std::size_t close = block.find('>', u);
+    const std::string_view tag = block.substr(u, close == std::string_view::npos ? std::string_view::npos : close - u);
+    if (const std::size_t m = tag.find("meter"); m != std::string_view::npos) {
+      std::size_t q = tag.find_first_of("\"'", m);
+      if (q != std::string_view::npos) {
+        const std::string number(tag.substr(q + 1, 40));
+        char* end = nullptr;
+        const double v = std::strtod(number.c_str(), &end);
+        if (end != number.c_str() && std::isfinite(v) && v > 0) asset.metres_per_unit = v;
+      }
+    }
+  }
+  if (const std::size_t u = block.find("<up_axis>"); u != std::string_view::npos) {
+    std::size_t i = u + 9;
+    while (i < block.size() && std::isspace(static_cast<unsigned char>(block[i]))) ++i;
+    if (i < block.size()) {
+      const char c = static_cast<char>(std::toupper(static_cast<unsigned char>(block[i])));
+      if (c == 'X' || c == 'Y' || c == 'Z') asset.up = c;
+    }
+  }
+  return asset;
+}
 
 Status ImportOptions::validate() const {
   if (!std::isfinite(metres_per_unit) || metres_per_unit < 0) {
@@ -22,9 +62,9 @@ Result<geo::TriMesh> import_scene(const std::string& path, const ImportOptions& 
   HOI_RETURN_IF_ERROR(options.validate());
   if (!std::filesystem::exists(path)) return not_found("mesh file " + path + " does not exist");
   Assimp::Importer importer;
-  // Assimp 5.2 applies COLLADA's <unit> and <up_axis> to the root node itself (so a DAE
-  // arrives in metres, Y up, and metres_per_unit multiplies on top of that); FBX units come
-  // from the file's metadata below.
+  // Assimp 5.2 applies COLLADA's <unit> and <up_axis> to the root node itself (a DAE arrives
+  // in metres, Y up) and has no switch to turn the unit off; below, an explicit unit or up
+  // axis for a DAE replaces Assimp's. FBX units come from the file's metadata below.
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, false);
   const aiScene* scene = importer.ReadFile(
       path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
@@ -32,19 +72,40 @@ Result<geo::TriMesh> import_scene(const std::string& path, const ImportOptions& 
     return invalid_argument("mesh file " + path + " could not be read: " + importer.GetErrorString());
   }
   ImportSummary local;
+  // Z up -> Y up: (x, y, z) -> (x, z, -y), a quarter turn about +X (Assimp's own for COLLADA).
+  Eigen::Matrix3d z_to_y;
+  z_to_y << 1, 0, 0, 0, 0, 1, 0, -1, 0;
   double unit = options.metres_per_unit;
-  if (unit <= 0) {
-    unit = 1.0;
-    double fbx_scale = 0.0;  // FBX: centimetres per unit
-    if (scene->mMetaData != nullptr && scene->mMetaData->Get("UnitScaleFactor", fbx_scale) && fbx_scale > 0) {
-      unit = fbx_scale / 100.0;
-    }
-  }
-  local.metres_per_unit = unit;
   Eigen::Matrix3d up = Eigen::Matrix3d::Identity();
-  if (options.up == UpAxis::kZ) {
-    // Z up -> Y up: (x, y, z) -> (x, z, -y), a quarter turn about +X.
-    up << 1, 0, 0, 0, 0, 1, 0, -1, 0;
+  if (options.up == UpAxis::kZ) up = z_to_y;
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (ext == ".dae") {
+    // Assimp has already scaled by <unit meter> and turned <up_axis> to Y; what the options
+    // say is about the file's own numbers, so undo Assimp's part where they speak.
+    const ColladaAsset asset = read_collada_asset(path);
+    local.metres_per_unit = asset.metres_per_unit;
+    if (unit > 0) {
+      local.metres_per_unit = unit;
+      unit /= asset.metres_per_unit;
+    } else {
+      unit = 1.0;
+    }
+    const Eigen::Matrix3d assimp_turn = asset.up == 'Z' ? z_to_y : Eigen::Matrix3d::Identity();
+    if (options.up == UpAxis::kFromFile) {
+      up.setIdentity();
+    } else if (asset.up != 'X') {
+      up = up * assimp_turn.transpose();
+    }
+  } else {
+    if (unit <= 0) {
+      unit = 1.0;
+      double fbx_scale = 0.0;  // FBX: centimetres per unit
+      if (scene->mMetaData != nullptr && scene->mMetaData->Get("UnitScaleFactor", fbx_scale) && fbx_scale > 0) {
+        unit = fbx_scale / 100.0;
+      }
+    }
+    local.metres_per_unit = unit;
   }
   geo::TriMesh mesh;
   std::function<void(const aiNode*, const aiMatrix4x4&)> visit = [&](const aiNode* node, const aiMatrix4x4& parent) {

@@ -19,10 +19,12 @@ enum class UpAxis : std::uint8_t {
 };
 
 struct ImportOptions {
-  /// Metres per file unit; 0 takes the file's own unit where it states one (FBX
-  /// UnitScaleFactor, glTF: metres) and 1 otherwise (OBJ, PLY, STL and OFF have none).
-  /// COLLADA's <unit> is always applied by Assimp; a value here multiplies on top of it.
+  /// Metres per file unit, of the numbers written in the file; 0 takes the file's own unit
+  /// where it states one (COLLADA <unit meter>, FBX UnitScaleFactor, glTF: metres) and 1
+  /// otherwise (OBJ, PLY, STL and OFF have none). For COLLADA an explicit value replaces
+  /// <unit> (Assimp applies <unit> itself; import_scene undoes that).
   double metres_per_unit = 0.0;
+  /// The file's up axis; for COLLADA an explicit y or z replaces <up_axis>.
   UpAxis up = UpAxis::kFromFile;
 
   Status validate() const;
@@ -33,6 +35,14 @@ struct ImportSummary {
   int dropped_faces = 0;  ///< points and lines skipped (only triangles are kept)
   double metres_per_unit = 1.0;  ///< the unit applied
 };
+
+/// What a COLLADA file's <asset> says: metres per unit (1 when absent) and the up axis
+/// ('X', 'Y' or 'Z'; 'Y' when absent). Reads only the file's head; never fails.
+struct ColladaAsset {
+  double metres_per_unit = 1.0;
+  char up = 'Y';
+};
+ColladaAsset read_collada_asset(const std::string& path);
 
 /// Loads `path` as one triangle soup in metres, +Y up. Fails on missing or unreadable files,
 /// scenes without triangles and non-finite coordinates.

@@ -66,6 +66,64 @@ TEST(SceneImport, RealObjectsArriveInMetresYUpOnTheFloor) {
   if (checked == 0) GTEST_SKIP() << "no shared data";
 }
 
+// A COLLADA file's numbers in centimetres, Z up: `auto` takes <unit> and <up_axis>; explicit
+// units and up describe the file's numbers and give the same mesh (Assimp applies <unit>
+// itself, which once made `units: 0.01` shrink a DAE twice); contradicting them rescales.
+TEST(SceneImport, ColladaUnitsAndUpAreTheFilesNumbers) {
+  const std::string path = (std::filesystem::path(::testing::TempDir()) / "box_cm_zup.dae").string();
+  {
+    std::ofstream f(path);
+    f << R"(<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <asset><unit meter="0.01" name="centimeter"/><up_axis>Z_UP</up_axis></asset>
+  <library_geometries><geometry id="g"><mesh>
+    <source id="p"><float_array id="pa" count="12">0 0 0 10 0 0 0 20 0 0 0 30</float_array>
+      <technique_common><accessor source="#pa" count="4" stride="3">
+        <param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/>
+      </accessor></technique_common></source>
+    <vertices id="v"><input semantic="POSITION" source="#p"/></vertices>
+    <triangles count="4"><input semantic="VERTEX" source="#v" offset="0"/>
+      <p>0 2 1 0 1 3 0 3 2 1 2 3</p></triangles>
+  </mesh></geometry></library_geometries>
+  <library_visual_scenes><visual_scene id="s"><node id="n">
+    <instance_geometry url="#g"/></node></visual_scene></library_visual_scenes>
+  <scene><instance_visual_scene url="#s"/></scene>
+</COLLADA>
+)";
+  }
+  const ColladaAsset asset = read_collada_asset(path);
+  EXPECT_DOUBLE_EQ(asset.metres_per_unit, 0.01);
+  EXPECT_EQ(asset.up, 'Z');
+  // In the file: x 10 cm, y 20 cm, z 30 cm with z up -> metres, Y up: 0.1, 0.3, 0.2 m.
+  const Vec3 expected(0.1, 0.3, 0.2);
+  ImportSummary summary;
+  auto from_file = import_scene(path, {}, &summary);
+  ASSERT_TRUE(from_file.ok()) << from_file.status().to_string();
+  EXPECT_LT((geo::bounding_box(*from_file).sizes() - expected).norm(), 1e-6);
+  EXPECT_DOUBLE_EQ(summary.metres_per_unit, 0.01);
+  auto explicit_ = import_scene(path, {.metres_per_unit = 0.01, .up = UpAxis::kZ}, &summary);
+  ASSERT_TRUE(explicit_.ok());
+  for (std::size_t i = 0; i < explicit_->positions.size(); ++i) {
+    EXPECT_LT((explicit_->positions[i] - from_file->positions[i]).norm(), 1e-9);
+  }
+  EXPECT_DOUBLE_EQ(summary.metres_per_unit, 0.01);
+  // The user says millimetres and Y up: 10 mm, 20 mm up, 30 mm deep.
+  auto other = import_scene(path, {.metres_per_unit = 0.001, .up = UpAxis::kY});
+  ASSERT_TRUE(other.ok());
+  EXPECT_LT((geo::bounding_box(*other).sizes() - Vec3(0.01, 0.02, 0.03)).norm(), 1e-8);
+  EXPECT_GT(geo::signed_volume(*other) * geo::signed_volume(*from_file), 0.0);  // turns keep orientation
+}
+
+TEST(SceneImport, RealColladaExplicitUnitsMatchAuto) {
+  const std::string path = shared("chairs/aws_ChairA_01/aws_ChairA_01_visual.dae");
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "no shared data";
+  auto a = import_scene(path);
+  auto b = import_scene(path, {.metres_per_unit = 0.01, .up = UpAxis::kZ});
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_LT((geo::bounding_box(*a).sizes() - geo::bounding_box(*b).sizes()).norm(), 1e-9);
+  EXPECT_NEAR(geo::bounding_box(*b).sizes().y(), 0.913, 0.02);
+}
+
 TEST(SceneImport, RealStlPartsAndQuadObj) {
   const std::string stl = shared("bikes/pybullet_bicycle/files/frame_scaled_left.stl");
   const std::string obj = shared("glasses/rpt_wine_glass/wine_glass.obj");

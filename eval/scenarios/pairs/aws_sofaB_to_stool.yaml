@@ -3,14 +3,12 @@
 # ../shared/data (not in this repository; paths relative to this file). SofaB faces along X
 # (back at -X) and is turned to face +Z, as in tests/preprocess/pair_real_test.sh. The source's
 # units are explicit because the scenario scales them so that the seat comes to the height CMU
-# 143_18's seated pelvis implies (hoi_eval.py writes the scaled copy). They are 1, not the
-# COLLADA file's 0.01: Assimp already converts a DAE to metres by its <unit>, and `units`
-# multiplies that result (measured: `import --units 0.01` gives a 7 mm armchair), which the
-# README's "metres per file unit" does not say.
+# 143_18's seated pelvis implies (hoi_eval.py writes the scaled copy): 0.01, the COLLADA
+# file's own unit (centimetres), times the scale.
 version: 1
 source:
   mesh: ../../../../shared/data/objects/chairs/aws_SofaB_01/aws_SofaB_01_visual.dae
-  units: 1
+  units: 0.01     # the COLLADA file is in centimetres (its <unit meter="0.01">)
   placement: {center: true, yaw_deg: -90}
 target:
   mesh: ../../../../shared/data/objects/chairs/polyhaven_painted_wooden_stool/painted_wooden_stool_1k.gltf
