@@ -2,10 +2,86 @@
 
 #include <algorithm>
 #include <chrono>
+#include <unordered_map>
+#include <unordered_set>
 
 #include "preprocess/harmonic_map.h"
 
 namespace hoi::pre {
+
+namespace {
+
+std::uint64_t edge_key(std::int32_t a, std::int32_t b) {
+  const auto lo = static_cast<std::uint32_t>(std::min(a, b));
+  const auto hi = static_cast<std::uint32_t>(std::max(a, b));
+  return (static_cast<std::uint64_t>(lo) << 32) | hi;
+}
+
+constexpr int kTetEdges[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
+
+}  // namespace
+
+int split_fixed_edges(InteractionSpace* space, bool floor_mode) {
+  std::vector<Vec3>& pos = space->mesh.positions;
+  std::vector<geo::Tet>& tets = space->mesh.tets;
+  std::vector<std::uint8_t>& flags = space->vertex_flags;
+  std::unordered_set<std::uint64_t> surface_edges;
+  for (const auto& t : space->inner_triangles) {
+    for (int k = 0; k < 3; ++k) surface_edges.insert(edge_key(t[static_cast<std::size_t>(k)], t[static_cast<std::size_t>((k + 1) % 3)]));
+  }
+  auto fully_fixed = [&](std::int32_t v) { return (flags[static_cast<std::size_t>(v)] & (map::kVertexInner | map::kVertexOuter)) != 0; };
+  auto candidate = [&](std::int32_t a, std::int32_t b) {
+    if (!fully_fixed(a) || !fully_fixed(b)) return false;
+    // E's own edges stay: both ends keep the identity, and a midpoint would leave the sphere.
+    if ((flags[static_cast<std::size_t>(a)] & map::kVertexOuter) && (flags[static_cast<std::size_t>(b)] & map::kVertexOuter)) return false;
+    return surface_edges.count(edge_key(a, b)) == 0;
+  };
+  int splits = 0;
+  for (int round = 0; round < 64; ++round) {
+    // The candidate edges and their tets, then a set of them no two of which share a tet, so
+    // that one pass splits them all; the rest wait for the next round.
+    std::unordered_map<std::uint64_t, std::vector<std::int32_t>> edge_tets;
+    for (std::size_t t = 0; t < tets.size(); ++t) {
+      const geo::Tet& tet = tets[t];
+      for (const auto& e : kTetEdges) {
+        const std::int32_t a = tet[static_cast<std::size_t>(e[0])], b = tet[static_cast<std::size_t>(e[1])];
+        if (candidate(a, b)) edge_tets[edge_key(a, b)].push_back(static_cast<std::int32_t>(t));
+      }
+    }
+    if (edge_tets.empty()) break;
+    std::vector<std::uint64_t> keys;
+    keys.reserve(edge_tets.size());
+    for (const auto& [k, _] : edge_tets) keys.push_back(k);
+    std::sort(keys.begin(), keys.end());  // deterministic output
+    std::vector<char> used(tets.size(), 0);
+    for (std::uint64_t k : keys) {
+      const std::vector<std::int32_t>& around = edge_tets[k];
+      if (std::any_of(around.begin(), around.end(), [&](std::int32_t t) { return used[static_cast<std::size_t>(t)] != 0; })) continue;
+      const auto a = static_cast<std::int32_t>(k >> 32), b = static_cast<std::int32_t>(k & 0xffffffffu);
+      const auto m = static_cast<std::int32_t>(pos.size());
+      const Vec3 mid = 0.5 * (pos[static_cast<std::size_t>(a)] + pos[static_cast<std::size_t>(b)]);
+      pos.push_back(mid);
+      // On the floor disk (both ends at y = 0) the midpoint is a floor vertex: y stays 0.
+      const bool on_floor = floor_mode && pos[static_cast<std::size_t>(a)].y() == 0.0 && pos[static_cast<std::size_t>(b)].y() == 0.0;
+      flags.push_back(on_floor ? map::kVertexFloor : 0);
+      if (on_floor) pos.back().y() = 0.0;
+      for (std::int32_t t : around) {
+        used[static_cast<std::size_t>(t)] = 1;
+        geo::Tet first = tets[static_cast<std::size_t>(t)], second = first;
+        for (std::size_t c = 0; c < 4; ++c) {
+          if (first[c] == a) first[c] = m;
+          if (second[c] == b) second[c] = m;
+        }
+        tets[static_cast<std::size_t>(t)] = first;
+        tets.push_back(second);
+        space->tet_regions.push_back(space->tet_regions[static_cast<std::size_t>(t)]);
+        used.push_back(1);
+      }
+      ++splits;
+    }
+  }
+  return splits;
+}
 
 Status BuildMapOptions::validate() const {
   HOI_RETURN_IF_ERROR(space.validate());
@@ -20,6 +96,12 @@ Result<map::MapData> build_map(const geo::TriMesh& inner_source, const geo::TriM
   report_progress(options.progress, 0.0, "interaction space (TetGen)");
   HOI_ASSIGN_OR_RETURN(InteractionSpace space,
                        build_interaction_space(inner_source, inner_target, options.space));
+
+  // A tet whose four vertices are all on I or E has its image fixed by f_I and f_E: where
+  // I2 folds it, no motion of the free vertices can help (the `unfixable` tets). Splitting
+  // the edges through the volume between two such vertices gives every tet a free vertex.
+  int steiner_splits = 0;
+  if (options.split_fixed_edges) steiner_splits = split_fixed_edges(&space, options.space.floor_mode);
 
   const std::size_t nv = space.mesh.positions.size();
   const std::size_t ni = space.inner_target.size();
@@ -49,7 +131,17 @@ Result<map::MapData> build_map(const geo::TriMesh& inner_source, const geo::TriM
   if (options.untangle_enabled) {
     UntangleOptions untangle_options = options.untangle;
     untangle_options.progress = sub_progress(options.progress, 0.4, 1.0);
-    untangled = untangle(space.mesh, fixed, &target, untangle_options);
+    // I's coordinates may give way where I2 admits no fold-free map (UntangleOptions::
+    // slack_weight); a floor vertex of I keeps y = 0. E never moves.
+    FixedMask slack;
+    for (auto& m : slack) m.assign(nv, 0);
+    for (std::size_t v = 0; v < ni; ++v) {
+      slack[0][v] = slack[2][v] = 1;
+      slack[1][v] = (space.vertex_flags[v] & map::kVertexFloor) ? 0 : 1;
+    }
+    untangled = untangle(space.mesh, fixed, &target, untangle_options, options.surface_slack ? &slack : nullptr);
+    // f(I1) = I2 by definition: the stored I2 is where the fold-free map put I's vertices.
+    for (std::size_t v = 0; v < ni; ++v) space.inner_target[v] = target[v];
   } else {
     const std::vector<double> dets = jacobian_determinants(space.mesh, target);
     untangled.min_det_before = untangled.min_det_after = *std::min_element(dets.begin(), dets.end());
@@ -57,6 +149,7 @@ Result<map::MapData> build_map(const geo::TriMesh& inner_source, const geo::TriM
         static_cast<int>(std::count_if(dets.begin(), dets.end(), [](double d) { return d <= 0.0; }));
   }
 
+  untangled.steiner_splits = steiner_splits;
   if (untangle_summary != nullptr) *untangle_summary = untangled;
   map::MapData d;
   d.generator = "hoi-preprocess 0.1.0";

@@ -14,6 +14,13 @@ namespace hoi::pre {
 struct BuildMapOptions {
   InteractionSpaceOptions space;
   bool untangle_enabled = true;
+  /// Split the M1 edges between two fixed vertices (I or E) that cross the volume, so that no
+  /// tet has all four vertices fixed (split_fixed_edges).
+  bool split_fixed_edges = true;
+  /// Let the fold-free stage move I2's vertices where I2 admits no fold-free map
+  /// (UntangleOptions::slack_weight; the report gives how far). Off: I2 is kept exactly and
+  /// such a map keeps its inverted tets.
+  bool surface_slack = true;
   UntangleOptions untangle;
   std::string source_name;  ///< recorded in the file, informational
   std::string target_name;
@@ -23,6 +30,14 @@ struct BuildMapOptions {
 
   Status validate() const;
 };
+
+/// Splits, at its midpoint, every edge of the interaction space's tet mesh whose two ends are
+/// fixed (on I or E) and that is neither an edge of I's triangles nor one between two E
+/// vertices; every tet around such an edge becomes two. Afterwards no tet has all four
+/// vertices fixed unless all six of its edges lie on I. Midpoints of edges on the floor disk
+/// are floor vertices. New vertices and tets are appended (I's vertices stay first); tets stay
+/// positively oriented. Returns the number of edges split.
+int split_fixed_edges(InteractionSpace* space, bool floor_mode);
 
 /// Builds the map f_M from I1 (`inner_source`) to I2 (`inner_target`); the stats and
 /// timings are in the returned MapData's `stats`, the fold-free stage's own summary (with

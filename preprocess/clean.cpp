@@ -1,5 +1,6 @@
 #include "preprocess/clean.h"
 
+#include <algorithm>
 #include <chrono>
 
 namespace hoi::pre {
@@ -7,6 +8,7 @@ namespace hoi::pre {
 Status CleanOptions::validate() const {
   HOI_RETURN_IF_ERROR(offset.validate());
   if (target_vertices < 8) return invalid_argument("target_vertices must be at least 8");
+  if (!(min_offset_voxels >= 0 && min_offset_voxels <= 10)) return invalid_argument("min_offset_voxels must lie in [0, 10]");
   return shrink.validate();
 }
 
@@ -21,6 +23,7 @@ Result<geo::TriMesh> clean_mesh(const geo::TriMesh& raw, const CleanOptions& opt
   HOI_ASSIGN_OR_RETURN(const geo::TriMesh decimated, decimate(offset_surface, options.target_vertices, &local.decimate));
   ShrinkOptions shrink = options.shrink;
   if (options.progress) shrink.progress = sub_progress(options.progress, 0.5, 1.0);
+  shrink.min_offset_m = std::max(shrink.min_offset_m, options.min_offset_voxels * local.offset.voxel_m);
   HOI_ASSIGN_OR_RETURN(geo::TriMesh out, shrink_wrap(decimated, raw, shrink, &local.shrink));
   local.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (summary != nullptr) *summary = local;

@@ -19,6 +19,9 @@ struct CleanOptions {
   /// Decimate the offset surface to about this many vertices.
   int target_vertices = 3000;
   ShrinkOptions shrink;
+  /// The shrink stops this many voxels of the distance grid short of the raw surface
+  /// (ShrinkOptions::min_offset_m; a value set there directly wins when larger).
+  double min_offset_voxels = 0.5;
   /// Optional: offset surface 0–0.45, decimation 0.45–0.5, shrink 0.5–1. Replaces the
   /// progress callbacks of `offset` and `shrink` for the duration of the call.
   ProgressFn progress{};

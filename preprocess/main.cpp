@@ -291,13 +291,15 @@ int run_pair(const PairArgs& a) {
   const hoi::pre::PairTimings& t = summary.timings;
   std::fprintf(info,
                "%s: %u tets, inverted %u -> %u; clean offsets (mean/max) source %.4f/%.4f m, target %.4f/%.4f m; "
-               "residuals O1''->O2' %.4f/%.4f m, O2'->O1'' %.4f/%.4f m; %d flipped triangles\n"
+               "residuals O1''->O2' %.4f/%.4f m, O2'->O1'' %.4f/%.4f m; %d flipped triangles; "
+               "I2 gave way at %d of %d vertices (mean %.4f, max %.4f m)\n"
                "timings: import %.2f s, clean source %.2f s, clean target %.2f s, correspond %.2f s, build-map %.2f s, "
                "total %.2f s\n",
                a.out.c_str(), m.tets, m.inverted_tets_before, m.inverted_tets_after, summary.source.clean.shrink.mean_offset_m,
                summary.source.clean.shrink.max_offset_m, summary.target.clean.shrink.mean_offset_m,
                summary.target.clean.shrink.max_offset_m, c.mean_residual_m, c.max_residual_m, c.mean_back_residual_m,
-               c.max_back_residual_m, c.flipped_triangles, t.import_s, t.clean_source_s, t.clean_target_s, t.correspond_s,
+               c.max_back_residual_m, c.flipped_triangles, summary.fold_free_stage.slack_vertices,
+               static_cast<int>(m.inner_vertices), summary.fold_free_stage.slack_mean_m, summary.fold_free_stage.slack_max_m, t.import_s, t.clean_source_s, t.clean_target_s, t.correspond_s,
                t.build_map_s, t.total_s);
   char extra[256];
   std::snprintf(extra, sizeof extra, ",\"out\":%s,\"fold_free\":%s,\"tets\":%u,\"inverted_tets\":%u,\"seconds\":%.3f",

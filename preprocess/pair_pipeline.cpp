@@ -206,6 +206,7 @@ Result<map::MapData> run_pair(const PairSpec& spec, const PairRunOptions& option
   s.map_built = true;
   s.map_stats = built->stats;
   s.unfixable_tets = untangled.unfixable;
+  s.fold_free_stage = untangled;
   if (!options.keep_intermediate_dir.empty()) {
     geo::TriMesh i1, i2;
     i1.positions = built->inner_source_positions;
@@ -259,6 +260,12 @@ std::string pair_report_json(const PairSpec& spec, const PairSummary& s, const S
   }
   if (s.map_built) {
     j += ",\n  \"unfixable_inverted_tets\": " + std::to_string(s.unfixable_tets);
+    const UntangleSummary& u = s.fold_free_stage;
+    j += ",\n  \"fold_free_stage\": {\"steiner_splits\": " + std::to_string(u.steiner_splits) +
+         ", \"slack_used\": " + boolean(u.slack_used) + ", \"slack_vertices_moved\": " +
+         std::to_string(u.slack_vertices) + ", \"slack_candidates\": " + std::to_string(u.slack_candidates) +
+         ", \"slack_mean_m\": " + num(u.slack_mean_m) + ", \"slack_max_m\": " + num(u.slack_max_m) +
+         ", \"outer_iterations\": " + std::to_string(u.outer_iterations) + ", \"seconds\": " + num(u.seconds) + "}";
     j += ",\n  \"map\": " + map::map_stats_json(s.map_stats);
   }
   if (!s.intermediate_files.empty()) {

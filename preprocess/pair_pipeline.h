@@ -20,6 +20,7 @@
 
 #include "core/map/map_data.h"
 #include "preprocess/pair_spec.h"
+#include "preprocess/untangle.h"
 
 namespace hoi::pre {
 
@@ -70,6 +71,8 @@ struct PairSummary {
   /// Inverted tets after the harmonic solve whose four vertices are all fixed (on I or E):
   /// no fold-free map exists for this I1/I2 when it is positive.
   int unfixable_tets = 0;
+  /// The fold-free stage's own figures: Steiner splits, slack (how far I2 gave way), time.
+  UntangleSummary fold_free_stage;
   PairTimings timings;
   std::string failed_stage;  ///< empty when every stage ran
   std::vector<std::string> intermediate_files;

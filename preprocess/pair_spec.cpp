@@ -190,11 +190,12 @@ class SpecReader {
 
 void read_clean(SpecReader& r, const YAML::Node& node, const std::string& path, CleanOptions* clean) {
   if (!node) return;
-  if (!r.expect_map(node, path, {"resolution", "target_vertices", "offset_attempts", "shrink_steps"})) return;
+  if (!r.expect_map(node, path, {"resolution", "target_vertices", "offset_attempts", "shrink_steps", "min_offset_voxels"})) return;
   r.integer(node["resolution"], path + ".resolution", 8, 512, &clean->offset.resolution);
   r.integer(node["target_vertices"], path + ".target_vertices", 100, 200000, &clean->target_vertices);
   r.integer(node["offset_attempts"], path + ".offset_attempts", 1, 30, &clean->offset.max_attempts);
   r.integer(node["shrink_steps"], path + ".shrink_steps", 1, 10000, &clean->shrink.max_steps);
+  r.number(node["min_offset_voxels"], path + ".min_offset_voxels", 0.0, 10.0, &clean->min_offset_voxels);
 }
 
 void read_object(SpecReader& r, const YAML::Node& node, const std::string& path, const std::filesystem::path& base_dir,
@@ -313,7 +314,7 @@ void read_map(SpecReader& r, const YAML::Node& node, BuildMapOptions* map, doubl
   if (!node) return;
   if (!r.expect_map(node, "map",
                     {"radius_m", "quality", "max_tet_volume_m3", "outer_edge_m", "floor_sink_m", "untangle",
-                     "untangle_time_limit_s"})) {
+                     "untangle_time_limit_s", "surface_slack", "slack_weight", "split_fixed_edges"})) {
     return;
   }
   r.number_or_auto(node["radius_m"], "map.radius_m", 1e-3, 1e3, &map->space.outer_radius_m);
@@ -323,6 +324,9 @@ void read_map(SpecReader& r, const YAML::Node& node, BuildMapOptions* map, doubl
   r.number(node["floor_sink_m"], "map.floor_sink_m", 0.0, 0.05, floor_sink_m);
   r.boolean(node["untangle"], "map.untangle", &map->untangle_enabled);
   r.number(node["untangle_time_limit_s"], "map.untangle_time_limit_s", 0.1, 3600.0, &map->untangle.time_limit_s);
+  r.boolean(node["surface_slack"], "map.surface_slack", &map->surface_slack);
+  r.number(node["slack_weight"], "map.slack_weight", 1e-3, 1e6, &map->untangle.slack_weight);
+  r.boolean(node["split_fixed_edges"], "map.split_fixed_edges", &map->split_fixed_edges);
 }
 
 }  // namespace

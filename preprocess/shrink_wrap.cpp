@@ -26,7 +26,7 @@ std::vector<Vec3> face_normals(const geo::TriMesh& m) {
 }  // namespace
 
 Status ShrinkOptions::validate() const {
-  if (max_steps < 1 || !(stiffness_start > 0) || !(stiffness_end > 0) || !(converged_m >= 0)) {
+  if (max_steps < 1 || !(stiffness_start > 0) || !(stiffness_end > 0) || !(converged_m >= 0) || !(min_offset_m >= 0)) {
     return invalid_argument("shrink: steps >= 1, positive stiffnesses, converged_m >= 0");
   }
   return {};
@@ -99,7 +99,9 @@ Result<geo::TriMesh> shrink_wrap(const geo::TriMesh& surface, const geo::TriMesh
       const bool near = c.distance <= 2.0 * local.initial_mean_offset_m;
       const bool matched = inward && compatible && near;
       weight[i] = matched ? 1.0 : 0.1;
-      rhs.row(i) = matched ? Eigen::RowVector3d(d.transpose()) : Eigen::RowVector3d::Zero();
+      // Aim min_offset_m short of the closest point (held where it is already that close).
+      const double reach = matched && c.distance > 0.0 ? std::max(0.0, 1.0 - options.min_offset_m / c.distance) : 0.0;
+      rhs.row(i) = matched ? Eigen::RowVector3d(reach * d.transpose()) : Eigen::RowVector3d::Zero();
     }
     Eigen::SparseMatrix<double> a = alpha * laplacian;
     for (Eigen::Index i = 0; i < nv; ++i) a.coeffRef(i, i) += weight[i] + 1e-9;

@@ -24,6 +24,12 @@ struct ShrinkOptions {
   double stiffness_end = 0.2;
   /// Stop when no vertex moves more than this in a step, metres.
   double converged_m = 2e-5;
+  /// Stop this far from the raw surface, metres (clean_mesh sets it from the voxel size).
+  /// Shrinking all the way pulls the surface into narrow pockets and concave corners where
+  /// its sheets nearly touch; the interaction space then has tets a fraction of a millimetre
+  /// thick that any deformation inverts (measured: a template chair pair had 201 inverted
+  /// tets after the harmonic solve at 0, 0 after the fold-free stage with half a voxel).
+  double min_offset_m = 0.0;
   /// Optional: called once per step (fraction = steps done / max_steps).
   ProgressFn progress{};
 

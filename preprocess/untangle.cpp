@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <thread>
 
 #include <Eigen/Dense>
 
@@ -27,9 +28,12 @@ Eigen::Matrix3d cofactor(const Eigen::Matrix3d& j) {
 // directly, and gathers the per-vertex gradient back into the variables.
 class Problem {
  public:
+  /// `anchor_weight` (optional, per vertex): a free vertex with weight w > 0 adds
+  /// w ||p - p0||² to the energy, p0 its position in `positions` (the slack phase).
   Problem(const geo::TetMesh& reference, const std::vector<Vec3>& positions,
           const std::vector<std::array<std::int32_t, 3>>& dof_of_vertex,
-          const std::vector<std::int32_t>& tets, double theta)
+          const std::vector<std::int32_t>& tets, double theta,
+          const std::vector<double>* anchor_weight = nullptr)
       : ref_(reference), dof_(dof_of_vertex), theta_(theta), work_(positions),
         grad_(positions.size(), Vec3::Zero()) {
     tets_.reserve(tets.size());
@@ -44,9 +48,19 @@ class Problem {
       tets_.push_back(t);
       inverse_.push_back(d.inverse());
     }
+    // Threads pay off on large regions only (a thread start costs tens of microseconds).
+    const std::size_t hw = std::max(1u, std::thread::hardware_concurrency());
+    const std::size_t threads = tets_.size() >= 8192 ? std::min<std::size_t>(hw, 4) : 1;
+    extra_grad_.assign(threads - 1, std::vector<Vec3>(positions.size(), Vec3::Zero()));
+    partial_.assign(threads, 0.0);
     for (std::size_t v = 0; v < dof_.size(); ++v) {
       const auto& d = dof_[v];
-      if (d[0] >= 0 || d[1] >= 0 || d[2] >= 0) free_vertices_.push_back(static_cast<std::int32_t>(v));
+      if (d[0] >= 0 || d[1] >= 0 || d[2] >= 0) {
+        free_vertices_.push_back(static_cast<std::int32_t>(v));
+        if (anchor_weight != nullptr && (*anchor_weight)[v] > 0.0) {
+          anchors_.push_back({static_cast<std::int32_t>(v), (*anchor_weight)[v], positions[v]});
+        }
+      }
     }
   }
 
@@ -57,6 +71,10 @@ class Problem {
       if (d >= 0) p[c] = x[d];
     }
     return p;
+  }
+
+  void rehome(const std::vector<Vec3>& home) {
+    for (Anchor& a : anchors_) a.home = home[static_cast<std::size_t>(a.vertex)];
   }
 
   double min_det(const Eigen::VectorXd& x, int* inverted) {
@@ -75,22 +93,49 @@ class Problem {
   double energy(const Eigen::VectorXd& x, double eps, Eigen::VectorXd* grad) {
     scatter(x);
     double e = 0.0;
-    if (grad == nullptr) {
-      for (std::size_t i = 0; i < tets_.size(); ++i) {
-        e += untangle_tet_energy(jacobian(i), eps, theta_, nullptr);
+    for (const Anchor& a : anchors_) e += a.weight * (work_[static_cast<std::size_t>(a.vertex)] - a.home).squaredNorm();
+    // The tets in `threads_` contiguous ranges, each with its own gradient buffer; the sum
+    // order is fixed, so the result does not depend on scheduling.
+    const std::size_t nthreads = extra_grad_.size() + 1;
+    auto range = [&](std::size_t k) {
+      std::vector<Vec3>& g = k == 0 ? grad_ : extra_grad_[k - 1];
+      if (grad != nullptr) {
+        for (std::int32_t v : free_vertices_) g[static_cast<std::size_t>(v)].setZero();
       }
-      return e;
+      double sum = 0.0;
+      const std::size_t begin = tets_.size() * k / nthreads, end = tets_.size() * (k + 1) / nthreads;
+      for (std::size_t i = begin; i < end; ++i) {
+        if (grad == nullptr) {
+          sum += untangle_tet_energy(jacobian(i), eps, theta_, nullptr);
+          continue;
+        }
+        Eigen::Matrix3d de_dj;
+        sum += untangle_tet_energy(jacobian(i), eps, theta_, &de_dj);
+        // J = D2 A, so dE/dD2 = dE/dJ Aᵀ; column k is the gradient for vertex k+1, and vertex
+        // 0 takes minus their sum. Fixed vertices accumulate too; they are never gathered.
+        const Eigen::Matrix3d de_dd = de_dj * inverse_[i].transpose();
+        const geo::Tet& t = tets_[i];
+        g[static_cast<std::size_t>(t[0])] -= de_dd.rowwise().sum();
+        for (int c = 0; c < 3; ++c) g[static_cast<std::size_t>(t[static_cast<std::size_t>(c) + 1])] += de_dd.col(c);
+      }
+      partial_[k] = sum;
+    };
+    if (nthreads > 1) {
+      std::vector<std::thread> pool;
+      pool.reserve(nthreads - 1);
+      for (std::size_t k = 1; k < nthreads; ++k) pool.emplace_back(range, k);
+      range(0);
+      for (std::thread& t : pool) t.join();
+    } else {
+      range(0);
     }
-    for (std::int32_t v : free_vertices_) grad_[static_cast<std::size_t>(v)].setZero();
-    for (std::size_t i = 0; i < tets_.size(); ++i) {
-      Eigen::Matrix3d de_dj;
-      e += untangle_tet_energy(jacobian(i), eps, theta_, &de_dj);
-      // J = D2 A, so dE/dD2 = dE/dJ Aᵀ; column k is the gradient for vertex k+1, and vertex
-      // 0 takes minus their sum. Fixed vertices accumulate too; they are never gathered.
-      const Eigen::Matrix3d de_dd = de_dj * inverse_[i].transpose();
-      const geo::Tet& t = tets_[i];
-      grad_[static_cast<std::size_t>(t[0])] -= de_dd.rowwise().sum();
-      for (int k = 0; k < 3; ++k) grad_[static_cast<std::size_t>(t[static_cast<std::size_t>(k) + 1])] += de_dd.col(k);
+    for (std::size_t k = 0; k < nthreads; ++k) e += partial_[k];
+    if (grad == nullptr) return e;
+    for (const std::vector<Vec3>& g : extra_grad_) {
+      for (std::int32_t v : free_vertices_) grad_[static_cast<std::size_t>(v)] += g[static_cast<std::size_t>(v)];
+    }
+    for (const Anchor& a : anchors_) {
+      grad_[static_cast<std::size_t>(a.vertex)] += 2.0 * a.weight * (work_[static_cast<std::size_t>(a.vertex)] - a.home);
     }
     grad->resize(x.size());
     for (std::int32_t v : free_vertices_) {
@@ -115,7 +160,13 @@ class Problem {
     return d * inverse_[i];
   }
 
+  struct Anchor {
+    std::int32_t vertex;
+    double weight;
+    Vec3 home;
+  };
   const geo::TetMesh& ref_;
+  std::vector<Anchor> anchors_;
   const std::vector<std::array<std::int32_t, 3>>& dof_;
   double theta_;
   std::vector<geo::Tet> tets_;                 // the tets touching a free coordinate
@@ -124,6 +175,8 @@ class Problem {
   std::vector<Vec3> work_;  // current positions of all vertices, stored here to avoid
                             // allocating in every evaluation
   std::vector<Vec3> grad_;  // per-vertex gradient accumulator, likewise
+  std::vector<std::vector<Vec3>> extra_grad_;  // one more per extra thread
+  std::vector<double> partial_;
 };
 
 // Limited-memory BFGS (Nocedal & Wright, Alg. 7.4) with a backtracking Armijo line search.
@@ -208,7 +261,8 @@ int minimize_lbfgs(Problem& problem, double eps, Eigen::VectorXd* x, int max_ite
 
 Status UntangleOptions::validate() const {
   if (!(theta > 0.0 && theta < 1.0)) return invalid_argument("theta must lie in (0, 1)");
-  if (max_outer_iterations < 1 || max_lbfgs_iterations < 1 || lbfgs_history < 1) {
+  if (max_outer_iterations < 1 || attempt_outer_iterations < 1 || max_lbfgs_iterations < 1 || lbfgs_history < 1 ||
+      !(slack_weight >= 0) || !(slack_after_s >= 0)) {
     return invalid_argument("iteration counts must be positive");
   }
   if (initial_rings < 1) return invalid_argument("initial_rings must be >= 1");
@@ -250,8 +304,10 @@ std::vector<double> jacobian_determinants(const geo::TetMesh& reference,
 }
 
 UntangleSummary untangle(const geo::TetMesh& reference, const FixedMask& fixed,
-                         std::vector<Vec3>* positions, const UntangleOptions& options) {
+                         std::vector<Vec3>* positions, const UntangleOptions& options,
+                         const FixedMask* slack) {
   const auto start = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   UntangleSummary summary;
   const std::size_t nv = reference.positions.size();
   const std::size_t nt = reference.tets.size();
@@ -270,8 +326,9 @@ UntangleSummary untangle(const geo::TetMesh& reference, const FixedMask& fixed,
     }
     summary.unfixable += all_fixed ? 1 : 0;
   }
-  if (summary.unfixable > 0 && options.stop_if_unfixable) {
-    summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const bool slack_enabled = slack != nullptr && options.slack_weight > 0.0;
+  if (summary.unfixable > 0 && options.stop_if_unfixable && !slack_enabled) {
+    summary.seconds = elapsed();
     return summary;
   }
 
@@ -280,13 +337,41 @@ UntangleSummary untangle(const geo::TetMesh& reference, const FixedMask& fixed,
   for (std::size_t t = 0; t < nt; ++t) {
     for (std::int32_t v : reference.tets[t]) vertex_tets[static_cast<std::size_t>(v)].push_back(static_cast<std::int32_t>(t));
   }
-  auto is_free_vertex = [&](std::size_t v) {
-    return !fixed[0][v] || !fixed[1][v] || !fixed[2][v];
-  };
+  // Slack weights: w / l² with l the vertex's mean edge length in M1, so that moving a slack
+  // vertex by one edge length costs `slack_weight`, whatever the mesh's scale.
+  std::vector<double> anchor_weight;
+  if (slack_enabled) {
+    anchor_weight.assign(nv, 0.0);
+    std::vector<double> length_sum(nv, 0.0);
+    std::vector<int> length_count(nv, 0);
+    for (const geo::Tet& t : reference.tets) {
+      for (int a = 0; a < 4; ++a) {
+        for (int b = a + 1; b < 4; ++b) {
+          const auto va = static_cast<std::size_t>(t[static_cast<std::size_t>(a)]);
+          const auto vb = static_cast<std::size_t>(t[static_cast<std::size_t>(b)]);
+          const double l = (reference.positions[va] - reference.positions[vb]).norm();
+          length_sum[va] += l;
+          length_sum[vb] += l;
+          ++length_count[va];
+          ++length_count[vb];
+        }
+      }
+    }
+    for (std::size_t v = 0; v < nv; ++v) {
+      const bool soft = (*slack)[0][v] || (*slack)[1][v] || (*slack)[2][v];
+      if (soft && length_count[v] > 0) {
+        const double l = length_sum[v] / length_count[v];
+        anchor_weight[v] = options.slack_weight / std::max(l * l, 1e-18);
+      }
+    }
+  }
+  const std::vector<Vec3> home = *positions;
 
-  int rings = options.initial_rings;
-  while (true) {
-    // Region: vertices within `rings` rings of an inverted tet.
+  // One attempt: free the coordinates within `rings` rings of the inverted tets (every
+  // coordinate when rings >= 1000), slack coordinates too when `with_slack`, minimise, and
+  // keep the result if it has fewer inverted tets than before. Returns the inverted count of
+  // the attempt's own region.
+  auto attempt = [&](int rings, bool with_slack, double time_limit, int max_outer) {
     std::vector<char> in_region(nv, 0);
     std::vector<std::int32_t> frontier;
     for (std::size_t t = 0; t < nt; ++t) {
@@ -318,11 +403,16 @@ UntangleSummary untangle(const geo::TetMesh& reference, const FixedMask& fixed,
     std::int32_t ndof = 0;
     int free_vertices = 0;
     for (std::size_t v = 0; v < nv; ++v) {
-      if (!in_region[v] || !is_free_vertex(v)) continue;
-      ++free_vertices;
+      if (!in_region[v]) continue;
+      bool any = false;
       for (int c = 0; c < 3; ++c) {
-        if (!fixed[static_cast<std::size_t>(c)][v]) dof[v][static_cast<std::size_t>(c)] = ndof++;
+        const auto cc = static_cast<std::size_t>(c);
+        if (!fixed[cc][v] || (with_slack && (*slack)[cc][v])) {
+          dof[v][cc] = ndof++;
+          any = true;
+        }
       }
+      free_vertices += any ? 1 : 0;
     }
     std::vector<std::int32_t> tets;
     for (std::size_t t = 0; t < nt; ++t) {
@@ -340,11 +430,14 @@ UntangleSummary untangle(const geo::TetMesh& reference, const FixedMask& fixed,
         if (dof[v][static_cast<std::size_t>(c)] >= 0) x[dof[v][static_cast<std::size_t>(c)]] = (*positions)[v][c];
       }
     }
-    Problem problem(reference, *positions, dof, tets, options.theta);
+    Problem problem(reference, *positions, dof, tets, options.theta, with_slack ? &anchor_weight : nullptr);
+    // Slack vertices are anchored where f_I puts them, not where an earlier attempt left them.
+    if (with_slack) problem.rehome(home);
     int inverted = 0;
     double detmin = problem.min_det(x, &inverted);
     double e_prev = std::numeric_limits<double>::infinity();
-    for (int outer = 0; outer < options.max_outer_iterations; ++outer) {
+    const double t_begin = elapsed();
+    for (int outer = 0; outer < max_outer; ++outer) {
       const double eps = std::sqrt(1e-12 + 0.04 * std::pow(std::min(detmin, 0.0), 2));
       minimize_lbfgs(problem, eps, &x, options.max_lbfgs_iterations, options.lbfgs_history,
                      &summary.energy_evaluations);
@@ -353,31 +446,64 @@ UntangleSummary untangle(const geo::TetMesh& reference, const FixedMask& fixed,
       const double e = problem.energy(x, eps, nullptr);
       const bool converged = options.polish ? std::abs(e_prev - e) <= 1e-4 * std::abs(e) : true;
       e_prev = e;
-      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      report_progress(options.progress, std::min(elapsed / options.time_limit_s, 0.99),
-                      std::to_string(inverted) + " inverted tets, " + std::to_string(free_vertices) + " free vertices");
+      report_progress(options.progress, std::min(elapsed() / options.time_limit_s, 0.99),
+                      std::to_string(inverted) + " inverted tets, " + std::to_string(free_vertices) + " free vertices" +
+                          (with_slack ? ", surface slack" : ""));
       if (inverted == 0 && converged) break;
-      if (elapsed > options.time_limit_s) break;
+      if (elapsed() - t_begin > time_limit || elapsed() > options.time_limit_s) break;
     }
-    if (inverted == 0 || global) {
-      // Keep the result only if it is no worse than the input.
-      std::vector<Vec3> candidate = *positions;
-      for (std::size_t v = 0; v < nv; ++v) candidate[v] = problem.position(x, static_cast<std::int32_t>(v));
-      const std::vector<double> new_dets = jacobian_determinants(reference, candidate);
-      const int after = static_cast<int>(std::count_if(new_dets.begin(), new_dets.end(), [](double d) { return d <= 0.0; }));
-      if (after <= summary.inverted_after) {
-        *positions = std::move(candidate);
-        dets = new_dets;
-        summary.inverted_after = after;
-        summary.min_det_after = *std::min_element(dets.begin(), dets.end());
+    std::vector<Vec3> candidate = *positions;
+    for (std::size_t v = 0; v < nv; ++v) candidate[v] = problem.position(x, static_cast<std::int32_t>(v));
+    std::vector<double> new_dets = jacobian_determinants(reference, candidate);
+    const int after = static_cast<int>(std::count_if(new_dets.begin(), new_dets.end(), [](double d) { return d <= 0.0; }));
+    if (after < summary.inverted_after) {
+      *positions = std::move(candidate);
+      dets = std::move(new_dets);
+      summary.inverted_after = after;
+      summary.min_det_after = *std::min_element(dets.begin(), dets.end());
+    }
+    return inverted;
+  };
+
+  // Short attempts, each on the region around the tets still inverted, widened (1, 2, 4, 8,
+  // ... rings, then everything) only when an attempt brings no improvement. Measured on a
+  // template chair pair: one long attempt spent most of its time on its last few inverted
+  // tets (a large, ill-conditioned region), which a fresh small region then fixed at once.
+  auto phase = [&](bool with_slack, int first_rings, double until_s, bool allow_global) {
+    int rings = first_rings;
+    while (summary.inverted_after > 0 && elapsed() < until_s && summary.outer_iterations < options.max_outer_iterations) {
+      const int before = summary.inverted_after;
+      attempt(rings, with_slack, until_s - elapsed(),
+              std::min(options.attempt_outer_iterations, options.max_outer_iterations - summary.outer_iterations));
+      if (rings >= 1000) break;
+      if (summary.inverted_after >= before) {
+        rings = rings >= 12 ? 1000 : rings * 2;
+        if (rings >= 1000 && !allow_global) break;
       }
-      if (inverted == 0 || global) break;
     }
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (elapsed > options.time_limit_s) break;
-    rings = rings >= 12 ? 1000 : rings * 2;
+  };
+  // Hard phase: the fixed coordinates stay exactly. With slack available it gets the first
+  // slack_after_s seconds and no global attempt.
+  if (summary.unfixable == 0 || !options.stop_if_unfixable) {
+    phase(false, options.initial_rings, slack_enabled ? options.slack_after_s : options.time_limit_s, !slack_enabled);
   }
-  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  // Slack phase: I's coordinates may move too, each held to where f_I puts it by its anchor,
+  // so I2 gives way exactly where it admits no fold-free map (folds, near-touching parts).
+  if (slack_enabled && summary.inverted_after > 0) {
+    summary.slack_used = true;
+    phase(true, 2, options.time_limit_s, true);
+    double sum = 0.0;
+    for (std::size_t v = 0; v < nv; ++v) {
+      if (anchor_weight[v] <= 0.0) continue;
+      const double d = ((*positions)[v] - home[v]).norm();
+      if (d > 0.0) ++summary.slack_vertices;
+      sum += d;
+      summary.slack_max_m = std::max(summary.slack_max_m, d);
+      ++summary.slack_candidates;
+    }
+    summary.slack_mean_m = summary.slack_candidates > 0 ? sum / summary.slack_candidates : 0.0;
+  }
+  summary.seconds = elapsed();
   report_progress(options.progress, 1.0, std::to_string(summary.inverted_after) + " inverted tets left");
   return summary;
 }

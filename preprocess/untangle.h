@@ -28,7 +28,7 @@ namespace hoi::pre {
 
 struct UntangleOptions {
   double theta = 0.5;          ///< weight of the volume term (1-θ shape, θ volume)
-  int max_outer_iterations = 60;
+  int max_outer_iterations = 400;
   int max_lbfgs_iterations = 200;  ///< per outer iteration
   int lbfgs_history = 8;
   int initial_rings = 1;       ///< vertex rings around inverted tets freed at first
@@ -43,6 +43,15 @@ struct UntangleOptions {
   /// Return at once when some inverted tet has every coordinate of its four vertices fixed
   /// (on I or E): no fold-free map exists then, and the search would only spend its budget.
   bool stop_if_unfixable = false;
+  /// Surface slack (used when untangle() is given a slack mask): when the fixed coordinates
+  /// admit no fold-free map in `slack_after_s`, the masked ones may move too, each held by a
+  /// spring of weight slack_weight / l² (l: the vertex's mean edge length), i.e. moving a
+  /// vertex by one edge length costs as much as slack_weight well-shaped tets. 0 disables.
+  double slack_weight = 1.0;
+  double slack_after_s = 2.0;
+  /// Outer iterations per attempt; then the region is made anew around the tets still
+  /// inverted (max_outer_iterations caps the total).
+  int attempt_outer_iterations = 5;
   /// Optional: called after every outer iteration; the fraction is the share of the time
   /// budget used (the work left is not known in advance), 1 when done.
   ProgressFn progress{};
@@ -60,6 +69,15 @@ struct UntangleSummary {
   int free_vertices = 0;       ///< vertices the last attempt could move
   /// Inverted tets (before) whose four vertices are all fully fixed: no motion can fix them.
   int unfixable = 0;
+  /// Edges split by build-map before the solve so that no tet is wholly fixed (build_map.h).
+  int steiner_splits = 0;
+  /// The slack phase ran; how many slack vertices it moved, and how far (metres, mean over
+  /// all slack candidates, max).
+  bool slack_used = false;
+  int slack_candidates = 0;
+  int slack_vertices = 0;
+  double slack_mean_m = 0.0;
+  double slack_max_m = 0.0;
   double seconds = 0.0;
 };
 
@@ -68,9 +86,12 @@ std::vector<double> jacobian_determinants(const geo::TetMesh& reference,
                                           const std::vector<Vec3>& positions);
 
 /// Untangles `positions` (the image of `reference`'s vertices) in place. Coordinates with
-/// fixed[c][v] set never change. Returns the summary; inverted_after == 0 means fold-free.
+/// fixed[c][v] set never change, except those also set in `slack` (optional), which the
+/// slack phase may move (UntangleOptions::slack_weight). Returns the summary;
+/// inverted_after == 0 means fold-free.
 UntangleSummary untangle(const geo::TetMesh& reference, const FixedMask& fixed,
-                         std::vector<Vec3>* positions, const UntangleOptions& options = {});
+                         std::vector<Vec3>* positions, const UntangleOptions& options = {},
+                         const FixedMask* slack = nullptr);
 
 /// The per-tet energy and its gradient with respect to J (exposed for the gradient test).
 double untangle_tet_energy(const Eigen::Matrix3d& j, double eps, double theta,

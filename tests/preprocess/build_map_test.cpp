@@ -1,5 +1,6 @@
 #include "preprocess/build_map.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <random>
 
@@ -59,6 +60,51 @@ TEST(BuildMap, IdentityPairMapsEveryPointToItself) {
     const map::MappedPoint m = sm->map_point(p, &hint);
     EXPECT_LT((m.p_in_target - p).norm(), 1e-9) << p.transpose();
   }
+}
+
+// After the split no tet has its four vertices on I or E (unless all its edges lie on I), the
+// tets still tile the same volume with positive orientation, I's vertices keep their indices
+// and places, and midpoints on the floor disk are floor vertices at y = 0.
+TEST(BuildMap, SplittingFixedEdgesLeavesNoWhollyFixedTet) {
+  const geo::TriMesh chair = test::chair({}, 2);
+  InteractionSpaceOptions opt;
+  opt.floor_mode = true;
+  auto space = build_interaction_space(chair, chair, opt);
+  ASSERT_TRUE(space.ok()) << space.status().to_string();
+  const InteractionSpace before = *space;
+  auto fixed = [&](std::int32_t v) { return (space->vertex_flags[static_cast<std::size_t>(v)] & (map::kVertexInner | map::kVertexOuter)) != 0; };
+  auto wholly_fixed = [&](const geo::Tet& t) { return fixed(t[0]) && fixed(t[1]) && fixed(t[2]) && fixed(t[3]); };
+  const auto count_before = std::count_if(space->mesh.tets.begin(), space->mesh.tets.end(), wholly_fixed);
+  ASSERT_GT(count_before, 0) << "the case shows nothing";
+  const int splits = split_fixed_edges(&*space, true);
+  EXPECT_GT(splits, 0);
+  EXPECT_EQ(space->mesh.positions.size(), before.mesh.positions.size() + static_cast<std::size_t>(splits));
+  EXPECT_EQ(space->vertex_flags.size(), space->mesh.positions.size());
+  EXPECT_EQ(space->tet_regions.size(), space->mesh.tets.size());
+  EXPECT_EQ(std::count_if(space->mesh.tets.begin(), space->mesh.tets.end(), wholly_fixed), 0);
+  for (std::size_t v = 0; v < before.mesh.positions.size(); ++v) {
+    ASSERT_EQ(space->mesh.positions[v], before.mesh.positions[v]);
+    ASSERT_EQ(space->vertex_flags[v], before.vertex_flags[v]);
+  }
+  double volume_before = 0.0, volume_after = 0.0;
+  for (std::size_t t = 0; t < before.mesh.tets.size(); ++t) volume_before += geo::signed_tet_volume(before.mesh, t);
+  for (std::size_t t = 0; t < space->mesh.tets.size(); ++t) {
+    const double v = geo::signed_tet_volume(space->mesh, t);
+    EXPECT_GT(v, 0.0) << "tet " << t;
+    volume_after += v;
+  }
+  EXPECT_NEAR(volume_after, volume_before, 1e-9 * volume_before);
+  int floor_midpoints = 0;
+  for (std::size_t v = before.mesh.positions.size(); v < space->mesh.positions.size(); ++v) {
+    EXPECT_EQ(space->vertex_flags[v] & (map::kVertexInner | map::kVertexOuter), 0);
+    if (space->vertex_flags[v] & map::kVertexFloor) {
+      EXPECT_EQ(space->mesh.positions[v].y(), 0.0);
+      ++floor_midpoints;
+    }
+  }
+  EXPECT_GT(floor_midpoints, 0);
+  // A second pass finds nothing left to split.
+  EXPECT_EQ(split_fixed_edges(&*space, true), 0);
 }
 
 TEST(BuildMap, LowerChairIsFoldFreeAndPreservesSurfaceFloorAndOutside) {
@@ -240,8 +286,10 @@ TEST(BuildMap, RealWineGlassToTallerGlass) {
   const geo::TriMesh dst = test::transformed(*raw, stretch, Vec3::Zero());
   // No wall-clock limit: under the dev preset (ASan, -O0) the untangling of this 16K-triangle
   // glass takes minutes, and a time-limited result would depend on the machine.
+  // Exactness on I is what is checked here, so I2 may not give way (no slack).
   BuildMapOptions opt;
   opt.untangle.time_limit_s = 1e9;
+  opt.surface_slack = false;
   auto sm = build(src, dst, opt);
   ASSERT_TRUE(sm);
   EXPECT_EQ(sm->data().stats.inverted_tets_after, 0u);

@@ -69,39 +69,58 @@ for f in source_imported target_imported source_clean target_clean source_deform
 done
 "$bin" inspect --map same.hoimap | python3 -c "import json,sys; r=json.load(sys.stdin); assert r['stats']['inverted_tets_after']==0, r"
 
-# 2. A lower seat (0.45 m -> 0.42 m). The cleaned surfaces' correspondence is not yet good
-#    enough for a fold-free map here (README, "hoi-preprocess pair"), and the tool must say so:
-#    exit 3, the count of inverted tets in the message and the report, no file at --out. With
-#    --allow-folds the map is written and the report says it is not fold-free. If the pipeline
-#    improves and this pair becomes fold-free, the test says so and the README must be updated.
+# 2. A lower seat (0.45 m -> 0.42 m): the harmonic map has inverted tets, and the fold-free
+#    stage (Steiner splits, then surface slack) removes them all: exit 0, a fold-free map, I2
+#    moved by at most a few millimetres from NICP's O1'' (reported). The time limit is raised
+#    so that the outcome does not hang on this machine's load (the default-settings timing is
+#    bench/bench_pair's job); sanitizer builds run the quick, coarser variant.
 "$bin" template chair --out specs/template_target.obj --resolution 1 --seat-height 0.42 >/dev/null
+sed 's/untangle_time_limit_s: 20/untangle_time_limit_s: 600/' specs/template_chairs.yaml > specs/lower.yaml
+grep -q "untangle_time_limit_s: 600" specs/lower.yaml || fail "the example spec changed; update this test"
+"$bin" pair --spec specs/lower.yaml --out lower.hoimap --report lower.json --progress=json > lower.jsonl 2> lower.err \
+  || fail "lower seat: exit $?: $(cat lower.err)"
+[ -s lower.hoimap ] || fail "lower seat: no map"
+python3 - lower.json <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+m, f = r["map"], r["fold_free_stage"]
+assert r["ok"] and r["fold_free"] and m["inverted_tets_after"] == 0 and m["min_jacobian_det"] > 0, r
+assert m["inverted_tets_before"] > 0, ("nothing to untangle: the test shows nothing", m)
+assert f["steiner_splits"] > 0, f
+assert 0 <= f["slack_mean_m"] <= f["slack_max_m"] < 0.01, f  # I2 gave way by less than 1 cm
+print("lower seat: %d -> 0 inverted tets of %d; %d splits; I2 gave way %.2g / %.2g m (mean/max)" % (
+    m["inverted_tets_before"], m["tets"], f["steiner_splits"], f["slack_mean_m"], f["slack_max_m"]))
+PY
+"$bin" inspect --map lower.hoimap | python3 -c "import json,sys; r=json.load(sys.stdin); assert r['stats']['inverted_tets_after']==0, r"
+
+# 2b. The same pair with I2 held exactly (no slack, no splits) and a 1 s budget cannot be
+#     untangled: exit 3, the count of inverted tets in the message and the report, no file at
+#     --out; --allow-folds writes it and the report says it is not fold-free.
+sed 's/untangle_time_limit_s: 20/untangle_time_limit_s: 1\n  surface_slack: false\n  split_fixed_edges: false/' \
+  specs/template_chairs.yaml > specs/held.yaml
+grep -q "surface_slack: false" specs/held.yaml || fail "could not write specs/held.yaml"
 set +e
-"$bin" pair --spec specs/template_chairs.yaml --out lower.hoimap --report lower.json --progress=json > lower.jsonl 2> lower.err
+"$bin" pair --spec specs/held.yaml --out held.hoimap --report held.json --progress=json > held.jsonl 2> held.err
 rc=$?
 set -e
-if [ $rc -eq 0 ]; then
-  python3 -c "import json; r=json.load(open('lower.json')); assert r['fold_free'] and r['map']['inverted_tets_after']==0, r"
-  echo "NOTE: the 0.45 -> 0.42 m template pair is now fold-free; update the README and this test"
-else
-  [ $rc -eq 3 ] || fail "lower seat: exit $rc, want 3 (not fold-free) or 0: $(cat lower.err)"
-  [ ! -e lower.hoimap ] || fail "a map with inverted tets was written without --allow-folds"
-  grep -q "inverted tets" lower.err || fail "message lacks the inverted tets: $(cat lower.err)"
-  python3 - lower.json lower.err lower.jsonl <<'PY'
+[ $rc -eq 3 ] || fail "held I2: exit $rc, want 3: $(cat held.err)"
+[ ! -e held.hoimap ] || fail "a map with inverted tets was written without --allow-folds"
+python3 - held.json held.err held.jsonl <<'PY'
 import json, re, sys
 r = json.load(open(sys.argv[1]))
 n = r["map"]["inverted_tets_after"]
 assert r["ok"] is False and r["fold_free"] is False and n > 0, r
 assert r["failed_stage"] == "build_map", r
+assert r["fold_free_stage"]["slack_used"] is False and r["fold_free_stage"]["steiner_splits"] == 0, r
 assert re.search(r"still has %d inverted tets" % n, open(sys.argv[2]).read()), (n, open(sys.argv[2]).read())
 last = json.loads(open(sys.argv[3]).read().splitlines()[-1])
 assert last["stage"] == "error" and last["exit_code"] == 3 and str(n) in last["message"], last
-print("lower seat: %d inverted tets of %d reported, exit 3" % (n, r["map"]["tets"]))
+print("held I2: %d inverted tets of %d reported, exit 3" % (n, r["map"]["tets"]))
 PY
-  "$bin" pair --spec specs/template_chairs.yaml --out lower.hoimap --report lower2.json --progress=none --allow-folds \
-    > /dev/null 2>&1 || fail "--allow-folds did not write the map"
-  [ -s lower.hoimap ] || fail "--allow-folds: no map"
-  python3 -c "import json; r=json.load(open('lower2.json')); assert r['ok'] and not r['fold_free'], r"
-fi
+"$bin" pair --spec specs/held.yaml --out held.hoimap --report held2.json --progress=none --allow-folds \
+  > /dev/null 2>&1 || fail "--allow-folds did not write the map"
+[ -s held.hoimap ] || fail "--allow-folds: no map"
+python3 -c "import json; r=json.load(open('held2.json')); assert r['ok'] and not r['fold_free'], r"
 
 # 3. Malformed specs: exit 2 before any work, message with the key path and line:column, and
 #    in JSON mode a final "error" line. Nothing is written at --out.

@@ -1,5 +1,6 @@
 #include "preprocess/untangle.h"
 
+#include <algorithm>
 #include <random>
 
 #include <ceres/jet.h>
@@ -86,6 +87,72 @@ TEST(Untangle, RemovesAFoldAndKeepsFixedCoordinates) {
   }
   const std::vector<double> dets = jacobian_determinants(space->mesh, positions);
   for (double d : dets) EXPECT_GT(d, 0.0);
+}
+
+// An inverted tet with every vertex fixed cannot be untangled exactly (the hard phase leaves
+// it); with slack on the box's vertices the fold-free stage moves them as little as it can.
+TEST(Untangle, SlackLetsFixedVerticesGiveWayOnlyWhereNeeded) {
+  const geo::TriMesh box = test::subdivided_box(Vec3(-0.2, -0.1, -0.15), Vec3(0.2, 0.3, 0.15), 3);
+  InteractionSpaceOptions opt;
+  opt.outer_radius_m = 1.0;
+  opt.max_tet_volume_m3 = 0.002;
+  auto space = build_interaction_space(box, box, opt);
+  ASSERT_TRUE(space.ok());
+  const std::size_t nv = space->mesh.positions.size();
+  const std::size_t ni = space->inner_target.size();
+  FixedMask fixed, slack;
+  for (auto& m : fixed) m.assign(nv, 0);
+  for (auto& m : slack) m.assign(nv, 0);
+  for (std::size_t v = 0; v < nv; ++v) {
+    if (space->vertex_flags[v]) fixed[0][v] = fixed[1][v] = fixed[2][v] = 1;
+    if (v < ni) slack[0][v] = slack[1][v] = slack[2][v] = 1;
+  }
+  // Push one box vertex deep into the box, well past the opposite side of its tets.
+  std::vector<Vec3> positions = space->mesh.positions;
+  std::size_t corner = 0;
+  for (std::size_t v = 1; v < ni; ++v) {
+    if (positions[v].sum() > positions[corner].sum()) corner = v;
+  }
+  positions[corner] -= Vec3(0.15, 0.15, 0.15);
+  const std::vector<Vec3> before = positions;
+  std::vector<Vec3> hard = positions;
+  UntangleOptions hard_options;
+  hard_options.time_limit_s = 5.0;
+  const UntangleSummary h = untangle(space->mesh, fixed, &hard, hard_options);
+  ASSERT_GT(h.inverted_before, 0);
+  EXPECT_GT(h.unfixable, 0);
+  EXPECT_GT(h.inverted_after, 0);
+  EXPECT_FALSE(h.slack_used);
+
+  UntangleOptions options;
+  options.time_limit_s = 30.0;
+  const UntangleSummary s = untangle(space->mesh, fixed, &positions, options, &slack);
+  EXPECT_TRUE(s.slack_used);
+  EXPECT_EQ(s.inverted_after, 0);
+  EXPECT_GT(s.min_det_after, 0.0);
+  EXPECT_EQ(s.slack_candidates, static_cast<int>(ni));
+  EXPECT_GT(s.slack_vertices, 0);
+  EXPECT_GT(s.slack_max_m, 0.0);
+  EXPECT_LT(s.slack_max_m, Vec3(0.15, 0.15, 0.15).norm());  // less than the push
+  double max_move = 0.0;
+  for (std::size_t v = 0; v < nv; ++v) {
+    if (v >= ni && fixed[0][v]) {
+      EXPECT_EQ(positions[v], before[v]) << "outer vertex " << v << " moved";
+    }
+    if (v < ni) max_move = std::max(max_move, (positions[v] - before[v]).norm());
+  }
+  EXPECT_DOUBLE_EQ(max_move, s.slack_max_m);
+  // Box vertices far from the pushed corner barely move (slack is local).
+  int far = 0;
+  double far_move = 0.0;
+  for (std::size_t v = 0; v < ni; ++v) {
+    if ((before[v] - before[corner]).norm() < 0.3) continue;
+    ++far;
+    far_move = std::max(far_move, (positions[v] - before[v]).norm());
+  }
+  EXPECT_GT(far, 0);
+  EXPECT_LT(far_move, 0.1 * s.slack_max_m) << "far vertices moved " << far_move;
+  for (double d : jacobian_determinants(space->mesh, positions)) EXPECT_GT(d, 0.0);
 }
 
 TEST(Untangle, NothingToDoLeavesPositionsUnchanged) {
