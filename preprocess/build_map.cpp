@@ -40,12 +40,31 @@ int split_fixed_edges(InteractionSpace* space, bool floor_mode) {
   for (int round = 0; round < 64; ++round) {
     // The candidate edges and their tets, then a set of them no two of which share a tet, so
     // that one pass splits them all; the rest wait for the next round.
+    // Each wholly fixed tet names its longest candidate edge (one split gives both halves a
+    // free vertex); splitting every fixed-fixed edge instead doubled the mesh for nothing.
     std::unordered_map<std::uint64_t, std::vector<std::int32_t>> edge_tets;
     for (std::size_t t = 0; t < tets.size(); ++t) {
       const geo::Tet& tet = tets[t];
+      if (!(fully_fixed(tet[0]) && fully_fixed(tet[1]) && fully_fixed(tet[2]) && fully_fixed(tet[3]))) continue;
+      double best = -1.0;
+      std::uint64_t best_key = 0;
       for (const auto& e : kTetEdges) {
         const std::int32_t a = tet[static_cast<std::size_t>(e[0])], b = tet[static_cast<std::size_t>(e[1])];
-        if (candidate(a, b)) edge_tets[edge_key(a, b)].push_back(static_cast<std::int32_t>(t));
+        if (!candidate(a, b)) continue;
+        const double l = (pos[static_cast<std::size_t>(a)] - pos[static_cast<std::size_t>(b)]).squaredNorm();
+        if (l > best) {
+          best = l;
+          best_key = edge_key(a, b);
+        }
+      }
+      if (best >= 0.0) edge_tets.emplace(best_key, std::vector<std::int32_t>{});
+    }
+    if (edge_tets.empty()) break;
+    for (std::size_t t = 0; t < tets.size(); ++t) {
+      const geo::Tet& tet = tets[t];
+      for (const auto& e : kTetEdges) {
+        const auto it = edge_tets.find(edge_key(tet[static_cast<std::size_t>(e[0])], tet[static_cast<std::size_t>(e[1])]));
+        if (it != edge_tets.end()) it->second.push_back(static_cast<std::int32_t>(t));
       }
     }
     if (edge_tets.empty()) break;

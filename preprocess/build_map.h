@@ -31,10 +31,10 @@ struct BuildMapOptions {
   Status validate() const;
 };
 
-/// Splits, at its midpoint, every edge of the interaction space's tet mesh whose two ends are
-/// fixed (on I or E) and that is neither an edge of I's triangles nor one between two E
-/// vertices; every tet around such an edge becomes two. Afterwards no tet has all four
-/// vertices fixed unless all six of its edges lie on I. Midpoints of edges on the floor disk
+/// Gives every tet of the interaction space's mesh whose four vertices are fixed (on I or E) a
+/// free vertex: its longest edge that is neither an edge of I's triangles nor one between two
+/// E vertices is split at its midpoint, and every tet around that edge becomes two; repeated
+/// until no such tet is left (one whose six edges all lie on I would stay). Midpoints of edges on the floor disk
 /// are floor vertices. New vertices and tets are appended (I's vertices stay first); tets stay
 /// positively oriented. Returns the number of edges split.
 int split_fixed_edges(InteractionSpace* space, bool floor_mode);

@@ -4,7 +4,6 @@
 #include <cstdio>
 #include <cmath>
 #include <numbers>
-#include <array>
 #include <set>
 
 #include <Eigen/SparseCholesky>
@@ -48,7 +47,7 @@ Status NicpOptions::validate() const {
   for (double s : stiffness) {
     if (!(s > 0)) return invalid_argument("NICP stiffnesses must be positive");
   }
-  if (iterations_per_stiffness < 1 || !(landmark_weight >= 0) || !(back_weight >= 0) || !(gamma > 0) || !(max_match_distance > 0) ||
+  if (iterations_per_stiffness < 1 || !(landmark_weight >= 0) || !(gamma > 0) || !(max_match_distance > 0) ||
       !(max_normal_angle_deg > 0 && max_normal_angle_deg <= 180)) {
     return invalid_argument("NICP options out of range");
   }
@@ -95,7 +94,6 @@ Result<geo::TriMesh> nonrigid_icp(const geo::TriMesh& source, const geo::TriMesh
     }
     return n;
   }();
-  const std::vector<Vec3> target_normals = vertex_normals(target);
   const double max_distance = options.max_match_distance * geo::bounding_box(target).diagonal().norm();
   const double min_cos = std::cos(options.max_normal_angle_deg * std::numbers::pi / 180.0);
   geo::TriMesh aligned = initial_alignment(source, target, landmarks, options.floor);
@@ -188,37 +186,6 @@ Result<geo::TriMesh> nonrigid_icp(const geo::TriMesh& source, const geo::TriMesh
                         normals[static_cast<std::size_t>(i)].dot(target_face_normals[static_cast<std::size_t>(c.triangle)]) >= min_cos;
         if (ok) matches.emplace_back(i, c.point);
       }
-      // Back matches: each O2' vertex to its closest point on the current O1'', pulling that
-      // triangle's three vertices (barycentric weights) onto it, so that parts of O2' that no
-      // O1'' vertex is near (a thinner leg, a longer stretcher) attract the deformation too.
-      struct BackMatch {
-        std::array<Eigen::Index, 3> v;
-        Vec3 w;
-        Vec3 u;
-      };
-      std::vector<BackMatch> back;
-      if (options.back_weight > 0.0) {
-        const geo::TriangleTree current_tree(current);
-        for (std::size_t j = 0; j < target.positions.size(); ++j) {
-          const Vec3& u = target.positions[j];
-          const geo::ClosestPoint c = current_tree.closest(u);
-          if (c.triangle < 0 || c.distance > max_distance) continue;
-          const auto& tri = current.triangles[static_cast<std::size_t>(c.triangle)];
-          const Vec3& a = current.positions[static_cast<std::size_t>(tri[0])];
-          const Vec3& b = current.positions[static_cast<std::size_t>(tri[1])];
-          const Vec3& cc = current.positions[static_cast<std::size_t>(tri[2])];
-          const Vec3 fn = (b - a).cross(cc - a);
-          const double area2 = fn.squaredNorm();
-          if (!(area2 > 0.0) || !(target_normals[j].dot(fn) >= min_cos * std::sqrt(area2))) continue;
-          // Barycentric weights of the closest point.
-          const Vec3 wa((cc - b).cross(c.point - b).dot(fn) / area2, (a - cc).cross(c.point - cc).dot(fn) / area2, 0.0);
-          const Vec3 w(wa.x(), wa.y(), 1.0 - wa.x() - wa.y());
-          bool any_frozen = false;
-          for (std::int32_t v : tri) any_frozen = any_frozen || frozen[static_cast<std::size_t>(v)];
-          if (any_frozen) continue;
-          back.push_back({{tri[0], tri[1], tri[2]}, w, u});
-        }
-      }
       bool accepted = false;
       geo::TriMesh next;
       for (int round = 0; round < 30 && !accepted; ++round) {
@@ -251,16 +218,6 @@ Result<geo::TriMesh> nonrigid_icp(const geo::TriMesh& source, const geo::TriMesh
           if (frozen[static_cast<std::size_t>(i)]) data_row(i, current.positions[static_cast<std::size_t>(i)], pin);
         }
         for (const auto& [i, u] : marks) data_row(i, u, options.landmark_weight);
-        // Back rows: β Σ_k w_k v_kᵀ X_k − β u.
-        const double beta = options.back_weight;
-        for (const BackMatch& m : back) {
-          for (int k = 0; k < 3; ++k) {
-            const Vec3& v = aligned.positions[static_cast<std::size_t>(m.v[static_cast<std::size_t>(k)])];
-            for (int c = 0; c < 4; ++c) trip.emplace_back(row, 4 * m.v[static_cast<std::size_t>(k)] + c, beta * m.w[k] * (c < 3 ? v[c] : 1.0));
-          }
-          rhs_rows.emplace_back(beta * m.u.transpose());
-          ++row;
-        }
         Eigen::SparseMatrix<double> a(row, 4 * n);
         a.setFromTriplets(trip.begin(), trip.end());
         Eigen::MatrixXd b(row, 3);

@@ -35,9 +35,6 @@ struct NicpOptions {
   std::vector<double> stiffness = {50.0, 20.0, 10.0, 5.0, 2.0, 1.0};
   int iterations_per_stiffness = 3;
   double landmark_weight = 10.0;
-  /// Weight of the back matches (each O2' vertex to its closest point on O1''), relative to
-  /// the forward ones (1); 0 matches one way only, as Amberg et al.
-  double back_weight = 1.0;
   double gamma = 1.0;
   /// Matches farther than this fraction of O2's bounding-box diagonal are dropped.
   double max_match_distance = 0.1;

@@ -285,7 +285,7 @@ void read_correspond(SpecReader& r, const YAML::Node& node, NicpOptions* nicp) {
   if (!r.expect_map(node, "correspond",
                     {"rigid_icp", "rigid_iterations", "rigid_trim_fraction", "rigid_max_angle_deg", "stiffness",
                      "iterations_per_stiffness",
-                     "landmark_weight", "max_match_distance", "max_normal_angle_deg", "back_weight"})) {
+                     "landmark_weight", "max_match_distance", "max_normal_angle_deg"})) {
     return;
   }
   r.boolean(node["rigid_icp"], "correspond.rigid_icp", &nicp->rigid_icp);
@@ -306,7 +306,6 @@ void read_correspond(SpecReader& r, const YAML::Node& node, NicpOptions* nicp) {
   }
   r.integer(node["iterations_per_stiffness"], "correspond.iterations_per_stiffness", 1, 100, &nicp->iterations_per_stiffness);
   r.number(node["landmark_weight"], "correspond.landmark_weight", 0.0, 1e6, &nicp->landmark_weight);
-  r.number(node["back_weight"], "correspond.back_weight", 0.0, 1e3, &nicp->back_weight);
   r.number(node["max_match_distance"], "correspond.max_match_distance", 1e-4, 10.0, &nicp->max_match_distance);
   r.number(node["max_normal_angle_deg"], "correspond.max_normal_angle_deg", 1.0, 180.0, &nicp->max_normal_angle_deg);
 }

@@ -39,7 +39,7 @@ struct UntangleOptions {
   bool polish = false;
   /// Wall-clock budget. Where no fold-free map exists (an inverted tet whose vertices are all
   /// fixed), the search otherwise widens to the whole mesh and runs for minutes.
-  double time_limit_s = 20.0;
+  double time_limit_s = 40.0;
   /// Return at once when some inverted tet has every coordinate of its four vertices fixed
   /// (on I or E): no fold-free map exists then, and the search would only spend its budget.
   bool stop_if_unfixable = false;

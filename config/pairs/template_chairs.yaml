@@ -6,9 +6,10 @@
 #   hoi-preprocess template chair --out template_target.obj --resolution 1
 #   hoi-preprocess pair --spec template_chairs.yaml --out chairs.hoimap --report chairs.json
 #
-# Two copies of one chair give a fold-free map (exit 0; about 20 s). A different target chair
-# (say --seat-height 0.42) is refused today with exit 3: the correspondence of the two cleaned
-# surfaces leaves inverted tets (README, "hoi-preprocess pair"); --allow-folds writes it anyway.
+# Two copies of one chair give a fold-free map (exit 0; about 8 s). A different target chair
+# (say --seat-height 0.42) does too (about 20 s): the harmonic map's inverted tets are removed
+# by the fold-free stage, I2 giving way by at most a few millimetres (README, "hoi-preprocess
+# pair").
 version: 1
 source:
   mesh: template_source.obj
@@ -27,4 +28,4 @@ clean:
   target_vertices: 1500
 map:
   quality: 1.6
-  untangle_time_limit_s: 20
+  untangle_time_limit_s: 40

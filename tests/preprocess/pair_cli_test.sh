@@ -75,7 +75,7 @@ done
 #    so that the outcome does not hang on this machine's load (the default-settings timing is
 #    bench/bench_pair's job); sanitizer builds run the quick, coarser variant.
 "$bin" template chair --out specs/template_target.obj --resolution 1 --seat-height 0.42 >/dev/null
-sed 's/untangle_time_limit_s: 20/untangle_time_limit_s: 600/' specs/template_chairs.yaml > specs/lower.yaml
+sed 's/untangle_time_limit_s: 40/untangle_time_limit_s: 600/' specs/template_chairs.yaml > specs/lower.yaml
 grep -q "untangle_time_limit_s: 600" specs/lower.yaml || fail "the example spec changed; update this test"
 "$bin" pair --spec specs/lower.yaml --out lower.hoimap --report lower.json --progress=json > lower.jsonl 2> lower.err \
   || fail "lower seat: exit $?: $(cat lower.err)"
@@ -96,7 +96,7 @@ PY
 # 2b. The same pair with I2 held exactly (no slack, no splits) and a 1 s budget cannot be
 #     untangled: exit 3, the count of inverted tets in the message and the report, no file at
 #     --out; --allow-folds writes it and the report says it is not fold-free.
-sed 's/untangle_time_limit_s: 20/untangle_time_limit_s: 1\n  surface_slack: false\n  split_fixed_edges: false/' \
+sed 's/untangle_time_limit_s: 40/untangle_time_limit_s: 1\n  surface_slack: false\n  split_fixed_edges: false/' \
   specs/template_chairs.yaml > specs/held.yaml
 grep -q "surface_slack: false" specs/held.yaml || fail "could not write specs/held.yaml"
 set +e
