@@ -1,6 +1,7 @@
 #include "preprocess/interaction_space.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -416,7 +417,15 @@ Result<InteractionSpace> build_interaction_space(const geo::TriMesh& inner_sourc
   std::unordered_set<std::uint64_t> inner_faces;
   for (const Triangle& t : src.triangles) {
     const std::uint64_t key = geo::sorted_face_key(t[0], t[1], t[2]);
-    if (!faces.count(key)) return internal_error("TetGen did not preserve an inner-surface triangle");
+    if (!faces.count(key)) {
+      const Vec3& a = src.positions[static_cast<std::size_t>(t[0])];
+      const Vec3& b = src.positions[static_cast<std::size_t>(t[1])];
+      const Vec3& c = src.positions[static_cast<std::size_t>(t[2])];
+      char detail[200];
+      std::snprintf(detail, sizeof detail, " (vertices %d %d %d, area %.3g m², edges %.3g %.3g %.3g m)", t[0], t[1], t[2],
+                    0.5 * (b - a).cross(c - a).norm(), (b - a).norm(), (c - b).norm(), (a - c).norm());
+      return internal_error(std::string("TetGen did not preserve an inner-surface triangle") + detail);
+    }
     inner_faces.insert(key);
   }
   // Regions: flood from the tets touching E across faces that are not on I.

@@ -259,13 +259,13 @@ int run_pair(const PairArgs& a) {
     status = hoi::failed_precondition(
         "the map still has " + std::to_string(summary.map_stats.inverted_tets_after) +
         " inverted tets after the fold-free stage (of " + std::to_string(summary.map_stats.tets) + ")" +
-        (summary.unfixable_tets > 0
+        (summary.unfixable_tets > 0 && !summary.fold_free_stage.slack_used
              ? ", " + std::to_string(summary.unfixable_tets) +
-                   " of them with all four vertices on the fixed surfaces I and E, which no untangling can move"
-                   "; not written. The correspondence is not good enough for a fold-free map: add landmarks, "
-                   "or pass --allow-folds to write it anyway"
-             : "; not written. The correspondence is not good enough for a fold-free map: add landmarks, "
-               "raise map.untangle_time_limit_s, or pass --allow-folds to write it anyway"));
+                   " of them with all four vertices on the fixed surfaces I and E, which no untangling can move "
+                   "while I2 is held exactly (map.surface_slack: false); not written. Turn surface slack on, add "
+                   "landmarks, or pass --allow-folds to write it anyway"
+             : "; not written. The correspondence is not good enough for a fold-free map in the time budget: add "
+               "landmarks, raise map.untangle_time_limit_s, or pass --allow-folds to write it anyway"));
     summary.failed_stage = "build_map";
     code = 3;
   }

@@ -1,8 +1,10 @@
 #include "preprocess/shrink_wrap.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <set>
 
 #include <Eigen/SparseCholesky>
@@ -48,6 +50,18 @@ Result<geo::TriMesh> shrink_wrap(const geo::TriMesh& surface, const geo::TriMesh
     for (int k = 0; k < 3; ++k) {
       const int a = t[static_cast<std::size_t>(k)], b = t[static_cast<std::size_t>((k + 1) % 3)];
       edges.insert({std::min(a, b), std::max(a, b)});
+    }
+  }
+  // Pairs of triangles sharing an edge, for the fold guard.
+  std::vector<std::pair<std::size_t, std::size_t>> neighbours;
+  {
+    std::map<std::pair<int, int>, std::size_t> first;
+    for (std::size_t f = 0; f < cur.triangles.size(); ++f) {
+      for (int k = 0; k < 3; ++k) {
+        const int a = cur.triangles[f][static_cast<std::size_t>(k)], b = cur.triangles[f][static_cast<std::size_t>((k + 1) % 3)];
+        const auto [it, inserted] = first.emplace(std::make_pair(std::min(a, b), std::max(a, b)), f);
+        if (!inserted) neighbours.emplace_back(it->second, f);
+      }
     }
   }
   ShrinkSummary local;
@@ -135,6 +149,16 @@ Result<geo::TriMesh> shrink_wrap(const geo::TriMesh& surface, const geo::TriMesh
       std::vector<std::size_t> bad;
       for (std::size_t f = 0; f < nn.size(); ++f) {
         if (nn[f].dot(fn[f]) <= 0.0) bad.push_back(f);
+      }
+      // A new fold: two neighbours turned more than 120 degrees against each other, a crease
+      // the offset surface did not have. TetGen could not keep such a surface (a cleaned mug).
+      constexpr double kFoldCos = -0.5;
+      auto cosine = [](const Vec3& u, const Vec3& w) { return u.dot(w) / std::max(u.norm() * w.norm(), 1e-300); };
+      for (const auto& [f, g] : neighbours) {
+        if (cosine(nn[f], nn[g]) < kFoldCos && cosine(fn[f], fn[g]) >= kFoldCos) {
+          bad.push_back(f);
+          bad.push_back(g);
+        }
       }
       if (bad.empty()) {
         for (const auto& [fa, fb] : geo::find_self_intersections(next, {.max_reported = 256})) {

@@ -7,8 +7,9 @@
 /// rejected too) for a smooth displacement field, (W + α L) d = W (c − p), with L the graph Laplacian of O'
 /// and α going from stiff to soft over the steps (the stiffness schedule of Amberg et al.
 /// 2007, with per-vertex translations instead of affine transforms); no vertex moves more than
-/// a third of its shortest edge per step. Where a step would flip a triangle or make the
-/// surface intersect itself, the vertices involved are frozen — the shrink stops there — and
+/// a third of its shortest edge per step. Where a step would flip a triangle, fold two
+/// neighbours more than 120 degrees against each other, or make the surface intersect itself,
+/// the vertices involved are frozen — the shrink stops there — and
 /// the rest of the step goes on; every accepted surface is flip-free and free of
 /// self-intersections. The final offset from the raw surface (mean, max) is reported.
 

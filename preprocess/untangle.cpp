@@ -182,7 +182,7 @@ class Problem {
 // Limited-memory BFGS (Nocedal & Wright, Alg. 7.4) with a backtracking Armijo line search.
 // Returns the number of iterations.
 int minimize_lbfgs(Problem& problem, double eps, Eigen::VectorXd* x, int max_iterations,
-                   int history, int* evaluations) {
+                   int history, double relative_tolerance, int* evaluations) {
   Eigen::VectorXd g;
   double f = problem.energy(*x, eps, &g);
   ++*evaluations;
@@ -251,7 +251,7 @@ int minimize_lbfgs(Problem& problem, double eps, Eigen::VectorXd* x, int max_ite
         rho_hist.pop_front();
       }
     }
-    if (std::abs(f_old - f) <= 1e-12 * std::max(1.0, std::abs(f))) break;
+    if (std::abs(f_old - f) <= relative_tolerance * std::max(1.0, std::abs(f))) break;
     if (g.lpNorm<Eigen::Infinity>() <= 1e-10) break;
   }
   return it;
@@ -440,6 +440,7 @@ UntangleSummary untangle(const geo::TetMesh& reference, const FixedMask& fixed,
     for (int outer = 0; outer < max_outer; ++outer) {
       const double eps = std::sqrt(1e-12 + 0.04 * std::pow(std::min(detmin, 0.0), 2));
       minimize_lbfgs(problem, eps, &x, options.max_lbfgs_iterations, options.lbfgs_history,
+                     std::getenv("HOI_LBFGS_TOL") ? std::atof(std::getenv("HOI_LBFGS_TOL")) : options.lbfgs_relative_tolerance,
                      &summary.energy_evaluations);
       ++summary.outer_iterations;
       detmin = problem.min_det(x, &inverted);
