@@ -440,7 +440,7 @@ UntangleSummary untangle(const geo::TetMesh& reference, const FixedMask& fixed,
     for (int outer = 0; outer < max_outer; ++outer) {
       const double eps = std::sqrt(1e-12 + 0.04 * std::pow(std::min(detmin, 0.0), 2));
       minimize_lbfgs(problem, eps, &x, options.max_lbfgs_iterations, options.lbfgs_history,
-                     std::getenv("HOI_LBFGS_TOL") ? std::atof(std::getenv("HOI_LBFGS_TOL")) : options.lbfgs_relative_tolerance,
+                     options.lbfgs_relative_tolerance,
                      &summary.energy_evaluations);
       ++summary.outer_iterations;
       detmin = problem.min_det(x, &inverted);

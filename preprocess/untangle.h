@@ -31,7 +31,8 @@ struct UntangleOptions {
   int max_outer_iterations = 400;
   int max_lbfgs_iterations = 200;  ///< per outer iteration
   int lbfgs_history = 8;
-  /// An L-BFGS run stops when an iteration lowers the energy by less than this share of it.
+  /// An L-BFGS run stops when an iteration lowers the energy by less than this share of it
+  /// (1e-7 measured no faster than 1e-12 on the template chair pair).
   double lbfgs_relative_tolerance = 1e-12;
   int initial_rings = 1;       ///< vertex rings around inverted tets freed at first
   /// Continue after the last inversion is gone until the energy settles (relative change

@@ -19,7 +19,7 @@ if(HOI_SANITIZE_ADDRESS OR HOI_SANITIZE_THREAD)
 endif()
 
 # `pair` on the real objects of ../shared/data (skipped when absent), in three groups so that
-# none runs much over a few minutes; the figures go to the test log. Optimised builds only: a
+# none runs much over a few minutes (3-5 on this machine); the figures go to the test log. Optimised builds only: a
 # group takes 1.5–3.5 minutes in the release preset, and sanitizer builds at -O0 are several
 # times slower, beyond the timeout (the template-chair test above covers the same code there).
 if(NOT HOI_SANITIZE_ADDRESS AND NOT HOI_SANITIZE_THREAD)
@@ -27,6 +27,6 @@ if(NOT HOI_SANITIZE_ADDRESS AND NOT HOI_SANITIZE_THREAD)
     add_test(NAME preprocess_pair_real_${group}
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pair_real_test.sh $<TARGET_FILE:hoi-preprocess>
               ${PROJECT_SOURCE_DIR}/../shared/data ${group})
-    set_tests_properties(preprocess_pair_real_${group} PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+    set_tests_properties(preprocess_pair_real_${group} PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
   endforeach()
 endif()

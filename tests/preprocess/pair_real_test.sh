@@ -9,7 +9,11 @@
 #   - exit 0: the map is written, fold-free (0 inverted tets), with a complete report;
 #   - exit 3: the map still has inverted tets, the message and the report give their count,
 #     and nothing is written at --out.
-# Pairs listed in WORKS must end the first way. The README lists which pairs work.
+# Pairs listed in WORKS must end the first way. The README lists which pairs work. So that the
+# outcome does not hang on the machine's load, a WORKS pair gets a generous fold-free budget
+# (map.untangle_time_limit_s: 150; it needs about 35 s alone on the 2-core machine), the
+# others a short one (10 s: they only show that the refusal is clean); the README's figures
+# are at default settings.
 set -uo pipefail
 bin="$1"
 data="$2/objects"
@@ -38,7 +42,7 @@ case "$group" in
   *) echo "unknown group $group"; exit 1 ;;
 esac
 # Pairs that produce a fold-free map today (measured; README "hoi-preprocess pair").
-WORKS=""
+WORKS="chairA:chairD chairA:stool chairD:sofaB chairD:stool sofaB:stool"
 
 status=0
 for p in $pairs; do
@@ -50,6 +54,8 @@ for p in $pairs; do
     continue
   fi
   spec="$dir/$s-$t.yaml"
+  budget=10
+  case " $WORKS " in *" $s:$t "*) budget=150 ;; esac
   cat > "$spec" <<EOF
 source:
   mesh: $data/$s_mesh
@@ -62,6 +68,7 @@ target:
   up: $t_up
   placement: {center: true, yaw_deg: $t_yaw}
 floor: $floor
+map: {untangle_time_limit_s: $budget}
 EOF
   out="$dir/$s-$t.hoimap"
   report="$dir/$s-$t.json"
