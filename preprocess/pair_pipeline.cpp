@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <thread>
 
 #include "core/map/map_file.h"
 #include "preprocess/mesh_io.h"
@@ -150,19 +151,38 @@ Result<map::MapData> run_pair(const PairSpec& spec, const PairRunOptions& option
   const PairObjectSpec* objects[2] = {&spec.source, &spec.target};
   PairObjectSummary* object_summaries[2] = {&s.source, &s.target};
   const geo::TriMesh* raws[2] = {&*raw_source, &*raw_target};
-  for (int k = 0; k < 2; ++k) {
-    t0 = Clock::now();
-    StageProgress progress(options.progress, stage_names[k]);
-    progress(0.0, "cleaning " + std::to_string(raws[k]->num_triangles()) + " triangles");
+  // The two cleanups are independent: the target's runs on a second thread while the
+  // source's reports progress here; the target's progress follows once the source is done, so
+  // stages still arrive in order (its bar jumps). Measured on AWS ChairA -> ChairD: the
+  // cleanups took 10.1 s in sequence.
+  struct CleanRun {
+    Result<geo::TriMesh> mesh = internal_error("not run");
+    double seconds = 0.0;
+  };
+  CleanRun runs[2];
+  auto clean_one = [&](int k, const ProgressFn& progress) {
+    const auto t_begin = Clock::now();
     CleanOptions clean = objects[k]->clean;
-    clean.progress = progress.fn();
-    Result<geo::TriMesh> out = clean_mesh(*raws[k], clean, &object_summaries[k]->clean);
-    if (!out.ok()) return failed(stage_names[k], out.status());
-    cleaned[k] = std::move(out).value();
+    clean.progress = progress;
+    runs[k].mesh = clean_mesh(*raws[k], clean, &object_summaries[k]->clean);
+    runs[k].seconds = seconds_since(t_begin);
+  };
+  {
+    StageProgress progress(options.progress, stage_names[0]);
+    progress(0.0, "cleaning " + std::to_string(raws[0]->num_triangles()) + " triangles");
+    std::thread target_thread(clean_one, 1, ProgressFn{});
+    clean_one(0, progress.fn());
+    target_thread.join();
+  }
+  for (int k = 0; k < 2; ++k) {
+    StageProgress progress(options.progress, stage_names[k]);
+    if (k == 1) progress(0.0, "cleaning " + std::to_string(raws[k]->num_triangles()) + " triangles (in parallel)");
+    if (!runs[k].mesh.ok()) return failed(stage_names[k], runs[k].mesh.status());
+    cleaned[k] = std::move(runs[k].mesh).value();
     object_summaries[k]->cleaned = true;
     object_summaries[k]->clean_vertices = cleaned[k].num_vertices();
     if (Status w = write_intermediate(options, clean_files[k], cleaned[k], &s); !w.ok()) return failed(stage_names[k], w);
-    (k == 0 ? s.timings.clean_source_s : s.timings.clean_target_s) = seconds_since(t0);
+    (k == 0 ? s.timings.clean_source_s : s.timings.clean_target_s) = runs[k].seconds;
     char msg[128];
     std::snprintf(msg, sizeof msg, "%zu vertices, mean offset %.4f m", cleaned[k].num_vertices(),
                   object_summaries[k]->clean.shrink.mean_offset_m);

@@ -52,6 +52,8 @@ struct PairObjectSummary {
   CleanSummary clean;
 };
 
+/// Wall-clock seconds per stage. The two cleanups run at the same time (each figure is its
+/// own), so total_s is less than the sum.
 struct PairTimings {
   double import_s = 0.0;
   double clean_source_s = 0.0;
