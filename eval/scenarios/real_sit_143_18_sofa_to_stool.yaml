@@ -1,5 +1,5 @@
 name: real_sit_143_18_sofa_to_stool
-title: "Real sit, CMU 143_18 on the AWS armchair SofaB → Poly Haven wooden stool (raw meshes, folded map)"
+title: "Real sit, CMU 143_18 on the AWS armchair SofaB → Poly Haven wooden stool (raw meshes)"
 kind: chair
 requires_data: true
 description: >
