@@ -50,12 +50,17 @@ TEST(UntangleEnergy, IdentityIsTheMinimumOfTheVolumeTerm) {
   EXPECT_LT(g.norm(), 1e-6);
 }
 
-TEST(Untangle, RemovesAFoldAndKeepsFixedCoordinates) {
+// The interaction space of a subdivided box inside a 1 m ball, the untangling tests' mesh.
+Result<InteractionSpace> box_space() {
   const geo::TriMesh box = test::subdivided_box(Vec3(-0.2, -0.1, -0.15), Vec3(0.2, 0.3, 0.15), 3);
   InteractionSpaceOptions opt;
   opt.outer_radius_m = 1.0;
   opt.max_tet_volume_m3 = 0.002;
-  auto space = build_interaction_space(box, box, opt);
+  return build_interaction_space(box, box, opt);
+}
+
+TEST(Untangle, RemovesAFoldAndKeepsFixedCoordinates) {
+  auto space = box_space();
   ASSERT_TRUE(space.ok());
   const std::size_t nv = space->mesh.positions.size();
   FixedMask fixed;
@@ -92,11 +97,7 @@ TEST(Untangle, RemovesAFoldAndKeepsFixedCoordinates) {
 // An inverted tet with every vertex fixed cannot be untangled exactly (the hard phase leaves
 // it); with slack on the box's vertices the fold-free stage moves them as little as it can.
 TEST(Untangle, SlackLetsFixedVerticesGiveWayOnlyWhereNeeded) {
-  const geo::TriMesh box = test::subdivided_box(Vec3(-0.2, -0.1, -0.15), Vec3(0.2, 0.3, 0.15), 3);
-  InteractionSpaceOptions opt;
-  opt.outer_radius_m = 1.0;
-  opt.max_tet_volume_m3 = 0.002;
-  auto space = build_interaction_space(box, box, opt);
+  auto space = box_space();
   ASSERT_TRUE(space.ok());
   const std::size_t nv = space->mesh.positions.size();
   const std::size_t ni = space->inner_target.size();
