@@ -28,7 +28,7 @@ namespace hoi::pre {
 
 struct UntangleOptions {
   double theta = 0.5;          ///< weight of the volume term (1-θ shape, θ volume)
-  int max_outer_iterations = 400;
+  int max_outer_iterations = 400;  ///< over all attempts (each ε update is one)
   int max_lbfgs_iterations = 200;  ///< per outer iteration
   int lbfgs_history = 8;
   /// An L-BFGS run stops when an iteration lowers the energy by less than this share of it
@@ -41,10 +41,12 @@ struct UntangleOptions {
   /// with a barrier (ε ≈ 1e-6 once min det J > 0 in the previous round, or a small ε).
   bool polish = false;
   /// Wall-clock budget. Where no fold-free map exists (an inverted tet whose vertices are all
-  /// fixed), the search otherwise widens to the whole mesh and runs for minutes.
+  /// fixed, without slack), the search otherwise widens to the whole mesh and runs for
+  /// minutes. A pair of real chairs needed 12–35 s of it on the 2-core machine.
   double time_limit_s = 40.0;
   /// Return at once when some inverted tet has every coordinate of its four vertices fixed
   /// (on I or E): no fold-free map exists then, and the search would only spend its budget.
+  /// Ignored when a slack mask is given (slack can move those vertices).
   bool stop_if_unfixable = false;
   /// Surface slack (used when untangle() is given a slack mask): when the fixed coordinates
   /// admit no fold-free map in `slack_after_s`, the masked ones may move too, each held by a
