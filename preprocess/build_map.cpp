@@ -38,10 +38,10 @@ int split_fixed_edges(InteractionSpace* space, bool floor_mode) {
   };
   int splits = 0;
   for (int round = 0; round < 64; ++round) {
-    // The candidate edges and their tets, then a set of them no two of which share a tet, so
-    // that one pass splits them all; the rest wait for the next round.
     // Each wholly fixed tet names its longest candidate edge (one split gives both halves a
-    // free vertex); splitting every fixed-fixed edge instead doubled the mesh for nothing.
+    // free vertex; splitting every fixed-fixed edge instead doubled the mesh for nothing).
+    // Then the tets around those edges, and a set of the edges no two of which share a tet,
+    // so that one pass splits them all; the rest wait for the next round.
     std::unordered_map<std::uint64_t, std::vector<std::int32_t>> edge_tets;
     for (std::size_t t = 0; t < tets.size(); ++t) {
       const geo::Tet& tet = tets[t];
@@ -67,7 +67,6 @@ int split_fixed_edges(InteractionSpace* space, bool floor_mode) {
         if (it != edge_tets.end()) it->second.push_back(static_cast<std::int32_t>(t));
       }
     }
-    if (edge_tets.empty()) break;
     std::vector<std::uint64_t> keys;
     keys.reserve(edge_tets.size());
     for (const auto& [k, _] : edge_tets) keys.push_back(k);
@@ -118,7 +117,7 @@ Result<map::MapData> build_map(const geo::TriMesh& inner_source, const geo::TriM
 
   // A tet whose four vertices are all on I or E has its image fixed by f_I and f_E: where
   // I2 folds it, no motion of the free vertices can help (the `unfixable` tets). Splitting
-  // the edges through the volume between two such vertices gives every tet a free vertex.
+  // one volume-crossing edge of each such tet gives every tet a free vertex.
   int steiner_splits = 0;
   if (options.split_fixed_edges) steiner_splits = split_fixed_edges(&space, options.space.floor_mode);
 

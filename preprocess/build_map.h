@@ -14,8 +14,8 @@ namespace hoi::pre {
 struct BuildMapOptions {
   InteractionSpaceOptions space;
   bool untangle_enabled = true;
-  /// Split the M1 edges between two fixed vertices (I or E) that cross the volume, so that no
-  /// tet has all four vertices fixed (split_fixed_edges).
+  /// Split an edge of every M1 tet whose four vertices are fixed (on I or E), so that no tet
+  /// is wholly fixed (split_fixed_edges).
   bool split_fixed_edges = true;
   /// Let the fold-free stage move I2's vertices where I2 admits no fold-free map
   /// (UntangleOptions::slack_weight; the report gives how far). Off: I2 is kept exactly and
@@ -34,9 +34,9 @@ struct BuildMapOptions {
 /// Gives every tet of the interaction space's mesh whose four vertices are fixed (on I or E) a
 /// free vertex: its longest edge that is neither an edge of I's triangles nor one between two
 /// E vertices is split at its midpoint, and every tet around that edge becomes two; repeated
-/// until no such tet is left (one whose six edges all lie on I would stay). Midpoints of edges on the floor disk
-/// are floor vertices. New vertices and tets are appended (I's vertices stay first); tets stay
-/// positively oriented. Returns the number of edges split.
+/// until no such tet is left (one whose six edges all lie on I would stay). Midpoints of
+/// edges on the floor disk are floor vertices. New vertices and tets are appended (I's
+/// vertices stay first); tets stay positively oriented. Returns the number of edges split.
 int split_fixed_edges(InteractionSpace* space, bool floor_mode);
 
 /// Builds the map f_M from I1 (`inner_source`) to I2 (`inner_target`); the stats and

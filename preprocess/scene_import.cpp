@@ -91,10 +91,13 @@ Result<geo::TriMesh> import_scene(const std::string& path, const ImportOptions& 
     } else {
       unit = 1.0;
     }
-    const Eigen::Matrix3d assimp_turn = asset.up == 'Z' ? z_to_y : Eigen::Matrix3d::Identity();
     if (options.up == UpAxis::kFromFile) {
       up.setIdentity();
-    } else if (asset.up != 'X') {
+    } else if (asset.up == 'X') {
+      // Assimp turns X_UP its own way; undoing it is not implemented, so say so.
+      return invalid_argument("mesh file " + path + " says <up_axis>X_UP</up_axis>: use up: file for it");
+    } else {
+      const Eigen::Matrix3d assimp_turn = asset.up == 'Z' ? z_to_y : Eigen::Matrix3d::Identity();
       up = up * assimp_turn.transpose();
     }
   } else {

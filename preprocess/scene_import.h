@@ -24,7 +24,8 @@ struct ImportOptions {
   /// otherwise (OBJ, PLY, STL and OFF have none). For COLLADA an explicit value replaces
   /// <unit> (Assimp applies <unit> itself; import_scene undoes that).
   double metres_per_unit = 0.0;
-  /// The file's up axis; for COLLADA an explicit y or z replaces <up_axis>.
+  /// The file's up axis; for COLLADA an explicit y or z replaces <up_axis> (refused for an
+  /// X_UP file, whose turn Assimp applies its own way: use kFromFile there).
   UpAxis up = UpAxis::kFromFile;
 
   Status validate() const;

@@ -29,7 +29,7 @@ std::vector<Vec3> face_normals(const geo::TriMesh& m) {
 
 Status ShrinkOptions::validate() const {
   if (max_steps < 1 || !(stiffness_start > 0) || !(stiffness_end > 0) || !(converged_m >= 0) || !(min_offset_m >= 0)) {
-    return invalid_argument("shrink: steps >= 1, positive stiffnesses, converged_m >= 0");
+    return invalid_argument("shrink: steps >= 1, positive stiffnesses, converged_m >= 0, min_offset_m >= 0");
   }
   return {};
 }

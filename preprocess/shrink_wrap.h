@@ -28,8 +28,9 @@ struct ShrinkOptions {
   /// Stop this far from the raw surface, metres (clean_mesh sets it from the voxel size).
   /// Shrinking all the way pulls the surface into narrow pockets and concave corners where
   /// its sheets nearly touch; the interaction space then has tets a fraction of a millimetre
-  /// thick that any deformation inverts (measured: a template chair pair had 201 inverted
-  /// tets after the harmonic solve at 0, 0 after the fold-free stage with half a voxel).
+  /// thick that any deformation inverts (measured on the template chair pair 0.45 -> 0.42 m:
+  /// shrunk all the way, 73 inverted tets were left after 20 s of the fold-free stage; stopped
+  /// early, at a 1.2 cm mean offset, none after 12 s; half a voxel is the compromise).
   double min_offset_m = 0.0;
   /// Optional: called once per step (fraction = steps done / max_steps).
   ProgressFn progress{};

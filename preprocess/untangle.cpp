@@ -28,12 +28,13 @@ Eigen::Matrix3d cofactor(const Eigen::Matrix3d& j) {
 // directly, and gathers the per-vertex gradient back into the variables.
 class Problem {
  public:
-  /// `anchor_weight` (optional, per vertex): a free vertex with weight w > 0 adds
-  /// w ||p - p0||² to the energy, p0 its position in `positions` (the slack phase).
+  /// `anchor_weight` and `anchor_home` (optional, per vertex; the slack phase): a free vertex
+  /// with weight w > 0 adds w ||p - home||² to the energy.
   Problem(const geo::TetMesh& reference, const std::vector<Vec3>& positions,
           const std::vector<std::array<std::int32_t, 3>>& dof_of_vertex,
           const std::vector<std::int32_t>& tets, double theta,
-          const std::vector<double>* anchor_weight = nullptr)
+          const std::vector<double>* anchor_weight = nullptr,
+          const std::vector<Vec3>* anchor_home = nullptr)
       : ref_(reference), dof_(dof_of_vertex), theta_(theta), work_(positions),
         grad_(positions.size(), Vec3::Zero()) {
     tets_.reserve(tets.size());
@@ -58,7 +59,7 @@ class Problem {
       if (d[0] >= 0 || d[1] >= 0 || d[2] >= 0) {
         free_vertices_.push_back(static_cast<std::int32_t>(v));
         if (anchor_weight != nullptr && (*anchor_weight)[v] > 0.0) {
-          anchors_.push_back({static_cast<std::int32_t>(v), (*anchor_weight)[v], positions[v]});
+          anchors_.push_back({static_cast<std::int32_t>(v), (*anchor_weight)[v], (*anchor_home)[v]});
         }
       }
     }
@@ -71,10 +72,6 @@ class Problem {
       if (d >= 0) p[c] = x[d];
     }
     return p;
-  }
-
-  void rehome(const std::vector<Vec3>& home) {
-    for (Anchor& a : anchors_) a.home = home[static_cast<std::size_t>(a.vertex)];
   }
 
   double min_det(const Eigen::VectorXd& x, int* inverted) {
@@ -337,7 +334,7 @@ UntangleSummary untangle(const geo::TetMesh& reference, const FixedMask& fixed,
   for (std::size_t t = 0; t < nt; ++t) {
     for (std::int32_t v : reference.tets[t]) vertex_tets[static_cast<std::size_t>(v)].push_back(static_cast<std::int32_t>(t));
   }
-  // Slack weights: w / l² with l the vertex's mean edge length in M1, so that moving a slack
+  // Slack weights: w / l² with l the mean length of the M1 tet edges at the vertex, so that moving a slack
   // vertex by one edge length costs `slack_weight`, whatever the mesh's scale.
   std::vector<double> anchor_weight;
   if (slack_enabled) {
@@ -369,8 +366,7 @@ UntangleSummary untangle(const geo::TetMesh& reference, const FixedMask& fixed,
 
   // One attempt: free the coordinates within `rings` rings of the inverted tets (every
   // coordinate when rings >= 1000), slack coordinates too when `with_slack`, minimise, and
-  // keep the result if it has fewer inverted tets than before. Returns the inverted count of
-  // the attempt's own region.
+  // keep the result if it has fewer inverted tets than before.
   auto attempt = [&](int rings, bool with_slack, double time_limit, int max_outer) {
     std::vector<char> in_region(nv, 0);
     std::vector<std::int32_t> frontier;
@@ -430,9 +426,9 @@ UntangleSummary untangle(const geo::TetMesh& reference, const FixedMask& fixed,
         if (dof[v][static_cast<std::size_t>(c)] >= 0) x[dof[v][static_cast<std::size_t>(c)]] = (*positions)[v][c];
       }
     }
-    Problem problem(reference, *positions, dof, tets, options.theta, with_slack ? &anchor_weight : nullptr);
-    // Slack vertices are anchored where f_I puts them, not where an earlier attempt left them.
-    if (with_slack) problem.rehome(home);
+    // Slack vertices are anchored where f_I puts them (`home`), not where an earlier attempt
+    // left them.
+    Problem problem(reference, *positions, dof, tets, options.theta, with_slack ? &anchor_weight : nullptr, &home);
     int inverted = 0;
     double detmin = problem.min_det(x, &inverted);
     double e_prev = std::numeric_limits<double>::infinity();
@@ -463,7 +459,6 @@ UntangleSummary untangle(const geo::TetMesh& reference, const FixedMask& fixed,
       summary.inverted_after = after;
       summary.min_det_after = *std::min_element(dets.begin(), dets.end());
     }
-    return inverted;
   };
 
   // Short attempts, each on the region around the tets still inverted, widened (1, 2, 4, 8,

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -112,6 +113,18 @@ TEST(SceneImport, ColladaUnitsAndUpAreTheFilesNumbers) {
   ASSERT_TRUE(other.ok());
   EXPECT_LT((geo::bounding_box(*other).sizes() - Vec3(0.01, 0.02, 0.03)).norm(), 1e-8);
   EXPECT_GT(geo::signed_volume(*other) * geo::signed_volume(*from_file), 0.0);  // turns keep orientation
+  // An X_UP file with an explicit up axis is refused (its Assimp turn is not undone).
+  {
+    std::ifstream in(path);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    std::string text = ss.str();
+    text.replace(text.find("Z_UP"), 4, "X_UP");
+    std::ofstream(path) << text;
+  }
+  EXPECT_EQ(read_collada_asset(path).up, 'X');
+  EXPECT_TRUE(import_scene(path).ok());
+  EXPECT_EQ(import_scene(path, {.up = UpAxis::kZ}).status().code(), StatusCode::kInvalidArgument);
 }
 
 TEST(SceneImport, RealColladaExplicitUnitsMatchAuto) {
