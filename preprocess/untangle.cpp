@@ -14,6 +14,13 @@
 namespace hoi::pre {
 namespace {
 
+// χ(D, ε) = (D + sqrt(ε² + D²)) / 2, in the form without cancellation for D < 0 (there the
+// sum of two nearly opposite numbers loses every digit once |D| >> ε).
+double regularized_det(double det, double eps) {
+  const double root = std::sqrt(eps * eps + det * det);
+  return det >= 0.0 ? 0.5 * (det + root) : 0.5 * eps * eps / (root - det);
+}
+
 // Cofactor matrix: ∂det(J)/∂J.
 Eigen::Matrix3d cofactor(const Eigen::Matrix3d& j) {
   Eigen::Matrix3d c;
@@ -270,7 +277,7 @@ double untangle_tet_energy(const Eigen::Matrix3d& j, double eps, double theta,
                            Eigen::Matrix3d* d_energy_d_j) {
   const double det = j.determinant();
   const double root = std::sqrt(eps * eps + det * det);
-  const double chi = 0.5 * (det + root);
+  const double chi = regularized_det(det, eps);
   const double chi_prime = 0.5 * (1.0 + det / root);  // dχ/d det
   const double tr = j.squaredNorm();
   const double cbrt_chi = std::cbrt(chi);

@@ -30,7 +30,11 @@ struct UntangleOptions {
   double theta = 0.5;          ///< weight of the volume term (1-θ shape, θ volume)
   int max_outer_iterations = 400;  ///< over all attempts (each ε update is one)
   int max_lbfgs_iterations = 200;  ///< per outer iteration
-  int lbfgs_history = 8;
+  /// L-BFGS memory (pairs of vectors of the free coordinates; 64 × 2 × 8 bytes per free
+  /// coordinate, about 180 MB on a 60K-vertex region). Measured on AWS ChairA -> SofaB (the same
+  /// I1/I2, 100 s budget): 8 pairs reached fold-free in 50 s, 16 in 40 s, 32 in 32 s, 64 in
+  /// 23 s, 128 in 25 s; with 64 every real chair pair is fold-free within the default budget.
+  int lbfgs_history = 64;
   /// An L-BFGS run stops when an iteration lowers the energy by less than this share of it
   /// (1e-7 measured no faster than 1e-12 on the template chair pair).
   double lbfgs_relative_tolerance = 1e-12;

@@ -42,7 +42,7 @@ case "$group" in
   *) echo "unknown group $group"; exit 1 ;;
 esac
 # Pairs that produce a fold-free map today (measured; README "hoi-preprocess pair").
-WORKS="chairA:chairD chairA:stool chairD:sofaB chairD:stool sofaB:stool"
+WORKS="chairA:chairD chairA:sofaB chairA:stool chairD:sofaB chairD:stool sofaB:stool"
 
 status=0
 for p in $pairs; do
