@@ -133,11 +133,10 @@ void Session::pump() {
       writing_ = false;
       close = close_after_write_;
     } else {
+      // batch_ is empty here (on_written cleared it); swapping hands the queue over and
+      // leaves queue_ the batch's old storage, so neither vector allocates once warm.
       batch_.clear();
-      while (!queue_.empty()) {
-        batch_.push_back(std::move(queue_.front()));
-        queue_.pop_front();
-      }
+      batch_.swap(queue_);
       queued_poses_ = 0;
       queued_bytes_ = 0;
     }

@@ -8,7 +8,7 @@
 /// by workers; it only touches the queue under its mutex and posts a write to the strand.
 
 #include <cstdint>
-#include <deque>
+#include <vector>
 #include <memory>
 #include <mutex>
 #include <set>
@@ -103,7 +103,7 @@ class Session : public PoseSink, public std::enable_shared_from_this<Session> {
 
   // Outbound queue.
   mutable std::mutex qmu_;
-  std::deque<OutMessagePtr> queue_;
+  std::vector<OutMessagePtr> queue_;  // swapped with batch_ by pump(): both keep their capacity
   std::size_t queued_poses_ = 0;
   std::size_t queued_bytes_ = 0;
   bool overflowed_ = false;

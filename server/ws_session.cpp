@@ -84,9 +84,11 @@ void WsSessionT<Stream>::write_next(std::size_t index) {
     return;
   }
   const std::string_view env = (*batch_)[index]->envelope();
+  write_pending_ = true;
   ws_.async_write(asio::buffer(env.data(), env.size()),
                   [self = std::static_pointer_cast<WsSessionT>(shared_from_this()), index](beast::error_code ec,
                                                                                          std::size_t) {
+                    self->write_pending_ = false;
                     if (ec) {
                       self->on_written(false);
                       return;
@@ -95,8 +97,30 @@ void WsSessionT<Stream>::write_next(std::size_t index) {
                   });
 }
 
+// A WebSocket ends with a close frame (RFC 6455 §7): browsers report a connection closed
+// without one as abnormal (code 1006). The frame goes out when the stream is open and no
+// write is in flight (Beast allows one write at a time; a peer that stopped reading has one
+// pending, and gets the plain shutdown); the peer's answer is awaited for at most 2 s.
 template <class Stream>
 void WsSessionT<Stream>::close_transport() {
+  if (!close_sent_ && !write_pending_ && ws_.is_open()) {
+    close_sent_ = true;
+    websocket::stream_base::timeout t{};
+    t.handshake_timeout = std::chrono::seconds(2);
+    t.idle_timeout = websocket::stream_base::none();
+    t.keep_alive_pings = false;
+    ws_.set_option(t);
+    ws_.async_close(websocket::close_code::normal,
+                    [self = std::static_pointer_cast<WsSessionT>(shared_from_this())](beast::error_code) {
+                      self->shutdown_socket();
+                    });
+    return;
+  }
+  shutdown_socket();
+}
+
+template <class Stream>
+void WsSessionT<Stream>::shutdown_socket() {
   beast::error_code ec;
   beast::get_lowest_layer(ws_).socket().shutdown(asio::ip::tcp::socket::shutdown_both, ec);
   beast::get_lowest_layer(ws_).socket().close(ec);

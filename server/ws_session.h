@@ -25,10 +25,13 @@ class WsSessionT final : public Session {
   void close_transport() override;
   void read_more();
   void write_next(std::size_t index);
+  void shutdown_socket();
 
   boost::beast::websocket::stream<Stream> ws_;
   boost::beast::flat_buffer buffer_;
   const std::vector<OutMessagePtr>* batch_ = nullptr;
+  bool write_pending_ = false;  // an async_write is in flight (on the strand, like every member)
+  bool close_sent_ = false;
 };
 
 using WsSession = WsSessionT<boost::beast::tcp_stream>;

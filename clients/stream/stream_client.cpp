@@ -227,6 +227,10 @@ Result<bool> StreamClient::receive(hoi::v1::Envelope* out, double timeout_s) {
     m.read_pending = false;
     const boost::system::error_code result = m.read_ec;
     const std::size_t n = m.read_n;
+    if (m.ws && result == beast::websocket::error::closed) {
+      return Status(StatusCode::kUnavailable,
+                    "connection closed by the peer: WebSocket close " + std::to_string(m.ws->reason().code));
+    }
     if (result) return Status(StatusCode::kUnavailable, "connection closed: " + result.message());
     if (m.ws) {
       const auto data = m.ws_buffer.cdata();

@@ -95,6 +95,10 @@ if "map" in r:
     m = r["map"]
     line += "\n    map: %d tets, inverted %d -> %d, min det J %.3g" % (
         m["tets"], m["inverted_tets_before"], m["inverted_tets_after"], m["min_jacobian_det"])
+    f = r.get("fold_free_stage")
+    if f:
+        line += "\n    fold-free stage: %.1f s, %d edge splits, I2 gave way at %d of %d vertices (mean %.4f / max %.4f m)" % (
+            f["seconds"], f["steiner_splits"], f["slack_vertices_moved"], f["slack_candidates"], f["slack_mean_m"], f["slack_max_m"])
 if not r["ok"]:
     line += "\n    error (%s): %s" % (r.get("failed_stage"), r["error"])
 print(line)

@@ -12,6 +12,9 @@ else()
 endif()
 hoi_add_test(server_protocol_test SOURCES protocol_test.cpp LIBS hoi::protocol hoi::body)
 hoi_add_test(server_config_test SOURCES config_test.cpp LIBS hoi::server)
+# Outbound messages are pooled: the test counts heap allocations per published pose.
+hoi_add_test(server_message_test SOURCES message_test.cpp ../core/allocation_counter.cpp LIBS hoi::server Threads::Threads)
+target_include_directories(server_message_test PRIVATE ${PROJECT_SOURCE_DIR})
 hoi_add_test(server_daemon_test SOURCES daemon_test.cpp daemon_harness.cpp
   LIBS hoi::server hoi::stream_client Boost::headers)
 target_include_directories(server_daemon_test PRIVATE ${PROJECT_SOURCE_DIR})

@@ -332,6 +332,12 @@ TEST(Daemon, MalformedInputIsAnsweredCountedAndHarmless) {
     auto err = expect_error(ws.get());
     ASSERT_TRUE(err.ok()) << err.status().to_string();
     EXPECT_EQ(err->code(), Error::BAD_MESSAGE);
+    // After the fatal error the daemon ends the WebSocket with a close frame (1000), not a
+    // bare TCP close (which browsers report as 1006).
+    Envelope after;
+    auto next = ws->receive(&after, 10.0);
+    ASSERT_FALSE(next.ok());
+    EXPECT_NE(next.status().message().find("WebSocket close 1000"), std::string::npos) << next.status().to_string();
   }
   EXPECT_NE(http_get(daemon.endpoint("http"), "/nothing-here").find("404"), std::string::npos);
   // Through all of it, the well-behaved clients are served: the rig's good frames arrive.
