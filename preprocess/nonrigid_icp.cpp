@@ -181,9 +181,15 @@ Result<geo::TriMesh> nonrigid_icp(const geo::TriMesh& source, const geo::TriMesh
       std::vector<std::pair<Eigen::Index, Vec3>> matches;
       for (Eigen::Index i = 0; i < n; ++i) {
         const Vec3& p = current.positions[static_cast<std::size_t>(i)];
+        const Vec3& normal = normals[static_cast<std::size_t>(i)];
+        if (options.match_facing) {
+          const geo::ClosestPoint c = target_tree.closest_facing(p, normal, min_cos);
+          if (c.triangle >= 0 && c.distance <= max_distance) matches.emplace_back(i, c.point);
+          continue;
+        }
         const geo::ClosestPoint c = target_tree.closest(p);
         const bool ok = c.distance <= max_distance &&
-                        normals[static_cast<std::size_t>(i)].dot(target_face_normals[static_cast<std::size_t>(c.triangle)]) >= min_cos;
+                        normal.dot(target_face_normals[static_cast<std::size_t>(c.triangle)]) >= min_cos;
         if (ok) matches.emplace_back(i, c.point);
       }
       bool accepted = false;

@@ -40,6 +40,10 @@ struct NicpOptions {
   double max_match_distance = 0.1;
   /// Matches whose normals differ by more than this angle are dropped, degrees.
   double max_normal_angle_deg = 60.0;
+  /// Match each vertex to the closest point of O2' among the triangles facing its way (within
+  /// max_normal_angle_deg), instead of to the closest point, dropped when that one faces
+  /// elsewhere.
+  bool match_facing = false;
   /// Floor mode: O1'' keeps the floor — vertices of O1' on y = 0 stay on it and none of those
   /// above it goes below it (projected after each step), as build-map's floor cut requires;
   /// vertices below the floor in O1' (cut away by build-map) are left free.

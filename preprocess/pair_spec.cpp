@@ -285,7 +285,7 @@ void read_correspond(SpecReader& r, const YAML::Node& node, NicpOptions* nicp) {
   if (!r.expect_map(node, "correspond",
                     {"rigid_icp", "rigid_iterations", "rigid_trim_fraction", "rigid_max_angle_deg", "stiffness",
                      "iterations_per_stiffness",
-                     "landmark_weight", "max_match_distance", "max_normal_angle_deg"})) {
+                     "landmark_weight", "max_match_distance", "max_normal_angle_deg", "match_facing"})) {
     return;
   }
   r.boolean(node["rigid_icp"], "correspond.rigid_icp", &nicp->rigid_icp);
@@ -308,6 +308,7 @@ void read_correspond(SpecReader& r, const YAML::Node& node, NicpOptions* nicp) {
   r.number(node["landmark_weight"], "correspond.landmark_weight", 0.0, 1e6, &nicp->landmark_weight);
   r.number(node["max_match_distance"], "correspond.max_match_distance", 1e-4, 10.0, &nicp->max_match_distance);
   r.number(node["max_normal_angle_deg"], "correspond.max_normal_angle_deg", 1.0, 180.0, &nicp->max_normal_angle_deg);
+  r.boolean(node["match_facing"], "correspond.match_facing", &nicp->match_facing);
 }
 
 void read_map(SpecReader& r, const YAML::Node& node, BuildMapOptions* map, double* floor_sink_m) {

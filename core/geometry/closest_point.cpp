@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace hoi::geo {
 
@@ -56,6 +57,38 @@ ClosestPoint TriangleTree::closest(const Vec3& p) const {
                                            mesh_.positions[static_cast<std::size_t>(t[2])]);
   }
   best.distance = std::sqrt(d2);
+  return best;
+}
+
+ClosestPoint TriangleTree::closest_facing(const Vec3& p, const Vec3& normal, double min_cos) const {
+  ClosestPoint best;
+  double d2 = 0.0;
+  auto corners = [&](std::int32_t f, const Vec3** a, const Vec3** b, const Vec3** c) {
+    const auto& t = mesh_.triangles[static_cast<std::size_t>(f)];
+    *a = &mesh_.positions[static_cast<std::size_t>(t[0])];
+    *b = &mesh_.positions[static_cast<std::size_t>(t[1])];
+    *c = &mesh_.positions[static_cast<std::size_t>(t[2])];
+  };
+  best.triangle = tree_.nearest(
+      p,
+      [&](std::int32_t f) {
+        const Vec3 *a, *b, *c;
+        corners(f, &a, &b, &c);
+        const Vec3 n = (*b - *a).cross(*c - *a);
+        const double len = n.norm();
+        if (!(len > 0.0) || n.dot(normal) < min_cos * len) return std::numeric_limits<double>::infinity();
+        return (closest_point_on_triangle(p, *a, *b, *c) - p).squaredNorm();
+      },
+      &d2);
+  if (best.triangle >= 0 && std::isfinite(d2)) {
+    const Vec3 *a, *b, *c;
+    corners(best.triangle, &a, &b, &c);
+    best.point = closest_point_on_triangle(p, *a, *b, *c);
+    best.distance = std::sqrt(d2);
+  } else {
+    best.triangle = -1;
+    best.distance = std::numeric_limits<double>::infinity();
+  }
   return best;
 }
 

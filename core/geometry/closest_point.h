@@ -33,6 +33,9 @@ class TriangleTree {
 
   /// Closest point of the mesh to `p`; triangle -1 for an empty mesh.
   ClosestPoint closest(const Vec3& p) const;
+  /// Closest point of `p` on the triangles that face the way `normal` (unit) does, within
+  /// acos(min_cos): (face normal · normal) >= min_cos. Triangle -1 when none does.
+  ClosestPoint closest_facing(const Vec3& p, const Vec3& normal, double min_cos) const;
   const TriMesh& mesh() const { return mesh_; }
   bool empty() const { return mesh_.triangles.empty(); }
 
