@@ -46,6 +46,7 @@ struct Counters {
   C drop_bad_frame{0};        ///< refused by validation (sizes, NaN, non-unit quaternions)
   C drop_unknown_token{0};    ///< UDP datagrams without a live session token
   C drop_bad_datagram{0};     ///< undecodable, oversized or not a frame
+  C drop_udp_kernel{0};       ///< datagrams the kernel dropped on a full receive buffer (SO_RXQ_OVFL)
   C drop_subscriber_queue{0};  ///< a slow subscriber's oldest queued pose was dropped
   C drop_frame_queue{0};      ///< lossless pairs: the per-performer queue overflowed
   C drop_early{0};            ///< frames sent before the Welcome (the performer did not exist yet)

@@ -2,6 +2,9 @@
 
 #include <sys/socket.h>
 
+#include <cerrno>
+#include <cstring>
+
 #include <boost/asio/strand.hpp>
 #include <spdlog/spdlog.h>
 
@@ -115,6 +118,13 @@ Status UdpIngest::open(const Endpoint& endpoint) {
   if (::setsockopt(socket_.native_handle(), SOL_SOCKET, SO_RCVBUFFORCE, &want, sizeof want) != 0) {
     socket_.set_option(asio::socket_base::receive_buffer_size(want), ec);
   }
+  // The kernel's count of datagrams dropped on a full receive buffer comes with every
+  // datagram received (SO_RXQ_OVFL): hoi_drops_total{reason="udp_kernel"}.
+  const int on = 1;
+  if (::setsockopt(socket_.native_handle(), SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof on) != 0) {
+    spdlog::warn("UDP {}: SO_RXQ_OVFL unavailable ({}); kernel drops will not be counted", endpoint.to_string(),
+                 std::strerror(errno));
+  }
   return Status();
 }
 
@@ -132,13 +142,44 @@ udp::endpoint UdpIngest::local_endpoint() const {
   return socket_.local_endpoint(ec);
 }
 
+// Waits until datagrams are queued, then reads them with recvmsg (Asio's receive does not
+// return the ancillary data that carries the kernel's drop count).
 void UdpIngest::receive() {
-  socket_.async_receive_from(asio::buffer(buffer_), sender_,
-                             [self = shared_from_this()](const boost::system::error_code& ec, std::size_t n) {
-                               if (ec == asio::error::operation_aborted || !self->socket_.is_open()) return;
-                               if (!ec) self->handle(n);
-                               self->receive();
-                             });
+  socket_.async_wait(udp::socket::wait_read, [self = shared_from_this()](const boost::system::error_code& ec) {
+    if (ec == asio::error::operation_aborted || !self->socket_.is_open()) return;
+    if (!ec) self->drain();
+    self->receive();
+  });
+}
+
+void UdpIngest::drain() {
+  // At most 64 datagrams per wake-up, so one busy socket does not hold the I/O thread.
+  for (int i = 0; i < 64; ++i) {
+    iovec iov{buffer_.data(), buffer_.size()};
+    alignas(cmsghdr) char control[CMSG_SPACE(sizeof(std::uint32_t))];
+    msghdr msg{};
+    msg.msg_iov = &iov;
+    msg.msg_iovlen = 1;
+    msg.msg_control = control;
+    msg.msg_controllen = sizeof control;
+    const ssize_t n = ::recvmsg(socket_.native_handle(), &msg, MSG_DONTWAIT);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return;  // EAGAIN: drained (other errors: the wait reports them)
+    }
+    for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
+      if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_RXQ_OVFL && c->cmsg_len >= CMSG_LEN(sizeof(std::uint32_t))) {
+        std::uint32_t total = 0;
+        std::memcpy(&total, CMSG_DATA(c), sizeof total);
+        // Cumulative per socket, 32 bits: the difference survives a wrap.
+        ctx_->counters->drop_udp_kernel.fetch_add(total - kernel_drops_seen_, std::memory_order_relaxed);
+        kernel_drops_seen_ = total;
+      }
+    }
+    // A datagram longer than the buffer arrives cut (MSG_TRUNC): it is oversized by definition.
+    const std::size_t size = (msg.msg_flags & MSG_TRUNC) != 0 ? proto::kMaxDatagramBytes + 1 : static_cast<std::size_t>(n);
+    handle(size);
+  }
 }
 
 void UdpIngest::handle(std::size_t n) { handle_datagram(ctx_, arena_.get(), buffer_.data(), n); }

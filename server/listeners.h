@@ -59,10 +59,11 @@ class UdpIngest : public std::enable_shared_from_this<UdpIngest> {
 
  private:
   void receive();
+  void drain();
   void handle(std::size_t n);
   ServerContext* ctx_;
   boost::asio::ip::udp::socket socket_;
-  boost::asio::ip::udp::endpoint sender_;
+  std::uint32_t kernel_drops_seen_ = 0;  // its cumulative count at the last datagram
   std::array<char, 2048> buffer_{};
   // Datagrams are parsed on an arena reset per datagram: no heap allocation per frame.
   std::unique_ptr<char[]> arena_block_;

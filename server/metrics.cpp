@@ -53,6 +53,7 @@ std::string prometheus_metrics(const Counters& c, const Room& room, std::int64_t
       {"bad_frame", c.drop_bad_frame.load()},
       {"unknown_token", c.drop_unknown_token.load()},
       {"bad_datagram", c.drop_bad_datagram.load()},
+      {"udp_kernel", c.drop_udp_kernel.load()},
       {"subscriber_queue", c.drop_subscriber_queue.load()},
       {"frame_queue", c.drop_frame_queue.load()},
       {"early", c.drop_early.load()},

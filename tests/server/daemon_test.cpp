@@ -588,6 +588,46 @@ TEST(Daemon, PerformerLeavesWhenItsRigDoesNotComeBack) {
   EXPECT_EQ((*d)->stop(), 0);
 }
 
+TEST(Daemon, KernelDropsOfUdpDatagramsAreCounted) {
+  // The daemon is stopped (SIGSTOP) while datagrams pour in: its receive buffer fills and the
+  // kernel drops the rest. After SIGCONT the count arrives with the next datagram read
+  // (SO_RXQ_OVFL) and shows as hoi_drops_total{reason="udp_kernel"}.
+  auto d = Daemon::start("udp_kernel_drops", pair_yaml(true));
+  ASSERT_TRUE(d.ok()) << d.status().to_string();
+  Daemon& daemon = **d;
+  EXPECT_EQ(daemon.metric("hoi_drops_total{reason=\"udp_kernel\"}"), 0.0);
+  boost::asio::io_context io;
+  boost::asio::ip::udp::socket u(io, boost::asio::ip::udp::v4());
+  const boost::asio::ip::udp::endpoint to(boost::asio::ip::make_address("127.0.0.1"), daemon.port("ingest_udp"));
+  daemon.signal(SIGSTOP);
+  // 4 MiB of buffer holds a few thousand small datagrams (each costs its kernel buffer, ~1 KiB).
+  const std::string junk(64, 'x');
+  boost::system::error_code ec;
+  int sent = 0;
+  for (int i = 0; i < 30000; ++i) {
+    u.send_to(boost::asio::buffer(junk), to, 0, ec);
+    sent += ec ? 0 : 1;
+  }
+  daemon.signal(SIGCONT);
+  // Once the backlog is read, one more datagram carries the final count.
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  u.send_to(boost::asio::buffer(junk), to, 0, ec);
+  sent += ec ? 0 : 1;
+  const std::string kernel_name = "hoi_drops_total{reason=\"udp_kernel\"}", bad_name = "hoi_drops_total{reason=\"bad_datagram\"}";
+  double kernel = 0, read = 0;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (std::chrono::steady_clock::now() < deadline) {
+    kernel = daemon.metric(kernel_name);
+    read = daemon.metric(bad_name);
+    if (kernel + read >= sent) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  std::printf("sent %d datagrams: the kernel dropped %.0f, the daemon read %.0f\n", sent, kernel, read);
+  EXPECT_GE(kernel, 1.0) << daemon.log();
+  EXPECT_EQ(kernel + read, static_cast<double>(sent));
+  EXPECT_TRUE(daemon.alive());
+}
+
 TEST(Daemon, SighupReopensTheLogFile) {
   const std::string log_dir = test_assets().dir + "/sighup";
   std::filesystem::create_directories(log_dir);
