@@ -321,6 +321,29 @@ Result<hoi::v1::ReloadConfigResponse> AdminService::reload() {
     (void)ctx_->room->remove_pair(id);
     res.add_removed(id);
   }
+  // A registered pair stands at a room object: when the new config moves that object, the pair
+  // is loaded again at the new placement (same stored map, same settings), so its avatars move
+  // with the object as config pairs' do.
+  for (const auto& [id, rt] : loaded) {
+    if (!rt->from_registry || rt->config.target_object.empty()) continue;
+    if (signature(rt->config, fresh) == signature(rt->config, old)) continue;
+    if (fresh.find_object(rt->config.target_object) == nullptr) {
+      res.add_errors("registered pair '" + id + "' stands at object '" + rt->config.target_object +
+                     "', which the new config no longer has; it keeps its placement");
+      continue;
+    }
+    auto placed = PairRuntime::load(rt->config, fresh);
+    if (!placed.ok()) {
+      ctx_->counters->map_load_failures.fetch_add(1, std::memory_order_relaxed);
+      res.add_errors("registered pair '" + id + "': " + placed.status().message());
+      continue;
+    }
+    auto mutable_rt = std::const_pointer_cast<PairRuntime>(*placed);
+    mutable_rt->from_registry = true;
+    mutable_rt->map_sha256 = rt->map_sha256;
+    (void)ctx_->room->add_pair(*placed, /*replace=*/true);
+    res.add_replaced(id);
+  }
   ctx_->room->set_assignments(fresh.performers);
   config_signatures_ = std::move(signatures);
   current_.objects = fresh.objects;

@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 
 #include <atomic>
+#include <cmath>
 #include <filesystem>
 #include <random>
 #include <fstream>
@@ -519,6 +520,60 @@ TEST(Admin, ReloadConfigAppliesPairsAndReportsWhatNeedsARestart) {
   EXPECT_EQ(std::vector<std::string>(res.replaced().begin(), res.replaced().end()), std::vector<std::string>{"second"});
   res = parse<hoi::v1::ReloadConfigResponse>(call(**d, "ReloadConfig"));  // nothing new
   EXPECT_EQ(res.added_size() + res.removed_size() + res.replaced_size() + res.errors_size(), 0);
+}
+
+TEST(Admin, RegisteredPairsFollowTheirObjectWhenTheConfigMovesIt) {
+  const TestAssets& a = test_assets();
+  auto d = Daemon::start("admin_replace", pair_yaml(true));
+  ASSERT_TRUE(d.ok()) << d.status().to_string();
+  ASSERT_EQ(call(**d, "RegisterPair", register_json("reg1", a.identity_map)).status, 200);
+  auto sub = subscriber((*d)->endpoint("subscribe_tcp"));
+  auto rig_conn = rig(**d, "bob", nullptr, "reg1");
+  ASSERT_TRUE(sub && rig_conn);
+  // The root of the pose for frame `seq` (the same captured frame each time).
+  auto root_after = [&](std::uint64_t seq) {
+    EXPECT_TRUE(send_frame(rig_conn.get(), 0, seq).ok());
+    Envelope e;
+    Eigen::Vector3d root = Eigen::Vector3d::Constant(std::nan(""));
+    while (receive_until(sub.get(), &e, [](const Envelope& m) { return m.has_pose(); })) {
+      if (e.pose().source_sequence() != seq) continue;
+      root = Eigen::Vector3d(e.pose().joint_positions_m(0), e.pose().joint_positions_m(1), e.pose().joint_positions_m(2));
+      break;
+    }
+    return root;
+  };
+  const Eigen::Vector3d before = root_after(1);
+  ASSERT_TRUE(before.allFinite());
+  // The config moves the chair 1 m along x: the registered pair is replaced at the new place.
+  const std::string path = (*d)->dir() + "/room.yaml";
+  std::string moved = read_file(path);
+  const std::string mesh_line = "    mesh: " + a.local_chair + "\n";
+  ASSERT_NE(moved.find(mesh_line), std::string::npos);
+  moved.replace(moved.find(mesh_line), mesh_line.size(), mesh_line + "    room_from_object: {position: [1.0, 0, 0]}\n");
+  std::ofstream(path, std::ios::trunc) << moved;
+  auto res = parse<hoi::v1::ReloadConfigResponse>(call(**d, "ReloadConfig"));
+  EXPECT_EQ(res.errors_size(), 0) << res.DebugString();
+  const std::set<std::string> replaced(res.replaced().begin(), res.replaced().end());
+  EXPECT_EQ(replaced, (std::set<std::string>{"chairs", "reg1"}));
+  // The performer follows (a frame boundary later); the avatar moved with the chair.
+  Eigen::Vector3d after = root_after(2);
+  for (std::uint64_t s = 3; s < 20 && !(std::abs(after.x() - before.x() - 1.0) < 1e-3); ++s) after = root_after(s);
+  EXPECT_NEAR(after.x() - before.x(), 1.0, 1e-3);
+  EXPECT_NEAR(after.y(), before.y(), 1e-3);
+  EXPECT_NEAR(after.z(), before.z(), 1e-3);
+  // Nothing changed since: nothing is replaced.
+  res = parse<hoi::v1::ReloadConfigResponse>(call(**d, "ReloadConfig"));
+  EXPECT_EQ(res.added_size() + res.removed_size() + res.replaced_size() + res.errors_size(), 0) << res.DebugString();
+  // The object goes from the config: the registered pair keeps its place, and says so.
+  std::string gone = moved;
+  gone.replace(gone.find("  - id: local_chair"), 19, "  - id: other_chair");
+  gone.replace(gone.find("target_object: local_chair"), 26, "target_object: other_chair");
+  std::ofstream(path, std::ios::trunc) << gone;
+  res = parse<hoi::v1::ReloadConfigResponse>(call(**d, "ReloadConfig"));
+  ASSERT_EQ(res.errors_size(), 1) << res.DebugString();
+  EXPECT_NE(res.errors(0).find("registered pair 'reg1' stands at object 'local_chair'"), std::string::npos) << res.errors(0);
+  EXPECT_TRUE(pair_ids(**d).count("reg1"));
+  EXPECT_EQ((*d)->stop(), 0);
 }
 
 TEST(Access, RoomTokensGuardEveryStreamEndpoint) {
