@@ -1,5 +1,5 @@
 // hoi-sub: subscribes to hoi-serverd and prints, records or converts avatar poses.
-//   hoi-sub --server HOST:PORT|ws://HOST:PORT/v1/stream [--performer NAME]... [--count N]
+//   hoi-sub --server HOST:PORT|tls://HOST:PORT|ws://HOST:PORT/v1/stream|wss://HOST:PORT/v1/stream [--performer NAME]... [--count N]
 //           [--duration S] [--stats] [--stats-json F] [--record out.hoirec] [--bvh out.bvh]
 // Latency is capture time (the rig's steady clock) → receipt here, so it is end to end when
 // rig and subscriber share a host (CLOCK_MONOTONIC).
@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
   long count = 0;
   double duration = 0, frame_time = 1.0 / 60.0, bvh_units = 0.01, idle_exit = 0;
   bool stats = false, quiet = false;
-  app.add_option("--server", server, "Subscribe endpoint HOST:PORT, tls://HOST:PORT, or ws://HOST:PORT/v1/stream")->required();
+  app.add_option("--server", server, "Subscribe endpoint HOST:PORT, tls://HOST:PORT, ws://HOST:PORT/v1/stream or wss://HOST:PORT/v1/stream")->required();
   app.add_option("--performer", performers, "Only these performers (repeatable; default all)");
   app.add_option("--room", room, "Room id (default: the daemon's)");
   app.add_option("--count", count, "Stop after N poses");

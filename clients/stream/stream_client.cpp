@@ -10,6 +10,7 @@
 #include <boost/asio/write.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/websocket.hpp>
+#include <boost/beast/websocket/ssl.hpp>
 
 #include "server/protocol/codec.h"
 #include "server/protocol/framing.h"
@@ -52,6 +53,8 @@ struct StreamClient::Impl {
   // TLS over `socket` (tls://): reads and writes go through it.
   std::optional<asio::ssl::context> ssl_ctx;
   std::optional<asio::ssl::stream<tcp::socket&>> tls;
+  // WebSocket inside TLS (wss://), over `tls`.
+  std::optional<beast::websocket::stream<asio::ssl::stream<tcp::socket&>&>> wss;
   proto::DelimitedReader reader{64 << 20};
   beast::flat_buffer ws_buffer;
   std::array<char, 65536> buffer{};
@@ -74,6 +77,13 @@ struct StreamClient::Impl {
   }
 
   tcp::socket& raw() { return ws ? ws->next_layer() : *socket; }
+  bool is_ws() const { return ws.has_value() || wss.has_value(); }
+  // Calls f with whichever WebSocket stream is open (is_ws() must hold).
+  template <class F>
+  decltype(auto) on_ws(F&& f) {
+    if (wss) return f(*wss);
+    return f(*ws);
+  }
 
   // Runs the io_context until `done` or the deadline; cancels what is pending on timeout.
   bool run_until(const bool& done, double timeout_s) {
@@ -94,18 +104,19 @@ struct StreamClient::Impl {
 StreamClient::StreamClient() : impl_(std::make_unique<Impl>()) {}
 StreamClient::~StreamClient() { close(); }
 
-bool StreamClient::websocket() const { return impl_->ws.has_value(); }
+bool StreamClient::websocket() const { return impl_->is_ws(); }
 
 Result<std::unique_ptr<StreamClient>> StreamClient::connect(const std::string& address, double timeout_s,
                                                             const std::string& ca_file) {
   std::unique_ptr<StreamClient> c(new StreamClient());
   Impl& m = *c->impl_;
   std::string hostport = address, path;
-  const bool ws = address.rfind("ws://", 0) == 0;
-  const bool tls = address.rfind("tls://", 0) == 0;
-  if (tls) hostport = address.substr(6);
+  const bool wss = address.rfind("wss://", 0) == 0;
+  const bool ws = address.rfind("ws://", 0) == 0 || wss;
+  const bool tls = address.rfind("tls://", 0) == 0 || wss;
+  if (address.rfind("tls://", 0) == 0) hostport = address.substr(6);
   if (ws) {
-    hostport = address.substr(5);
+    hostport = address.substr(wss ? 6 : 5);
     const auto slash = hostport.find('/');
     path = slash == std::string::npos ? "/v1/stream" : hostport.substr(slash);
     if (slash != std::string::npos) hostport = hostport.substr(0, slash);
@@ -151,14 +162,20 @@ Result<std::unique_ptr<StreamClient>> StreamClient::connect(const std::string& a
     if (result) return Status(StatusCode::kUnavailable, "TLS handshake with " + address + " failed: " + result.message());
   }
   if (ws) {
-    m.ws.emplace(std::move(*m.socket));
-    m.socket.reset();
-    m.ws->binary(true);
-    m.ws->read_message_max(64 << 20);
+    if (wss) {
+      m.wss.emplace(*m.tls);
+    } else {
+      m.ws.emplace(std::move(*m.socket));
+      m.socket.reset();
+    }
     done = false;
-    m.ws->async_handshake(host + ":" + std::to_string(port), path, [&](const boost::system::error_code& e) {
-      result = e;
-      done = true;
+    m.on_ws([&](auto& w) {
+      w.binary(true);
+      w.read_message_max(64 << 20);
+      w.async_handshake(host + ":" + std::to_string(port), path, [&](const boost::system::error_code& e) {
+        result = e;
+        done = true;
+      });
     });
     if (!m.run_until(done, timeout_s)) return Status(StatusCode::kUnavailable, "WebSocket handshake timed out");
     if (result) return Status(StatusCode::kUnavailable, "WebSocket handshake with " + address + " failed: " + result.message());
@@ -169,10 +186,10 @@ Result<std::unique_ptr<StreamClient>> StreamClient::connect(const std::string& a
 Status StreamClient::send(const hoi::v1::Envelope& envelope) {
   Impl& m = *impl_;
   m.out.clear();
-  if (m.ws) {
+  if (m.is_ws()) {
     envelope.SerializeToString(&m.out);
     boost::system::error_code ec;
-    m.ws->write(asio::buffer(m.out), ec);
+    m.on_ws([&](auto& w) { w.write(asio::buffer(m.out), ec); });
     if (ec) return Status(StatusCode::kUnavailable, "send failed: " + ec.message());
     return Status();
   }
@@ -183,8 +200,8 @@ Status StreamClient::send(const hoi::v1::Envelope& envelope) {
 Status StreamClient::send_raw(const std::string& bytes) {
   Impl& m = *impl_;
   boost::system::error_code ec;
-  if (m.ws) {
-    m.ws->write(asio::buffer(bytes), ec);
+  if (m.is_ws()) {
+    m.on_ws([&](auto& w) { w.write(asio::buffer(bytes), ec); });
   } else if (m.tls) {
     asio::write(*m.tls, asio::buffer(bytes), ec);
   } else {
@@ -196,9 +213,9 @@ Status StreamClient::send_raw(const std::string& bytes) {
 
 Result<bool> StreamClient::receive(hoi::v1::Envelope* out, double timeout_s) {
   Impl& m = *impl_;
-  if (!m.socket && !m.ws) return Status(StatusCode::kUnavailable, "connection closed");
+  if (!m.socket && !m.is_ws()) return Status(StatusCode::kUnavailable, "connection closed");
   for (;;) {
-    if (!m.ws) {
+    if (!m.is_ws()) {
       std::string_view msg;
       auto got = m.reader.next(&msg);
       if (!got.ok()) return data_loss(got.status().message());
@@ -215,8 +232,8 @@ Result<bool> StreamClient::receive(hoi::v1::Envelope* out, double timeout_s) {
         m.read_n = k;
         m.read_done = true;
       };
-      if (m.ws) {
-        m.ws->async_read(m.ws_buffer, handler);
+      if (m.is_ws()) {
+        m.on_ws([&](auto& w) { w.async_read(m.ws_buffer, handler); });
       } else if (m.tls) {
         m.tls->async_read_some(asio::buffer(m.buffer), handler);
       } else {
@@ -227,12 +244,12 @@ Result<bool> StreamClient::receive(hoi::v1::Envelope* out, double timeout_s) {
     m.read_pending = false;
     const boost::system::error_code result = m.read_ec;
     const std::size_t n = m.read_n;
-    if (m.ws && result == beast::websocket::error::closed) {
-      return Status(StatusCode::kUnavailable,
-                    "connection closed by the peer: WebSocket close " + std::to_string(m.ws->reason().code));
+    if (m.is_ws() && result == beast::websocket::error::closed) {
+      const int code = m.on_ws([](auto& w) { return static_cast<int>(w.reason().code); });
+      return Status(StatusCode::kUnavailable, "connection closed by the peer: WebSocket close " + std::to_string(code));
     }
     if (result) return Status(StatusCode::kUnavailable, "connection closed: " + result.message());
-    if (m.ws) {
+    if (m.is_ws()) {
       const auto data = m.ws_buffer.cdata();
       const bool ok = out->ParseFromArray(data.data(), static_cast<int>(data.size()));
       m.ws_buffer.consume(m.ws_buffer.size());
@@ -265,8 +282,8 @@ Result<hoi::v1::Welcome> StreamClient::hello(const hoi::v1::Hello& hello, double
 void StreamClient::close_gracefully(double timeout_s) {
   Impl& m = *impl_;
   boost::system::error_code ec;
-  if (m.ws) {
-    m.ws->close(beast::websocket::close_code::normal, ec);
+  if (m.is_ws()) {
+    m.on_ws([&](auto& w) { w.close(beast::websocket::close_code::normal, ec); });
   } else if (m.socket) {
     m.socket->shutdown(tcp::socket::shutdown_send, ec);
     hoi::v1::Envelope e;
@@ -287,6 +304,7 @@ void StreamClient::close() {
     impl_->ws->next_layer().close(ec);
     impl_->ws.reset();
   }
+  impl_->wss.reset();
   impl_->tls.reset();
   if (impl_->socket) {
     impl_->socket->shutdown(tcp::socket::shutdown_both, ec);

@@ -1,7 +1,8 @@
 #pragma once
 /// \file
 /// A blocking client connection to hoi-serverd for tools and tests: TCP with the delimited
-/// framing (HOST:PORT, or tls://HOST:PORT inside TLS), or WebSocket (ws://HOST:PORT/v1/stream).
+/// framing (HOST:PORT, or tls://HOST:PORT inside TLS), or WebSocket (ws://HOST:PORT/v1/stream,
+/// or wss://HOST:PORT/v1/stream inside TLS).
 /// Every wait has a deadline. TLS verifies the daemon's certificate and host name against
 /// `ca_file`, else $HOI_TLS_CA, else the system's trust store.
 ///
@@ -17,8 +18,8 @@ namespace hoi::cli {
 
 class StreamClient {
  public:
-  /// `address`: "HOST:PORT" (TCP), "tls://HOST:PORT" (TCP in TLS) or "ws://HOST:PORT/PATH"
-  /// (WebSocket).
+  /// `address`: "HOST:PORT" (TCP), "tls://HOST:PORT" (TCP in TLS), "ws://HOST:PORT/PATH"
+  /// (WebSocket) or "wss://HOST:PORT/PATH" (WebSocket in TLS).
   static Result<std::unique_ptr<StreamClient>> connect(const std::string& address, double timeout_s = 5.0,
                                                        const std::string& ca_file = "");
   ~StreamClient();

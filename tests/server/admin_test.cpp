@@ -777,7 +777,19 @@ TEST(Access, TlsOnTheStreamListeners) {
     run_process({"/bin/bash", "-c", "(" + cmd}, 20);
     EXPECT_NE(read_file(upgrade).find("101 Switching Protocols"), std::string::npos) << read_file(upgrade);
     auto rig_tls = StreamClient::connect("tls://" + (*all)->endpoint("ingest_tcp"), 5, ca);
-    EXPECT_TRUE(rig_tls.ok()) << rig_tls.status().to_string();
+    ASSERT_TRUE(rig_tls.ok()) << rig_tls.status().to_string();
+    // Our own client over wss://: a subscriber gets the poses of a rig streaming over TLS, and
+    // refuses a daemon whose certificate it does not trust.
+    auto wss = StreamClient::connect("wss://" + (*all)->endpoint("http") + "/v1/stream", 5, ca);
+    ASSERT_TRUE(wss.ok()) << wss.status().to_string();
+    EXPECT_TRUE((*wss)->websocket());
+    ASSERT_TRUE((*wss)->hello(sh).ok());
+    ASSERT_TRUE((*wss)->send(subscribe).ok());
+    ASSERT_TRUE((*rig_tls)->hello(rh).ok());
+    stream_frames(rig_tls->get(), 5, 100);
+    Envelope pose;
+    EXPECT_TRUE(receive_until(wss->get(), &pose, [](const Envelope& m) { return m.has_pose(); }));
+    EXPECT_FALSE(StreamClient::connect("wss://" + (*all)->endpoint("http") + "/v1/stream", 5, other + "/cert.pem").ok());
     EXPECT_EQ((*all)->stop(), 0);
   }
 
