@@ -85,6 +85,7 @@ map:
   floor_sink_m: 0.002
   untangle: false
   untangle_time_limit_s: 5
+  lbfgs_history: 16
 )";
   auto spec = parse(text);
   ASSERT_TRUE(spec.ok()) << spec.status().to_string();
@@ -127,6 +128,7 @@ map:
   EXPECT_EQ(s.floor_sink_m, 0.002);
   EXPECT_FALSE(s.map.untangle_enabled);
   EXPECT_EQ(s.map.untangle.time_limit_s, 5.0);
+  EXPECT_EQ(s.map.untangle.lbfgs_history, 16);
 }
 
 struct BadCase {
