@@ -14,10 +14,10 @@
 namespace hoi::pre {
 namespace {
 
-// χ(D, ε) = (D + sqrt(ε² + D²)) / 2, in the form without cancellation for D < 0 (there the
-// sum of two nearly opposite numbers loses every digit once |D| >> ε).
-double regularized_det(double det, double eps) {
-  const double root = std::sqrt(eps * eps + det * det);
+// χ(D, ε) = (D + sqrt(ε² + D²)) / 2 given root = sqrt(ε² + D²), in the form without
+// cancellation for D < 0 (there the sum of two nearly opposite numbers loses every digit once
+// |D| >> ε).
+double regularized_det(double det, double eps, double root) {
   return det >= 0.0 ? 0.5 * (det + root) : 0.5 * eps * eps / (root - det);
 }
 
@@ -277,7 +277,7 @@ double untangle_tet_energy(const Eigen::Matrix3d& j, double eps, double theta,
                            Eigen::Matrix3d* d_energy_d_j) {
   const double det = j.determinant();
   const double root = std::sqrt(eps * eps + det * det);
-  const double chi = regularized_det(det, eps);
+  const double chi = regularized_det(det, eps, root);
   const double chi_prime = 0.5 * (1.0 + det / root);  // dχ/d det
   const double tr = j.squaredNorm();
   const double cbrt_chi = std::cbrt(chi);

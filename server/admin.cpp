@@ -120,6 +120,17 @@ void fill_pair(const Room::PairView& v, hoi::v1::Pair* out) {
   out->set_latest_frame_wins(p.config.latest_frame_wins);
 }
 
+// A registered pair's runtime: loaded like a config pair, marked as the registry's, with the
+// SHA-256 of its stored map.
+Result<std::shared_ptr<const PairRuntime>> load_registered(const PairConfig& pc, const RoomConfig& room,
+                                                           const std::string& map_sha256) {
+  HOI_ASSIGN_OR_RETURN(auto rt, PairRuntime::load(pc, room));
+  auto mutable_rt = std::const_pointer_cast<PairRuntime>(rt);
+  mutable_rt->from_registry = true;
+  mutable_rt->map_sha256 = map_sha256;
+  return rt;
+}
+
 }  // namespace
 
 AdminService::AdminService(ServerContext* ctx, Registry* registry, std::string admin_token, std::string config_path)
@@ -158,12 +169,9 @@ int AdminService::restore() {
   int restored = 0;
   for (const auto& e : *entries) {
     const PairConfig pc = pair_config(e.pair(), registry_->map_path(e.map_sha256()));
-    auto rt = PairRuntime::load(pc, current_);
+    auto rt = load_registered(pc, current_, e.map_sha256());
     Status s = rt.ok() ? Status() : rt.status();
     if (s.ok()) {
-      auto mutable_rt = std::const_pointer_cast<PairRuntime>(*rt);
-      mutable_rt->from_registry = true;
-      mutable_rt->map_sha256 = e.map_sha256();
       s = ctx_->room->add_pair(*rt);
     }
     if (!s.ok()) {
@@ -220,10 +228,7 @@ Result<hoi::v1::Pair> AdminService::install(const hoi::v1::RegisterPairRequest& 
   HOI_RETURN_IF_ERROR(validate_existing_locked(req));
   HOI_ASSIGN_OR_RETURN(const std::string sha, registry_->store_map(map_path));
   const PairConfig pc = pair_config(req, registry_->map_path(sha));
-  HOI_ASSIGN_OR_RETURN(auto rt, PairRuntime::load(pc, current_));
-  auto mutable_rt = std::const_pointer_cast<PairRuntime>(rt);
-  mutable_rt->from_registry = true;
-  mutable_rt->map_sha256 = sha;
+  HOI_ASSIGN_OR_RETURN(auto rt, load_registered(pc, current_, sha));
   hoi::v1::RegistryEntry entry;
   *entry.mutable_pair() = req;
   // The registry keeps what the pair is, not where its map came from.
@@ -332,15 +337,12 @@ Result<hoi::v1::ReloadConfigResponse> AdminService::reload() {
                      "', which the new config no longer has; it keeps its placement");
       continue;
     }
-    auto placed = PairRuntime::load(rt->config, fresh);
+    auto placed = load_registered(rt->config, fresh, rt->map_sha256);
     if (!placed.ok()) {
       ctx_->counters->map_load_failures.fetch_add(1, std::memory_order_relaxed);
       res.add_errors("registered pair '" + id + "': " + placed.status().message());
       continue;
     }
-    auto mutable_rt = std::const_pointer_cast<PairRuntime>(*placed);
-    mutable_rt->from_registry = true;
-    mutable_rt->map_sha256 = rt->map_sha256;
     (void)ctx_->room->add_pair(*placed, /*replace=*/true);
     res.add_replaced(id);
   }

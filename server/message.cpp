@@ -43,7 +43,7 @@ class Pool {
 
   MessagePoolStats stats() {
     std::lock_guard lock(mu_);
-    return {free_.size(), allocated_};
+    return {allocated_};
   }
 
  private:
@@ -68,11 +68,12 @@ void intrusive_ptr_release(const OutMessage* m) noexcept {
 
 OutMessagePtr make_message(const hoi::v1::Envelope& envelope, bool droppable, bool is_pose) {
   OutMessage* m = pool().take();
-  // Headroom: a pose grows by a byte or two as its varints (sequence, times) grow, and a
-  // recycled buffer sized to the last one exactly would reallocate.
-  const std::size_t need = envelope.ByteSizeLong() + 10;
-  if (m->bytes.capacity() < need) m->bytes.reserve(need + need / 4);
   proto::append_delimited(envelope, &m->bytes);
+  // Headroom for next time: a pose grows by a byte or two as its varints (sequence, times)
+  // grow, and a recycled buffer sized to the last one exactly would reallocate. Only a new or
+  // outgrown buffer is enlarged (once), so the envelope is sized once per message.
+  const std::size_t size = m->bytes.size();
+  if (m->bytes.capacity() < size + size / 8 + 16) m->bytes.reserve(size + size / 4 + 16);
   std::size_t p = 0;
   while (p < m->bytes.size() && (static_cast<unsigned char>(m->bytes[p]) & 0x80) != 0) ++p;
   m->prefix = p + 1;

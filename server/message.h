@@ -42,10 +42,9 @@ using OutMessagePtr = boost::intrusive_ptr<const OutMessage>;
 /// Serializes `envelope` (with its size prefix) into a recycled message.
 OutMessagePtr make_message(const hoi::v1::Envelope& envelope, bool droppable = false, bool is_pose = false);
 
-/// The recycling pool's state, for tests: messages waiting for reuse, and messages ever
-/// allocated (grows only while more messages are in flight than the pool has held).
+/// The recycling pool's state, for tests: messages ever allocated (grows only while more
+/// messages are in flight than the pool has held).
 struct MessagePoolStats {
-  std::size_t free = 0;
   std::size_t allocated = 0;
 };
 MessagePoolStats message_pool_stats();

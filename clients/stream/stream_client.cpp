@@ -112,9 +112,10 @@ Result<std::unique_ptr<StreamClient>> StreamClient::connect(const std::string& a
   Impl& m = *c->impl_;
   std::string hostport = address, path;
   const bool wss = address.rfind("wss://", 0) == 0;
+  const bool tls_tcp = address.rfind("tls://", 0) == 0;
   const bool ws = address.rfind("ws://", 0) == 0 || wss;
-  const bool tls = address.rfind("tls://", 0) == 0 || wss;
-  if (address.rfind("tls://", 0) == 0) hostport = address.substr(6);
+  const bool tls = tls_tcp || wss;
+  if (tls_tcp) hostport = address.substr(6);
   if (ws) {
     hostport = address.substr(wss ? 6 : 5);
     const auto slash = hostport.find('/');
