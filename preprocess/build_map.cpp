@@ -137,11 +137,37 @@ Result<map::MapData> build_map(const geo::TriMesh& inner_source, const geo::TriM
     }
   }
   for (std::size_t v = 0; v < ni; ++v) values[v] = space.inner_target[v];
-
+  // With an initial warp W the unknown is the displacement from W: values - W(x) on the fixed
+  // coordinates, harmonic elsewhere; the map is W(x) plus it.
+  std::vector<Vec3> warped, displacement;
+  if (options.initial_warp) {
+    warped.resize(nv);
+    displacement.resize(nv);
+    for (std::size_t v = 0; v < nv; ++v) {
+      warped[v] = options.initial_warp(space.mesh.positions[v]);
+      if (!warped[v].allFinite()) return internal_error("build-map: the initial warp gave a non-finite point");
+      const std::uint8_t f = space.vertex_flags[v];
+      if ((f & map::kVertexOuter) && (warped[v] - space.mesh.positions[v]).norm() > 1e-9 * space.outer_radius_m) {
+        return invalid_argument("build-map: the initial warp moves the outer sphere E (its support reaches beyond R = " +
+                                std::to_string(space.outer_radius_m) + " m)");
+      }
+      if ((f & map::kVertexFloor) && warped[v].y() != 0.0) return invalid_argument("build-map: the initial warp lifts the floor");
+      displacement[v] = values[v] - warped[v];
+    }
+  }
   report_progress(options.progress, 0.3, "harmonic solve, " + std::to_string(space.mesh.tets.size()) + " tets");
   const auto t_solve = Clock::now();
   const Eigen::SparseMatrix<double> k = stiffness_matrix(space.mesh);
-  HOI_ASSIGN_OR_RETURN(std::vector<Vec3> target, solve_harmonic(k, fixed, values));
+  HOI_ASSIGN_OR_RETURN(std::vector<Vec3> target, solve_harmonic(k, fixed, warped.empty() ? values : displacement));
+  if (!warped.empty()) {
+    for (std::size_t v = 0; v < nv; ++v) {
+      for (std::size_t c = 0; c < 3; ++c) {
+        // Fixed coordinates exactly as given (the sum may round them).
+        target[v][static_cast<Eigen::Index>(c)] = fixed[c][v] ? values[v][static_cast<Eigen::Index>(c)]
+                                                              : target[v][static_cast<Eigen::Index>(c)] + warped[v][static_cast<Eigen::Index>(c)];
+      }
+    }
+  }
   const double solve_s = std::chrono::duration<double>(Clock::now() - t_solve).count();
 
   UntangleSummary untangled;

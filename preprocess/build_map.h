@@ -3,6 +3,7 @@
 /// The offline spatial-map pipeline for two inner surfaces that share one connectivity:
 /// interaction space (TetGen) → harmonic interior map → fold-free stage → MapData.
 
+#include <functional>
 #include <string>
 
 #include "core/map/map_data.h"
@@ -22,6 +23,12 @@ struct BuildMapOptions {
   /// such a map keeps its inverted tets.
   bool surface_slack = true;
   UntangleOptions untangle;
+  /// Optional: a space warp that already takes I1 near I2 and is the identity on E (the
+  /// correspondence's revolution alignment, revolution_warp.h). The harmonic solve then
+  /// extends only the remaining displacement I2 - warp(I1) into the volume and adds the warp,
+  /// instead of extending the whole deformation: the interior starts one-to-one wherever the
+  /// warp is (a mug's surroundings squeezed around a wine glass's stem fold otherwise).
+  std::function<Vec3(const Vec3&)> initial_warp;
   std::string source_name;  ///< recorded in the file, informational
   std::string target_name;
   /// Optional: TetGen 0–0.3, harmonic solve 0.3–0.4, fold-free stage 0.4–1 (its share of

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cmath>
 #include <numbers>
+#include <map>
 #include <set>
 
 #include <Eigen/SparseCholesky>
@@ -51,6 +52,10 @@ Status NicpOptions::validate() const {
       !(max_normal_angle_deg > 0 && max_normal_angle_deg <= 180)) {
     return invalid_argument("NICP options out of range");
   }
+  if (alignment == Alignment::kRevolution && floor) {
+    return invalid_argument("NICP: the revolution alignment is for objects without a floor (floor mode off)");
+  }
+  HOI_RETURN_IF_ERROR(revolution.validate());
   return rigid.validate();
 }
 
@@ -96,9 +101,77 @@ Result<geo::TriMesh> nonrigid_icp(const geo::TriMesh& source, const geo::TriMesh
   }();
   const double max_distance = options.max_match_distance * geo::bounding_box(target).diagonal().norm();
   const double min_cos = std::cos(options.max_normal_angle_deg * std::numbers::pi / 180.0);
-  geo::TriMesh aligned = initial_alignment(source, target, landmarks, options.floor);
+  geo::TriMesh aligned;
+  if (options.alignment == NicpOptions::Alignment::kRevolution) {
+    Result<RevolutionWarp> warp = RevolutionWarp::fit(source, target, options.revolution);
+    if (!warp.ok()) return warp.status().with_context("NICP alignment");
+    // The warp is one-to-one, but its chords are not: where it squeezes a thin wall (a mug's
+    // lower wall into a stem), or where two sheets of O1' nearly touch (the cleaned YCB mug's
+    // scanned cavity meets its outer wall in a sharp crease, and 1% of the warp already
+    // crosses them), a triangle may cut through its neighbour. So each vertex gets its own
+    // fraction of the warp (RevolutionWarp::partial): 1 everywhere at first, halved around
+    // every intersecting pair and spread smoothly over the neighbours, until O1' is free of
+    // self-intersections (fraction 0 is O1' itself, which is).
+    const auto nverts = source.positions.size();
+    std::vector<std::vector<std::int32_t>> ring(nverts);
+    for (const auto& t : source.triangles) {
+      for (int k = 0; k < 3; ++k) {
+        ring[static_cast<std::size_t>(t[static_cast<std::size_t>(k)])].push_back(t[static_cast<std::size_t>((k + 1) % 3)]);
+        ring[static_cast<std::size_t>(t[static_cast<std::size_t>((k + 1) % 3)])].push_back(t[static_cast<std::size_t>(k)]);
+      }
+    }
+    constexpr int kLevels = 256;  // fractions are multiples of 1/256; each has one warp
+    constexpr int kSpreadPasses = 1;
+    std::vector<int> level(nverts, kLevels);
+    std::map<int, RevolutionWarp> partial;
+    aligned = source;
+    for (int round = 0;; ++round) {
+      for (std::size_t v = 0; v < nverts; ++v) {
+        auto it = partial.find(level[v]);
+        if (it == partial.end()) it = partial.emplace(level[v], warp->partial(static_cast<double>(level[v]) / kLevels)).first;
+        aligned.positions[v] = it->second(source.positions[v]);
+      }
+      const auto hits = geo::find_self_intersections(aligned, {.max_reported = 1 << 20});
+      if (hits.empty()) break;
+      if (round == 40) {
+        return internal_error("NICP alignment: the revolution warp still makes the source intersect itself after 40 rounds");
+      }
+      std::vector<char> hit(nverts, 0);
+      for (const auto& [fa, fb] : hits) {
+        for (std::int32_t f : {fa, fb}) {
+          for (std::int32_t v : source.triangles[static_cast<std::size_t>(f)]) hit[static_cast<std::size_t>(v)] = 1;
+        }
+      }
+      for (std::size_t v = 0; v < nverts; ++v) {
+        if (hit[v]) level[v] /= 2;
+      }
+      // Spread: a vertex takes no more than halfway above the mean of its ring. One pass per
+      // round; measured on the YCB mug -> rpt wine glass: no spreading left a mean fraction
+      // of 0.50 (7966 inverted tets in the harmonic map), one pass 0.45 (5957), three
+      // passes 0.14 (6291, and a residual of 1.9 cm instead of 1.1).
+      for (int pass = 0; pass < kSpreadPasses; ++pass) {
+        std::vector<int> next = level;
+        for (std::size_t v = 0; v < nverts; ++v) {
+          if (ring[v].empty()) continue;
+          double mean = 0.0;
+          for (std::int32_t u : ring[v]) mean += level[static_cast<std::size_t>(u)];
+          mean /= static_cast<double>(ring[v].size());
+          next[v] = std::min(level[v], static_cast<int>(std::ceil(0.5 * (level[v] + mean))));
+        }
+        level = std::move(next);
+      }
+    }
+    double sum = 0.0;
+    for (int l : level) sum += l;
+    local.revolution_fraction = sum / (kLevels * static_cast<double>(nverts));
+    local.revolution_min_fraction = static_cast<double>(*std::min_element(level.begin(), level.end())) / kLevels;
+    RevolutionWarp chosen = *warp;
+    local.revolution = std::move(chosen);
+  } else {
+    aligned = initial_alignment(source, target, landmarks, options.floor);
+  }
   report_progress(options.progress, 0.0, "initial alignment");
-  if (landmarks.size() < 3 && options.rigid_icp) {
+  if (options.alignment == NicpOptions::Alignment::kBoundingBox && landmarks.size() < 3 && options.rigid_icp) {
     RigidIcpOptions rigid = options.rigid;
     rigid.yaw_only = rigid.yaw_only || options.floor;
     HOI_ASSIGN_OR_RETURN(const Eigen::Isometry3d motion, rigid_icp(aligned, target, rigid, &local.rigid));

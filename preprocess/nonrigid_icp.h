@@ -14,12 +14,14 @@
 /// stops early with centimetres of residual; landmarks are the remedy, and a better one
 /// (local freezing as in the shrink) is still to come.
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "core/common/status.h"
 #include "core/geometry/tri_mesh.h"
 #include "preprocess/progress.h"
+#include "preprocess/revolution_warp.h"
 #include "preprocess/rigid_icp.h"
 
 namespace hoi::pre {
@@ -32,6 +34,13 @@ struct Landmark {
 };
 
 struct NicpOptions {
+  /// How O1' is first brought onto O2': kBoundingBox (landmarks when three or more, else the
+  /// bounding boxes, then rigid ICP; see initial_alignment) or kRevolution, the space warp
+  /// between two solids of revolution about +Y (revolution_warp.h; for glasses, mugs,
+  /// bottles: a mug onto a stemmed glass needs it). kRevolution needs floor mode off.
+  enum class Alignment : std::uint8_t { kBoundingBox, kRevolution };
+  Alignment alignment = Alignment::kBoundingBox;
+  RevolutionWarpOptions revolution{};
   std::vector<double> stiffness = {50.0, 20.0, 10.0, 5.0, 2.0, 1.0};
   int iterations_per_stiffness = 3;
   double landmark_weight = 10.0;
@@ -70,6 +79,13 @@ struct NicpSummary {
   int shortened_steps = 0;       ///< steps shortened to avoid a flip or self-intersection
   bool rigid_ran = false;        ///< rigid ICP refined the initial alignment
   RigidIcpSummary rigid;         ///< when rigid_ran
+  /// Alignment::kRevolution: the warp that aligned O1' (build-map starts the interior from it).
+  std::optional<RevolutionWarp> revolution;
+  /// How much of the warp was applied, mean and least over O1''s vertices: 1 unless it made
+  /// O1' intersect itself somewhere (a coarse thin wall squeezed hard, sheets nearly touching),
+  /// where vertices took less of it.
+  double revolution_fraction = 0.0;
+  double revolution_min_fraction = 0.0;
   double seconds = 0.0;
 };
 

@@ -220,6 +220,7 @@ Result<map::MapData> run_pair(const PairSpec& spec, const PairRunOptions& option
   map_options.target_name = std::filesystem::path(spec.target.mesh).filename().string();
   map_options.progress = map_progress.fn();
   map_options.untangle.stop_if_unfixable = options.stop_if_unfixable;
+  if (s.correspond.revolution) map_options.initial_warp = s.correspond.revolution->function();
   UntangleSummary untangled;
   Result<map::MapData> built = build_map(cleaned[0], *deformed, map_options, &untangled);
   if (!built.ok()) return failed("build_map", built.status());
@@ -267,6 +268,11 @@ std::string pair_report_json(const PairSpec& spec, const PairSummary& s, const S
          std::to_string(c.rigid.iterations) + ", \"angle_deg\": " + num(c.rigid.angle_deg) + ", \"translation_m\": " +
          num(c.rigid.translation_m) + ", \"initial_rms_m\": " + num(c.rigid.initial_rms_m) + ", \"final_rms_m\": " +
          num(c.rigid.final_rms_m) + "},\n";
+    j += "    \"alignment\": " + std::string(c.revolution ? "\"revolution\"" : "\"bbox\"") + ",\n";
+    if (c.revolution) {
+      j += "    \"revolution_fraction\": " + num(c.revolution_fraction) + ",\n";
+      j += "    \"revolution_min_fraction\": " + num(c.revolution_min_fraction) + ",\n";
+    }
     j += "    \"mean_residual_m\": " + num(c.mean_residual_m) + ",\n";
     j += "    \"max_residual_m\": " + num(c.max_residual_m) + ",\n";
     j += "    \"mean_back_residual_m\": " + num(c.mean_back_residual_m) + ",\n";

@@ -285,8 +285,17 @@ void read_correspond(SpecReader& r, const YAML::Node& node, NicpOptions* nicp) {
   if (!r.expect_map(node, "correspond",
                     {"rigid_icp", "rigid_iterations", "rigid_trim_fraction", "rigid_max_angle_deg", "stiffness",
                      "iterations_per_stiffness",
-                     "landmark_weight", "max_match_distance", "max_normal_angle_deg", "match_facing"})) {
+                     "landmark_weight", "max_match_distance", "max_normal_angle_deg", "match_facing", "alignment"})) {
     return;
+  }
+  if (std::string a; node["alignment"] && r.string(node["alignment"], "correspond.alignment", &a)) {
+    if (a == "bbox") {
+      nicp->alignment = NicpOptions::Alignment::kBoundingBox;
+    } else if (a == "revolution") {
+      nicp->alignment = NicpOptions::Alignment::kRevolution;
+    } else {
+      r.error(node["alignment"].Mark(), "correspond.alignment", "expected bbox or revolution, got '" + a + "'");
+    }
   }
   r.boolean(node["rigid_icp"], "correspond.rigid_icp", &nicp->rigid_icp);
   r.integer(node["rigid_iterations"], "correspond.rigid_iterations", 1, 1000, &nicp->rigid.max_iterations);

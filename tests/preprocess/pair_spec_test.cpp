@@ -77,6 +77,7 @@ correspond:
   max_match_distance: 0.2
   max_normal_angle_deg: 45
   match_facing: true
+  alignment: revolution
 map:
   radius_m: 2.5
   quality: 2.0
@@ -121,6 +122,7 @@ map:
   EXPECT_EQ(s.correspond.max_match_distance, 0.2);
   EXPECT_EQ(s.correspond.max_normal_angle_deg, 45.0);
   EXPECT_TRUE(s.correspond.match_facing);
+  EXPECT_EQ(s.correspond.alignment, NicpOptions::Alignment::kRevolution);
   EXPECT_EQ(s.map.space.outer_radius_m, 2.5);
   EXPECT_EQ(s.map.space.radius_edge_ratio, 2.0);
   EXPECT_EQ(s.map.space.max_tet_volume_m3, 0.001);
@@ -158,6 +160,10 @@ TEST_F(PairSpecTest, MalformedSpecsNameTheKeyAndTheLine) {
       {"source:\n  mesh: a.obj\n  up: x\ntarget:\n  mesh: b.obj\n", "pair.yaml:3:7: source.up", "expected file, y or z"},
       {"source:\n  mesh: a.obj\ntarget:\n  mesh: b.obj\ncorrespond:\n  stiffness: [10, -1]\n",
        "pair.yaml:6:19: correspond.stiffness[1]", "must lie in"},
+      {"source:\n  mesh: a.obj\ntarget:\n  mesh: b.obj\ncorrespond: {alignment: pca}\n", "pair.yaml:5:25: correspond.alignment",
+       "expected bbox or revolution"},
+      {"source:\n  mesh: a.obj\ntarget:\n  mesh: b.obj\ncorrespond: {alignment: revolution}\n", "pair.yaml",
+       "revolution alignment is for objects without a floor"},
       {"source:\n  mesh: a.obj\ntarget:\n  mesh: b.obj\nmap: {quality: fine}\n", "pair.yaml:5:16: map.quality", "expected a number"},
       {"version: 2\nsource:\n  mesh: a.obj\ntarget:\n  mesh: b.obj\n", "pair.yaml:1:10: version", "unsupported spec version 2"},
       {"source:\n  mesh: a.obj\n  mesh: b.obj\ntarget:\n  mesh: b.obj\n", "pair.yaml:3:3: source.mesh", "duplicate key"},
