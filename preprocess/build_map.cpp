@@ -112,8 +112,10 @@ Result<map::MapData> build_map(const geo::TriMesh& inner_source, const geo::TriM
   const auto t_start = Clock::now();
   HOI_RETURN_IF_ERROR(options.validate());
   report_progress(options.progress, 0.0, "interaction space (TetGen)");
-  HOI_ASSIGN_OR_RETURN(InteractionSpace space,
-                       build_interaction_space(inner_source, inner_target, options.space));
+  InteractionSpaceOptions space_options = options.space;
+  space_options.target_may_intersect = space_options.target_may_intersect ||
+                                       (options.initial_warp && options.surface_slack && options.untangle_enabled);
+  HOI_ASSIGN_OR_RETURN(InteractionSpace space, build_interaction_space(inner_source, inner_target, space_options));
 
   // A tet whose four vertices are all on I or E has its image fixed by f_I and f_E: where
   // I2 folds it, no motion of the free vertices can help (the `unfixable` tets). Splitting

@@ -219,7 +219,11 @@ Result<InteractionSpace> build_interaction_space(const geo::TriMesh& inner_sourc
                             " vertices/triangles)");
   }
   HOI_RETURN_IF_ERROR(check_surface(inner_source, "source surface"));
-  HOI_RETURN_IF_ERROR(check_surface(inner_target, "target surface"));
+  if (options.target_may_intersect) {
+    HOI_RETURN_IF_ERROR(geo::check_closed_oriented_manifold(inner_target).with_context("target surface is not a closed oriented surface"));
+  } else {
+    HOI_RETURN_IF_ERROR(check_surface(inner_target, "target surface"));
+  }
 
   geo::TriMesh src = inner_source;
   geo::TriMesh dst = inner_target;

@@ -36,6 +36,11 @@ struct InteractionSpaceOptions {
   double max_tet_volume_m3 = 0.0;
   /// Vertices within this distance of y = 0 are snapped onto the floor (floor mode), metres.
   double floor_snap_m = 1e-6;
+  /// Accept an I2 that intersects itself. TetGen meshes I1 only; I2 is boundary values, and
+  /// a fold-free map takes I1 to an embedded surface, so a crossing I2 only means the map
+  /// must move I's vertices (surface slack) or keep inverted tets, which the fold-free check
+  /// reports. build_map sets it when the map starts from a warp and slack is on.
+  bool target_may_intersect = false;
 
   Status validate() const;
 };

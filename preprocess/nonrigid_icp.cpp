@@ -1,10 +1,10 @@
 #include "preprocess/nonrigid_icp.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cmath>
 #include <numbers>
-#include <map>
 #include <set>
 
 #include <Eigen/SparseCholesky>
@@ -102,69 +102,25 @@ Result<geo::TriMesh> nonrigid_icp(const geo::TriMesh& source, const geo::TriMesh
   const double max_distance = options.max_match_distance * geo::bounding_box(target).diagonal().norm();
   const double min_cos = std::cos(options.max_normal_angle_deg * std::numbers::pi / 180.0);
   geo::TriMesh aligned;
+  std::set<std::pair<std::int32_t, std::int32_t>> crossing_at_start;  // revolution alignment only
   if (options.alignment == NicpOptions::Alignment::kRevolution) {
     Result<RevolutionWarp> warp = RevolutionWarp::fit(source, target, options.revolution);
     if (!warp.ok()) return warp.status().with_context("NICP alignment");
-    // The warp is one-to-one, but its chords are not: where it squeezes a thin wall (a mug's
-    // lower wall into a stem), or where two sheets of O1' nearly touch (the cleaned YCB mug's
-    // scanned cavity meets its outer wall in a sharp crease, and 1% of the warp already
-    // crosses them), a triangle may cut through its neighbour. So each vertex gets its own
-    // fraction of the warp (RevolutionWarp::partial): 1 everywhere at first, halved around
-    // every intersecting pair and spread smoothly over the neighbours, until O1' is free of
-    // self-intersections (fraction 0 is O1' itself, which is).
-    const auto nverts = source.positions.size();
-    std::vector<std::vector<std::int32_t>> ring(nverts);
-    for (const auto& t : source.triangles) {
-      for (int k = 0; k < 3; ++k) {
-        ring[static_cast<std::size_t>(t[static_cast<std::size_t>(k)])].push_back(t[static_cast<std::size_t>((k + 1) % 3)]);
-        ring[static_cast<std::size_t>(t[static_cast<std::size_t>((k + 1) % 3)])].push_back(t[static_cast<std::size_t>(k)]);
-      }
-    }
-    constexpr int kLevels = 256;  // fractions are multiples of 1/256; each has one warp
-    constexpr int kSpreadPasses = 1;
-    std::vector<int> level(nverts, kLevels);
-    std::map<int, RevolutionWarp> partial;
+    // The warp is one-to-one, but its chords are not: where it squeezes a thin wall or two
+    // sheets of O1' nearly touch (the cleaned YCB mug's cavity wall meets a scanned pocket in
+    // a crease), a coarse triangle may cut through its neighbour. Those pairs are kept, and
+    // counted: the non-rigid stage only refuses new crossings, and build-map lets I's
+    // vertices give way (surface slack), which a fold-free map must do to untangle them — a
+    // fold-free map takes I1 to an embedded surface. Repairing them here was measured worse
+    // on the mug -> wine glass: smoothing the warp's displacement around them (1400 vertices)
+    // or taking a fraction of the warp per vertex both shear the mug's thin walls, and the
+    // harmonic map then had 2800-8800 inverted tets instead of 330.
     aligned = source;
-    for (int round = 0;; ++round) {
-      for (std::size_t v = 0; v < nverts; ++v) {
-        auto it = partial.find(level[v]);
-        if (it == partial.end()) it = partial.emplace(level[v], warp->partial(static_cast<double>(level[v]) / kLevels)).first;
-        aligned.positions[v] = it->second(source.positions[v]);
-      }
-      const auto hits = geo::find_self_intersections(aligned, {.max_reported = 1 << 20});
-      if (hits.empty()) break;
-      if (round == 40) {
-        return internal_error("NICP alignment: the revolution warp still makes the source intersect itself after 40 rounds");
-      }
-      std::vector<char> hit(nverts, 0);
-      for (const auto& [fa, fb] : hits) {
-        for (std::int32_t f : {fa, fb}) {
-          for (std::int32_t v : source.triangles[static_cast<std::size_t>(f)]) hit[static_cast<std::size_t>(v)] = 1;
-        }
-      }
-      for (std::size_t v = 0; v < nverts; ++v) {
-        if (hit[v]) level[v] /= 2;
-      }
-      // Spread: a vertex takes no more than halfway above the mean of its ring. One pass per
-      // round; measured on the YCB mug -> rpt wine glass: no spreading left a mean fraction
-      // of 0.50 (7966 inverted tets in the harmonic map), one pass 0.45 (5957), three
-      // passes 0.14 (6291, and a residual of 1.9 cm instead of 1.1).
-      for (int pass = 0; pass < kSpreadPasses; ++pass) {
-        std::vector<int> next = level;
-        for (std::size_t v = 0; v < nverts; ++v) {
-          if (ring[v].empty()) continue;
-          double mean = 0.0;
-          for (std::int32_t u : ring[v]) mean += level[static_cast<std::size_t>(u)];
-          mean /= static_cast<double>(ring[v].size());
-          next[v] = std::min(level[v], static_cast<int>(std::ceil(0.5 * (level[v] + mean))));
-        }
-        level = std::move(next);
-      }
+    for (Vec3& p : aligned.positions) p = (*warp)(p);
+    for (const auto& [fa, fb] : geo::find_self_intersections(aligned, {.max_reported = 1 << 20})) {
+      crossing_at_start.insert(std::minmax(fa, fb));
     }
-    double sum = 0.0;
-    for (int l : level) sum += l;
-    local.revolution_fraction = sum / (kLevels * static_cast<double>(nverts));
-    local.revolution_min_fraction = static_cast<double>(*std::min_element(level.begin(), level.end())) / kLevels;
+    local.revolution_crossing_pairs = static_cast<int>(crossing_at_start.size());
     RevolutionWarp chosen = *warp;
     local.revolution = std::move(chosen);
   } else {
@@ -237,7 +193,9 @@ Result<geo::TriMesh> nonrigid_icp(const geo::TriMesh& source, const geo::TriMesh
       if (normal(aligned).dot(normal(m)) <= 0.0) bad.push_back(f);
     }
     if (bad.empty()) {
-      for (const auto& [fa, fb] : geo::find_self_intersections(m, {.max_reported = 256})) {
+      const int limit = 256 + static_cast<int>(crossing_at_start.size());
+      for (const auto& [fa, fb] : geo::find_self_intersections(m, {.max_reported = limit})) {
+        if (crossing_at_start.count(std::minmax(fa, fb)) != 0) continue;  // crossed from the start
         bad.push_back(static_cast<std::size_t>(fa));
         bad.push_back(static_cast<std::size_t>(fb));
       }
@@ -246,7 +204,8 @@ Result<geo::TriMesh> nonrigid_icp(const geo::TriMesh& source, const geo::TriMesh
   };
   std::vector<char> frozen(source.positions.size(), 0);
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
-  for (double alpha : options.stiffness) {
+  const std::vector<double> no_stiffness;
+  for (double alpha : options.nonrigid ? options.stiffness : no_stiffness) {
     for (int it = 0; it < options.iterations_per_stiffness; ++it) {
       const std::vector<Vec3> normals = vertex_normals(current);
       // Matches of this iteration: closest points on O2', rejected when too far or when the

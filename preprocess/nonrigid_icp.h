@@ -37,7 +37,8 @@ struct NicpOptions {
   /// How O1' is first brought onto O2': kBoundingBox (landmarks when three or more, else the
   /// bounding boxes, then rigid ICP; see initial_alignment) or kRevolution, the space warp
   /// between two solids of revolution about +Y (revolution_warp.h; for glasses, mugs,
-  /// bottles: a mug onto a stemmed glass needs it). kRevolution needs floor mode off.
+  /// bottles: a mug onto a stemmed glass needs it; best with `nonrigid` off). kRevolution
+  /// needs floor mode off.
   enum class Alignment : std::uint8_t { kBoundingBox, kRevolution };
   Alignment alignment = Alignment::kBoundingBox;
   RevolutionWarpOptions revolution{};
@@ -60,6 +61,11 @@ struct NicpOptions {
   /// Without landmarks (fewer than three), rigid ICP refines the bounding-box alignment
   /// before the non-rigid stage (rigid_icp.h; yaw and a shift along the floor in floor mode).
   bool rigid_icp = true;
+  /// Run the non-rigid stage after the alignment. Off returns the aligned O1' as O1'' — the
+  /// setting for the revolution alignment: on the YCB mug -> rpt wine glass the non-rigid
+  /// stage lowered the mean residual only from 8.7 to 7.9 mm but slid the mug's thin walls
+  /// against each other, and the map kept 561 inverted tets (0 without it, in 12 s).
+  bool nonrigid = true;
   RigidIcpOptions rigid{};
   /// Optional: rigid ICP 0–0.1, then once per NICP solve.
   ProgressFn progress{};
@@ -81,11 +87,9 @@ struct NicpSummary {
   RigidIcpSummary rigid;         ///< when rigid_ran
   /// Alignment::kRevolution: the warp that aligned O1' (build-map starts the interior from it).
   std::optional<RevolutionWarp> revolution;
-  /// How much of the warp was applied, mean and least over O1''s vertices: 1 unless it made
-  /// O1' intersect itself somewhere (a coarse thin wall squeezed hard, sheets nearly touching),
-  /// where vertices took less of it.
-  double revolution_fraction = 0.0;
-  double revolution_min_fraction = 0.0;
+  /// Pairs of O1' triangles the warp made cross (kept; see nonrigid_icp.cpp). build-map
+  /// must then let I2 give way (surface slack) to find a fold-free map.
+  int revolution_crossing_pairs = 0;
   double seconds = 0.0;
 };
 

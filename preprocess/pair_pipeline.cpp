@@ -269,10 +269,7 @@ std::string pair_report_json(const PairSpec& spec, const PairSummary& s, const S
          num(c.rigid.translation_m) + ", \"initial_rms_m\": " + num(c.rigid.initial_rms_m) + ", \"final_rms_m\": " +
          num(c.rigid.final_rms_m) + "},\n";
     j += "    \"alignment\": " + std::string(c.revolution ? "\"revolution\"" : "\"bbox\"") + ",\n";
-    if (c.revolution) {
-      j += "    \"revolution_fraction\": " + num(c.revolution_fraction) + ",\n";
-      j += "    \"revolution_min_fraction\": " + num(c.revolution_min_fraction) + ",\n";
-    }
+    if (c.revolution) j += "    \"revolution_crossing_pairs\": " + std::to_string(c.revolution_crossing_pairs) + ",\n";
     j += "    \"mean_residual_m\": " + num(c.mean_residual_m) + ",\n";
     j += "    \"max_residual_m\": " + num(c.max_residual_m) + ",\n";
     j += "    \"mean_back_residual_m\": " + num(c.mean_back_residual_m) + ",\n";

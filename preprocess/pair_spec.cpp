@@ -285,9 +285,13 @@ void read_correspond(SpecReader& r, const YAML::Node& node, NicpOptions* nicp) {
   if (!r.expect_map(node, "correspond",
                     {"rigid_icp", "rigid_iterations", "rigid_trim_fraction", "rigid_max_angle_deg", "stiffness",
                      "iterations_per_stiffness",
-                     "landmark_weight", "max_match_distance", "max_normal_angle_deg", "match_facing", "alignment"})) {
+                     "landmark_weight", "max_match_distance", "max_normal_angle_deg", "match_facing", "alignment",
+                     "revolution_smoothing", "revolution_wall_band", "nonrigid"})) {
     return;
   }
+  r.boolean(node["nonrigid"], "correspond.nonrigid", &nicp->nonrigid);
+  r.integer(node["revolution_smoothing"], "correspond.revolution_smoothing", 0, 10000, &nicp->revolution.smoothing_passes);
+  r.number(node["revolution_wall_band"], "correspond.revolution_wall_band", 0.0, 0.95, &nicp->revolution.wall_band);
   if (std::string a; node["alignment"] && r.string(node["alignment"], "correspond.alignment", &a)) {
     if (a == "bbox") {
       nicp->alignment = NicpOptions::Alignment::kBoundingBox;

@@ -97,8 +97,9 @@ RevolutionProfile RevolutionProfile::blend(const RevolutionProfile& a, const Rev
 }
 
 Status RevolutionWarpOptions::validate() const {
-  if (height_bins < 8 || height_bins > 4096 || sectors < 4 || sectors > 360 || smoothing_passes < 0 || smoothing_passes > 10000 || !(support_factor >= 1.1 && support_factor <= 10.0)) {
-    return invalid_argument("revolution warp: height_bins 8..4096, sectors 4..360, smoothing_passes 0..10000, support_factor 1.1..10");
+  if (height_bins < 8 || height_bins > 4096 || sectors < 4 || sectors > 360 || smoothing_passes < 0 || smoothing_passes > 10000 || !(support_factor >= 1.1 && support_factor <= 10.0) ||
+      !(wall_band >= 0.0 && wall_band < 1.0)) {
+    return invalid_argument("revolution warp: height_bins 8..4096, sectors 4..360, smoothing_passes 0..10000, support_factor 1.1..10, wall_band [0, 1)");
   }
   return {};
 }
@@ -251,7 +252,19 @@ Vec3 RevolutionWarp::operator()(const Vec3& p) const {
   const double t = std::clamp((p.y() - source_.y_min) / (source_.y_max - source_.y_min), 0.0, 1.0);
   const double rs = source_.at(t);
   const double rt = rs + w * (target_.at(t) - rs);
-  const double scale = r <= rs ? rt / rs : (rt + (r - rs) * (rf_ - rt) / (rf_ - rs)) / r;
+  // The radial map: the core [0, rs - b] scaled onto [0, rt - b], a band of width b under
+  // the surface shifted (a thin wall in it keeps its thickness; b = 0 by default), the
+  // outside [rs, Rf] onto [rt, Rf].
+  const double band = options_.wall_band * std::min(rs, rt);
+  double rr;
+  if (r >= rs) {
+    rr = rt + (r - rs) * (rf_ - rt) / (rf_ - rs);
+  } else if (r >= rs - band) {
+    rr = r + (rt - rs);
+  } else {
+    rr = r * (rt - band) / (rs - band);
+  }
+  const double scale = r > 0 ? rr / r : (rt - band) / (rs - band);
   return Vec3(source_.axis_x + scale * dx + shift_x, g, source_.axis_z + scale * dz + shift_z);
 }
 

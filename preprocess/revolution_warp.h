@@ -12,9 +12,11 @@
 /// a point at height y and distance r from the source's axis to
 ///     height  g(y): [y1min, y1max] linearly onto [y2min, y2max], blended to the identity over
 ///             a margin below and above (piecewise linear, increasing);
-///     radius  f_y(r): [0, R1(t)] linearly onto [0, R2(t)], then [R1, Rf] onto [R2, Rf], the
-///             identity beyond Rf (piecewise linear, increasing), faded to the identity outside
-///             the height range together with g;
+///     radius  f_y(r): [0, R1(t)] linearly onto [0, R2(t)] (optionally a band [R1 - b, R1]
+///             under the surface shifted onto [R2 - b, R2] instead, b = wall_band * min(R1, R2),
+///             so that a thin wall keeps its thickness), and [R1, Rf] onto [R2, Rf], the
+///             identity beyond Rf (piecewise linear, increasing), faded to the identity
+///             outside the height range together with g;
 /// keeping the angle about the axis, and shifts it by the difference of the two axes. That is
 /// region A, r < Rf. In region B, Rf <= r < 2 Rf, the radial map is the identity and the
 /// height map and the shift fade out linearly in r; beyond, and beyond the margins, the warp is
@@ -24,8 +26,10 @@
 /// axis shift, a few millimetres for a mug's handle, is a small perturbation).
 ///
 /// Where a stemmed glass has a solid stem, the source's cavity is carried into a thin tube
-/// inside it (one height map serves every radius); the map stays one-to-one, and the
-/// correspondence refines only the outer surface there.
+/// inside it (one height map serves every radius); the map stays one-to-one. The warp is
+/// one-to-one in space, but a coarse triangle's chord may still cross a sheet next to it
+/// where two sheets nearly touch: nonrigid_icp keeps such pairs (and counts them), and
+/// build-map lets I2 give way where they are (a fold-free result is an embedded I2).
 ///
 /// The same warp initialises the interior map (build_map.h: BuildMapOptions::initial_warp):
 /// the harmonic solve then only extends the correspondence's residual displacement, not the
@@ -59,7 +63,13 @@ struct RevolutionWarpOptions {
   /// where a profile changes fast (a wine glass's bowl into its stem) the warp's chords
   /// across a coarse triangle would otherwise cut through the neighbouring sheet of a thin
   /// wall. 20 passes at 64 bins: sigma about 5% of the height.
-  int smoothing_passes = 20;
+  int smoothing_passes = 500;
+  /// Width of the band under the outer surface that is shifted rather than scaled, as a
+  /// fraction of the smaller of the two radii at that height (0: scale all the way out).
+  /// Measured: template cup -> tapered glass, harmonic map from the warp, 3 inverted tets at
+  /// 0, 90 at 0.5; YCB mug -> rpt wine glass (warp only) 287 -> 0 in 17 s at 0, 255 -> 0 in
+  /// 14 s at 0.5. So 0: a band only helps where the walls must keep their thickness.
+  double wall_band = 0.0;
   /// Rf = support_factor * the largest radius of either object (vertex distance from its axis).
   double support_factor = 1.5;
 

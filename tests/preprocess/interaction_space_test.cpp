@@ -124,6 +124,25 @@ TEST(InteractionSpace, SelfIntersectingInputIsAnErrorNotACrash) {
   EXPECT_NE(r.status().message().find("intersects itself"), std::string::npos);
 }
 
+TEST(InteractionSpace, ACrossingTargetIsAcceptedOnlyWhenAllowed) {
+  // I1 is two separate boxes (fine for TetGen); in I2 the second is moved into the first.
+  geo::TriMesh a = test::box_mesh(Vec3(-0.1, -0.1, -0.1), Vec3(0.1, 0.1, 0.1));
+  const geo::TriMesh b = test::box_mesh(Vec3(0.2, 0.0, 0.0), Vec3(0.4, 0.2, 0.2));
+  const auto offset = static_cast<std::int32_t>(a.positions.size());
+  a.positions.insert(a.positions.end(), b.positions.begin(), b.positions.end());
+  for (auto t : b.triangles) a.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+  geo::TriMesh crossing = a;
+  for (std::size_t v = static_cast<std::size_t>(offset); v < crossing.positions.size(); ++v) crossing.positions[v].x() -= 0.25;
+  auto refused = build_interaction_space(a, crossing, {.outer_radius_m = 1.5});
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.status().message().find("target surface intersects itself"), std::string::npos) << refused.status().message();
+  auto accepted = build_interaction_space(a, crossing, {.outer_radius_m = 1.5, .target_may_intersect = true});
+  ASSERT_TRUE(accepted.ok()) << accepted.status().to_string();
+  EXPECT_EQ(accepted->inner_target, crossing.positions);
+  // The source still may not cross: TetGen meshes it.
+  EXPECT_FALSE(build_interaction_space(crossing, a, {.outer_radius_m = 1.5, .target_may_intersect = true}).ok());
+}
+
 TEST(InteractionSpace, TargetBelowTheFloorIsRefused) {
   const geo::TriMesh chair = test::chair({}, 1);
   geo::TriMesh sunk = chair;

@@ -42,7 +42,7 @@ case "$group" in
   *) echo "unknown group $group"; exit 1 ;;
 esac
 # Pairs that produce a fold-free map today (measured; README "hoi-preprocess pair").
-WORKS="chairA:chairD chairA:sofaB chairA:stool chairD:sofaB chairD:stool sofaB:stool"
+WORKS="chairA:chairD chairA:sofaB chairA:stool chairD:sofaB chairD:stool sofaB:stool mug:wine"
 
 status=0
 for p in $pairs; do
@@ -54,6 +54,10 @@ for p in $pairs; do
     continue
   fi
   spec="$dir/$s-$t.yaml"
+  # The glasses are solids of revolution: the revolution alignment, without the non-rigid
+  # stage (README "Pair spec": bbox alignment + NICP leaves the mug -> wine glass folded).
+  correspond=""
+  [ "$floor" = false ] && correspond="correspond: {alignment: revolution, nonrigid: false}"
   budget=10
   case " $WORKS " in *" $s:$t "*) budget=150 ;; esac
   cat > "$spec" <<EOF
@@ -68,6 +72,7 @@ target:
   up: $t_up
   placement: {center: true, yaw_deg: $t_yaw}
 floor: $floor
+$correspond
 map: {untangle_time_limit_s: $budget}
 EOF
   out="$dir/$s-$t.hoimap"

@@ -127,20 +127,36 @@ TEST(RevolutionWarp, AlignmentBeatsTheBoundingBoxOnACupToATaperedGlass) {
   NicpOptions bbox;
   NicpOptions revolution;
   revolution.alignment = NicpOptions::Alignment::kRevolution;
+  // Straight profiles need little smoothing (the default's 500 passes bend them at the ends,
+  // held by repetition: 3.8 mm from the truth instead of 1.0; checked below too).
+  revolution.revolution.smoothing_passes = 20;
   NicpSummary sb, sr;
   auto db = nonrigid_icp(cup, tall, {}, bbox, &sb);
   auto dr = nonrigid_icp(cup, tall, {}, revolution, &sr);
   ASSERT_TRUE(db.ok() && dr.ok()) << db.status().to_string() << dr.status().to_string();
   const double eb = mean_error_to_truth(*db, tall), er = mean_error_to_truth(*dr, tall);
-  std::printf("cup -> tapered glass, mean distance to the true correspondence: bbox %.4f m, revolution %.4f m "
-              "(fraction %.2f); residual %.4f vs %.4f m\n",
-              eb, er, sr.revolution_fraction, sb.mean_residual_m, sr.mean_residual_m);
+  std::printf("cup -> tapered glass, mean distance to the true correspondence: bbox %.4f m, revolution %.4f m; "
+              "residual %.4f vs %.4f m\n",
+              eb, er, sb.mean_residual_m, sr.mean_residual_m);
   ASSERT_TRUE(sr.revolution.has_value());
-  EXPECT_EQ(sr.revolution_fraction, 1.0);
+  EXPECT_EQ(sr.revolution_crossing_pairs, 0);
   EXPECT_EQ(sr.flipped_triangles, 0);
   EXPECT_LT(er, 0.02 * kTall.height_m);  // the bound: 2% of the object's size
   EXPECT_LT(er, 0.5 * eb);
   EXPECT_TRUE(geo::find_self_intersections(*dr, {.max_reported = 1}).empty());
+  // The alignment alone (no non-rigid stage) is already close: the warp does the work.
+  NicpOptions warp_only = revolution;
+  warp_only.nonrigid = false;
+  NicpSummary sw;
+  auto dw = nonrigid_icp(cup, tall, {}, warp_only, &sw);
+  ASSERT_TRUE(dw.ok());
+  EXPECT_EQ(sw.solves, 0);
+  EXPECT_LT(mean_error_to_truth(*dw, tall), 0.03 * kTall.height_m);
+  NicpOptions defaults;
+  defaults.alignment = NicpOptions::Alignment::kRevolution;
+  auto dd = nonrigid_icp(cup, tall, {}, defaults);
+  ASSERT_TRUE(dd.ok());
+  EXPECT_LT(mean_error_to_truth(*dd, tall), 0.5 * eb);
   // Revolution with floor mode is refused.
   revolution.floor = true;
   EXPECT_FALSE(nonrigid_icp(cup, tall, {}, revolution).ok());
@@ -148,7 +164,11 @@ TEST(RevolutionWarp, AlignmentBeatsTheBoundingBoxOnACupToATaperedGlass) {
 
 TEST(RevolutionWarp, StartsTheInteriorMapAndKeepsTheBoundaryExact) {
   const geo::TriMesh cup = glass(kCup), tall = glass(kTall);
-  auto w = RevolutionWarp::fit(cup, tall);
+  // Light smoothing: these profiles are straight lines, which heavy smoothing bends at the
+  // ends (held by repetition), and the point here is the interior from a close warp.
+  RevolutionWarpOptions o;
+  o.smoothing_passes = 20;
+  auto w = RevolutionWarp::fit(cup, tall, o);
   ASSERT_TRUE(w.ok());
   BuildMapOptions plain;
   plain.untangle_enabled = false;
