@@ -38,11 +38,11 @@ object() {
 case "$group" in
   chairs_a) pairs="chairA:chairD chairA:sofaB chairA:stool" ;;
   chairs_b) pairs="chairD:sofaB chairD:stool" ;;
-  chairs_c) pairs="sofaB:stool mug:wine" ;;
+  chairs_c) pairs="sofaB:stool mug:wine wine:mug" ;;
   *) echo "unknown group $group"; exit 1 ;;
 esac
 # Pairs that produce a fold-free map today (measured; README "hoi-preprocess pair").
-WORKS="chairA:chairD chairA:sofaB chairA:stool chairD:sofaB chairD:stool sofaB:stool mug:wine"
+WORKS="chairA:chairD chairA:sofaB chairA:stool chairD:sofaB chairD:stool sofaB:stool mug:wine wine:mug"
 
 status=0
 for p in $pairs; do

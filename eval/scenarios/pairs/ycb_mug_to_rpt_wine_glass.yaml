@@ -4,7 +4,8 @@
 # tests/preprocess/pair_real_test.sh. The mug's handle points along the file's +X; it is turned
 # to -Z (yaw 90°), away from the procedural hand, which grasps from +Z with the thumb at -X,
 # and the mug body's axis (1.2 cm from the bounding-box centre, towards the side opposite the
-# handle, measured on the imported scan) is moved onto the origin.
+# handle, measured on the imported scan) is moved onto the origin. Both are solids of
+# revolution: the revolution alignment, without the non-rigid stage (README "Pair spec").
 version: 1
 source:
   mesh: ../../../../shared/data/objects/glasses/ycb_025_mug/textured.obj
@@ -16,3 +17,4 @@ target:
   units: 0.1
   up: y
 floor: false
+correspond: {alignment: revolution, nonrigid: false}
