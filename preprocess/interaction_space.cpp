@@ -1,5 +1,7 @@
 #include "preprocess/interaction_space.h"
 
+#include <string_view>
+
 #include <algorithm>
 #include <cstdio>
 #include <chrono>
@@ -27,10 +29,12 @@ Status check_surface(const geo::TriMesh& mesh, const char* name) {
   if (!s.ok()) return s.with_context(std::string(name) + " is not a closed oriented surface");
   const auto hits = geo::find_self_intersections(mesh, {.max_reported = 1});
   if (!hits.empty()) {
-    return failed_precondition(std::string(name) + " intersects itself (triangles " +
-                               std::to_string(hits[0].first) + " and " +
-                               std::to_string(hits[0].second) +
-                               "); TetGen cannot mesh a self-intersecting surface");
+    const bool source = std::string_view(name) == "source surface";
+    return failed_precondition(std::string(name) + " intersects itself (triangles " + std::to_string(hits[0].first) +
+                               " and " + std::to_string(hits[0].second) + "); " +
+                               (source ? "TetGen cannot mesh a self-intersecting surface"
+                                       : "no fold-free map reaches it unless I2 may give way (a warp-started map with "
+                                         "map.surface_slack)"));
   }
   return {};
 }

@@ -121,8 +121,7 @@ Result<geo::TriMesh> nonrigid_icp(const geo::TriMesh& source, const geo::TriMesh
       crossing_at_start.insert(std::minmax(fa, fb));
     }
     local.revolution_crossing_pairs = static_cast<int>(crossing_at_start.size());
-    RevolutionWarp chosen = *warp;
-    local.revolution = std::move(chosen);
+    local.revolution = std::move(warp).value();
   } else {
     aligned = initial_alignment(source, target, landmarks, options.floor);
   }

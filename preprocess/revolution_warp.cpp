@@ -83,19 +83,6 @@ double RevolutionProfile::at(double t) const {
   return (1.0 - f) * radius[i] + f * radius[i + 1];
 }
 
-RevolutionProfile RevolutionProfile::blend(const RevolutionProfile& a, const RevolutionProfile& b, double f) {
-  RevolutionProfile p;
-  auto lerp = [f](double u, double v) { return u + f * (v - u); };
-  p.axis_x = lerp(a.axis_x, b.axis_x);
-  p.axis_z = lerp(a.axis_z, b.axis_z);
-  p.y_min = lerp(a.y_min, b.y_min);
-  p.y_max = lerp(a.y_max, b.y_max);
-  p.max_radius = std::max(a.max_radius, b.max_radius);
-  p.radius.resize(a.radius.size());
-  for (std::size_t i = 0; i < a.radius.size(); ++i) p.radius[i] = a.radius[i] * std::pow(b.radius[i] / a.radius[i], f);
-  return p;
-}
-
 Status RevolutionWarpOptions::validate() const {
   if (height_bins < 8 || height_bins > 4096 || sectors < 4 || sectors > 360 || smoothing_passes < 0 || smoothing_passes > 10000 || !(support_factor >= 1.1 && support_factor <= 10.0) ||
       !(wall_band >= 0.0 && wall_band < 1.0)) {
@@ -266,10 +253,6 @@ Vec3 RevolutionWarp::operator()(const Vec3& p) const {
   }
   const double scale = r > 0 ? rr / r : (rt - band) / (rs - band);
   return Vec3(source_.axis_x + scale * dx + shift_x, g, source_.axis_z + scale * dz + shift_z);
-}
-
-RevolutionWarp RevolutionWarp::partial(double f) const {
-  return RevolutionWarp(source_, RevolutionProfile::blend(source_, target_, std::clamp(f, 0.0, 1.0)), options_);
 }
 
 std::function<Vec3(const Vec3&)> RevolutionWarp::function() const {

@@ -51,9 +51,6 @@ struct RevolutionProfile {
 
   /// R(t), linear between samples, clamped at the ends.
   double at(double t) const;
-  /// The profile a fraction f of the way from `a` to `b` (axis and height range linearly,
-  /// radii geometrically); both must have as many samples.
-  static RevolutionProfile blend(const RevolutionProfile& a, const RevolutionProfile& b, double f);
 };
 
 struct RevolutionWarpOptions {
@@ -94,9 +91,7 @@ class RevolutionWarp {
   double margin_above() const { return margin_above_; }
   const RevolutionProfile& source() const { return source_; }
   const RevolutionProfile& target() const { return target_; }
-  /// The warp a fraction f of the way: onto RevolutionProfile::blend(source, target, f)
-  /// (f = 0 is the identity, 1 this warp).
-  RevolutionWarp partial(double f) const;
+
   /// As a function object for the options that take one.
   std::function<Vec3(const Vec3&)> function() const;
 

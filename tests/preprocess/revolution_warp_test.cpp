@@ -108,10 +108,6 @@ TEST(RevolutionWarp, IsTheIdentityOutsideItsSupportAndKeepsOrientationInside) {
     min_det = std::min(min_det, j.determinant());
   }
   EXPECT_GT(min_det, 0.0);
-  // partial(0) is the identity, partial(1) the warp.
-  const Vec3 p(0.03, 0.04, -0.01);
-  EXPECT_LT((w->partial(0.0)(p) - p).norm(), 1e-12);
-  EXPECT_LT((w->partial(1.0)(p) - (*w)(p)).norm(), 1e-12);
 }
 
 // The correspondence with truth: both glasses come from one template, so vertex i of the
