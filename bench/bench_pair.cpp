@@ -6,7 +6,8 @@
 //
 // Pairs: two template chairs (seat 0.45 -> 0.42 m, the example spec's settings) and, when DIR
 // (default ../shared/data next to the source tree) holds the objects, AWS ChairA -> ChairD at
-// default settings (turned to face +Z). The goal (issue 3) is a whole pair in <= 60 s on the 2-core machine.
+// default settings (turned to face +Z), and the YCB mug -> rpt wine glass with the revolution
+// alignment. The goal (issue 3) is a whole pair in <= 60 s on the 2-core machine.
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -94,6 +95,18 @@ int main(int argc, char** argv) {
         chairs, repeats);
   } else {
     std::printf("no real chairs under %s: skipped\n", chairs.c_str());
+  }
+  const std::filesystem::path glasses = data / "objects" / "glasses";
+  if (std::filesystem::exists(glasses / "ycb_025_mug" / "textured.obj") &&
+      std::filesystem::exists(glasses / "rpt_wine_glass" / "wine_glass.obj")) {
+    // Units and up axes as tests/preprocess/pair_real_test.sh; the revolution alignment.
+    run("YCB mug -> rpt wine glass",
+        "source: {mesh: ycb_025_mug/textured.obj, units: 0.01, up: z, placement: {center: true}}\n"
+        "target: {mesh: rpt_wine_glass/wine_glass.obj, units: 0.1, up: y, placement: {center: true}}\n"
+        "floor: false\ncorrespond: {alignment: revolution, nonrigid: false}\n",
+        glasses, repeats);
+  } else {
+    std::printf("no real glasses under %s: skipped\n", glasses.c_str());
   }
   return 0;
 }
