@@ -111,13 +111,19 @@ TEST(InteractionSpace, RefusesBadInput) {
   EXPECT_NE(r.status().message().find("radius"), std::string::npos);
 }
 
-TEST(InteractionSpace, SelfIntersectingInputIsAnErrorNotACrash) {
-  // Two interpenetrating boxes in one mesh: closed and oriented, but self-intersecting.
+// The box [-0.1, 0.1]^3 and the box [lo, hi] as one mesh (the second's vertices last).
+geo::TriMesh two_boxes(const Vec3& lo, const Vec3& hi) {
   geo::TriMesh a = test::box_mesh(Vec3(-0.1, -0.1, -0.1), Vec3(0.1, 0.1, 0.1));
-  const geo::TriMesh b = test::box_mesh(Vec3(0.0, 0.0, 0.0), Vec3(0.2, 0.2, 0.2));
+  const geo::TriMesh b = test::box_mesh(lo, hi);
   const auto offset = static_cast<std::int32_t>(a.positions.size());
   a.positions.insert(a.positions.end(), b.positions.begin(), b.positions.end());
   for (auto t : b.triangles) a.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+  return a;
+}
+
+TEST(InteractionSpace, SelfIntersectingInputIsAnErrorNotACrash) {
+  // Two interpenetrating boxes in one mesh: closed and oriented, but self-intersecting.
+  const geo::TriMesh a = two_boxes(Vec3(0.0, 0.0, 0.0), Vec3(0.2, 0.2, 0.2));
   auto r = build_interaction_space(a, a, {.outer_radius_m = 1.0});
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().code(), StatusCode::kFailedPrecondition);
@@ -126,13 +132,9 @@ TEST(InteractionSpace, SelfIntersectingInputIsAnErrorNotACrash) {
 
 TEST(InteractionSpace, ACrossingTargetIsAcceptedOnlyWhenAllowed) {
   // I1 is two separate boxes (fine for TetGen); in I2 the second is moved into the first.
-  geo::TriMesh a = test::box_mesh(Vec3(-0.1, -0.1, -0.1), Vec3(0.1, 0.1, 0.1));
-  const geo::TriMesh b = test::box_mesh(Vec3(0.2, 0.0, 0.0), Vec3(0.4, 0.2, 0.2));
-  const auto offset = static_cast<std::int32_t>(a.positions.size());
-  a.positions.insert(a.positions.end(), b.positions.begin(), b.positions.end());
-  for (auto t : b.triangles) a.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+  const geo::TriMesh a = two_boxes(Vec3(0.2, 0.0, 0.0), Vec3(0.4, 0.2, 0.2));
   geo::TriMesh crossing = a;
-  for (std::size_t v = static_cast<std::size_t>(offset); v < crossing.positions.size(); ++v) crossing.positions[v].x() -= 0.25;
+  for (std::size_t v = crossing.positions.size() / 2; v < crossing.positions.size(); ++v) crossing.positions[v].x() -= 0.25;
   auto refused = build_interaction_space(a, crossing, {.outer_radius_m = 1.5});
   ASSERT_FALSE(refused.ok());
   EXPECT_NE(refused.status().message().find("target surface intersects itself"), std::string::npos) << refused.status().message();
