@@ -421,8 +421,15 @@ int main(int argc, char** argv) {
   auto* co = app.add_subcommand("correspond", "Deform O1' onto O2' (non-rigid ICP): writes O1'' with O1's connectivity");
   co->add_option("--source", co_source, "O1': the cleaned source surface")->required();
   co->add_option("--target", co_target, "O2': the cleaned target surface")->required();
-  co->add_option("--out", co_out, "O1'' (use as build-map's --target, with O1' as --source)")->required();
-  co->add_option("--landmarks", co_landmarks, "CSV lines: name,sx,sy,sz,tx,ty,tz (metres, object frames)");
+  std::string co_out_source, co_alignment = "bbox";
+  co->add_option("--out,--out-target", co_out, "I2 = O1'' (use as build-map's --target, with O1' as --source)")->required();
+  co->add_option("--out-source", co_out_source, "Also write I1 (= O1', the source as read) here");
+  co->add_option("--landmarks", co_landmarks,
+                 "Landmarks: YAML (the pair spec's list of {name, source, target}) or CSV lines name,sx,sy,sz,tx,ty,tz "
+                 "(metres, object frames)");
+  co->add_option("--alignment", co_alignment, "bbox|revolution (see the pair spec's correspond.alignment)");
+  bool co_no_nonrigid = false;
+  co->add_flag("--no-nonrigid", co_no_nonrigid, "Keep the aligned source (correspond.nonrigid: false)");
   co->add_option("--report", co_report, "Write a JSON report");
   bool co_floor = false;
   co->add_flag("--floor", co_floor, "Keep the floor: O1'' stays on and above y = 0 (floor-mode pairs)");
@@ -449,7 +456,16 @@ int main(int argc, char** argv) {
     auto dst = hoi::pre::read_tri_mesh(co_target);
     if (!dst.ok()) return fail(dst.status());
     std::vector<hoi::pre::Landmark> marks;
-    if (!co_landmarks.empty()) {
+    const bool yaml_marks = co_landmarks.ends_with(".yaml") || co_landmarks.ends_with(".yml");
+    if (yaml_marks) {
+      std::ifstream in(co_landmarks, std::ios::binary);
+      if (!in) return fail(hoi::not_found("cannot open " + co_landmarks));
+      std::ostringstream text;
+      text << in.rdbuf();
+      auto parsed = hoi::pre::parse_landmarks(text.str(), co_landmarks);
+      if (!parsed.ok()) return fail(parsed.status());
+      marks = std::move(parsed).value();
+    } else if (!co_landmarks.empty()) {
       std::ifstream in(co_landmarks);
       if (!in) return fail(hoi::not_found("cannot open " + co_landmarks));
       std::string line;
@@ -471,9 +487,18 @@ int main(int argc, char** argv) {
     hoi::pre::NicpOptions nicp;
     nicp.floor = co_floor;
     nicp.rigid_icp = !co_no_rigid;
+    nicp.nonrigid = !co_no_nonrigid;
+    if (co_alignment == "revolution") {
+      nicp.alignment = hoi::pre::NicpOptions::Alignment::kRevolution;
+    } else if (co_alignment != "bbox") {
+      return fail(hoi::invalid_argument("--alignment must be bbox or revolution, got '" + co_alignment + "'"));
+    }
     auto out = hoi::pre::nonrigid_icp(*src, *dst, marks, nicp, &ns);
     if (!out.ok()) return fail(out.status());
     if (Status st = hoi::pre::write_tri_mesh(co_out, *out); !st.ok()) return fail(st);
+    if (!co_out_source.empty()) {
+      if (Status st = hoi::pre::write_tri_mesh(co_out_source, *src); !st.ok()) return fail(st);
+    }
     char buf[1024];
     std::snprintf(buf, sizeof buf,
                   "{\n  \"mean_residual_m\": %.6g,\n  \"max_residual_m\": %.6g,\n  \"mean_back_residual_m\": %.6g,\n"

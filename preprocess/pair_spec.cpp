@@ -406,6 +406,35 @@ Result<PairSpec> parse_pair_spec(const std::string& yaml_text, const std::string
   return spec;
 }
 
+Result<std::vector<Landmark>> parse_landmarks(const std::string& yaml_text, const std::string& name) {
+  SpecReader r(name);
+  YAML::Node loaded;
+  try {
+    loaded = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    r.error(e.mark, "", "not valid YAML: " + e.msg);
+    return invalid_argument(r.errors().front());
+  }
+  const YAML::Node& root = loaded;
+  std::vector<Landmark> out;
+  try {
+    // Either the list itself or a map with the pair spec's `landmarks` key.
+    if (root.IsMap()) {
+      if (r.expect_map(root, "", {"landmarks"})) read_landmarks(r, root["landmarks"], &out);
+    } else {
+      read_landmarks(r, root, &out);
+    }
+  } catch (const YAML::Exception& e) {
+    return internal_error(name + ": the landmark reader failed on valid YAML: " + e.what());
+  }
+  if (!r.errors().empty()) {
+    std::string all;
+    for (const std::string& e : r.errors()) all += (all.empty() ? "" : "\n") + e;
+    return invalid_argument(all);
+  }
+  return out;
+}
+
 Result<PairSpec> load_pair_spec(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) return not_found("pair spec " + path + " does not exist");

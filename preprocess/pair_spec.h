@@ -77,6 +77,11 @@ Result<PairSpec> load_pair_spec(const std::string& path);
 Result<PairSpec> parse_pair_spec(const std::string& yaml_text, const std::string& name,
                                  const std::filesystem::path& base_dir);
 
+/// A landmark file for `hoi-preprocess correspond`: the pair spec's `landmarks` list, either
+/// alone or under a `landmarks:` key, read and checked as in a spec (messages name the file,
+/// line and column).
+Result<std::vector<Landmark>> parse_landmarks(const std::string& yaml_text, const std::string& name);
+
 /// Applies `placement` to a mesh in metres, +Y up.
 void apply_placement(const Placement& placement, geo::TriMesh* mesh);
 

@@ -98,4 +98,16 @@ PY
 python3 -c "import json,sys; r=json.load(open('st.json')); assert r['inverted_tets_after']==0, r"
 printf 'seat,0,0.45,0\n' > bad_landmarks.csv
 expect_error "bad_landmarks.csv:1" "$bin" correspond --source s2.obj --target t3.obj --out x.obj --landmarks bad_landmarks.csv
+# The issue's form: YAML landmarks (the pair spec's list), --out-source and --out-target.
+printf 'landmarks:\n  - {name: seat_front, source: [0, 0.45, 0.21], target: [0, 0.40, 0.23]}\n  - {name: back_top, source: [0, 0.9, -0.25], target: [0, 0.85, -0.3]}\n' > marks.yaml
+"$bin" correspond --source s2.obj --target t3.obj --landmarks marks.yaml --out-source I1.obj --out-target I2.obj --report col.json > /dev/null
+python3 - col.json <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["landmarks"] == 2 and r["flipped_triangles"] == 0, r
+PY
+[ "$(grep -c '^v ' I1.obj)" = "$(grep -c '^v ' I2.obj)" ] || fail "I1 and I2 differ in vertex count"
+printf 'landmarks:\n  - {name: a, source: [0, 1], target: [0, 0, 0]}\n' > bad_marks.yaml
+expect_error "bad_marks.yaml:2" "$bin" correspond --source s2.obj --target t3.obj --out x.obj --landmarks bad_marks.yaml
+expect_error "bbox or revolution" "$bin" correspond --source s2.obj --target t3.obj --out x.obj --alignment pca
 echo "cli_test: all passed"

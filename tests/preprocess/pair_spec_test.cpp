@@ -230,6 +230,22 @@ TEST_F(PairSpecTest, MutatedSpecsNeverCrash) {
   EXPECT_GT(refused, 100);
 }
 
+TEST(Landmarks, AFileHoldsTheListAloneOrUnderItsKey) {
+  auto a = parse_landmarks("- {name: seat, source: [0, 0.45, 0], target: [0, 0.4, 0]}\n", "l.yaml");
+  ASSERT_TRUE(a.ok()) << a.status().to_string();
+  ASSERT_EQ(a->size(), 1u);
+  EXPECT_EQ((*a)[0].target, Vec3(0, 0.4, 0));
+  auto b = parse_landmarks("landmarks:\n  - {name: seat, source: [0, 0.45, 0], target: [0, 0.4, 0]}\n"
+                           "  - {name: back, source: [0, 0.9, 0], target: [0, 0.8, 0]}\n", "l.yaml");
+  ASSERT_TRUE(b.ok()) << b.status().to_string();
+  EXPECT_EQ(b->size(), 2u);
+  auto c = parse_landmarks("landmarks:\n  - {name: seat, source: [0, 0.45], target: [0, 0.4, 0]}\n", "l.yaml");
+  ASSERT_FALSE(c.ok());
+  EXPECT_THAT(c.status().message(), HasSubstr("l.yaml:2:"));
+  EXPECT_FALSE(parse_landmarks("marks: []\n", "l.yaml").ok());
+  EXPECT_FALSE(parse_landmarks("[unclosed\n", "l.yaml").ok());
+}
+
 TEST(Placement, AutoCentresOnTheFloorAndExplicitTurnsAboutY) {
   geo::TriMesh m = test::box_mesh(Vec3(1, 2, 3), Vec3(2, 4, 5));
   apply_placement({}, &m);
