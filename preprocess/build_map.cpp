@@ -148,12 +148,9 @@ Result<map::MapData> build_map(const geo::TriMesh& inner_source, const geo::TriM
     for (std::size_t v = 0; v < nv; ++v) {
       warped[v] = options.initial_warp(space.mesh.positions[v]);
       if (!warped[v].allFinite()) return internal_error("build-map: the initial warp gave a non-finite point");
-      const std::uint8_t f = space.vertex_flags[v];
-      if ((f & map::kVertexOuter) && (warped[v] - space.mesh.positions[v]).norm() > 1e-9 * space.outer_radius_m) {
-        return invalid_argument("build-map: the initial warp moves the outer sphere E (its support reaches beyond R = " +
-                                std::to_string(space.outer_radius_m) + " m)");
-      }
-      if ((f & map::kVertexFloor) && warped[v].y() != 0.0) return invalid_argument("build-map: the initial warp lifts the floor");
+      // Exact for any warp: on E (and the floor's y) the fixed displacement is e - W(e), so
+      // the map is e there whatever W does; a warp that is the identity on E only keeps that
+      // displacement zero.
       displacement[v] = values[v] - warped[v];
     }
   }

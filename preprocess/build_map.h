@@ -23,8 +23,9 @@ struct BuildMapOptions {
   /// such a map keeps its inverted tets.
   bool surface_slack = true;
   UntangleOptions untangle;
-  /// Optional: a space warp that already takes I1 near I2 and is the identity on E (the
-  /// correspondence's revolution alignment, revolution_warp.h). The harmonic solve then
+  /// Optional: a space warp that already takes I1 near I2, best the identity on E (the
+  /// correspondence's revolution alignment, revolution_warp.h; any warp gives the same
+  /// boundary values, since the solve adds what the warp leaves). The harmonic solve then
   /// extends only the remaining displacement I2 - warp(I1) into the volume and adds the warp,
   /// instead of extending the whole deformation: the interior starts one-to-one wherever the
   /// warp is (a mug's surroundings squeezed around a wine glass's stem fold otherwise).

@@ -33,7 +33,8 @@ Status check_surface(const geo::TriMesh& mesh, const char* name) {
     return failed_precondition(std::string(name) + " intersects itself (triangles " + std::to_string(hits[0].first) +
                                " and " + std::to_string(hits[0].second) + "); " +
                                (source ? "TetGen cannot mesh a self-intersecting surface"
-                                       : "no fold-free map reaches it unless I2 may give way (a warp-started map with "
+                                       : "no fold-free map reaches it unless I2 may give way, which `hoi-preprocess "
+                                         "pair` allows when correspond.alignment: revolution starts the map (with "
                                          "map.surface_slack)"));
   }
   return {};

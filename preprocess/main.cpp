@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <algorithm>
+#include <cctype>
 #include <sstream>
 #include <string>
 
@@ -456,7 +458,9 @@ int main(int argc, char** argv) {
     auto dst = hoi::pre::read_tri_mesh(co_target);
     if (!dst.ok()) return fail(dst.status());
     std::vector<hoi::pre::Landmark> marks;
-    const bool yaml_marks = co_landmarks.ends_with(".yaml") || co_landmarks.ends_with(".yml");
+    std::string lower = co_landmarks;
+    std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    const bool yaml_marks = lower.ends_with(".yaml") || lower.ends_with(".yml");
     if (yaml_marks) {
       std::ifstream in(co_landmarks, std::ios::binary);
       if (!in) return fail(hoi::not_found("cannot open " + co_landmarks));

@@ -104,6 +104,10 @@ Result<geo::TriMesh> nonrigid_icp(const geo::TriMesh& source, const geo::TriMesh
   geo::TriMesh aligned;
   std::set<std::pair<std::int32_t, std::int32_t>> crossing_at_start;  // revolution alignment only
   if (options.alignment == NicpOptions::Alignment::kRevolution) {
+    if (!landmarks.empty() && !options.nonrigid) {
+      return invalid_argument("NICP: landmarks need the non-rigid stage with the revolution alignment (they do not "
+                              "steer the warp); drop them or set correspond.nonrigid: true");
+    }
     Result<RevolutionWarp> warp = RevolutionWarp::fit(source, target, options.revolution);
     if (!warp.ok()) return warp.status().with_context("NICP alignment");
     // The warp is one-to-one, but its chords are not: where it squeezes a thin wall or two
@@ -316,6 +320,8 @@ Result<geo::TriMesh> nonrigid_icp(const geo::TriMesh& source, const geo::TriMesh
     if (local.stopped_by_flip) break;
   }
   local.flipped_triangles = flipped(aligned, current);
+  // The warp's own flips count too (a rigid or similarity alignment has none).
+  if (local.revolution) local.flipped_triangles += flipped(source, aligned);
   geo::vertex_distance_stats(current, target_tree, &local.mean_residual_m, &local.max_residual_m);
   geo::vertex_distance_stats(target, geo::TriangleTree(current), &local.mean_back_residual_m, &local.max_back_residual_m);
   local.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -227,6 +227,13 @@ Result<map::MapData> run_pair(const PairSpec& spec, const PairRunOptions& option
   s.map_built = true;
   s.map_stats = built->stats;
   s.unfixable_tets = untangled.unfixable;
+  for (const auto& t : built->inner_triangles) {
+    auto normal = [&](const std::vector<Vec3>& p) {
+      const Vec3& a = p[static_cast<std::size_t>(t[0])];
+      return Vec3((p[static_cast<std::size_t>(t[1])] - a).cross(p[static_cast<std::size_t>(t[2])] - a));
+    };
+    if (normal(built->inner_source_positions).dot(normal(built->inner_target_positions)) < 0.0) ++s.final_flipped_triangles;
+  }
   s.fold_free_stage = untangled;
   if (!options.keep_intermediate_dir.empty()) {
     geo::TriMesh i1, i2;
@@ -283,6 +290,7 @@ std::string pair_report_json(const PairSpec& spec, const PairSummary& s, const S
   }
   if (s.map_built) {
     j += ",\n  \"unfixable_inverted_tets\": " + std::to_string(s.unfixable_tets);
+    j += ",\n  \"final_flipped_triangles\": " + std::to_string(s.final_flipped_triangles);
     const UntangleSummary& u = s.fold_free_stage;
     j += ",\n  \"fold_free_stage\": {\"steiner_splits\": " + std::to_string(u.steiner_splits) +
          ", \"slack_used\": " + boolean(u.slack_used) + ", \"slack_vertices_moved\": " +

@@ -73,6 +73,10 @@ struct PairSummary {
   /// Inverted tets after the harmonic solve whose four vertices are all fixed (on I or E):
   /// no fold-free map exists for this I1/I2 when it is positive.
   int unfixable_tets = 0;
+  /// Triangles of the map's final I2 (where the fold-free stage put I's vertices) flipped
+  /// against I1: 0 whenever the map is fold-free (a surface triangle's orientation follows
+  /// its tets), even where the correspondence's I2 had flips (the revolution warp's crossings).
+  int final_flipped_triangles = 0;
   /// The fold-free stage's own figures: Steiner splits, slack (how far I2 gave way), time.
   UntangleSummary fold_free_stage;
   PairTimings timings;

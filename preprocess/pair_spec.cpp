@@ -420,7 +420,11 @@ Result<std::vector<Landmark>> parse_landmarks(const std::string& yaml_text, cons
   try {
     // Either the list itself or a map with the pair spec's `landmarks` key.
     if (root.IsMap()) {
-      if (r.expect_map(root, "", {"landmarks"})) read_landmarks(r, root["landmarks"], &out);
+      if (!root["landmarks"]) {
+        r.error(root.Mark(), "", "missing required key 'landmarks'");
+      } else if (r.expect_map(root, "", {"landmarks"})) {
+        read_landmarks(r, root["landmarks"], &out);
+      }
     } else {
       read_landmarks(r, root, &out);
     }

@@ -94,8 +94,10 @@ Status RevolutionWarpOptions::validate() const {
 Result<RevolutionProfile> fit_revolution_profile(const geo::TriMesh& mesh, const RevolutionWarpOptions& options) {
   HOI_RETURN_IF_ERROR(options.validate());
   if (mesh.triangles.empty()) return invalid_argument("revolution profile: the mesh has no triangles");
+  for (const Vec3& v : mesh.positions) {
+    if (!v.allFinite()) return invalid_argument("revolution profile: non-finite vertex");
+  }
   const Eigen::AlignedBox3d box = geo::bounding_box(mesh);
-  if (!box.sizes().allFinite()) return invalid_argument("revolution profile: non-finite vertex");
   RevolutionProfile p;
   p.y_min = box.min().y();
   p.y_max = box.max().y();
@@ -191,7 +193,7 @@ Result<RevolutionWarp> RevolutionWarp::fit(const geo::TriMesh& source, const geo
 RevolutionWarp::RevolutionWarp(RevolutionProfile source, RevolutionProfile target, const RevolutionWarpOptions& options)
     : source_(std::move(source)), target_(std::move(target)), options_(options) {
   const double axis_shift = std::hypot(target_.axis_x - source_.axis_x, target_.axis_z - source_.axis_z);
-  rf_ = options.support_factor * std::max(source_.max_radius, target_.max_radius + axis_shift);
+  rf_ = std::max(options.support_factor * std::max(source_.max_radius, target_.max_radius + axis_shift), 3.5 * axis_shift);
   rh_ = 2.0 * rf_;
   // g must increase on the margins too: below, from (y1min - m) to (y1min -> y2min), it does
   // when m > y1min - y2min; above when m > y2max - y1max. 1.5 times the mismatch plus a

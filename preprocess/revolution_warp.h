@@ -22,8 +22,10 @@
 /// height map and the shift fade out linearly in r; beyond, and beyond the margins, the warp is
 /// the identity. In A, r -> f_y(r) increases for each y and y' = g(y) does not depend on r;
 /// in B, r' = r and y' increases with y: either way the Jacobian is triangular in cylindrical
-/// coordinates with a positive diagonal, so the warp is one-to-one and keeps orientation (the
-/// axis shift, a few millimetres for a mug's handle, is a small perturbation).
+/// coordinates with a positive diagonal, so the warp is one-to-one and keeps orientation —
+/// up to the axis shift, which fades over region B and perturbs det J by at most about
+/// |shift| / Rf; Rf is kept at 3.5 |shift| or more so that this stays below 1/3, the least
+/// slope of the height map (a mug's handle moves the axis a few millimetres).
 ///
 /// Where a stemmed glass has a solid stem, the source's cavity is carried into a thin tube
 /// inside it (one height map serves every radius); the map stays one-to-one. The warp is
@@ -56,10 +58,13 @@ struct RevolutionProfile {
 struct RevolutionWarpOptions {
   int height_bins = 64;
   int sectors = 24;
-  /// Passes of a [1 2 1] filter over each profile (a Gaussian of sigma sqrt(passes / 2) bins):
-  /// where a profile changes fast (a wine glass's bowl into its stem) the warp's chords
-  /// across a coarse triangle would otherwise cut through the neighbouring sheet of a thin
-  /// wall. 20 passes at 64 bins: sigma about 5% of the height.
+  /// Passes of a [1 2 1] filter over each profile (a Gaussian of sigma sqrt(passes / 2) bins,
+  /// the ends held by repetition): where a profile changes fast (a wine glass's bowl into its
+  /// stem) the warp shears a coarse mesh's thin walls. 500 passes at 64 bins (sigma about 16
+  /// bins, a quarter of the height) turn the wine glass into a smooth taper the mug follows
+  /// without folding; measured on the YCB mug -> rpt wine glass (warp only): 20 / 200 / 1500
+  /// passes left 491 / 163 / 12 crossing triangle pairs, and 200 passes 274 inverted tets after
+  /// 150 s, 1500 passes 203 at 40 s; 500 reached 0.
   int smoothing_passes = 500;
   /// Width of the band under the outer surface that is shifted rather than scaled, as a
   /// fraction of the smaller of the two radii at that height (0: scale all the way out).
@@ -73,7 +78,7 @@ struct RevolutionWarpOptions {
   Status validate() const;
 };
 
-/// Fits the axis and outer profile of one object (at least a few millimetres tall, with
+/// Fits the axis and outer profile of one object (at least 1 mm tall, finite, with
 /// sections on at least a quarter of its height bins; else an error naming why).
 Result<RevolutionProfile> fit_revolution_profile(const geo::TriMesh& mesh, const RevolutionWarpOptions& options = {});
 

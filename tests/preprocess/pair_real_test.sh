@@ -98,8 +98,8 @@ if "correspond" in r:
         c["flipped_triangles"], c["frozen_vertices"])
 if "map" in r:
     m = r["map"]
-    line += "\n    map: %d tets, inverted %d -> %d, min det J %.3g" % (
-        m["tets"], m["inverted_tets_before"], m["inverted_tets_after"], m["min_jacobian_det"])
+    line += "\n    map: %d tets, inverted %d -> %d, min det J %.3g, %d flipped triangles in the final I2" % (
+        m["tets"], m["inverted_tets_before"], m["inverted_tets_after"], m["min_jacobian_det"], r["final_flipped_triangles"])
     f = r.get("fold_free_stage")
     if f:
         line += "\n    fold-free stage: %.1f s, %d edge splits, I2 gave way at %d of %d vertices (mean %.4f / max %.4f m)" % (
@@ -111,7 +111,7 @@ PY
   case $rc in
     0)
       [ -s "$out" ] || { echo "FAIL $s -> $t: exit 0 but no map"; status=1; }
-      python3 -c "import json,sys; r=json.load(open(sys.argv[1])); assert r['ok'] and r['fold_free'] and r['map']['inverted_tets_after']==0, r" "$report" \
+      python3 -c "import json,sys; r=json.load(open(sys.argv[1])); assert r['ok'] and r['fold_free'] and r['map']['inverted_tets_after']==0 and r['final_flipped_triangles']==0, r" "$report" \
         || { echo "FAIL $s -> $t: exit 0 without a fold-free map"; status=1; }
       case " $WORKS " in *" $s:$t "*) ;; *) echo "NOTE $s -> $t now works: add it to WORKS and the README" ;; esac
       ;;

@@ -243,6 +243,7 @@ TEST(Landmarks, AFileHoldsTheListAloneOrUnderItsKey) {
   ASSERT_FALSE(c.ok());
   EXPECT_THAT(c.status().message(), HasSubstr("l.yaml:2:"));
   EXPECT_FALSE(parse_landmarks("marks: []\n", "l.yaml").ok());
+  EXPECT_FALSE(parse_landmarks("{}\n", "l.yaml").ok());
   EXPECT_FALSE(parse_landmarks("[unclosed\n", "l.yaml").ok());
 }
 

@@ -188,12 +188,18 @@ TEST(RevolutionWarp, StartsTheInteriorMapAndKeepsTheBoundaryExact) {
   auto c = build_map(cup, tall, warped);
   ASSERT_TRUE(c.ok());
   EXPECT_EQ(c->stats.inverted_tets_after, 0u);
-  // A warp whose support reaches E is refused, not silently clipped.
+  // A warp that moves E too still gives f(E) = E and f(I1) = I2 exactly: the solve adds the
+  // displacement the warp leaves.
   BuildMapOptions moving = plain;
   moving.initial_warp = [](const Vec3& p) { return Vec3(p + Vec3(0.0, 0.01, 0.0)); };
   auto d = build_map(cup, tall, moving);
-  ASSERT_FALSE(d.ok());
-  EXPECT_NE(d.status().message().find("outer sphere"), std::string::npos) << d.status().message();
+  ASSERT_TRUE(d.ok()) << d.status().to_string();
+  for (std::size_t v = 0; v < d->vertex_flags.size(); ++v) {
+    if (d->vertex_flags[v] & map::kVertexOuter) {
+      EXPECT_EQ(d->target_positions[v], d->source_positions[v]);
+    }
+  }
+  for (std::size_t v = 0; v < tall.positions.size(); ++v) EXPECT_EQ(d->target_positions[v], tall.positions[v]);
 }
 
 }  // namespace
