@@ -30,15 +30,7 @@ std::vector<Vec3> vertex_normals(const geo::TriMesh& m) {
 }
 
 int flipped(const geo::TriMesh& a, const geo::TriMesh& b) {
-  int n = 0;
-  for (const auto& t : a.triangles) {
-    auto normal = [&](const geo::TriMesh& m) {
-      const Vec3& p = m.positions[static_cast<std::size_t>(t[0])];
-      return Vec3((m.positions[static_cast<std::size_t>(t[1])] - p).cross(m.positions[static_cast<std::size_t>(t[2])] - p));
-    };
-    n += normal(a).dot(normal(b)) <= 0.0 ? 1 : 0;
-  }
-  return n;
+  return geo::count_flipped(a.positions, b.positions, a.triangles, /*count_degenerate=*/true);
 }
 
 }  // namespace

@@ -227,13 +227,9 @@ Result<map::MapData> run_pair(const PairSpec& spec, const PairRunOptions& option
   s.map_built = true;
   s.map_stats = built->stats;
   s.unfixable_tets = untangled.unfixable;
-  for (const auto& t : built->inner_triangles) {
-    auto normal = [&](const std::vector<Vec3>& p) {
-      const Vec3& a = p[static_cast<std::size_t>(t[0])];
-      return Vec3((p[static_cast<std::size_t>(t[1])] - a).cross(p[static_cast<std::size_t>(t[2])] - a));
-    };
-    if (normal(built->inner_source_positions).dot(normal(built->inner_target_positions)) < 0.0) ++s.final_flipped_triangles;
-  }
+  // Strictly turned: the floor cut may leave I1 a sliver of no area, which is not a flip.
+  s.final_flipped_triangles = geo::count_flipped(built->inner_source_positions, built->inner_target_positions,
+                                                 built->inner_triangles, /*count_degenerate=*/false);
   s.fold_free_stage = untangled;
   if (!options.keep_intermediate_dir.empty()) {
     geo::TriMesh i1, i2;

@@ -21,6 +21,14 @@ class SpecReader {
   explicit SpecReader(std::string name) : name_(std::move(name)) {}
 
   const std::vector<std::string>& errors() const { return errors_; }
+  /// Every problem found, one per line: not_found when all are missing files, else
+  /// invalid_argument; OK when there are none.
+  Status status() const {
+    if (errors_.empty()) return {};
+    std::string all;
+    for (const std::string& e : errors_) all += (all.empty() ? "" : "\n") + e;
+    return only_missing_files() ? not_found(all) : invalid_argument(all);
+  }
   bool only_missing_files() const { return !errors_.empty() && missing_files_ == errors_.size(); }
 
   void error(const YAML::Mark& mark, const std::string& path, const std::string& what) {
@@ -188,6 +196,16 @@ class SpecReader {
   std::size_t missing_files_ = 0;
 };
 
+// Parses YAML text; a syntax error becomes the reader's first error, with its position.
+Result<YAML::Node> load_yaml(SpecReader& r, const std::string& text) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    r.error(e.mark, "", "not valid YAML: " + e.msg);
+    return invalid_argument(r.errors().front());
+  }
+}
+
 void read_clean(SpecReader& r, const YAML::Node& node, const std::string& path, CleanOptions* clean) {
   if (!node) return;
   if (!r.expect_map(node, path, {"resolution", "target_vertices", "offset_attempts", "shrink_steps", "min_offset_voxels"})) return;
@@ -350,13 +368,7 @@ void read_map(SpecReader& r, const YAML::Node& node, BuildMapOptions* map, doubl
 Result<PairSpec> parse_pair_spec(const std::string& yaml_text, const std::string& name,
                                  const std::filesystem::path& base_dir) {
   SpecReader r(name);
-  YAML::Node loaded;
-  try {
-    loaded = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    r.error(e.mark, "", "not valid YAML: " + e.msg);
-    return invalid_argument(r.errors().front());
-  }
+  HOI_ASSIGN_OR_RETURN(const YAML::Node loaded, load_yaml(r, yaml_text));
   // Read through a const node: a non-const operator[] would insert the keys it looks up.
   const YAML::Node& root = loaded;
   PairSpec spec;
@@ -390,11 +402,7 @@ Result<PairSpec> parse_pair_spec(const std::string& yaml_text, const std::string
   }
   spec.correspond.floor = spec.floor;
   spec.map.space.floor_mode = spec.floor;
-  if (!r.errors().empty()) {
-    std::string all;
-    for (const std::string& e : r.errors()) all += (all.empty() ? "" : "\n") + e;
-    return r.only_missing_files() ? not_found(all) : invalid_argument(all);
-  }
+  HOI_RETURN_IF_ERROR(r.status());
   // Every range the options check themselves is also checked above with a key path; this is
   // the backstop for combinations.
   for (const PairObjectSpec* o : {&spec.source, &spec.target}) {
@@ -408,13 +416,8 @@ Result<PairSpec> parse_pair_spec(const std::string& yaml_text, const std::string
 
 Result<std::vector<Landmark>> parse_landmarks(const std::string& yaml_text, const std::string& name) {
   SpecReader r(name);
-  YAML::Node loaded;
-  try {
-    loaded = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    r.error(e.mark, "", "not valid YAML: " + e.msg);
-    return invalid_argument(r.errors().front());
-  }
+  HOI_ASSIGN_OR_RETURN(const YAML::Node loaded, load_yaml(r, yaml_text));
+  // Read through a const node: a non-const operator[] would insert the keys it looks up.
   const YAML::Node& root = loaded;
   std::vector<Landmark> out;
   try {
@@ -431,11 +434,7 @@ Result<std::vector<Landmark>> parse_landmarks(const std::string& yaml_text, cons
   } catch (const YAML::Exception& e) {
     return internal_error(name + ": the landmark reader failed on valid YAML: " + e.what());
   }
-  if (!r.errors().empty()) {
-    std::string all;
-    for (const std::string& e : r.errors()) all += (all.empty() ? "" : "\n") + e;
-    return invalid_argument(all);
-  }
+  HOI_RETURN_IF_ERROR(r.status());
   return out;
 }
 

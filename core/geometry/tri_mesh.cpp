@@ -134,4 +134,18 @@ double mean_edge_length(const TriMesh& mesh) {
   return sum / (3.0 * static_cast<double>(mesh.triangles.size()));
 }
 
+int count_flipped(const std::vector<Vec3>& from, const std::vector<Vec3>& to,
+                  const std::vector<std::array<std::int32_t, 3>>& triangles, bool count_degenerate) {
+  int n = 0;
+  for (const auto& t : triangles) {
+    auto normal = [&](const std::vector<Vec3>& p) {
+      const Vec3& a = p[static_cast<std::size_t>(t[0])];
+      return Vec3((p[static_cast<std::size_t>(t[1])] - a).cross(p[static_cast<std::size_t>(t[2])] - a));
+    };
+    const double d = normal(from).dot(normal(to));
+    n += (count_degenerate ? d <= 0.0 : d < 0.0) ? 1 : 0;
+  }
+  return n;
+}
+
 }  // namespace hoi::geo

@@ -52,4 +52,9 @@ double signed_volume(const TriMesh& mesh);
 /// Mean edge length over all triangle edges, metres.
 double mean_edge_length(const TriMesh& mesh);
 
+/// Triangles whose normal turns against itself from positions `from` to `to` (one triangle
+/// list for both); with `count_degenerate` also those that lose their area in either.
+int count_flipped(const std::vector<Vec3>& from, const std::vector<Vec3>& to,
+                  const std::vector<std::array<std::int32_t, 3>>& triangles, bool count_degenerate);
+
 }  // namespace hoi::geo

@@ -203,5 +203,23 @@ TEST(TriMesh, SameConnectivity) {
   EXPECT_FALSE(same_connectivity(a, d));
 }
 
+TEST(TriMesh, CountFlipped) {
+  const TriMesh a = test::cube();
+  // Moved and scaled: nothing turns. Mirrored in x (M): a normal n becomes -M n, so the
+  // four faces across y and z turn (8 triangles) and the two across x do not.
+  const TriMesh moved = test::cube(Vec3(1, 2, 3), 4.0);
+  EXPECT_EQ(count_flipped(a.positions, moved.positions, a.triangles, true), 0);
+  std::vector<Vec3> mirrored = a.positions;
+  for (Vec3& p : mirrored) p.x() = -p.x();
+  ASSERT_EQ(a.triangles.size(), 12u);
+  EXPECT_EQ(count_flipped(a.positions, mirrored, a.triangles, false), 8);
+  // Collapsed onto the plane x = 0: triangles with area only in x lose it; they count only
+  // when degenerate ones do.
+  std::vector<Vec3> flat = a.positions;
+  for (Vec3& p : flat) p.x() = 0.0;
+  EXPECT_EQ(count_flipped(a.positions, flat, a.triangles, false), 0);
+  EXPECT_GT(count_flipped(a.positions, flat, a.triangles, true), 0);
+}
+
 }  // namespace
 }  // namespace hoi::geo
