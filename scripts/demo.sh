@@ -4,11 +4,13 @@
 # lower, wider, more reclined local one — whose map the daemon builds into ./store on first
 # start), streams a scripted sit-down motion into it with hoi-rig as a capture rig would, and
 # receives the retargeted avatar with hoi-sub (as an AR client would), over TCP and WebSocket.
-# Prints what arrived and the latency and the viewer's URL (the browser viewer, served by the
-# daemon at http://127.0.0.1:7480/), then stops the daemon. Installs missing Debian and npm
-# packages first. HOI_STORE overrides the store directory; HOI_DEMO_KEEP=1 leaves the daemon
-# running with `hoi-rig --loop` replaying the sit-down, so the viewer keeps showing it (stop
-# both with the kill command printed at the end).
+# Prints what arrived, the latency and the viewer's URL (the browser viewer, served by the
+# daemon at http://127.0.0.1:7480/). Installs missing Debian and npm packages first.
+#
+# Then, run from a terminal (stdin and stdout both a TTY, CI unset) or with HOI_DEMO_KEEP=1, the
+# daemon stays up with `hoi-rig --loop` replaying the sit-down, so the viewer has something to
+# show, until Ctrl-C (or SIGTERM) stops both. Otherwise (CI, a pipe, HOI_DEMO_KEEP=0) it stops
+# the daemon and says so. HOI_STORE overrides the store directory.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -19,11 +21,24 @@ store="$(realpath -m "${HOI_STORE:-store}")"
 mkdir -p "$store"
 run="$(mktemp -d)"
 daemon_pid=""
+rig_pid=""
 cleanup() {
-  if [[ -n "$daemon_pid" && -z "${HOI_DEMO_KEEP:-}" ]]; then kill -TERM "$daemon_pid" 2>/dev/null || true; wait "$daemon_pid" 2>/dev/null || true; fi
+  for pid in $rig_pid $daemon_pid; do kill -TERM "$pid" 2>/dev/null || true; done
+  for pid in $rig_pid $daemon_pid; do wait "$pid" 2>/dev/null || true; done
   rm -rf "$run"
 }
 trap cleanup EXIT
+# Background jobs of a script ignore SIGINT, so Ctrl-C reaches only this shell: exit, and the
+# EXIT trap stops the daemon and the rig.
+trap 'exit 130' INT TERM
+# Keep the daemon up? HOI_DEMO_KEEP=1 yes, HOI_DEMO_KEEP=0 no; unset: yes when a person is
+# watching (stdin and stdout are a terminal and CI is not set), so CI and pipes never wait.
+case "${HOI_DEMO_KEEP:-}" in
+  1) keep=1 ;;
+  0) keep=0 ;;
+  "") if [[ -t 0 && -t 1 && -z "${CI:-}" ]]; then keep=1; else keep=0; fi ;;
+  *) echo "HOI_DEMO_KEEP must be 1 or 0 (got '${HOI_DEMO_KEEP}')" >&2; exit 2 ;;
+esac
 
 echo "== hoi-serverd (embedded demo room, store $store)"
 "$bin/server/hoi-serverd" --store "$store" --ready-file "$run/ready" 2> >(tee "$run/daemon.log" >&2) &
@@ -64,17 +79,35 @@ echo "== daemon metrics"
 curl -s "http://$http/metrics" | grep -E '^hoi_(frames_in_total|frames_solved_total|poses_out_total|drops_total)' | sed 's/^/  /'
 echo "avatar on the local chair: $store/demo/sit_local_avatar.bvh (BVH), $store/demo/sit_local_avatar.hoirec"
 echo "map: $store/demo/demo_chairs.hoimap  (build report $store/demo/demo_chairs_report.json)"
-if [[ -f "$bin/server/web/index.html" ]]; then
-  echo "viewer: http://$http/  (the local chair and the avatar; GET /v1/room, /v1/objects/local_chair/mesh)"
+viewer_built=0
+[[ -f "$bin/server/web/index.html" ]] && viewer_built=1
+if [[ "$keep" == 1 ]]; then
+  # The viewer keeps showing the avatar: the sit-down replays in a loop until Ctrl-C.
+  "$bin/clients/hoi_rig/hoi-rig" --server "$ingest" --motion "$store/demo/sit_remote.bvh" \
+    --performer remote_person --loop >"$run/rig_loop.log" 2>&1 &
+  rig_pid=$!
+  echo "== hoi-serverd keeps running (pid $daemon_pid): $(tr '\n' ' ' < "$run/ready")"
+  echo "   hoi-rig --loop replays the sit-down (pid $rig_pid)"
+  if [[ "$viewer_built" == 1 ]]; then
+    echo "viewer: http://$http/  (the local chair and the avatar; GET /v1/room, /v1/objects/local_chair/mesh)"
+  else
+    echo "viewer: not built (scripts/setup.sh runs npm ci; then cmake --build --preset release --target hoi-web)"
+  fi
+  echo "Press Ctrl-C to stop the daemon and the rig."
+  # Returns when the daemon exits on its own, or is interrupted by Ctrl-C (the INT trap exits).
+  wait "$daemon_pid" || true
+  daemon_pid=""
+  echo "hoi-serverd exited; see its log above" >&2
+  exit 1
+fi
+# Not kept: stop the daemon now, and say so, so nobody opens a URL that no longer answers.
+kill -TERM "$daemon_pid" 2>/dev/null || true
+wait "$daemon_pid" 2>/dev/null || true
+daemon_pid=""
+echo "== hoi-serverd stopped (no terminal, CI, or HOI_DEMO_KEEP=0): http://$http/ no longer answers."
+if [[ "$viewer_built" == 1 ]]; then
+  echo "To watch the avatar in the viewer, run HOI_DEMO_KEEP=1 scripts/demo.sh (the daemon stays up"
+  echo "with the sit-down replaying until Ctrl-C) and open http://$http/"
 else
   echo "viewer: not built (scripts/setup.sh runs npm ci; then cmake --build --preset release --target hoi-web)"
-fi
-if [[ -n "${HOI_DEMO_KEEP:-}" ]]; then
-  # The viewer keeps showing the avatar: the sit-down replays in a loop until stopped.
-  nohup "$bin/clients/hoi_rig/hoi-rig" --server "$ingest" --motion "$store/demo/sit_remote.bvh" \
-    --performer remote_person --loop >"$store/demo/rig_loop.log" 2>&1 &
-  rig_pid=$!
-  echo "hoi-serverd keeps running (pid $daemon_pid): $(tr '\n' ' ' < "$run/ready")"
-  echo "hoi-rig --loop keeps streaming (pid $rig_pid); open http://$http/ ; stop with: kill $rig_pid $daemon_pid"
-  daemon_pid=""
 fi
