@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The evaluation (README "Evaluation"): runs scenario files through hoi-preprocess and
-# hoi-retarget and writes eval/<scenario>/ (report.md, metrics.json, plots, key frames).
+# The evaluation (docs/evaluation.md): the eval/ Python package runs scenario files through
+# hoi-preprocess and hoi-retarget and writes eval/<scenario>/ (report.md, metrics.json, plots, key frames).
 #
 #   scripts/eval.sh --all                      every eval/scenarios/*.yaml + the ground-truth
 #                                              comparisons, then eval/index.md
@@ -25,7 +25,7 @@ if [[ -z "${HOI_BIN:-}" && -z "${HOI_EVAL_NO_BUILD:-}" ]]; then
   cmake --build --preset release --target hoi-preprocess hoi-retarget
 fi
 case "$1" in
-  --all) shift; exec "$py" scripts/hoi_eval.py "${out_args[@]}" all "$@" ;;
-  groundtruth) shift; exec "$py" scripts/hoi_eval.py "${out_args[@]}" groundtruth "$@" ;;
-  *) exec "$py" scripts/hoi_eval.py "${out_args[@]}" run "$@" ;;
+  --all) shift; exec "$py" -m eval "${out_args[@]}" all "$@" ;;
+  groundtruth) shift; exec "$py" -m eval "${out_args[@]}" groundtruth "$@" ;;
+  *) exec "$py" -m eval "${out_args[@]}" run "$@" ;;
 esac

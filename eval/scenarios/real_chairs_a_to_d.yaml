@@ -12,7 +12,7 @@ expect: >
   Honest numbers on a map between dissimilar chairs: NICP leaves centimetres of residual, so
   contacts and penetration may be worse than on the template pairs; the map's figures
   (inverted tets, residuals) are in "Setup".
-pair_spec: pairs/aws_chairA_to_chairD.yaml
+pair_spec: ../../config/pairs/aws_chairA_to_chairD.yaml
 source_seat_height: 0.40   # SOURCES.md: seat ≈ 40 cm
 target_seat_height: 0.39   # SOURCES.md: seat ≈ 38–40 cm
 motion: {procedural: sit, params: {seat_height: 0.40}}

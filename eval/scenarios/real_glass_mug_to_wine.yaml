@@ -15,7 +15,7 @@ expect: >
   glass's height and its radius onto the glass's smoothed profile, so the grasp at 0.04 m
   (half the mug's height) lands at half the glass's height, near the bottom of the bowl;
   the residuals are in "Setup".
-pair_spec: pairs/ycb_mug_to_rpt_wine_glass.yaml
+pair_spec: ../../config/pairs/ycb_mug_to_rpt_wine_glass.yaml
 motion: {procedural: grasp, params: {height: 0.081, bottom_radius: 0.041, top_radius: 0.041,
                                      grasp_height: 0.04, slide: 0.01}}
 source_pose: [0, 0, 0, 0]

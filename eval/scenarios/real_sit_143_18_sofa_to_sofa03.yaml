@@ -16,7 +16,7 @@ expect: >
   on the floor; the copy sinks into them. The one-seat armchair has to be stretched to a
   2.7 m sofa by the correspondence, so I2 may resemble the sofa only loosely; the seat under
   the avatar is measured on I2 and reported next to the sofa's own.
-pair_spec: pairs/aws_sofaB_to_polyhaven_sofa_03.yaml
+pair_spec: ../../config/pairs/aws_sofaB_to_polyhaven_sofa_03.yaml
 source_seat_height: 0.437   # measured on the imported SofaB (before scaling)
 source_seat_centre_z: 0.06  # measured on the imported SofaB (before scaling)
 scale_source_to_seat: true

@@ -22,7 +22,7 @@ expect: >
   floor; the copy sinks into the stool. The stool's cleaned surface is far from the raw stool
   (its stretchers close only at a large offset), and I2 is a folded deformation of the
   armchair, so contact figures measure the retargeter on that map, not on the stool itself.
-pair_spec: pairs/aws_sofaB_to_stool.yaml
+pair_spec: ../../config/pairs/aws_sofaB_to_stool.yaml
 source_seat_height: 0.437   # measured on the imported SofaB (before scaling)
 source_seat_centre_z: 0.06  # measured on the imported SofaB (before scaling)
 scale_source_to_seat: true

@@ -7,8 +7,8 @@ add_test(NAME eval_groundtruth_real
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/eval_groundtruth_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
           ${PROJECT_SOURCE_DIR}/../shared/data)
 set_tests_properties(eval_groundtruth_real PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77 LABELS eval)
-# The measures hoi_eval.py computes itself (seated phase, seat placement, angles).
-add_test(NAME eval_python_unit COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/hoi_eval_test.py)
+# The measures the eval/ package computes itself (seated phase, seat placement, angles).
+add_test(NAME eval_python_unit COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/eval_measures_test.py)
 set_tests_properties(eval_python_unit PROPERTIES TIMEOUT 60 LABELS eval)
 # The quick real-clip scenarios (about 20 s together); the raw-mesh ones (40-80 s each) only in
 # scripts/eval.sh --all.

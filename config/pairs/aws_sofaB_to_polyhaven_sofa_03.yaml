@@ -6,9 +6,9 @@
 # faces +Z (its back cushions at -Z).
 version: 1
 source:
-  mesh: ../../../../shared/data/objects/chairs/aws_SofaB_01/aws_SofaB_01_visual.dae
+  mesh: ../../../shared/data/objects/chairs/aws_SofaB_01/aws_SofaB_01_visual.dae
   units: 0.01     # the COLLADA file is in centimetres (its <unit meter="0.01">)
   placement: {center: true, yaw_deg: -90}
 target:
-  mesh: ../../../../shared/data/objects/sofas/polyhaven_sofa_03/sofa_03_1k.gltf
+  mesh: ../../../shared/data/objects/sofas/polyhaven_sofa_03/sofa_03_1k.gltf
 floor: true

@@ -7,9 +7,9 @@
 # file's own unit (centimetres), times the scale.
 version: 1
 source:
-  mesh: ../../../../shared/data/objects/chairs/aws_SofaB_01/aws_SofaB_01_visual.dae
+  mesh: ../../../shared/data/objects/chairs/aws_SofaB_01/aws_SofaB_01_visual.dae
   units: 0.01     # the COLLADA file is in centimetres (its <unit meter="0.01">)
   placement: {center: true, yaw_deg: -90}
 target:
-  mesh: ../../../../shared/data/objects/chairs/polyhaven_painted_wooden_stool/painted_wooden_stool_1k.gltf
+  mesh: ../../../shared/data/objects/chairs/polyhaven_painted_wooden_stool/painted_wooden_stool_1k.gltf
 floor: true

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Unit tests of the measures scripts/hoi_eval.py computes itself (seated phase, seat placement
+"""Unit tests of the measures the eval/ package computes itself (seated phase, seat placement
 under a sitter, the seat frame, hip and knee angles), on synthetic joints with known answers.
 ctest eval_python_unit."""
 import math
@@ -9,12 +9,12 @@ import unittest
 
 import numpy as np
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts"))
-import hoi_eval  # noqa: E402
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
+from eval import common, groundtruth, metrics, scenarios  # noqa: E402
 
 
 class FakePositions:
-    """The part of hoi_eval.Positions the measures use: role -> frames x 3 arrays."""
+    """The part of eval.readers.Positions the measures use: role -> frames x 3 arrays."""
 
     def __init__(self, roles):
         self._roles = {k: np.asarray(v, dtype=float) for k, v in roles.items()}
@@ -43,34 +43,34 @@ def sitter(n, seated, hips_y, yaw_deg, seat_xz, stand_y=0.9):
 class SeatedPhase(unittest.TestCase):
     def test_longest_low_run_skipping_the_t_pose(self):
         y = np.array([0.2] + [0.9] * 5 + [0.5] * 10 + [0.9] * 3 + [0.51] * 4 + [0.9] * 2)
-        mask = hoi_eval.seated_phase(y)
+        mask = metrics.seated_phase(y)
         self.assertEqual(mask.sum(), 10)
         self.assertEqual(int(np.argmax(mask)), 6)
 
     def test_tolerance(self):
         y = np.array([0.9, 0.9, 0.60, 0.52, 0.50, 0.51, 0.54, 0.9])
-        self.assertEqual(list(np.nonzero(hoi_eval.seated_phase(y, tolerance_m=0.03))[0]), [3, 4, 5])
+        self.assertEqual(list(np.nonzero(metrics.seated_phase(y, tolerance_m=0.03))[0]), [3, 4, 5])
 
 
 class SeatPlacement(unittest.TestCase):
     def test_chair_under_the_hips_facing_the_pelvis(self):
         for yaw in (0.0, 90.0, -95.7, 180.0):
             roles, fwd = sitter(40, slice(10, 30), 0.52, yaw, (1.0, -2.0))
-            x, z, got_yaw, seat, mask = hoi_eval.derive_seat_placement(FakePositions(roles))
+            x, z, got_yaw, seat, mask = metrics.derive_seat_placement(FakePositions(roles))
             self.assertEqual(mask.sum(), 20)
-            self.assertAlmostEqual(seat, 0.52 - hoi_eval.HIP_ABOVE_SEAT_M, places=9)
+            self.assertAlmostEqual(seat, 0.52 - common.HIP_ABOVE_SEAT_M, places=9)
             d = (got_yaw - yaw + 180.0) % 360.0 - 180.0
             self.assertAlmostEqual(d, 0.0, places=6)
             # The seat centre lies in front of the hips by HIP_BEHIND_SEAT_CENTRE_M.
-            expected = np.array([1.0, -2.0]) + hoi_eval.HIP_BEHIND_SEAT_CENTRE_M * fwd[[0, 2]]
+            expected = np.array([1.0, -2.0]) + common.HIP_BEHIND_SEAT_CENTRE_M * fwd[[0, 2]]
             self.assertAlmostEqual(x, expected[0], places=9)
             self.assertAlmostEqual(z, expected[1], places=9)
             # In that seat's frame the hips are 2 cm behind the centre, HIP_ABOVE_SEAT_M up.
             hips = 0.5 * (roles["left_hip"] + roles["right_hip"])[mask]
-            local = hoi_eval.seat_frame(hips, (x, z), got_yaw, seat)
+            local = groundtruth.seat_frame(hips, (x, z), got_yaw, seat)
             np.testing.assert_allclose(local[:, 0], 0.0, atol=1e-9)
-            np.testing.assert_allclose(local[:, 1], hoi_eval.HIP_ABOVE_SEAT_M, atol=1e-9)
-            np.testing.assert_allclose(local[:, 2], -hoi_eval.HIP_BEHIND_SEAT_CENTRE_M, atol=1e-9)
+            np.testing.assert_allclose(local[:, 1], common.HIP_ABOVE_SEAT_M, atol=1e-9)
+            np.testing.assert_allclose(local[:, 2], -common.HIP_BEHIND_SEAT_CENTRE_M, atol=1e-9)
 
 
 class PlacementOnARaisedFloor(unittest.TestCase):
@@ -79,9 +79,9 @@ class PlacementOnARaisedFloor(unittest.TestCase):
         # that floor; a raw seat whose centre lies 0.06 m in front of its origin puts the origin
         # 0.06 m further back.
         roles, fwd = sitter(40, slice(10, 30), 0.52 - 0.95, 30.0, (0.5, 0.5))
-        x0, z0, _, seat0, _ = hoi_eval.derive_seat_placement(FakePositions(roles), floor_y=-0.95)
-        self.assertAlmostEqual(seat0, 0.52 - hoi_eval.HIP_ABOVE_SEAT_M, places=9)
-        x1, z1, _, seat1, _ = hoi_eval.derive_seat_placement(FakePositions(roles), floor_y=-0.95, seat_centre_z=0.06)
+        x0, z0, _, seat0, _ = metrics.derive_seat_placement(FakePositions(roles), floor_y=-0.95)
+        self.assertAlmostEqual(seat0, 0.52 - common.HIP_ABOVE_SEAT_M, places=9)
+        x1, z1, _, seat1, _ = metrics.derive_seat_placement(FakePositions(roles), floor_y=-0.95, seat_centre_z=0.06)
         self.assertAlmostEqual(seat1, seat0, places=12)
         np.testing.assert_allclose([x0 - x1, z0 - z1], 0.06 * fwd[[0, 2]], atol=1e-12)
 
@@ -92,15 +92,15 @@ class PlacementOnARaisedFloor(unittest.TestCase):
         person[150:, :, 1] += 1.5               # ... except while climbing (25% of the frames)
         person[3, 0, 1] = -1.3                  # one toe glitch below the floor
         pos = type("P", (), {"person": person})()
-        self.assertAlmostEqual(hoi_eval.floor_height_auto(pos), -0.95, places=9)
+        self.assertAlmostEqual(metrics.floor_height_auto(pos), -0.95, places=9)
 
 
 class WindowedPhase(unittest.TestCase):
     def test_lowest_phase_outside_the_window_is_ignored(self):
         y = np.array([0.2] + [0.9] * 4 + [0.78] * 6 + [0.9] * 2 + [0.05] * 5)
-        self.assertEqual(int(np.argmax(hoi_eval.seated_phase(y))), 13)
-        w = hoi_eval.parse_window("1:13", len(y))
-        mask = hoi_eval.windowed_seated_phase(y, w)
+        self.assertEqual(int(np.argmax(metrics.seated_phase(y))), 13)
+        w = metrics.parse_window("1:13", len(y))
+        mask = metrics.windowed_seated_phase(y, w)
         self.assertEqual(list(np.nonzero(mask)[0]), list(range(5, 11)))
 
 
@@ -117,7 +117,7 @@ class SurfaceBelow(unittest.TestCase):
             yaw = rng.uniform(-math.pi, math.pi)
             t = np.array([rng.uniform(-2, 2), 0.0, rng.uniform(-2, 2)])
             r = np.array([[math.cos(yaw), 0, math.sin(yaw)], [0, 1, 0], [-math.sin(yaw), 0, math.cos(yaw)]])
-            got = hoi_eval.surface_below((v @ r.T + t, f), pts @ r.T + t)
+            got = metrics.surface_below((v @ r.T + t, f), pts @ r.T + t)
             np.testing.assert_allclose(got[:3], [0.45, 0.2, np.nan], atol=1e-12)
             self.assertTrue(np.isnan(got[3]))
 
@@ -133,7 +133,7 @@ class ScaledPairSpec(unittest.TestCase):
                                                          "placement": {"center": True, "translation": [0.1, 0, -0.2]}},
                                 "target": {"mesh": "sub/b.obj"}, "floor": True,
                                 "landmarks": [{"name": "k", "source": [1, 2, 3], "target": [1, 1, 1]}]}, fh)
-            out = hoi_eval.scaled_pair_spec(spec, 0.5, d)
+            out = scenarios.scaled_pair_spec(spec, 0.5, d)
             with open(out) as fh:
                 got = yaml.safe_load(fh)
         self.assertAlmostEqual(got["source"]["units"], 1.0)
@@ -155,7 +155,7 @@ class JointAngles(unittest.TestCase):
         knee = np.array([hip[0] + [0, 0, 0.45], hip[1] + [0, -0.45, 0]])
         ankle = np.array([knee[0] + [0, -0.4, 0], knee[1] + [0, -0.4, 0]])
         roles = {"pelvis": pelvis, "neck": neck, "left_hip": hip, "left_knee": knee, "left_ankle": ankle}
-        hip_flex, knee_flex = hoi_eval.joint_angles(FakePositions(roles), "person", "left")
+        hip_flex, knee_flex = groundtruth.joint_angles(FakePositions(roles), "person", "left")
         self.assertEqual(len(hip_flex), n)
         self.assertAlmostEqual(hip_flex[0], 90.0, places=6)
         self.assertAlmostEqual(knee_flex[0], 90.0, places=6)

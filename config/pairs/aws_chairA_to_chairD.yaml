@@ -4,9 +4,9 @@
 # models face along X, turned to face +Z.
 version: 1
 source:
-  mesh: ../../../../shared/data/objects/chairs/aws_ChairA_01/aws_ChairA_01_visual.dae
+  mesh: ../../../shared/data/objects/chairs/aws_ChairA_01/aws_ChairA_01_visual.dae
   placement: {center: true, yaw_deg: 90}
 target:
-  mesh: ../../../../shared/data/objects/chairs/aws_ChairD_01/aws_ChairD_01_visual.dae
+  mesh: ../../../shared/data/objects/chairs/aws_ChairD_01/aws_ChairD_01_visual.dae
   placement: {center: true, yaw_deg: -90}
 floor: true

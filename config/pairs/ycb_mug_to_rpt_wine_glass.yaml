@@ -8,12 +8,12 @@
 # revolution: the revolution alignment, without the non-rigid stage (README "Pair spec").
 version: 1
 source:
-  mesh: ../../../../shared/data/objects/glasses/ycb_025_mug/textured.obj
+  mesh: ../../../shared/data/objects/glasses/ycb_025_mug/textured.obj
   units: 0.01
   up: z
   placement: {center: true, yaw_deg: 90, translation: [0, 0, -0.012]}
 target:
-  mesh: ../../../../shared/data/objects/glasses/rpt_wine_glass/wine_glass.obj
+  mesh: ../../../shared/data/objects/glasses/rpt_wine_glass/wine_glass.obj
   units: 0.1
   up: y
 floor: false

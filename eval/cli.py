@@ -1,0 +1,91 @@
+"""The evaluation's command line; run it through scripts/eval.sh (or python3 -m eval).
+
+  python3 -m eval run SCENARIO.yaml [...]   one or more scenarios -> eval/<name>/
+  python3 -m eval all                       every eval/scenarios/*.yaml, then eval/index.md
+  python3 -m eval groundtruth --clip-a A.bvh --seat-a H --clip-b B.bvh --seat-b H [--name N]
+                                            retarget A's sit from seat height H_a onto H_b and
+                                            compare with B's real sit at H_b (seated phase)
+"""
+import argparse
+import json
+import os
+import sys
+import time
+
+from . import scenarios
+from .common import METHODS, REPO, Skip
+from .groundtruth import groundtruth, groundtruth_defaults
+from .report import fmt, write_index
+from .scenarios import run_scenario
+
+
+def main():
+    ap = argparse.ArgumentParser(prog="python3 -m eval", description=__doc__ + "\n" + scenarios.__doc__.split("\n\n", 1)[1], formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--out", default=os.path.join(REPO, "eval"), help="output root (default eval/)")
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    r = sub.add_parser("run")
+    r.add_argument("scenarios", nargs="+")
+    a = sub.add_parser("all")
+    a.add_argument("--scenarios", default=os.path.join(REPO, "eval", "scenarios"))
+    a.add_argument("--no-groundtruth", action="store_true")
+    g = sub.add_parser("groundtruth")
+    g.add_argument("--clip-a", required=True)
+    g.add_argument("--seat-a", required=True, help="metres, or 'auto' (from the clip's seated hips)")
+    g.add_argument("--clip-b", required=True)
+    g.add_argument("--seat-b", required=True, help="metres, or 'auto'")
+    g.add_argument("--joint-map", default="", help="hoi-retarget --joint-map for both clips (default auto)")
+    g.add_argument("--frames-a", default="", help="START:END frames of A to look for the seated phase in")
+    g.add_argument("--frames-b", default="", help="START:END frames of B to look for the seated phase in")
+    g.add_argument("--skeleton-a", default="", help="ASF skeleton when clip A is an AMC")
+    g.add_argument("--skeleton-b", default="", help="ASF skeleton when clip B is an AMC")
+    g.add_argument("--name", default="groundtruth")
+    args = ap.parse_args()
+    os.makedirs(args.out, exist_ok=True)
+    if args.cmd == "groundtruth":
+        try:
+            res = groundtruth(args)
+        except Skip as e:
+            print(f"skip: {e}")
+            return 0
+        except (ValueError, RuntimeError) as e:
+            print(f"eval groundtruth: {e}", file=sys.stderr)
+            return 1
+        print(json.dumps(res["error_vs_real_b"]["ours"], indent=1))
+        print(f"report: {os.path.join(args.out, args.name, 'report.md')}")
+        return 0
+    paths = args.scenarios if args.cmd == "run" else sorted(
+        os.path.join(args.scenarios, f) for f in os.listdir(args.scenarios) if f.endswith((".yaml", ".yml")))
+    entries, failed = [], 0
+    for p in paths:
+        name = os.path.splitext(os.path.basename(p))[0]
+        t0 = time.monotonic()
+        try:
+            s = run_scenario(p, args.out)
+            entries.append((s["scenario"], s, "ok"))
+            M = s["methods"]
+            print(f"{s['scenario']}: contact error copy/no-ik/ours "
+                  + "/".join(fmt(M[m]["contact_distance_error_cm"]["mean"]) for m in METHODS)
+                  + f" cm, bone error no-ik/ours {fmt(M['no-ik']['bone_length_error_m'], 4)}/"
+                  f"{fmt(M['ours']['bone_length_error_m'], 4)} m ({time.monotonic() - t0:.1f} s)", flush=True)
+        except Skip as e:
+            entries.append((name, None, f"skipped: {e}"))
+            print(f"skip: {e}", flush=True)
+        except Exception as e:  # one failing scenario must not hide the others
+            failed += 1
+            entries.append((name, None, f"FAILED: {e}"))
+            print(f"{name}: FAILED: {e}", file=sys.stderr, flush=True)
+    if args.cmd == "all":
+        if not args.no_groundtruth:
+            for gt in groundtruth_defaults(args.out):
+                try:
+                    groundtruth(gt)
+                    entries.append((gt.name, None, f"ground truth: [{gt.name}/report.md]({gt.name}/report.md)"))
+                except Skip as e:
+                    entries.append((gt.name, None, f"skipped: {e}"))
+                except Exception as e:
+                    failed += 1
+                    entries.append((gt.name, None, f"FAILED: {e}"))
+                    print(f"{gt.name}: FAILED: {e}", file=sys.stderr, flush=True)
+        write_index(entries, args.out)
+        print(f"index: {os.path.join(args.out, 'index.md')}")
+    return 1 if failed else 0

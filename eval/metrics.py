@@ -1,0 +1,161 @@
+"""Measures the evaluation computes itself from hoi-retarget's output: the seated phase, where a
+seat lies under a real sitter, the clip's floor, the surface below the seated hips, and the
+seated-phase figures of each method."""
+import math
+
+import numpy as np
+
+from .common import HIP_ABOVE_SEAT_M, HIP_BEHIND_SEAT_CENTRE_M
+
+def seated_phase(pelvis_y, tolerance_m=0.03, skip=1):
+    """Frames of the longest run in which the pelvis is within `tolerance_m` of its lowest
+    height (frame 0 skipped: CMU's cgspeed files start with a T-pose). A clip may sit more
+    than once (143_18); the longest run is taken. Returns a boolean mask."""
+    y = np.asarray(pelvis_y, dtype=float)
+    mask = np.zeros(len(y), dtype=bool)
+    if len(y) <= skip:
+        return mask
+    low = y[skip:].min()
+    near = np.zeros(len(y), dtype=bool)
+    near[skip:] = y[skip:] <= low + tolerance_m
+    best, start = (0, 0), None
+    for i in range(len(y) + 1):
+        if i < len(y) and near[i]:
+            start = i if start is None else start
+        elif start is not None:
+            if i - start > best[1] - best[0]:
+                best = (start, i)
+            start = None
+    mask[best[0]:best[1]] = True
+    return mask
+
+
+def windowed_seated_phase(pelvis_y, window):
+    """seated_phase, looked for only inside `window` (boolean mask or None)."""
+    if window is None:
+        return seated_phase(pelvis_y)
+    return seated_phase(np.where(window, pelvis_y, np.inf)) & window
+
+
+def parse_window(text, n):
+    """'START:END' (frame indices, END exclusive, either may be empty) -> boolean mask."""
+    mask = np.ones(n, dtype=bool)
+    if text:
+        a, _, b = text.partition(":")
+        mask[:] = False
+        mask[int(a) if a else 0:int(b) if b else n] = True
+    return mask
+
+
+def floor_height_auto(pos):
+    """The motion frame's floor: the 5th percentile over frames of the lowest joint's height
+    (a percentile, not the minimum, so that a toe that dips below the floor in one frame does
+    not set it; frames spent climbing are above it and do not lower it)."""
+    return float(np.percentile(pos.person[:, :, 1].min(axis=1), 5))
+
+
+def derive_seat_placement(pos, window=None, floor_y=0.0, seat_centre_z=0.0):
+    """Where to put a template chair under a real sitter, from the identity pass's person
+    joints (motion frame, metres): over the seated phase (seated_phase on the pelvis), the mean
+    of the two hip joints gives the seat: its top HIP_ABOVE_SEAT_M below them, its centre
+    HIP_BEHIND_SEAT_CENTRE_M in front of them; the chair's front (+Z) faces the way the
+    pelvis faces (left hip minus right hip, crossed with +Y). `window` (a boolean mask over
+    frames, or None) limits where the seated phase is looked for; `floor_y` is the motion
+    frame's floor (the seat height is measured from it); `seat_centre_z` is where the seat
+    centre lies in front of the object's origin (0 for the template chair), so the origin is
+    put that far behind the seat centre. Returns (x, z, yaw_deg, seat_height_m, mask)."""
+    y = pos.role("person", "pelvis")[:, 1]
+    if window is None:
+        mask = seated_phase(y)
+    else:
+        # Frames outside the window are made "high" so that they never count as seated.
+        masked = np.where(window, y, np.inf)
+        mask = seated_phase(masked) & window
+    if not mask.any():
+        raise ValueError("no seated phase found (give a frame window that contains the sit)")
+    hips = 0.5 * (pos.role("person", "left_hip") + pos.role("person", "right_hip"))[mask]
+    lr = (pos.role("person", "left_hip") - pos.role("person", "right_hip"))[mask].mean(axis=0)
+    fwd = np.cross(lr, [0.0, 1.0, 0.0])
+    fwd[1] = 0.0
+    fwd /= np.linalg.norm(fwd)
+    centre = hips.mean(axis=0)
+    origin = centre + (HIP_BEHIND_SEAT_CENTRE_M - seat_centre_z) * fwd
+    yaw = math.degrees(math.atan2(fwd[0], fwd[2]))
+    return float(origin[0]), float(origin[2]), yaw, float(centre[1] - HIP_ABOVE_SEAT_M - floor_y), mask
+
+
+def surface_below(mesh, points):
+    """For each point (n x 3, +Y up), the height of the highest surface of `mesh` ((V, F):
+    V #V x 3 positions, F #F x 3 indices) straight below it, or NaN when nothing is below:
+    the seat a seated pelvis rests on, measured on the surface the map actually uses (I1,
+    I2) rather than on a documented seat height."""
+    v, f = mesh
+    a, b, c = v[f[:, 0]], v[f[:, 1]], v[f[:, 2]]
+    out = np.full(len(points), np.nan)
+    for i, p in enumerate(points):
+        # Barycentric coordinates of p's ground projection in each triangle's xz projection.
+        d0, d1, dp = b[:, [0, 2]] - a[:, [0, 2]], c[:, [0, 2]] - a[:, [0, 2]], p[[0, 2]] - a[:, [0, 2]]
+        den = d0[:, 0] * d1[:, 1] - d0[:, 1] * d1[:, 0]
+        ok = np.abs(den) > 1e-14
+        den = np.where(ok, den, 1.0)
+        u = (dp[:, 0] * d1[:, 1] - dp[:, 1] * d1[:, 0]) / den
+        w = (d0[:, 0] * dp[:, 1] - d0[:, 1] * dp[:, 0]) / den
+        inside = ok & (u >= 0) & (w >= 0) & (u + w <= 1)
+        y = a[:, 1] + u * (b[:, 1] - a[:, 1]) + w * (c[:, 1] - a[:, 1])
+        y = y[inside & (y <= p[1])]
+        if len(y):
+            out[i] = y.max()
+    return out
+
+
+def derive_metrics(results, info, window=None, meshes=None):
+    """Seated-phase figures from the per-frame CSVs (phase detected on the person's pelvis,
+    inside `window` when given). `meshes` = (I1, I2) as (V, F) adds the height of the surface
+    below the seated hip joints, person on I1 and each method's avatar on I2."""
+    d = {}
+    fr = results["ours"]["frames"]
+    if len(fr["frame"]) == 0:
+        return d
+    mask = windowed_seated_phase(fr["pelvis_y_person_m"], window)
+    d["seated_frames"] = int(mask.sum())
+    d["seated_first_frame"] = int(np.argmax(mask)) if mask.any() else -1
+    pos = results["ours"]["positions"]
+    hip_roles = "left_hip" in pos.role_to_joint and "right_hip" in pos.role_to_joint
+    for method, r in results.items():
+        f = r["frames"]
+        e = {}
+        if mask.any():
+            e["pelvis_y_seated_m"] = float(np.mean(f["pelvis_y_avatar_m"][mask]))
+            ce = f["contact_error_cm"][mask]
+            ce = ce[~np.isnan(ce)]
+            e["contact_error_seated_cm"] = float(ce.mean()) if len(ce) else None
+            if hip_roles and info.get("target_seat_m") is not None:
+                p = r["positions"]
+                hips = 0.5 * (p.role("avatar", "left_hip") + p.role("avatar", "right_hip"))[mask]
+                e["hips_above_target_seat_m"] = float(hips[:, 1].mean() - info["target_seat_m"])
+            if hip_roles and meshes is not None:
+                p = r["positions"]
+                hips = 0.5 * (p.role("avatar", "left_hip") + p.role("avatar", "right_hip"))[mask]
+                below = surface_below(meshes[1], hips)
+                e["hips_above_i2_below_m"] = float(np.nanmean(hips[:, 1] - below)) if np.isfinite(below).any() else None
+                e["i2_below_hips_m"] = float(np.nanmean(below)) if np.isfinite(below).any() else None
+            if "left_knee" in pos.role_to_joint:
+                p = r["positions"]
+                e["knee_separation_seated_m"] = float(np.linalg.norm(
+                    p.role("avatar", "left_knee") - p.role("avatar", "right_knee"), axis=1)[mask].mean())
+        d[method] = e
+    if mask.any() and "left_knee" in pos.role_to_joint:
+        d["person_knee_separation_seated_m"] = float(np.linalg.norm(
+            pos.role("person", "left_knee") - pos.role("person", "right_knee"), axis=1)[mask].mean())
+    if mask.any() and hip_roles and meshes is not None:
+        p = results["ours"]["positions"]
+        hips = 0.5 * (p.role("person", "left_hip") + p.role("person", "right_hip"))[mask]
+        below = surface_below(meshes[0], hips)
+        if np.isfinite(below).any():
+            d["person_hips_above_i1_below_m"] = float(np.nanmean(hips[:, 1] - below))
+            d["i1_below_person_hips_m"] = float(np.nanmean(below))
+    if mask.any() and hip_roles and info.get("source_seat_m") is not None:
+        p = results["ours"]["positions"]
+        hips = 0.5 * (p.role("person", "left_hip") + p.role("person", "right_hip"))[mask]
+        d["person_hips_above_source_seat_m"] = float(hips[:, 1].mean() - info["source_seat_m"])
+    return d
