@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The main job on the embedded default (README "The two commands"): builds hoi, starts
+# The main job on the embedded default (README, "The two commands"): builds hoi, starts
 # hoi-serverd without a config (the demo room: two template chairs — the remote person's and a
 # lower, wider, more reclined local one — whose map the daemon builds into ./store on first
 # start), streams a scripted sit-down motion into it with hoi-rig as a capture rig would, and

@@ -3,7 +3,7 @@
 # ../shared/data (not in this repository; paths relative to this file). SofaB faces along X
 # (back at -X) and is turned to face +Z, as in tests/preprocess/pair_real_test.sh. The source's
 # units are explicit because the scenario scales them so that the seat comes to the height CMU
-# 143_18's seated pelvis implies (hoi_eval.py writes the scaled copy): 0.01, the COLLADA
+# 143_18's seated pelvis implies (the evaluation, eval/scenarios.py, writes the scaled copy): 0.01, the COLLADA
 # file's own unit (centimetres), times the scale.
 version: 1
 source:

@@ -1,6 +1,6 @@
 # Pair spec: two procedural template chairs (hoi-preprocess template chair ...), the pair the
 # daemon's admin RPC registers from meshes in its tests. Relative mesh paths resolve against
-# this file's directory. Every field and its default: README, "Pair spec".
+# this file's directory. Every field and its default: docs/preprocess.md, "Pair spec".
 #
 #   hoi-preprocess template chair --out template_source.obj --resolution 1
 #   hoi-preprocess template chair --out template_target.obj --resolution 1
@@ -8,8 +8,8 @@
 #
 # Two copies of one chair give a fold-free map (exit 0; about 8 s). A different target chair
 # (say --seat-height 0.42) does too (about 20 s): the harmonic map's inverted tets are removed
-# by the fold-free stage, I2 giving way by at most a few millimetres (README, "hoi-preprocess
-# pair").
+# by the fold-free stage, I2 giving way by at most a few millimetres (docs/preprocess.md,
+# "Which pairs work").
 version: 1
 source:
   mesh: template_source.obj

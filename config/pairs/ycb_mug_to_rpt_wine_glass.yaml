@@ -5,7 +5,7 @@
 # to -Z (yaw 90°), away from the procedural hand, which grasps from +Z with the thumb at -X,
 # and the mug body's axis (1.2 cm from the bounding-box centre, towards the side opposite the
 # handle, measured on the imported scan) is moved onto the origin. Both are solids of
-# revolution: the revolution alignment, without the non-rigid stage (README "Pair spec").
+# revolution: the revolution alignment, without the non-rigid stage (docs/preprocess.md, "Pair spec").
 version: 1
 source:
   mesh: ../../../shared/data/objects/glasses/ycb_025_mug/textured.obj

@@ -6,7 +6,7 @@ description: >
   The scripted sit-down (seat 0.40 m, ChairA's documented seat height) on the AWS RoboMaker
   dining chair A, retargeted onto the cantilever "S" chair D through the whole raw-mesh
   pipeline (hoi-preprocess pair: import, clean, correspond, build-map). This pair now comes
-  out fold-free (README "Which pairs work"); the run still passes --allow-folds, so a map that
+  out fold-free (docs/preprocess.md, "Which pairs work"); the run still passes --allow-folds, so a map that
   misses its budget on a loaded machine is used as it is and its inverted tets are reported.
 expect: >
   Honest numbers on a map between dissimilar chairs: NICP leaves centimetres of residual, so
