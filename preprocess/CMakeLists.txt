@@ -20,7 +20,4 @@ target_link_libraries(hoi_preprocess
   PRIVATE hoi_tetgen_mesher OpenMeshCore OpenMeshTools assimp::assimp yaml-cpp ${CHOLMOD_LIBRARY} hoi_warnings)
 target_include_directories(hoi_preprocess PRIVATE ${CHOLMOD_INCLUDE_DIR})
 
-add_executable(hoi-preprocess main.cpp)
-target_link_libraries(hoi-preprocess PRIVATE hoi_preprocess hoi::assets hoi::map CLI11::CLI11
-  hoi_warnings)
-install(TARGETS hoi-preprocess)
+add_subdirectory(cli)

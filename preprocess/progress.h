@@ -9,6 +9,7 @@
 /// solve, a slab of the distance grid), never per vertex. The callback runs on the thread that
 /// called the stage.
 
+#include <chrono>
 #include <functional>
 #include <string>
 #include <string_view>
@@ -33,5 +34,40 @@ std::string json_quote(std::string_view text);
 /// One progress event as a single JSON line without the trailing newline:
 /// {"stage":"clean_source","fraction":0.42,"message":"..."}.
 std::string progress_json_line(std::string_view stage, double fraction, std::string_view message);
+
+/// How `hoi-preprocess pair` shows progress. kBar: one line per stage on stderr, redrawn in
+/// place. kJson: one line per event on stdout (progress_json_line), ending with a "done" or an
+/// "error" line; the daemon reads these from its child process.
+enum class ProgressMode { kNone, kBar, kJson };
+
+/// Prints the events of a PairProgressFn (pair_pipeline.h) in one ProgressMode. Events are
+/// throttled to steps of 1% or one a second; a stage's first and last events always show, so
+/// fractions stay monotone per stage and every stage is seen to finish. Not thread-safe: call
+/// it from the thread that runs the pipeline.
+class ProgressPrinter {
+ public:
+  explicit ProgressPrinter(ProgressMode mode) : mode_(mode) {}
+
+  /// One event of `stage`: `fraction` done (0..1), `message` what it is doing.
+  void event(std::string_view stage, double fraction, std::string_view message);
+
+  /// The last line on success: {"stage":"done","fraction":1,"message":...} followed by
+  /// `extra_fields` (a JSON fragment starting with a comma, or empty). kJson only.
+  void done(const std::string& message, const std::string& extra_fields);
+
+  /// The last line on failure: {"stage":"error","message":...,"failed_stage":...,"exit_code":N}.
+  /// kJson only; in kBar mode it ends the bar's line.
+  void error(const std::string& message, const std::string& failed_stage, int exit_code);
+
+  bool json() const { return mode_ == ProgressMode::kJson; }
+
+ private:
+  void finish_bar();
+
+  ProgressMode mode_;
+  std::string stage_;  ///< the stage of the last shown event; empty before the first
+  double last_fraction_ = 0.0;
+  std::chrono::steady_clock::time_point last_time_{};
+};
 
 }  // namespace hoi::pre
