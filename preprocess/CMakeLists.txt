@@ -13,11 +13,11 @@ find_package(yaml-cpp REQUIRED)
 
 add_library(hoi_preprocess interaction_space.cpp harmonic_map.cpp untangle.cpp build_map.cpp
   mesh_io.cpp scene_import.cpp offset_surface.cpp decimate.cpp shrink_wrap.cpp revolution_warp.cpp nonrigid_icp.cpp
-  rigid_icp.cpp clean.cpp progress.cpp pair_spec.cpp pair_pipeline.cpp)
+  rigid_icp.cpp clean.cpp progress.cpp report.cpp pair_spec.cpp pair_pipeline.cpp)
 add_library(hoi::preprocess ALIAS hoi_preprocess)
 target_link_libraries(hoi_preprocess
   PUBLIC hoi::map hoi::geometry
-  PRIVATE hoi_tetgen_mesher OpenMeshCore OpenMeshTools assimp::assimp yaml-cpp ${CHOLMOD_LIBRARY} hoi_warnings)
+  PRIVATE hoi::proto hoi_tetgen_mesher OpenMeshCore OpenMeshTools assimp::assimp yaml-cpp ${CHOLMOD_LIBRARY} hoi_warnings)
 target_include_directories(hoi_preprocess PRIVATE ${CHOLMOD_INCLUDE_DIR})
 
 add_subdirectory(cli)

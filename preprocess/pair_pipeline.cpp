@@ -7,7 +7,6 @@
 #include <filesystem>
 #include <thread>
 
-#include "core/map/map_file.h"
 #include "preprocess/mesh_io.h"
 #include "preprocess/progress.h"
 
@@ -65,38 +64,6 @@ std::string num(double v) {
   std::snprintf(buf, sizeof buf, "%.6g", std::isfinite(v) ? v : 0.0);
   return buf;
 }
-std::string vec(const Vec3& v) { return "[" + num(v.x()) + ", " + num(v.y()) + ", " + num(v.z()) + "]"; }
-const char* boolean(bool b) { return b ? "true" : "false"; }
-
-std::string object_json(const PairObjectSummary& o, const std::string& indent) {
-  std::string s = "{\n";
-  s += indent + "  \"mesh\": " + json_quote(o.mesh) + ",\n";
-  s += indent + "  \"raw_vertices\": " + std::to_string(o.raw_vertices) + ",\n";
-  s += indent + "  \"raw_triangles\": " + std::to_string(o.raw_triangles) + ",\n";
-  s += indent + "  \"metres_per_unit\": " + num(o.metres_per_unit) + ",\n";
-  s += indent + "  \"extent_m\": " + vec(o.extent_m);
-  if (o.cleaned) {
-    const CleanSummary& c = o.clean;
-    s += ",\n" + indent + "  \"clean\": {\n";
-    s += indent + "    \"vertices\": " + std::to_string(o.clean_vertices) + ",\n";
-    s += indent + "    \"voxel_m\": " + num(c.offset.voxel_m) + ",\n";
-    s += indent + "    \"offset_m\": " + num(c.offset.offset_m) + ",\n";
-    s += indent + "    \"attempts\": " + std::to_string(c.offset.attempts) + ",\n";
-    s += indent + "    \"dropped_components\": " + std::to_string(c.offset.dropped_components) + ",\n";
-    s += indent + "    \"vertices_before_decimation\": " + std::to_string(c.decimate.vertices_before) + ",\n";
-    s += indent + "    \"shrink_steps\": " + std::to_string(c.shrink.steps) + ",\n";
-    s += indent + "    \"stopped_by_guard\": " + boolean(c.shrink.stopped_by_guard) + ",\n";
-    s += indent + "    \"initial_mean_offset_m\": " + num(c.shrink.initial_mean_offset_m) + ",\n";
-    s += indent + "    \"mean_offset_m\": " + num(c.shrink.mean_offset_m) + ",\n";
-    s += indent + "    \"max_offset_m\": " + num(c.shrink.max_offset_m) + ",\n";
-    s += indent + "    \"timings\": {\"grid_s\": " + num(c.offset.grid_s) + ", \"extract_s\": " + num(c.offset.extract_s) +
-         ", \"decimate_s\": " + num(c.decimate.seconds) + ", \"shrink_s\": " + num(c.shrink.seconds) +
-         ", \"total_s\": " + num(c.seconds) + "}\n";
-    s += indent + "  }";
-  }
-  return s + "\n" + indent + "}";
-}
-
 }  // namespace
 
 Result<map::MapData> run_pair(const PairSpec& spec, const PairRunOptions& options, PairSummary* summary) {
@@ -244,65 +211,6 @@ Result<map::MapData> run_pair(const PairSpec& spec, const PairRunOptions& option
                         " inverted after the fold-free stage");
   s.timings.total_s = seconds_since(t_start);
   return built;
-}
-
-std::string pair_report_json(const PairSpec& spec, const PairSummary& s, const Status& status) {
-  std::string j = "{\n";
-  j += "  \"ok\": " + std::string(boolean(status.ok())) + ",\n";
-  if (!status.ok()) {
-    j += "  \"error\": " + json_quote(status.message()) + ",\n";
-    j += "  \"failed_stage\": " + json_quote(s.failed_stage) + ",\n";
-  }
-  j += "  \"spec\": " + json_quote(spec.spec_path) + ",\n";
-  j += "  \"floor\": " + std::string(boolean(spec.floor)) + ",\n";
-  j += "  \"landmarks\": " + std::to_string(spec.landmarks.size()) + ",\n";
-  j += "  \"fold_free\": " + std::string(boolean(s.fold_free())) + ",\n";
-  const PairTimings& t = s.timings;
-  j += "  \"timings\": {\"import_s\": " + num(t.import_s) + ", \"clean_source_s\": " + num(t.clean_source_s) +
-       ", \"clean_target_s\": " + num(t.clean_target_s) + ", \"correspond_s\": " + num(t.correspond_s) +
-       ", \"build_map_s\": " + num(t.build_map_s) + ", \"total_s\": " + num(t.total_s) + "},\n";
-  j += "  \"source\": " + object_json(s.source, "  ") + ",\n";
-  j += "  \"target\": " + object_json(s.target, "  ");
-  if (s.corresponded) {
-    const NicpSummary& c = s.correspond;
-    j += ",\n  \"correspond\": {\n";
-    j += "    \"rigid_icp\": {\"ran\": " + std::string(boolean(c.rigid_ran)) + ", \"rejected\": " +
-         std::string(boolean(c.rigid.rejected)) + ", \"iterations\": " +
-         std::to_string(c.rigid.iterations) + ", \"angle_deg\": " + num(c.rigid.angle_deg) + ", \"translation_m\": " +
-         num(c.rigid.translation_m) + ", \"initial_rms_m\": " + num(c.rigid.initial_rms_m) + ", \"final_rms_m\": " +
-         num(c.rigid.final_rms_m) + "},\n";
-    j += "    \"alignment\": " + std::string(c.revolution ? "\"revolution\"" : "\"bbox\"") + ",\n";
-    if (c.revolution) j += "    \"revolution_crossing_pairs\": " + std::to_string(c.revolution_crossing_pairs) + ",\n";
-    j += "    \"mean_residual_m\": " + num(c.mean_residual_m) + ",\n";
-    j += "    \"max_residual_m\": " + num(c.max_residual_m) + ",\n";
-    j += "    \"mean_back_residual_m\": " + num(c.mean_back_residual_m) + ",\n";
-    j += "    \"max_back_residual_m\": " + num(c.max_back_residual_m) + ",\n";
-    j += "    \"flipped_triangles\": " + std::to_string(c.flipped_triangles) + ",\n";
-    j += "    \"solves\": " + std::to_string(c.solves) + ",\n";
-    j += "    \"stopped_by_flip\": " + std::string(boolean(c.stopped_by_flip)) + ",\n";
-    j += "    \"frozen_vertices\": " + std::to_string(c.frozen_vertices) + ",\n";
-    j += "    \"shortened_steps\": " + std::to_string(c.shortened_steps) + ",\n";
-    j += "    \"seconds\": " + num(c.seconds) + "\n  }";
-  }
-  if (s.map_built) {
-    j += ",\n  \"unfixable_inverted_tets\": " + std::to_string(s.unfixable_tets);
-    j += ",\n  \"final_flipped_triangles\": " + std::to_string(s.final_flipped_triangles);
-    const UntangleSummary& u = s.fold_free_stage;
-    j += ",\n  \"fold_free_stage\": {\"steiner_splits\": " + std::to_string(u.steiner_splits) +
-         ", \"slack_used\": " + boolean(u.slack_used) + ", \"slack_vertices_moved\": " +
-         std::to_string(u.slack_vertices) + ", \"slack_candidates\": " + std::to_string(u.slack_candidates) +
-         ", \"slack_mean_m\": " + num(u.slack_mean_m) + ", \"slack_max_m\": " + num(u.slack_max_m) +
-         ", \"outer_iterations\": " + std::to_string(u.outer_iterations) + ", \"seconds\": " + num(u.seconds) + "}";
-    j += ",\n  \"map\": " + map::map_stats_json(s.map_stats);
-  }
-  if (!s.intermediate_files.empty()) {
-    j += ",\n  \"intermediate_files\": [";
-    for (std::size_t i = 0; i < s.intermediate_files.size(); ++i) {
-      j += (i ? ", " : "") + json_quote(s.intermediate_files[i]);
-    }
-    j += "]";
-  }
-  return j + "\n}\n";
 }
 
 }  // namespace hoi::pre

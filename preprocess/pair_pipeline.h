@@ -93,9 +93,4 @@ struct PairSummary {
 Result<map::MapData> run_pair(const PairSpec& spec, const PairRunOptions& options = {},
                               PairSummary* summary = nullptr);
 
-/// The report as JSON: per-stage timings, clean offsets per object, correspondence residuals
-/// both ways, flipped triangles, rigid ICP figures and the map's stats (map_stats_json), plus
-/// "ok" and, on failure, "error" and "failed_stage".
-std::string pair_report_json(const PairSpec& spec, const PairSummary& summary, const Status& status);
-
 }  // namespace hoi::pre

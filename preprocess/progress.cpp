@@ -5,6 +5,11 @@
 #include <cstdio>
 #include <string>
 
+#include <google/protobuf/util/json_util.h>
+
+#include "core/common/utf8.h"
+#include "hoi/v1/admin.pb.h"
+
 namespace hoi::pre {
 
 ProgressFn sub_progress(const ProgressFn& parent, double begin, double end) {
@@ -14,36 +19,33 @@ ProgressFn sub_progress(const ProgressFn& parent, double begin, double end) {
   };
 }
 
-std::string json_quote(std::string_view text) {
+namespace {
+
+/// One line of JSON, field names as in the .proto, only the fields set.
+std::string json_line(const hoi::v1::PreprocessProgress& line) {
+  google::protobuf::util::JsonPrintOptions options;
+  options.preserve_proto_field_names = true;
   std::string out;
-  out.reserve(text.size() + 2);
-  out.push_back('"');
-  for (const char c : text) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\r': out += "\\r"; break;
-      case '\t': out += "\\t"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
-          out += buf;
-        } else {
-          out.push_back(c);
-        }
-    }
-  }
-  out.push_back('"');
+  // Fails only on invalid UTF-8 in a string field, which utf8_sanitized rules out.
+  (void)google::protobuf::util::MessageToJsonString(line, &out, options);
   return out;
 }
 
+/// `v` to `decimals` places (dividing, so the double is the one nearest the short decimal and
+/// prints as it); non-finite as 0.
+double rounded(double v, int decimals) {
+  const double scale = std::pow(10.0, decimals);
+  return std::isfinite(v) ? std::round(v * scale) / scale : 0.0;
+}
+
+}  // namespace
+
 std::string progress_json_line(std::string_view stage, double fraction, std::string_view message) {
-  char number[32];
-  // Non-finite fractions would not be JSON; callers never pass them, but a line must parse.
-  std::snprintf(number, sizeof number, "%.4f", std::isfinite(fraction) ? std::clamp(fraction, 0.0, 1.0) : 0.0);
-  return "{\"stage\":" + json_quote(stage) + ",\"fraction\":" + number + ",\"message\":" + json_quote(message) + "}";
+  hoi::v1::PreprocessProgress line;
+  line.set_stage(utf8_sanitized(stage));
+  line.set_fraction(rounded(std::isfinite(fraction) ? std::clamp(fraction, 0.0, 1.0) : 0.0, 4));
+  line.set_message(utf8_sanitized(message));
+  return json_line(line);
 }
 
 void ProgressPrinter::event(std::string_view stage, double fraction, std::string_view message) {
@@ -72,20 +74,31 @@ void ProgressPrinter::event(std::string_view stage, double fraction, std::string
   }
 }
 
-void ProgressPrinter::done(const std::string& message, const std::string& extra_fields) {
+void ProgressPrinter::done(const std::string& message, const ProgressOutcome& outcome) {
   finish_bar();
   if (mode_ != ProgressMode::kJson) return;
-  std::string line = progress_json_line("done", 1.0, message);
-  line.pop_back();
-  std::printf("%s%s}\n", line.c_str(), extra_fields.c_str());
+  hoi::v1::PreprocessProgress line;
+  line.set_stage("done");
+  line.set_fraction(1.0);
+  line.set_message(utf8_sanitized(message));
+  line.set_out(utf8_sanitized(outcome.out));
+  line.set_fold_free(outcome.fold_free);
+  line.set_tets(outcome.tets);
+  line.set_inverted_tets(outcome.inverted_tets);
+  line.set_seconds(rounded(outcome.seconds, 3));
+  std::printf("%s\n", json_line(line).c_str());
   std::fflush(stdout);
 }
 
 void ProgressPrinter::error(const std::string& message, const std::string& failed_stage, int exit_code) {
   finish_bar();
   if (mode_ != ProgressMode::kJson) return;
-  std::printf("{\"stage\":\"error\",\"message\":%s,\"failed_stage\":%s,\"exit_code\":%d}\n", json_quote(message).c_str(),
-              json_quote(failed_stage).c_str(), exit_code);
+  hoi::v1::PreprocessProgress line;
+  line.set_stage("error");
+  line.set_message(utf8_sanitized(message));
+  line.set_failed_stage(utf8_sanitized(failed_stage));
+  line.set_exit_code(exit_code);
+  std::printf("%s\n", json_line(line).c_str());
   std::fflush(stdout);
 }
 

@@ -10,6 +10,7 @@
 /// called the stage.
 
 #include <chrono>
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <string_view>
@@ -27,13 +28,20 @@ inline void report_progress(const ProgressFn& fn, double fraction, std::string_v
 /// A ProgressFn that maps a sub-step's [0, 1] onto [begin, end] of the parent's fraction.
 ProgressFn sub_progress(const ProgressFn& parent, double begin, double end);
 
-/// `text` as a JSON string literal (quotes included; control characters, quotes and
-/// backslashes escaped; bytes >= 0x80 passed through, so UTF-8 stays UTF-8).
-std::string json_quote(std::string_view text);
-
 /// One progress event as a single JSON line without the trailing newline:
-/// {"stage":"clean_source","fraction":0.42,"message":"..."}.
+/// {"stage":"clean_source","fraction":0.42,"message":"..."} (hoi.v1.PreprocessProgress of
+/// proto/hoi/v1/admin.proto, printed by protobuf's JSON mapping; the fraction is clamped to
+/// [0, 1] and rounded to 4 decimals, a non-finite one written as 0).
 std::string progress_json_line(std::string_view stage, double fraction, std::string_view message);
+
+/// The outcome a successful run's "done" line carries.
+struct ProgressOutcome {
+  std::string out;               ///< the map file written
+  bool fold_free = false;        ///< no inverted tet
+  std::uint32_t tets = 0;
+  std::uint32_t inverted_tets = 0;  ///< after the fold-free stage
+  double seconds = 0.0;          ///< the whole run, wall clock
+};
 
 /// How `hoi-preprocess pair` shows progress. kBar: one line per stage on stderr, redrawn in
 /// place. kJson: one line per event on stdout (progress_json_line), ending with a "done" or an
@@ -51,9 +59,10 @@ class ProgressPrinter {
   /// One event of `stage`: `fraction` done (0..1), `message` what it is doing.
   void event(std::string_view stage, double fraction, std::string_view message);
 
-  /// The last line on success: {"stage":"done","fraction":1,"message":...} followed by
-  /// `extra_fields` (a JSON fragment starting with a comma, or empty). kJson only.
-  void done(const std::string& message, const std::string& extra_fields);
+  /// The last line on success: {"stage":"done","fraction":1,"message":...,"out":...,
+  /// "fold_free":...,"tets":...,"inverted_tets":...,"seconds":...}. kJson only; in kBar mode
+  /// it ends the bar's line.
+  void done(const std::string& message, const ProgressOutcome& outcome);
 
   /// The last line on failure: {"stage":"error","message":...,"failed_stage":...,"exit_code":N}.
   /// kJson only; in kBar mode it ends the bar's line.

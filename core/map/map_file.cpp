@@ -12,6 +12,7 @@
 #include <google/protobuf/util/json_util.h>
 
 #include "core/common/sha256.h"
+#include "core/common/utf8.h"
 #include "hoi/v1/map.pb.h"
 
 namespace hoi::map {
@@ -116,31 +117,6 @@ MapStats stats_from_proto(const hoi::v1::MapStats& p) {
   s.timings = {p.timings().tetgen_s(), p.timings().solve_s(), p.timings().untangle_s(),
                p.timings().total_s()};
   return s;
-}
-
-// proto3 string fields must hold UTF-8 (a parser refuses anything else), but file names
-// need not be UTF-8: invalid bytes become '?' so a map written is always readable.
-std::string utf8_sanitized(const std::string& s) {
-  std::string out;
-  out.reserve(s.size());
-  std::size_t i = 0;
-  while (i < s.size()) {
-    const auto c = static_cast<unsigned char>(s[i]);
-    int len = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xe ? 3 : (c >> 3) == 0x1e ? 4 : 0;
-    bool valid = len > 0 && i + static_cast<std::size_t>(len) <= s.size();
-    for (int k = 1; valid && k < len; ++k) {
-      valid = (static_cast<unsigned char>(s[i + static_cast<std::size_t>(k)]) >> 6) == 0x2;
-    }
-    if (valid && len == 2 && c < 0xc2) valid = false;  // overlong
-    if (valid) {
-      out.append(s, i, static_cast<std::size_t>(len));
-      i += static_cast<std::size_t>(len);
-    } else {
-      out.push_back('?');
-      ++i;
-    }
-  }
-  return out;
 }
 
 void header_to_proto(const MapData& d, hoi::v1::SpatialMapFile* f) {
@@ -344,6 +320,8 @@ std::string map_stats_json(const MapStats& stats) {
   stats_to_proto(stats, &p);
   return to_json(p);
 }
+
+void map_stats_to_proto(const MapStats& stats, hoi::v1::MapStats* out) { stats_to_proto(stats, out); }
 
 std::string map_summary_json(const MapData& data) {
   hoi::v1::SpatialMapFile f;

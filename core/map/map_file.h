@@ -11,6 +11,10 @@
 
 #include "core/map/map_data.h"
 
+namespace hoi::v1 {
+class MapStats;
+}  // namespace hoi::v1
+
 namespace hoi::map {
 
 inline constexpr std::uint32_t kMapFormatVersion = 1;
@@ -36,6 +40,9 @@ Result<MapData> read_map_file(const std::string& path);
 
 /// The stats as JSON (protobuf's JSON mapping of hoi.v1.MapStats, snake_case keys).
 std::string map_stats_json(const MapStats& stats);
+
+/// Fills `out`, the protobuf form of `stats`, for reports that embed them (the pair report).
+void map_stats_to_proto(const MapStats& stats, hoi::v1::MapStats* out);
 
 /// Header, build parameters, hashes and stats as JSON (no geometry).
 std::string map_summary_json(const MapData& data);

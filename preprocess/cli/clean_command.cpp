@@ -6,6 +6,7 @@
 #include "preprocess/clean.h"
 #include "preprocess/cli/command.h"
 #include "preprocess/mesh_io.h"
+#include "preprocess/report.h"
 #include "preprocess/scene_import.h"
 
 namespace hoi::pre::cli {
@@ -35,20 +36,8 @@ int run_clean(const CleanArgs& a) {
   const DecimateSummary& ds = cs.decimate;
   const ShrinkSummary& ss = cs.shrink;
   if (Status st = write_tri_mesh(a.out, *out); !st.ok()) return fail(st);
-  char buf[768];
-  std::snprintf(buf, sizeof buf,
-                "{\n  \"raw_vertices\": %zu,\n  \"raw_triangles\": %zu,\n  \"vertices\": %zu,\n  \"triangles\": %zu,\n"
-                "  \"voxel_m\": %.6g,\n  \"offset_m\": %.6g,\n  \"attempts\": %d,\n  \"dropped_components\": %d,\n"
-                "  \"euler_characteristic\": %d,\n  \"vertices_before_decimation\": %d,\n"
-                "  \"shrink\": {\"steps\": %d, \"stopped_by_guard\": %s, \"initial_mean_offset_m\": %.6g,"
-                " \"mean_offset_m\": %.6g, \"max_offset_m\": %.6g},\n"
-                "  \"timings\": {\"grid_s\": %.4f, \"extract_s\": %.4f, \"decimate_s\": %.4f, \"shrink_s\": %.4f}\n}\n",
-                raw->num_vertices(), raw->num_triangles(), out->num_vertices(), out->num_triangles(), s.voxel_m, s.offset_m,
-                s.attempts, s.dropped_components, s.euler_characteristic, ds.vertices_before, ss.steps,
-                ss.stopped_by_guard ? "true" : "false", ss.initial_mean_offset_m, ss.mean_offset_m, ss.max_offset_m,
-                s.grid_s, s.extract_s, ds.seconds, ss.seconds);
   if (!a.report.empty()) {
-    if (Status st = write_text(a.report, buf); !st.ok()) return fail(st);
+    if (Status st = write_text(a.report, clean_report_json(*raw, *out, cs)); !st.ok()) return fail(st);
   }
   std::printf("%s: genus-0 surface, %zu vertices; offset %.4f m after %d attempts (%d stray components dropped), "
               "shrunk in %d steps to a mean offset %.4f m (max %.4f m)%s; grid %.2f s, extraction %.2f s, decimation "

@@ -12,6 +12,7 @@
 #include "preprocess/mesh_io.h"
 #include "preprocess/nonrigid_icp.h"
 #include "preprocess/pair_spec.h"
+#include "preprocess/report.h"
 
 namespace hoi::pre::cli {
 namespace {
@@ -80,18 +81,8 @@ int run_correspond(const CorrespondArgs& a) {
   if (!a.out_source.empty()) {
     if (Status st = write_tri_mesh(a.out_source, *src); !st.ok()) return fail(st);
   }
-  char buf[1024];
-  std::snprintf(buf, sizeof buf,
-                "{\n  \"mean_residual_m\": %.6g,\n  \"max_residual_m\": %.6g,\n  \"mean_back_residual_m\": %.6g,\n"
-                "  \"max_back_residual_m\": %.6g,\n  \"flipped_triangles\": %d,\n  \"landmarks\": %zu,\n"
-                "  \"solves\": %d,\n  \"stopped_by_flip\": %s,\n  \"frozen_vertices\": %d,\n  \"shortened_steps\": %d,\n"
-                "  \"rigid_icp\": {\"ran\": %s, \"angle_deg\": %.6g, \"translation_m\": %.6g, \"final_rms_m\": %.6g},\n"
-                "  \"seconds\": %.4f\n}\n",
-                ns.mean_residual_m, ns.max_residual_m, ns.mean_back_residual_m, ns.max_back_residual_m, ns.flipped_triangles,
-                marks.size(), ns.solves, ns.stopped_by_flip ? "true" : "false", ns.frozen_vertices, ns.shortened_steps,
-                ns.rigid_ran ? "true" : "false", ns.rigid.angle_deg, ns.rigid.translation_m, ns.rigid.final_rms_m, ns.seconds);
   if (!a.report.empty()) {
-    if (Status st = write_text(a.report, buf); !st.ok()) return fail(st);
+    if (Status st = write_text(a.report, correspond_report_json(ns, marks.size())); !st.ok()) return fail(st);
   }
   std::printf("%s: O1'' residual to O2' mean %.4f m (max %.4f), back %.4f m (max %.4f), %d flipped triangles, %.2f s\n",
               a.out.c_str(), ns.mean_residual_m, ns.max_residual_m, ns.mean_back_residual_m, ns.max_back_residual_m,

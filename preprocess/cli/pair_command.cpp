@@ -16,6 +16,7 @@
 #include "preprocess/pair_pipeline.h"
 #include "preprocess/pair_spec.h"
 #include "preprocess/progress.h"
+#include "preprocess/report.h"
 
 namespace hoi::pre::cli {
 namespace {
@@ -117,11 +118,13 @@ int run_pair_command(const PairArgs& a) {
                summary.fold_free_stage.slack_vertices, static_cast<int>(m.inner_vertices),
                summary.fold_free_stage.slack_mean_m, summary.fold_free_stage.slack_max_m, t.import_s, t.clean_source_s,
                t.clean_target_s, t.correspond_s, t.build_map_s, t.total_s);
-  char extra[256];
-  std::snprintf(extra, sizeof extra, ",\"out\":%s,\"fold_free\":%s,\"tets\":%u,\"inverted_tets\":%u,\"seconds\":%.3f",
-                json_quote(a.out).c_str(), summary.fold_free() ? "true" : "false", m.tets, m.inverted_tets_after,
-                t.total_s);
-  printer.done("wrote " + a.out, extra);
+  ProgressOutcome outcome;
+  outcome.out = a.out;
+  outcome.fold_free = summary.fold_free();
+  outcome.tets = m.tets;
+  outcome.inverted_tets = m.inverted_tets_after;
+  outcome.seconds = t.total_s;
+  printer.done("wrote " + a.out, outcome);
   return 0;
 }
 

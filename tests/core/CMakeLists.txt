@@ -1,7 +1,7 @@
 # Core tests are added here (one binary per folder of core/).
 hoi_add_test(core_common_test
   SOURCES common/status_test.cpp common/check_test.cpp common/sha256_test.cpp
-          common/conventions_test.cpp
+          common/conventions_test.cpp common/utf8_test.cpp
   LIBS hoi::common)
 
 hoi_add_test(core_geometry_test

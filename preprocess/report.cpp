@@ -1,0 +1,154 @@
+#include "preprocess/report.h"
+
+#include <cmath>
+
+#include <google/protobuf/util/json_util.h>
+
+#include "core/common/utf8.h"
+#include "core/map/map_file.h"
+#include "hoi/v1/map.pb.h"
+#include "hoi/v1/preprocess.pb.h"
+
+namespace hoi::pre {
+namespace {
+
+double finite(double v) { return std::isfinite(v) ? v : 0.0; }
+
+std::string to_json(const google::protobuf::Message& m) {
+  google::protobuf::util::JsonPrintOptions options;
+  options.add_whitespace = true;
+  options.preserve_proto_field_names = true;
+  options.always_print_primitive_fields = true;
+  std::string out;
+  // Fails only on invalid UTF-8 in a string field, which utf8_sanitized rules out.
+  (void)google::protobuf::util::MessageToJsonString(m, &out, options);
+  if (out.empty() || out.back() != '\n') out.push_back('\n');  // a text file ends with one
+  return out;
+}
+
+void fill_timings(const CleanSummary& c, hoi::v1::CleanTimings* t) {
+  t->set_grid_s(finite(c.offset.grid_s));
+  t->set_extract_s(finite(c.offset.extract_s));
+  t->set_decimate_s(finite(c.decimate.seconds));
+  t->set_shrink_s(finite(c.shrink.seconds));
+  t->set_total_s(finite(c.seconds));
+}
+
+void fill_correspond(const NicpSummary& c, hoi::v1::CorrespondReport* r) {
+  auto* rigid = r->mutable_rigid_icp();
+  rigid->set_ran(c.rigid_ran);
+  rigid->set_rejected(c.rigid.rejected);
+  rigid->set_iterations(c.rigid.iterations);
+  rigid->set_angle_deg(finite(c.rigid.angle_deg));
+  rigid->set_translation_m(finite(c.rigid.translation_m));
+  rigid->set_initial_rms_m(finite(c.rigid.initial_rms_m));
+  rigid->set_final_rms_m(finite(c.rigid.final_rms_m));
+  r->set_alignment(c.revolution ? "revolution" : "bbox");
+  if (c.revolution) r->set_revolution_crossing_pairs(c.revolution_crossing_pairs);
+  r->set_mean_residual_m(finite(c.mean_residual_m));
+  r->set_max_residual_m(finite(c.max_residual_m));
+  r->set_mean_back_residual_m(finite(c.mean_back_residual_m));
+  r->set_max_back_residual_m(finite(c.max_back_residual_m));
+  r->set_flipped_triangles(c.flipped_triangles);
+  r->set_solves(c.solves);
+  r->set_stopped_by_flip(c.stopped_by_flip);
+  r->set_frozen_vertices(c.frozen_vertices);
+  r->set_shortened_steps(c.shortened_steps);
+  r->set_seconds(finite(c.seconds));
+}
+
+void fill_object(const PairObjectSummary& o, hoi::v1::PairObjectReport* r) {
+  r->set_mesh(utf8_sanitized(o.mesh));
+  r->set_raw_vertices(static_cast<std::uint32_t>(o.raw_vertices));
+  r->set_raw_triangles(static_cast<std::uint32_t>(o.raw_triangles));
+  r->set_metres_per_unit(finite(o.metres_per_unit));
+  for (int k = 0; k < 3; ++k) r->add_extent_m(finite(o.extent_m[k]));
+  if (!o.cleaned) return;
+  const CleanSummary& c = o.clean;
+  auto* clean = r->mutable_clean();
+  clean->set_vertices(static_cast<std::uint32_t>(o.clean_vertices));
+  clean->set_voxel_m(finite(c.offset.voxel_m));
+  clean->set_offset_m(finite(c.offset.offset_m));
+  clean->set_attempts(c.offset.attempts);
+  clean->set_dropped_components(c.offset.dropped_components);
+  clean->set_vertices_before_decimation(c.decimate.vertices_before);
+  clean->set_shrink_steps(c.shrink.steps);
+  clean->set_stopped_by_guard(c.shrink.stopped_by_guard);
+  clean->set_initial_mean_offset_m(finite(c.shrink.initial_mean_offset_m));
+  clean->set_mean_offset_m(finite(c.shrink.mean_offset_m));
+  clean->set_max_offset_m(finite(c.shrink.max_offset_m));
+  fill_timings(c, clean->mutable_timings());
+}
+
+}  // namespace
+
+std::string clean_report_json(const geo::TriMesh& raw, const geo::TriMesh& cleaned, const CleanSummary& c) {
+  hoi::v1::CleanReport r;
+  r.set_raw_vertices(static_cast<std::uint32_t>(raw.num_vertices()));
+  r.set_raw_triangles(static_cast<std::uint32_t>(raw.num_triangles()));
+  r.set_vertices(static_cast<std::uint32_t>(cleaned.num_vertices()));
+  r.set_triangles(static_cast<std::uint32_t>(cleaned.num_triangles()));
+  r.set_voxel_m(finite(c.offset.voxel_m));
+  r.set_offset_m(finite(c.offset.offset_m));
+  r.set_attempts(c.offset.attempts);
+  r.set_dropped_components(c.offset.dropped_components);
+  r.set_euler_characteristic(c.offset.euler_characteristic);
+  r.set_vertices_before_decimation(c.decimate.vertices_before);
+  auto* shrink = r.mutable_shrink();
+  shrink->set_steps(c.shrink.steps);
+  shrink->set_stopped_by_guard(c.shrink.stopped_by_guard);
+  shrink->set_initial_mean_offset_m(finite(c.shrink.initial_mean_offset_m));
+  shrink->set_mean_offset_m(finite(c.shrink.mean_offset_m));
+  shrink->set_max_offset_m(finite(c.shrink.max_offset_m));
+  fill_timings(c, r.mutable_timings());
+  return to_json(r);
+}
+
+std::string correspond_report_json(const NicpSummary& summary, std::size_t landmarks) {
+  hoi::v1::CorrespondReport r;
+  fill_correspond(summary, &r);
+  r.set_landmarks(static_cast<std::uint32_t>(landmarks));
+  return to_json(r);
+}
+
+std::string pair_report_json(const PairSpec& spec, const PairSummary& s, const Status& status) {
+  hoi::v1::PairReport r;
+  r.set_ok(status.ok());
+  if (!status.ok()) {
+    r.set_error(utf8_sanitized(status.message()));
+    r.set_failed_stage(utf8_sanitized(s.failed_stage));
+  }
+  r.set_spec(utf8_sanitized(spec.spec_path));
+  r.set_floor(spec.floor);
+  r.set_landmarks(static_cast<std::uint32_t>(spec.landmarks.size()));
+  r.set_fold_free(s.fold_free());
+  auto* t = r.mutable_timings();
+  t->set_import_s(finite(s.timings.import_s));
+  t->set_clean_source_s(finite(s.timings.clean_source_s));
+  t->set_clean_target_s(finite(s.timings.clean_target_s));
+  t->set_correspond_s(finite(s.timings.correspond_s));
+  t->set_build_map_s(finite(s.timings.build_map_s));
+  t->set_total_s(finite(s.timings.total_s));
+  fill_object(s.source, r.mutable_source());
+  fill_object(s.target, r.mutable_target());
+  if (s.corresponded) fill_correspond(s.correspond, r.mutable_correspond());
+  if (s.map_built) {
+    r.set_unfixable_inverted_tets(s.unfixable_tets);
+    r.set_final_flipped_triangles(s.final_flipped_triangles);
+    const UntangleSummary& u = s.fold_free_stage;
+    auto* f = r.mutable_fold_free_stage();
+    f->set_steiner_splits(u.steiner_splits);
+    f->set_slack_used(u.slack_used);
+    f->set_slack_vertices_moved(u.slack_vertices);
+    f->set_slack_candidates(u.slack_candidates);
+    f->set_slack_mean_m(finite(u.slack_mean_m));
+    f->set_slack_max_m(finite(u.slack_max_m));
+    f->set_outer_iterations(u.outer_iterations);
+    f->set_seconds(finite(u.seconds));
+    map::map_stats_to_proto(s.map_stats, r.mutable_map());
+  }
+  for (const std::string& file : s.intermediate_files) r.add_intermediate_files(utf8_sanitized(file));
+  return to_json(r);
+}
+
+}  // namespace hoi::pre
