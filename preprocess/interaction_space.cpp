@@ -455,7 +455,7 @@ Result<InteractionSpace> build_interaction_space(const geo::TriMesh& inner_sourc
   while (!queue.empty()) {
     const std::int32_t t = queue.front();
     queue.pop();
-    space.tet_regions[static_cast<std::size_t>(t)] = map::Region::kExterior;
+    space.tet_regions[static_cast<std::size_t>(t)] = map::Region::kInteractionSpace;
     const geo::Tet& tet = space.mesh.tets[static_cast<std::size_t>(t)];
     for (int f = 0; f < 4; ++f) {
       const std::int32_t n = nbrs[static_cast<std::size_t>(t)][static_cast<std::size_t>(f)];

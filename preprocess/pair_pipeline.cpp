@@ -165,9 +165,9 @@ Result<map::MapData> run_pair(const PairSpec& spec, const PairRunOptions& option
   // correspond
   t0 = Clock::now();
   StageProgress correspond_progress(options.progress, "correspond");
-  NicpOptions nicp = spec.correspond;
+  CorrespondOptions nicp = spec.correspond;
   nicp.progress = correspond_progress.fn();
-  Result<geo::TriMesh> deformed = nonrigid_icp(cleaned[0], cleaned[1], spec.landmarks, nicp, &s.correspond);
+  Result<geo::TriMesh> deformed = correspond(cleaned[0], cleaned[1], spec.landmarks, nicp, &s.correspond);
   if (!deformed.ok()) return failed("correspond", deformed.status());
   s.corresponded = true;
   if (Status w = write_intermediate(options, "source_deformed.obj", *deformed, &s); !w.ok()) return failed("correspond", w);

@@ -298,7 +298,7 @@ void read_landmarks(SpecReader& r, const YAML::Node& node, std::vector<Landmark>
   }
 }
 
-void read_correspond(SpecReader& r, const YAML::Node& node, NicpOptions* nicp) {
+void read_correspond(SpecReader& r, const YAML::Node& node, CorrespondOptions* nicp) {
   if (!node) return;
   if (!r.expect_map(node, "correspond",
                     {"rigid_icp", "rigid_iterations", "rigid_trim_fraction", "rigid_max_angle_deg", "stiffness",
@@ -312,9 +312,9 @@ void read_correspond(SpecReader& r, const YAML::Node& node, NicpOptions* nicp) {
   r.number(node["revolution_wall_band"], "correspond.revolution_wall_band", 0.0, 0.95, &nicp->revolution.wall_band);
   if (std::string a; node["alignment"] && r.string(node["alignment"], "correspond.alignment", &a)) {
     if (a == "bbox") {
-      nicp->alignment = NicpOptions::Alignment::kBoundingBox;
+      nicp->alignment = CorrespondOptions::Alignment::kBoundingBox;
     } else if (a == "revolution") {
-      nicp->alignment = NicpOptions::Alignment::kRevolution;
+      nicp->alignment = CorrespondOptions::Alignment::kRevolution;
     } else {
       r.error(node["alignment"].Mark(), "correspond.alignment", "expected bbox or revolution, got '" + a + "'");
     }

@@ -19,7 +19,7 @@
 #include "core/common/status.h"
 #include "preprocess/build_map.h"
 #include "preprocess/clean.h"
-#include "preprocess/nonrigid_icp.h"
+#include "preprocess/correspond.h"
 #include "preprocess/scene_import.h"
 
 namespace hoi::pre {
@@ -58,7 +58,7 @@ struct PairSpec {
   bool floor = true;
   /// Named pairs of points, metres, in the two object frames (after placement).
   std::vector<Landmark> landmarks;
-  NicpOptions correspond;  ///< `floor` already copied in
+  CorrespondOptions correspond;  ///< `floor` already copied in
   BuildMapOptions map;     ///< `space.floor_mode` already copied in
   /// Floor mode: both cleaned surfaces are lowered by this much before the correspondence, so
   /// the floor cut crosses the legs' side walls instead of the cleaned surface's underside,

@@ -34,7 +34,7 @@ void fill_timings(const CleanSummary& c, hoi::v1::CleanTimings* t) {
   t->set_total_s(finite(c.seconds));
 }
 
-void fill_correspond(const NicpSummary& c, hoi::v1::CorrespondReport* r) {
+void fill_correspond(const CorrespondSummary& c, hoi::v1::CorrespondReport* r) {
   auto* rigid = r->mutable_rigid_icp();
   rigid->set_ran(c.rigid_ran);
   rigid->set_rejected(c.rigid.rejected);
@@ -104,7 +104,7 @@ std::string clean_report_json(const geo::TriMesh& raw, const geo::TriMesh& clean
   return to_json(r);
 }
 
-std::string correspond_report_json(const NicpSummary& summary, std::size_t landmarks) {
+std::string correspond_report_json(const CorrespondSummary& summary, std::size_t landmarks) {
   hoi::v1::CorrespondReport r;
   fill_correspond(summary, &r);
   r.set_landmarks(static_cast<std::uint32_t>(landmarks));

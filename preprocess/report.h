@@ -12,7 +12,7 @@
 #include "core/common/status.h"
 #include "core/geometry/tri_mesh.h"
 #include "preprocess/clean.h"
-#include "preprocess/nonrigid_icp.h"
+#include "preprocess/correspond.h"
 #include "preprocess/pair_pipeline.h"
 #include "preprocess/pair_spec.h"
 
@@ -22,7 +22,7 @@ namespace hoi::pre {
 std::string clean_report_json(const geo::TriMesh& raw, const geo::TriMesh& cleaned, const CleanSummary& summary);
 
 /// hoi.v1.CorrespondReport of `correspond`, with the number of landmarks it was given.
-std::string correspond_report_json(const NicpSummary& summary, std::size_t landmarks);
+std::string correspond_report_json(const CorrespondSummary& summary, std::size_t landmarks);
 
 /// hoi.v1.PairReport: per-stage timings, clean offsets per object, correspondence residuals
 /// both ways, flipped triangles, rigid ICP figures, the fold-free stage and the map's stats,

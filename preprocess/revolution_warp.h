@@ -30,7 +30,7 @@
 /// Where a stemmed glass has a solid stem, the source's cavity is carried into a thin tube
 /// inside it (one height map serves every radius); the map stays one-to-one. The warp is
 /// one-to-one in space, but a coarse triangle's chord may still cross a sheet next to it
-/// where two sheets nearly touch: nonrigid_icp keeps such pairs (and counts them), and
+/// where two sheets nearly touch: correspond keeps such pairs (and counts them), and
 /// build-map lets I2 give way where they are (a fold-free result is an embedded I2).
 ///
 /// The same warp initialises the interior map (build_map.h: BuildMapOptions::initial_warp):

@@ -8,7 +8,7 @@
 /// point-to-plane problem Σ (n_i · (R p_i + t − q_i))² for a small rotation about the source's
 /// centroid and a translation.
 ///
-/// correspond (nonrigid_icp.h) runs it after the bounding-box alignment when no landmarks are
+/// correspond (correspond.h) runs it after the bounding-box alignment when no landmarks are
 /// given: two objects in their object frames are roughly aligned already, and this removes the
 /// remaining turn and shift before the non-rigid stage. In floor mode only a turn about +Y and a
 /// shift along the floor are allowed, so what stands on the floor stays on it.

@@ -78,7 +78,7 @@ Status validate_map_data(const MapData& d) {
         }
       }
     }
-    if (d.tet_regions[t] != Region::kExterior && d.tet_regions[t] != Region::kInterior) {
+    if (d.tet_regions[t] != Region::kInteractionSpace && d.tet_regions[t] != Region::kInterior) {
       return data_loss("tet " + std::to_string(t) + " has an unknown region");
     }
     // The determinant exactly as TetLocator computes it, relative to the longest edge: a

@@ -18,11 +18,12 @@
 
 namespace hoi::map {
 
-/// Where a point lies in the source interaction space.
+/// Where a point lies relative to the map's domain (the ball E, cut at the floor in floor
+/// mode). Stored per tet as its byte value (map.proto: tet_regions); a tet is never kOutside.
 enum class Region : std::uint8_t {
-  kOutside = 0,   ///< outside the ball E (or below the floor's projection); mapped by identity
-  kExterior = 1,  ///< between the object surface I and E
-  kInterior = 2,  ///< inside the object
+  kOutside = 0,           ///< outside E (or below the floor's projection); mapped by identity
+  kInteractionSpace = 1,  ///< between the object surface I and E
+  kInterior = 2,          ///< inside the object surface I
 };
 
 /// Per-vertex boundary flags.
@@ -82,7 +83,7 @@ struct MapData {
   std::vector<Vec3> source_positions;
   std::vector<Vec3> target_positions;
   std::vector<geo::Tet> tets;
-  std::vector<Region> tet_regions;        ///< #T, kExterior or kInterior
+  std::vector<Region> tet_regions;        ///< #T, kInteractionSpace or kInterior
   std::vector<std::uint8_t> vertex_flags;  ///< #V, VertexFlag bits
   MapStats stats;
 

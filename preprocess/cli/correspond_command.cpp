@@ -1,4 +1,4 @@
-// `hoi-preprocess correspond`: O1' onto O2' (nonrigid_icp.h) -> O1'' with O1's connectivity.
+// `hoi-preprocess correspond`: O1' onto O2' (correspond.h) -> O1'' with O1's connectivity.
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
@@ -10,7 +10,7 @@
 
 #include "preprocess/cli/command.h"
 #include "preprocess/mesh_io.h"
-#include "preprocess/nonrigid_icp.h"
+#include "preprocess/correspond.h"
 #include "preprocess/pair_spec.h"
 #include "preprocess/report.h"
 
@@ -65,17 +65,17 @@ int run_correspond(const CorrespondArgs& a) {
   auto read = read_landmarks(a.landmarks);
   if (!read.ok()) return fail(read.status());
   const std::vector<Landmark> marks = std::move(read).value();
-  NicpSummary ns;
-  NicpOptions nicp;
+  CorrespondSummary ns;
+  CorrespondOptions nicp;
   nicp.floor = a.floor;
   nicp.rigid_icp = !a.no_rigid;
   nicp.nonrigid = !a.no_nonrigid;
   if (a.alignment == "revolution") {
-    nicp.alignment = NicpOptions::Alignment::kRevolution;
+    nicp.alignment = CorrespondOptions::Alignment::kRevolution;
   } else if (a.alignment != "bbox") {
     return fail(invalid_argument("--alignment must be bbox or revolution, got '" + a.alignment + "'"));
   }
-  auto out = nonrigid_icp(*src, *dst, marks, nicp, &ns);
+  auto out = correspond(*src, *dst, marks, nicp, &ns);
   if (!out.ok()) return fail(out.status());
   if (Status st = write_tri_mesh(a.out, *out); !st.ok()) return fail(st);
   if (!a.out_source.empty()) {

@@ -103,7 +103,7 @@ int run_pair_command(const PairArgs& a) {
     return code;
   }
   const map::MapStats& m = summary.map_stats;
-  const NicpSummary& c = summary.correspond;
+  const CorrespondSummary& c = summary.correspond;
   const PairTimings& t = summary.timings;
   std::fprintf(info,
                "%s: %u tets, inverted %u -> %u; clean offsets (mean/max) source %.4f/%.4f m, target %.4f/%.4f m; "

@@ -15,9 +15,11 @@
 namespace hoi::pre::cli {
 namespace {
 
+// The region column of the CSV output: "exterior" (the interaction space, between the object
+// and E), "interior" (inside the object), "outside" (beyond E: the identity).
 const char* region_name(map::Region r) {
   switch (r) {
-    case map::Region::kExterior: return "exterior";
+    case map::Region::kInteractionSpace: return "exterior";
     case map::Region::kInterior: return "interior";
     case map::Region::kOutside: return "outside";
   }

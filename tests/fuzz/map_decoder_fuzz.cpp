@@ -38,7 +38,7 @@ std::vector<std::string> map_seed_files() {
   }
   d.inner_source_positions = {d.source_positions[0]};
   d.inner_target_positions = {d.target_positions[0]};
-  d.tet_regions.assign(d.tets.size(), hoi::map::Region::kExterior);
+  d.tet_regions.assign(d.tets.size(), hoi::map::Region::kInteractionSpace);
   d.vertex_flags.assign(d.source_positions.size(), hoi::map::kVertexOuter);
   d.build.outer_radius_m = 2.0;
   d.build.center = hoi::Vec3(0.5, 0.5, 0.5);

@@ -141,7 +141,7 @@ TEST(BuildMap, LowerChairIsFoldFreeAndPreservesSurfaceFloorAndOutside) {
     if (w1 < 0.5) {
       ++outside_checked;
       EXPECT_LT(w2, 0.5) << "outside point " << p.transpose() << " mapped inside";
-      EXPECT_EQ(m.region, Region::kExterior);
+      EXPECT_EQ(m.region, Region::kInteractionSpace);
     } else {
       ++inside_checked;
       EXPECT_GT(w2, 0.5) << "inside point " << p.transpose() << " mapped outside";
@@ -231,7 +231,7 @@ TEST(BuildMap, GlassPairFullBallIsFoldFree) {
   EXPECT_EQ(sm->data().stats.inverted_tets_after, 0u);
   // A point in the cavity maps into the other glass's cavity.
   const map::MappedPoint m = sm->map_point(Vec3(0.0, 0.1, 0.0));
-  EXPECT_EQ(m.region, Region::kExterior);
+  EXPECT_EQ(m.region, Region::kInteractionSpace);
   EXPECT_LT(geo::winding_number(g2, m.p_in_target), 0.5);
 }
 

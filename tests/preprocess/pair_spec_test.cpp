@@ -122,7 +122,7 @@ map:
   EXPECT_EQ(s.correspond.max_match_distance, 0.2);
   EXPECT_EQ(s.correspond.max_normal_angle_deg, 45.0);
   EXPECT_TRUE(s.correspond.match_facing);
-  EXPECT_EQ(s.correspond.alignment, NicpOptions::Alignment::kRevolution);
+  EXPECT_EQ(s.correspond.alignment, CorrespondOptions::Alignment::kRevolution);
   EXPECT_EQ(s.map.space.outer_radius_m, 2.5);
   EXPECT_EQ(s.map.space.radius_edge_ratio, 2.0);
   EXPECT_EQ(s.map.space.max_tet_volume_m3, 0.001);

@@ -129,7 +129,7 @@ TEST(PairReportJson, ABuiltMapHasEveryBlockWithTheDaemonsSpacing) {
 }
 
 TEST(CorrespondReportJson, CountsTheLandmarks) {
-  NicpSummary summary;
+  CorrespondSummary summary;
   summary.flipped_triangles = 2;
   const auto r = parse<hoi::v1::CorrespondReport>(correspond_report_json(summary, 3));
   EXPECT_EQ(r.landmarks(), 3u);

@@ -9,7 +9,7 @@
 #include "core/assets/glass_template.h"
 #include "core/geometry/self_intersection.h"
 #include "preprocess/build_map.h"
-#include "preprocess/nonrigid_icp.h"
+#include "preprocess/correspond.h"
 
 namespace hoi::pre {
 namespace {
@@ -120,15 +120,15 @@ double mean_error_to_truth(const geo::TriMesh& deformed, const geo::TriMesh& tru
 
 TEST(RevolutionWarp, AlignmentBeatsTheBoundingBoxOnACupToATaperedGlass) {
   const geo::TriMesh cup = glass(kCup), tall = glass(kTall);
-  NicpOptions bbox;
-  NicpOptions revolution;
-  revolution.alignment = NicpOptions::Alignment::kRevolution;
+  CorrespondOptions bbox;
+  CorrespondOptions revolution;
+  revolution.alignment = CorrespondOptions::Alignment::kRevolution;
   // Straight profiles need little smoothing (the default's 500 passes bend them at the ends,
   // held by repetition: 3.8 mm from the truth instead of 1.0; checked below too).
   revolution.revolution.smoothing_passes = 20;
-  NicpSummary sb, sr;
-  auto db = nonrigid_icp(cup, tall, {}, bbox, &sb);
-  auto dr = nonrigid_icp(cup, tall, {}, revolution, &sr);
+  CorrespondSummary sb, sr;
+  auto db = correspond(cup, tall, {}, bbox, &sb);
+  auto dr = correspond(cup, tall, {}, revolution, &sr);
   ASSERT_TRUE(db.ok() && dr.ok()) << db.status().to_string() << dr.status().to_string();
   const double eb = mean_error_to_truth(*db, tall), er = mean_error_to_truth(*dr, tall);
   std::printf("cup -> tapered glass, mean distance to the true correspondence: bbox %.4f m, revolution %.4f m; "
@@ -141,21 +141,21 @@ TEST(RevolutionWarp, AlignmentBeatsTheBoundingBoxOnACupToATaperedGlass) {
   EXPECT_LT(er, 0.5 * eb);
   EXPECT_TRUE(geo::find_self_intersections(*dr, {.max_reported = 1}).empty());
   // The alignment alone (no non-rigid stage) is already close: the warp does the work.
-  NicpOptions warp_only = revolution;
+  CorrespondOptions warp_only = revolution;
   warp_only.nonrigid = false;
-  NicpSummary sw;
-  auto dw = nonrigid_icp(cup, tall, {}, warp_only, &sw);
+  CorrespondSummary sw;
+  auto dw = correspond(cup, tall, {}, warp_only, &sw);
   ASSERT_TRUE(dw.ok());
   EXPECT_EQ(sw.solves, 0);
   EXPECT_LT(mean_error_to_truth(*dw, tall), 0.03 * kTall.height_m);
-  NicpOptions defaults;
-  defaults.alignment = NicpOptions::Alignment::kRevolution;
-  auto dd = nonrigid_icp(cup, tall, {}, defaults);
+  CorrespondOptions defaults;
+  defaults.alignment = CorrespondOptions::Alignment::kRevolution;
+  auto dd = correspond(cup, tall, {}, defaults);
   ASSERT_TRUE(dd.ok());
   EXPECT_LT(mean_error_to_truth(*dd, tall), 0.5 * eb);
   // Revolution with floor mode is refused.
   revolution.floor = true;
-  EXPECT_FALSE(nonrigid_icp(cup, tall, {}, revolution).ok());
+  EXPECT_FALSE(correspond(cup, tall, {}, revolution).ok());
 }
 
 TEST(RevolutionWarp, StartsTheInteriorMapAndKeepsTheBoundaryExact) {

@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "preprocess/nonrigid_icp.h"
+#include "preprocess/correspond.h"
 #include "tests/preprocess/test_meshes.h"
 
 namespace hoi::pre {
@@ -81,11 +81,11 @@ TEST(RigidIcp, LetsNicpAlignATurnedTargetWithoutLandmarks) {
   const geo::TriMesh truth = test::transformed(test::chair(p2, 2), turn, shift);
   const double size = geo::bounding_box(target).diagonal().norm();
   auto error_to_truth = [&](bool rigid) {
-    NicpOptions o;
+    CorrespondOptions o;
     o.floor = true;
     o.rigid_icp = rigid;
-    NicpSummary s;
-    auto out = nonrigid_icp(source, target, {}, o, &s);
+    CorrespondSummary s;
+    auto out = correspond(source, target, {}, o, &s);
     EXPECT_TRUE(out.ok()) << out.status().to_string();
     if (!out.ok()) return 1e9;
     EXPECT_EQ(s.flipped_triangles, 0);

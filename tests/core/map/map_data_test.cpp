@@ -159,7 +159,7 @@ TEST(ValidateMapData, BadTets) {
     d.target_positions.push_back(d.source_positions.back());
     d.vertex_flags.push_back(0);
     d.tets.push_back({t[0], t[1], t[2], 64});
-    d.tet_regions.push_back(Region::kExterior);
+    d.tet_regions.push_back(Region::kInteractionSpace);
   }
   ASSERT_GT(geo::signed_tet_volume(d.source_positions[static_cast<std::size_t>(d.tets.back()[0])],
                                    d.source_positions[static_cast<std::size_t>(d.tets.back()[1])],
@@ -178,7 +178,7 @@ TEST(ValidateMapData, FaceSharedByThreeTets) {
   // A copy of an interior tet puts a third tet on each of its inner faces.
   MapData d = test::make_test_map();
   d.tets.push_back(d.tets[40]);
-  d.tet_regions.push_back(Region::kExterior);
+  d.tet_regions.push_back(Region::kInteractionSpace);
   expect_refused(d, "a face is shared by more than two tets");
   // Three tets on one face, none of them a copy.
   d = test::make_test_map();
@@ -196,7 +196,7 @@ TEST(ValidateMapData, FaceSharedByThreeTets) {
     };
     if (geo::signed_tet_volume(p(0), p(1), p(2), p(3)) < 0) std::swap(t[0], t[1]);
     d.tets.push_back(t);
-    d.tet_regions.push_back(Region::kExterior);
+    d.tet_regions.push_back(Region::kInteractionSpace);
   }
   expect_refused(d, "shared by more than two tets");
 }

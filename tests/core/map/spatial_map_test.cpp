@@ -81,7 +81,7 @@ TEST(SpatialMap, AffineMapIsReproducedInside) {
     // Region: the centre cell is the object's interior.
     const int cell = cell_of(p, Vec3::Constant(-1.5));
     if (cell >= 0) {
-      const Region expected = cell == 13 ? Region::kInterior : Region::kExterior;
+      const Region expected = cell == 13 ? Region::kInterior : Region::kInteractionSpace;
       EXPECT_EQ(no_hint.region, expected);
       EXPECT_EQ(with_hint.region, expected);
     }
@@ -339,7 +339,7 @@ TEST(SpatialMapDeathTest, ThreeTetsOnOneFaceAreRefused) {
   MapData d = test::make_test_map();
   for (int copy = 0; copy < 2; ++copy) {
     d.tets.push_back(d.tets[40]);
-    d.tet_regions.push_back(Region::kExterior);
+    d.tet_regions.push_back(Region::kInteractionSpace);
   }
   expect_create_refuses(d);
 }
@@ -358,7 +358,7 @@ TEST(SpatialMapDeathTest, TetWithUnderflowingDeterminantIsRefused) {
     d.vertex_flags.push_back(0);
   }
   d.tets.push_back({base, base + 1, base + 2, base + 3});
-  d.tet_regions.push_back(Region::kExterior);
+  d.tet_regions.push_back(Region::kInteractionSpace);
   ASSERT_GT(geo::signed_tet_volume(extra[0], extra[1], extra[2], extra[3]), 0.0);
   expect_create_refuses(d);
 }
@@ -374,7 +374,7 @@ TEST(SpatialMapDeathTest, SliverTetIsRefused) {
     d.vertex_flags.push_back(0);
   }
   d.tets.push_back({base, base + 1, base + 2, base + 3});
-  d.tet_regions.push_back(Region::kExterior);
+  d.tet_regions.push_back(Region::kInteractionSpace);
   ASSERT_GT(geo::signed_tet_volume(extra[0], extra[1], extra[2], extra[3]), 0.0);
   expect_create_refuses(d);
 }

@@ -33,7 +33,7 @@ struct Landmark {
   Vec3 target = Vec3::Zero();
 };
 
-struct NicpOptions {
+struct CorrespondOptions {
   /// How O1' is first brought onto O2': kBoundingBox (landmarks when three or more, else the
   /// bounding boxes, then rigid ICP; see initial_alignment) or kRevolution, the space warp
   /// between two solids of revolution about +Y (revolution_warp.h; for glasses, mugs,
@@ -73,7 +73,7 @@ struct NicpOptions {
   Status validate() const;
 };
 
-struct NicpSummary {
+struct CorrespondSummary {
   double mean_residual_m = 0.0;   ///< O1'' vertices to O2'
   double max_residual_m = 0.0;
   double mean_back_residual_m = 0.0;  ///< O2' vertices to O1''
@@ -87,7 +87,7 @@ struct NicpSummary {
   RigidIcpSummary rigid;         ///< when rigid_ran
   /// Alignment::kRevolution: the warp that aligned O1' (build-map starts the interior from it).
   std::optional<RevolutionWarp> revolution;
-  /// Pairs of O1' triangles the warp made cross (kept; see nonrigid_icp.cpp). build-map
+  /// Pairs of O1' triangles the warp made cross (kept; see correspond.cpp). build-map
   /// must then let I2 give way (surface slack) to find a fold-free map.
   int revolution_crossing_pairs = 0;
   double seconds = 0.0;
@@ -97,14 +97,17 @@ struct NicpSummary {
 /// more are given, else the per-axis scaling and translation that maps O1's bounding box onto
 /// O2's (both objects in their object frames, so axes already agree); with `floor` the
 /// vertical scale is about y = 0 (top onto top), so what stands on the floor stays there.
-/// nonrigid_icp follows the bounding-box alignment with rigid ICP unless
-/// NicpOptions::rigid_icp is off.
+/// correspond follows the bounding-box alignment with rigid ICP unless
+/// CorrespondOptions::rigid_icp is off.
 geo::TriMesh initial_alignment(const geo::TriMesh& source, const geo::TriMesh& target,
                                const std::vector<Landmark>& landmarks, bool floor = false);
 
-/// Deforms `source` (O1') onto `target` (O2'); returns O1'' (source's connectivity).
-Result<geo::TriMesh> nonrigid_icp(const geo::TriMesh& source, const geo::TriMesh& target,
-                                  const std::vector<Landmark>& landmarks, const NicpOptions& options = {},
-                                  NicpSummary* summary = nullptr);
+/// Aligns `source` (O1', closed, oriented, manifold) with `target` (O2'; metres, object
+/// frames), then, unless options.nonrigid is off, deforms it onto `target` by NICP; returns
+/// O1'' (source's connectivity). Fails on invalid options or input, or when the revolution
+/// warp cannot be fitted.
+Result<geo::TriMesh> correspond(const geo::TriMesh& source, const geo::TriMesh& target,
+                                const std::vector<Landmark>& landmarks, const CorrespondOptions& options = {},
+                                CorrespondSummary* summary = nullptr);
 
 }  // namespace hoi::pre

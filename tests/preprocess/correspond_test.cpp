@@ -1,4 +1,4 @@
-#include "preprocess/nonrigid_icp.h"
+#include "preprocess/correspond.h"
 
 #include <gtest/gtest.h>
 
@@ -12,13 +12,13 @@ namespace {
 // Two template chairs of different parameters and resolutions: the source has resolution 2,
 // the target resolution 3 (another connectivity). The truth for source vertex i is vertex i
 // of the target-parameter chair at resolution 2.
-TEST(NonrigidIcp, TemplateChairsAgainstKnownTruth) {
+TEST(Correspond, TemplateChairsAgainstKnownTruth) {
   const assets::ChairParams p2{.seat_height_m = 0.40, .seat_width_m = 0.54, .seat_depth_m = 0.46, .back_angle_rad = 0.25};
   const geo::TriMesh source = assets::make_chair({}, {.armrests = false, .resolution = 2}).value();
   const geo::TriMesh target = assets::make_chair(p2, {.armrests = false, .resolution = 3}).value();
   const geo::TriMesh truth = assets::make_chair(p2, {.armrests = false, .resolution = 2}).value();
-  NicpSummary s;
-  auto out = nonrigid_icp(source, target, {}, {}, &s);
+  CorrespondSummary s;
+  auto out = correspond(source, target, {}, {}, &s);
   ASSERT_TRUE(out.ok()) << out.status().to_string();
   double err = 0;
   for (std::size_t i = 0; i < truth.positions.size(); ++i) err += (out->positions[i] - truth.positions[i]).norm();
@@ -34,7 +34,7 @@ TEST(NonrigidIcp, TemplateChairsAgainstKnownTruth) {
 
 // The target stands turned by 25° about +Y and moved: the bounding boxes no longer align the
 // two, four landmarks do (a similarity transform), and NICP finishes the job.
-TEST(NonrigidIcp, LandmarksAlignATurnedTarget) {
+TEST(Correspond, LandmarksAlignATurnedTarget) {
   const assets::ChairParams p2{.seat_height_m = 0.42, .back_angle_rad = 0.2};
   const geo::TriMesh source = assets::make_chair({}, {.armrests = false, .resolution = 2}).value();
   const Mat3 turn = Eigen::AngleAxisd(25.0 * M_PI / 180.0, Vec3::UnitY()).toRotationMatrix();
@@ -45,8 +45,8 @@ TEST(NonrigidIcp, LandmarksAlignATurnedTarget) {
   for (std::size_t i : {std::size_t{0}, source.positions.size() / 3, source.positions.size() / 2, source.positions.size() - 1}) {
     landmarks.push_back({"v" + std::to_string(i), source.positions[i], truth.positions[i]});
   }
-  NicpSummary s;
-  auto out = nonrigid_icp(source, target, landmarks, {}, &s);
+  CorrespondSummary s;
+  auto out = correspond(source, target, landmarks, {}, &s);
   ASSERT_TRUE(out.ok()) << out.status().to_string();
   double err = 0;
   for (std::size_t i = 0; i < truth.positions.size(); ++i) err += (out->positions[i] - truth.positions[i]).norm();
@@ -62,7 +62,7 @@ TEST(NonrigidIcp, LandmarksAlignATurnedTarget) {
 // cleaned source vertex is found through the template: its closest point on the source
 // chair (a triangle and barycentric coordinates) taken to the same place on the target
 // chair, which has the same triangulation.
-TEST(NonrigidIcp, CleanedTemplateChairsCorrespondWithinTwoPercentOfTheTruth) {
+TEST(Correspond, CleanedTemplateChairsCorrespondWithinTwoPercentOfTheTruth) {
   const assets::ChairParams p2{.seat_height_m = 0.42, .seat_width_m = 0.5, .back_angle_rad = 0.2};
   const geo::TriMesh raw1 = assets::make_chair({}, {.resolution = 1}).value();
   const geo::TriMesh raw2 = assets::make_chair(p2, {.resolution = 1}).value();
@@ -73,10 +73,10 @@ TEST(NonrigidIcp, CleanedTemplateChairsCorrespondWithinTwoPercentOfTheTruth) {
   auto c1 = clean_mesh(raw1, clean);
   auto c2 = clean_mesh(raw2, clean);
   ASSERT_TRUE(c1.ok() && c2.ok()) << c1.status().to_string() << c2.status().to_string();
-  NicpOptions nicp;
+  CorrespondOptions nicp;
   nicp.floor = true;
-  NicpSummary s;
-  auto out = nonrigid_icp(*c1, *c2, {}, nicp, &s);
+  CorrespondSummary s;
+  auto out = correspond(*c1, *c2, {}, nicp, &s);
   ASSERT_TRUE(out.ok()) << out.status().to_string();
   const geo::TriangleTree tree(raw1);
   double err = 0.0, offset = 0.0;
@@ -103,13 +103,13 @@ TEST(NonrigidIcp, CleanedTemplateChairsCorrespondWithinTwoPercentOfTheTruth) {
   EXPECT_EQ(s.flipped_triangles, 0);
 }
 
-TEST(NonrigidIcp, BadInput) {
+TEST(Correspond, BadInput) {
   const geo::TriMesh box = test::box_mesh(Vec3(0, 0, 0), Vec3(1, 1, 1));
   geo::TriMesh open = box;
   open.triangles.pop_back();
-  EXPECT_FALSE(nonrigid_icp(open, box, {}).ok());
-  EXPECT_FALSE(nonrigid_icp(box, geo::TriMesh{}, {}).ok());
-  EXPECT_FALSE(nonrigid_icp(box, box, {}, {.stiffness = {}}).ok());
+  EXPECT_FALSE(correspond(open, box, {}).ok());
+  EXPECT_FALSE(correspond(box, geo::TriMesh{}, {}).ok());
+  EXPECT_FALSE(correspond(box, box, {}, {.stiffness = {}}).ok());
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-#include "preprocess/nonrigid_icp.h"
+#include "preprocess/correspond.h"
 
 #include <algorithm>
 #include <chrono>
@@ -33,56 +33,27 @@ int flipped(const geo::TriMesh& a, const geo::TriMesh& b) {
   return geo::count_flipped(a.positions, b.positions, a.triangles, /*count_degenerate=*/true);
 }
 
-}  // namespace
-
-Status NicpOptions::validate() const {
-  if (stiffness.empty()) return invalid_argument("NICP needs at least one stiffness");
-  for (double s : stiffness) {
-    if (!(s > 0)) return invalid_argument("NICP stiffnesses must be positive");
-  }
-  if (iterations_per_stiffness < 1 || !(landmark_weight >= 0) || !(gamma > 0) || !(max_match_distance > 0) ||
-      !(max_normal_angle_deg > 0 && max_normal_angle_deg <= 180)) {
-    return invalid_argument("NICP options out of range");
-  }
-  if (alignment == Alignment::kRevolution && floor) {
-    return invalid_argument("NICP: the revolution alignment is for objects without a floor (floor mode off)");
-  }
-  HOI_RETURN_IF_ERROR(revolution.validate());
-  return rigid.validate();
+/// Floor mode: source vertices on the floor stay on it, and those above it do not go below it
+/// (projected onto y = 0). Vertices below the floor in the source are cut away by build-map, so
+/// they stay free: projecting them too flattened a cleaned surface's underside into
+/// overlapping triangles.
+void keep_floor(const geo::TriMesh& source, std::size_t i, Vec3* q) {
+  const double y_source = source.positions[i].y();
+  if (std::abs(y_source) <= 1e-9 || (y_source > 0.0 && q->y() < 0.0)) q->y() = 0.0;
 }
 
-geo::TriMesh initial_alignment(const geo::TriMesh& source, const geo::TriMesh& target,
-                               const std::vector<Landmark>& landmarks, bool floor) {
-  geo::TriMesh out = source;
-  if (landmarks.size() >= 3) {
-    Eigen::Matrix3Xd a(3, static_cast<Eigen::Index>(landmarks.size())), b(3, static_cast<Eigen::Index>(landmarks.size()));
-    for (std::size_t i = 0; i < landmarks.size(); ++i) {
-      a.col(static_cast<Eigen::Index>(i)) = landmarks[i].source;
-      b.col(static_cast<Eigen::Index>(i)) = landmarks[i].target;
-    }
-    const Eigen::Matrix4d t = Eigen::umeyama(a, b, true);
-    for (Vec3& p : out.positions) p = (t * p.homogeneous()).head<3>();
-    return out;
-  }
-  const Eigen::AlignedBox3d sb = geo::bounding_box(source), tb = geo::bounding_box(target);
-  const Vec3 scale = tb.sizes().cwiseQuotient(sb.sizes().cwiseMax(1e-12));
-  for (Vec3& p : out.positions) p = tb.min() + (p - sb.min()).cwiseProduct(scale);
-  if (floor && sb.max().y() > 0.0 && tb.max().y() > 0.0) {
-    const double sy = tb.max().y() / sb.max().y();
-    for (std::size_t i = 0; i < out.positions.size(); ++i) out.positions[i].y() = sy * source.positions[i].y();
-  }
-  return out;
-}
-
-Result<geo::TriMesh> nonrigid_icp(const geo::TriMesh& source, const geo::TriMesh& target,
-                                  const std::vector<Landmark>& landmarks, const NicpOptions& options,
-                                  NicpSummary* summary) {
-  const auto t0 = std::chrono::steady_clock::now();
-  HOI_RETURN_IF_ERROR(options.validate());
-  HOI_RETURN_IF_ERROR(geo::check_closed_oriented_manifold(source).with_context("NICP source"));
-  if (target.triangles.empty()) return invalid_argument("NICP target has no triangles");
-  NicpSummary local;
-  const geo::TriangleTree target_tree(target);
+/// Optimal-step NICP (Amberg, Romdhani and Vetter 2007; correspond.h) of `start` onto
+/// `target`: one affine transform per vertex of `aligned` (the aligned O1', `source`'s
+/// connectivity), solved for a decreasing stiffness. A step that would flip a triangle against
+/// `aligned` or make the surface cross itself (pairs in `crossing_at_start` excepted) freezes
+/// the vertices involved and is solved again, else shortened; a step that cannot be made valid
+/// ends the iteration (summary->stopped_by_flip). Returns the last valid deformation and adds
+/// to `summary`'s solves, frozen_vertices and shortened_steps.
+Result<geo::TriMesh> optimal_step_nicp(const geo::TriMesh& source, const geo::TriMesh& aligned, geo::TriMesh start,
+                                       const geo::TriMesh& target, const geo::TriangleTree& target_tree,
+                                       const std::vector<Landmark>& landmarks,
+                                       const std::set<std::pair<std::int32_t, std::int32_t>>& crossing_at_start,
+                                       const CorrespondOptions& options, CorrespondSummary* local) {
   const std::vector<Vec3> target_face_normals = [&] {
     std::vector<Vec3> n;
     for (const auto& t : target.triangles) {
@@ -93,45 +64,7 @@ Result<geo::TriMesh> nonrigid_icp(const geo::TriMesh& source, const geo::TriMesh
   }();
   const double max_distance = options.max_match_distance * geo::bounding_box(target).diagonal().norm();
   const double min_cos = std::cos(options.max_normal_angle_deg * std::numbers::pi / 180.0);
-  geo::TriMesh aligned;
-  std::set<std::pair<std::int32_t, std::int32_t>> crossing_at_start;  // revolution alignment only
-  if (options.alignment == NicpOptions::Alignment::kRevolution) {
-    if (!landmarks.empty() && !options.nonrigid) {
-      return invalid_argument("NICP: landmarks need the non-rigid stage with the revolution alignment (they do not "
-                              "steer the warp); drop them or set correspond.nonrigid: true");
-    }
-    Result<RevolutionWarp> warp = RevolutionWarp::fit(source, target, options.revolution);
-    if (!warp.ok()) return warp.status().with_context("NICP alignment");
-    // The warp is one-to-one, but its chords are not: where it squeezes a thin wall or two
-    // sheets of O1' nearly touch (the cleaned YCB mug's cavity wall meets a scanned pocket in
-    // a crease), a coarse triangle may cut through its neighbour. Those pairs are kept, and
-    // counted: the non-rigid stage only refuses new crossings, and build-map lets I's
-    // vertices give way (surface slack), which a fold-free map must do to untangle them — a
-    // fold-free map takes I1 to an embedded surface. Repairing them here was measured worse
-    // on the mug -> wine glass: smoothing the warp's displacement around them (1400 vertices)
-    // or taking a fraction of the warp per vertex both shear the mug's thin walls, and the
-    // harmonic map then had 2800-8800 inverted tets instead of 330.
-    aligned = source;
-    for (Vec3& p : aligned.positions) p = (*warp)(p);
-    for (const auto& [fa, fb] : geo::find_self_intersections(aligned, {.max_reported = 1 << 20})) {
-      crossing_at_start.insert(std::minmax(fa, fb));
-    }
-    local.revolution_crossing_pairs = static_cast<int>(crossing_at_start.size());
-    local.revolution = std::move(warp).value();
-  } else {
-    aligned = initial_alignment(source, target, landmarks, options.floor);
-  }
-  report_progress(options.progress, 0.0, "initial alignment");
-  if (options.alignment == NicpOptions::Alignment::kBoundingBox && landmarks.size() < 3 && options.rigid_icp) {
-    RigidIcpOptions rigid = options.rigid;
-    rigid.yaw_only = rigid.yaw_only || options.floor;
-    HOI_ASSIGN_OR_RETURN(const Eigen::Isometry3d motion, rigid_icp(aligned, target, rigid, &local.rigid));
-    for (Vec3& p : aligned.positions) p = motion * p;
-    local.rigid_ran = true;
-    char msg[96];
-    std::snprintf(msg, sizeof msg, "rigid ICP: turned %.2f deg, moved %.4f m", local.rigid.angle_deg, local.rigid.translation_m);
-    report_progress(options.progress, 0.1, msg);
-  }
+  geo::TriMesh current = std::move(start);
   const int planned_iterations = static_cast<int>(options.stiffness.size()) * options.iterations_per_stiffness;
   int done_iterations = 0;
   const auto n = static_cast<Eigen::Index>(source.positions.size());
@@ -159,20 +92,8 @@ Result<geo::TriMesh> nonrigid_icp(const geo::TriMesh& source, const geo::TriMesh
   }
   // Each solve yields X (4n × 3, one transposed affine transform per vertex) from scratch,
   // acting on the aligned source; only the deformed positions carry over between solves.
-  geo::TriMesh current = aligned;
-  // Floor mode: build-map cuts I1 at y = 0 and needs every kept vertex (source y >= 0) to stay
-  // on or above the floor in I2, and source vertices on the floor to stay on it: both are
-  // projected onto the floor after each step (a projection that flips or intersects freezes
-  // vertices like any other step). Vertices below the floor in the source are cut away, so
-  // they stay free: projecting them too flattened a cleaned surface's underside into
-  // overlapping triangles.
-  auto keep_floor = [&](std::size_t i, Vec3& q) {
-    const double y_source = source.positions[i].y();
-    if (std::abs(y_source) <= 1e-9 || (y_source > 0.0 && q.y() < 0.0)) q.y() = 0.0;
-  };
-  if (options.floor) {
-    for (std::size_t i = 0; i < current.positions.size(); ++i) keep_floor(i, current.positions[i]);
-  }
+  // The floor is kept after each step too (keep_floor); a projection that flips or intersects
+  // freezes vertices like any other step.
   // Triangles a step would flip or make intersect: their vertices are frozen (pinned to where
   // they are) and the step is solved again, as the shrink does (shrink_wrap.h) — cleaned
   // surfaces have thin triangles and parts a few millimetres apart, where a global step
@@ -199,8 +120,7 @@ Result<geo::TriMesh> nonrigid_icp(const geo::TriMesh& source, const geo::TriMesh
   };
   std::vector<char> frozen(source.positions.size(), 0);
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
-  const std::vector<double> no_stiffness;
-  for (double alpha : options.nonrigid ? options.stiffness : no_stiffness) {
+  for (double alpha : options.stiffness) {
     for (int it = 0; it < options.iterations_per_stiffness; ++it) {
       const std::vector<Vec3> normals = vertex_normals(current);
       // Matches of this iteration: closest points on O2', rejected when too far or when the
@@ -259,14 +179,14 @@ Result<geo::TriMesh> nonrigid_icp(const geo::TriMesh& source, const geo::TriMesh
         solver.compute(ata);
         if (solver.info() != Eigen::Success) return internal_error("NICP: the normal equations could not be factored");
         const Eigen::MatrixXd x_new = solver.solve(a.transpose() * b);
-        ++local.solves;
+        ++local->solves;
         if (!x_new.allFinite()) break;
         next = current;
         for (Eigen::Index i = 0; i < n; ++i) {
           const Vec3& v = aligned.positions[static_cast<std::size_t>(i)];
           Vec3& q = next.positions[static_cast<std::size_t>(i)];
           q = (v.homogeneous().transpose() * x_new.block<4, 3>(4 * i, 0)).transpose();
-          if (options.floor) keep_floor(static_cast<std::size_t>(i), q);
+          if (options.floor) keep_floor(source, static_cast<std::size_t>(i), &q);
           // Frozen means frozen: the pin above keeps the neighbours consistent, this keeps a
           // thin triangle whose vertices all froze from flipping by the pin's slack. Since the
           // current surface is valid, every round either freezes a new vertex or succeeds.
@@ -281,7 +201,7 @@ Result<geo::TriMesh> nonrigid_icp(const geo::TriMesh& source, const geo::TriMesh
         }
         for (std::size_t f : bad) {
           for (std::int32_t v : source.triangles[f]) {
-            local.frozen_vertices += frozen[static_cast<std::size_t>(v)] ? 0 : 1;
+            local->frozen_vertices += frozen[static_cast<std::size_t>(v)] ? 0 : 1;
             frozen[static_cast<std::size_t>(v)] = 1;
           }
         }
@@ -295,7 +215,7 @@ Result<geo::TriMesh> nonrigid_icp(const geo::TriMesh& source, const geo::TriMesh
         if (bad_triangles(shorter).empty()) {
           next = std::move(shorter);
           accepted = true;
-          ++local.shortened_steps;
+          ++local->shortened_steps;
         }
       }
       if (options.progress) {
@@ -304,12 +224,114 @@ Result<geo::TriMesh> nonrigid_icp(const geo::TriMesh& source, const geo::TriMesh
         options.progress(0.1 + 0.9 * done_iterations / planned_iterations, msg);
       }
       if (!accepted) {
-        local.stopped_by_flip = true;
+        local->stopped_by_flip = true;
         break;
       }
       current = std::move(next);
     }
-    if (local.stopped_by_flip) break;
+    if (local->stopped_by_flip) break;
+  }
+  return current;
+}
+
+}  // namespace
+
+Status CorrespondOptions::validate() const {
+  if (stiffness.empty()) return invalid_argument("NICP needs at least one stiffness");
+  for (double s : stiffness) {
+    if (!(s > 0)) return invalid_argument("NICP stiffnesses must be positive");
+  }
+  if (iterations_per_stiffness < 1 || !(landmark_weight >= 0) || !(gamma > 0) || !(max_match_distance > 0) ||
+      !(max_normal_angle_deg > 0 && max_normal_angle_deg <= 180)) {
+    return invalid_argument("NICP options out of range");
+  }
+  if (alignment == Alignment::kRevolution && floor) {
+    return invalid_argument("NICP: the revolution alignment is for objects without a floor (floor mode off)");
+  }
+  HOI_RETURN_IF_ERROR(revolution.validate());
+  return rigid.validate();
+}
+
+geo::TriMesh initial_alignment(const geo::TriMesh& source, const geo::TriMesh& target,
+                               const std::vector<Landmark>& landmarks, bool floor) {
+  geo::TriMesh out = source;
+  if (landmarks.size() >= 3) {
+    Eigen::Matrix3Xd a(3, static_cast<Eigen::Index>(landmarks.size())), b(3, static_cast<Eigen::Index>(landmarks.size()));
+    for (std::size_t i = 0; i < landmarks.size(); ++i) {
+      a.col(static_cast<Eigen::Index>(i)) = landmarks[i].source;
+      b.col(static_cast<Eigen::Index>(i)) = landmarks[i].target;
+    }
+    const Eigen::Matrix4d t = Eigen::umeyama(a, b, true);
+    for (Vec3& p : out.positions) p = (t * p.homogeneous()).head<3>();
+    return out;
+  }
+  const Eigen::AlignedBox3d sb = geo::bounding_box(source), tb = geo::bounding_box(target);
+  const Vec3 scale = tb.sizes().cwiseQuotient(sb.sizes().cwiseMax(1e-12));
+  for (Vec3& p : out.positions) p = tb.min() + (p - sb.min()).cwiseProduct(scale);
+  if (floor && sb.max().y() > 0.0 && tb.max().y() > 0.0) {
+    const double sy = tb.max().y() / sb.max().y();
+    for (std::size_t i = 0; i < out.positions.size(); ++i) out.positions[i].y() = sy * source.positions[i].y();
+  }
+  return out;
+}
+
+Result<geo::TriMesh> correspond(const geo::TriMesh& source, const geo::TriMesh& target,
+                                const std::vector<Landmark>& landmarks, const CorrespondOptions& options,
+                                CorrespondSummary* summary) {
+  const auto t0 = std::chrono::steady_clock::now();
+  HOI_RETURN_IF_ERROR(options.validate());
+  HOI_RETURN_IF_ERROR(geo::check_closed_oriented_manifold(source).with_context("NICP source"));
+  if (target.triangles.empty()) return invalid_argument("NICP target has no triangles");
+  CorrespondSummary local;
+  const geo::TriangleTree target_tree(target);
+  geo::TriMesh aligned;
+  std::set<std::pair<std::int32_t, std::int32_t>> crossing_at_start;  // revolution alignment only
+  if (options.alignment == CorrespondOptions::Alignment::kRevolution) {
+    if (!landmarks.empty() && !options.nonrigid) {
+      return invalid_argument("NICP: landmarks need the non-rigid stage with the revolution alignment (they do not "
+                              "steer the warp); drop them or set correspond.nonrigid: true");
+    }
+    Result<RevolutionWarp> warp = RevolutionWarp::fit(source, target, options.revolution);
+    if (!warp.ok()) return warp.status().with_context("NICP alignment");
+    // The warp is one-to-one, but its chords are not: where it squeezes a thin wall or two
+    // sheets of O1' nearly touch (the cleaned YCB mug's cavity wall meets a scanned pocket in
+    // a crease), a coarse triangle may cut through its neighbour. Those pairs are kept, and
+    // counted: the non-rigid stage only refuses new crossings, and build-map lets I's
+    // vertices give way (surface slack), which a fold-free map must do to untangle them — a
+    // fold-free map takes I1 to an embedded surface. Repairing them here was measured worse
+    // on the mug -> wine glass: smoothing the warp's displacement around them (1400 vertices)
+    // or taking a fraction of the warp per vertex both shear the mug's thin walls, and the
+    // harmonic map then had 2800-8800 inverted tets instead of 330.
+    aligned = source;
+    for (Vec3& p : aligned.positions) p = (*warp)(p);
+    for (const auto& [fa, fb] : geo::find_self_intersections(aligned, {.max_reported = 1 << 20})) {
+      crossing_at_start.insert(std::minmax(fa, fb));
+    }
+    local.revolution_crossing_pairs = static_cast<int>(crossing_at_start.size());
+    local.revolution = std::move(warp).value();
+  } else {
+    aligned = initial_alignment(source, target, landmarks, options.floor);
+  }
+  report_progress(options.progress, 0.0, "initial alignment");
+  if (options.alignment == CorrespondOptions::Alignment::kBoundingBox && landmarks.size() < 3 && options.rigid_icp) {
+    RigidIcpOptions rigid = options.rigid;
+    rigid.yaw_only = rigid.yaw_only || options.floor;
+    HOI_ASSIGN_OR_RETURN(const Eigen::Isometry3d motion, rigid_icp(aligned, target, rigid, &local.rigid));
+    for (Vec3& p : aligned.positions) p = motion * p;
+    local.rigid_ran = true;
+    char msg[96];
+    std::snprintf(msg, sizeof msg, "rigid ICP: turned %.2f deg, moved %.4f m", local.rigid.angle_deg, local.rigid.translation_m);
+    report_progress(options.progress, 0.1, msg);
+  }
+  // Floor mode: build-map cuts I1 at y = 0 and needs every kept vertex (source y >= 0) to stay
+  // on or above the floor in I2, and source vertices on the floor to stay on it.
+  geo::TriMesh current = aligned;
+  if (options.floor) {
+    for (std::size_t i = 0; i < current.positions.size(); ++i) keep_floor(source, i, &current.positions[i]);
+  }
+  if (options.nonrigid) {
+    HOI_ASSIGN_OR_RETURN(current, optimal_step_nicp(source, aligned, std::move(current), target, target_tree, landmarks,
+                                                    crossing_at_start, options, &local));
   }
   local.flipped_triangles = flipped(aligned, current);
   // The warp's own flips count too (a rigid or similarity alignment has none).
