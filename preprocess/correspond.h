@@ -1,18 +1,24 @@
 #pragma once
 /// \file
-/// Surface correspondence (Kim et al. 2016, Sec. 3.1.2): non-rigid ICP deforms O1' onto O2'
+/// Surface correspondence f_I (Kim et al. 2016, Sec. 3.1.2): correspond() deforms O1' onto O2'
 /// so that the deformed O1'' can stand in for O2' with O1's connectivity (I1 = O1', I2 =
-/// O1''). Optimal-step NICP of Amberg, Romdhani and Vetter (2007): one affine transform X_i
-/// per vertex; for a decreasing stiffness α it repeatedly matches every deformed vertex to its
-/// closest point on O2' (dropped when farther than a bound or when the normals disagree) and
-/// solves the sparse least-squares problem
-///     α² Σ_edges ||(X_i − X_j) G||² + Σ_i w_i ||X_i v_i − u_i||² + β² Σ_landmarks ||X_l v_l − u_l||²
-/// with G = diag(1, 1, 1, γ). Landmarks (pairs of points such as "seat_center") steer it where
-/// the shapes differ a lot. A step that would flip a triangle or make the surface intersect
-/// itself ends the iteration: the last valid deformation is returned (O1'' must be meshable
-/// by TetGen). On dissimilar real chairs (a four-legged chair onto a cantilever chair) this
-/// stops early with centimetres of residual; landmarks are the remedy, and a better one
-/// (local freezing as in the shrink) is still to come.
+/// O1''). In order:
+///   1. the initial alignment: from landmarks (three or more), else the bounding boxes
+///      (initial_alignment); or the space warp between two solids of revolution
+///      (revolution_warp.h);
+///   2. after the bounding-box alignment without landmarks, rigid ICP (rigid_icp.h);
+///   3. unless CorrespondOptions::nonrigid is off, optimal-step non-rigid ICP (NICP) of
+///      Amberg, Romdhani and Vetter (2007): one affine transform X_i per vertex; for a
+///      decreasing stiffness α it repeatedly matches every deformed vertex to its closest point
+///      on O2' (dropped when farther than a bound or when the normals disagree) and solves the
+///      sparse least-squares problem
+///          α² Σ_edges ||(X_i − X_j) G||² + Σ_i w_i ||X_i v_i − u_i||² + β² Σ_landmarks ||X_l v_l − u_l||²
+///      with G = diag(1, 1, 1, γ).
+/// Landmarks (pairs of points such as "seat_center") steer it where the shapes differ a lot.
+/// O1'' must be meshable by TetGen: a step that would flip a triangle or make the surface
+/// intersect itself freezes the vertices involved and is solved again, else shortened; when
+/// no valid step remains the iteration ends and the last valid deformation is returned
+/// (CorrespondSummary::stopped_by_flip).
 
 #include <optional>
 #include <string>
@@ -61,10 +67,9 @@ struct CorrespondOptions {
   /// Without landmarks (fewer than three), rigid ICP refines the bounding-box alignment
   /// before the non-rigid stage (rigid_icp.h; yaw and a shift along the floor in floor mode).
   bool rigid_icp = true;
-  /// Run the non-rigid stage after the alignment. Off returns the aligned O1' as O1'' — the
-  /// setting for the revolution alignment: on the YCB mug -> rpt wine glass the non-rigid
-  /// stage lowered the mean residual only from 8.7 to 7.9 mm but slid the mug's thin walls
-  /// against each other, and the map kept 561 inverted tets (0 without it, in 12 s).
+  /// Run NICP after the alignment. Off returns the aligned O1' as O1'' — the setting for the
+  /// revolution alignment, after which NICP gains little and slides thin walls against each
+  /// other (docs/notes/preprocess-measurements.md).
   bool nonrigid = true;
   RigidIcpOptions rigid{};
   /// Optional: rigid ICP 0–0.1, then once per NICP solve.

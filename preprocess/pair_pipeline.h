@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// The whole offline stage for one object pair (DESIGN.md step 1; issue 3): import both raw
+/// The whole offline stage for one object pair (DESIGN.md step 1): import both raw
 /// meshes into their object frames, clean each (clean.h), deform O1' onto O2' (correspond.h),
 /// and build the spatial map from I1 = O1' and I2 = O1'' (build_map.h). `hoi-preprocess pair`
 /// runs it from a pair spec; the daemon runs that as a child process and follows its progress.

@@ -60,17 +60,13 @@ struct RevolutionWarpOptions {
   int sectors = 24;
   /// Passes of a [1 2 1] filter over each profile (a Gaussian of sigma sqrt(passes / 2) bins,
   /// the ends held by repetition): where a profile changes fast (a wine glass's bowl into its
-  /// stem) the warp shears a coarse mesh's thin walls. 500 passes at 64 bins (sigma about 16
-  /// bins, a quarter of the height) turn the wine glass into a smooth taper the mug follows
-  /// without folding; measured on the YCB mug -> rpt wine glass (warp only): 20 / 200 / 1500
-  /// passes left 491 / 163 / 12 crossing triangle pairs, and 200 passes 274 inverted tets after
-  /// 150 s, 1500 passes 203 at 40 s; 500 reached 0.
+  /// stem) the warp would shear a coarse mesh's thin walls. 500 passes at 64 bins (sigma about
+  /// 16 bins, a quarter of the height) turn a wine glass into a smooth taper that a mug follows
+  /// without folding (the measurements: docs/notes/preprocess-measurements.md).
   int smoothing_passes = 500;
   /// Width of the band under the outer surface that is shifted rather than scaled, as a
-  /// fraction of the smaller of the two radii at that height (0: scale all the way out).
-  /// Measured: template cup -> tapered glass, harmonic map from the warp, 3 inverted tets at
-  /// 0, 90 at 0.5; YCB mug -> rpt wine glass (warp only) 287 -> 0 in 17 s at 0, 255 -> 0 in
-  /// 14 s at 0.5. So 0: a band only helps where the walls must keep their thickness.
+  /// fraction of the smaller of the two radii at that height (0: scale all the way out). A
+  /// band keeps a thin wall's thickness; it pays only where the walls must keep it.
   double wall_band = 0.0;
   /// Rf = support_factor * the largest radius of either object (vertex distance from its axis).
   double support_factor = 1.5;

@@ -33,8 +33,8 @@ struct RigidIcpOptions {
   double converged_rad = 1e-7;
   double converged_m = 1e-7;
   /// Two objects in their object frames already agree roughly; a result turning more than this
-  /// is a wrong local minimum between dissimilar shapes (measured: a mug onto a wine glass
-  /// turned upside down, 147°) and is rejected in favour of the identity. Degrees.
+  /// is a wrong local minimum between dissimilar shapes (a mug onto a wine glass can turn it
+  /// upside down) and is rejected in favour of the identity. Degrees.
   double max_angle_deg = 30.0;
 
   Status validate() const;

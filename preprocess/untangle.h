@@ -30,23 +30,21 @@ struct UntangleOptions {
   double theta = 0.5;          ///< weight of the volume term (1-θ shape, θ volume)
   int max_outer_iterations = 400;  ///< over all attempts (each ε update is one)
   int max_lbfgs_iterations = 200;  ///< per outer iteration
-  /// L-BFGS memory (pairs of vectors of the free coordinates; 64 × 2 × 8 bytes per free
-  /// coordinate, about 180 MB on a 60K-vertex region). Measured on AWS ChairA -> SofaB (the same
-  /// I1/I2, 100 s budget): 8 pairs reached fold-free in 50 s, 16 in 40 s, 32 in 32 s, 64 in
-  /// 23 s, 128 in 25 s; with 64 every real chair pair is fold-free within the default budget.
+  /// L-BFGS memory: pairs of vectors of the free coordinates, so 2 × 8 bytes per pair and free
+  /// coordinate (64 pairs: about 180 MB on a 60K-vertex region). The fastest setting measured
+  /// on real chair pairs (docs/notes/preprocess-measurements.md).
   int lbfgs_history = 64;
-  /// An L-BFGS run stops when an iteration lowers the energy by less than this share of it
-  /// (1e-7 measured no faster than 1e-12 on the template chair pair).
+  /// An L-BFGS run stops when an iteration lowers the energy by less than this share of it.
   double lbfgs_relative_tolerance = 1e-12;
   int initial_rings = 1;       ///< vertex rings around inverted tets freed at first
   /// Continue after the last inversion is gone until the energy settles (relative change
-  /// 1e-4 per outer iteration). Off by default: measured on chair pairs it raised the
-  /// region's min det J by ~2% at 2-3x the cost; the stop at zero inversions already runs
-  /// with a barrier (ε ≈ 1e-6 once min det J > 0 in the previous round, or a small ε).
+  /// 1e-4 per outer iteration). Off: the stop at zero inversions already runs with a barrier
+  /// (ε ≈ 1e-6 once min det J > 0 in the previous round, or a small ε), and polishing raises
+  /// min det J only a little at several times the cost.
   bool polish = false;
-  /// Wall-clock budget. Where no fold-free map exists (an inverted tet whose vertices are all
-  /// fixed, without slack), the search otherwise widens to the whole mesh and runs for
-  /// minutes. A pair of real chairs needed 12–35 s of it on the 2-core machine.
+  /// Wall-clock budget, seconds. Where no fold-free map exists (an inverted tet whose vertices
+  /// are all fixed, without slack), the search otherwise widens to the whole mesh and runs for
+  /// minutes.
   double time_limit_s = 40.0;
   /// Return at once when some inverted tet has every coordinate of its four vertices fixed
   /// (on I or E): no fold-free map exists then, and the search would only spend its budget.
