@@ -1,7 +1,7 @@
 #pragma once
 /// \file
-/// The whole offline stage for one object pair (DESIGN.md step 1; issue 3): import both raw
-/// meshes into their object frames, clean each (clean.h), deform O1' onto O2' (nonrigid_icp.h),
+/// The whole offline stage for one object pair (DESIGN.md step 1): import both raw
+/// meshes into their object frames, clean each (clean.h), deform O1' onto O2' (correspond.h),
 /// and build the spatial map from I1 = O1' and I2 = O1'' (build_map.h). `hoi-preprocess pair`
 /// runs it from a pair spec; the daemon runs that as a child process and follows its progress.
 ///
@@ -67,7 +67,7 @@ struct PairSummary {
   PairObjectSummary source;
   PairObjectSummary target;
   bool corresponded = false;
-  NicpSummary correspond;
+  CorrespondSummary correspond;
   bool map_built = false;
   map::MapStats map_stats;
   /// Inverted tets after the harmonic solve whose four vertices are all fixed (on I or E):
@@ -92,10 +92,5 @@ struct PairSummary {
 /// still has inverted tets (summary->fold_free() is false); the caller decides what to do.
 Result<map::MapData> run_pair(const PairSpec& spec, const PairRunOptions& options = {},
                               PairSummary* summary = nullptr);
-
-/// The report as JSON: per-stage timings, clean offsets per object, correspondence residuals
-/// both ways, flipped triangles, rigid ICP figures and the map's stats (map_stats_json), plus
-/// "ok" and, on failure, "error" and "failed_stage".
-std::string pair_report_json(const PairSpec& spec, const PairSummary& summary, const Status& status);
 
 }  // namespace hoi::pre

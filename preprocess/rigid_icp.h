@@ -8,7 +8,7 @@
 /// point-to-plane problem Σ (n_i · (R p_i + t − q_i))² for a small rotation about the source's
 /// centroid and a translation.
 ///
-/// correspond (nonrigid_icp.h) runs it after the bounding-box alignment when no landmarks are
+/// correspond (correspond.h) runs it after the bounding-box alignment when no landmarks are
 /// given: two objects in their object frames are roughly aligned already, and this removes the
 /// remaining turn and shift before the non-rigid stage. In floor mode only a turn about +Y and a
 /// shift along the floor are allowed, so what stands on the floor stays on it.
@@ -33,8 +33,8 @@ struct RigidIcpOptions {
   double converged_rad = 1e-7;
   double converged_m = 1e-7;
   /// Two objects in their object frames already agree roughly; a result turning more than this
-  /// is a wrong local minimum between dissimilar shapes (measured: a mug onto a wine glass
-  /// turned upside down, 147°) and is rejected in favour of the identity. Degrees.
+  /// is a wrong local minimum between dissimilar shapes (a mug onto a wine glass can turn it
+  /// upside down) and is rejected in favour of the identity. Degrees.
   double max_angle_deg = 30.0;
 
   Status validate() const;

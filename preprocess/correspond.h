@@ -1,18 +1,24 @@
 #pragma once
 /// \file
-/// Surface correspondence (Kim et al. 2016, Sec. 3.1.2): non-rigid ICP deforms O1' onto O2'
+/// Surface correspondence f_I (Kim et al. 2016, Sec. 3.1.2): correspond() deforms O1' onto O2'
 /// so that the deformed O1'' can stand in for O2' with O1's connectivity (I1 = O1', I2 =
-/// O1''). Optimal-step NICP of Amberg, Romdhani and Vetter (2007): one affine transform X_i
-/// per vertex; for a decreasing stiffness α it repeatedly matches every deformed vertex to its
-/// closest point on O2' (dropped when farther than a bound or when the normals disagree) and
-/// solves the sparse least-squares problem
-///     α² Σ_edges ||(X_i − X_j) G||² + Σ_i w_i ||X_i v_i − u_i||² + β² Σ_landmarks ||X_l v_l − u_l||²
-/// with G = diag(1, 1, 1, γ). Landmarks (pairs of points such as "seat_center") steer it where
-/// the shapes differ a lot. A step that would flip a triangle or make the surface intersect
-/// itself ends the iteration: the last valid deformation is returned (O1'' must be meshable
-/// by TetGen). On dissimilar real chairs (a four-legged chair onto a cantilever chair) this
-/// stops early with centimetres of residual; landmarks are the remedy, and a better one
-/// (local freezing as in the shrink) is still to come.
+/// O1''). In order:
+///   1. the initial alignment: from landmarks (three or more), else the bounding boxes
+///      (initial_alignment); or the space warp between two solids of revolution
+///      (revolution_warp.h);
+///   2. after the bounding-box alignment without landmarks, rigid ICP (rigid_icp.h);
+///   3. unless CorrespondOptions::nonrigid is off, optimal-step non-rigid ICP (NICP) of
+///      Amberg, Romdhani and Vetter (2007): one affine transform X_i per vertex; for a
+///      decreasing stiffness α it repeatedly matches every deformed vertex to its closest point
+///      on O2' (dropped when farther than a bound or when the normals disagree) and solves the
+///      sparse least-squares problem
+///          α² Σ_edges ||(X_i − X_j) G||² + Σ_i w_i ||X_i v_i − u_i||² + β² Σ_landmarks ||X_l v_l − u_l||²
+///      with G = diag(1, 1, 1, γ).
+/// Landmarks (pairs of points such as "seat_center") steer it where the shapes differ a lot.
+/// O1'' must be meshable by TetGen: a step that would flip a triangle or make the surface
+/// intersect itself freezes the vertices involved and is solved again, else shortened; when
+/// no valid step remains the iteration ends and the last valid deformation is returned
+/// (CorrespondSummary::stopped_by_flip).
 
 #include <optional>
 #include <string>
@@ -33,7 +39,7 @@ struct Landmark {
   Vec3 target = Vec3::Zero();
 };
 
-struct NicpOptions {
+struct CorrespondOptions {
   /// How O1' is first brought onto O2': kBoundingBox (landmarks when three or more, else the
   /// bounding boxes, then rigid ICP; see initial_alignment) or kRevolution, the space warp
   /// between two solids of revolution about +Y (revolution_warp.h; for glasses, mugs,
@@ -61,10 +67,9 @@ struct NicpOptions {
   /// Without landmarks (fewer than three), rigid ICP refines the bounding-box alignment
   /// before the non-rigid stage (rigid_icp.h; yaw and a shift along the floor in floor mode).
   bool rigid_icp = true;
-  /// Run the non-rigid stage after the alignment. Off returns the aligned O1' as O1'' — the
-  /// setting for the revolution alignment: on the YCB mug -> rpt wine glass the non-rigid
-  /// stage lowered the mean residual only from 8.7 to 7.9 mm but slid the mug's thin walls
-  /// against each other, and the map kept 561 inverted tets (0 without it, in 12 s).
+  /// Run NICP after the alignment. Off returns the aligned O1' as O1'' — the setting for the
+  /// revolution alignment, after which NICP gains little and slides thin walls against each
+  /// other (docs/notes/preprocess-measurements.md).
   bool nonrigid = true;
   RigidIcpOptions rigid{};
   /// Optional: rigid ICP 0–0.1, then once per NICP solve.
@@ -73,7 +78,7 @@ struct NicpOptions {
   Status validate() const;
 };
 
-struct NicpSummary {
+struct CorrespondSummary {
   double mean_residual_m = 0.0;   ///< O1'' vertices to O2'
   double max_residual_m = 0.0;
   double mean_back_residual_m = 0.0;  ///< O2' vertices to O1''
@@ -87,7 +92,7 @@ struct NicpSummary {
   RigidIcpSummary rigid;         ///< when rigid_ran
   /// Alignment::kRevolution: the warp that aligned O1' (build-map starts the interior from it).
   std::optional<RevolutionWarp> revolution;
-  /// Pairs of O1' triangles the warp made cross (kept; see nonrigid_icp.cpp). build-map
+  /// Pairs of O1' triangles the warp made cross (kept; see correspond.cpp). build-map
   /// must then let I2 give way (surface slack) to find a fold-free map.
   int revolution_crossing_pairs = 0;
   double seconds = 0.0;
@@ -97,14 +102,17 @@ struct NicpSummary {
 /// more are given, else the per-axis scaling and translation that maps O1's bounding box onto
 /// O2's (both objects in their object frames, so axes already agree); with `floor` the
 /// vertical scale is about y = 0 (top onto top), so what stands on the floor stays there.
-/// nonrigid_icp follows the bounding-box alignment with rigid ICP unless
-/// NicpOptions::rigid_icp is off.
+/// correspond follows the bounding-box alignment with rigid ICP unless
+/// CorrespondOptions::rigid_icp is off.
 geo::TriMesh initial_alignment(const geo::TriMesh& source, const geo::TriMesh& target,
                                const std::vector<Landmark>& landmarks, bool floor = false);
 
-/// Deforms `source` (O1') onto `target` (O2'); returns O1'' (source's connectivity).
-Result<geo::TriMesh> nonrigid_icp(const geo::TriMesh& source, const geo::TriMesh& target,
-                                  const std::vector<Landmark>& landmarks, const NicpOptions& options = {},
-                                  NicpSummary* summary = nullptr);
+/// Aligns `source` (O1', closed, oriented, manifold) with `target` (O2'; metres, object
+/// frames), then, unless options.nonrigid is off, deforms it onto `target` by NICP; returns
+/// O1'' (source's connectivity). Fails on invalid options or input, or when the revolution
+/// warp cannot be fitted.
+Result<geo::TriMesh> correspond(const geo::TriMesh& source, const geo::TriMesh& target,
+                                const std::vector<Landmark>& landmarks, const CorrespondOptions& options = {},
+                                CorrespondSummary* summary = nullptr);
 
 }  // namespace hoi::pre
