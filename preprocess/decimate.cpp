@@ -17,7 +17,8 @@ struct DoubleTraits : OpenMesh::DefaultTraits {
 using OmMesh = OpenMesh::TriMesh_ArrayKernelT<DoubleTraits>;
 }  // namespace
 
-Result<geo::TriMesh> decimate(const geo::TriMesh& mesh, int target_vertices, DecimateSummary* summary) {
+Result<geo::TriMesh> decimate(const geo::TriMesh& mesh, int target_vertices, DecimateSummary* summary,
+                              double max_error_m) {
   const auto t0 = std::chrono::steady_clock::now();
   if (target_vertices < 8) return invalid_argument("target_vertices must be at least 8");
   HOI_RETURN_IF_ERROR(geo::check_closed_oriented_manifold(mesh).with_context("decimate"));
@@ -47,7 +48,11 @@ Result<geo::TriMesh> decimate(const geo::TriMesh& mesh, int target_vertices, Dec
   decimater.add(quadric);
   decimater.add(flipping);
   decimater.add(aspect);
-  decimater.module(quadric).unset_max_err();
+  if (max_error_m > 0) {
+    decimater.module(quadric).set_max_err(max_error_m * max_error_m, true);
+  } else {
+    decimater.module(quadric).unset_max_err();
+  }
   decimater.module(flipping).set_max_normal_deviation(45.0);
   decimater.module(aspect).set_aspect_ratio(12.0);
   decimater.module(aspect).set_binary(true);

@@ -16,8 +16,12 @@ struct DecimateSummary {
 };
 
 /// Decimates `mesh` (closed, oriented, manifold) to about `target_vertices`; returns it
-/// unchanged when it is already smaller. Fails if the result is no longer closed and
-/// manifold with the same Euler characteristic.
-Result<geo::TriMesh> decimate(const geo::TriMesh& mesh, int target_vertices, DecimateSummary* summary = nullptr);
+/// unchanged when it is already smaller. With `max_error_m` > 0 no collapse moves the surface
+/// farther than that from the planes of the faces it replaces (the quadric error bound), so
+/// the decimation may stop above the target: on boxy shapes an unbounded quadric decimation
+/// down to a few hundred vertices cuts corners by centimetres. Fails if the result is no
+/// longer closed and manifold with the same Euler characteristic.
+Result<geo::TriMesh> decimate(const geo::TriMesh& mesh, int target_vertices, DecimateSummary* summary = nullptr,
+                              double max_error_m = 0.0);
 
 }  // namespace hoi::pre

@@ -208,10 +208,15 @@ Result<YAML::Node> load_yaml(SpecReader& r, const std::string& text) {
 
 void read_clean(SpecReader& r, const YAML::Node& node, const std::string& path, CleanOptions* clean) {
   if (!node) return;
-  if (!r.expect_map(node, path, {"resolution", "target_vertices", "offset_attempts", "shrink_steps", "min_offset_voxels"})) return;
-  r.integer(node["resolution"], path + ".resolution", 8, 512, &clean->offset.resolution);
+  if (!r.expect_map(node, path, {"resolution", "voxel_m", "band_voxels", "fill_max_voxels", "target_vertices",
+                                  "shrink_steps", "min_offset_voxels"})) {
+    return;
+  }
+  r.integer(node["resolution"], path + ".resolution", 8, 512, &clean->surface.cells);
+  r.number(node["voxel_m"], path + ".voxel_m", 1e-4, 1.0, &clean->surface.voxel_m);
+  r.number(node["band_voxels"], path + ".band_voxels", 0.5, 4.0, &clean->surface.band_voxels);
+  r.number(node["fill_max_voxels"], path + ".fill_max_voxels", 0.0, 16.0, &clean->surface.fill_max_voxels);
   r.integer(node["target_vertices"], path + ".target_vertices", 100, 200000, &clean->target_vertices);
-  r.integer(node["offset_attempts"], path + ".offset_attempts", 1, 30, &clean->offset.max_attempts);
   r.integer(node["shrink_steps"], path + ".shrink_steps", 1, 10000, &clean->shrink.max_steps);
   r.number(node["min_offset_voxels"], path + ".min_offset_voxels", 0.0, 10.0, &clean->min_offset_voxels);
 }

@@ -27,11 +27,29 @@ std::string to_json(const google::protobuf::Message& m) {
 }
 
 void fill_timings(const CleanSummary& c, hoi::v1::CleanTimings* t) {
-  t->set_grid_s(finite(c.offset.grid_s));
-  t->set_extract_s(finite(c.offset.extract_s));
+  t->set_grid_s(finite(c.surface.grid_s));
+  t->set_grow_s(finite(c.surface.grow_s));
+  t->set_extract_s(finite(c.surface.extract_s));
   t->set_decimate_s(finite(c.decimate.seconds));
   t->set_shrink_s(finite(c.shrink.seconds));
   t->set_total_s(finite(c.seconds));
+}
+
+void fill_distances(const DistanceStats& d, hoi::v1::DistanceReport* r) {
+  r->set_samples(d.samples);
+  r->set_mean(finite(d.mean_m));
+  r->set_p95(finite(d.p95_m));
+  r->set_max(finite(d.max_m));
+}
+
+template <class Report>
+void fill_sites(const Genus0Summary& g, Report* r) {
+  for (const TopologySite& site : g.sites) {
+    auto* out = r->add_sites();
+    out->set_kind(to_string(site.kind));
+    for (int k = 0; k < 3; ++k) out->add_center_m(finite(site.center_m[k]));
+    out->set_area_m2(finite(site.area_m2));
+  }
 }
 
 void fill_correspond(const CorrespondSummary& c, hoi::v1::CorrespondReport* r) {
@@ -67,10 +85,14 @@ void fill_object(const PairObjectSummary& o, hoi::v1::PairObjectReport* r) {
   const CleanSummary& c = o.clean;
   auto* clean = r->mutable_clean();
   clean->set_vertices(static_cast<std::uint32_t>(o.clean_vertices));
-  clean->set_voxel_m(finite(c.offset.voxel_m));
-  clean->set_offset_m(finite(c.offset.offset_m));
-  clean->set_attempts(c.offset.attempts);
-  clean->set_dropped_components(c.offset.dropped_components);
+  clean->set_voxel_m(finite(c.surface.voxel_m));
+  clean->set_cut_area_m2(finite(c.surface.cut_area_m2));
+  clean->set_filled_area_m2(finite(c.surface.filled_area_m2));
+  clean->set_dropped_parts(c.surface.dropped_parts);
+  clean->set_raw_to_clean_p95_m(finite(c.deviation.raw_to_surface.p95_m));
+  clean->set_clean_to_raw_p95_m(finite(c.deviation.surface_to_raw.p95_m));
+  for (int k = 0; k < 3; ++k) clean->add_extent_growth_m(finite(c.deviation.extent_growth_m[k]));
+  fill_sites(c.surface, clean);
   clean->set_vertices_before_decimation(c.decimate.vertices_before);
   clean->set_shrink_steps(c.shrink.steps);
   clean->set_stopped_by_guard(c.shrink.stopped_by_guard);
@@ -88,11 +110,15 @@ std::string clean_report_json(const geo::TriMesh& raw, const geo::TriMesh& clean
   r.set_raw_triangles(static_cast<std::uint32_t>(raw.num_triangles()));
   r.set_vertices(static_cast<std::uint32_t>(cleaned.num_vertices()));
   r.set_triangles(static_cast<std::uint32_t>(cleaned.num_triangles()));
-  r.set_voxel_m(finite(c.offset.voxel_m));
-  r.set_offset_m(finite(c.offset.offset_m));
-  r.set_attempts(c.offset.attempts);
-  r.set_dropped_components(c.offset.dropped_components);
-  r.set_euler_characteristic(c.offset.euler_characteristic);
+  r.set_voxel_m(finite(c.surface.voxel_m));
+  r.set_euler_characteristic(geo::euler_characteristic(cleaned));
+  r.set_cut_area_m2(finite(c.surface.cut_area_m2));
+  r.set_filled_area_m2(finite(c.surface.filled_area_m2));
+  r.set_dropped_parts(c.surface.dropped_parts);
+  fill_sites(c.surface, &r);
+  fill_distances(c.deviation.raw_to_surface, r.mutable_raw_to_clean_m());
+  fill_distances(c.deviation.surface_to_raw, r.mutable_clean_to_raw_m());
+  for (int k = 0; k < 3; ++k) r.add_extent_growth_m(finite(c.deviation.extent_growth_m[k]));
   r.set_vertices_before_decimation(c.decimate.vertices_before);
   auto* shrink = r.mutable_shrink();
   shrink->set_steps(c.shrink.steps);

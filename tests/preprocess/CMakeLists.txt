@@ -1,7 +1,7 @@
 hoi_add_test(preprocess_test
   SOURCES harmonic_map_test.cpp untangle_test.cpp interaction_space_test.cpp build_map_test.cpp
-          mesh_io_test.cpp tetgen_mesher_test.cpp scene_import_test.cpp offset_surface_test.cpp correspond_test.cpp
-          rigid_icp_test.cpp pair_spec_test.cpp revolution_warp_test.cpp report_test.cpp
+          mesh_io_test.cpp tetgen_mesher_test.cpp scene_import_test.cpp clean_test.cpp correspond_test.cpp
+          rigid_icp_test.cpp pair_spec_test.cpp revolution_warp_test.cpp report_test.cpp genus0_surface_test.cpp
   LIBS hoi::preprocess hoi::assets hoi::map hoi::proto hoi_tetgen_mesher GTest::gmock)
 target_include_directories(preprocess_test PRIVATE ${PROJECT_SOURCE_DIR})
 
@@ -29,4 +29,12 @@ if(NOT HOI_SANITIZE_ADDRESS AND NOT HOI_SANITIZE_THREAD)
               ${PROJECT_SOURCE_DIR}/../shared/data ${group})
     set_tests_properties(preprocess_pair_real_${group} PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
   endforeach()
+endif()
+
+# `clean` on every real object of ../shared/data (skipped when absent): one genus-0 surface
+# each, 95% of the raw surface within 1 cm, at most 2 cm larger on any axis.
+if(NOT HOI_SANITIZE_ADDRESS AND NOT HOI_SANITIZE_THREAD)
+  add_test(NAME preprocess_clean_real
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clean_real_test.sh $<TARGET_FILE:hoi-preprocess> ${PROJECT_SOURCE_DIR}/../shared/data)
+  set_tests_properties(preprocess_clean_real PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
 endif()

@@ -68,7 +68,7 @@ TEST(Correspond, CleanedTemplateChairsCorrespondWithinTwoPercentOfTheTruth) {
   const geo::TriMesh raw2 = assets::make_chair(p2, {.resolution = 1}).value();
   ASSERT_EQ(raw1.triangles, raw2.triangles);
   CleanOptions clean;  // as config/pairs/template_chairs.yaml
-  clean.offset.resolution = 48;
+  clean.surface.cells = 48;
   clean.target_vertices = 1500;
   auto c1 = clean_mesh(raw1, clean);
   auto c2 = clean_mesh(raw2, clean);

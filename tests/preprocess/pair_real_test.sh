@@ -89,8 +89,8 @@ line = "%-16s exit %d, %6.1f s (import %.1f, clean %.1f + %.1f, correspond %.1f,
 for o in ("source", "target"):
     if "clean" in r[o]:
         c = r[o]["clean"]
-        line += "\n    %s clean: %d vertices, offset %.4f m -> mean %.4f / max %.4f m" % (
-            o, c["vertices"], c["offset_m"], c["mean_offset_m"], c["max_offset_m"])
+        line += "\n    %s clean: %d vertices, raw->clean p95 %.4f m, shrink mean %.4f / max %.4f m" % (
+            o, c["vertices"], c["raw_to_clean_p95_m"], c["mean_offset_m"], c["max_offset_m"])
 if "correspond" in r:
     c = r["correspond"]
     line += "\n    residuals O1''->O2' %.4f / %.4f m, O2'->O1'' %.4f / %.4f m, %d flipped, %d frozen vertices" % (

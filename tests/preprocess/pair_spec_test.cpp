@@ -39,7 +39,7 @@ TEST_F(PairSpecTest, MinimalSpecTakesTheDefaults) {
   EXPECT_EQ(spec->source.import.metres_per_unit, 0.0);
   EXPECT_EQ(spec->source.import.up, UpAxis::kFromFile);
   EXPECT_EQ(spec->source.placement.mode, Placement::Mode::kAuto);
-  EXPECT_EQ(spec->source.clean.offset.resolution, OffsetOptions{}.resolution);
+  EXPECT_EQ(spec->source.clean.surface.cells, Genus0Options{}.cells);
   EXPECT_EQ(spec->source.clean.target_vertices, 3000);
   EXPECT_TRUE(spec->correspond.rigid_icp);
   EXPECT_TRUE(spec->landmarks.empty());
@@ -65,7 +65,7 @@ landmarks:
   - name: back_top
     source: [0, 0.9, -0.2]
     target: [0, 0.8, -0.25]
-clean: {resolution: 40, target_vertices: 1200, offset_attempts: 6, shrink_steps: 90}
+clean: {resolution: 40, target_vertices: 1200, fill_max_voxels: 3, shrink_steps: 90}
 correspond:
   rigid_icp: false
   rigid_iterations: 12
@@ -98,10 +98,10 @@ map:
   EXPECT_EQ(s.source.placement.yaw_deg, 90.0);
   EXPECT_TRUE(s.source.placement.center);
   EXPECT_FALSE(s.target.placement.center);
-  EXPECT_EQ(s.source.clean.offset.resolution, 80);      // the object's own override
+  EXPECT_EQ(s.source.clean.surface.cells, 80);      // the object's own override
   EXPECT_EQ(s.source.clean.target_vertices, 1200);      // from the shared block
-  EXPECT_EQ(s.target.clean.offset.resolution, 40);
-  EXPECT_EQ(s.target.clean.offset.max_attempts, 6);
+  EXPECT_EQ(s.target.clean.surface.cells, 40);
+  EXPECT_EQ(s.target.clean.surface.fill_max_voxels, 3.0);
   EXPECT_EQ(s.target.clean.shrink.max_steps, 90);
   EXPECT_EQ(s.target.import.metres_per_unit, 0.0);
   EXPECT_EQ(s.target.import.up, UpAxis::kY);
