@@ -64,7 +64,7 @@ SurfaceDeviation surface_deviation(const geo::TriMesh& raw, const geo::TriMesh& 
     const auto& t = raw.triangles[static_cast<std::size_t>(c.triangle)];
     const Vec3& a = raw.positions[static_cast<std::size_t>(t[0])];
     const Vec3 n = (raw.positions[static_cast<std::size_t>(t[1])] - a).cross(raw.positions[static_cast<std::size_t>(t[2])] - a);
-    if (n.norm() > 0 && winding(p + eps * n.normalized()) > 0.5 && winding(p - eps * n.normalized()) > 0.5) {
+    if (n.norm() > 0 && winding(p + eps * n.normalized()) > 0.4 && winding(p - eps * n.normalized()) > 0.4) {
       ++dev.buried_raw_samples;
       continue;
     }

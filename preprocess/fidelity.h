@@ -33,7 +33,9 @@ std::vector<Vec3> sample_surface(const geo::TriMesh& mesh, int count, std::uint3
 /// Both ways between a raw object and a surface made from it. Raw samples on faces buried
 /// inside the object (a soup of intersecting parts: a leg's top face inside the seat) are
 /// not part of what anyone sees and are left out: a sample is buried when the generalized
-/// winding number is above ½ just off the face on both sides.
+/// winding number is above 0.4 just off the face on both sides (a face of a closed part
+/// reads about 0 outside and 1 inside; a face inside an open shell — a sofa base without a
+/// bottom — reads just under ½ on its outer side, and is no more visible for it).
 struct SurfaceDeviation {
   DistanceStats raw_to_surface;  ///< visible raw surface points → the surface (parts lost)
   int buried_raw_samples = 0;    ///< raw samples left out as buried

@@ -40,8 +40,9 @@ struct Genus0Options {
   double voxel_m = 0.01;
   /// At least this many voxels along the longest side of the bounding box.
   int min_cells = 48;
-  /// At most this many voxels along the longest side (bounds time and memory).
-  int max_cells = 256;
+  /// At most this many voxels along the longest side (bounds time and memory; 1 cm voxels
+  /// up to a 3.2 m sofa).
+  int max_cells = 320;
   /// When positive: exactly this many voxels along the longest side (voxel_m, min_cells and
   /// max_cells are then ignored).
   int cells = 0;
