@@ -69,12 +69,12 @@ for f in source_imported target_imported source_clean target_clean source_deform
 done
 "$bin" inspect --map same.hoimap | python3 -c "import json,sys; r=json.load(sys.stdin); assert r['stats']['inverted_tets_after']==0, r"
 
-# 2. A lower seat (0.45 m -> 0.42 m): the harmonic map has inverted tets, and the fold-free
+# 2. A lower seat (0.45 m -> 0.41 m): the harmonic map has inverted tets, and the fold-free
 #    stage (Steiner splits, then surface slack) removes them all: exit 0, a fold-free map, I2
 #    moved by at most a few millimetres from NICP's O1'' (reported). The time limit is raised
 #    so that the outcome does not hang on this machine's load (the default-settings timing is
 #    bench/bench_pair's job); sanitizer builds run the quick, coarser variant.
-"$bin" template chair --out specs/template_target.obj --resolution 1 --seat-height 0.42 >/dev/null
+"$bin" template chair --out specs/template_target.obj --resolution 1 --seat-height 0.41 >/dev/null
 sed 's/untangle_time_limit_s: 40/untangle_time_limit_s: 600/' specs/template_chairs.yaml > specs/lower.yaml
 grep -q "untangle_time_limit_s: 600" specs/lower.yaml || fail "the example spec changed; update this test"
 "$bin" pair --spec specs/lower.yaml --out lower.hoimap --report lower.json --progress=json > lower.jsonl 2> lower.err \
