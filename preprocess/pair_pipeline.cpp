@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <iomanip>
+#include <sstream>
 #include <thread>
 
 #include "preprocess/mesh_io.h"
@@ -118,6 +120,13 @@ Result<map::MapData> run_pair(const PairSpec& spec, const PairRunOptions& option
   const PairObjectSpec* objects[2] = {&spec.source, &spec.target};
   PairObjectSummary* object_summaries[2] = {&s.source, &s.target};
   const geo::TriMesh* raws[2] = {&*raw_source, &*raw_target};
+  // The contact parts, from the raw geometry: a seat pair without a seat fails here, before
+  // the work.
+  for (int k = 0; k < 2; ++k) {
+    auto regions = find_regions(*raws[k], spec.kind);
+    if (!regions.ok()) return failed("import", regions.status().with_context(k == 0 ? "source" : "target"));
+    object_summaries[k]->regions = std::move(regions).value();
+  }
   // The two cleanups are independent: the target's runs on a second thread while the
   // source's reports progress here; the target's progress follows once the source is done, so
   // stages still arrive in order (its bar jumps). Measured on AWS ChairA -> ChairD: the
@@ -198,6 +207,36 @@ Result<map::MapData> run_pair(const PairSpec& spec, const PairRunOptions& option
   s.final_flipped_triangles = geo::count_flipped(built->inner_source_positions, built->inner_target_positions,
                                                  built->inner_triangles, /*count_degenerate=*/false);
   s.fold_free_stage = untangled;
+  // Fidelity against the raw objects: I1 to the raw source, I2 (as the fold-free stage left
+  // it) to the raw target, on each contact part and on the whole.
+  {
+    const geo::TriMesh inner[2] = {built->inner_source(), built->inner_target()};
+    for (int k = 0; k < 2; ++k) {
+      PairObjectSummary& o = *object_summaries[k];
+      o.fidelity.clear();
+      ObjectRegion whole;
+      whole.name = "all";
+      o.fidelity.push_back(region_fidelity(*raws[k], whole, inner[k]));
+      for (const ObjectRegion& region : o.regions) {
+        o.fidelity.push_back(region_fidelity(*raws[k], region, inner[k]));
+        const RegionFidelity& f = o.fidelity.back();
+        if (f.p95_m() > spec.max_contact_p95_m) {
+          const std::string side = k == 0 ? "source" : "target", inner_name = k == 0 ? "I1" : "I2";
+          auto cm = [](double m) {
+            std::ostringstream text;
+            text << std::fixed << std::setprecision(1) << 100 * m << " cm";
+            return text.str();
+          };
+          const std::string msg = (s.unfaithful.empty() ? "" : "; ") + side + " " + region.name + ": " + inner_name +
+                                  " is " + cm(f.p95_m()) + " (p95) from the raw " + side + "'s " + region.name +
+                                  " (raw to " + inner_name + " " + cm(f.raw_to_inner.p95_m) + ", " + inner_name +
+                                  " to raw " + cm(f.inner_to_raw.p95_m) + "; bound " + cm(spec.max_contact_p95_m) + ")";
+          s.unfaithful += msg;
+          s.faithful = false;
+        }
+      }
+    }
+  }
   if (!options.keep_intermediate_dir.empty()) {
     geo::TriMesh i1, i2;
     i1.positions = built->inner_source_positions;

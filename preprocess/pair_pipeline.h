@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "core/map/map_data.h"
+#include "preprocess/object_regions.h"
 #include "preprocess/pair_spec.h"
 #include "preprocess/untangle.h"
 
@@ -42,6 +43,11 @@ struct PairRunOptions {
 };
 
 struct PairObjectSummary {
+  /// The contact parts found on the raw mesh (object_regions.h), and the fidelity of the
+  /// map's inner surface (I1 for the source, I2 for the target) to the raw mesh on each of
+  /// them and on the whole ("all"), once the map is built.
+  std::vector<ObjectRegion> regions;
+  std::vector<RegionFidelity> fidelity;
   std::string mesh;
   std::size_t raw_vertices = 0;
   std::size_t raw_triangles = 0;
@@ -82,6 +88,12 @@ struct PairSummary {
   PairTimings timings;
   std::string failed_stage;  ///< empty when every stage ran
   std::vector<std::string> intermediate_files;
+
+  /// Every contact part of I1 and I2 is within the spec's max_contact_p95_m of the raw
+  /// objects (true when the kind has no detected part); `unfaithful` names the ones that
+  /// are not, with their figures.
+  bool faithful = true;
+  std::string unfaithful;
 
   /// The map was built and has no inverted tet.
   bool fold_free() const { return map_built && map_stats.inverted_tets_after == 0; }

@@ -381,7 +381,8 @@ Result<PairSpec> parse_pair_spec(const std::string& yaml_text, const std::string
   // yaml-cpp reports conversion errors by exception; every read above checks types first, so
   // one here is a bug in this reader, reported as such rather than as the user's mistake.
   try {
-    if (!r.expect_map(root, "", {"version", "source", "target", "floor", "landmarks", "clean", "correspond", "map"})) {
+    if (!r.expect_map(root, "", {"version", "source", "target", "floor", "kind", "max_contact_p95_m", "landmarks", "clean",
+                                 "correspond", "map"})) {
       return invalid_argument(r.errors().front());
     }
     int version = 1;
@@ -399,6 +400,20 @@ Result<PairSpec> parse_pair_spec(const std::string& yaml_text, const std::string
       read_object(r, object, key, base_dir, clean, std::string_view(key) == "source" ? &spec.source : &spec.target);
     }
     r.boolean(root["floor"], "floor", &spec.floor);
+    spec.kind = spec.floor ? ObjectKind::kSeat : ObjectKind::kHandheld;
+    std::string kind;
+    if (r.string(root["kind"], "kind", &kind)) {
+      if (kind == "seat") {
+        spec.kind = ObjectKind::kSeat;
+      } else if (kind == "bike") {
+        spec.kind = ObjectKind::kBike;
+      } else if (kind == "handheld") {
+        spec.kind = ObjectKind::kHandheld;
+      } else {
+        r.error(root["kind"].Mark(), "kind", "expected seat, bike or handheld, got '" + kind + "'");
+      }
+    }
+    r.number(root["max_contact_p95_m"], "max_contact_p95_m", 0.001, 1.0, &spec.max_contact_p95_m);
     read_landmarks(r, root["landmarks"], &spec.landmarks);
     read_correspond(r, root["correspond"], &spec.correspond);
     read_map(r, root["map"], &spec.map, &spec.floor_sink_m);

@@ -19,6 +19,7 @@
 #include "core/common/status.h"
 #include "preprocess/build_map.h"
 #include "preprocess/clean.h"
+#include "preprocess/object_regions.h"
 #include "preprocess/correspond.h"
 #include "preprocess/scene_import.h"
 
@@ -56,6 +57,12 @@ struct PairSpec {
   /// Floor mode (chairs, sofas, bikes: the interaction space is a half ball on y = 0);
   /// false for hand-held objects (a full ball).
   bool floor = true;
+  /// What the objects are (`kind: seat | bike | handheld`; default seat with a floor, else
+  /// handheld): it decides which contact parts are found and held to the fidelity bound.
+  ObjectKind kind = ObjectKind::kSeat;
+  /// The fidelity bound (`max_contact_p95_m`): a contact part (seat top, rim) of I1 or I2 whose
+  /// 95th-percentile distance to the raw object is larger makes the map unfaithful.
+  double max_contact_p95_m = 0.015;
   /// Named pairs of points, metres, in the two object frames (after placement).
   std::vector<Landmark> landmarks;
   CorrespondOptions correspond;  ///< `floor` already copied in

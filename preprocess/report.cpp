@@ -81,6 +81,21 @@ void fill_object(const PairObjectSummary& o, hoi::v1::PairObjectReport* r) {
   r->set_raw_triangles(static_cast<std::uint32_t>(o.raw_triangles));
   r->set_metres_per_unit(finite(o.metres_per_unit));
   for (int k = 0; k < 3; ++k) r->add_extent_m(finite(o.extent_m[k]));
+  for (const RegionFidelity& f : o.fidelity) {
+    auto* region = r->add_regions();
+    region->set_name(f.region);
+    for (const ObjectRegion& found : o.regions) {
+      if (found.name != f.region) continue;
+      region->set_area_m2(finite(found.area_m2));
+      for (const auto& [name, p] : found.points) {
+        auto* point = region->add_points();
+        point->set_name(name);
+        for (int k = 0; k < 3; ++k) point->add_position_m(finite(p[k]));
+      }
+    }
+    fill_distances(f.raw_to_inner, region->mutable_raw_to_inner_m());
+    fill_distances(f.inner_to_raw, region->mutable_inner_to_raw_m());
+  }
   if (!o.cleaned) return;
   const CleanSummary& c = o.clean;
   auto* clean = r->mutable_clean();
@@ -148,6 +163,12 @@ std::string pair_report_json(const PairSpec& spec, const PairSummary& s, const S
   r.set_floor(spec.floor);
   r.set_landmarks(static_cast<std::uint32_t>(spec.landmarks.size()));
   r.set_fold_free(s.fold_free());
+  r.set_kind(to_string(spec.kind));
+  r.set_max_contact_p95_m(finite(spec.max_contact_p95_m));
+  if (s.map_built) {
+    r.set_faithful(s.faithful);
+    if (!s.faithful) r.set_unfaithful(utf8_sanitized(s.unfaithful));
+  }
   auto* t = r.mutable_timings();
   t->set_import_s(finite(s.timings.import_s));
   t->set_clean_source_s(finite(s.timings.clean_source_s));

@@ -3,7 +3,9 @@
 //
 // Exit codes: 0 a fold-free map was written; 2 bad spec or input (before any work, or a mesh
 // that cannot be read); 3 the map still has inverted tets after the fold-free stage (not
-// written unless --allow-folds); 1 any other failure.
+// written unless --allow-folds); 4 the map is fold-free but a contact part (seat top, rim) of I1
+// or I2 is farther from the raw object than the spec's max_contact_p95_m (not written unless
+// --allow-unfaithful); 1 any other failure.
 #include <unistd.h>
 
 #include <cstdio>
@@ -24,6 +26,7 @@ namespace {
 struct PairArgs {
   std::string spec, out, report, progress, keep_intermediate;
   bool allow_folds = false;
+  bool allow_unfaithful = false;
 };
 
 /// The message for a map that kept inverted tets, with what the user can do about it.
@@ -84,6 +87,13 @@ int run_pair_command(const PairArgs& a) {
     status = failed_precondition(folds_message(summary));
     summary.failed_stage = "build_map";
     code = 3;
+  } else if (built.ok() && !summary.faithful && !a.allow_unfaithful) {
+    status = failed_precondition("the map does not follow the raw objects where people touch them: " +
+                                 summary.unfaithful +
+                                 "; not written (the avatar would sink into or float above the object there). "
+                                 "Check the cleanup's report, add landmarks, or pass --allow-unfaithful to write it anyway");
+    summary.failed_stage = "fidelity";
+    code = 4;
   }
   if (status.ok()) {
     if (Status w = map::write_map_file(a.out, *built); !w.ok()) {
@@ -139,6 +149,8 @@ Command add_pair_command(CLI::App& app) {
   pa->add_option("--progress", a->progress, "json|bar|none (default: bar on a terminal, else none)");
   pa->add_option("--keep-intermediate", a->keep_intermediate, "Write every stage's meshes (OBJ) into this directory");
   pa->add_flag("--allow-folds", a->allow_folds, "Write the map even if inverted tets remain (exit 0)");
+  pa->add_flag("--allow-unfaithful", a->allow_unfaithful,
+               "Write the map even if a contact part misses the raw object by more than max_contact_p95_m (exit 0)");
   return {pa, [a] { return run_pair_command(*a); }};
 }
 

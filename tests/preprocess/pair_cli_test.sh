@@ -122,6 +122,38 @@ PY
 [ -s held.hoimap ] || fail "--allow-folds: no map"
 python3 -c "import json; r=json.load(open('held2.json')); assert r['ok'] and not r['fold_free'], r"
 
+# 2c. The fidelity gate: the seat tops of I1 and I2 are about a centimetre from the raw chairs
+#     at this spec's 2 cm voxels; with a 2 mm bound the map is refused: exit 4, the message
+#     names the seat and its figures, the report says unfaithful, nothing at --out;
+#     --allow-unfaithful writes it.
+{ cat specs/template_chairs.yaml; echo "max_contact_p95_m: 0.002"; } > specs/strict.yaml
+set +e
+"$bin" pair --spec specs/strict.yaml --out strict.hoimap --report strict.json --progress=json > strict.jsonl 2> strict.err
+rc=$?
+set -e
+[ $rc -eq 4 ] || fail "strict bound: exit $rc, want 4: $(cat strict.err)"
+[ ! -e strict.hoimap ] || fail "an unfaithful map was written without --allow-unfaithful"
+grep -q "seat: I[12] is .* cm (p95) from the raw" strict.err || fail "strict bound: message lacks the seat figures: $(cat strict.err)"
+python3 - strict.json strict.jsonl <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["ok"] is False and r["fold_free"] is True and r["faithful"] is False and r["failed_stage"] == "fidelity", r
+assert r["kind"] == "seat" and abs(r["max_contact_p95_m"] - 0.002) < 1e-12, r
+for o in ("source", "target"):
+    names = [g["name"] for g in r[o]["regions"]]
+    assert names == ["all", "seat"], names
+    seat = r[o]["regions"][1]
+    assert {p["name"] for p in seat["points"]} == {"seat_center", "seat_front", "seat_back", "seat_left", "seat_right"}, seat
+    assert 0.002 < max(seat["raw_to_inner_m"]["p95"], seat["inner_to_raw_m"]["p95"]) < 0.015, seat
+last = json.loads(open(sys.argv[2]).read().splitlines()[-1])
+assert last["stage"] == "error" and last["exit_code"] == 4 and "seat" in last["message"], last
+print("strict bound: refused with exit 4:", r["unfaithful"])
+PY
+"$bin" pair --spec specs/strict.yaml --out strict.hoimap --report strict2.json --progress=none --allow-unfaithful \
+  > /dev/null 2>&1 || fail "--allow-unfaithful did not write the map"
+[ -s strict.hoimap ] || fail "--allow-unfaithful: no map"
+python3 -c "import json; r=json.load(open('strict2.json')); assert r['ok'] and r['faithful'] is False, r"
+
 # 3. Malformed specs: exit 2 before any work, message with the key path and line:column, and
 #    in JSON mode a final "error" line. Nothing is written at --out.
 expect_spec_error() {
@@ -139,6 +171,8 @@ printf 'source:\n  mesh: template_source.obj\n  colour: red\ntarget:\n  mesh: te
 expect_spec_error specs/unknown.yaml "unknown.yaml:3:3: source.colour: unknown key"
 printf 'source:\n  mesh: template_source.obj\ntarget:\n  mesh: template_target.obj\nclean:\n  resolution: fine\n' > specs/type.yaml
 expect_spec_error specs/type.yaml "type.yaml:6:15: clean.resolution: expected an integer"
+printf 'source:\n  mesh: template_source.obj\ntarget:\n  mesh: template_target.obj\nkind: sofa\n' > specs/kind.yaml
+expect_spec_error specs/kind.yaml "kind.yaml:5:7: kind: expected seat, bike or handheld, got 'sofa'"
 printf 'source:\n  mesh: template_source.obj\ntarget:\n  mesh: no_such_chair.obj\n' > specs/missing.yaml
 expect_spec_error specs/missing.yaml "missing.yaml:4:9: target.mesh: mesh file"
 expect_spec_error specs/nothing_here.yaml "does not exist"

@@ -1,0 +1,175 @@
+#include "preprocess/object_regions.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <unordered_set>
+
+#include "core/geometry/closest_point.h"
+
+namespace hoi::pre {
+namespace {
+
+struct Tri {
+  std::int32_t index;
+  Vec3 centroid;
+  Vec3 normal;  // unit
+  double area;
+};
+
+std::vector<Tri> triangles_of(const geo::TriMesh& m) {
+  std::vector<Tri> out;
+  out.reserve(m.triangles.size());
+  for (std::size_t f = 0; f < m.triangles.size(); ++f) {
+    const auto& t = m.triangles[f];
+    const Vec3& a = m.positions[static_cast<std::size_t>(t[0])];
+    const Vec3& b = m.positions[static_cast<std::size_t>(t[1])];
+    const Vec3& c = m.positions[static_cast<std::size_t>(t[2])];
+    const Vec3 n = (b - a).cross(c - a);
+    const double area = 0.5 * n.norm();
+    if (!(area > 0)) continue;
+    out.push_back({static_cast<std::int32_t>(f), (a + b + c) / 3.0, n / (2 * area), area});
+  }
+  return out;
+}
+
+// Area-weighted quantile of `values` (pairs of value, weight).
+double weighted_quantile(std::vector<std::pair<double, double>> v, double q) {
+  std::sort(v.begin(), v.end());
+  double total = 0;
+  for (const auto& [x, w] : v) total += w;
+  double acc = 0;
+  for (const auto& [x, w] : v) {
+    acc += w;
+    if (acc >= q * total) return x;
+  }
+  return v.empty() ? 0.0 : v.back().first;
+}
+
+Result<ObjectRegion> seat_top(const geo::TriMesh& raw) {
+  constexpr double kMinY = 0.2, kMaxY = 1.0, kBin = 0.02, kBand = 0.03;
+  const double min_cos = std::cos(30.0 * std::numbers::pi / 180.0);
+  const std::vector<Tri> tris = triangles_of(raw);
+  std::map<int, double> hist;
+  for (const Tri& t : tris) {
+    if (t.normal.y() >= min_cos && t.centroid.y() >= kMinY && t.centroid.y() <= kMaxY) {
+      hist[static_cast<int>(std::floor(t.centroid.y() / kBin))] += t.area;
+    }
+  }
+  if (hist.empty()) {
+    return invalid_argument("kind: seat, but nothing on the object faces up between 0.2 and 1.0 m above the floor "
+                            "(is it placed on the floor, +Y up, in metres?)");
+  }
+  // The peak with its neighbours: a seat top spans a few centimetres of height (a dished seat).
+  int best = hist.begin()->first;
+  double best_area = -1;
+  for (const auto& [bin, area] : hist) {
+    const double around = area + (hist.count(bin - 1) ? hist[bin - 1] : 0.0) + (hist.count(bin + 1) ? hist[bin + 1] : 0.0);
+    if (around > best_area) {
+      best_area = around;
+      best = bin;
+    }
+  }
+  const double peak_y = (best + 0.5) * kBin;
+  ObjectRegion r;
+  r.name = "seat";
+  std::vector<std::pair<double, double>> xs, zs, ys;
+  Vec3 centre = Vec3::Zero();
+  for (const Tri& t : tris) {
+    if (t.normal.y() < min_cos || std::abs(t.centroid.y() - peak_y) > kBand) continue;
+    r.triangles.push_back(t.index);
+    r.area_m2 += t.area;
+    centre += t.area * t.centroid;
+    xs.emplace_back(t.centroid.x(), t.area);
+    ys.emplace_back(t.centroid.y(), t.area);
+    zs.emplace_back(t.centroid.z(), t.area);
+  }
+  if (r.area_m2 < 0.01) {
+    return invalid_argument("kind: seat, but the largest upward-facing area at sitting height is only " +
+                            std::to_string(r.area_m2 * 1e4) + " cm² (at " + std::to_string(peak_y) +
+                            " m): no seat to sit on");
+  }
+  centre /= r.area_m2;
+  const double y = weighted_quantile(ys, 0.95);  // the top of the seat, not its mean
+  const double front = weighted_quantile(zs, 0.95), back = weighted_quantile(zs, 0.05);
+  const double left = weighted_quantile(xs, 0.95), right = weighted_quantile(xs, 0.05);
+  r.points = {{"seat_center", Vec3(centre.x(), y, centre.z())},
+              {"seat_front", Vec3(centre.x(), y, front)},
+              {"seat_back", Vec3(centre.x(), y, back)},
+              {"seat_left", Vec3(left, y, centre.z())},
+              {"seat_right", Vec3(right, y, centre.z())}};
+  return r;
+}
+
+ObjectRegion rim(const geo::TriMesh& raw) {
+  const Eigen::AlignedBox3d box = geo::bounding_box(raw);
+  const double top = box.max().y(), cut = top - 0.1 * box.sizes().y();
+  ObjectRegion r;
+  r.name = "rim";
+  Vec3 centre = Vec3::Zero();
+  for (const Tri& t : triangles_of(raw)) {
+    if (t.centroid.y() < cut) continue;
+    r.triangles.push_back(t.index);
+    r.area_m2 += t.area;
+    centre += t.area * t.centroid;
+  }
+  if (r.area_m2 > 0) centre /= r.area_m2;
+  r.points = {{"rim_center", Vec3(centre.x(), top, centre.z())}};
+  return r;
+}
+
+}  // namespace
+
+const char* to_string(ObjectKind kind) {
+  switch (kind) {
+    case ObjectKind::kSeat: return "seat";
+    case ObjectKind::kBike: return "bike";
+    case ObjectKind::kHandheld: return "handheld";
+  }
+  return "?";
+}
+
+Result<std::vector<ObjectRegion>> find_regions(const geo::TriMesh& raw, ObjectKind kind) {
+  std::vector<ObjectRegion> out;
+  switch (kind) {
+    case ObjectKind::kSeat: {
+      HOI_ASSIGN_OR_RETURN(ObjectRegion seat, seat_top(raw));
+      out.push_back(std::move(seat));
+      break;
+    }
+    case ObjectKind::kHandheld:
+      out.push_back(rim(raw));
+      break;
+    case ObjectKind::kBike:
+      break;
+  }
+  return out;
+}
+
+RegionFidelity region_fidelity(const geo::TriMesh& raw, const ObjectRegion& region, const geo::TriMesh& inner,
+                               int samples) {
+  RegionFidelity f;
+  f.region = region.name;
+  geo::TriMesh part;
+  if (region.triangles.empty()) {
+    part = raw;
+  } else {
+    part.positions = raw.positions;
+    for (std::int32_t t : region.triangles) part.triangles.push_back(raw.triangles[static_cast<std::size_t>(t)]);
+  }
+  const geo::TriangleTree inner_tree(inner), raw_tree(raw);
+  std::vector<double> d;
+  for (const Vec3& p : sample_surface(part, samples, 3)) d.push_back(inner_tree.closest(p).distance);
+  f.raw_to_inner = summarize_distances(std::move(d));
+  d.clear();
+  std::unordered_set<std::int32_t> in_region(region.triangles.begin(), region.triangles.end());
+  for (const Vec3& p : sample_surface(inner, 4 * samples, 4)) {
+    const geo::ClosestPoint c = raw_tree.closest(p);
+    if (region.triangles.empty() || in_region.count(c.triangle)) d.push_back(c.distance);
+  }
+  f.inner_to_raw = summarize_distances(std::move(d));
+  return f;
+}
+
+}  // namespace hoi::pre
