@@ -7,6 +7,7 @@
 #include <unordered_set>
 
 #include "core/geometry/closest_point.h"
+#include "core/geometry/fast_winding_number.h"
 
 namespace hoi::pre {
 namespace {
@@ -74,23 +75,35 @@ Result<ObjectRegion> seat_top(const geo::TriMesh& raw) {
   const double peak_y = (best + 0.5) * kBin;
   ObjectRegion r;
   r.name = "seat";
-  std::vector<std::pair<double, double>> xs, zs, ys;
-  Vec3 centre = Vec3::Zero();
+  // Faces buried inside the object (a cushion's base under it) are not the seat anyone sits on.
+  const geo::FastWindingNumber winding(raw);
+  const double eps = 1e-3 * geo::bounding_box(raw).diagonal().norm();
+  geo::TriMesh part;
+  part.positions = raw.positions;
   for (const Tri& t : tris) {
     if (t.normal.y() < min_cos || std::abs(t.centroid.y() - peak_y) > kBand) continue;
+    if (winding(t.centroid + eps * t.normal) > 0.4 && winding(t.centroid - eps * t.normal) > 0.4) continue;
     r.triangles.push_back(t.index);
     r.area_m2 += t.area;
-    centre += t.area * t.centroid;
-    xs.emplace_back(t.centroid.x(), t.area);
-    ys.emplace_back(t.centroid.y(), t.area);
-    zs.emplace_back(t.centroid.z(), t.area);
+    part.triangles.push_back(raw.triangles[static_cast<std::size_t>(t.index)]);
   }
   if (r.area_m2 < 0.01) {
     return invalid_argument("kind: seat, but the largest upward-facing area at sitting height is only " +
                             std::to_string(r.area_m2 * 1e4) + " cm² (at " + std::to_string(peak_y) +
                             " m): no seat to sit on");
   }
-  centre /= r.area_m2;
+  // Percentiles over points spread on the seat by area, not over triangle centroids (a seat
+  // top of two triangles has its centroids a third of the way in).
+  std::vector<std::pair<double, double>> xs, ys, zs;
+  Vec3 centre = Vec3::Zero();
+  const std::vector<Vec3> samples = sample_surface(part, 4000, 5);
+  for (const Vec3& p : samples) {
+    xs.emplace_back(p.x(), 1.0);
+    ys.emplace_back(p.y(), 1.0);
+    zs.emplace_back(p.z(), 1.0);
+    centre += p;
+  }
+  centre /= static_cast<double>(samples.size());
   const double y = weighted_quantile(ys, 0.95);  // the top of the seat, not its mean
   const double front = weighted_quantile(zs, 0.95), back = weighted_quantile(zs, 0.05);
   const double left = weighted_quantile(xs, 0.95), right = weighted_quantile(xs, 0.05);
@@ -149,6 +162,7 @@ Result<std::vector<ObjectRegion>> find_regions(const geo::TriMesh& raw, ObjectKi
 
 RegionFidelity region_fidelity(const geo::TriMesh& raw, const ObjectRegion& region, const geo::TriMesh& inner,
                                int samples) {
+  constexpr double kNearPart = 0.1;
   RegionFidelity f;
   f.region = region.name;
   geo::TriMesh part;
@@ -166,7 +180,9 @@ RegionFidelity region_fidelity(const geo::TriMesh& raw, const ObjectRegion& regi
   std::unordered_set<std::int32_t> in_region(region.triangles.begin(), region.triangles.end());
   for (const Vec3& p : sample_surface(inner, 4 * samples, 4)) {
     const geo::ClosestPoint c = raw_tree.closest(p);
-    if (region.triangles.empty() || in_region.count(c.triangle)) d.push_back(c.distance);
+    // A part of I with no counterpart on this object (a chair's back over a backless
+    // stool's seat) is not the part's fidelity; raw → inner catches an I that misses it.
+    if (region.triangles.empty() || (in_region.count(c.triangle) && c.distance <= kNearPart)) d.push_back(c.distance);
   }
   f.inner_to_raw = summarize_distances(std::move(d));
   return f;

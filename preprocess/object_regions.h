@@ -13,8 +13,10 @@
 /// The whole raw surface is always a region ("all").
 ///
 /// Fidelity per region: raw surface points of the region → the inner surface (does I cover
-/// the part?) and inner-surface points whose closest raw point lies in the region → the raw
-/// mesh (does I float off it?), mean and 95th percentile, metres.
+/// the part?) and inner-surface points whose closest raw point lies in the region, within
+/// 10 cm of it → the raw mesh (does I float off it? — farther points are parts of I with no
+/// counterpart here, such as a chair's back over a backless stool), mean and 95th
+/// percentile, metres.
 
 #include <string>
 #include <vector>

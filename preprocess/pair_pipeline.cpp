@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 #include <thread>
 
@@ -176,7 +177,41 @@ Result<map::MapData> run_pair(const PairSpec& spec, const PairRunOptions& option
   StageProgress correspond_progress(options.progress, "correspond");
   CorrespondOptions nicp = spec.correspond;
   nicp.progress = correspond_progress.fn();
-  Result<geo::TriMesh> deformed = correspond(cleaned[0], cleaned[1], spec.landmarks, nicp, &s.correspond);
+  s.landmarks = spec.landmarks;
+  if (s.landmarks.empty() && spec.auto_landmarks && spec.correspond.alignment == CorrespondOptions::Alignment::kBoundingBox) {
+    // Seat onto seat: the named points both objects' parts have, paired by name.
+    for (const ObjectRegion& a : s.source.regions) {
+      for (const ObjectRegion& b : s.target.regions) {
+        if (a.name != b.name) continue;
+        for (const auto& [name, p] : a.points) {
+          for (const auto& [other, q] : b.points) {
+            if (name == other) s.landmarks.push_back({name, p, q});
+          }
+        }
+      }
+    }
+    s.auto_landmarks = s.landmarks.size() >= 3;
+    if (!s.auto_landmarks) s.landmarks.clear();
+    // NICP pins the O1' vertex nearest a landmark's source point onto its target point, so
+    // each pair is moved by that vertex's offset from the source point: a vertex is asked to
+    // move exactly as the landmark does (the same object twice stays the identity).
+    for (Landmark& l : s.landmarks) {
+      const Vec3 from = l.source - (spec.floor ? Vec3(0, spec.floor_sink_m, 0) : Vec3::Zero());
+      const Vec3 to = l.target - (spec.floor ? Vec3(0, spec.floor_sink_m, 0) : Vec3::Zero());
+      std::size_t nearest = 0;
+      double best = std::numeric_limits<double>::infinity();
+      for (std::size_t v = 0; v < cleaned[0].positions.size(); ++v) {
+        const double d = (cleaned[0].positions[v] - from).squaredNorm();
+        if (d < best) {
+          best = d;
+          nearest = v;
+        }
+      }
+      l.source = cleaned[0].positions[nearest];
+      l.target = to + (l.source - from);
+    }
+  }
+  Result<geo::TriMesh> deformed = correspond(cleaned[0], cleaned[1], s.landmarks, nicp, &s.correspond);
   if (!deformed.ok()) return failed("correspond", deformed.status());
   s.corresponded = true;
   if (Status w = write_intermediate(options, "source_deformed.obj", *deformed, &s); !w.ok()) return failed("correspond", w);

@@ -72,6 +72,9 @@ struct PairTimings {
 struct PairSummary {
   PairObjectSummary source;
   PairObjectSummary target;
+  /// The landmarks the correspondence used: the spec's, or those found on the raw objects.
+  std::vector<Landmark> landmarks;
+  bool auto_landmarks = false;
   bool corresponded = false;
   CorrespondSummary correspond;
   bool map_built = false;
@@ -95,8 +98,12 @@ struct PairSummary {
   bool faithful = true;
   std::string unfaithful;
 
-  /// The map was built and has no inverted tet.
-  bool fold_free() const { return map_built && map_stats.inverted_tets_after == 0; }
+  /// The map was built, has no inverted tet, and its final I2 has no triangle flipped
+  /// against I1 (a surface triangle left unsplit where the fold-free stage split its tets can
+  /// turn over without any tet inverting; such a map is not served either).
+  bool fold_free() const {
+    return map_built && map_stats.inverted_tets_after == 0 && final_flipped_triangles == 0;
+  }
 };
 
 /// Runs every stage. On failure the Status names the stage ("clean_target: ...") and

@@ -381,7 +381,7 @@ Result<PairSpec> parse_pair_spec(const std::string& yaml_text, const std::string
   // yaml-cpp reports conversion errors by exception; every read above checks types first, so
   // one here is a bug in this reader, reported as such rather than as the user's mistake.
   try {
-    if (!r.expect_map(root, "", {"version", "source", "target", "floor", "kind", "max_contact_p95_m", "landmarks", "clean",
+    if (!r.expect_map(root, "", {"version", "source", "target", "floor", "kind", "max_contact_p95_m", "auto_landmarks", "landmarks", "clean",
                                  "correspond", "map"})) {
       return invalid_argument(r.errors().front());
     }
@@ -414,6 +414,7 @@ Result<PairSpec> parse_pair_spec(const std::string& yaml_text, const std::string
       }
     }
     r.number(root["max_contact_p95_m"], "max_contact_p95_m", 0.001, 1.0, &spec.max_contact_p95_m);
+    r.boolean(root["auto_landmarks"], "auto_landmarks", &spec.auto_landmarks);
     read_landmarks(r, root["landmarks"], &spec.landmarks);
     read_correspond(r, root["correspond"], &spec.correspond);
     read_map(r, root["map"], &spec.map, &spec.floor_sink_m);

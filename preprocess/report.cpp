@@ -161,7 +161,8 @@ std::string pair_report_json(const PairSpec& spec, const PairSummary& s, const S
   }
   r.set_spec(utf8_sanitized(spec.spec_path));
   r.set_floor(spec.floor);
-  r.set_landmarks(static_cast<std::uint32_t>(spec.landmarks.size()));
+  r.set_landmarks(static_cast<std::uint32_t>(s.landmarks.empty() ? spec.landmarks.size() : s.landmarks.size()));
+  r.set_auto_landmarks(s.auto_landmarks);
   r.set_fold_free(s.fold_free());
   r.set_kind(to_string(spec.kind));
   r.set_max_contact_p95_m(finite(spec.max_contact_p95_m));

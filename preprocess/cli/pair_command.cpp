@@ -31,6 +31,11 @@ struct PairArgs {
 
 /// The message for a map that kept inverted tets, with what the user can do about it.
 std::string folds_message(const PairSummary& summary) {
+  if (summary.map_stats.inverted_tets_after == 0) {
+    return "the map's I2 has " + std::to_string(summary.final_flipped_triangles) +
+           " triangles flipped against I1 (no tet is inverted); not written. Add landmarks, or pass --allow-folds to "
+           "write it anyway";
+  }
   return "the map still has " + std::to_string(summary.map_stats.inverted_tets_after) +
          " inverted tets after the fold-free stage (of " + std::to_string(summary.map_stats.tets) + ")" +
          (summary.unfixable_tets > 0 && !summary.fold_free_stage.slack_used

@@ -69,6 +69,18 @@ for f in source_imported target_imported source_clean target_clean source_deform
 done
 "$bin" inspect --map same.hoimap | python3 -c "import json,sys; r=json.load(sys.stdin); assert r['stats']['inverted_tets_after']==0, r"
 
+# 1b. The same with the seat landmarks found on the raw chairs: still the identity.
+{ cat specs/template_chairs.yaml; echo "auto_landmarks: true"; } > specs/auto.yaml
+"$bin" pair --spec specs/auto.yaml --out auto.hoimap --report auto.json --progress=none > /dev/null 2>&1 \
+  || fail "auto landmarks on the same chair: exit $?"
+python3 - auto.json <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["ok"] and r["fold_free"] and r["faithful"] and r["auto_landmarks"] is True and r["landmarks"] == 5, r
+c = r["correspond"]
+assert c["max_residual_m"] < 1e-6 and c["max_back_residual_m"] < 1e-6, c
+PY
+
 # 2. A lower seat (0.45 m -> 0.41 m): the harmonic map has inverted tets, and the fold-free
 #    stage (Steiner splits, then surface slack) removes them all: exit 0, a fold-free map, I2
 #    moved by at most a few millimetres from NICP's O1'' (reported). The time limit is raised
