@@ -4,7 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
-#include <sstream>
+#include <set>
 
 #include <google/protobuf/util/json_util.h>
 #include <openssl/crypto.h>
@@ -134,26 +134,20 @@ Result<std::shared_ptr<const PairRuntime>> load_registered(const PairConfig& pc,
 }  // namespace
 
 AdminService::AdminService(ServerContext* ctx, Registry* registry, std::string admin_token, std::string config_path)
-    : ctx_(ctx), registry_(registry), token_(std::move(admin_token)), config_path_(std::move(config_path)),
-      current_(*ctx->config) {
-  for (const PairConfig& pc : current_.pairs) config_signatures_[pc.id] = signature(pc, current_);
+    : ctx_(ctx), registry_(registry), token_(std::move(admin_token)), config_path_(std::move(config_path)) {
+  for (const PairConfig& pc : ctx_->config->get()->pairs) map_stamps_[pc.id] = map_stamp(pc.map);
 }
 
-std::string AdminService::signature(const PairConfig& p, const RoomConfig& room) {
-  std::ostringstream s;
-  s.precision(17);
-  s << p.id << '\n' << p.map << '\n' << p.target_object << '\n' << p.source_object << '\n'
-    << p.capture_from_source.position.transpose() << ' ' << p.capture_from_source.yaw_deg << '\n'
-    << p.preset << ' ' << p.follow << ' ' << p.contact_distance_m << ' ' << p.smoothness << ' '
-    << p.latest_frame_wins << '\n';
-  if (const ObjectConfig* o = room.find_object(p.target_object)) {
-    s << o->room_from_object.position.transpose() << ' ' << o->room_from_object.yaw_deg << '\n';
-  }
+std::string AdminService::map_stamp(const std::string& path) {
   std::error_code ec;
-  const auto size = fs::file_size(p.map, ec);
-  const auto mtime = fs::last_write_time(p.map, ec);
-  s << size << ' ' << mtime.time_since_epoch().count();
-  return s.str();
+  const auto size = fs::file_size(path, ec);
+  const auto mtime = fs::last_write_time(path, ec);
+  return std::to_string(size) + " " + std::to_string(mtime.time_since_epoch().count());
+}
+
+std::optional<FloorPose> AdminService::placement(const RoomConfig& room, const PairConfig& pair) {
+  const ObjectConfig* o = room.find_object(pair.target_object);
+  return o == nullptr ? std::nullopt : std::optional<FloorPose>(o->room_from_object);
 }
 
 int AdminService::restore() {
@@ -169,7 +163,7 @@ int AdminService::restore() {
   int restored = 0;
   for (const auto& e : *entries) {
     const PairConfig pc = pair_config(e.pair(), registry_->map_path(e.map_sha256()));
-    auto rt = load_registered(pc, current_, e.map_sha256());
+    auto rt = load_registered(pc, *ctx_->config->get(), e.map_sha256());
     Status s = rt.ok() ? Status() : rt.status();
     if (s.ok()) {
       s = ctx_->room->add_pair(*rt);
@@ -215,7 +209,7 @@ Status AdminService::validate(const hoi::v1::RegisterPairRequest& req) {
   if (!(req.follow() >= 0 && req.follow() <= 1) || !(req.contact_distance_m() >= 0 && req.contact_distance_m() <= 1)) {
     return invalid_argument("follow must lie in (0, 1] (0: default) and contact_distance_m in [0, 1]");
   }
-  if (!req.target_object().empty() && current_.find_object(req.target_object()) == nullptr) {
+  if (!req.target_object().empty() && ctx_->config->get()->find_object(req.target_object()) == nullptr) {
     return not_found("object '" + req.target_object() + "' is not in the room");
   }
   return validate_existing_locked(req);
@@ -228,7 +222,7 @@ Result<hoi::v1::Pair> AdminService::install(const hoi::v1::RegisterPairRequest& 
   HOI_RETURN_IF_ERROR(validate_existing_locked(req));
   HOI_ASSIGN_OR_RETURN(const std::string sha, registry_->store_map(map_path));
   const PairConfig pc = pair_config(req, registry_->map_path(sha));
-  HOI_ASSIGN_OR_RETURN(auto rt, load_registered(pc, current_, sha));
+  HOI_ASSIGN_OR_RETURN(auto rt, load_registered(pc, *ctx_->config->get(), sha));
   hoi::v1::RegistryEntry entry;
   *entry.mutable_pair() = req;
   // The registry keeps what the pair is, not where its map came from.
@@ -270,56 +264,45 @@ Result<hoi::v1::ReloadConfigResponse> AdminService::reload() {
   HOI_ASSIGN_OR_RETURN(RoomConfig fresh, load_room_config(config_path_));
   std::lock_guard lock(mu_);
   hoi::v1::ReloadConfigResponse res;
-  const RoomConfig& old = current_;
-  auto differs = [&](const char* key, bool changed) {
-    if (changed) res.add_restart_required(key);
-  };
-  auto ep = [](const Endpoint& e) { return e.to_string(); };
-  differs("room", fresh.room != old.room);
-  differs("listen", ep(fresh.ingest_tcp) != ep(old.ingest_tcp) || ep(fresh.ingest_udp) != ep(old.ingest_udp) ||
-                        ep(fresh.subscribe_tcp) != ep(old.subscribe_tcp) || ep(fresh.http) != ep(old.http));
-  differs("store", fresh.store != old.store);
-  differs("log", fresh.log.level != old.log.level || fresh.log.file != old.log.file ||
-                     fresh.log.max_file_bytes != old.log.max_file_bytes || fresh.log.max_files != old.log.max_files);
-  differs("threads", fresh.io_threads != old.io_threads || fresh.worker_threads != old.worker_threads);
-  const LimitsConfig &a = fresh.limits, &b = old.limits;
-  differs("limits", a.max_connections != b.max_connections || a.max_message_bytes != b.max_message_bytes ||
-                        a.idle_timeout_s != b.idle_timeout_s || a.subscriber_queue != b.subscriber_queue ||
-                        a.performer_linger_s != b.performer_linger_s || a.frame_queue != b.frame_queue ||
-                        a.max_performers != b.max_performers || a.send_buffer_bytes != b.send_buffer_bytes ||
-                        a.max_connections_per_address != b.max_connections_per_address ||
-                        a.max_frame_rate_hz != b.max_frame_rate_hz);
-  differs("auth", fresh.auth.admin_token_file != old.auth.admin_token_file ||
-                      fresh.auth.rig_token_file != old.auth.rig_token_file ||
-                      fresh.auth.subscriber_token_file != old.auth.subscriber_token_file ||
-                      fresh.auth.allow_open != old.auth.allow_open);
-  differs("jobs", fresh.jobs.preprocess != old.jobs.preprocess || fresh.jobs.time_limit_s != old.jobs.time_limit_s ||
-                      fresh.jobs.nice != old.jobs.nice || fresh.jobs.max_queued != old.jobs.max_queued);
+  const std::shared_ptr<const RoomConfig> running = ctx_->config->get();
+  const RoomConfig& old = *running;
+  for (const std::string& key : restart_required(old, fresh)) res.add_restart_required(key);
+  // What is served from now on: the running config with the new objects, pairs and
+  // performers, except where a pair could not be applied (below).
+  RoomConfig next = with_live_parts(old, fresh);
 
   std::map<std::string, std::shared_ptr<const PairRuntime>> loaded;
   for (const auto& v : ctx_->room->pairs()) loaded[v.pair->config.id] = v.pair;
-  std::map<std::string, std::string> signatures;
-  for (const PairConfig& pc : fresh.pairs) {
-    const std::string sig = signature(pc, fresh);
+  std::map<std::string, std::string> stamps;
+  std::set<std::string> refused;  // config pairs whose id a registered pair holds
+  for (PairConfig& pc : next.pairs) {
+    const std::string stamp = map_stamp(pc.map);
     auto it = loaded.find(pc.id);
     if (it != loaded.end() && it->second->from_registry) {
       res.add_errors("pair '" + pc.id + "' is registered over the admin RPC; remove it there first");
+      refused.insert(pc.id);
       continue;
     }
-    if (it != loaded.end() && config_signatures_[pc.id] == sig) {
-      signatures[pc.id] = sig;
+    const PairConfig* was = old.find_pair(pc.id);
+    if (it != loaded.end() && was != nullptr && *was == pc && placement(old, *was) == placement(fresh, pc) &&
+        map_stamps_[pc.id] == stamp) {
+      stamps[pc.id] = stamp;
       continue;  // unchanged
     }
     auto rt = PairRuntime::load(pc, fresh);
     if (!rt.ok()) {
       ctx_->counters->map_load_failures.fetch_add(1, std::memory_order_relaxed);
       res.add_errors("pair '" + pc.id + "': " + rt.status().message());
-      if (it != loaded.end()) signatures[pc.id] = config_signatures_[pc.id];  // keeps serving the old one
+      if (it != loaded.end()) {
+        // It keeps serving the old one, and the live config says so.
+        stamps[pc.id] = map_stamps_[pc.id];
+        if (was != nullptr) pc = *was;
+      }
       continue;
     }
     (void)ctx_->room->add_pair(*rt, /*replace=*/true);
     (it == loaded.end() ? res.add_added() : res.add_replaced())->assign(pc.id);
-    signatures[pc.id] = sig;
+    stamps[pc.id] = stamp;
   }
   for (const auto& [id, rt] : loaded) {
     if (rt->from_registry || fresh.find_pair(id) != nullptr) continue;
@@ -331,7 +314,7 @@ Result<hoi::v1::ReloadConfigResponse> AdminService::reload() {
   // with the object as config pairs' do.
   for (const auto& [id, rt] : loaded) {
     if (!rt->from_registry || rt->config.target_object.empty()) continue;
-    if (signature(rt->config, fresh) == signature(rt->config, old)) continue;
+    if (placement(fresh, rt->config) == placement(old, rt->config)) continue;
     if (fresh.find_object(rt->config.target_object) == nullptr) {
       res.add_errors("registered pair '" + id + "' stands at object '" + rt->config.target_object +
                      "', which the new config no longer has; it keeps its placement");
@@ -346,11 +329,9 @@ Result<hoi::v1::ReloadConfigResponse> AdminService::reload() {
     (void)ctx_->room->add_pair(*placed, /*replace=*/true);
     res.add_replaced(id);
   }
-  ctx_->room->set_assignments(fresh.performers);
-  config_signatures_ = std::move(signatures);
-  current_.objects = fresh.objects;
-  current_.pairs = fresh.pairs;
-  current_.performers = fresh.performers;
+  std::erase_if(next.pairs, [&](const PairConfig& pc) { return refused.count(pc.id) != 0; });
+  map_stamps_ = std::move(stamps);
+  ctx_->config->publish(std::move(next));
   spdlog::info("config reloaded from {}: {} added, {} removed, {} replaced, {} error(s){}", config_path_,
                res.added_size(), res.removed_size(), res.replaced_size(), res.errors_size(),
                res.restart_required_size() > 0 ? "; some changes wait for a restart" : "");

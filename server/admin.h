@@ -10,6 +10,7 @@
 
 #include <map>
 #include <mutex>
+#include <optional>
 #include <string>
 
 #include "server/context.h"
@@ -53,9 +54,11 @@ class AdminService {
   Status validate_existing_locked(const hoi::v1::RegisterPairRequest& req);
   Result<hoi::v1::ReloadConfigResponse> reload();
   Result<hoi::v1::Pair> find_pair(const std::string& id) const;
-  /// A config pair's identity for ReloadConfig: its fields, its object's placement, and its
-  /// map file's size and modification time.
-  static std::string signature(const PairConfig& pair, const RoomConfig& room);
+  /// A map file's size and modification time: a config pair whose map file changed under the
+  /// same path is loaded again by ReloadConfig.
+  static std::string map_stamp(const std::string& path);
+  /// Where `pair`'s target object stands in `room` (nullopt: no such object).
+  static std::optional<FloorPose> placement(const RoomConfig& room, const PairConfig& pair);
 
   ServerContext* ctx_;
   Registry* registry_;
@@ -64,8 +67,8 @@ class AdminService {
   std::string config_path_;
   // Serializes install / remove / reload, so the registry and the room agree.
   std::mutex mu_;
-  RoomConfig current_;  // the config as last (re)loaded: objects, pairs
-  std::map<std::string, std::string> config_signatures_;
+  // Config pair id → map_stamp() of the map file it was loaded from.
+  std::map<std::string, std::string> map_stamps_;
   // Registered pairs whose map failed to load at start: id → why (GetPair reports it).
   std::map<std::string, std::string> unrestored_;
 };

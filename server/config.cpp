@@ -9,6 +9,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "core/common/check.h"
 #include "server/protocol/codec.h"
 
 namespace hoi::srv {
@@ -28,6 +29,68 @@ const ObjectConfig* RoomConfig::find_object(std::string_view id) const {
     if (o.id == id) return &o;
   }
   return nullptr;
+}
+
+namespace {
+
+// A part of a room config: copies its fields from `from` into `to`.
+struct ConfigPart {
+  const char* key;
+  void (*take)(RoomConfig* to, const RoomConfig& from);
+};
+
+// The parts the running daemon cannot change (listeners are bound, threads started, the
+// store and the token files read, TLS contexts built).
+constexpr ConfigPart kFixedParts[] = {
+    {"room", [](RoomConfig* t, const RoomConfig& f) { t->room = f.room; }},
+    {"listen",
+     [](RoomConfig* t, const RoomConfig& f) {
+       t->ingest_tcp = f.ingest_tcp;
+       t->ingest_udp = f.ingest_udp;
+       t->subscribe_tcp = f.subscribe_tcp;
+       t->http = f.http;
+     }},
+    {"http.web_root", [](RoomConfig* t, const RoomConfig& f) { t->web_root = f.web_root; }},
+    {"store", [](RoomConfig* t, const RoomConfig& f) { t->store = f.store; }},
+    {"log", [](RoomConfig* t, const RoomConfig& f) { t->log = f.log; }},
+    {"threads",
+     [](RoomConfig* t, const RoomConfig& f) {
+       t->io_threads = f.io_threads;
+       t->worker_threads = f.worker_threads;
+     }},
+    {"limits", [](RoomConfig* t, const RoomConfig& f) { t->limits = f.limits; }},
+    {"auth", [](RoomConfig* t, const RoomConfig& f) { t->auth = f.auth; }},
+    {"jobs", [](RoomConfig* t, const RoomConfig& f) { t->jobs = f.jobs; }},
+    {"tls", [](RoomConfig* t, const RoomConfig& f) { t->tls = f.tls; }},
+};
+
+void take_live_parts(RoomConfig* to, const RoomConfig& from) {
+  to->objects = from.objects;
+  to->pairs = from.pairs;
+  to->performers = from.performers;
+  to->source_path = from.source_path;
+}
+
+}  // namespace
+
+std::vector<std::string> restart_required(const RoomConfig& running, const RoomConfig& fresh) {
+  std::vector<std::string> keys;
+  RoomConfig all = running;
+  take_live_parts(&all, fresh);
+  for (const ConfigPart& part : kFixedParts) {
+    RoomConfig probe = running;
+    part.take(&probe, fresh);
+    if (!(probe == running)) keys.emplace_back(part.key);
+    part.take(&all, fresh);
+  }
+  HOI_CHECK_MSG(all == fresh, "a RoomConfig field belongs to no part of restart_required()");
+  return keys;
+}
+
+RoomConfig with_live_parts(const RoomConfig& running, const RoomConfig& fresh) {
+  RoomConfig out = running;
+  take_live_parts(&out, fresh);
+  return out;
 }
 
 namespace {

@@ -22,18 +22,21 @@ struct Endpoint {
   std::string host = "127.0.0.1";
   std::uint16_t port = 0;
   std::string to_string() const;
+  bool operator==(const Endpoint&) const = default;
 };
 
 /// A placement on the floor: translation (metres) and a turn about +Y (degrees).
 struct FloorPose {
   Vec3 position = Vec3::Zero();
   double yaw_deg = 0.0;
+  bool operator==(const FloorPose&) const = default;
 };
 
 struct ObjectConfig {
   std::string id;
   std::string mesh;  ///< optional: the object's surface (for viewers), absolute path
   FloorPose room_from_object;
+  bool operator==(const ObjectConfig&) const = default;
 };
 
 struct PairConfig {
@@ -49,11 +52,13 @@ struct PairConfig {
   /// true: latest frame wins (stale frames are skipped). false: every frame is solved in
   /// order (a bounded queue of limits.frame_queue frames; overflow drops the oldest).
   bool latest_frame_wins = true;
+  bool operator==(const PairConfig&) const = default;
 };
 
 struct PerformerConfig {
   std::string name;
   std::string pair;
+  bool operator==(const PerformerConfig&) const = default;
 };
 
 struct LimitsConfig {
@@ -73,6 +78,7 @@ struct LimitsConfig {
   /// Frames per second a performer's rig may send; more are dropped and counted (token bucket
   /// with a burst of one second's worth). 0: no limit.
   double max_frame_rate_hz = 240.0;
+  bool operator==(const LimitsConfig&) const = default;
 };
 
 struct LogConfig {
@@ -80,6 +86,7 @@ struct LogConfig {
   std::string file;            ///< optional rotating log file (absolute path)
   std::size_t max_file_bytes = 10 * 1024 * 1024;
   int max_files = 5;
+  bool operator==(const LogConfig&) const = default;
 };
 
 struct AuthConfig {
@@ -92,6 +99,7 @@ struct AuthConfig {
   std::string rig_token_file;
   std::string subscriber_token_file;
   bool allow_open = false;
+  bool operator==(const AuthConfig&) const = default;
 };
 
 /// TLS on the TCP stream listeners and the HTTP port (Asio + OpenSSL). Off when cert_file is
@@ -107,6 +115,7 @@ struct TlsConfig {
     }
     return false;
   }
+  bool operator==(const TlsConfig&) const = default;
 };
 
 /// Background preprocessing jobs (admin RegisterPair from a pair spec).
@@ -115,6 +124,7 @@ struct JobsConfig {
   double time_limit_s = 900;  ///< a job running longer is killed and fails
   int nice = 10;              ///< the child's niceness (0-19): serving comes first
   int max_queued = 8;         ///< jobs waiting; more is resource_exhausted
+  bool operator==(const JobsConfig&) const = default;
 };
 
 struct RoomConfig {
@@ -141,6 +151,8 @@ struct RoomConfig {
 
   const PairConfig* find_pair(std::string_view id) const;
   const ObjectConfig* find_object(std::string_view id) const;
+  /// Field by field (C++20 defaulted): the typed diff of ReloadConfig builds on it.
+  bool operator==(const RoomConfig&) const = default;
 };
 
 /// Parses `text`; relative paths resolve against `base_dir`. `check_files`: map and mesh
@@ -148,6 +160,16 @@ struct RoomConfig {
 Result<RoomConfig> parse_room_config(std::string_view text, const std::string& base_dir,
                                      const std::string& source_name, bool check_files = true);
 Result<RoomConfig> load_room_config(const std::string& path);
+
+/// ReloadConfig's typed diff. The live parts of a room (objects, pairs, performers and the
+/// file it came from) take effect on reload; every other top-level key is fixed while the
+/// daemon runs. Returns the keys of the fixed parts that differ between `running` and `fresh`
+/// (room, listen, http.web_root, store, log, threads, limits, auth, jobs, tls), in that order.
+/// Every field of RoomConfig belongs to exactly one part (checked: a field added to RoomConfig
+/// and to no part trips a HOI_CHECK the first time it differs).
+std::vector<std::string> restart_required(const RoomConfig& running, const RoomConfig& fresh);
+/// What the daemon serves after a reload: `running` with the live parts of `fresh`.
+RoomConfig with_live_parts(const RoomConfig& running, const RoomConfig& fresh);
 
 /// The embedded default room (README "The demo"): two template chairs in `store`/demo.
 std::string embedded_default_config(const std::string& store);

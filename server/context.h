@@ -13,7 +13,7 @@
 #include <string_view>
 #include <unordered_map>
 
-#include "server/config.h"
+#include "server/live_config.h"
 #include "server/counters.h"
 #include "server/room.h"
 
@@ -81,7 +81,8 @@ bool token_equal(std::string_view given, std::string_view expected);
 Result<std::string> read_token_file(const std::string& path);
 
 struct ServerContext {
-  const RoomConfig* config = nullptr;
+  /// The room config in force (ReloadConfig swaps it); ask it each time, keep no copy.
+  LiveConfig* config = nullptr;
   /// TLS (tls: in room.yaml): the server certificate and key, or null.
   boost::asio::ssl::context* tls = nullptr;
   /// Room tokens (empty: that role needs none). Never logged.

@@ -37,7 +37,7 @@ void HttpSessionT<Stream>::start() {
   if constexpr (std::is_same_v<Stream, Plain>) {
     read_request();
   } else {
-    const double limit_s = std::min(10.0, ctx_->config->limits.idle_timeout_s);
+    const double limit_s = std::min(10.0, ctx_->config->get()->limits.idle_timeout_s);
     beast::get_lowest_layer(stream_).expires_after(std::chrono::milliseconds(static_cast<long>(limit_s * 1000)));
     stream_.async_handshake(asio::ssl::stream_base::server, [self = this->shared_from_this()](beast::error_code ec) {
       if (ec) {
@@ -56,9 +56,9 @@ template <class Stream>
 void HttpSessionT<Stream>::read_request() {
   parser_.emplace();
   parser_->header_limit(8192);
-  parser_->body_limit(ctx_->config->limits.max_message_bytes);
+  parser_->body_limit(ctx_->config->get()->limits.max_message_bytes);
   // Slow-header (and slow-body) protection: the whole request within min(10 s, idle timeout).
-  const double limit_s = std::min(10.0, ctx_->config->limits.idle_timeout_s);
+  const double limit_s = std::min(10.0, ctx_->config->get()->limits.idle_timeout_s);
   beast::get_lowest_layer(stream_).expires_after(std::chrono::milliseconds(static_cast<long>(limit_s * 1000)));
   http::async_read(stream_, buffer_, *parser_, [self = this->shared_from_this()](beast::error_code ec, std::size_t) {
     if (ec) {

@@ -63,7 +63,8 @@ void TcpListener::accept() {
                                                                               tcp::socket socket) {
     if (ec == asio::error::operation_aborted || !self->acceptor_.is_open()) return;
     if (!ec) {
-      const LimitsConfig& lim = self->ctx_->config->limits;
+      const auto config = self->ctx_->config->get();
+      const LimitsConfig& lim = config->limits;
       bool over = self->active_->load() >= lim.max_connections;
       if (over) self->ctx_->counters->refused_connections.fetch_add(1, std::memory_order_relaxed);
       boost::system::error_code peer_ec;

@@ -10,14 +10,17 @@
 
 namespace hoi::srv {
 
-Room::Room(const RoomConfig& config, Counters* counters, boost::asio::thread_pool* workers)
+Room::Room(const LiveConfig* config, Counters* counters, boost::asio::thread_pool* workers)
     : config_(config), counters_(counters), workers_(workers),
       sinks_(std::make_shared<const std::vector<std::shared_ptr<PoseSink>>>()) {}
 
+std::string Room::id() const { return config_->get()->room; }
+
 int Room::load_pairs() {
   int loaded = 0;
-  for (const PairConfig& pc : config_.pairs) {
-    auto rt = PairRuntime::load(pc, config_);
+  const auto config = config_->get();
+  for (const PairConfig& pc : config->pairs) {
+    auto rt = PairRuntime::load(pc, *config);
     if (!rt.ok()) {
       spdlog::error("pair '{}' not loaded: {}", pc.id, rt.status().message());
       continue;
@@ -38,12 +41,13 @@ Result<std::shared_ptr<Performer>> Room::attach_rig(const std::string& name, con
   *resumed = false;
   const std::string map_name = joint_map.empty() ? "auto" : joint_map;
   std::shared_ptr<const PairRuntime> pair;
+  const auto config = config_->get();
   {
     std::lock_guard lock(mu_);
     // Which pair: the Hello's, else the config's assignment, else the only pair.
     std::string want = pair_id;
     if (want.empty()) {
-      for (const PerformerConfig& p : config_.performers) {
+      for (const PerformerConfig& p : config->performers) {
         if (p.name == name) want = p.pair;
       }
     }
@@ -55,7 +59,7 @@ Result<std::shared_ptr<Performer>> Room::attach_rig(const std::string& name, con
       want = pairs_.begin()->first;
     }
     auto pit = pairs_.find(want);
-    if (pit == pairs_.end()) return not_found("pair '" + want + "' is not loaded in room '" + config_.room + "'");
+    if (pit == pairs_.end()) return not_found("pair '" + want + "' is not loaded in room '" + config->room + "'");
     pair = pit->second;
     if (auto it = performers_.find(name); it != performers_.end()) {
       std::shared_ptr<Performer> p = it->second.performer;
@@ -70,15 +74,15 @@ Result<std::shared_ptr<Performer>> Room::attach_rig(const std::string& name, con
       if (p->detached_since() < 0) {
         return Status(StatusCode::kAlreadyExists, "performer '" + name + "' is driven by another live rig");
       }
-    } else if (static_cast<int>(performers_.size()) >= config_.limits.max_performers) {
+    } else if (static_cast<int>(performers_.size()) >= config->limits.max_performers) {
       return Status(StatusCode::kResourceExhausted, "the room has its maximum of " +
-                                                         std::to_string(config_.limits.max_performers) + " performers");
+                                                         std::to_string(config->limits.max_performers) + " performers");
     }
   }
   // Build the performer (and its retargeter) without holding the lock: publish() needs it.
-  const int queue = pair->config.latest_frame_wins ? 1 : config_.limits.frame_queue;
+  const int queue = pair->config.latest_frame_wins ? 1 : config->limits.frame_queue;
   HOI_ASSIGN_OR_RETURN(auto p, Performer::create(name, skeleton, map_name, pair, queue, this, counters_));
-  p->set_rate_limit(config_.limits.max_frame_rate_hz);
+  p->set_rate_limit(config->limits.max_frame_rate_hz);
   HOI_RETURN_IF_ERROR(p->attach(session));
   std::lock_guard lock(mu_);
   if (auto it = performers_.find(name); it != performers_.end()) {
@@ -89,9 +93,9 @@ Result<std::shared_ptr<Performer>> Room::attach_rig(const std::string& name, con
     broadcast_locked(*it->second.performer, it->second.performer->info(false));
     performers_.erase(it);
   }
-  if (static_cast<int>(performers_.size()) >= config_.limits.max_performers) {
+  if (static_cast<int>(performers_.size()) >= config->limits.max_performers) {
     return Status(StatusCode::kResourceExhausted, "the room has its maximum of " +
-                                                       std::to_string(config_.limits.max_performers) + " performers");
+                                                       std::to_string(config->limits.max_performers) + " performers");
   }
   performers_[name] = PerformerEntry{p, nullptr};
   broadcast_locked(*p, p->info(true));
@@ -187,11 +191,12 @@ std::shared_ptr<Performer> Room::find_token(const std::string& bytes) const {
 
 void Room::sweep(std::int64_t now) {
   std::lock_guard lock(mu_);
-  const auto linger_us = static_cast<std::int64_t>(config_.limits.performer_linger_s * 1e6);
+  const double linger_s = config_->get()->limits.performer_linger_s;
+  const auto linger_us = static_cast<std::int64_t>(linger_s * 1e6);
   for (auto it = performers_.begin(); it != performers_.end();) {
     const std::int64_t since = it->second.performer->detached_since();
     if (since >= 0 && now - since >= linger_us) {
-      spdlog::info("performer '{}' left (no rig for {:.0f} s)", it->first, config_.limits.performer_linger_s);
+      spdlog::info("performer '{}' left (no rig for {:.0f} s)", it->first, linger_s);
       broadcast_locked(*it->second.performer, it->second.performer->info(false));
       it = performers_.erase(it);
     } else {
@@ -206,7 +211,7 @@ Status Room::add_pair(std::shared_ptr<const PairRuntime> pair, bool replace) {
     std::lock_guard lock(mu_);
     if (!replace && pairs_.count(pair->config.id) != 0) {
       return Status(StatusCode::kAlreadyExists,
-                    "pair '" + pair->config.id + "' already exists in room '" + config_.room + "'");
+                    "pair '" + pair->config.id + "' already exists in room '" + id() + "'");
     }
     pairs_[pair->config.id] = pair;
     // Performers on this pair id (live or lingering, e.g. after a remove and re-add) switch.
@@ -220,11 +225,6 @@ Status Room::add_pair(std::shared_ptr<const PairRuntime> pair, bool replace) {
     }
   }
   return Status();
-}
-
-void Room::set_assignments(std::vector<PerformerConfig> performers) {
-  std::lock_guard lock(mu_);
-  config_.performers = std::move(performers);
 }
 
 Status Room::remove_pair(const std::string& id) {

@@ -17,7 +17,7 @@
 
 #include <boost/asio/thread_pool.hpp>
 
-#include "server/config.h"
+#include "server/live_config.h"
 #include "server/counters.h"
 #include "server/message.h"
 #include "server/pair_runtime.h"
@@ -29,14 +29,15 @@ using SessionToken = std::array<std::uint8_t, 16>;
 
 class Room {
  public:
-  Room(const RoomConfig& config, Counters* counters, boost::asio::thread_pool* workers);
+  /// `config` is the daemon's live config (performer assignments, limits, the room's name are
+  /// read from its current snapshot); it must outlive the room.
+  Room(const LiveConfig* config, Counters* counters, boost::asio::thread_pool* workers);
 
-  /// Loads every pair's map. A pair whose map fails to load is logged and left out; the
-  /// others serve. Returns the number loaded.
+  /// Loads the map of every pair of the current config. A pair whose map fails to load is
+  /// logged and left out; the others serve. Returns the number loaded.
   int load_pairs();
 
-  const std::string& id() const { return config_.room; }
-  const RoomConfig& config() const { return config_; }
+  std::string id() const;
 
   /// A rig's Hello: finds or creates its performer. A detached performer with the same
   /// skeleton and pair resumes (`*resumed`); one driven by a live rig is already_exists.
@@ -74,8 +75,6 @@ class Room {
   /// to the new runtime at their next frame boundary. remove_pair: new rigs can no longer
   /// choose it; performers on it keep it.
   Status add_pair(std::shared_ptr<const PairRuntime> pair, bool replace = false);
-  /// ReloadConfig: the performers → pair assignments.
-  void set_assignments(std::vector<PerformerConfig> performers);
   Status remove_pair(const std::string& id);
   struct PairView {
     std::shared_ptr<const PairRuntime> pair;
@@ -98,7 +97,7 @@ class Room {
  private:
   void broadcast_locked(const Performer& performer, const OutMessagePtr& message);
 
-  RoomConfig config_;
+  const LiveConfig* config_;
   Counters* counters_;
   boost::asio::thread_pool* workers_;
   mutable std::mutex mu_;

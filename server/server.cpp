@@ -63,7 +63,9 @@ void log_access_policy(const RoomConfig& c) {
 }  // namespace
 
 struct Server::Impl {
+  // The startup config; the live one (what ReloadConfig swaps) is `live`.
   RoomConfig config;
+  LiveConfig live;
   ServerOptions options;
   Counters counters;
   asio::thread_pool workers;
@@ -89,11 +91,11 @@ struct Server::Impl {
   std::int64_t started_us = now_us();
 
   Impl(RoomConfig c, ServerOptions o)
-      : config(std::move(c)), options(std::move(o)),
+      : config(std::move(c)), live(config), options(std::move(o)),
         workers(static_cast<std::size_t>(config.worker_threads > 0 ? config.worker_threads
                                                                    : std::max(1u, std::thread::hardware_concurrency()))),
-        room(config, &counters, &workers) {
-    ctx.config = &config;
+        room(&live, &counters, &workers) {
+    ctx.config = &live;
     ctx.room = &room;
     ctx.counters = &counters;
   }
@@ -112,7 +114,7 @@ struct Server::Impl {
       if (ec) return;
       if (sig == SIGHUP) {
         spdlog::info("SIGHUP: reopening logs");
-        if (Status s = setup_logging(config.log); !s.ok()) {
+        if (Status s = setup_logging(live.get()->log); !s.ok()) {
           spdlog::error("{}", s.message());
         } else {
           spdlog::info("logs reopened");
@@ -133,8 +135,8 @@ struct Server::Impl {
     if (ingest_udp) ingest_udp->close();
     sweep_timer.cancel();
     signals.cancel();
-    const std::size_t live = ctx.session_count();
-    spdlog::info("closing {} session(s)", live);
+    const std::size_t open_sessions = ctx.session_count();
+    spdlog::info("closing {} session(s)", open_sessions);
     ctx.for_each_session([](const std::shared_ptr<Session>& s) { s->notify_shutdown(); });
     // Sessions close once their last message is written; a stuck peer gets 3 s.
     drain_timer.expires_after(std::chrono::seconds(3));
@@ -142,7 +144,7 @@ struct Server::Impl {
       if (!ec) spdlog::warn("{} session(s) did not close in time; stopping anyway", ctx.session_count());
       io.stop();
     });
-    if (live == 0) drain_timer.cancel();
+    if (open_sessions == 0) drain_timer.cancel();
   }
 };
 
@@ -224,7 +226,7 @@ int Server::run() {
   m.hooks.ready = [&m] { return m.ready.load() && m.loaded_pairs > 0; };
   if (c.http.enabled) {
     // Files are read here, once: no request reads the disk on an I/O strand.
-    m.web = std::make_unique<WebRoutes>(c, c.web_root.empty() ? default_web_root() : c.web_root, &m.room);
+    m.web = std::make_unique<WebRoutes>(&m.live, c.web_root.empty() ? default_web_root() : c.web_root, &m.room);
     m.hooks.web = m.web.get();
   }
 

@@ -26,7 +26,7 @@ std::string printable(const std::string& text) {
 Session::Session(ServerContext* ctx, Accept accept, std::string peer, const asio::any_io_executor& strand,
                  const char* transport)
     : ctx_(ctx), strand_(strand), peer_(std::move(peer)), transport_(transport), accept_(accept),
-      id_(ctx->next_session.fetch_add(1)), max_poses_(static_cast<std::size_t>(ctx->config->limits.subscriber_queue)),
+      id_(ctx->next_session.fetch_add(1)), max_poses_(static_cast<std::size_t>(ctx->config->get()->limits.subscriber_queue)),
       idle_timer_(strand), close_timer_(strand), last_read_us_(now_us()) {
   batch_.reserve(64);
   arena_block_.reset(new char[kArenaBlockBytes]);
@@ -196,7 +196,7 @@ void Session::fail(Error::Code code, const std::string& message, bool fatal) {
 }
 
 void Session::arm_idle_timer() {
-  const double idle_s = ctx_->config->limits.idle_timeout_s;
+  const double idle_s = ctx_->config->get()->limits.idle_timeout_s;
   const auto period = std::chrono::microseconds(std::max<std::int64_t>(static_cast<std::int64_t>(idle_s * 1e6 / 4), 20000));
   idle_timer_.expires_after(period);
   idle_timer_.async_wait([self = shared_from_this(), idle_s](const boost::system::error_code& ec) {
@@ -415,7 +415,7 @@ void Session::finish() {
   ctx_->counters->connections_closed.fetch_add(1, std::memory_order_relaxed);
   if (was_rig) {
     spdlog::info("rig {} (session {}) closed; performer '{}' waits {:.0f} s for it", peer_, id_, performer_->name(),
-                 ctx_->config->limits.performer_linger_s);
+                 ctx_->config->get()->limits.performer_linger_s);
   } else if (was_sub) {
     spdlog::info("subscriber {} (session {}) closed", peer_, id_);
   } else {

@@ -36,11 +36,11 @@ template <class Stream>
 TcpSessionT<Stream>::TcpSessionT(ServerContext* ctx, Accept accept, tcp::socket socket)
     : Session(ctx, accept, peer_of(socket), socket.get_executor(), std::is_same_v<Stream, tcp::socket> ? "tcp" : "tls"),
       stream_(make_stream<Stream>(ctx, std::move(socket))), handshake_timer_(this->socket().get_executor()),
-      reader_(ctx->config->limits.max_message_bytes) {
+      reader_(ctx->config->get()->limits.max_message_bytes) {
   boost::system::error_code ec;
   this->socket().set_option(tcp::no_delay(true), ec);  // poses are small and latency-bound
-  if (ctx->config->limits.send_buffer_bytes > 0) {
-    this->socket().set_option(asio::socket_base::send_buffer_size(ctx->config->limits.send_buffer_bytes), ec);
+  if (ctx->config->get()->limits.send_buffer_bytes > 0) {
+    this->socket().set_option(asio::socket_base::send_buffer_size(ctx->config->get()->limits.send_buffer_bytes), ec);
   }
   buffers_.reserve(64);
 }
@@ -61,7 +61,7 @@ void TcpSessionT<Stream>::open(bool refuse) {
   } else {
     auto self = std::static_pointer_cast<TcpSessionT>(shared_from_this());
     handshake_timer_.expires_after(
-        std::chrono::milliseconds(static_cast<long>(ctx_->config->limits.idle_timeout_s * 1000)));
+        std::chrono::milliseconds(static_cast<long>(ctx_->config->get()->limits.idle_timeout_s * 1000)));
     handshake_timer_.async_wait([self](const boost::system::error_code& ec) {
       if (!ec) {
         boost::system::error_code ignored;

@@ -167,8 +167,8 @@ const char* WebRoutes::content_type_for(std::string_view name) {
   return it == types.end() ? "application/octet-stream" : it->second;
 }
 
-WebRoutes::WebRoutes(const RoomConfig& config, std::string web_root, const Room* room)
-    : web_root_(std::move(web_root)), config_(&config), room_(room) {
+WebRoutes::WebRoutes(LiveConfig* config, std::string web_root, const Room* room)
+    : web_root_(std::move(web_root)), config_(config), room_(room) {
   std::error_code ec;
   if (!web_root_.empty() && fs::is_directory(web_root_, ec)) {
     std::size_t total = 0;
@@ -213,6 +213,12 @@ WebRoutes::WebRoutes(const RoomConfig& config, std::string web_root, const Room*
   } else {
     spdlog::info("viewer: not built (no index.html in '{}'); / answers 404", web_root_);
   }
+  meshes_.store(load_meshes(*config->get()));
+  config->on_publish([this](const RoomConfig& next) { meshes_.store(load_meshes(next)); });
+}
+
+std::shared_ptr<const WebRoutes::MeshTable> WebRoutes::load_meshes(const RoomConfig& config) {
+  auto meshes = std::make_shared<MeshTable>();
   for (const ObjectConfig& o : config.objects) {
     if (o.mesh.empty()) continue;
     std::string why;
@@ -221,13 +227,20 @@ WebRoutes::WebRoutes(const RoomConfig& config, std::string web_root, const Room*
       spdlog::warn("object '{}': mesh {} not served: {}", o.id, o.mesh, why);
       continue;
     }
-    File f;
-    f.content_type = content_type_for(o.mesh);
-    f.etag = etag_of(*bytes);
-    f.cache_control = "no-cache";
-    f.bytes = std::move(*bytes);
-    meshes_.emplace(o.id, std::move(f));
+    Mesh m;
+    m.path = o.mesh;
+    m.file.content_type = content_type_for(o.mesh);
+    m.file.etag = etag_of(*bytes);
+    m.file.cache_control = "no-cache";
+    m.file.bytes = std::move(*bytes);
+    meshes->emplace(o.id, std::move(m));
   }
+  return meshes;
+}
+
+const WebRoutes::File* WebRoutes::find_mesh(const MeshTable& meshes, const ObjectConfig& o) {
+  const auto it = meshes.find(o.id);
+  return it == meshes.end() || it->second.path != o.mesh ? nullptr : &it->second.file;
 }
 
 WebResponse WebRoutes::file_response(const File& f, bool head,
@@ -252,17 +265,19 @@ WebResponse WebRoutes::file_response(const File& f, bool head,
 WebResponse WebRoutes::room_json() const {
   std::vector<std::string> loaded;
   if (room_ != nullptr) loaded = room_->pair_ids();
+  const auto config = config_->get();
+  const auto meshes = meshes_.load();
   std::ostringstream out;
   out.precision(9);
   out << "{\"room\":";
-  json_string(out, config_->room);
+  json_string(out, config->room);
   out << ",\"viewer\":" << (viewer_available() ? "true" : "false") << ",\"objects\":[";
-  for (std::size_t i = 0; i < config_->objects.size(); ++i) {
-    const ObjectConfig& o = config_->objects[i];
-    const auto mesh = meshes_.find(o.id);
+  for (std::size_t i = 0; i < config->objects.size(); ++i) {
+    const ObjectConfig& o = config->objects[i];
+    const File* mesh = find_mesh(*meshes, o);
     out << (i ? "," : "") << "{\"id\":";
     json_string(out, o.id);
-    if (mesh != meshes_.end()) {
+    if (mesh != nullptr) {
       out << ",\"mesh_url\":";
       json_string(out, "/v1/objects/" + o.id + "/mesh");
       out << ",\"mesh_format\":";
@@ -275,8 +290,8 @@ WebResponse WebRoutes::room_json() const {
         << p.position.z() << "],\"yaw_deg\":" << p.yaw_deg << "}}";
   }
   out << "],\"pairs\":[";
-  for (std::size_t i = 0; i < config_->pairs.size(); ++i) {
-    const PairConfig& pc = config_->pairs[i];
+  for (std::size_t i = 0; i < config->pairs.size(); ++i) {
+    const PairConfig& pc = config->pairs[i];
     bool is_loaded = false;
     for (const std::string& id : loaded) is_loaded = is_loaded || id == pc.id;
     out << (i ? "," : "") << "{\"id\":";
@@ -290,11 +305,11 @@ WebResponse WebRoutes::room_json() const {
     out << ",\"loaded\":" << (is_loaded ? "true" : "false") << "}";
   }
   out << "],\"performers\":[";
-  for (std::size_t i = 0; i < config_->performers.size(); ++i) {
+  for (std::size_t i = 0; i < config->performers.size(); ++i) {
     out << (i ? "," : "") << "{\"name\":";
-    json_string(out, config_->performers[i].name);
+    json_string(out, config->performers[i].name);
     out << ",\"pair\":";
-    json_string(out, config_->performers[i].pair);
+    json_string(out, config->performers[i].pair);
     out << "}";
   }
   out << "],\"stream\":\"/v1/stream\"}\n";
@@ -328,14 +343,16 @@ std::optional<WebResponse> WebRoutes::handle(std::string_view target, bool head,
                            "not found (objects: GET /v1/objects/{id}/mesh)\n");
     const std::string_view id =
         path.substr(kObjects.size(), path.size() - kObjects.size() - kMesh.size());
-    const auto it = meshes_.find(id);
-    if (it == meshes_.end()) {
-      const bool known = config_->find_object(id) != nullptr;
+    const auto config = config_->get();
+    const ObjectConfig* object = config->find_object(id);
+    const auto meshes = meshes_.load();  // held: `mesh` points into it
+    const File* mesh = object == nullptr ? nullptr : find_mesh(*meshes, *object);
+    if (mesh == nullptr) {
       return text_response(http::status::not_found,
-                           known ? "this object has no mesh (set objects[].mesh in room.yaml)\n"
-                                 : "no such object (see GET /v1/room)\n");
+                           object != nullptr ? "this object has no mesh (set objects[].mesh in room.yaml)\n"
+                                             : "no such object (see GET /v1/room)\n");
     }
-    return file_response(it->second, head, if_none_match);
+    return file_response(*mesh, head, if_none_match);
   }
   if (path.rfind("/v1/", 0) == 0)
     return std::nullopt;  // the API's other routes, or the caller's 404

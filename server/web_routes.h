@@ -8,17 +8,20 @@
 ///   - `/v1/objects/{id}/mesh`: an object's surface (the `objects[].mesh` file as it is: OBJ,
 ///     STL or PLY, which three.js loads), in the object's own frame.
 ///
-/// Every file is read once, at construction (the viewer is a few hundred KiB; meshes are
-/// bounded by kMaxFileBytes), so a request never touches the disk on an I/O strand and a
+/// Every file is read once, at construction, and the objects' meshes again whenever a new
+/// config is published (ReloadConfig; the viewer is a few hundred KiB, meshes are bounded by
+/// kMaxFileBytes), so a request never touches the disk on an I/O strand and a
 /// path from a client never reaches the file system: it is only a key into the in-memory
 /// table. Paths are still checked strictly (no `..`, no `.`-prefixed segments, no percent
 /// escapes, no backslashes or empty segments) and refused with 400, so a traversal attempt
 /// is told apart from a missing file (404). A viewer rebuilt while the daemon runs is served
-/// after a restart.
+/// after a restart. `/v1/room` describes the live config's current snapshot.
 ///
-/// Thread safety: immutable after construction; handle() may be called from any thread.
+/// Thread safety: handle() may be called from any thread; the mesh table is an immutable
+/// snapshot swapped when the config is.
 
 #include <boost/beast/http.hpp>
+#include <atomic>
 #include <cstddef>
 #include <map>
 #include <memory>
@@ -27,7 +30,7 @@
 #include <string_view>
 #include <vector>
 
-#include "server/config.h"
+#include "server/live_config.h"
 
 namespace hoi::srv {
 
@@ -45,9 +48,10 @@ class WebRoutes {
   static constexpr std::size_t kMaxWebBytes = 128u << 20;
 
   /// Loads the web root `web_root` (may be empty or missing: then `/` answers a 404 that
-  /// says the viewer is not built) and every object's mesh of `config`. `room` (may be null)
-  /// says which pairs are loaded; it must outlive this object.
-  WebRoutes(const RoomConfig& config, std::string web_root, const Room* room);
+  /// says the viewer is not built) and every object's mesh of the current config, and
+  /// registers with `config` to load the meshes of every config published later. `room` (may
+  /// be null) says which pairs are loaded. Both must outlive this object.
+  WebRoutes(LiveConfig* config, std::string web_root, const Room* room);
 
   /// The response for a GET or HEAD of `target` (path and optional query), or nullopt when
   /// the target is not one of these routes (`/healthz` and the others stay with the caller).
@@ -74,13 +78,22 @@ class WebRoutes {
     std::string etag;           ///< quoted, from the content's SHA-256
     std::string cache_control;  ///< immutable for vite's hashed assets, no-cache otherwise
   };
+  struct Mesh {
+    std::string path;  ///< the objects[].mesh it was read from
+    File file;
+  };
+  using MeshTable = std::map<std::string, Mesh, std::less<>>;  // object id → its mesh
+  /// The mesh of object `o` as the table holds it, or null (none, unreadable, or the table
+  /// is of another snapshot that named another file).
+  static const File* find_mesh(const MeshTable& meshes, const ObjectConfig& o);
+  static std::shared_ptr<const MeshTable> load_meshes(const RoomConfig& config);
   WebResponse file_response(const File& f, bool head, std::string_view if_none_match) const;
   WebResponse room_json() const;
 
   std::string web_root_;
-  std::map<std::string, File, std::less<>> files_;   // URL path ("/index.html") → file
-  std::map<std::string, File, std::less<>> meshes_;  // object id → its mesh file
-  const RoomConfig* config_;
+  std::map<std::string, File, std::less<>> files_;  // URL path ("/index.html") → file
+  std::atomic<std::shared_ptr<const MeshTable>> meshes_;
+  const LiveConfig* config_;
   const Room* room_;
 };
 

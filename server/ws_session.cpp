@@ -30,14 +30,14 @@ void WsSessionT<Stream>::run(beast::http::request<beast::http::string_body> requ
   beast::get_lowest_layer(ws_).expires_never();
   beast::error_code option_ec;
   beast::get_lowest_layer(ws_).socket().set_option(asio::ip::tcp::no_delay(true), option_ec);
-  if (ctx_->config->limits.send_buffer_bytes > 0) {
+  if (ctx_->config->get()->limits.send_buffer_bytes > 0) {
     beast::get_lowest_layer(ws_).socket().set_option(
-        asio::socket_base::send_buffer_size(ctx_->config->limits.send_buffer_bytes), option_ec);
+        asio::socket_base::send_buffer_size(ctx_->config->get()->limits.send_buffer_bytes), option_ec);
   }
   ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
   ws_.set_option(websocket::stream_base::decorator(
       [](websocket::response_type& res) { res.set(beast::http::field::server, "hoi-serverd"); }));
-  ws_.read_message_max(ctx_->config->limits.max_message_bytes);
+  ws_.read_message_max(ctx_->config->get()->limits.max_message_bytes);
   ws_.binary(true);
   auto req = std::make_shared<beast::http::request<beast::http::string_body>>(std::move(request));
   ws_.async_accept(*req, [self = std::static_pointer_cast<WsSessionT>(shared_from_this()), req](beast::error_code ec) {

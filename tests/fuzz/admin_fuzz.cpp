@@ -21,6 +21,7 @@ constexpr char kToken[] = "fuzz-admin-token-0123456789abcdef";
 
 struct World {
   hoi::srv::RoomConfig config;
+  std::unique_ptr<hoi::srv::LiveConfig> live;
   hoi::srv::Counters counters;
   boost::asio::thread_pool workers{1};
   std::unique_ptr<hoi::srv::Room> room;
@@ -33,8 +34,9 @@ struct World {
     hoi::srv::ObjectConfig obj;
     obj.id = "chair";
     config.objects.push_back(obj);
-    room = std::make_unique<hoi::srv::Room>(config, &counters, &workers);
-    ctx.config = &config;
+    live = std::make_unique<hoi::srv::LiveConfig>(config);
+    room = std::make_unique<hoi::srv::Room>(live.get(), &counters, &workers);
+    ctx.config = live.get();
     ctx.room = room.get();
     ctx.counters = &counters;
     registry = std::make_unique<hoi::srv::Registry>(config.store);

@@ -23,6 +23,7 @@ namespace {
 
 struct World {
   hoi::srv::RoomConfig config;
+  std::unique_ptr<hoi::srv::LiveConfig> live;
   hoi::srv::Counters counters;
   boost::asio::thread_pool workers{1};
   std::unique_ptr<hoi::srv::Room> room;
@@ -42,9 +43,10 @@ struct World {
     }
     config.pairs.push_back(pc);
     config.limits.max_frame_rate_hz = 0;
-    room = std::make_unique<hoi::srv::Room>(config, &counters, &workers);
+    live = std::make_unique<hoi::srv::LiveConfig>(config);
+    room = std::make_unique<hoi::srv::Room>(live.get(), &counters, &workers);
     if (room->load_pairs() != 1) std::abort();
-    ctx.config = &config;
+    ctx.config = live.get();
     ctx.room = room.get();
     ctx.counters = &counters;
     bool resumed = false;

@@ -226,5 +226,51 @@ TEST_F(ConfigTest, ReferenceExampleParses) {
   EXPECT_FALSE(r->pairs.empty());
 }
 
+// ReloadConfig's typed diff: every fixed key is reported, TLS and the web root included; the
+// live parts (objects, pairs, performers) are not restart keys but are what with_live_parts takes.
+TEST(RestartRequired, NamesEveryFixedPartThatChanged) {
+  const RoomConfig running;
+  EXPECT_TRUE(restart_required(running, running).empty());
+  const auto keys_after = [&](auto change) {
+    RoomConfig fresh = running;
+    change(&fresh);
+    return restart_required(running, fresh);
+  };
+  using Keys = std::vector<std::string>;
+  EXPECT_EQ(keys_after([](RoomConfig* c) { c->tls.cert_file = "/etc/hoi/cert.pem"; }), Keys{"tls"});
+  EXPECT_EQ(keys_after([](RoomConfig* c) { c->tls.listeners = {"http"}; }), Keys{"tls"});
+  EXPECT_EQ(keys_after([](RoomConfig* c) { c->web_root = "/srv/web"; }), Keys{"http.web_root"});
+  EXPECT_EQ(keys_after([](RoomConfig* c) { c->http.port = 1; }), Keys{"listen"});
+  EXPECT_EQ(keys_after([](RoomConfig* c) { c->ingest_udp.enabled = false; }), Keys{"listen"});
+  EXPECT_EQ(keys_after([](RoomConfig* c) { c->limits.max_frame_rate_hz = 60; }), Keys{"limits"});
+  EXPECT_EQ(keys_after([](RoomConfig* c) { c->log.max_files = 2; }), Keys{"log"});
+  EXPECT_EQ(keys_after([](RoomConfig* c) { c->auth.allow_open = true; }), Keys{"auth"});
+  EXPECT_EQ(keys_after([](RoomConfig* c) { c->jobs.nice = 0; }), Keys{"jobs"});
+  EXPECT_EQ(keys_after([](RoomConfig* c) { c->worker_threads = 3; }), Keys{"threads"});
+  EXPECT_EQ(keys_after([](RoomConfig* c) {
+              c->room = "other";
+              c->store = "/elsewhere";
+              c->tls.key_file = "k.pem";
+            }),
+            (Keys{"room", "store", "tls"}));
+
+  RoomConfig moved = running;
+  ObjectConfig chair;
+  chair.id = "chair";
+  chair.room_from_object.position = Vec3(1, 0, 0);
+  moved.objects.push_back(chair);
+  moved.performers.push_back({"alice", "p"});
+  moved.limits.idle_timeout_s = 5;
+  EXPECT_EQ(restart_required(running, moved), Keys{"limits"});
+  const RoomConfig served = with_live_parts(running, moved);
+  EXPECT_EQ(served.objects, moved.objects);
+  EXPECT_EQ(served.performers, moved.performers);
+  EXPECT_EQ(served.limits, running.limits);  // waits for a restart
+  // Equality is field by field: a moved object is a different config.
+  RoomConfig nudged = served;
+  nudged.objects[0].room_from_object.position.z() = 1e-9;
+  EXPECT_FALSE(nudged == served);
+}
+
 }  // namespace
 }  // namespace hoi::srv

@@ -102,8 +102,8 @@ TEST(WebRoutes, ContentTypes) {
 
 TEST(WebRoutes, ServesFilesWithTypesCachingAndEtags) {
   WebRoot root("serve");
-  const srv::RoomConfig c = room_with_mesh("");
-  const WebRoutes web(c, root.dir.string(), nullptr);
+  srv::LiveConfig c(room_with_mesh(""));
+  const WebRoutes web(&c, root.dir.string(), nullptr);
   EXPECT_TRUE(web.viewer_available());
 
   auto index = web.handle("/", false, "");
@@ -146,8 +146,8 @@ TEST(WebRoutes, ServesFilesWithTypesCachingAndEtags) {
 
 TEST(WebRoutes, RefusesTraversalHiddenFilesAndSymlinks) {
   WebRoot root("refuse");
-  const srv::RoomConfig c = room_with_mesh("");
-  const WebRoutes web(c, root.dir.string(), nullptr);
+  srv::LiveConfig c(room_with_mesh(""));
+  const WebRoutes web(&c, root.dir.string(), nullptr);
   for (const char* bad :
        {"/../secret.txt", "/assets/../../secret.txt", "/%2e%2e/secret.txt", "/%2E%2E%2Fsecret.txt",
         "/.hidden", "//secret.txt", "/assets\\..\\..\\secret.txt", "/./index.html",
@@ -170,8 +170,8 @@ TEST(WebRoutes, RefusesTraversalHiddenFilesAndSymlinks) {
 }
 
 TEST(WebRoutes, NotBuiltSays404WithAHint) {
-  const srv::RoomConfig c = room_with_mesh("");
-  const WebRoutes web(c, "/nonexistent/hoi/web", nullptr);
+  srv::LiveConfig c(room_with_mesh(""));
+  const WebRoutes web(&c, "/nonexistent/hoi/web", nullptr);
   EXPECT_FALSE(web.viewer_available());
   auto r = web.handle("/", false, "");
   ASSERT_TRUE(r);
@@ -180,7 +180,7 @@ TEST(WebRoutes, NotBuiltSays404WithAHint) {
   EXPECT_NE(r->body().find("http.web_root"), std::string::npos);
   EXPECT_NE(r->body().find("/nonexistent/hoi/web"), std::string::npos);
   // An empty web root (no executable path known) behaves the same.
-  const WebRoutes none(c, "", nullptr);
+  const WebRoutes none(&c, "", nullptr);
   EXPECT_EQ(none.handle("/index.html", false, "")->result(), http::status::not_found);
 }
 
@@ -188,8 +188,8 @@ TEST(WebRoutes, RoomJsonAndMeshEndpoint) {
   WebRoot root("mesh");
   const fs::path mesh = root.dir.parent_path() / "chair.obj";
   write_file(mesh, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
-  const srv::RoomConfig c = room_with_mesh(mesh.string());
-  const WebRoutes web(c, root.dir.string(), nullptr);
+  srv::LiveConfig c(room_with_mesh(mesh.string()));
+  const WebRoutes web(&c, root.dir.string(), nullptr);
 
   auto room = web.handle("/v1/room", false, "");
   ASSERT_TRUE(room);
@@ -226,6 +226,34 @@ TEST(WebRoutes, RoomJsonAndMeshEndpoint) {
   EXPECT_EQ(status_of("/v1/objects/local_chair"), http::status::not_found);
   EXPECT_EQ(status_of("/v1/objects//mesh"), http::status::not_found);
   EXPECT_EQ(status_of("/v1/objects/mesh"), http::status::not_found);
+}
+
+// /v1/room and the mesh route describe the config in force: a published config (what
+// ReloadConfig does) moves the object, takes the mesh of a new object and drops a gone one.
+TEST(WebRoutes, FollowsThePublishedConfig) {
+  WebRoot root("live");
+  const fs::path mesh = root.dir.parent_path() / "live_chair.obj";
+  write_file(mesh, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  const fs::path other = root.dir.parent_path() / "live_other.obj";
+  write_file(other, "v 0 0 0\nv 2 0 0\nv 0 2 0\nf 1 2 3\n");
+  srv::LiveConfig live(room_with_mesh(mesh.string()));
+  const WebRoutes web(&live, root.dir.string(), nullptr);
+  EXPECT_NE(web.handle("/v1/room", false, "")->body().find("\"position\":[1,0,-0.5]"), std::string::npos);
+
+  srv::RoomConfig moved = *live.get();
+  moved.objects[0].room_from_object.position = Vec3(2.0, 0.0, 0.25);
+  moved.objects[1].mesh = other.string();
+  live.publish(moved);
+  const std::string j = web.handle("/v1/room", false, "")->body();
+  EXPECT_NE(j.find("\"room_from_object\":{\"position\":[2,0,0.25],\"yaw_deg\":90}"), std::string::npos) << j;
+  EXPECT_EQ(j.find("[1,0,-0.5]"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"id\":\"no_mesh\",\"mesh_url\":\"/v1/objects/no_mesh/mesh\""), std::string::npos) << j;
+  EXPECT_EQ(web.handle("/v1/objects/no_mesh/mesh", false, "")->body(), "v 0 0 0\nv 2 0 0\nv 0 2 0\nf 1 2 3\n");
+
+  moved.objects.erase(moved.objects.begin());
+  live.publish(moved);
+  EXPECT_EQ(web.handle("/v1/room", false, "")->body().find("local_chair\",\"mesh_url"), std::string::npos);
+  EXPECT_EQ(web.handle("/v1/objects/local_chair/mesh", false, "")->result(), http::status::not_found);
 }
 
 // A raw HTTP exchange (the harness's): `request` is sent as is; the whole response comes back.
