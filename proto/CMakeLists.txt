@@ -1,5 +1,5 @@
 # Generated protobuf code: a leaf library. Warnings of generated code are not ours to fix.
-add_library(hoi_proto hoi/v1/map.proto hoi/v1/stream.proto hoi/v1/admin.proto)
+add_library(hoi_proto hoi/v1/map.proto hoi/v1/stream.proto hoi/v1/admin.proto hoi/v1/web.proto)
 add_library(hoi::proto ALIAS hoi_proto)
 protobuf_generate(TARGET hoi_proto LANGUAGE cpp
   IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}

@@ -11,6 +11,8 @@
 #include <openssl/rand.h>
 #include <spdlog/spdlog.h>
 
+#include "core/common/check.h"
+#include "server/json_reply.h"
 #include "server/protocol/codec.h"
 
 namespace hoi::srv {
@@ -36,25 +38,14 @@ unsigned http_status(StatusCode code) {
   }
 }
 
-std::string json_escape(const std::string& s) {
-  std::string out;
-  for (unsigned char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += static_cast<char>(c);
-    } else if (c < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      out += buf;
-    } else {
-      out += static_cast<char>(c);
-    }
-  }
-  return out;
-}
-
+// Twirp's JSON error object, through protobuf's JSON mapping like every other reply.
 HttpReply error_reply(unsigned status, const char* code, const std::string& msg) {
-  return HttpReply{status, "application/json", std::string("{\"code\":\"") + code + "\",\"msg\":\"" + json_escape(msg) + "\"}"};
+  hoi::v1::TwirpError error;
+  error.set_code(code);
+  error.set_msg(utf8_or_replaced(msg));  // may quote a client's bytes (a method name, a path)
+  auto json = to_json(error);
+  HOI_CHECK_MSG(json.ok(), "a UTF-8 TwirpError always prints");
+  return HttpReply{status, "application/json", std::move(*json)};
 }
 
 bool token_matches(const std::string& header, const std::string& token) {
@@ -367,10 +358,9 @@ HttpReply AdminService::handle(const std::string& path, const std::string& conte
   auto reply = [&](const google::protobuf::Message& m) {
     HttpReply r;
     if (json) {
-      google::protobuf::util::JsonPrintOptions opt;
-      opt.preserve_proto_field_names = true;
-      opt.always_print_primitive_fields = true;
-      (void)google::protobuf::util::MessageToJsonString(m, &r.body, opt);
+      auto text = to_json(m);
+      if (!text.ok()) return twirp_error(text.status());
+      r.body = std::move(*text);
     } else {
       r.content_type = "application/protobuf";
       m.SerializeToString(&r.body);

@@ -4,10 +4,12 @@
 
 #include <cctype>
 #include <filesystem>
+#include <algorithm>
 #include <fstream>
-#include <sstream>
 
 #include "core/common/sha256.h"
+#include "hoi/v1/web.pb.h"
+#include "server/json_reply.h"
 #include "server/room.h"
 
 namespace hoi::srv {
@@ -64,38 +66,6 @@ std::optional<std::string> read_small_file(const fs::path& path, std::size_t lim
     return std::nullopt;
   }
   return bytes;
-}
-
-void json_string(std::ostringstream& out, std::string_view s) {
-  out << '"';
-  for (const char ch : s) {
-    const auto c = static_cast<unsigned char>(ch);
-    switch (c) {
-      case '"':
-        out << "\\\"";
-        break;
-      case '\\':
-        out << "\\\\";
-        break;
-      case '\n':
-        out << "\\n";
-        break;
-      case '\r':
-        out << "\\r";
-        break;
-      case '\t':
-        out << "\\t";
-        break;
-      default:
-        if (c < 0x20 || c == 0x7f) {
-          static const char* hex = "0123456789abcdef";
-          out << "\\u00" << hex[c >> 4] << hex[c & 15];
-        } else {
-          out << ch;
-        }
-    }
-  }
-  out << '"';
 }
 
 WebResponse text_response(http::status status, std::string body) {
@@ -267,56 +237,44 @@ WebResponse WebRoutes::room_json() const {
   if (room_ != nullptr) loaded = room_->pair_ids();
   const auto config = config_->get();
   const auto meshes = meshes_.load();
-  std::ostringstream out;
-  out.precision(9);
-  out << "{\"room\":";
-  json_string(out, config->room);
-  out << ",\"viewer\":" << (viewer_available() ? "true" : "false") << ",\"objects\":[";
-  for (std::size_t i = 0; i < config->objects.size(); ++i) {
-    const ObjectConfig& o = config->objects[i];
-    const File* mesh = find_mesh(*meshes, o);
-    out << (i ? "," : "") << "{\"id\":";
-    json_string(out, o.id);
-    if (mesh != nullptr) {
-      out << ",\"mesh_url\":";
-      json_string(out, "/v1/objects/" + o.id + "/mesh");
-      out << ",\"mesh_format\":";
-      json_string(out, lower_extension(o.mesh));
-    } else {
-      out << ",\"mesh_url\":null,\"mesh_format\":null";
+  hoi::v1::RoomView view;
+  view.set_room(config->room);
+  view.set_viewer(viewer_available());
+  for (const ObjectConfig& o : config->objects) {
+    hoi::v1::RoomObject* out = view.add_objects();
+    out->set_id(o.id);
+    if (find_mesh(*meshes, o) != nullptr) {
+      out->set_mesh_url("/v1/objects/" + o.id + "/mesh");
+      out->set_mesh_format(lower_extension(o.mesh));
     }
     const FloorPose& p = o.room_from_object;
-    out << ",\"room_from_object\":{\"position\":[" << p.position.x() << "," << p.position.y() << ","
-        << p.position.z() << "],\"yaw_deg\":" << p.yaw_deg << "}}";
+    for (int k = 0; k < 3; ++k) out->mutable_room_from_object()->add_position(p.position[k]);
+    out->mutable_room_from_object()->set_yaw_deg(p.yaw_deg);
   }
-  out << "],\"pairs\":[";
-  for (std::size_t i = 0; i < config->pairs.size(); ++i) {
-    const PairConfig& pc = config->pairs[i];
-    bool is_loaded = false;
-    for (const std::string& id : loaded) is_loaded = is_loaded || id == pc.id;
-    out << (i ? "," : "") << "{\"id\":";
-    json_string(out, pc.id);
-    out << ",\"target_object\":";
-    json_string(out, pc.target_object);
-    out << ",\"source_object\":";
-    json_string(out, pc.source_object);
-    out << ",\"preset\":";
-    json_string(out, pc.preset);
-    out << ",\"loaded\":" << (is_loaded ? "true" : "false") << "}";
+  for (const PairConfig& pc : config->pairs) {
+    hoi::v1::RoomPair* out = view.add_pairs();
+    out->set_id(pc.id);
+    out->set_target_object(pc.target_object);
+    out->set_source_object(pc.source_object);
+    out->set_preset(pc.preset);
+    out->set_loaded(std::find(loaded.begin(), loaded.end(), pc.id) != loaded.end());
   }
-  out << "],\"performers\":[";
-  for (std::size_t i = 0; i < config->performers.size(); ++i) {
-    out << (i ? "," : "") << "{\"name\":";
-    json_string(out, config->performers[i].name);
-    out << ",\"pair\":";
-    json_string(out, config->performers[i].pair);
-    out << "}";
+  for (const PerformerConfig& pf : config->performers) {
+    hoi::v1::PerformerAssignment* out = view.add_performers();
+    out->set_name(pf.name);
+    out->set_pair(pf.pair);
   }
-  out << "],\"stream\":\"/v1/stream\"}\n";
+  view.set_stream("/v1/stream");
+  auto json = to_json(view);
+  if (!json.ok()) {
+    // Text of room.yaml that is not UTF-8 (the config reader takes the bytes as they are).
+    spdlog::error("/v1/room: {}", json.status().message());
+    return text_response(http::status::internal_server_error, "the room cannot be described: " + json.status().message() + "\n");
+  }
   WebResponse r(http::status::ok, 11);
   r.set(http::field::content_type, "application/json");
   r.set(http::field::cache_control, "no-store");
-  r.body() = out.str();
+  r.body() = std::move(*json) + "\n";
   r.prepare_payload();
   return r;
 }

@@ -22,6 +22,7 @@
 #include <gtest/gtest.h>
 
 #include "hoi/v1/admin.pb.h"
+#include "hoi/v1/web.pb.h"
 #include "tests/server/daemon_harness.h"
 #include "tests/server/stream_helpers.h"
 
@@ -545,8 +546,14 @@ TEST(Admin, RegisteredPairsFollowTheirObjectWhenTheConfigMovesIt) {
   const Eigen::Vector3d before = root_after(1);
   ASSERT_TRUE(before.allFinite());
   // The viewer's /v1/room says where the chair stands: the config in force, before and after.
-  const auto room_json = [&] { return http_get((*d)->endpoint("http"), "/v1/room"); };
-  EXPECT_NE(room_json().find("\"room_from_object\":{\"position\":[0,0,0]"), std::string::npos) << room_json();
+  const auto chair_position = [&] {
+    const HttpResponse r = http_call((*d)->endpoint("http"), "GET", "/v1/room", {}, "");
+    const auto view = parse<hoi::v1::RoomView>(r);
+    EXPECT_EQ(view.objects_size(), 1) << r.body;
+    const auto& p = view.objects(0).room_from_object().position();
+    return std::vector<double>(p.begin(), p.end());
+  };
+  EXPECT_EQ(chair_position(), (std::vector<double>{0, 0, 0}));
   // The config moves the chair 1 m along x: the registered pair is replaced at the new place.
   const std::string path = (*d)->dir() + "/room.yaml";
   std::string moved = read_file(path);
@@ -559,9 +566,7 @@ TEST(Admin, RegisteredPairsFollowTheirObjectWhenTheConfigMovesIt) {
   const std::set<std::string> replaced(res.replaced().begin(), res.replaced().end());
   EXPECT_EQ(replaced, (std::set<std::string>{"chairs", "reg1"}));
   EXPECT_TRUE(res.restart_required().empty()) << res.DebugString();
-  const std::string room = room_json();
-  EXPECT_NE(room.find("\"room_from_object\":{\"position\":[1,0,0]"), std::string::npos) << room;
-  EXPECT_EQ(room.find("[0,0,0]"), std::string::npos) << room;
+  EXPECT_EQ(chair_position(), (std::vector<double>{1, 0, 0}));
   // The performer follows (a frame boundary later); the avatar moved with the chair.
   Eigen::Vector3d after = root_after(2);
   for (std::uint64_t s = 3; s < 20 && !(std::abs(after.x() - before.x() - 1.0) < 1e-3); ++s) after = root_after(s);

@@ -4,6 +4,7 @@
 // them away) and the not-built 404.
 #include "server/web_routes.h"
 
+#include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
 
 #include <boost/asio/connect.hpp>
@@ -13,7 +14,9 @@
 #include <boost/asio/write.hpp>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
+#include "hoi/v1/web.pb.h"
 #include "tests/server/daemon_harness.h"
 
 namespace hoi::test {
@@ -72,6 +75,22 @@ srv::RoomConfig room_with_mesh(const std::string& mesh) {
   p.source_object = "a \"quoted\" chair\n";
   c.pairs.push_back(p);
   return c;
+}
+
+// GET /v1/room's body, parsed (protobuf's JSON mapping, as the viewer reads it).
+hoi::v1::RoomView room_view(const std::string& json) {
+  hoi::v1::RoomView view;
+  const auto st = google::protobuf::util::JsonStringToMessage(json, &view);
+  EXPECT_TRUE(st.ok()) << st.message() << "\n" << json;
+  return view;
+}
+
+// "x y z yaw DEG" of an object's placement.
+std::string placement(const hoi::v1::RoomObject& o) {
+  std::ostringstream s;
+  for (const double v : o.room_from_object().position()) s << v << ' ';
+  s << "yaw " << o.room_from_object().yaw_deg();
+  return s.str();
 }
 
 TEST(WebRoutes, SafePathRules) {
@@ -195,19 +214,28 @@ TEST(WebRoutes, RoomJsonAndMeshEndpoint) {
   ASSERT_TRUE(room);
   EXPECT_EQ(room->result(), http::status::ok);
   EXPECT_EQ((*room)[http::field::content_type], "application/json");
-  const std::string& j = room->body();
-  EXPECT_NE(j.find("\"room\":\"webtest\""), std::string::npos) << j;
-  EXPECT_NE(j.find("\"id\":\"local_chair\",\"mesh_url\":\"/v1/objects/local_chair/"
-                   "mesh\",\"mesh_format\":\"obj\""),
-            std::string::npos)
-      << j;
-  EXPECT_NE(j.find("\"room_from_object\":{\"position\":[1,0,-0.5],\"yaw_deg\":90}"),
-            std::string::npos)
-      << j;
-  EXPECT_NE(j.find("\"id\":\"no_mesh\",\"mesh_url\":null"), std::string::npos) << j;
-  // Free text is escaped.
-  EXPECT_NE(j.find("\"source_object\":\"a \\\"quoted\\\" chair\\n\""), std::string::npos) << j;
-  EXPECT_NE(j.find("\"loaded\":false"), std::string::npos) << j;
+  const hoi::v1::RoomView j = room_view(room->body());
+  EXPECT_EQ(j.room(), "webtest");
+  EXPECT_TRUE(j.viewer());
+  EXPECT_EQ(j.stream(), "/v1/stream");
+  ASSERT_EQ(j.objects_size(), 2);
+  EXPECT_EQ(j.objects(0).id(), "local_chair");
+  EXPECT_EQ(j.objects(0).mesh_url(), "/v1/objects/local_chair/mesh");
+  EXPECT_EQ(j.objects(0).mesh_format(), "obj");
+  EXPECT_EQ(placement(j.objects(0)), "1 0 -0.5 yaw 90");
+  EXPECT_EQ(j.objects(1).id(), "no_mesh");
+  EXPECT_FALSE(j.objects(1).has_mesh_url());
+  // The text is JSON-escaped on the way out and back.
+  ASSERT_EQ(j.pairs_size(), 1);
+  EXPECT_EQ(j.pairs(0).source_object(), "a \"quoted\" chair\n");
+  EXPECT_EQ(j.pairs(0).target_object(), "local_chair");
+  EXPECT_FALSE(j.pairs(0).loaded());
+  // The names the viewer reads (clients/web/src/main.js), an absent mesh as no key.
+  for (const char* key : {"\"objects\":[", "\"mesh_url\":\"/v1/objects/local_chair/mesh\"", "\"mesh_format\":\"obj\"",
+                          "\"room_from_object\":{\"position\":[1,0,-0.5],\"yaw_deg\":90}", "\"loaded\":false"}) {
+    EXPECT_NE(room->body().find(key), std::string::npos) << key << " in " << room->body();
+  }
+  EXPECT_EQ(room->body().find("null"), std::string::npos) << room->body();
 
   auto m = web.handle("/v1/objects/local_chair/mesh", false, "");
   ASSERT_TRUE(m);
@@ -238,21 +266,23 @@ TEST(WebRoutes, FollowsThePublishedConfig) {
   write_file(other, "v 0 0 0\nv 2 0 0\nv 0 2 0\nf 1 2 3\n");
   srv::LiveConfig live(room_with_mesh(mesh.string()));
   const WebRoutes web(&live, root.dir.string(), nullptr);
-  EXPECT_NE(web.handle("/v1/room", false, "")->body().find("\"position\":[1,0,-0.5]"), std::string::npos);
+  EXPECT_EQ(placement(room_view(web.handle("/v1/room", false, "")->body()).objects(0)), "1 0 -0.5 yaw 90");
 
   srv::RoomConfig moved = *live.get();
   moved.objects[0].room_from_object.position = Vec3(2.0, 0.0, 0.25);
   moved.objects[1].mesh = other.string();
   live.publish(moved);
-  const std::string j = web.handle("/v1/room", false, "")->body();
-  EXPECT_NE(j.find("\"room_from_object\":{\"position\":[2,0,0.25],\"yaw_deg\":90}"), std::string::npos) << j;
-  EXPECT_EQ(j.find("[1,0,-0.5]"), std::string::npos) << j;
-  EXPECT_NE(j.find("\"id\":\"no_mesh\",\"mesh_url\":\"/v1/objects/no_mesh/mesh\""), std::string::npos) << j;
+  const hoi::v1::RoomView j = room_view(web.handle("/v1/room", false, "")->body());
+  ASSERT_EQ(j.objects_size(), 2);
+  EXPECT_EQ(placement(j.objects(0)), "2 0 0.25 yaw 90");
+  EXPECT_EQ(j.objects(1).mesh_url(), "/v1/objects/no_mesh/mesh");
   EXPECT_EQ(web.handle("/v1/objects/no_mesh/mesh", false, "")->body(), "v 0 0 0\nv 2 0 0\nv 0 2 0\nf 1 2 3\n");
 
   moved.objects.erase(moved.objects.begin());
   live.publish(moved);
-  EXPECT_EQ(web.handle("/v1/room", false, "")->body().find("local_chair\",\"mesh_url"), std::string::npos);
+  const hoi::v1::RoomView gone = room_view(web.handle("/v1/room", false, "")->body());
+  ASSERT_EQ(gone.objects_size(), 1);
+  EXPECT_EQ(gone.objects(0).id(), "no_mesh");
   EXPECT_EQ(web.handle("/v1/objects/local_chair/mesh", false, "")->result(), http::status::not_found);
 }
 
@@ -322,12 +352,13 @@ TEST(DaemonWeb, ServesTheViewerMeshAndRoomAndRefusesTraversal) {
   const std::string room = get(ep, "/v1/room");
   EXPECT_EQ(status_line(room), "HTTP/1.1 200 OK");
   EXPECT_NE(room.find("Content-Type: application/json"), std::string::npos);
-  EXPECT_NE(room.find("\"room_from_object\":{\"position\":[0.5,0,0],\"yaw_deg\":30}"),
-            std::string::npos)
-      << room;
-  EXPECT_NE(room.find("\"id\":\"chairs\",\"target_object\":\"local_chair\""), std::string::npos)
-      << room;
-  EXPECT_NE(room.find("\"loaded\":true"), std::string::npos) << room;
+  const hoi::v1::RoomView view = room_view(room.substr(room.find("\r\n\r\n") + 4));
+  ASSERT_EQ(view.objects_size(), 1) << room;
+  EXPECT_EQ(placement(view.objects(0)), "0.5 0 0 yaw 30");
+  ASSERT_EQ(view.pairs_size(), 1) << room;
+  EXPECT_EQ(view.pairs(0).id(), "chairs");
+  EXPECT_EQ(view.pairs(0).target_object(), "local_chair");
+  EXPECT_TRUE(view.pairs(0).loaded());
 
   const std::string mesh = get(ep, "/v1/objects/local_chair/mesh");
   EXPECT_EQ(status_line(mesh), "HTTP/1.1 200 OK");
