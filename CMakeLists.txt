@@ -60,6 +60,7 @@ find_library(TETGEN_LIBRARY NAMES tet REQUIRED)
 
 add_subdirectory(proto)
 add_subdirectory(core)
+add_subdirectory(yaml)
 add_subdirectory(preprocess)
 add_subdirectory(server)
 add_subdirectory(clients)

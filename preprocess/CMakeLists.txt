@@ -17,7 +17,7 @@ add_library(hoi_preprocess interaction_space.cpp harmonic_map.cpp untangle.cpp b
 add_library(hoi::preprocess ALIAS hoi_preprocess)
 target_link_libraries(hoi_preprocess
   PUBLIC hoi::map hoi::geometry
-  PRIVATE hoi_tetgen_mesher OpenMeshCore OpenMeshTools assimp::assimp yaml-cpp ${CHOLMOD_LIBRARY} hoi_warnings)
+  PRIVATE hoi_tetgen_mesher OpenMeshCore OpenMeshTools assimp::assimp hoi::yaml ${CHOLMOD_LIBRARY} hoi_warnings)
 target_include_directories(hoi_preprocess PRIVATE ${CHOLMOD_INCLUDE_DIR})
 
 add_executable(hoi-preprocess main.cpp)

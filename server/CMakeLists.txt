@@ -6,7 +6,7 @@ add_library(hoi_server admin.cpp jobs.cpp json_reply.cpp registry.cpp config.cpp
 add_library(hoi::server ALIAS hoi_server)
 target_link_libraries(hoi_server
   PUBLIC hoi::protocol hoi::retarget hoi::map Boost::headers spdlog::spdlog
-  PRIVATE yaml-cpp OpenSSL::SSL OpenSSL::Crypto Threads::Threads hoi_warnings)
+  PRIVATE hoi::yaml OpenSSL::SSL OpenSSL::Crypto Threads::Threads hoi_warnings)
 target_compile_definitions(hoi_server PUBLIC BOOST_ASIO_NO_DEPRECATED)
 
 add_executable(hoi-serverd main.cpp)

@@ -2,6 +2,7 @@
 // key path and position.
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -148,7 +149,7 @@ TEST_F(ConfigTest, MistakesNameTheKeyAndPosition) {
     std::vector<std::string> expect;
   };
   const std::vector<Case> cases = {
-      {"rooom: x\n", {"rooom", "line 1", "unknown key"}},
+      {"rooom: x\n", {"room.yaml:1:1: rooom", "unknown key"}},
       {"listen: {ingest_tcp: 0.0.0.0:1}\n", {"auth.rig_token_file", "is required", "allow_open"}},
       {"listen: {subscribe_tcp: \"[::]:1\"}\n", {"auth.subscriber_token_file", "is required"}},
       {"auth: {rig_token_file: nope.token}\n", {"auth.rig_token_file", "does not exist"}},
@@ -158,22 +159,22 @@ TEST_F(ConfigTest, MistakesNameTheKeyAndPosition) {
       {"tls: {cert_file: chair.obj}\n", {"tls.key_file", "give both"}},
       {"tls: {cert_file: chair.obj, key_file: none.pem}\n", {"tls.key_file", "does not exist"}},
       {"tls: {cert_file: chair.obj, key_file: chair.obj, listeners: [ingest_udp]}\n", {"tls.listeners[0]", "must be"}},
-      {"tls: {cert_file: chair.obj, key_file: chair.obj, listeners: http}\n", {"tls.listeners", "a list"}},
+      {"tls: {cert_file: chair.obj, key_file: chair.obj, listeners: http}\n", {"tls.listeners", "expected a list"}},
       {"jobs: {time_limit_s: 0}\n", {"jobs.time_limit_s"}},
       {"jobs: {preprocess: /no/such/tool}\n", {"jobs.preprocess", "does not exist"}},
       {"limits: {max_frame_rate_hz: -1}\n", {"limits.max_frame_rate_hz"}},
-      {"listen:\n  ingest_tcp: 1.2.3.4\n", {"listen.ingest_tcp", "line 2", "HOST:PORT"}},
+      {"listen:\n  ingest_tcp: 1.2.3.4\n", {"room.yaml:2:15: listen.ingest_tcp", "HOST:PORT"}},
       {"listen:\n  http: 127.0.0.1:70000\n", {"listen.http", "0..65535"}},
       {"threads: {io: many}\n", {"threads.io", "integer", "many"}},
       {"threads: {workers: -1}\n", {"threads.workers", "[0, 256]"}},
       {"log: {level: loud}\n", {"log.level", "trace, debug"}},
-      {"objects: {id: x}\n", {"objects", "list"}},
-      {"objects:\n  - id: a\n  - id: a\n", {"objects[1].id", "line 3", "twice"}},
-      {"objects:\n  - id: a\n    mesh: missing.obj\n", {"objects[0].mesh", "line 3", "missing.obj", "does not exist"}},
+      {"objects: {id: x}\n", {"objects", "expected a list"}},
+      {"objects:\n  - id: a\n  - id: a\n", {"room.yaml:3:9: objects[1].id", "twice"}},
+      {"objects:\n  - id: a\n    mesh: missing.obj\n", {"room.yaml:3:11: objects[0].mesh", "missing.obj", "does not exist"}},
       {"objects:\n  - id: a\n    room_from_object: {position: [1, 2]}\n", {"objects[0].room_from_object.position", "[x, y, z]"}},
       {"pairs:\n  - id: p\n", {"pairs[0].map", "required"}},
-      {"pairs:\n  - id: p\n    map: nope.hoimap\n", {"pairs[0].map", "line 3", "does not exist"}},
-      {"pairs:\n  - id: p\n    map: maps/a.hoimap\n    preset: boat\n", {"pairs[0].preset", "line 4", "chair, bike"}},
+      {"pairs:\n  - id: p\n    map: nope.hoimap\n", {"room.yaml:3:10: pairs[0].map", "does not exist"}},
+      {"pairs:\n  - id: p\n    map: maps/a.hoimap\n    preset: boat\n", {"room.yaml:4:13: pairs[0].preset", "chair, bike"}},
       {"pairs:\n  - id: p\n    map: maps/a.hoimap\n    follow: 0\n", {"pairs[0].follow", "[0.001"}},
       {"pairs:\n  - id: p\n    map: maps/a.hoimap\n    target_object: ghost\n", {"pairs[0].target_object", "no object"}},
       {"pairs:\n  - id: p\n    map: maps/a.hoimap\n    latest_frame_wins: maybe\n", {"pairs[0].latest_frame_wins", "true or false"}},
@@ -181,22 +182,47 @@ TEST_F(ConfigTest, MistakesNameTheKeyAndPosition) {
       {"performers:\n  - {name: a, pair: none}\n", {"performers[0].pair", "no pair"}},
       {"limits: {max_message_bytes: 10}\n", {"limits.max_message_bytes", "[1024"}},
       {"limits: {idle: 3}\n", {"limits.idle", "unknown key", "idle_timeout_s"}},
-      {"http: {root: web}\n", {"http.root", "line 1", "unknown key", "web_root"}},
-      {"http:\n  web_root: nowhere\n", {"http.web_root", "line 2", "nowhere", "does not exist"}},
+      {"http: {root: web}\n", {"room.yaml:1:8: http.root", "unknown key", "web_root"}},
+      {"http:\n  web_root: nowhere\n", {"room.yaml:2:13: http.web_root", "nowhere", "does not exist"}},
       {"http:\n  web_root: chair.obj\n", {"http.web_root", "does not exist"}},
       {"http: {web_root: [a]}\n", {"http.web_root", "a string"}},
-      {"http: [web]\n", {"http", "mapping"}},
-      {"room: [1, 2\n", {"line", "column"}},  // YAML syntax error
-      {"- a\n- b\n", {"top level", "mapping"}},
+      {"http: [web]\n", {"http", "expected a map"}},
+      {"room: [1, 2\n", {"room.yaml:", "not valid YAML"}},  // YAML syntax error
+      {"- a\n- b\n", {"room.yaml:1:1: expected a map", "a list of 2"}},
   };
   for (const Case& c : cases) {
     const std::string e = error(c.text);
     ASSERT_FALSE(e.empty()) << "accepted: " << c.text;
-    EXPECT_EQ(e.rfind("room.yaml: ", 0), 0u) << e;
+    EXPECT_EQ(e.rfind("room.yaml:", 0), 0u) << e;
     for (const std::string& want : c.expect) {
       EXPECT_NE(e.find(want), std::string::npos) << "'" << want << "' not in: " << e;
     }
   }
+}
+
+// The reader collects: every mistake of a file is reported at once, one per line, and a file
+// whose only problems are missing files is not_found.
+TEST_F(ConfigTest, EveryMistakeIsReportedAtOnce) {
+  auto r = parse("rooom: x\nthreads: {io: many}\npairs:\n  - id: p\n    map: nope.hoimap\n    preset: boat\n"
+                 "limits: {idle_timeout_s: -1}\n");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);
+  const std::string e = r.status().message();
+  std::vector<std::string> lines;
+  std::stringstream ss(e);
+  for (std::string line; std::getline(ss, line);) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 5u) << e;
+  EXPECT_EQ(lines[0].rfind("room.yaml:1:1: rooom: unknown key", 0), 0u) << e;
+  EXPECT_EQ(lines[1].rfind("room.yaml:2:15: threads.io: expected an integer, got 'many'", 0), 0u) << e;
+  EXPECT_EQ(lines[2].rfind("room.yaml:5:10: pairs[0].map: file '", 0), 0u) << e;
+  EXPECT_EQ(lines[3].rfind("room.yaml:6:13: pairs[0].preset: must be one of chair, bike, hand-glass", 0), 0u) << e;
+  EXPECT_EQ(lines[4].rfind("room.yaml:7:26: limits.idle_timeout_s: must lie in [0.1, 86400]", 0), 0u) << e;
+
+  auto missing = parse("objects:\n  - {id: a, mesh: gone.obj}\npairs:\n  - {id: p, map: gone.hoimap}\n");
+  ASSERT_FALSE(missing.ok());
+  EXPECT_EQ(missing.status().code(), StatusCode::kNotFound) << missing.status().message();
+  EXPECT_NE(missing.status().message().find("gone.obj"), std::string::npos);
+  EXPECT_NE(missing.status().message().find("gone.hoimap"), std::string::npos);
 }
 
 TEST_F(ConfigTest, FilesAreCheckedOnlyWhenAsked) {

@@ -721,7 +721,7 @@ TEST(Daemon, BadConfigFailsBeforeBindingAndCheckValidates) {
   std::ifstream in(log);
   std::stringstream ss;
   ss << in.rdbuf();
-  EXPECT_NE(ss.str().find("pairs[0].presett (line 5"), std::string::npos) << ss.str();
+  EXPECT_NE(ss.str().find("bad.yaml:5:5: pairs[0].presett: unknown key"), std::string::npos) << ss.str();
   EXPECT_EQ(ss.str().find("listening"), std::string::npos);
   {
     std::ofstream(dir + "/good.yaml") << pair_yaml(true);
