@@ -412,6 +412,9 @@ void Session::finish() {
   if (has_token_) ctx_->room->revoke_token(token_);
   if (sink_added_) ctx_->room->remove_sink(this);
   sink_added_ = false;
+  // The connection's slot frees at its close, not when the last handler lets go of the
+  // session; counted after, so a close that has been counted has freed its slot.
+  slot_.reset();
   ctx_->counters->connections_closed.fetch_add(1, std::memory_order_relaxed);
   if (was_rig) {
     spdlog::info("rig {} (session {}) closed; performer '{}' waits {:.0f} s for it", peer_, id_, performer_->name(),

@@ -1,7 +1,10 @@
 // Integration tests of the admin RPC, the store, background jobs, access control and limits:
 // the real hoi-serverd (and hoi-preprocess as its job child) over loopback. Waits are on
 // events with deadlines.
+#include <poll.h>
 #include <signal.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 #include <sys/stat.h>
 
 #include <atomic>
@@ -74,20 +77,22 @@ std::string register_json(const std::string& id, const std::string& map, const s
   return R"({"pair_id":")" + id + R"(","map_path":")" + map + R"(","target_object":"local_chair")" + extra + "}";
 }
 
+hoi::v1::Job get_job(const Daemon& d, const std::string& id) {
+  const HttpResponse r = call(d, "GetJob", R"({"job_id":")" + id + "\"}");
+  EXPECT_EQ(r.status, 200) << r.body;
+  return parse<hoi::v1::Job>(r);
+}
+
+bool finished(const hoi::v1::Job& job) {
+  return job.state() == hoi::v1::Job::SUCCEEDED || job.state() == hoi::v1::Job::FAILED ||
+         job.state() == hoi::v1::Job::CANCELLED;
+}
+
 hoi::v1::Job wait_job(const Daemon& d, const std::string& id, double timeout_s = 120) {
-  const auto deadline = Clock::now() + std::chrono::milliseconds(static_cast<long>(timeout_s * 1000));
   hoi::v1::Job job;
-  while (Clock::now() < deadline) {
-    const HttpResponse r = call(d, "GetJob", R"({"job_id":")" + id + "\"}");
-    EXPECT_EQ(r.status, 200) << r.body;
-    job = parse<hoi::v1::Job>(r);
-    if (job.state() == hoi::v1::Job::SUCCEEDED || job.state() == hoi::v1::Job::FAILED ||
-        job.state() == hoi::v1::Job::CANCELLED) {
-      return job;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  if (!wait_until([&] { return finished(job = get_job(d, id)); }, timeout_s)) {
+    ADD_FAILURE() << "job " << id << " did not finish: " << job.DebugString();
   }
-  ADD_FAILURE() << "job " << id << " did not finish: " << job.DebugString();
   return job;
 }
 
@@ -324,15 +329,15 @@ TEST(Admin, JobBuildsAPairFromASpecAndServesIt) {
   // Progress is visible while it runs.
   std::set<std::string> stages;
   hoi::v1::Job job;
-  const auto deadline = Clock::now() + std::chrono::seconds(120);
-  while (Clock::now() < deadline) {
-    job = parse<hoi::v1::Job>(call(**d, "GetJob", R"({"job_id":")" + job_id + "\"}"));
-    if (!job.stage().empty()) stages.insert(job.stage());
-    EXPECT_GE(job.fraction(), 0.0);
-    EXPECT_LE(job.fraction(), 1.0);
-    if (job.state() == hoi::v1::Job::SUCCEEDED || job.state() == hoi::v1::Job::FAILED) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
+  wait_until(
+      [&] {
+        job = get_job(**d, job_id);
+        if (!job.stage().empty()) stages.insert(job.stage());
+        EXPECT_GE(job.fraction(), 0.0);
+        EXPECT_LE(job.fraction(), 1.0);
+        return finished(job);
+      },
+      120);
   ASSERT_EQ(job.state(), hoi::v1::Job::SUCCEEDED) << job.DebugString();
   EXPECT_EQ(job.exit_code(), 0);
   EXPECT_EQ(job.stage(), "done");
@@ -364,19 +369,22 @@ TEST(Admin, JobBuildsAPairFromASpecAndServesIt) {
 }
 
 // A stand-in for hoi-preprocess whose behaviour the test picks by the spec's first line:
-// hang, crash, or print progress and then fail like the real tool.
+// hang, crash, or print progress and then fail like the real tool. It writes its pid to
+// DIR/MODE.pid (a hanging one keeps that pid: it execs), so the test follows the very
+// process it caused, and says by its stage when it ignores SIGTERM.
 std::string write_fake_tool(const std::string& dir) {
   const std::string path = dir + "/fake-preprocess.sh";
   std::ofstream(path) << R"(#!/bin/sh
 spec=""
 while [ $# -gt 0 ]; do [ "$1" = --spec ] && spec="$2"; shift; done
 mode=$(head -n1 "$spec")
+echo $$ > ")" + dir + R"(/$mode.pid"
 echo '{"stage":"import","fraction":0.5,"message":"reading"}'
 echo "fake tool: mode $mode" >&2
 case "$mode" in
   hang) exec sleep 1000 ;;
   crash) kill -SEGV $$ ;;
-  ignore-term) trap '' TERM; while :; do sleep 1; done ;;
+  ignore-term) trap '' TERM; echo '{"stage":"ignoring-term","fraction":0.5}'; while :; do sleep 1; done ;;
 esac
 exit 1
 )";
@@ -423,7 +431,8 @@ TEST(Admin, JobsThatHangCrashOrAreCancelledCannotHurtTheDaemon) {
   const std::string queued = submit("p_queued", "hang");
   EXPECT_EQ(parse<hoi::v1::Job>(call(**d, "GetJob", R"({"job_id":")" + queued + "\"}")).state(), hoi::v1::Job::QUEUED);
   EXPECT_EQ(call(**d, "CancelJob", R"({"job_id":")" + queued + "\"}").status, 200);
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // let the stubborn one start
+  // Cancelled only once it ignores SIGTERM, so the SIGKILL that follows is what ends it.
+  EXPECT_TRUE(wait_until([&] { return get_job(**d, stubborn).stage() == "ignoring-term"; }, 20));
   EXPECT_EQ(call(**d, "CancelJob", R"({"job_id":")" + stubborn + "\"}").status, 200);
   EXPECT_EQ(wait_job(**d, stubborn, 20).state(), hoi::v1::Job::CANCELLED);
   EXPECT_EQ(wait_job(**d, queued, 5).state(), hoi::v1::Job::CANCELLED);
@@ -437,19 +446,18 @@ TEST(Admin, JobsThatHangCrashOrAreCancelledCannotHurtTheDaemon) {
   EXPECT_TRUE((*d)->alive());
 
   // A daemon killed while its job runs takes the child with it.
+  // Only the child this job started is watched (its pid, from its pid file), through a pidfd
+  // opened while it runs, so no other process on the machine can be mistaken for it.
+  fs::remove(tools + "/hang.pid");
   const std::string running = submit("p_orphan", "hang");
-  const auto until = Clock::now() + std::chrono::seconds(10);
-  while (Clock::now() < until &&
-         parse<hoi::v1::Job>(call(**d, "GetJob", R"({"job_id":")" + running + "\"}")).state() != hoi::v1::Job::RUNNING) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
+  ASSERT_TRUE(wait_until([&] { return get_job(**d, running).stage() == "import"; }, 10));
+  const pid_t orphan = static_cast<pid_t>(std::stol(read_file(tools + "/hang.pid")));
+  const int orphan_fd = static_cast<int>(::syscall(SYS_pidfd_open, orphan, 0));
+  ASSERT_GE(orphan_fd, 0) << "the job's child " << orphan << " is not running";
   (*d)->kill_hard();
-  bool child_alive = true;
-  for (int i = 0; i < 100 && child_alive; ++i) {
-    child_alive = run_process({"/usr/bin/pgrep", "-f", "sleep 1000"}, 5) == 0;
-    if (child_alive) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  EXPECT_FALSE(child_alive) << "the job's child outlived the daemon";
+  pollfd gone{orphan_fd, POLLIN, 0};
+  EXPECT_EQ(::poll(&gone, 1, 10000), 1) << "the job's child " << orphan << " outlived the daemon";
+  ::close(orphan_fd);
   d = Daemon::start("admin_jobfail", pair_yaml(true) + "jobs: {preprocess: " + fake + ", time_limit_s: 2}\n", 30, false);
   ASSERT_TRUE(d.ok());
   EXPECT_EQ(pair_ids(**d), (std::set<std::string>{"chairs"}));
@@ -466,11 +474,11 @@ TEST(Admin, ReplacedMapReachesPerformersAtAFrameBoundaryWithoutLoss) {
   ASSERT_TRUE(sub && rig_conn);
   constexpr std::size_t kFrames = 300;
   std::thread sender([&] { stream_frames(rig_conn.get(), kFrames, 200); });
-  // Swap twice while frames flow.
-  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  // Swap twice while frames flow: after a quarter and after half of them were solved.
+  EXPECT_TRUE((*d)->wait_metric("hoi_frames_solved_total", kFrames / 4));
   HttpResponse r = call(**d, "RegisterPair", register_json("live", a.identity_map, R"(,"latest_frame_wins":false,"replace":true)"));
   EXPECT_EQ(r.status, 200) << r.body;
-  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  EXPECT_TRUE((*d)->wait_metric("hoi_frames_solved_total", kFrames / 2));
   r = call(**d, "RegisterPair", register_json("live", a.map, R"(,"latest_frame_wins":false,"replace":true)"));
   EXPECT_EQ(r.status, 200) << r.body;
   sender.join();
@@ -512,8 +520,7 @@ TEST(Admin, ReloadConfigAppliesPairsAndReportsWhatNeedsARestart) {
   EXPECT_EQ(std::vector<std::string>(res.restart_required().begin(), res.restart_required().end()),
             std::vector<std::string>{"limits"});
   EXPECT_EQ(pair_ids(**d), (std::set<std::string>{"second"}));
-  // The map of "second" changes under the same path: replaced.
-  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  // The map of "second" changes: replaced.
   fs::copy_file(a.identity_map, (*d)->dir() + "/swapped.hoimap");
   next.replace(next.find(a.map), a.map.size(), (*d)->dir() + "/swapped.hoimap");
   std::ofstream(path, std::ios::trunc) << next;
@@ -662,9 +669,11 @@ TEST(Access, PerAddressConnectionAndFrameRateLimitsHold) {
   stream_frames(rig_conn.get(), 400, 400);
   ASSERT_TRUE((*d)->wait_metric("hoi_drops_total{reason=\"rate_limit\"}", 200));
   EXPECT_LE((*d)->metric("hoi_frames_in_total"), 150);
-  // A connection slot frees when its connection ends.
+  // A connection slot frees when its connection ends (the daemon counts the close once the
+  // slot is released).
+  const double closed = (*d)->metric("hoi_connections_closed_total");
   a.reset();
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  ASSERT_TRUE((*d)->wait_metric("hoi_connections_closed_total", closed + 1));
   auto again = subscriber((*d)->endpoint("subscribe_tcp"));
   ASSERT_TRUE(again);
   EXPECT_EQ((*d)->metric("hoi_refused_per_address_total"), 1);
@@ -851,14 +860,10 @@ TEST(Admin, KillDuringRegistrationsLeavesAConsistentStore) {
         if (i % 3 == 2) (void)call(**d, "RemovePair", R"({"pair_id":")" + id + "\"}");
       }
     });
-    // Kill at a random moment after the round's first registration (registrations take a
-    // few milliseconds, many more under ThreadSanitizer).
-    const int before = registered_total.load();
-    const auto deadline = Clock::now() + std::chrono::seconds(30);
-    while (registered_total.load() == before && Clock::now() < deadline) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(rng() % 300));
+    // Kill after a random number (1 to 4) of the round's registrations: the client has
+    // already sent the next call, so the kill lands somewhere inside it.
+    const int target = registered_total.load() + 1 + static_cast<int>(rng() % 4);
+    EXPECT_TRUE(wait_until([&] { return registered_total.load() >= target; }, 30, 0.001));
     (*d)->kill_hard();
     stop = true;
     client.join();

@@ -31,6 +31,15 @@ std::string temp_root() {
 }
 }  // namespace
 
+bool wait_until(const std::function<bool()>& done, double timeout_s, double poll_s) {
+  const auto deadline = Clock::now() + std::chrono::microseconds(static_cast<long long>(timeout_s * 1e6));
+  for (;;) {
+    if (done()) return true;
+    if (Clock::now() >= deadline) return false;
+    std::this_thread::sleep_for(std::chrono::microseconds(static_cast<long long>(poll_s * 1e6)));
+  }
+}
+
 pid_t spawn_process(const std::vector<std::string>& args, const std::string& log_path) {
   const pid_t pid = fork();
   if (pid == 0) {
@@ -255,12 +264,7 @@ double Daemon::metric(const std::string& name) const {
 }
 
 bool Daemon::wait_metric(const std::string& name, double value, double timeout_s) const {
-  const auto deadline = Clock::now() + std::chrono::milliseconds(static_cast<long>(timeout_s * 1000));
-  while (Clock::now() < deadline) {
-    if (metric(name) >= value) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return false;
+  return wait_until([&] { return metric(name) >= value; }, timeout_s);
 }
 
 }  // namespace hoi::test

@@ -4,6 +4,7 @@
 // reads the kernel-chosen ports back. Also runs the other tools as child processes.
 #include <sys/types.h>
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -12,6 +13,12 @@
 #include "core/common/status.h"
 
 namespace hoi::test {
+
+/// Waits until `done()` is true or `timeout_s` has passed; true if it became true. For what the
+/// test can only observe by asking (a metric over HTTP, a job's state): `done` is asked every
+/// `poll_s`. Every wait of the daemon tests goes through here or through a blocking read with
+/// a deadline; none sleeps a fixed time hoping that something has happened.
+bool wait_until(const std::function<bool()>& done, double timeout_s, double poll_s = 0.01);
 
 /// Runs `args` to completion (stdout and stderr to `log_path` if given); the exit code, or
 /// -1 when it did not finish within `timeout_s` (it is killed).

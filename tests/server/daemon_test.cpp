@@ -185,11 +185,8 @@ TEST(Daemon, LateJoinerGetsInfoAndLatestPoseAtOnce) {
   for (std::uint64_t s = 1; s <= 10; ++s) ASSERT_TRUE(send_frame(r.get(), s, s).ok());
   // Latest frame wins: every accepted frame is solved or skipped as stale.
   ASSERT_TRUE((*d)->wait_metric("hoi_frames_in_total", 10));
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-  while ((*d)->metric("hoi_frames_solved_total") + (*d)->metric("hoi_drops_total{reason=\"stale\"}") < 10 &&
-         std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  wait_until([&] { return (*d)->metric("hoi_frames_solved_total") + (*d)->metric("hoi_drops_total{reason=\"stale\"}") >= 10; },
+             20);
   EXPECT_EQ((*d)->metric("hoi_frames_solved_total") + (*d)->metric("hoi_drops_total{reason=\"stale\"}"), 10);
   auto s = subscriber((*d)->endpoint("subscribe_tcp"));
   ASSERT_TRUE(s);
@@ -543,25 +540,22 @@ TEST(Daemon, ReconnectingRigResumesItsPerformer) {
     ASSERT_FALSE(again.ok());
     EXPECT_NE(again.status().message().find("ALREADY_EXISTS"), std::string::npos) << again.status().message();
   }
+  // The rig comes back (its frame numbers start again at 1) and resumes, once the daemon has
+  // closed its old session (which detaches the performer before it counts the close).
+  const double closed = (*d)->metric("hoi_connections_closed_total");
   r1->close_gracefully();
-  // The rig comes back (its frame numbers start again at 1) and resumes.
-  std::unique_ptr<StreamClient> r2;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-  while (std::chrono::steady_clock::now() < deadline) {
-    auto c = connect_or_die((*d)->endpoint("ingest_tcp"));
+  ASSERT_TRUE((*d)->wait_metric("hoi_connections_closed_total", closed + 1, 10));
+  std::unique_ptr<StreamClient> r2 = connect_or_die((*d)->endpoint("ingest_tcp"));
+  ASSERT_TRUE(r2);
+  {
     hoi::v1::Hello h;
     h.set_role(hoi::v1::ROLE_RIG);
     h.set_performer("erin");
     *h.mutable_skeleton() = sit_motion().skeleton;
-    auto again = c->hello(h);
-    if (again.ok()) {
-      EXPECT_TRUE(again->resumed());
-      r2 = std::move(c);
-      break;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));  // the old session is still closing
+    auto again = r2->hello(h);
+    ASSERT_TRUE(again.ok()) << again.status().to_string();
+    EXPECT_TRUE(again->resumed());
   }
-  ASSERT_TRUE(r2);
   for (std::uint64_t s = 1; s <= 5; ++s) ASSERT_TRUE(send_frame(r2.get(), 5 + s, s).ok());
   EXPECT_TRUE((*d)->wait_metric("hoi_frames_solved_total", 10));
   EXPECT_EQ((*d)->metric("hoi_drops_total{reason=\"out_of_order\"}"), 0);
@@ -609,19 +603,20 @@ TEST(Daemon, KernelDropsOfUdpDatagramsAreCounted) {
     sent += ec ? 0 : 1;
   }
   daemon.signal(SIGCONT);
-  // Once the backlog is read, one more datagram carries the final count.
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  u.send_to(boost::asio::buffer(junk), to, 0, ec);
-  sent += ec ? 0 : 1;
+  // The kernel's drop count arrives with the next datagram the daemon reads: after each look
+  // at the counters one more datagram goes out, until the daemon has accounted for all sent.
   const std::string kernel_name = "hoi_drops_total{reason=\"udp_kernel\"}", bad_name = "hoi_drops_total{reason=\"bad_datagram\"}";
   double kernel = 0, read = 0;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-  while (std::chrono::steady_clock::now() < deadline) {
-    kernel = daemon.metric(kernel_name);
-    read = daemon.metric(bad_name);
-    if (kernel + read >= sent) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
+  wait_until(
+      [&] {
+        kernel = daemon.metric(kernel_name);
+        read = daemon.metric(bad_name);
+        if (kernel + read >= sent) return true;
+        u.send_to(boost::asio::buffer(junk), to, 0, ec);
+        sent += ec ? 0 : 1;
+        return false;
+      },
+      20);
   std::printf("sent %d datagrams: the kernel dropped %.0f, the daemon read %.0f\n", sent, kernel, read);
   EXPECT_GE(kernel, 1.0) << daemon.log();
   EXPECT_EQ(kernel + read, static_cast<double>(sent));
@@ -647,17 +642,18 @@ TEST(Daemon, SighupReopensTheLogFile) {
   // not fail the test — how many it took is printed, and the old file must show the first.
   int sent = 0;
   auto next_send = std::chrono::steady_clock::now();
-  const auto deadline = next_send + std::chrono::seconds(20);
   std::string text;
-  while (text.find("logs reopened") == std::string::npos && std::chrono::steady_clock::now() < deadline) {
-    if (std::chrono::steady_clock::now() >= next_send) {
-      (*d)->signal(SIGHUP);
-      ++sent;
-      next_send += std::chrono::seconds(5);
-    }
-    text = read(log);
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  wait_until(
+      [&] {
+        if (std::chrono::steady_clock::now() >= next_send) {
+          (*d)->signal(SIGHUP);
+          ++sent;
+          next_send += std::chrono::seconds(5);
+        }
+        text = read(log);
+        return text.find("logs reopened") != std::string::npos;
+      },
+      20);
   EXPECT_NE(text.find("logs reopened"), std::string::npos)
       << "after " << sent << " SIGHUP(s); new file:\n" << text << "\nold file:\n" << read(log + ".1");
   EXPECT_NE(read(log + ".1").find("SIGHUP: reopening logs"), std::string::npos);
