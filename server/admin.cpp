@@ -12,6 +12,7 @@
 #include <spdlog/spdlog.h>
 
 #include "core/common/check.h"
+#include "core/retarget/preset.h"
 #include "server/json_reply.h"
 #include "server/protocol/codec.h"
 
@@ -194,8 +195,8 @@ Status AdminService::validate(const hoi::v1::RegisterPairRequest& req) {
     if (!fs::is_regular_file(*path, ec)) return not_found(*path + " does not exist on the daemon's host");
   }
   const std::string preset = req.preset().empty() ? "chair" : req.preset();
-  if (preset != "chair" && preset != "bike" && preset != "hand-glass") {
-    return invalid_argument("preset must be chair, bike or hand-glass");
+  if (!retarget::find_preset(preset).ok()) {
+    return invalid_argument("preset must be one of " + retarget::preset_names() + ", got '" + preset + "'");
   }
   if (!(req.follow() >= 0 && req.follow() <= 1) || !(req.contact_distance_m() >= 0 && req.contact_distance_m() <= 1)) {
     return invalid_argument("follow must lie in (0, 1] (0: default) and contact_distance_m in [0, 1]");

@@ -9,14 +9,16 @@
 
 
 #include "core/common/check.h"
+#include "core/retarget/preset.h"
 #include "server/protocol/codec.h"
+#include "server/protocol/host_port.h"
 #include "yaml/yaml_reader.h"
 
 namespace hoi::srv {
 
 namespace fs = std::filesystem;
 
-std::string Endpoint::to_string() const { return host.find(':') != std::string::npos ? "[" + host + "]:" + std::to_string(port) : host + ":" + std::to_string(port); }
+std::string Endpoint::to_string() const { return proto::HostPort{host, port}.to_string(); }
 
 const PairConfig* RoomConfig::find_pair(std::string_view id) const {
   for (const PairConfig& p : pairs) {
@@ -105,32 +107,6 @@ YAML::Node at(const YAML::Node& node, const YAML::Node& parent) { return node ? 
 // A present, non-null section (`key: ~` means "the defaults", as an absent one).
 bool present(const YAML::Node& node) { return node && !node.IsNull(); }
 
-// "host:port" or "[v6]:port".
-Result<Endpoint> parse_endpoint(const std::string& text) {
-  std::string host, port;
-  if (text.front() == '[') {
-    const auto close = text.find(']');
-    if (close == std::string::npos || close + 1 >= text.size() || text[close + 1] != ':') {
-      return invalid_argument("must be HOST:PORT or [IPV6]:PORT, got '" + text + "'");
-    }
-    host = text.substr(1, close - 1);
-    port = text.substr(close + 2);
-  } else {
-    const auto colon = text.rfind(':');
-    if (colon == std::string::npos || text.find(':') != colon) {
-      return invalid_argument("must be HOST:PORT or [IPV6]:PORT, got '" + text + "'");
-    }
-    host = text.substr(0, colon);
-    port = text.substr(colon + 1);
-  }
-  char* end = nullptr;
-  const long v = std::strtol(port.c_str(), &end, 10);
-  if (host.empty() || port.empty() || *end != '\0' || v < 0 || v > 65535) {
-    return invalid_argument("must be HOST:PORT with a port in 0..65535, got '" + text + "'");
-  }
-  return Endpoint{true, host, static_cast<std::uint16_t>(v)};
-}
-
 // "host:port", "[v6]:port", "" (disabled); `def` when absent.
 Endpoint read_endpoint(Reader& r, const YAML::Node& parent, const char* key, const std::string& path, Endpoint def) {
   const YAML::Node n = parent[key];
@@ -140,12 +116,12 @@ Endpoint read_endpoint(Reader& r, const YAML::Node& parent, const char* key, con
   std::string text;
   if (!r.text(n, p, &text)) return def;
   if (text.empty()) return Endpoint{};
-  auto e = parse_endpoint(text);
+  auto e = proto::parse_host_port(text, proto::PortZero::kAllowed);
   if (!e.ok()) {
     r.error(n.Mark(), p, e.status().message());
     return def;
   }
-  return *e;
+  return Endpoint{true, e->host, e->port};
 }
 
 FloorPose read_floor_pose(Reader& r, const YAML::Node& parent, const char* key, const std::string& path) {
@@ -252,7 +228,13 @@ void read_pairs(Reader& r, const YAML::Node& pairs, const std::string& base_dir,
     }
     r.text(n["source_object"], join(p, "source_object"), &pc.source_object);
     pc.capture_from_source = read_floor_pose(r, n, "capture_from_source", p);
-    read_choice(r, n["preset"], join(p, "preset"), {"chair", "bike", "hand-glass"}, &pc.preset);
+    if (std::string preset; r.string(n["preset"], join(p, "preset"), &preset)) {
+      if (retarget::find_preset(preset).ok()) {
+        pc.preset = preset;
+      } else {
+        r.error(n["preset"].Mark(), join(p, "preset"), "must be one of " + retarget::preset_names() + ", got '" + preset + "'");
+      }
+    }
     r.number(n["follow"], join(p, "follow"), 1e-3, 1.0, &pc.follow);
     r.number(n["contact_distance_m"], join(p, "contact_distance_m"), 0.0, 1.0, &pc.contact_distance_m);
     read_choice(r, n["smoothness"], join(p, "smoothness"), {"follow-person", "paper"}, &pc.smoothness);

@@ -1,11 +1,7 @@
 #include "server/jobs.h"
 
-#include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
-#include <sys/prctl.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -19,6 +15,7 @@
 #include <google/protobuf/util/json_util.h>
 #include <spdlog/spdlog.h>
 
+#include "server/child_process.h"
 #include "server/registry.h"
 
 namespace hoi::srv {
@@ -93,7 +90,7 @@ void JobRunner::shutdown() {
       }
     }
     queue_.clear();
-    if (child_ > 0) ::kill(-child_, SIGKILL);
+    if (child_ > 0) ::kill(-child_, SIGKILL);  // the child leads its process group
   }
   cv_.notify_all();
   if (thread_.joinable()) thread_.join();
@@ -287,59 +284,23 @@ void JobRunner::supervise(const std::string& id, const hoi::v1::RegisterPairRequ
   std::vector<std::string> args = {preprocess_,  "pair",          "--spec", spec, "--out", dir + "/out.hoimap",
                                    "--report",   dir + "/report.json", "--progress=json"};
   if (req.allow_folds()) args.push_back("--allow-folds");
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-
-  int out[2], err[2];
-  if (::pipe2(out, O_CLOEXEC) != 0) {
-    set_error(std::string("pipe: ") + std::strerror(errno), 0);
+  ChildOptions options;
+  options.output = ChildOptions::Output::kPipe;
+  options.stdin_null = true;
+  options.working_dir = dir;
+  options.own_process_group = true;  // cancelling reaches whatever the tool starts
+  options.die_with_parent = true;
+  options.niceness = config_.nice;
+  auto spawned = ChildProcess::spawn(args, options);
+  if (!spawned.ok()) {
+    set_error(spawned.status().message(), 0);
     return;
   }
-  if (::pipe2(err, O_CLOEXEC) != 0) {
-    ::close(out[0]);
-    ::close(out[1]);
-    set_error(std::string("pipe: ") + std::strerror(errno), 0);
-    return;
-  }
-  const pid_t parent = ::getpid();
-  const int niceness = config_.nice;
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    // Child: only async-signal-safe calls until exec.
-    ::setpgid(0, 0);
-    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-    if (::getppid() != parent) ::_exit(127);
-    sigset_t none;
-    sigemptyset(&none);
-    ::sigprocmask(SIG_SETMASK, &none, nullptr);
-    struct sigaction dfl {};
-    dfl.sa_handler = SIG_DFL;
-    ::sigaction(SIGPIPE, &dfl, nullptr);
-    ::setpriority(PRIO_PROCESS, 0, niceness);
-    const int null_fd = ::open("/dev/null", O_RDONLY);
-    if (null_fd >= 0) ::dup2(null_fd, 0);
-    ::dup2(out[1], 1);
-    ::dup2(err[1], 2);
-    if (::chdir(dir.c_str()) != 0) ::_exit(126);
-    ::execv(argv[0], argv.data());
-    static constexpr char kMsg[] = "hoi-serverd: cannot execute the preprocessing tool\n";
-    (void)!::write(2, kMsg, sizeof kMsg - 1);
-    ::_exit(127);
-  }
-  ::close(out[1]);
-  ::close(err[1]);
-  if (pid < 0) {
-    ::close(out[0]);
-    ::close(err[0]);
-    set_error(std::string("fork: ") + std::strerror(errno), 0);
-    return;
-  }
-  ::setpgid(pid, pid);  // also here, so a kill(-pid) right away cannot miss
+  ChildProcess& child = *spawned;
   {
     std::lock_guard lock(mu_);
-    child_ = pid;
-    if (stop_) ::kill(-pid, SIGKILL);
+    child_ = child.pid();
+    if (stop_) child.kill(SIGKILL);
   }
 
   const double start = mono_s();
@@ -348,10 +309,9 @@ void JobRunner::supervise(const std::string& id, const hoi::v1::RegisterPairRequ
   bool timed_out = false, killed = false;
   std::string out_partial, err_partial, tool_error;
   std::deque<std::string> tail;
-  pollfd fds[2] = {{out[0], POLLIN, 0}, {err[0], POLLIN, 0}};
+  // The child's two pipes and its exit, in one poll: nothing waits by sleeping.
+  pollfd fds[3] = {{child.stdout_fd(), POLLIN, 0}, {child.stderr_fd(), POLLIN, 0}, {child.exit_fd(), POLLIN, 0}};
   int open_fds = 2;
-  int status = 0;
-  bool reaped = false;
   char buf[4096];
   auto on_stdout = [&](const std::string& line) {
     // A typed message, not google.protobuf.Struct: Struct's Map is header code whose layout
@@ -383,6 +343,7 @@ void JobRunner::supervise(const std::string& id, const hoi::v1::RegisterPairRequ
       for (const std::string& l : tail) e->job.add_log_tail(l);
     }
   };
+  bool reaped = false;
   while (!reaped) {
     const double now = mono_s();
     bool cancel = false;
@@ -392,53 +353,48 @@ void JobRunner::supervise(const std::string& id, const hoi::v1::RegisterPairRequ
       cancel = (e != nullptr && e->cancel_requested) || stop_;
     }
     if (cancel && term_sent < 0) {
-      ::kill(-pid, SIGTERM);
+      child.kill(SIGTERM);
       term_sent = now;
     }
     if (!killed && ((term_sent >= 0 && now - term_sent > kTermGraceS) || now > deadline)) {
       timed_out = now > deadline && term_sent < 0;
-      ::kill(-pid, SIGKILL);
+      child.kill(SIGKILL);
       killed = true;
     }
-    if (open_fds > 0) {
-      const int n = ::poll(fds, 2, 100);
-      if (n < 0 && errno != EINTR) break;
-      for (int k = 0; k < 2 && n > 0; ++k) {
-        if (fds[k].fd < 0 || (fds[k].revents & (POLLIN | POLLHUP | POLLERR)) == 0) continue;
-        const ssize_t got = ::read(fds[k].fd, buf, sizeof buf);
-        if (got > 0) {
-          if (k == 0) {
-            split_lines(&out_partial, buf, static_cast<std::size_t>(got), kMaxLine, on_stdout);
-          } else {
-            split_lines(&err_partial, buf, static_cast<std::size_t>(got), kMaxLine, on_stderr);
-          }
-        } else if (got == 0 || (errno != EINTR && errno != EAGAIN)) {
-          ::close(fds[k].fd);
-          fds[k].fd = -1;
-          --open_fds;
+    // Woken by output, the child's exit, or every 100 ms to look at cancel requests and the
+    // time limit.
+    const int n = ::poll(fds, 3, 100);
+    if (n < 0 && errno != EINTR) break;
+    for (int k = 0; k < 2 && n > 0; ++k) {
+      if (fds[k].fd < 0 || (fds[k].revents & (POLLIN | POLLHUP | POLLERR)) == 0) continue;
+      const ssize_t got = ::read(fds[k].fd, buf, sizeof buf);
+      if (got > 0) {
+        if (k == 0) {
+          split_lines(&out_partial, buf, static_cast<std::size_t>(got), kMaxLine, on_stdout);
+        } else {
+          split_lines(&err_partial, buf, static_cast<std::size_t>(got), kMaxLine, on_stderr);
         }
+      } else if (got == 0 || (errno != EINTR && errno != EAGAIN)) {
+        fds[k].fd = -1;  // closed by close_output() below
+        --open_fds;
       }
-    } else {
-      ::usleep(20000);
     }
-    if (open_fds == 0 || killed) {
-      const pid_t w = ::waitpid(pid, &status, WNOHANG);
-      if (w == pid) reaped = true;
-    }
+    // Once it has exited, its exit no longer wakes the poll (the pipes may still be draining).
+    if (n > 0 && (fds[2].revents & POLLIN) != 0) fds[2].fd = -1;
+    // Reaped once its output is drained (or it was killed: a grandchild may hold the pipes).
+    if ((open_fds == 0 || killed) && child.try_wait()) reaped = true;
   }
-  for (pollfd& p : fds) {
-    if (p.fd >= 0) ::close(p.fd);
-  }
+  child.close_output();
   if (!err_partial.empty()) on_stderr(err_partial);
   {
     std::lock_guard lock(mu_);
     child_ = -1;
   }
   if (!reaped) {
-    ::kill(-pid, SIGKILL);
-    ::waitpid(pid, &status, 0);
+    child.kill(SIGKILL);
+    child.wait_for();
   }
-  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+  const int code = child.exit_code();
   if (timed_out) {
     set_error("hoi-preprocess exceeded the time limit of " + std::to_string(static_cast<int>(config_.time_limit_s)) +
                   " s (jobs.time_limit_s) and was killed",

@@ -8,6 +8,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,7 @@
 #include <google/protobuf/stubs/logging.h>
 #include <spdlog/spdlog.h>
 
+#include "server/child_process.h"
 #include "server/config.h"
 #include "server/server.h"
 
@@ -39,21 +41,11 @@ bool run_child(const std::vector<std::string>& args) {
   std::string line;
   for (const auto& a : args) line += (line.empty() ? "" : " ") + a;
   spdlog::info("running: {}", line);
-  const pid_t pid = fork();
-  if (pid < 0) return false;
-  if (pid == 0) {
-    std::vector<char*> argv;
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execvp(argv[0], argv.data());
-    std::fprintf(stderr, "hoi-serverd: cannot run %s\n", argv[0]);
-    _exit(127);
-  }
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) return false;
-  }
-  return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  hoi::srv::ChildOptions options;
+  options.search_path = true;  // HOI_PREPROCESS may name a program on PATH
+  auto code = hoi::srv::run_child(args, options, std::numeric_limits<double>::infinity());
+  if (!code.ok()) spdlog::error("{}", code.status().message());
+  return code.ok() && *code == 0;
 }
 
 // The demo room's assets: the remote person's template chair and a lower, wider, more

@@ -1,5 +1,7 @@
 #include "server/pair_runtime.h"
 
+#include "core/retarget/preset.h"
+
 #include <numbers>
 
 #include "core/map/map_file.h"
@@ -21,12 +23,11 @@ Result<std::shared_ptr<const PairRuntime>> PairRuntime::load(const PairConfig& p
   auto sm = map::SpatialMap::create(std::move(data).value());
   if (!sm.ok()) return Status(sm.status().code(), "pair '" + pair.id + "': " + sm.status().message());
   rt->map = *sm;
-  HOI_ASSIGN_OR_RETURN(rt->options.weights, retarget::preset_weights(pair.preset));
+  HOI_RETURN_IF_ERROR(retarget::apply_preset(pair.preset, &rt->options));
   rt->options.follow = pair.follow;
   rt->options.contact_distance_m = pair.contact_distance_m;
   rt->options.smoothness =
       pair.smoothness == "paper" ? retarget::SmoothnessForm::kPaper : retarget::SmoothnessForm::kFollowPerson;
-  if (pair.preset == "hand-glass") rt->options.floor_contacts = false;
   HOI_RETURN_IF_ERROR(rt->options.validate());
   rt->capture_from_source = Placement::from(pair.capture_from_source);
   if (const ObjectConfig* o = room.find_object(pair.target_object)) rt->room_from_target = Placement::from(o->room_from_object);

@@ -29,6 +29,7 @@
 #include <google/protobuf/util/json_util.h>
 
 #include "hoi/v1/admin.pb.h"
+#include "server/protocol/host_port.h"
 
 namespace {
 
@@ -74,16 +75,14 @@ std::string to_json(const google::protobuf::Message& m) {
 // One RPC in binary protobuf; throws RpcError.
 void rpc(const Options& o, const std::string& method, const google::protobuf::Message& req, google::protobuf::Message* res) {
   const std::string token = read_token(o);
-  const auto colon = o.server.rfind(':');
-  if (colon == std::string::npos) throw RpcError{2, "--server must be HOST:PORT"};
-  std::string host = o.server.substr(0, colon);
-  if (host.size() > 2 && host.front() == '[') host = host.substr(1, host.size() - 2);
+  const auto hp = hoi::proto::parse_host_port(o.server, hoi::proto::PortZero::kRefused);
+  if (!hp.ok()) throw RpcError{2, "--server " + hp.status().message()};
   try {
     asio::io_context io;
     asio::ip::tcp::resolver resolver(io);
     beast::tcp_stream stream(io);
     stream.expires_after(std::chrono::seconds(30));
-    stream.connect(resolver.resolve(host, o.server.substr(colon + 1)));
+    stream.connect(resolver.resolve(hp->host, std::to_string(hp->port)));
     http::request<http::string_body> r(http::verb::post, "/twirp/hoi.v1.Admin/" + method, 11);
     r.set(http::field::host, o.server);
     r.set(http::field::content_type, "application/protobuf");

@@ -16,6 +16,7 @@
 #include "core/body/bvh.h"
 #include "core/body/joint_map.h"
 #include "core/map/map_file.h"
+#include "core/retarget/preset.h"
 #include "core/retarget/retargeter.h"
 #include "server/protocol/codec.h"
 #include "server/protocol/recording.h"
@@ -174,9 +175,8 @@ int main(int argc, char** argv) {
     map = *sm;
   }
   hoi::retarget::RetargetOptions opt;
-  auto weights = hoi::retarget::preset_weights(preset);
-  if (!weights.ok()) return fail(weights.status());
-  opt.weights = *weights;
+  // The preset's weights (overridden by --weights below) and floor rule.
+  if (Status s = hoi::retarget::apply_preset(preset, &opt); !s.ok()) return fail(s);
   if (!weights_text.empty()) {
     double w[4];
     char tail = 0;
@@ -194,7 +194,6 @@ int main(int argc, char** argv) {
   } else if (smoothness != "follow-person") {
     return fail(hoi::invalid_argument("--smoothness must be follow-person or paper"));
   }
-  if (preset == "hand-glass") opt.floor_contacts = false;
   auto source_pose = parse_pose(source_pose_text, "--source-pose");
   if (!source_pose.ok()) return fail(source_pose.status());
   auto target_pose = parse_pose(target_pose_text.empty() ? source_pose_text : target_pose_text, "--target-pose");

@@ -18,6 +18,7 @@
 #include "clients/stream/stream_client.h"
 #include "core/body/bvh.h"
 #include "server/protocol/codec.h"
+#include "server/protocol/host_port.h"
 #include "server/protocol/recording.h"
 
 namespace {
@@ -103,9 +104,9 @@ void run_performer(const Args& a, const Source& src, const std::string& name, Re
       out->failed = true;
       return;
     }
-    std::string host;
-    std::uint16_t port = 0;
-    (void)hoi::cli::split_host_port(a.server, &host, &port);
+    // The daemon answered on a.server, so it parses; a tls:// or ws:// address has no UDP.
+    const auto hp = hoi::proto::parse_host_port(a.server, hoi::proto::PortZero::kRefused);
+    const std::string host = hp.ok() ? hp->host : "127.0.0.1";
     boost::system::error_code ec;
     udp_to = boost::asio::ip::udp::endpoint(boost::asio::ip::make_address(host == "localhost" ? "127.0.0.1" : host, ec),
                                             static_cast<std::uint16_t>(welcome->udp_port()));

@@ -1,5 +1,7 @@
 #include "clients/stream/stream_client.h"
 
+#include "server/protocol/host_port.h"
+
 #include <chrono>
 #include <optional>
 
@@ -20,31 +22,6 @@ namespace hoi::cli {
 namespace asio = boost::asio;
 namespace beast = boost::beast;
 using asio::ip::tcp;
-
-Status split_host_port(const std::string& address, std::string* host, std::uint16_t* port) {
-  std::string h, p;
-  if (!address.empty() && address.front() == '[') {
-    const auto close = address.find(']');
-    if (close == std::string::npos || close + 2 > address.size() || address[close + 1] != ':') {
-      return invalid_argument("address must be HOST:PORT, got '" + address + "'");
-    }
-    h = address.substr(1, close - 1);
-    p = address.substr(close + 2);
-  } else {
-    const auto colon = address.rfind(':');
-    if (colon == std::string::npos) return invalid_argument("address must be HOST:PORT, got '" + address + "'");
-    h = address.substr(0, colon);
-    p = address.substr(colon + 1);
-  }
-  char* end = nullptr;
-  const long v = std::strtol(p.c_str(), &end, 10);
-  if (h.empty() || p.empty() || *end != '\0' || v <= 0 || v > 65535) {
-    return invalid_argument("address must be HOST:PORT, got '" + address + "'");
-  }
-  *host = h;
-  *port = static_cast<std::uint16_t>(v);
-  return Status();
-}
 
 struct StreamClient::Impl {
   asio::io_context io;
@@ -122,9 +99,9 @@ Result<std::unique_ptr<StreamClient>> StreamClient::connect(const std::string& a
     path = slash == std::string::npos ? "/v1/stream" : hostport.substr(slash);
     if (slash != std::string::npos) hostport = hostport.substr(0, slash);
   }
-  std::string host;
-  std::uint16_t port = 0;
-  HOI_RETURN_IF_ERROR(split_host_port(hostport, &host, &port));
+  HOI_ASSIGN_OR_RETURN(const proto::HostPort hp, proto::parse_host_port(hostport, proto::PortZero::kRefused));
+  std::string host = hp.host;  // SSL_ctrl below takes a mutable pointer
+  const std::uint16_t port = hp.port;
   tcp::resolver resolver(m.io);
   boost::system::error_code ec;
   const auto endpoints = resolver.resolve(host, std::to_string(port), ec);

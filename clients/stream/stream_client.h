@@ -46,7 +46,4 @@ class StreamClient {
   std::unique_ptr<Impl> impl_;
 };
 
-/// "HOST:PORT" → host and port; invalid_argument otherwise.
-Status split_host_port(const std::string& address, std::string* host, std::uint16_t* port);
-
 }  // namespace hoi::cli

@@ -23,13 +23,6 @@ Eigen::Matrix3d left_jacobian_inverse(const Eigen::Vector3d& phi) {
 
 }  // namespace
 
-Result<EnergyWeights> preset_weights(std::string_view name) {
-  if (name == "chair") return kChairWeights;
-  if (name == "bike") return kBikeWeights;
-  if (name == "hand-glass") return kHandGlassWeights;
-  return invalid_argument("unknown preset '" + std::string(name) + "' (chair, bike, hand-glass)");
-}
-
 Status RetargetOptions::validate() const {
   for (double w : {weights.position, weights.direction, weights.smoothness, weights.balance,
                    end_effector_weight, other_weight, limit_weight, root_translation_smoothness,

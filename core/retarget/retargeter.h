@@ -66,8 +66,7 @@ struct EnergyWeights {
 inline constexpr EnergyWeights kChairWeights{1.3, 1.0, 0.9, 1.5};
 inline constexpr EnergyWeights kBikeWeights{1.5, 0.9, 0.8, 0.8};
 inline constexpr EnergyWeights kHandGlassWeights{2.5, 1.2, 1.0, 0.0};
-/// "chair", "bike", "hand-glass".
-Result<EnergyWeights> preset_weights(std::string_view name);
+/// The named presets (object kinds) are in core/retarget/preset.h.
 
 enum class SmoothnessForm : std::uint8_t { kFollowPerson, kPaper };
 

@@ -18,6 +18,7 @@
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/read.hpp>
 #include <boost/asio/write.hpp>
+#include <gtest/gtest.h>
 
 namespace hoi::test {
 
@@ -40,44 +41,28 @@ bool wait_until(const std::function<bool()>& done, double timeout_s, double poll
   }
 }
 
-pid_t spawn_process(const std::vector<std::string>& args, const std::string& log_path) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    if (!log_path.empty()) {
-      const int fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-      if (fd >= 0) {
-        dup2(fd, 1);
-        dup2(fd, 2);
-        ::close(fd);
-      }
-    }
-    std::vector<char*> argv;
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(argv[0], argv.data());
-    _exit(127);
+srv::ChildProcess spawn_process(const std::vector<std::string>& args, const std::string& log_path) {
+  srv::ChildOptions options;
+  if (!log_path.empty()) {
+    options.output = srv::ChildOptions::Output::kLogFile;
+    options.log_path = log_path;
   }
-  return pid;
+  auto child = srv::ChildProcess::spawn(args, options);
+  EXPECT_TRUE(child.ok()) << child.status().to_string();
+  return child.ok() ? std::move(*child) : srv::ChildProcess();
 }
 
-int wait_process(pid_t pid, double timeout_s) {
-  const auto deadline = Clock::now() + std::chrono::milliseconds(static_cast<long>(timeout_s * 1000));
-  int status = 0;
-  for (;;) {
-    const pid_t r = waitpid(pid, &status, WNOHANG);
-    if (r == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    if (r < 0) return -1;
-    if (Clock::now() > deadline) {
-      kill(pid, SIGKILL);
-      waitpid(pid, &status, 0);
-      return -1;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
+int wait_process(srv::ChildProcess& child, double timeout_s) {
+  if (!child.running()) return child.exit_code();
+  if (child.wait_for(timeout_s)) return child.exit_code();
+  child.kill(SIGKILL);
+  child.wait_for();
+  return -1000;
 }
 
 int run_process(const std::vector<std::string>& args, double timeout_s, const std::string& log_path) {
-  return wait_process(spawn_process(args, log_path), timeout_s);
+  srv::ChildProcess child = spawn_process(args, log_path);
+  return child.running() ? wait_process(child, timeout_s) : -1000;
 }
 
 const TestAssets& test_assets() {
@@ -186,29 +171,22 @@ Result<std::unique_ptr<Daemon>> Daemon::start(const std::string& name, const std
   const std::string ready = d->dir_ + "/ready";
   // The daemon's jobs and demo bootstrap run the same hoi-preprocess as the tests.
   ::setenv("HOI_PREPROCESS", HOI_PREPROCESS_BIN, 1);
-  d->pid_ = spawn_process({HOI_SERVERD_BIN, "--config", config, "--ready-file", ready}, d->log_path_);
-  const auto deadline = Clock::now() + std::chrono::milliseconds(static_cast<long>(timeout_s * 1000));
-  while (!fs::exists(ready)) {
-    int status = 0;
-    if (waitpid(d->pid_, &status, WNOHANG) == d->pid_) {
-      d->pid_ = -1;
-      return Status(StatusCode::kUnavailable, "the daemon exited before it was ready: " + d->log());
-    }
-    if (Clock::now() > deadline) return Status(StatusCode::kDeadlineExceeded, "the daemon was not ready in time: " + d->log());
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  d->child_ = spawn_process({HOI_SERVERD_BIN, "--config", config, "--ready-file", ready}, d->log_path_);
+  if (!d->child_.running()) return Status(StatusCode::kUnavailable, "cannot start " + std::string(HOI_SERVERD_BIN));
+  // The daemon writes the ready file (by rename, so it appears whole) once every listener is up.
+  const bool ready_or_exited =
+      wait_until([&] { return fs::exists(ready) || d->child_.try_wait(); }, timeout_s, 0.005);
+  if (!d->child_.running()) {
+    return Status(StatusCode::kUnavailable, "the daemon exited before it was ready: " + d->log());
   }
+  if (!ready_or_exited) return Status(StatusCode::kDeadlineExceeded, "the daemon was not ready in time: " + d->log());
   std::ifstream in(ready);
   std::string role, ep;
   while (in >> role >> ep) d->endpoints_[role] = ep;
   return d;
 }
 
-Daemon::~Daemon() {
-  if (pid_ > 0) {
-    kill(pid_, SIGKILL);
-    waitpid(pid_, nullptr, 0);
-  }
-}
+Daemon::~Daemon() = default;  // the ChildProcess kills and reaps a daemon still running
 
 std::uint16_t Daemon::port(const std::string& role) const {
   const std::string& e = endpoints_.at(role);
@@ -216,33 +194,19 @@ std::uint16_t Daemon::port(const std::string& role) const {
 }
 
 int Daemon::stop(double timeout_s) {
-  if (pid_ <= 0) return -1;
-  kill(pid_, SIGTERM);
-  const int rc = wait_process(pid_, timeout_s);
-  pid_ = -1;
-  return rc;
+  if (!child_.running()) return -1;
+  child_.kill(SIGTERM);
+  return wait_process(child_, timeout_s);
 }
 
 void Daemon::kill_hard() {
-  if (pid_ <= 0) return;
-  kill(pid_, SIGKILL);
-  waitpid(pid_, nullptr, 0);
-  pid_ = -1;
+  child_.kill(SIGKILL);
+  child_.wait_for();
 }
 
-void Daemon::signal(int sig) const {
-  if (pid_ > 0) kill(pid_, sig);
-}
+void Daemon::signal(int sig) const { child_.kill(sig); }
 
-bool Daemon::alive() {
-  if (pid_ <= 0) return false;
-  int status = 0;
-  if (waitpid(pid_, &status, WNOHANG) == pid_) {
-    pid_ = -1;
-    return false;
-  }
-  return true;
-}
+bool Daemon::alive() { return !child_.try_wait(); }
 
 std::string Daemon::log() const {
   std::ifstream in(log_path_);

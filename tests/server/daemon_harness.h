@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/common/status.h"
+#include "server/child_process.h"
 
 namespace hoi::test {
 
@@ -20,13 +21,15 @@ namespace hoi::test {
 /// a deadline; none sleeps a fixed time hoping that something has happened.
 bool wait_until(const std::function<bool()>& done, double timeout_s, double poll_s = 0.01);
 
-/// Runs `args` to completion (stdout and stderr to `log_path` if given); the exit code, or
-/// -1 when it did not finish within `timeout_s` (it is killed).
+/// Runs `args` to completion (stdout and stderr to `log_path` if given); the exit code (-N
+/// when killed by signal N), or -1000 when it did not finish within `timeout_s` (it is
+/// killed) or could not be started.
 int run_process(const std::vector<std::string>& args, double timeout_s, const std::string& log_path = "");
-/// Starts `args` in the background; its pid.
-pid_t spawn_process(const std::vector<std::string>& args, const std::string& log_path);
-/// Waits for `pid`; its exit code, or -1 on timeout (then it is killed).
-int wait_process(pid_t pid, double timeout_s);
+/// Starts `args` in the background (stdout and stderr to `log_path`); a test failure if it
+/// cannot be started. A child the test forgets is killed when its ChildProcess goes.
+srv::ChildProcess spawn_process(const std::vector<std::string>& args, const std::string& log_path);
+/// Waits for `child`; its exit code, or -1000 on timeout (then it is killed).
+int wait_process(srv::ChildProcess& child, double timeout_s);
 
 /// Template chairs and their map, built once per test binary with hoi-preprocess.
 struct TestAssets {
@@ -76,7 +79,7 @@ class Daemon {
 
  private:
   Daemon() = default;
-  pid_t pid_ = -1;
+  srv::ChildProcess child_;
   std::string dir_, log_path_;
   std::map<std::string, std::string> endpoints_;
 };

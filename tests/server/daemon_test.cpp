@@ -95,10 +95,10 @@ TEST(Daemon, RigToSubscribersOverTcpUdpWebSocketMatchesOffline) {
   const std::size_t n = sit_motion().frames.size();
   const std::string dir = (*d)->dir();
   const std::string count = std::to_string(2 * n);
-  const pid_t sub_tcp = spawn_process({HOI_SUB_BIN, "--server", (*d)->endpoint("subscribe_tcp"), "--count", count,
+  srv::ChildProcess sub_tcp = spawn_process({HOI_SUB_BIN, "--server", (*d)->endpoint("subscribe_tcp"), "--count", count,
                                        "--record", dir + "/tcp.hoirec", "--duration", "60"},
                                       dir + "/sub_tcp.log");
-  const pid_t sub_ws = spawn_process({HOI_SUB_BIN, "--server", "ws://" + (*d)->endpoint("http") + "/v1/stream", "--count",
+  srv::ChildProcess sub_ws = spawn_process({HOI_SUB_BIN, "--server", "ws://" + (*d)->endpoint("http") + "/v1/stream", "--count",
                                       count, "--record", dir + "/ws.hoirec", "--duration", "60"},
                                      dir + "/sub_ws.log");
   ASSERT_TRUE((*d)->wait_metric("hoi_subscribers", 2)) << (*d)->log();
@@ -136,7 +136,7 @@ TEST(Daemon, RecordingsReplayAndRetarget) {
   ASSERT_TRUE(d.ok()) << d.status().to_string();
   const std::string dir = (*d)->dir();
   const std::size_t n = sit_motion().frames.size();
-  const pid_t sub = spawn_process({HOI_SUB_BIN, "--server", (*d)->endpoint("subscribe_tcp"), "--count",
+  srv::ChildProcess sub = spawn_process({HOI_SUB_BIN, "--server", (*d)->endpoint("subscribe_tcp"), "--count",
                                    std::to_string(2 * n), "--record", dir + "/sub.hoirec", "--duration", "60",
                                    "--performer", "gina", "--performer", "gina2", "--bvh", dir + "/sub.bvh"},
                                   dir + "/sub.log");
@@ -146,7 +146,7 @@ TEST(Daemon, RecordingsReplayAndRetarget) {
                         120, dir + "/rig.log"),
             0);
   // The subscriber's recording of gina, replayed as gina2.
-  const pid_t replay = spawn_process({HOI_RIG_BIN, "--server", (*d)->endpoint("ingest_tcp"), "--motion",
+  srv::ChildProcess replay = spawn_process({HOI_RIG_BIN, "--server", (*d)->endpoint("ingest_tcp"), "--motion",
                                       dir + "/rig.hoirec", "--performer", "gina2", "--rate", "240"},
                                      dir + "/replay.log");
   EXPECT_EQ(wait_process(replay, 120), 0);

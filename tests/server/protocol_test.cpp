@@ -6,6 +6,7 @@
 #include "core/body/joint_map.h"
 #include "server/protocol/codec.h"
 #include "server/protocol/framing.h"
+#include "server/protocol/host_port.h"
 #include "server/protocol/recording.h"
 
 namespace hoi::proto {
@@ -15,6 +16,35 @@ hoi::v1::Envelope heartbeat(std::int64_t t) {
   hoi::v1::Envelope e;
   e.mutable_heartbeat()->set_time_us(t);
   return e;
+}
+
+// One HOST:PORT parser for listeners (port 0: the kernel picks) and clients (1-65535).
+TEST(HostPort, ParsesNamesV4AndBracketedV6) {
+  const auto v4 = parse_host_port("127.0.0.1:7400", PortZero::kRefused);
+  ASSERT_TRUE(v4.ok());
+  EXPECT_EQ(v4->host, "127.0.0.1");
+  EXPECT_EQ(v4->port, 7400);
+  EXPECT_EQ(v4->to_string(), "127.0.0.1:7400");
+  const auto v6 = parse_host_port("[::1]:9001", PortZero::kRefused);
+  ASSERT_TRUE(v6.ok());
+  EXPECT_EQ(v6->host, "::1");
+  EXPECT_EQ(v6->to_string(), "[::1]:9001");
+  EXPECT_EQ(parse_host_port("localhost:65535", PortZero::kRefused)->port, 65535);
+  EXPECT_EQ(parse_host_port("0.0.0.0:0", PortZero::kAllowed)->port, 0);
+  EXPECT_EQ(parse_host_port("[::]:0", PortZero::kAllowed)->host, "::");
+}
+
+TEST(HostPort, RefusesWhatIsNotHostPort) {
+  for (const char* bad : {"", ":7400", "host", "host:", "host:x", "host:74a", "host:-1", "host:65536", "host: 80",
+                          "::1:7400", "[::1]7400", "[::1:7400", "[]:7400", "[localhost]:7400", "a:b:c"}) {
+    const auto r = parse_host_port(bad, PortZero::kAllowed);
+    EXPECT_FALSE(r.ok()) << bad;
+    if (!r.ok()) {
+      EXPECT_NE(r.status().message().find("HOST:PORT"), std::string::npos) << r.status().message();
+    }
+  }
+  EXPECT_FALSE(parse_host_port("127.0.0.1:0", PortZero::kRefused).ok());
+  EXPECT_NE(parse_host_port("127.0.0.1:0", PortZero::kRefused).status().message().find("1..65535"), std::string::npos);
 }
 
 TEST(Framing, RoundTripInArbitraryPieces) {
