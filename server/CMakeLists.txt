@@ -1,8 +1,7 @@
 # hoi-serverd: Boost.Asio/Beast daemon. Links core and proto, never TetGen (licence fence).
-add_subdirectory(protocol)
 
 add_library(hoi_server admin.cpp child_process.cpp jobs.cpp json_reply.cpp registry.cpp config.cpp context.cpp counters.cpp http_session.cpp listeners.cpp message.cpp
-  metrics.cpp pair_runtime.cpp performer.cpp room.cpp server.cpp session.cpp tcp_session.cpp web_routes.cpp ws_session.cpp)
+  prometheus.cpp pair_runtime.cpp performer.cpp room.cpp server.cpp session.cpp tcp_session.cpp web_routes.cpp ws_session.cpp)
 add_library(hoi::server ALIAS hoi_server)
 target_link_libraries(hoi_server
   PUBLIC hoi::protocol hoi::retarget hoi::map Boost::headers spdlog::spdlog

@@ -14,7 +14,7 @@
 #include "core/common/check.h"
 #include "core/retarget/preset.h"
 #include "server/json_reply.h"
-#include "server/protocol/codec.h"
+#include "protocol/codec.h"
 
 namespace hoi::srv {
 
@@ -185,7 +185,7 @@ Result<hoi::v1::Pair> AdminService::find_pair(const std::string& id) const {
 }
 
 Status AdminService::validate(const hoi::v1::RegisterPairRequest& req) {
-  if (!proto::valid_name(req.pair_id())) return invalid_argument("pair_id must be 1-64 characters of [A-Za-z0-9_.-]");
+  if (!wire::valid_name(req.pair_id())) return invalid_argument("pair_id must be 1-64 characters of [A-Za-z0-9_.-]");
   const int sources = !req.map_path().empty() + !req.spec_path().empty() + !req.spec_yaml().empty();
   if (sources != 1) return invalid_argument("give exactly one of map_path, spec_path and spec_yaml");
   for (const std::string* path : {&req.map_path(), &req.spec_path()}) {

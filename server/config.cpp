@@ -10,15 +10,15 @@
 
 #include "core/common/check.h"
 #include "core/retarget/preset.h"
-#include "server/protocol/codec.h"
-#include "server/protocol/host_port.h"
+#include "protocol/codec.h"
+#include "protocol/host_port.h"
 #include "yaml/yaml_reader.h"
 
 namespace hoi::srv {
 
 namespace fs = std::filesystem;
 
-std::string Endpoint::to_string() const { return proto::HostPort{host, port}.to_string(); }
+std::string Endpoint::to_string() const { return wire::HostPort{host, port}.to_string(); }
 
 const PairConfig* RoomConfig::find_pair(std::string_view id) const {
   for (const PairConfig& p : pairs) {
@@ -116,7 +116,7 @@ Endpoint read_endpoint(Reader& r, const YAML::Node& parent, const char* key, con
   std::string text;
   if (!r.text(n, p, &text)) return def;
   if (text.empty()) return Endpoint{};
-  auto e = proto::parse_host_port(text, proto::PortZero::kAllowed);
+  auto e = wire::parse_host_port(text, wire::PortZero::kAllowed);
   if (!e.ok()) {
     r.error(n.Mark(), p, e.status().message());
     return def;
@@ -163,7 +163,7 @@ void read_file_path(Reader& r, const YAML::Node& parent, const char* key, const 
 }
 
 void check_id(Reader& r, const YAML::Node& node, const std::string& path, const std::string& id) {
-  if (!proto::valid_name(id)) r.error(node.Mark(), path, "must be 1-64 characters of [A-Za-z0-9_.-], got '" + id + "'");
+  if (!wire::valid_name(id)) r.error(node.Mark(), path, "must be 1-64 characters of [A-Za-z0-9_.-], got '" + id + "'");
 }
 
 // A string key that must be one of `allowed`.

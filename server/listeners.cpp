@@ -8,7 +8,7 @@
 #include <boost/asio/strand.hpp>
 #include <spdlog/spdlog.h>
 
-#include "server/protocol/codec.h"
+#include "protocol/codec.h"
 
 namespace hoi::srv {
 
@@ -178,7 +178,7 @@ void UdpIngest::drain() {
       }
     }
     // A datagram longer than the buffer arrives cut (MSG_TRUNC): it is oversized by definition.
-    const std::size_t size = (msg.msg_flags & MSG_TRUNC) != 0 ? proto::kMaxDatagramBytes + 1 : static_cast<std::size_t>(n);
+    const std::size_t size = (msg.msg_flags & MSG_TRUNC) != 0 ? wire::kMaxDatagramBytes + 1 : static_cast<std::size_t>(n);
     handle(size);
   }
 }
@@ -189,7 +189,7 @@ void handle_datagram(ServerContext* ctx_, google::protobuf::Arena* arena, const 
   Counters& c = *ctx_->counters;
   arena->Reset();
   auto* in = google::protobuf::Arena::CreateMessage<hoi::v1::Envelope>(arena);
-  if (n > proto::kMaxDatagramBytes || !in->ParseFromArray(data, static_cast<int>(n)) ||
+  if (n > wire::kMaxDatagramBytes || !in->ParseFromArray(data, static_cast<int>(n)) ||
       in->body_case() != hoi::v1::Envelope::kFrame) {
     c.drop_bad_datagram.fetch_add(1, std::memory_order_relaxed);
     return;

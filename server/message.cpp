@@ -3,7 +3,7 @@
 #include <mutex>
 #include <vector>
 
-#include "server/protocol/framing.h"
+#include "protocol/framing.h"
 
 namespace hoi::srv {
 namespace {
@@ -68,7 +68,7 @@ void intrusive_ptr_release(const OutMessage* m) noexcept {
 
 OutMessagePtr make_message(const hoi::v1::Envelope& envelope, bool droppable, bool is_pose) {
   OutMessage* m = pool().take();
-  proto::append_delimited(envelope, &m->bytes);
+  wire::append_delimited(envelope, &m->bytes);
   // Headroom for next time: a pose grows by a byte or two as its varints (sequence, times)
   // grow, and a recycled buffer sized to the last one exactly would reallocate. Only a new or
   // outgrown buffer is enlarged (once), so the envelope is sized once per message.

@@ -1,7 +1,7 @@
 #include "server/performer.h"
 
 #include "core/body/joint_map.h"
-#include "server/protocol/codec.h"
+#include "protocol/codec.h"
 #include "server/room.h"
 
 namespace hoi::srv {
@@ -83,7 +83,7 @@ Status Performer::submit(const hoi::v1::SkeletonFrame& frame, std::int64_t recei
   // untouched when it refuses the frame, so a bad frame evicts nothing).
   const bool full = count_ == ring_.size();
   Slot* slot = &ring_[full ? head_ : (head_ + count_) % ring_.size()];
-  if (Status s = proto::decode_frame(frame, skeleton_.num_joints(), &slot->pose); !s.ok()) {
+  if (Status s = wire::decode_frame(frame, skeleton_.num_joints(), &slot->pose); !s.ok()) {
     counters_->drop_bad_frame.fetch_add(1, std::memory_order_relaxed);
     ++stats_.dropped;
     return s;
@@ -187,7 +187,7 @@ void Performer::run() {
     pose->set_source_sequence(work_.sequence);
     pose->set_capture_time_us(work_.capture_us);
     pose->set_server_receive_time_us(work_.receive_us);
-    proto::encode_pose_arrays(out_, pose->mutable_root_position_m(), pose->mutable_local_rotations());
+    wire::encode_pose_arrays(out_, pose->mutable_root_position_m(), pose->mutable_local_rotations());
     pose->clear_joint_positions_m();
     for (const Vec3& p : fk_.positions) {
       for (int k = 0; k < 3; ++k) pose->add_joint_positions_m(static_cast<float>(p[k]));
@@ -219,7 +219,7 @@ OutMessagePtr Performer::info(bool active) const {
   hoi::v1::PerformerInfo* info = e.mutable_performer_info();
   info->set_performer(name_);
   info->set_pair_id(pair_id_);
-  proto::encode_skeleton(skeleton_, joint_map_, info->mutable_skeleton());
+  wire::encode_skeleton(skeleton_, joint_map_, info->mutable_skeleton());
   info->set_object_id(pair_rt->config.target_object);
   for (const int j : role_joints_) info->add_role_joints(j);
   info->set_active(active);

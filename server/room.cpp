@@ -6,7 +6,7 @@
 #include <openssl/rand.h>
 #include <spdlog/spdlog.h>
 
-#include "server/protocol/codec.h"
+#include "protocol/codec.h"
 
 namespace hoi::srv {
 
@@ -63,7 +63,7 @@ Result<std::shared_ptr<Performer>> Room::attach_rig(const std::string& name, con
     pair = pit->second;
     if (auto it = performers_.find(name); it != performers_.end()) {
       std::shared_ptr<Performer> p = it->second.performer;
-      if (p->pair_id() == pair->config.id && proto::same_skeleton(p->skeleton(), skeleton) && p->joint_map() == map_name) {
+      if (p->pair_id() == pair->config.id && wire::same_skeleton(p->skeleton(), skeleton) && p->joint_map() == map_name) {
         HOI_RETURN_IF_ERROR(p->attach(session));
         *resumed = true;
         it->second.latest_pose = nullptr;  // late joiners must not get the old stream's pose

@@ -18,7 +18,7 @@
 #include "server/http_session.h"
 #include "server/registry.h"
 #include "server/listeners.h"
-#include "server/metrics.h"
+#include "server/prometheus.h"
 #include "server/tcp_session.h"
 #include "server/web_routes.h"
 

@@ -5,7 +5,7 @@
 #include <boost/asio/post.hpp>
 #include <spdlog/spdlog.h>
 
-#include "server/protocol/codec.h"
+#include "protocol/codec.h"
 
 namespace hoi::srv {
 
@@ -271,7 +271,7 @@ bool Session::on_message(std::string_view bytes) {
 }
 
 void Session::handle_hello(const hoi::v1::Hello& hello) {
-  if (Status s = proto::check_version(hello); !s.ok()) {
+  if (Status s = wire::check_version(hello); !s.ok()) {
     ctx_->counters->version_mismatches.fetch_add(1, std::memory_order_relaxed);
     fail(Error::UNSUPPORTED_VERSION, s.message(), true);
     return;
@@ -280,7 +280,7 @@ void Session::handle_hello(const hoi::v1::Hello& hello) {
     fail(Error::INVALID_ARGUMENT, "client_name is longer than 64 characters", true);
     return;
   }
-  if (!hello.pair_id().empty() && !proto::valid_name(hello.pair_id())) {
+  if (!hello.pair_id().empty() && !wire::valid_name(hello.pair_id())) {
     fail(Error::INVALID_ARGUMENT, "Hello.pair_id must be 1-64 characters of [A-Za-z0-9_.-]", true);
     return;
   }
@@ -306,11 +306,11 @@ void Session::handle_hello(const hoi::v1::Hello& hello) {
     return;
   }
   if (rig) {
-    if (!proto::valid_name(hello.performer())) {
+    if (!wire::valid_name(hello.performer())) {
       fail(Error::INVALID_ARGUMENT, "Hello.performer must be 1-64 characters of [A-Za-z0-9_.-]", true);
       return;
     }
-    auto skeleton = proto::decode_skeleton(hello.skeleton());
+    auto skeleton = wire::decode_skeleton(hello.skeleton());
     if (!skeleton.ok()) {
       fail(Error::INVALID_ARGUMENT, "Hello.skeleton: " + skeleton.status().message(), true);
       return;
@@ -337,8 +337,8 @@ void Session::handle_hello(const hoi::v1::Hello& hello) {
 hoi::v1::Envelope Session::welcome() const {
   hoi::v1::Envelope e;
   hoi::v1::Welcome* w = e.mutable_welcome();
-  w->mutable_version()->set_major(proto::kProtocolMajor);
-  w->mutable_version()->set_minor(proto::kProtocolMinor);
+  w->mutable_version()->set_major(wire::kProtocolMajor);
+  w->mutable_version()->set_minor(wire::kProtocolMinor);
   w->set_room(ctx_->room->id());
   w->set_server_time_us(now_us());
   return e;

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// A Session over a TCP stream: varint-delimited Envelopes (server/protocol/framing.h), on a
+/// A Session over a TCP stream: varint-delimited Envelopes (protocol/framing.h), on a
 /// plain socket or inside TLS (`tls:` in room.yaml). A TLS session completes its handshake
 /// (within limits.idle_timeout_s) before the protocol starts; a failed handshake is counted
 /// and closes the connection.
@@ -11,7 +11,7 @@
 #include <boost/asio/ssl/stream.hpp>
 #include <boost/asio/steady_timer.hpp>
 
-#include "server/protocol/framing.h"
+#include "protocol/framing.h"
 #include "server/session.h"
 
 namespace hoi::srv {
@@ -33,7 +33,7 @@ class TcpSessionT final : public Session {
 
   Stream stream_;
   boost::asio::steady_timer handshake_timer_;
-  proto::DelimitedReader reader_;
+  wire::DelimitedReader reader_;
   std::array<char, 16384> buffer_{};
   std::vector<boost::asio::const_buffer> buffers_;
 };

@@ -29,7 +29,7 @@
 #include <google/protobuf/util/json_util.h>
 
 #include "hoi/v1/admin.pb.h"
-#include "server/protocol/host_port.h"
+#include "protocol/host_port.h"
 
 namespace {
 
@@ -75,7 +75,7 @@ std::string to_json(const google::protobuf::Message& m) {
 // One RPC in binary protobuf; throws RpcError.
 void rpc(const Options& o, const std::string& method, const google::protobuf::Message& req, google::protobuf::Message* res) {
   const std::string token = read_token(o);
-  const auto hp = hoi::proto::parse_host_port(o.server, hoi::proto::PortZero::kRefused);
+  const auto hp = hoi::wire::parse_host_port(o.server, hoi::wire::PortZero::kRefused);
   if (!hp.ok()) throw RpcError{2, "--server " + hp.status().message()};
   try {
     asio::io_context io;

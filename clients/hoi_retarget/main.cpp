@@ -11,15 +11,15 @@
 
 #include <CLI/CLI.hpp>
 
-#include "clients/hoi_retarget/metrics.h"
+#include "clients/hoi_retarget/motion_quality.h"
 #include "core/body/asf_amc.h"
 #include "core/body/bvh.h"
 #include "core/body/joint_map.h"
 #include "core/map/map_file.h"
 #include "core/retarget/preset.h"
 #include "core/retarget/retargeter.h"
-#include "server/protocol/codec.h"
-#include "server/protocol/recording.h"
+#include "protocol/codec.h"
+#include "protocol/recording.h"
 
 namespace {
 
@@ -28,15 +28,15 @@ using hoi::Status;
 // A .hoirec recording (rig or subscriber) as a Motion in metres, written back as BVH with
 // ZXY rotation channels (root: position too).
 hoi::Result<hoi::body::Motion> load_recording(const std::string& path, const std::string& performer) {
-  HOI_ASSIGN_OR_RETURN(auto envelopes, hoi::proto::read_recording(path));
-  HOI_ASSIGN_OR_RETURN(auto rec, hoi::proto::recorded_motion(envelopes, performer));
+  HOI_ASSIGN_OR_RETURN(auto envelopes, hoi::wire::read_recording(path));
+  HOI_ASSIGN_OR_RETURN(auto rec, hoi::wire::recorded_motion(envelopes, performer));
   hoi::body::Motion m;
-  HOI_ASSIGN_OR_RETURN(m.skeleton, hoi::proto::decode_skeleton(rec.skeleton));
+  HOI_ASSIGN_OR_RETURN(m.skeleton, hoi::wire::decode_skeleton(rec.skeleton));
   m.frame_time_s = rec.frame_time_s;
   m.channels = hoi::body::zxy_channels(m.skeleton);
   hoi::body::Pose pose = hoi::body::Pose::rest(m.skeleton);
   for (std::size_t i = 0; i < rec.frames.size(); ++i) {
-    if (Status s = hoi::proto::decode_frame(rec.frames[i], m.skeleton.num_joints(), &pose); !s.ok()) {
+    if (Status s = hoi::wire::decode_frame(rec.frames[i], m.skeleton.num_joints(), &pose); !s.ok()) {
       return hoi::invalid_argument(path + ": frame " + std::to_string(i) + ": " + s.message());
     }
     m.frames.push_back(pose);
@@ -204,7 +204,7 @@ int main(int argc, char** argv) {
 
   const hoi::geo::TriMesh i1 = map ? map->data().inner_source() : hoi::geo::TriMesh{};
   const hoi::geo::TriMesh i2 = map ? map->data().inner_target() : hoi::geo::TriMesh{};
-  hoi::cli::Metrics metrics(motion->skeleton, role_set, role_set.smpl ? &(*rt)->mass_model() : nullptr,
+  hoi::quality::MotionQuality metrics(motion->skeleton, role_set, role_set.smpl ? &(*rt)->mass_model() : nullptr,
                             map ? &i1 : nullptr, map ? &i2 : nullptr, opt.contact_distance_m,
                             motion->frame_time_s, opt.floor_contacts);
   hoi::body::Motion out = *motion;

@@ -17,9 +17,9 @@
 
 #include "clients/stream/stream_client.h"
 #include "core/body/bvh.h"
-#include "server/protocol/codec.h"
-#include "server/protocol/host_port.h"
-#include "server/protocol/recording.h"
+#include "protocol/codec.h"
+#include "protocol/host_port.h"
+#include "protocol/recording.h"
 
 namespace {
 
@@ -39,8 +39,8 @@ struct Source {
 hoi::Result<Source> load(const std::string& path, double scale, const std::string& joint_map) {
   Source src;
   if (path.size() >= 7 && path.substr(path.size() - 7) == ".hoirec") {
-    HOI_ASSIGN_OR_RETURN(auto envelopes, hoi::proto::read_recording(path));
-    HOI_ASSIGN_OR_RETURN(auto rec, hoi::proto::recorded_motion(envelopes, ""));
+    HOI_ASSIGN_OR_RETURN(auto envelopes, hoi::wire::read_recording(path));
+    HOI_ASSIGN_OR_RETURN(auto rec, hoi::wire::recorded_motion(envelopes, ""));
     src.skeleton = rec.skeleton;
     src.frames = std::move(rec.frames);
     src.frame_time_s = rec.frame_time_s;
@@ -53,10 +53,10 @@ hoi::Result<Source> load(const std::string& path, double scale, const std::strin
     mpu = hoi::body::guess_metres_per_unit(raw.skeleton);
   }
   HOI_ASSIGN_OR_RETURN(auto motion, hoi::body::read_bvh(path, mpu));
-  hoi::proto::encode_skeleton(motion.skeleton, joint_map.empty() ? "auto" : joint_map, &src.skeleton);
+  hoi::wire::encode_skeleton(motion.skeleton, joint_map.empty() ? "auto" : joint_map, &src.skeleton);
   for (const auto& pose : motion.frames) {
     hoi::v1::SkeletonFrame f;
-    hoi::proto::encode_frame(pose, &f);
+    hoi::wire::encode_frame(pose, &f);
     src.frames.push_back(std::move(f));
   }
   if (motion.frame_time_s > 0) src.frame_time_s = motion.frame_time_s;
@@ -75,7 +75,7 @@ struct Result {
 };
 
 void run_performer(const Args& a, const Source& src, const std::string& name, Result* out) {
-  auto client = hoi::cli::StreamClient::connect(a.server, 5.0, a.tls_ca);
+  auto client = hoi::stream::StreamClient::connect(a.server, 5.0, a.tls_ca);
   if (!client.ok()) {
     std::fprintf(stderr, "hoi-rig %s: %s\n", name.c_str(), client.status().message().c_str());
     out->failed = true;
@@ -105,7 +105,7 @@ void run_performer(const Args& a, const Source& src, const std::string& name, Re
       return;
     }
     // The daemon answered on a.server, so it parses; a tls:// or ws:// address has no UDP.
-    const auto hp = hoi::proto::parse_host_port(a.server, hoi::proto::PortZero::kRefused);
+    const auto hp = hoi::wire::parse_host_port(a.server, hoi::wire::PortZero::kRefused);
     const std::string host = hp.ok() ? hp->host : "127.0.0.1";
     boost::system::error_code ec;
     udp_to = boost::asio::ip::udp::endpoint(boost::asio::ip::make_address(host == "localhost" ? "127.0.0.1" : host, ec),
@@ -125,7 +125,7 @@ void run_performer(const Args& a, const Source& src, const std::string& name, Re
   hoi::v1::Envelope env, reply;
   std::string datagram;
   // --record: what this stream sends, as a rig recording (one file per performer).
-  hoi::proto::RecordingWriter recording;
+  hoi::wire::RecordingWriter recording;
   if (!a.record.empty()) {
     const std::string path = a.record + (name == a.performer ? "" : "." + name);
     if (Status s = recording.open(path); !s.ok()) {
@@ -237,7 +237,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "hoi-rig: %s has no frames\n", motion.c_str());
     return 2;
   }
-  if (!hoi::proto::valid_name(a.performer)) {
+  if (!hoi::wire::valid_name(a.performer)) {
     std::fprintf(stderr, "hoi-rig: --performer must be 1-64 characters of [A-Za-z0-9_.-]\n");
     return 2;
   }

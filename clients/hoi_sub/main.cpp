@@ -15,8 +15,8 @@
 
 #include "clients/stream/stream_client.h"
 #include "core/body/bvh.h"
-#include "server/protocol/codec.h"
-#include "server/protocol/recording.h"
+#include "protocol/codec.h"
+#include "protocol/recording.h"
 
 namespace {
 
@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
-  auto client = hoi::cli::StreamClient::connect(server, 5.0, tls_ca);
+  auto client = hoi::stream::StreamClient::connect(server, 5.0, tls_ca);
   if (!client.ok()) {
     std::fprintf(stderr, "hoi-sub: %s\n", client.status().message().c_str());
     return 1;
@@ -88,7 +88,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "hoi-sub: %s\n", s.message().c_str());
     return 1;
   }
-  hoi::proto::RecordingWriter writer;
+  hoi::wire::RecordingWriter writer;
   if (!record.empty()) {
     if (auto s = writer.open(record); !s.ok()) {
       std::fprintf(stderr, "hoi-sub: %s\n", s.message().c_str());
@@ -179,7 +179,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "hoi-sub: no poses to write to %s\n", bvh.c_str());
       exit_code = 1;
     } else {
-      auto skeleton = hoi::proto::decode_skeleton(t->info.skeleton());
+      auto skeleton = hoi::wire::decode_skeleton(t->info.skeleton());
       if (!skeleton.ok()) {
         std::fprintf(stderr, "hoi-sub: %s\n", skeleton.status().message().c_str());
         exit_code = 1;

@@ -1,6 +1,6 @@
 #include "clients/stream/stream_client.h"
 
-#include "server/protocol/host_port.h"
+#include "protocol/host_port.h"
 
 #include <chrono>
 #include <optional>
@@ -14,10 +14,10 @@
 #include <boost/beast/websocket.hpp>
 #include <boost/beast/websocket/ssl.hpp>
 
-#include "server/protocol/codec.h"
-#include "server/protocol/framing.h"
+#include "protocol/codec.h"
+#include "protocol/framing.h"
 
-namespace hoi::cli {
+namespace hoi::stream {
 
 namespace asio = boost::asio;
 namespace beast = boost::beast;
@@ -32,7 +32,7 @@ struct StreamClient::Impl {
   std::optional<asio::ssl::stream<tcp::socket&>> tls;
   // WebSocket inside TLS (wss://), over `tls`.
   std::optional<beast::websocket::stream<asio::ssl::stream<tcp::socket&>&>> wss;
-  proto::DelimitedReader reader{64 << 20};
+  wire::DelimitedReader reader{64 << 20};
   beast::flat_buffer ws_buffer;
   std::array<char, 65536> buffer{};
   std::string out;
@@ -99,7 +99,7 @@ Result<std::unique_ptr<StreamClient>> StreamClient::connect(const std::string& a
     path = slash == std::string::npos ? "/v1/stream" : hostport.substr(slash);
     if (slash != std::string::npos) hostport = hostport.substr(0, slash);
   }
-  HOI_ASSIGN_OR_RETURN(const proto::HostPort hp, proto::parse_host_port(hostport, proto::PortZero::kRefused));
+  HOI_ASSIGN_OR_RETURN(const wire::HostPort hp, wire::parse_host_port(hostport, wire::PortZero::kRefused));
   std::string host = hp.host;  // SSL_ctrl below takes a mutable pointer
   const std::uint16_t port = hp.port;
   tcp::resolver resolver(m.io);
@@ -171,7 +171,7 @@ Status StreamClient::send(const hoi::v1::Envelope& envelope) {
     if (ec) return Status(StatusCode::kUnavailable, "send failed: " + ec.message());
     return Status();
   }
-  proto::append_delimited(envelope, &m.out);
+  wire::append_delimited(envelope, &m.out);
   return send_raw(m.out);
 }
 
@@ -242,8 +242,8 @@ Result<hoi::v1::Welcome> StreamClient::hello(const hoi::v1::Hello& hello, double
   hoi::v1::Envelope e;
   *e.mutable_hello() = hello;
   if (!e.hello().has_version()) {
-    e.mutable_hello()->mutable_version()->set_major(proto::kProtocolMajor);
-    e.mutable_hello()->mutable_version()->set_minor(proto::kProtocolMinor);
+    e.mutable_hello()->mutable_version()->set_major(wire::kProtocolMajor);
+    e.mutable_hello()->mutable_version()->set_minor(wire::kProtocolMinor);
   }
   HOI_RETURN_IF_ERROR(send(e));
   hoi::v1::Envelope reply;
@@ -291,4 +291,4 @@ void StreamClient::close() {
   }
 }
 
-}  // namespace hoi::cli
+}  // namespace hoi::stream

@@ -14,7 +14,7 @@
 #include "core/common/status.h"
 #include "hoi/v1/stream.pb.h"
 
-namespace hoi::cli {
+namespace hoi::stream {
 
 class StreamClient {
  public:
@@ -46,4 +46,4 @@ class StreamClient {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace hoi::cli
+}  // namespace hoi::stream

@@ -7,9 +7,9 @@
 #include <string_view>
 
 #include "core/body/joint_map.h"
-#include "server/protocol/codec.h"
-#include "server/protocol/framing.h"
-#include "server/protocol/recording.h"
+#include "protocol/codec.h"
+#include "protocol/framing.h"
+#include "protocol/recording.h"
 #include "tests/fuzz/fuzz_driver.h"
 
 #include <google/protobuf/stubs/logging.h>
@@ -25,17 +25,17 @@ const bool kQuiet = [] {
 
 void check_envelope(const hoi::v1::Envelope& e, hoi::body::Skeleton* skeleton, hoi::body::Pose* pose) {
   if (e.has_hello()) {
-    (void)hoi::proto::check_version(e.hello());
-    (void)hoi::proto::valid_name(e.hello().performer());
-    auto s = hoi::proto::decode_skeleton(e.hello().skeleton());
+    (void)hoi::wire::check_version(e.hello());
+    (void)hoi::wire::valid_name(e.hello().performer());
+    auto s = hoi::wire::decode_skeleton(e.hello().skeleton());
     if (s.ok()) {
-      if (s->num_joints() < 1 || s->num_joints() > hoi::proto::kMaxJoints) __builtin_trap();
+      if (s->num_joints() < 1 || s->num_joints() > hoi::wire::kMaxJoints) __builtin_trap();
       *skeleton = *s;
       *pose = hoi::body::Pose::rest(*skeleton);
     }
   }
   if (e.has_frame()) {
-    if (hoi::proto::decode_frame(e.frame(), skeleton->num_joints(), pose).ok()) {
+    if (hoi::wire::decode_frame(e.frame(), skeleton->num_joints(), pose).ok()) {
       for (const auto& q : pose->local_rotations) {
         if (!std::isfinite(q.norm()) || std::abs(q.norm() - 1.0) > 1e-6) __builtin_trap();
       }
@@ -51,7 +51,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   hoi::body::Skeleton skeleton = hoi::body::smpl_skeleton();
   hoi::body::Pose pose = hoi::body::Pose::rest(skeleton);
   // TCP: delimited stream, fed in pieces.
-  hoi::proto::DelimitedReader reader(4096);
+  hoi::wire::DelimitedReader reader(4096);
   std::size_t at = 0, piece = 1;
   hoi::v1::Envelope e;
   while (at < bytes.size()) {
@@ -71,7 +71,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // UDP / WebSocket: the whole input as one Envelope.
   if (e.ParseFromArray(data, static_cast<int>(size))) check_envelope(e, &skeleton, &pose);
   // Recordings.
-  (void)hoi::proto::parse_recording(std::string(hoi::proto::kRecordingMagic) + std::string(bytes));
+  (void)hoi::wire::parse_recording(std::string(hoi::wire::kRecordingMagic) + std::string(bytes));
   return 0;
 }
 
@@ -82,19 +82,19 @@ std::vector<std::string> hoi_fuzz_seeds() {
   hello.mutable_hello()->mutable_version()->set_major(1);
   hello.mutable_hello()->set_role(hoi::v1::ROLE_RIG);
   hello.mutable_hello()->set_performer("alice");
-  hoi::proto::encode_skeleton(s, "smpl", hello.mutable_hello()->mutable_skeleton());
+  hoi::wire::encode_skeleton(s, "smpl", hello.mutable_hello()->mutable_skeleton());
   hoi::v1::Envelope frame;
   hoi::body::Pose p = hoi::body::Pose::rest(s);
   p.root_position = hoi::Vec3(0, 0.9, 0);
-  hoi::proto::encode_frame(p, frame.mutable_frame());
+  hoi::wire::encode_frame(p, frame.mutable_frame());
   frame.mutable_frame()->set_sequence(7);
   frame.set_session_token(std::string(16, 'k'));
   hoi::v1::Envelope sub;
   sub.mutable_subscribe()->add_performers("alice");
   std::string stream;
-  hoi::proto::append_delimited(hello, &stream);
-  hoi::proto::append_delimited(frame, &stream);
-  hoi::proto::append_delimited(sub, &stream);
+  hoi::wire::append_delimited(hello, &stream);
+  hoi::wire::append_delimited(frame, &stream);
+  hoi::wire::append_delimited(sub, &stream);
   seeds.push_back(stream);
   seeds.push_back(frame.SerializeAsString());
   seeds.push_back(hello.SerializeAsString());

@@ -15,7 +15,7 @@
 #include "core/body/joint_map.h"
 #include "core/map/map_file.h"
 #include "server/listeners.h"
-#include "server/protocol/codec.h"
+#include "protocol/codec.h"
 #include "tests/core/map/test_maps.h"
 #include "tests/fuzz/fuzz_driver.h"
 
@@ -86,7 +86,7 @@ std::vector<std::string> hoi_fuzz_seeds() {
   for (int i = 0; i < 3; ++i) {
     pose.root_position = hoi::Vec3(0.1 * i, 0.9, 0.0);
     hoi::v1::Envelope e;
-    hoi::proto::encode_frame(pose, e.mutable_frame());
+    hoi::wire::encode_frame(pose, e.mutable_frame());
     e.mutable_frame()->set_sequence(static_cast<std::uint64_t>(i + 1));
     out.push_back("\1" + e.SerializeAsString());
   }

@@ -17,9 +17,9 @@
 #include "core/body/joint_map.h"
 #include "server/config.h"
 #include "server/pair_runtime.h"
-#include "server/protocol/codec.h"
-#include "server/protocol/framing.h"
-#include "server/protocol/recording.h"
+#include "protocol/codec.h"
+#include "protocol/framing.h"
+#include "protocol/recording.h"
 #include "tests/server/daemon_harness.h"
 #include "tests/server/stream_helpers.h"
 
@@ -39,7 +39,7 @@ std::vector<hoi::v1::AvatarPose> offline_poses(const Motion& m, std::size_t fram
   pc.target_object = "local_chair";
   auto pair = srv::PairRuntime::load(pc, room);
   EXPECT_TRUE(pair.ok());
-  auto skeleton = proto::decode_skeleton(m.skeleton);
+  auto skeleton = wire::decode_skeleton(m.skeleton);
   auto roles = body::make_smpl_joint_map(*skeleton, "auto");
   auto rt = retarget::Retargeter::create(*skeleton, retarget::smpl_roles(*roles), (*pair)->map, (*pair)->options);
   EXPECT_TRUE(rt.ok());
@@ -48,11 +48,11 @@ std::vector<hoi::v1::AvatarPose> offline_poses(const Motion& m, std::size_t fram
   body::FkState fk;
   fk.resize(skeleton->num_joints());
   for (std::size_t i = 0; i < frames; ++i) {
-    EXPECT_TRUE(proto::decode_frame(m.frames[i % m.frames.size()], skeleton->num_joints(), &person).ok());
+    EXPECT_TRUE(wire::decode_frame(m.frames[i % m.frames.size()], skeleton->num_joints(), &person).ok());
     retarget::FrameStats st;
     EXPECT_TRUE((*rt)->step(person, &avatar, &st).ok());
     hoi::v1::AvatarPose p;
-    proto::encode_pose_arrays(avatar, p.mutable_root_position_m(), p.mutable_local_rotations());
+    wire::encode_pose_arrays(avatar, p.mutable_root_position_m(), p.mutable_local_rotations());
     body::forward_kinematics(*skeleton, avatar, &fk);
     for (const Vec3& x : fk.positions) {
       for (int k = 0; k < 3; ++k) p.add_joint_positions_m(static_cast<float>(x[k]));
@@ -77,7 +77,7 @@ void expect_same_pose(const hoi::v1::AvatarPose& got, const hoi::v1::AvatarPose&
 }
 
 std::vector<hoi::v1::AvatarPose> poses_of(const std::string& recording, const std::string& performer) {
-  auto envs = proto::read_recording(recording);
+  auto envs = wire::read_recording(recording);
   EXPECT_TRUE(envs.ok()) << envs.status().to_string();
   std::vector<hoi::v1::AvatarPose> out;
   if (!envs.ok()) return out;
@@ -151,7 +151,7 @@ TEST(Daemon, RecordingsReplayAndRetarget) {
                                      dir + "/replay.log");
   EXPECT_EQ(wait_process(replay, 120), 0);
   EXPECT_EQ(wait_process(sub, 90), 0);
-  auto rig_rec = proto::read_recording(dir + "/rig.hoirec");
+  auto rig_rec = wire::read_recording(dir + "/rig.hoirec");
   ASSERT_TRUE(rig_rec.ok()) << rig_rec.status().to_string();
   ASSERT_EQ(rig_rec->size(), n + 1);  // Hello + frames
   EXPECT_TRUE((*rig_rec)[0].has_hello());
@@ -159,10 +159,10 @@ TEST(Daemon, RecordingsReplayAndRetarget) {
   EXPECT_EQ(poses_of(dir + "/sub.hoirec", "gina2").size(), n);
   EXPECT_TRUE(std::filesystem::exists(dir + "/sub.bvh"));
   // A subscriber recording replays too (its poses become frames).
-  auto sub_motion = proto::recorded_motion(*proto::read_recording(dir + "/sub.hoirec"), "gina");
+  auto sub_motion = wire::recorded_motion(*wire::read_recording(dir + "/sub.hoirec"), "gina");
   ASSERT_TRUE(sub_motion.ok()) << sub_motion.status().to_string();
   EXPECT_EQ(sub_motion->frames.size(), n);
-  EXPECT_FALSE(proto::recorded_motion(*proto::read_recording(dir + "/sub.hoirec"), "").ok());  // two performers
+  EXPECT_FALSE(wire::recorded_motion(*wire::read_recording(dir + "/sub.hoirec"), "").ok());  // two performers
   EXPECT_EQ(run_process({HOI_RETARGET_BIN, "--motion", dir + "/sub.hoirec", "--performer", "gina", "--map",
                          test_assets().map, "--out", dir + "/retargeted.bvh"},
                         120, dir + "/retarget.log"),
@@ -237,14 +237,14 @@ TEST(Daemon, MalformedInputIsAnsweredCountedAndHarmless) {
   };
   auto framed = [](const Envelope& e) {
     std::string out;
-    proto::append_delimited(e, &out);
+    wire::append_delimited(e, &out);
     return out;
   };
   const std::string ingest = daemon.endpoint("ingest_tcp");
   fatal(ingest, std::string("\x05garbage-bytes-here", 19), Error::BAD_MESSAGE, "garbage");
   {
     std::string huge;
-    proto::append_varint(2'000'000'000ull, &huge);
+    wire::append_varint(2'000'000'000ull, &huge);
     fatal(ingest, huge, Error::RESOURCE_EXHAUSTED, "2 GB prefix");
   }
   {
@@ -371,12 +371,12 @@ TEST(Daemon, SurvivesAStormOfMutatedInput) {
     h.mutable_hello()->set_role(hoi::v1::ROLE_RIG);
     h.mutable_hello()->set_performer("storm");
     *h.mutable_hello()->mutable_skeleton() = sit_motion().skeleton;
-    proto::append_delimited(h, &valid);
+    wire::append_delimited(h, &valid);
     for (std::uint64_t i = 1; i <= 5; ++i) {
       Envelope f;
       *f.mutable_frame() = sit_motion().frames[i];
       f.mutable_frame()->set_sequence(i);
-      proto::append_delimited(f, &valid);
+      wire::append_delimited(f, &valid);
     }
   }
   auto mutate = [&](std::string bytes) {
@@ -440,7 +440,7 @@ TEST(Daemon, UnreadNeverDroppedMessagesCloseTheConnection) {
   Envelope sub;
   sub.mutable_subscribe();
   std::string one;
-  proto::append_delimited(sub, &one);
+  wire::append_delimited(sub, &one);
   std::string many;
   for (int i = 0; i < 30000; ++i) many += one;
   (void)flood->send_raw(many);

@@ -4,12 +4,12 @@
 #include <gtest/gtest.h>
 
 #include "core/body/joint_map.h"
-#include "server/protocol/codec.h"
-#include "server/protocol/framing.h"
-#include "server/protocol/host_port.h"
-#include "server/protocol/recording.h"
+#include "protocol/codec.h"
+#include "protocol/framing.h"
+#include "protocol/host_port.h"
+#include "protocol/recording.h"
 
-namespace hoi::proto {
+namespace hoi::wire {
 namespace {
 
 hoi::v1::Envelope heartbeat(std::int64_t t) {
@@ -280,4 +280,4 @@ TEST(Recording, RoundTripAndRefusals) {
 }
 
 }  // namespace
-}  // namespace hoi::proto
+}  // namespace hoi::wire

@@ -10,12 +10,12 @@
 
 #include "clients/stream/stream_client.h"
 #include "core/body/bvh.h"
-#include "server/protocol/codec.h"
+#include "protocol/codec.h"
 #include "tests/server/daemon_harness.h"
 
 namespace hoi::test {
 
-using cli::StreamClient;
+using stream::StreamClient;
 using hoi::v1::Envelope;
 using hoi::v1::Error;
 
@@ -39,10 +39,10 @@ inline const Motion& sit_motion() {
     EXPECT_TRUE(raw.ok());
     auto motion = body::read_bvh(test_assets().sit_bvh, body::guess_metres_per_unit(raw->skeleton));
     EXPECT_TRUE(motion.ok());
-    proto::encode_skeleton(motion->skeleton, "auto", &out.skeleton);
+    wire::encode_skeleton(motion->skeleton, "auto", &out.skeleton);
     for (const auto& p : motion->frames) {
       hoi::v1::SkeletonFrame f;
-      proto::encode_frame(p, &f);
+      wire::encode_frame(p, &f);
       out.frames.push_back(f);
     }
     return out;

@@ -12,7 +12,7 @@
 #include "core/common/status.h"
 #include "hoi/v1/stream.pb.h"
 
-namespace hoi::proto {
+namespace hoi::wire {
 
 inline constexpr std::uint32_t kProtocolMajor = 1;
 inline constexpr std::uint32_t kProtocolMinor = 0;
@@ -56,4 +56,4 @@ Status check_version(const hoi::v1::Hello& hello);
 /// A performer or pair name: 1-64 of [A-Za-z0-9_.-].
 bool valid_name(std::string_view name);
 
-}  // namespace hoi::proto
+}  // namespace hoi::wire

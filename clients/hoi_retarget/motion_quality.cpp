@@ -1,4 +1,4 @@
-#include "clients/hoi_retarget/metrics.h"
+#include "clients/hoi_retarget/motion_quality.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 #include "core/geometry/polygon_2d.h"
 #include "core/geometry/winding_number.h"
 
-namespace hoi::cli {
+namespace hoi::quality {
 namespace {
 
 double percentile(std::vector<double> v, double q) {
@@ -32,7 +32,7 @@ double ratio(long a, long b) {
 
 }  // namespace
 
-Metrics::Metrics(const body::Skeleton& skeleton, const retarget::RoleSet& roles,
+MotionQuality::MotionQuality(const body::Skeleton& skeleton, const retarget::RoleSet& roles,
                  const body::MassModel* mass, const geo::TriMesh* source_surface,
                  const geo::TriMesh* target_surface, double contact_distance_m, double frame_time_s,
                  bool floor_contacts)
@@ -53,7 +53,7 @@ Metrics::Metrics(const body::Skeleton& skeleton, const retarget::RoleSet& roles,
   last_foot_contact_.assign(roles.joint.size(), false);
 }
 
-bool Metrics::statically_balanced(const body::MassModel& mass, const retarget::RoleSet& roles,
+bool MotionQuality::statically_balanced(const body::MassModel& mass, const retarget::RoleSet& roles,
                                   const std::vector<Vec3>& positions,
                                   const geo::TriangleTree* surface, bool floor,
                                   double contact_distance_m) {
@@ -74,7 +74,7 @@ bool Metrics::statically_balanced(const body::MassModel& mass, const retarget::R
   return geo::signed_distance_to_convex(hull, Eigen::Vector2d(c.x(), c.z())) <= 1e-3;
 }
 
-void Metrics::add_frame(const body::Pose& person, const body::Pose& avatar,
+void MotionQuality::add_frame(const body::Pose& person, const body::Pose& avatar,
                         const std::vector<Vec3>& targets, const retarget::FrameStats& stats) {
   body::forward_kinematics(skeleton_, person, &fp_);
   body::forward_kinematics(skeleton_, avatar, &fa_);
@@ -82,7 +82,7 @@ void Metrics::add_frame(const body::Pose& person, const body::Pose& avatar,
   add_frame(fp_.positions, fa_.positions, &targets, stats, stats.solve_us / 1000.0);
 }
 
-void Metrics::add_frame(const std::vector<Vec3>& person, const std::vector<Vec3>& avatar,
+void MotionQuality::add_frame(const std::vector<Vec3>& person, const std::vector<Vec3>& avatar,
                         const std::vector<Vec3>* targets, const retarget::FrameStats& stats,
                         double method_ms) {
   HOI_CHECK(person.size() == static_cast<std::size_t>(skeleton_.num_joints()) &&
@@ -197,7 +197,7 @@ void Metrics::add_frame(const std::vector<Vec3>& person, const std::vector<Vec3>
   records_.push_back(rec);
 }
 
-std::string Metrics::json(const std::string& method) const {
+std::string MotionQuality::json(const std::string& method) const {
   char solver_balance[64] = "null";
   if (method == "ours")
     std::snprintf(solver_balance, sizeof solver_balance, "%.4f",
@@ -233,7 +233,7 @@ std::string Metrics::json(const std::string& method) const {
   return buf;
 }
 
-std::string Metrics::frames_csv() const {
+std::string MotionQuality::frames_csv() const {
   std::string out =
       "frame,solved,solve_ms,iterations,contact_error_cm,contact_joints,pelvis_y_person_m,pelvis_y_"
       "avatar_m,"
@@ -252,4 +252,4 @@ std::string Metrics::frames_csv() const {
   return out;
 }
 
-}  // namespace hoi::cli
+}  // namespace hoi::quality

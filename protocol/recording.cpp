@@ -1,13 +1,13 @@
-#include "server/protocol/recording.h"
+#include "protocol/recording.h"
 
 #include <cerrno>
 #include <cstring>
 #include <fstream>
 #include <sstream>
 
-#include "server/protocol/framing.h"
+#include "protocol/framing.h"
 
-namespace hoi::proto {
+namespace hoi::wire {
 
 namespace {
 constexpr std::size_t kMagicBytes = sizeof(kRecordingMagic) - 1;
@@ -126,4 +126,4 @@ Result<std::vector<hoi::v1::Envelope>> read_recording(const std::string& path) {
   return r;
 }
 
-}  // namespace hoi::proto
+}  // namespace hoi::wire

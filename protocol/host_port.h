@@ -10,7 +10,7 @@
 
 #include "core/common/status.h"
 
-namespace hoi::proto {
+namespace hoi::wire {
 
 struct HostPort {
   std::string host;  ///< a name or an address, without brackets
@@ -28,4 +28,4 @@ enum class PortZero : std::uint8_t {
 /// Parses "HOST:PORT" or "[IPV6]:PORT"; invalid_argument saying what is expected otherwise.
 Result<HostPort> parse_host_port(std::string_view text, PortZero zero);
 
-}  // namespace hoi::proto
+}  // namespace hoi::wire

@@ -1,4 +1,4 @@
-#include "server/metrics.h"
+#include "server/prometheus.h"
 
 #include <cstdio>
 #include <fstream>

@@ -12,7 +12,7 @@
 #include "core/common/status.h"
 #include "hoi/v1/stream.pb.h"
 
-namespace hoi::proto {
+namespace hoi::wire {
 
 inline constexpr char kRecordingMagic[] = "HOIREC1\n";
 
@@ -52,4 +52,4 @@ Result<std::vector<hoi::v1::Envelope>> read_recording(const std::string& path);
 /// The same, from bytes in memory.
 Result<std::vector<hoi::v1::Envelope>> parse_recording(std::string_view bytes);
 
-}  // namespace hoi::proto
+}  // namespace hoi::wire

@@ -1,8 +1,8 @@
-#include "server/protocol/framing.h"
+#include "protocol/framing.h"
 
 #include <google/protobuf/message_lite.h>
 
-namespace hoi::proto {
+namespace hoi::wire {
 
 void append_varint(std::uint64_t value, std::string* out) {
   while (value >= 0x80) {
@@ -59,4 +59,4 @@ Result<bool> DelimitedReader::next(std::string_view* message) {
   return true;
 }
 
-}  // namespace hoi::proto
+}  // namespace hoi::wire

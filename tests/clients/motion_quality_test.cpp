@@ -1,7 +1,7 @@
-// Unit tests of hoi-retarget's metrics (clients/hoi_retarget/metrics.h): bone length error,
+// Unit tests of hoi-retarget's metrics (clients/hoi_retarget/motion_quality.h): bone length error,
 // contact distance error, penetration and the geometric balance rule, on hand-built joint
 // positions with known answers.
-#include "clients/hoi_retarget/metrics.h"
+#include "clients/hoi_retarget/motion_quality.h"
 
 #include <gtest/gtest.h>
 
@@ -10,12 +10,12 @@
 #include "core/assets/chair_template.h"
 #include "core/body/joint_map.h"
 
-namespace hoi::cli {
+namespace hoi::quality {
 namespace {
 
 using body::Smpl;
 
-class MetricsTest : public ::testing::Test {
+class MotionQualityTest : public ::testing::Test {
  protected:
   void SetUp() override {
     skeleton_ = body::smpl_skeleton();
@@ -40,8 +40,8 @@ class MetricsTest : public ::testing::Test {
   retarget::FrameStats solved_;
 };
 
-TEST_F(MetricsTest, BoneLengthErrorIsZeroForRigidMotionAndMeasuresAStretch) {
-  Metrics m(skeleton_, roles_, &mass_, nullptr, nullptr, 0.12, 1.0 / 30);
+TEST_F(MotionQualityTest, BoneLengthErrorIsZeroForRigidMotionAndMeasuresAStretch) {
+  MotionQuality m(skeleton_, roles_, &mass_, nullptr, nullptr, 0.12, 1.0 / 30);
   std::vector<Vec3> moved = rest_;
   const Eigen::Quaterniond q(Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()));
   for (auto& p : moved) p = q * p + Vec3(0.3, 0.1, -2.0);
@@ -57,10 +57,10 @@ TEST_F(MetricsTest, BoneLengthErrorIsZeroForRigidMotionAndMeasuresAStretch) {
       << m.json("no-ik");
 }
 
-TEST_F(MetricsTest, ContactErrorComparesDistancesToEachSurface) {
+TEST_F(MotionQualityTest, ContactErrorComparesDistancesToEachSurface) {
   const geo::TriMesh i1 = assets::make_chair({.seat_height_m = 0.45}).value();
   const geo::TriMesh i2 = assets::make_chair({.seat_height_m = 0.40}).value();
-  Metrics m(skeleton_, roles_, &mass_, &i1, &i2, 0.12, 1.0 / 30);
+  MotionQuality m(skeleton_, roles_, &mass_, &i1, &i2, 0.12, 1.0 / 30);
   // Every joint 3 m up (no contact) except the pelvis, 5 cm above the source seat's centre.
   std::vector<Vec3> person(rest_.size(), Vec3(0, 3, 0));
   person[j(Smpl::kPelvis)] = Vec3(0, 0.50, 0);
@@ -87,24 +87,24 @@ TEST_F(MetricsTest, ContactErrorComparesDistancesToEachSurface) {
   EXPECT_NE(m.frames_csv().find(",nan,0,"), std::string::npos);
 }
 
-TEST_F(MetricsTest, StaticBalanceNeedsTheCentreOfMassOverTheSupport) {
+TEST_F(MotionQualityTest, StaticBalanceNeedsTheCentreOfMassOverTheSupport) {
   // Feet at the corners of a 20 cm square on the floor, the rest of the body above its centre.
   std::vector<Vec3> body(rest_.size(), Vec3(0, 1.0, 0));
   body[j(Smpl::kLeftAnkle)] = Vec3(0.1, 0.05, -0.1);
   body[j(Smpl::kRightAnkle)] = Vec3(-0.1, 0.05, -0.1);
   body[j(Smpl::kLeftFoot)] = Vec3(0.1, 0.02, 0.1);
   body[j(Smpl::kRightFoot)] = Vec3(-0.1, 0.02, 0.1);
-  EXPECT_TRUE(Metrics::statically_balanced(mass_, roles_, body, nullptr, true, 0.12));
+  EXPECT_TRUE(MotionQuality::statically_balanced(mass_, roles_, body, nullptr, true, 0.12));
   // The upper body 1 m forward: the CoM leaves the square.
   std::vector<Vec3> leaning = body;
   for (std::size_t k = 0; k < leaning.size(); ++k) {
     if (leaning[k].y() > 0.5) leaning[k].x() += 1.0;
   }
-  EXPECT_FALSE(Metrics::statically_balanced(mass_, roles_, leaning, nullptr, true, 0.12));
+  EXPECT_FALSE(MotionQuality::statically_balanced(mass_, roles_, leaning, nullptr, true, 0.12));
   // Without the floor as a support nothing touches: not balanced.
-  EXPECT_FALSE(Metrics::statically_balanced(mass_, roles_, body, nullptr, false, 0.12));
+  EXPECT_FALSE(MotionQuality::statically_balanced(mass_, roles_, body, nullptr, false, 0.12));
   // The agreement counts only frames where the person is balanced.
-  Metrics m(skeleton_, roles_, &mass_, nullptr, nullptr, 0.12, 1.0 / 30);
+  MotionQuality m(skeleton_, roles_, &mass_, nullptr, nullptr, 0.12, 1.0 / 30);
   m.add_frame(body, body, nullptr, solved_, 0.0);
   m.add_frame(body, leaning, nullptr, solved_, 0.0);
   m.add_frame(leaning, leaning, nullptr, solved_, 0.0);
@@ -113,4 +113,4 @@ TEST_F(MetricsTest, StaticBalanceNeedsTheCentreOfMassOverTheSupport) {
 }
 
 }  // namespace
-}  // namespace hoi::cli
+}  // namespace hoi::quality

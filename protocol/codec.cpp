@@ -1,9 +1,9 @@
-#include "server/protocol/codec.h"
+#include "protocol/codec.h"
 
 #include <cmath>
 #include <unordered_set>
 
-namespace hoi::proto {
+namespace hoi::wire {
 
 void encode_skeleton(const body::Skeleton& skeleton, std::string_view joint_map,
                      hoi::v1::SkeletonDefinition* out) {
@@ -129,4 +129,4 @@ bool valid_name(std::string_view name) {
   return true;
 }
 
-}  // namespace hoi::proto
+}  // namespace hoi::wire

@@ -1,8 +1,8 @@
-#include "server/protocol/host_port.h"
+#include "protocol/host_port.h"
 
 #include <charconv>
 
-namespace hoi::proto {
+namespace hoi::wire {
 
 std::string HostPort::to_string() const {
   return host.find(':') != std::string::npos ? "[" + host + "]:" + std::to_string(port) : host + ":" + std::to_string(port);
@@ -36,4 +36,4 @@ Result<HostPort> parse_host_port(std::string_view text, PortZero zero) {
   return HostPort{std::string(host), static_cast<std::uint16_t>(value)};
 }
 
-}  // namespace hoi::proto
+}  // namespace hoi::wire

@@ -22,7 +22,7 @@
 #include "core/geometry/closest_point.h"
 #include "core/retarget/retargeter.h"
 
-namespace hoi::cli {
+namespace hoi::quality {
 
 /// One frame's measurements (a row of frames.csv). Lengths in the unit named by the member.
 struct FrameRecord {
@@ -41,12 +41,12 @@ struct FrameRecord {
   bool avatar_balanced = false;  ///< the same for the avatar (I2 and floor contacts)
 };
 
-class Metrics {
+class MotionQuality {
  public:
   /// `skeleton`, `roles` and `mass` (may be null: no balance) must outlive this object.
   /// `source_surface` is I1 and `target_surface` I2 (both null without a map: floor only).
   /// `floor_contacts`: whether y = 0 counts as a support and contact surface.
-  Metrics(const body::Skeleton& skeleton, const retarget::RoleSet& roles,
+  MotionQuality(const body::Skeleton& skeleton, const retarget::RoleSet& roles,
           const body::MassModel* mass, const geo::TriMesh* source_surface,
           const geo::TriMesh* target_surface, double contact_distance_m, double frame_time_s,
           bool floor_contacts = true);
@@ -99,4 +99,4 @@ class Metrics {
   long solver_balanced_source_ = 0, solver_balanced_both_ = 0;
 };
 
-}  // namespace hoi::cli
+}  // namespace hoi::quality

@@ -19,7 +19,7 @@ namespace google::protobuf {
 class MessageLite;
 }
 
-namespace hoi::proto {
+namespace hoi::wire {
 
 /// Appends `message`'s size varint and its bytes to `out`. Returns false if it does not
 /// serialize (never for our messages with all fields set).
@@ -54,4 +54,4 @@ class DelimitedReader {
   bool failed_ = false;
 };
 
-}  // namespace hoi::proto
+}  // namespace hoi::wire
