@@ -1,7 +1,8 @@
 #pragma once
 /// \file
-/// What every connection of the daemon shares: the room, the counters, the limits, and the
-/// registry of live sessions (for shutdown and admin listings).
+/// What every connection of the daemon shares: the room, the counters, the live config, and
+/// the registry of live sessions (for shutdown and admin listings). The small helpers it
+/// holds or hands out have their own headers (included here for the sessions' convenience).
 
 #include <atomic>
 #include <chrono>
@@ -13,9 +14,12 @@
 #include <string_view>
 #include <unordered_map>
 
-#include "server/live_config.h"
+#include "server/connection_slot.h"
 #include "server/counters.h"
+#include "server/live_config.h"
+#include "server/rate_limited_warn.h"
 #include "server/room.h"
+#include "server/tokens.h"
 
 namespace boost::asio::ssl {
 class context;
@@ -24,61 +28,6 @@ class context;
 namespace hoi::srv {
 
 class Session;
-
-/// Warnings about bad client input: at most one line per second per kind, with the number
-/// suppressed in between, so a flood of garbage cannot flood the log.
-class RateLimitedWarn {
- public:
-  void warn(const char* kind, const std::string& message);
-
- private:
-  std::mutex mu_;
-  struct State {
-    std::int64_t last_us = 0;
-    std::uint64_t suppressed = 0;
-  };
-  std::unordered_map<std::string, State> state_;
-};
-
-/// Holds one of a listener's connection slots while alive.
-/// Connections per source address on one listener (limits.max_connections_per_address).
-class AddressTable {
- public:
-  /// Counts one more connection from `address`; returns the count including it.
-  int acquire(const std::string& address);
-  void release(const std::string& address);
-
- private:
-  std::mutex mu_;
-  std::unordered_map<std::string, int> counts_;
-};
-
-/// Holds one of a listener's connection slots (and its source address's) while alive.
-class ConnectionSlot {
- public:
-  explicit ConnectionSlot(std::shared_ptr<std::atomic<int>> active, std::shared_ptr<AddressTable> table = nullptr,
-                          std::string address = {})
-      : active_(std::move(active)), table_(std::move(table)), address_(std::move(address)) {
-    if (active_) active_->fetch_add(1);
-  }
-  ~ConnectionSlot() {
-    if (active_) active_->fetch_sub(1);
-    if (table_) table_->release(address_);
-  }
-  ConnectionSlot(const ConnectionSlot&) = delete;
-  ConnectionSlot& operator=(const ConnectionSlot&) = delete;
-
- private:
-  std::shared_ptr<std::atomic<int>> active_;
-  std::shared_ptr<AddressTable> table_;  // acquired by the listener for this connection
-  std::string address_;
-};
-
-/// Constant-time token comparison (the time depends on the lengths only). An empty
-/// `expected` matches nothing.
-bool token_equal(std::string_view given, std::string_view expected);
-/// Reads a token file (the first line, trailing whitespace dropped; at least 16 characters).
-Result<std::string> read_token_file(const std::string& path);
 
 struct ServerContext {
   /// The room config in force (ReloadConfig swaps it); ask it each time, keep no copy.
