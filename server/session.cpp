@@ -5,7 +5,7 @@
 #include <boost/asio/post.hpp>
 #include <spdlog/spdlog.h>
 
-#include "server/protocol/codec.h"
+#include "protocol/codec.h"
 
 namespace hoi::srv {
 
@@ -26,7 +26,7 @@ std::string printable(const std::string& text) {
 Session::Session(ServerContext* ctx, Accept accept, std::string peer, const asio::any_io_executor& strand,
                  const char* transport)
     : ctx_(ctx), strand_(strand), peer_(std::move(peer)), transport_(transport), accept_(accept),
-      id_(ctx->next_session.fetch_add(1)), max_poses_(static_cast<std::size_t>(ctx->config->limits.subscriber_queue)),
+      id_(ctx->next_session.fetch_add(1)), max_poses_(static_cast<std::size_t>(ctx->config->get()->limits.subscriber_queue)),
       idle_timer_(strand), close_timer_(strand), last_read_us_(now_us()) {
   batch_.reserve(64);
   arena_block_.reset(new char[kArenaBlockBytes]);
@@ -196,7 +196,7 @@ void Session::fail(Error::Code code, const std::string& message, bool fatal) {
 }
 
 void Session::arm_idle_timer() {
-  const double idle_s = ctx_->config->limits.idle_timeout_s;
+  const double idle_s = ctx_->config->get()->limits.idle_timeout_s;
   const auto period = std::chrono::microseconds(std::max<std::int64_t>(static_cast<std::int64_t>(idle_s * 1e6 / 4), 20000));
   idle_timer_.expires_after(period);
   idle_timer_.async_wait([self = shared_from_this(), idle_s](const boost::system::error_code& ec) {
@@ -271,7 +271,7 @@ bool Session::on_message(std::string_view bytes) {
 }
 
 void Session::handle_hello(const hoi::v1::Hello& hello) {
-  if (Status s = proto::check_version(hello); !s.ok()) {
+  if (Status s = wire::check_version(hello); !s.ok()) {
     ctx_->counters->version_mismatches.fetch_add(1, std::memory_order_relaxed);
     fail(Error::UNSUPPORTED_VERSION, s.message(), true);
     return;
@@ -280,7 +280,7 @@ void Session::handle_hello(const hoi::v1::Hello& hello) {
     fail(Error::INVALID_ARGUMENT, "client_name is longer than 64 characters", true);
     return;
   }
-  if (!hello.pair_id().empty() && !proto::valid_name(hello.pair_id())) {
+  if (!hello.pair_id().empty() && !wire::valid_name(hello.pair_id())) {
     fail(Error::INVALID_ARGUMENT, "Hello.pair_id must be 1-64 characters of [A-Za-z0-9_.-]", true);
     return;
   }
@@ -306,11 +306,11 @@ void Session::handle_hello(const hoi::v1::Hello& hello) {
     return;
   }
   if (rig) {
-    if (!proto::valid_name(hello.performer())) {
+    if (!wire::valid_name(hello.performer())) {
       fail(Error::INVALID_ARGUMENT, "Hello.performer must be 1-64 characters of [A-Za-z0-9_.-]", true);
       return;
     }
-    auto skeleton = proto::decode_skeleton(hello.skeleton());
+    auto skeleton = wire::decode_skeleton(hello.skeleton());
     if (!skeleton.ok()) {
       fail(Error::INVALID_ARGUMENT, "Hello.skeleton: " + skeleton.status().message(), true);
       return;
@@ -337,8 +337,8 @@ void Session::handle_hello(const hoi::v1::Hello& hello) {
 hoi::v1::Envelope Session::welcome() const {
   hoi::v1::Envelope e;
   hoi::v1::Welcome* w = e.mutable_welcome();
-  w->mutable_version()->set_major(proto::kProtocolMajor);
-  w->mutable_version()->set_minor(proto::kProtocolMinor);
+  w->mutable_version()->set_major(wire::kProtocolMajor);
+  w->mutable_version()->set_minor(wire::kProtocolMinor);
   w->set_room(ctx_->room->id());
   w->set_server_time_us(now_us());
   return e;
@@ -412,10 +412,13 @@ void Session::finish() {
   if (has_token_) ctx_->room->revoke_token(token_);
   if (sink_added_) ctx_->room->remove_sink(this);
   sink_added_ = false;
+  // The connection's slot frees at its close, not when the last handler lets go of the
+  // session; counted after, so a close that has been counted has freed its slot.
+  slot_.reset();
   ctx_->counters->connections_closed.fetch_add(1, std::memory_order_relaxed);
   if (was_rig) {
     spdlog::info("rig {} (session {}) closed; performer '{}' waits {:.0f} s for it", peer_, id_, performer_->name(),
-                 ctx_->config->limits.performer_linger_s);
+                 ctx_->config->get()->limits.performer_linger_s);
   } else if (was_sub) {
     spdlog::info("subscriber {} (session {}) closed", peer_, id_);
   } else {

@@ -4,10 +4,12 @@
 
 #include <cctype>
 #include <filesystem>
+#include <algorithm>
 #include <fstream>
-#include <sstream>
 
 #include "core/common/sha256.h"
+#include "hoi/v1/web.pb.h"
+#include "server/json_reply.h"
 #include "server/room.h"
 
 namespace hoi::srv {
@@ -64,38 +66,6 @@ std::optional<std::string> read_small_file(const fs::path& path, std::size_t lim
     return std::nullopt;
   }
   return bytes;
-}
-
-void json_string(std::ostringstream& out, std::string_view s) {
-  out << '"';
-  for (const char ch : s) {
-    const auto c = static_cast<unsigned char>(ch);
-    switch (c) {
-      case '"':
-        out << "\\\"";
-        break;
-      case '\\':
-        out << "\\\\";
-        break;
-      case '\n':
-        out << "\\n";
-        break;
-      case '\r':
-        out << "\\r";
-        break;
-      case '\t':
-        out << "\\t";
-        break;
-      default:
-        if (c < 0x20 || c == 0x7f) {
-          static const char* hex = "0123456789abcdef";
-          out << "\\u00" << hex[c >> 4] << hex[c & 15];
-        } else {
-          out << ch;
-        }
-    }
-  }
-  out << '"';
 }
 
 WebResponse text_response(http::status status, std::string body) {
@@ -167,8 +137,8 @@ const char* WebRoutes::content_type_for(std::string_view name) {
   return it == types.end() ? "application/octet-stream" : it->second;
 }
 
-WebRoutes::WebRoutes(const RoomConfig& config, std::string web_root, const Room* room)
-    : web_root_(std::move(web_root)), config_(&config), room_(room) {
+WebRoutes::WebRoutes(LiveConfig* config, std::string web_root, const Room* room)
+    : web_root_(std::move(web_root)), config_(config), room_(room) {
   std::error_code ec;
   if (!web_root_.empty() && fs::is_directory(web_root_, ec)) {
     std::size_t total = 0;
@@ -213,6 +183,12 @@ WebRoutes::WebRoutes(const RoomConfig& config, std::string web_root, const Room*
   } else {
     spdlog::info("viewer: not built (no index.html in '{}'); / answers 404", web_root_);
   }
+  meshes_.store(load_meshes(*config->get()));
+  config->on_publish([this](const RoomConfig& next) { meshes_.store(load_meshes(next)); });
+}
+
+std::shared_ptr<const WebRoutes::MeshTable> WebRoutes::load_meshes(const RoomConfig& config) {
+  auto meshes = std::make_shared<MeshTable>();
   for (const ObjectConfig& o : config.objects) {
     if (o.mesh.empty()) continue;
     std::string why;
@@ -221,13 +197,20 @@ WebRoutes::WebRoutes(const RoomConfig& config, std::string web_root, const Room*
       spdlog::warn("object '{}': mesh {} not served: {}", o.id, o.mesh, why);
       continue;
     }
-    File f;
-    f.content_type = content_type_for(o.mesh);
-    f.etag = etag_of(*bytes);
-    f.cache_control = "no-cache";
-    f.bytes = std::move(*bytes);
-    meshes_.emplace(o.id, std::move(f));
+    Mesh m;
+    m.path = o.mesh;
+    m.file.content_type = content_type_for(o.mesh);
+    m.file.etag = etag_of(*bytes);
+    m.file.cache_control = "no-cache";
+    m.file.bytes = std::move(*bytes);
+    meshes->emplace(o.id, std::move(m));
   }
+  return meshes;
+}
+
+const WebRoutes::File* WebRoutes::find_mesh(const MeshTable& meshes, const ObjectConfig& o) {
+  const auto it = meshes.find(o.id);
+  return it == meshes.end() || it->second.path != o.mesh ? nullptr : &it->second.file;
 }
 
 WebResponse WebRoutes::file_response(const File& f, bool head,
@@ -252,56 +235,46 @@ WebResponse WebRoutes::file_response(const File& f, bool head,
 WebResponse WebRoutes::room_json() const {
   std::vector<std::string> loaded;
   if (room_ != nullptr) loaded = room_->pair_ids();
-  std::ostringstream out;
-  out.precision(9);
-  out << "{\"room\":";
-  json_string(out, config_->room);
-  out << ",\"viewer\":" << (viewer_available() ? "true" : "false") << ",\"objects\":[";
-  for (std::size_t i = 0; i < config_->objects.size(); ++i) {
-    const ObjectConfig& o = config_->objects[i];
-    const auto mesh = meshes_.find(o.id);
-    out << (i ? "," : "") << "{\"id\":";
-    json_string(out, o.id);
-    if (mesh != meshes_.end()) {
-      out << ",\"mesh_url\":";
-      json_string(out, "/v1/objects/" + o.id + "/mesh");
-      out << ",\"mesh_format\":";
-      json_string(out, lower_extension(o.mesh));
-    } else {
-      out << ",\"mesh_url\":null,\"mesh_format\":null";
+  const auto config = config_->get();
+  const auto meshes = meshes_.load();
+  hoi::v1::RoomView view;
+  view.set_room(config->room);
+  view.set_viewer(viewer_available());
+  for (const ObjectConfig& o : config->objects) {
+    hoi::v1::RoomObject* out = view.add_objects();
+    out->set_id(o.id);
+    if (find_mesh(*meshes, o) != nullptr) {
+      out->set_mesh_url("/v1/objects/" + o.id + "/mesh");
+      out->set_mesh_format(lower_extension(o.mesh));
     }
     const FloorPose& p = o.room_from_object;
-    out << ",\"room_from_object\":{\"position\":[" << p.position.x() << "," << p.position.y() << ","
-        << p.position.z() << "],\"yaw_deg\":" << p.yaw_deg << "}}";
+    for (int k = 0; k < 3; ++k) out->mutable_room_from_object()->add_position(p.position[k]);
+    out->mutable_room_from_object()->set_yaw_deg(p.yaw_deg);
   }
-  out << "],\"pairs\":[";
-  for (std::size_t i = 0; i < config_->pairs.size(); ++i) {
-    const PairConfig& pc = config_->pairs[i];
-    bool is_loaded = false;
-    for (const std::string& id : loaded) is_loaded = is_loaded || id == pc.id;
-    out << (i ? "," : "") << "{\"id\":";
-    json_string(out, pc.id);
-    out << ",\"target_object\":";
-    json_string(out, pc.target_object);
-    out << ",\"source_object\":";
-    json_string(out, pc.source_object);
-    out << ",\"preset\":";
-    json_string(out, pc.preset);
-    out << ",\"loaded\":" << (is_loaded ? "true" : "false") << "}";
+  for (const PairConfig& pc : config->pairs) {
+    hoi::v1::RoomPair* out = view.add_pairs();
+    out->set_id(pc.id);
+    out->set_target_object(pc.target_object);
+    out->set_source_object(pc.source_object);
+    out->set_preset(pc.preset);
+    out->set_loaded(std::find(loaded.begin(), loaded.end(), pc.id) != loaded.end());
   }
-  out << "],\"performers\":[";
-  for (std::size_t i = 0; i < config_->performers.size(); ++i) {
-    out << (i ? "," : "") << "{\"name\":";
-    json_string(out, config_->performers[i].name);
-    out << ",\"pair\":";
-    json_string(out, config_->performers[i].pair);
-    out << "}";
+  for (const PerformerConfig& pf : config->performers) {
+    hoi::v1::PerformerAssignment* out = view.add_performers();
+    out->set_name(pf.name);
+    out->set_pair(pf.pair);
   }
-  out << "],\"stream\":\"/v1/stream\"}\n";
+  view.set_stream("/v1/stream");
+  auto json = to_json(view);
+  if (!json.ok()) {
+    // Text of room.yaml that is not UTF-8 (the config reader takes the bytes as they are).
+    spdlog::error("/v1/room: {}", json.status().message());
+    return text_response(http::status::internal_server_error, "the room cannot be described: " + json.status().message() + "\n");
+  }
   WebResponse r(http::status::ok, 11);
   r.set(http::field::content_type, "application/json");
   r.set(http::field::cache_control, "no-store");
-  r.body() = out.str();
+  r.body() = std::move(*json) + "\n";
   r.prepare_payload();
   return r;
 }
@@ -328,14 +301,16 @@ std::optional<WebResponse> WebRoutes::handle(std::string_view target, bool head,
                            "not found (objects: GET /v1/objects/{id}/mesh)\n");
     const std::string_view id =
         path.substr(kObjects.size(), path.size() - kObjects.size() - kMesh.size());
-    const auto it = meshes_.find(id);
-    if (it == meshes_.end()) {
-      const bool known = config_->find_object(id) != nullptr;
+    const auto config = config_->get();
+    const ObjectConfig* object = config->find_object(id);
+    const auto meshes = meshes_.load();  // held: `mesh` points into it
+    const File* mesh = object == nullptr ? nullptr : find_mesh(*meshes, *object);
+    if (mesh == nullptr) {
       return text_response(http::status::not_found,
-                           known ? "this object has no mesh (set objects[].mesh in room.yaml)\n"
-                                 : "no such object (see GET /v1/room)\n");
+                           object != nullptr ? "this object has no mesh (set objects[].mesh in room.yaml)\n"
+                                             : "no such object (see GET /v1/room)\n");
     }
-    return file_response(it->second, head, if_none_match);
+    return file_response(*mesh, head, if_none_match);
   }
   if (path.rfind("/v1/", 0) == 0)
     return std::nullopt;  // the API's other routes, or the caller's 404

@@ -1,5 +1,7 @@
 #include "clients/stream/stream_client.h"
 
+#include "protocol/host_port.h"
+
 #include <chrono>
 #include <optional>
 
@@ -12,39 +14,14 @@
 #include <boost/beast/websocket.hpp>
 #include <boost/beast/websocket/ssl.hpp>
 
-#include "server/protocol/codec.h"
-#include "server/protocol/framing.h"
+#include "protocol/codec.h"
+#include "protocol/framing.h"
 
-namespace hoi::cli {
+namespace hoi::stream {
 
 namespace asio = boost::asio;
 namespace beast = boost::beast;
 using asio::ip::tcp;
-
-Status split_host_port(const std::string& address, std::string* host, std::uint16_t* port) {
-  std::string h, p;
-  if (!address.empty() && address.front() == '[') {
-    const auto close = address.find(']');
-    if (close == std::string::npos || close + 2 > address.size() || address[close + 1] != ':') {
-      return invalid_argument("address must be HOST:PORT, got '" + address + "'");
-    }
-    h = address.substr(1, close - 1);
-    p = address.substr(close + 2);
-  } else {
-    const auto colon = address.rfind(':');
-    if (colon == std::string::npos) return invalid_argument("address must be HOST:PORT, got '" + address + "'");
-    h = address.substr(0, colon);
-    p = address.substr(colon + 1);
-  }
-  char* end = nullptr;
-  const long v = std::strtol(p.c_str(), &end, 10);
-  if (h.empty() || p.empty() || *end != '\0' || v <= 0 || v > 65535) {
-    return invalid_argument("address must be HOST:PORT, got '" + address + "'");
-  }
-  *host = h;
-  *port = static_cast<std::uint16_t>(v);
-  return Status();
-}
 
 struct StreamClient::Impl {
   asio::io_context io;
@@ -55,7 +32,7 @@ struct StreamClient::Impl {
   std::optional<asio::ssl::stream<tcp::socket&>> tls;
   // WebSocket inside TLS (wss://), over `tls`.
   std::optional<beast::websocket::stream<asio::ssl::stream<tcp::socket&>&>> wss;
-  proto::DelimitedReader reader{64 << 20};
+  wire::DelimitedReader reader{64 << 20};
   beast::flat_buffer ws_buffer;
   std::array<char, 65536> buffer{};
   std::string out;
@@ -122,9 +99,9 @@ Result<std::unique_ptr<StreamClient>> StreamClient::connect(const std::string& a
     path = slash == std::string::npos ? "/v1/stream" : hostport.substr(slash);
     if (slash != std::string::npos) hostport = hostport.substr(0, slash);
   }
-  std::string host;
-  std::uint16_t port = 0;
-  HOI_RETURN_IF_ERROR(split_host_port(hostport, &host, &port));
+  HOI_ASSIGN_OR_RETURN(const wire::HostPort hp, wire::parse_host_port(hostport, wire::PortZero::kRefused));
+  std::string host = hp.host;  // SSL_ctrl below takes a mutable pointer
+  const std::uint16_t port = hp.port;
   tcp::resolver resolver(m.io);
   boost::system::error_code ec;
   const auto endpoints = resolver.resolve(host, std::to_string(port), ec);
@@ -194,7 +171,7 @@ Status StreamClient::send(const hoi::v1::Envelope& envelope) {
     if (ec) return Status(StatusCode::kUnavailable, "send failed: " + ec.message());
     return Status();
   }
-  proto::append_delimited(envelope, &m.out);
+  wire::append_delimited(envelope, &m.out);
   return send_raw(m.out);
 }
 
@@ -265,8 +242,8 @@ Result<hoi::v1::Welcome> StreamClient::hello(const hoi::v1::Hello& hello, double
   hoi::v1::Envelope e;
   *e.mutable_hello() = hello;
   if (!e.hello().has_version()) {
-    e.mutable_hello()->mutable_version()->set_major(proto::kProtocolMajor);
-    e.mutable_hello()->mutable_version()->set_minor(proto::kProtocolMinor);
+    e.mutable_hello()->mutable_version()->set_major(wire::kProtocolMajor);
+    e.mutable_hello()->mutable_version()->set_minor(wire::kProtocolMinor);
   }
   HOI_RETURN_IF_ERROR(send(e));
   hoi::v1::Envelope reply;
@@ -314,4 +291,4 @@ void StreamClient::close() {
   }
 }
 
-}  // namespace hoi::cli
+}  // namespace hoi::stream

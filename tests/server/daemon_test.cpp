@@ -17,9 +17,9 @@
 #include "core/body/joint_map.h"
 #include "server/config.h"
 #include "server/pair_runtime.h"
-#include "server/protocol/codec.h"
-#include "server/protocol/framing.h"
-#include "server/protocol/recording.h"
+#include "protocol/codec.h"
+#include "protocol/framing.h"
+#include "protocol/recording.h"
 #include "tests/server/daemon_harness.h"
 #include "tests/server/stream_helpers.h"
 
@@ -39,7 +39,7 @@ std::vector<hoi::v1::AvatarPose> offline_poses(const Motion& m, std::size_t fram
   pc.target_object = "local_chair";
   auto pair = srv::PairRuntime::load(pc, room);
   EXPECT_TRUE(pair.ok());
-  auto skeleton = proto::decode_skeleton(m.skeleton);
+  auto skeleton = wire::decode_skeleton(m.skeleton);
   auto roles = body::make_smpl_joint_map(*skeleton, "auto");
   auto rt = retarget::Retargeter::create(*skeleton, retarget::smpl_roles(*roles), (*pair)->map, (*pair)->options);
   EXPECT_TRUE(rt.ok());
@@ -48,11 +48,11 @@ std::vector<hoi::v1::AvatarPose> offline_poses(const Motion& m, std::size_t fram
   body::FkState fk;
   fk.resize(skeleton->num_joints());
   for (std::size_t i = 0; i < frames; ++i) {
-    EXPECT_TRUE(proto::decode_frame(m.frames[i % m.frames.size()], skeleton->num_joints(), &person).ok());
+    EXPECT_TRUE(wire::decode_frame(m.frames[i % m.frames.size()], skeleton->num_joints(), &person).ok());
     retarget::FrameStats st;
     EXPECT_TRUE((*rt)->step(person, &avatar, &st).ok());
     hoi::v1::AvatarPose p;
-    proto::encode_pose_arrays(avatar, p.mutable_root_position_m(), p.mutable_local_rotations());
+    wire::encode_pose_arrays(avatar, p.mutable_root_position_m(), p.mutable_local_rotations());
     body::forward_kinematics(*skeleton, avatar, &fk);
     for (const Vec3& x : fk.positions) {
       for (int k = 0; k < 3; ++k) p.add_joint_positions_m(static_cast<float>(x[k]));
@@ -77,7 +77,7 @@ void expect_same_pose(const hoi::v1::AvatarPose& got, const hoi::v1::AvatarPose&
 }
 
 std::vector<hoi::v1::AvatarPose> poses_of(const std::string& recording, const std::string& performer) {
-  auto envs = proto::read_recording(recording);
+  auto envs = wire::read_recording(recording);
   EXPECT_TRUE(envs.ok()) << envs.status().to_string();
   std::vector<hoi::v1::AvatarPose> out;
   if (!envs.ok()) return out;
@@ -95,10 +95,10 @@ TEST(Daemon, RigToSubscribersOverTcpUdpWebSocketMatchesOffline) {
   const std::size_t n = sit_motion().frames.size();
   const std::string dir = (*d)->dir();
   const std::string count = std::to_string(2 * n);
-  const pid_t sub_tcp = spawn_process({HOI_SUB_BIN, "--server", (*d)->endpoint("subscribe_tcp"), "--count", count,
+  srv::ChildProcess sub_tcp = spawn_process({HOI_SUB_BIN, "--server", (*d)->endpoint("subscribe_tcp"), "--count", count,
                                        "--record", dir + "/tcp.hoirec", "--duration", "60"},
                                       dir + "/sub_tcp.log");
-  const pid_t sub_ws = spawn_process({HOI_SUB_BIN, "--server", "ws://" + (*d)->endpoint("http") + "/v1/stream", "--count",
+  srv::ChildProcess sub_ws = spawn_process({HOI_SUB_BIN, "--server", "ws://" + (*d)->endpoint("http") + "/v1/stream", "--count",
                                       count, "--record", dir + "/ws.hoirec", "--duration", "60"},
                                      dir + "/sub_ws.log");
   ASSERT_TRUE((*d)->wait_metric("hoi_subscribers", 2)) << (*d)->log();
@@ -136,7 +136,7 @@ TEST(Daemon, RecordingsReplayAndRetarget) {
   ASSERT_TRUE(d.ok()) << d.status().to_string();
   const std::string dir = (*d)->dir();
   const std::size_t n = sit_motion().frames.size();
-  const pid_t sub = spawn_process({HOI_SUB_BIN, "--server", (*d)->endpoint("subscribe_tcp"), "--count",
+  srv::ChildProcess sub = spawn_process({HOI_SUB_BIN, "--server", (*d)->endpoint("subscribe_tcp"), "--count",
                                    std::to_string(2 * n), "--record", dir + "/sub.hoirec", "--duration", "60",
                                    "--performer", "gina", "--performer", "gina2", "--bvh", dir + "/sub.bvh"},
                                   dir + "/sub.log");
@@ -146,12 +146,12 @@ TEST(Daemon, RecordingsReplayAndRetarget) {
                         120, dir + "/rig.log"),
             0);
   // The subscriber's recording of gina, replayed as gina2.
-  const pid_t replay = spawn_process({HOI_RIG_BIN, "--server", (*d)->endpoint("ingest_tcp"), "--motion",
+  srv::ChildProcess replay = spawn_process({HOI_RIG_BIN, "--server", (*d)->endpoint("ingest_tcp"), "--motion",
                                       dir + "/rig.hoirec", "--performer", "gina2", "--rate", "240"},
                                      dir + "/replay.log");
   EXPECT_EQ(wait_process(replay, 120), 0);
   EXPECT_EQ(wait_process(sub, 90), 0);
-  auto rig_rec = proto::read_recording(dir + "/rig.hoirec");
+  auto rig_rec = wire::read_recording(dir + "/rig.hoirec");
   ASSERT_TRUE(rig_rec.ok()) << rig_rec.status().to_string();
   ASSERT_EQ(rig_rec->size(), n + 1);  // Hello + frames
   EXPECT_TRUE((*rig_rec)[0].has_hello());
@@ -159,10 +159,10 @@ TEST(Daemon, RecordingsReplayAndRetarget) {
   EXPECT_EQ(poses_of(dir + "/sub.hoirec", "gina2").size(), n);
   EXPECT_TRUE(std::filesystem::exists(dir + "/sub.bvh"));
   // A subscriber recording replays too (its poses become frames).
-  auto sub_motion = proto::recorded_motion(*proto::read_recording(dir + "/sub.hoirec"), "gina");
+  auto sub_motion = wire::recorded_motion(*wire::read_recording(dir + "/sub.hoirec"), "gina");
   ASSERT_TRUE(sub_motion.ok()) << sub_motion.status().to_string();
   EXPECT_EQ(sub_motion->frames.size(), n);
-  EXPECT_FALSE(proto::recorded_motion(*proto::read_recording(dir + "/sub.hoirec"), "").ok());  // two performers
+  EXPECT_FALSE(wire::recorded_motion(*wire::read_recording(dir + "/sub.hoirec"), "").ok());  // two performers
   EXPECT_EQ(run_process({HOI_RETARGET_BIN, "--motion", dir + "/sub.hoirec", "--performer", "gina", "--map",
                          test_assets().map, "--out", dir + "/retargeted.bvh"},
                         120, dir + "/retarget.log"),
@@ -185,11 +185,8 @@ TEST(Daemon, LateJoinerGetsInfoAndLatestPoseAtOnce) {
   for (std::uint64_t s = 1; s <= 10; ++s) ASSERT_TRUE(send_frame(r.get(), s, s).ok());
   // Latest frame wins: every accepted frame is solved or skipped as stale.
   ASSERT_TRUE((*d)->wait_metric("hoi_frames_in_total", 10));
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-  while ((*d)->metric("hoi_frames_solved_total") + (*d)->metric("hoi_drops_total{reason=\"stale\"}") < 10 &&
-         std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  wait_until([&] { return (*d)->metric("hoi_frames_solved_total") + (*d)->metric("hoi_drops_total{reason=\"stale\"}") >= 10; },
+             20);
   EXPECT_EQ((*d)->metric("hoi_frames_solved_total") + (*d)->metric("hoi_drops_total{reason=\"stale\"}"), 10);
   auto s = subscriber((*d)->endpoint("subscribe_tcp"));
   ASSERT_TRUE(s);
@@ -240,14 +237,14 @@ TEST(Daemon, MalformedInputIsAnsweredCountedAndHarmless) {
   };
   auto framed = [](const Envelope& e) {
     std::string out;
-    proto::append_delimited(e, &out);
+    wire::append_delimited(e, &out);
     return out;
   };
   const std::string ingest = daemon.endpoint("ingest_tcp");
   fatal(ingest, std::string("\x05garbage-bytes-here", 19), Error::BAD_MESSAGE, "garbage");
   {
     std::string huge;
-    proto::append_varint(2'000'000'000ull, &huge);
+    wire::append_varint(2'000'000'000ull, &huge);
     fatal(ingest, huge, Error::RESOURCE_EXHAUSTED, "2 GB prefix");
   }
   {
@@ -374,12 +371,12 @@ TEST(Daemon, SurvivesAStormOfMutatedInput) {
     h.mutable_hello()->set_role(hoi::v1::ROLE_RIG);
     h.mutable_hello()->set_performer("storm");
     *h.mutable_hello()->mutable_skeleton() = sit_motion().skeleton;
-    proto::append_delimited(h, &valid);
+    wire::append_delimited(h, &valid);
     for (std::uint64_t i = 1; i <= 5; ++i) {
       Envelope f;
       *f.mutable_frame() = sit_motion().frames[i];
       f.mutable_frame()->set_sequence(i);
-      proto::append_delimited(f, &valid);
+      wire::append_delimited(f, &valid);
     }
   }
   auto mutate = [&](std::string bytes) {
@@ -443,7 +440,7 @@ TEST(Daemon, UnreadNeverDroppedMessagesCloseTheConnection) {
   Envelope sub;
   sub.mutable_subscribe();
   std::string one;
-  proto::append_delimited(sub, &one);
+  wire::append_delimited(sub, &one);
   std::string many;
   for (int i = 0; i < 30000; ++i) many += one;
   (void)flood->send_raw(many);
@@ -543,25 +540,22 @@ TEST(Daemon, ReconnectingRigResumesItsPerformer) {
     ASSERT_FALSE(again.ok());
     EXPECT_NE(again.status().message().find("ALREADY_EXISTS"), std::string::npos) << again.status().message();
   }
+  // The rig comes back (its frame numbers start again at 1) and resumes, once the daemon has
+  // closed its old session (which detaches the performer before it counts the close).
+  const double closed = (*d)->metric("hoi_connections_closed_total");
   r1->close_gracefully();
-  // The rig comes back (its frame numbers start again at 1) and resumes.
-  std::unique_ptr<StreamClient> r2;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-  while (std::chrono::steady_clock::now() < deadline) {
-    auto c = connect_or_die((*d)->endpoint("ingest_tcp"));
+  ASSERT_TRUE((*d)->wait_metric("hoi_connections_closed_total", closed + 1, 10));
+  std::unique_ptr<StreamClient> r2 = connect_or_die((*d)->endpoint("ingest_tcp"));
+  ASSERT_TRUE(r2);
+  {
     hoi::v1::Hello h;
     h.set_role(hoi::v1::ROLE_RIG);
     h.set_performer("erin");
     *h.mutable_skeleton() = sit_motion().skeleton;
-    auto again = c->hello(h);
-    if (again.ok()) {
-      EXPECT_TRUE(again->resumed());
-      r2 = std::move(c);
-      break;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));  // the old session is still closing
+    auto again = r2->hello(h);
+    ASSERT_TRUE(again.ok()) << again.status().to_string();
+    EXPECT_TRUE(again->resumed());
   }
-  ASSERT_TRUE(r2);
   for (std::uint64_t s = 1; s <= 5; ++s) ASSERT_TRUE(send_frame(r2.get(), 5 + s, s).ok());
   EXPECT_TRUE((*d)->wait_metric("hoi_frames_solved_total", 10));
   EXPECT_EQ((*d)->metric("hoi_drops_total{reason=\"out_of_order\"}"), 0);
@@ -609,19 +603,20 @@ TEST(Daemon, KernelDropsOfUdpDatagramsAreCounted) {
     sent += ec ? 0 : 1;
   }
   daemon.signal(SIGCONT);
-  // Once the backlog is read, one more datagram carries the final count.
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  u.send_to(boost::asio::buffer(junk), to, 0, ec);
-  sent += ec ? 0 : 1;
+  // The kernel's drop count arrives with the next datagram the daemon reads: after each look
+  // at the counters one more datagram goes out, until the daemon has accounted for all sent.
   const std::string kernel_name = "hoi_drops_total{reason=\"udp_kernel\"}", bad_name = "hoi_drops_total{reason=\"bad_datagram\"}";
   double kernel = 0, read = 0;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-  while (std::chrono::steady_clock::now() < deadline) {
-    kernel = daemon.metric(kernel_name);
-    read = daemon.metric(bad_name);
-    if (kernel + read >= sent) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
+  wait_until(
+      [&] {
+        kernel = daemon.metric(kernel_name);
+        read = daemon.metric(bad_name);
+        if (kernel + read >= sent) return true;
+        u.send_to(boost::asio::buffer(junk), to, 0, ec);
+        sent += ec ? 0 : 1;
+        return false;
+      },
+      20);
   std::printf("sent %d datagrams: the kernel dropped %.0f, the daemon read %.0f\n", sent, kernel, read);
   EXPECT_GE(kernel, 1.0) << daemon.log();
   EXPECT_EQ(kernel + read, static_cast<double>(sent));
@@ -647,17 +642,18 @@ TEST(Daemon, SighupReopensTheLogFile) {
   // not fail the test — how many it took is printed, and the old file must show the first.
   int sent = 0;
   auto next_send = std::chrono::steady_clock::now();
-  const auto deadline = next_send + std::chrono::seconds(20);
   std::string text;
-  while (text.find("logs reopened") == std::string::npos && std::chrono::steady_clock::now() < deadline) {
-    if (std::chrono::steady_clock::now() >= next_send) {
-      (*d)->signal(SIGHUP);
-      ++sent;
-      next_send += std::chrono::seconds(5);
-    }
-    text = read(log);
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  wait_until(
+      [&] {
+        if (std::chrono::steady_clock::now() >= next_send) {
+          (*d)->signal(SIGHUP);
+          ++sent;
+          next_send += std::chrono::seconds(5);
+        }
+        text = read(log);
+        return text.find("logs reopened") != std::string::npos;
+      },
+      20);
   EXPECT_NE(text.find("logs reopened"), std::string::npos)
       << "after " << sent << " SIGHUP(s); new file:\n" << text << "\nold file:\n" << read(log + ".1");
   EXPECT_NE(read(log + ".1").find("SIGHUP: reopening logs"), std::string::npos);
@@ -721,7 +717,7 @@ TEST(Daemon, BadConfigFailsBeforeBindingAndCheckValidates) {
   std::ifstream in(log);
   std::stringstream ss;
   ss << in.rdbuf();
-  EXPECT_NE(ss.str().find("pairs[0].presett (line 5"), std::string::npos) << ss.str();
+  EXPECT_NE(ss.str().find("bad.yaml:5:5: pairs[0].presett: unknown key"), std::string::npos) << ss.str();
   EXPECT_EQ(ss.str().find("listening"), std::string::npos);
   {
     std::ofstream(dir + "/good.yaml") << pair_yaml(true);
