@@ -18,6 +18,8 @@ cp "$src/config/pairs/template_chairs.yaml" specs/
 if [ "${HOI_PAIR_TEST_QUICK:-0}" = 1 ]; then
   sed -i 's/resolution: 48/resolution: 24/; s/target_vertices: 1500/target_vertices: 400/' specs/template_chairs.yaml
   grep -q "resolution: 24" specs/template_chairs.yaml || fail "the example spec changed; update the quick mode"
+  # 4 cm voxels leave the seats about 2 cm from the raw chairs: the bound follows the voxels.
+  echo "max_contact_p95_m: 0.03" >> specs/template_chairs.yaml
 fi
 "$bin" template chair --out specs/template_source.obj --resolution 1 >/dev/null
 "$bin" template chair --out specs/template_target.obj --resolution 1 >/dev/null
@@ -54,7 +56,8 @@ for k in ("import_s", "clean_source_s", "clean_target_s", "correspond_s", "build
 assert r["timings"]["total_s"] > 0
 for o in ("source", "target"):
     c = r[o]["clean"]
-    assert 0 <= c["mean_offset_m"] <= c["max_offset_m"] < 0.05, c
+    # the shrink stops half a voxel short; the quick mode's 4 cm voxels leave more than the 2 cm ones
+    assert 0 <= c["mean_offset_m"] <= c["max_offset_m"] < max(0.05, 1.5 * c["voxel_m"]), c
 c = r["correspond"]
 for k in ("mean_residual_m", "max_residual_m", "mean_back_residual_m", "max_back_residual_m"):
     assert 0 <= c[k] < 1e-6, (k, c)  # identical cleaned surfaces: nothing to deform
@@ -138,7 +141,7 @@ python3 -c "import json; r=json.load(open('held2.json')); assert r['ok'] and not
 #     at this spec's 2 cm voxels; with a 2 mm bound the map is refused: exit 4, the message
 #     names the seat and its figures, the report says unfaithful, nothing at --out;
 #     --allow-unfaithful writes it.
-{ cat specs/template_chairs.yaml; echo "max_contact_p95_m: 0.002"; } > specs/strict.yaml
+{ grep -v '^max_contact_p95_m' specs/template_chairs.yaml; echo "max_contact_p95_m: 0.002"; } > specs/strict.yaml
 set +e
 "$bin" pair --spec specs/strict.yaml --out strict.hoimap --report strict.json --progress=json > strict.jsonl 2> strict.err
 rc=$?
@@ -156,7 +159,7 @@ for o in ("source", "target"):
     assert names == ["all", "seat"], names
     seat = r[o]["regions"][1]
     assert {p["name"] for p in seat["points"]} == {"seat_center", "seat_front", "seat_back", "seat_left", "seat_right"}, seat
-    assert 0.002 < max(seat["raw_to_inner_m"]["p95"], seat["inner_to_raw_m"]["p95"]) < 0.015, seat
+    assert 0.002 < max(seat["raw_to_inner_m"]["p95"], seat["inner_to_raw_m"]["p95"]) < 0.03, seat
 last = json.loads(open(sys.argv[2]).read().splitlines()[-1])
 assert last["stage"] == "error" and last["exit_code"] == 4 and "seat" in last["message"], last
 print("strict bound: refused with exit 4:", r["unfaithful"])
