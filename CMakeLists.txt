@@ -60,7 +60,6 @@ find_library(TETGEN_LIBRARY NAMES tet REQUIRED)
 
 add_subdirectory(proto)
 add_subdirectory(core)
-add_subdirectory(yaml)
 add_subdirectory(protocol)
 add_subdirectory(preprocess)
 add_subdirectory(server)

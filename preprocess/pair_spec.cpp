@@ -10,7 +10,7 @@
 #include <sstream>
 #include <string_view>
 
-#include "yaml/yaml_reader.h"
+#include "core/yaml/yaml_reader.h"
 
 namespace hoi::pre {
 namespace {

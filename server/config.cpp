@@ -12,7 +12,7 @@
 #include "core/retarget/preset.h"
 #include "protocol/codec.h"
 #include "protocol/host_port.h"
-#include "yaml/yaml_reader.h"
+#include "core/yaml/yaml_reader.h"
 
 namespace hoi::srv {
 

@@ -3,7 +3,7 @@
 /// room.yaml: everything hoi-serverd needs to run one room. Every field is documented in
 /// config/room.yaml (the reference example) and the README; every field has a default where
 /// one makes sense. Parsing is strict: unknown keys, wrong types, missing files and invalid
-/// values are errors, all of them reported at once (yaml/yaml_reader.h), one per line, each
+/// values are errors, all of them reported at once (core/yaml/yaml_reader.h), one per line, each
 /// naming the file position and the key path ("room.yaml:12:10: pairs[0].map: ...").
 
 #include <cstdint>

@@ -1,4 +1,4 @@
-#include "yaml/yaml_reader.h"
+#include "core/yaml/yaml_reader.h"
 
 #include <cerrno>
 #include <cmath>
