@@ -37,12 +37,15 @@ hoi_quick_pair_spec() {
   mkdir -p "$dir"
   "$preprocess" template chair --out "$dir/a.obj" --resolution 1 >/dev/null
   cp "$dir/a.obj" "$dir/b.obj"
+  # 4 cm voxels (fast) leave the seats about 2 cm from the raw chairs: the fidelity bound
+  # follows the coarse voxels.
   cat >"$dir/pair.yaml" <<YAML
 version: 1
 source: {mesh: $dir/a.obj, units: 1, up: y}
 target: {mesh: $dir/b.obj, units: 1, up: y}
 floor: true
 clean: {resolution: 24, target_vertices: 400}
+max_contact_p95_m: 0.04
 map: {quality: 1.6, untangle_time_limit_s: 20}
 YAML
 }

@@ -112,6 +112,9 @@ std::string write_template_spec(const std::string& dir) {
   std::ofstream(dir + "/pair.yaml") << "version: 1\nsource: {mesh: a.obj, units: 1, up: y}\n"
                                        "target: {mesh: b.obj, units: 1, up: y}\nfloor: true\n"
                                        "clean: {resolution: 24, target_vertices: 400}\n"
+                                       // 4 cm voxels leave the seats about 2 cm from the raw
+                                       // chairs: the fidelity bound follows the coarse voxels.
+                                       "max_contact_p95_m: 0.04\n"
                                        "map: {quality: 1.6, untangle_time_limit_s: 20}\n";
   return dir + "/pair.yaml";
 }
