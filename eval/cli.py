@@ -2,6 +2,9 @@
 
   python3 -m eval run SCENARIO.yaml [...]   one or more scenarios -> eval/<name>/
   python3 -m eval all                       every eval/scenarios/*.yaml, then eval/index.md
+  python3 -m eval seats [--seats chairA,chairD,...] [--clip C.bvh] [--name N]
+                                            the seat matrix: a real sit on each real seat,
+                                            retargeted onto every other (eval/seats.py)
   python3 -m eval groundtruth --clip-a A.bvh --seat-a H --clip-b B.bvh --seat-b H [--name N]
                                             retarget A's sit from seat height H_a onto H_b and
                                             compare with B's real sit at H_b (seated phase)
@@ -17,6 +20,7 @@ from .common import METHODS, REPO, Skip
 from .groundtruth import groundtruth, groundtruth_defaults
 from .report import fmt, write_index
 from .scenarios import run_scenario
+from .seats import SEATS, seat_matrix
 
 
 def main():
@@ -28,6 +32,10 @@ def main():
     a = sub.add_parser("all")
     a.add_argument("--scenarios", default=os.path.join(REPO, "eval", "scenarios"))
     a.add_argument("--no-groundtruth", action="store_true")
+    m = sub.add_parser("seats")
+    m.add_argument("--seats", default=",".join(SEATS), help="comma-separated (default all: %(default)s)")
+    m.add_argument("--clip", default="", help="BVH of a person sitting down (default CMU 143_18 in $HOI_DATA)")
+    m.add_argument("--name", default="seats")
     g = sub.add_parser("groundtruth")
     g.add_argument("--clip-a", required=True)
     g.add_argument("--seat-a", required=True, help="metres, or 'auto' (from the clip's seated hips)")
@@ -41,6 +49,15 @@ def main():
     g.add_argument("--name", default="groundtruth")
     args = ap.parse_args()
     os.makedirs(args.out, exist_ok=True)
+    if args.cmd == "seats":
+        try:
+            rows = seat_matrix(args)
+        except Skip as e:
+            print(f"skip: {e}")
+            return 0
+        failed = [r for r in rows if not r["passed"]]
+        print(f"report: {os.path.join(args.out, args.name, 'report.md')}; {len(rows) - len(failed)} of {len(rows)} pairs pass")
+        return 1 if failed else 0
     if args.cmd == "groundtruth":
         try:
             res = groundtruth(args)

@@ -103,6 +103,7 @@ int split_fixed_edges(InteractionSpace* space, bool floor_mode) {
 
 Status BuildMapOptions::validate() const {
   HOI_RETURN_IF_ERROR(space.validate());
+  if (!(contact_slack_factor > 0)) return invalid_argument("build-map: contact_slack_factor must be positive");
   return untangle.validate();
 }
 
@@ -179,6 +180,10 @@ Result<map::MapData> build_map(const geo::TriMesh& inner_source, const geo::TriM
     FixedMask slack;
     for (auto& m : slack) m.assign(nv, 0);
     for (std::size_t v = 0; v < ni; ++v) {
+      if (options.on_contact && options.on_contact(space.mesh.positions[v])) {
+        untangle_options.slack_weight_scale.resize(nv, 1.0);
+        untangle_options.slack_weight_scale[v] = options.contact_slack_factor;
+      }
       slack[0][v] = slack[2][v] = 1;
       slack[1][v] = (space.vertex_flags[v] & map::kVertexFloor) ? 0 : 1;
     }

@@ -22,6 +22,15 @@ struct BuildMapOptions {
   /// (UntangleOptions::slack_weight; the report gives how far). Off: I2 is kept exactly and
   /// such a map keeps its inverted tets.
   bool surface_slack = true;
+  /// Optional: vertices of I (by their I1 position) on a contact part (the seat), where I2 is
+  /// the surface the avatar touches: their slack springs are contact_slack_factor times
+  /// stiffer, so the fold-free stage gives way there by millimetres, elsewhere by
+  /// centimetres. Measured on AWS ChairA -> ChairD: with the same springs everywhere, slack
+  /// took the seat's image from 0.6 to 1.2 cm (p95) off the raw seat, 100 times stiffer to
+  /// 1.2 cm (the seat's triangles are large, so its springs weak), 1000 times to 0.8 cm; held
+  /// exactly, 2 tets stayed inverted.
+  std::function<bool(const Vec3&)> on_contact{};
+  double contact_slack_factor = 1000.0;
   UntangleOptions untangle;
   /// Optional: a space warp that already takes I1 near I2, best the identity on E (the
   /// correspondence's revolution alignment, revolution_warp.h; any warp gives the same

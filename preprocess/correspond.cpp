@@ -1,9 +1,11 @@
 #include "preprocess/correspond.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <set>
 
@@ -11,6 +13,7 @@
 
 #include "core/geometry/closest_point.h"
 #include "core/geometry/self_intersection.h"
+#include "preprocess/fidelity.h"
 
 namespace hoi::pre {
 namespace {
@@ -37,9 +40,13 @@ int flipped(const geo::TriMesh& a, const geo::TriMesh& b) {
 /// (projected onto y = 0). Vertices below the floor in the source are cut away by build-map, so
 /// they stay free: projecting them too flattened a cleaned surface's underside into
 /// overlapping triangles.
+/// "On the floor" within build-map's snap (InteractionSpaceOptions::floor_snap_m, 1 µm): a
+/// vertex the cut will call a floor vertex must be one here (ChairD -> stool lifted one 1 µm
+/// above the floor by 29 cm, and build-map refused the pair).
 void keep_floor(const geo::TriMesh& source, std::size_t i, Vec3* q) {
+  constexpr double kOnFloor = 1e-6;
   const double y_source = source.positions[i].y();
-  if (std::abs(y_source) <= 1e-9 || (y_source > 0.0 && q->y() < 0.0)) q->y() = 0.0;
+  if (std::abs(y_source) <= kOnFloor || (y_source > 0.0 && q->y() < 0.0)) q->y() = 0.0;
 }
 
 /// Optimal-step NICP (Amberg, Romdhani and Vetter 2007; correspond.h) of `start` onto
@@ -90,6 +97,48 @@ Result<geo::TriMesh> optimal_step_nicp(const geo::TriMesh& source, const geo::Tr
     }
     marks.emplace_back(best, l.target);
   }
+  // Parts matched by function (CorrespondPart): which part each source vertex belongs to,
+  // the target's part triangles (matched by nothing else) and trees over them, and points
+  // spread over each target part with their normals (the backward matches).
+  struct PartState {
+    const CorrespondPart* part = nullptr;
+    geo::TriangleTree target_tree;
+    std::vector<std::int32_t> target_triangle;  // tree triangle -> target triangle
+    std::vector<Vec3> samples, sample_normals;
+    int source_vertices = 0;
+  };
+  std::vector<PartState> parts(options.parts.size());
+  std::vector<int> part_of_vertex(source.positions.size(), -1);
+  std::vector<char> target_in_part(target.triangles.size(), 0);
+  for (std::size_t k = 0; k < options.parts.size(); ++k) {
+    const CorrespondPart& part = options.parts[k];
+    PartState& state = parts[k];
+    state.part = &part;
+    for (std::int32_t f : part.source_triangles) {
+      for (std::int32_t v : source.triangles[static_cast<std::size_t>(f)]) {
+        if (part_of_vertex[static_cast<std::size_t>(v)] < 0) {
+          part_of_vertex[static_cast<std::size_t>(v)] = static_cast<int>(k);
+          ++state.source_vertices;
+        }
+      }
+    }
+    if (part.target_triangles.empty()) continue;
+    geo::TriMesh sub;
+    sub.positions = target.positions;
+    for (std::int32_t f : part.target_triangles) {
+      sub.triangles.push_back(target.triangles[static_cast<std::size_t>(f)]);
+      state.target_triangle.push_back(f);
+      target_in_part[static_cast<std::size_t>(f)] = 1;
+    }
+    const int count = std::clamp(2 * state.source_vertices, 200, 4000);
+    const geo::TriangleTree sub_tree(sub);
+    state.samples = sample_surface(sub, count, 11 + static_cast<std::uint32_t>(k));
+    for (const Vec3& q : state.samples) {
+      const geo::ClosestPoint c = sub_tree.closest(q);
+      state.sample_normals.push_back(target_face_normals[static_cast<std::size_t>(state.target_triangle[static_cast<std::size_t>(c.triangle)])]);
+    }
+    state.target_tree = geo::TriangleTree(std::move(sub));
+  }
   // Each solve yields X (4n × 3, one transposed affine transform per vertex) from scratch,
   // acting on the aligned source; only the deformed positions carry over between solves.
   // The floor is kept after each step too (keep_floor); a projection that flips or intersects
@@ -126,18 +175,59 @@ Result<geo::TriMesh> optimal_step_nicp(const geo::TriMesh& source, const geo::Tr
       // Matches of this iteration: closest points on O2', rejected when too far or when the
       // normals disagree.
       std::vector<std::pair<Eigen::Index, Vec3>> matches;
+      std::vector<double> match_weights;
       for (Eigen::Index i = 0; i < n; ++i) {
         const Vec3& p = current.positions[static_cast<std::size_t>(i)];
         const Vec3& normal = normals[static_cast<std::size_t>(i)];
+        const int k = part_of_vertex[static_cast<std::size_t>(i)];
+        const geo::TriangleTree& tree = k >= 0 ? parts[static_cast<std::size_t>(k)].target_tree : target_tree;
+        if (k >= 0 && tree.empty()) continue;  // a part with no counterpart: no match
+        geo::ClosestPoint c;
+        std::int32_t face = -1;
         if (options.match_facing) {
-          const geo::ClosestPoint c = target_tree.closest_facing(p, normal, min_cos);
-          if (c.triangle >= 0 && c.distance <= max_distance) matches.emplace_back(i, c.point);
-          continue;
+          c = tree.closest_facing(p, normal, min_cos);
+          if (c.triangle < 0 || c.distance > max_distance) continue;
+        } else {
+          c = tree.closest(p);
+          if (c.triangle < 0 || c.distance > max_distance) continue;
         }
-        const geo::ClosestPoint c = target_tree.closest(p);
-        const bool ok = c.distance <= max_distance &&
-                        normal.dot(target_face_normals[static_cast<std::size_t>(c.triangle)]) >= min_cos;
-        if (ok) matches.emplace_back(i, c.point);
+        face = k >= 0 ? parts[static_cast<std::size_t>(k)].target_triangle[static_cast<std::size_t>(c.triangle)] : c.triangle;
+        if (!options.match_facing && normal.dot(target_face_normals[static_cast<std::size_t>(face)]) < min_cos) continue;
+        if (k < 0 && target_in_part[static_cast<std::size_t>(face)]) continue;  // a part matches only its own
+        matches.emplace_back(i, c.point);
+        match_weights.push_back(k >= 0 ? parts[static_cast<std::size_t>(k)].part->weight : 1.0);
+      }
+      // Backward matches: each target part's points pull the closest point of the source
+      // part (barycentric), so the part covers its counterpart.
+      struct BackMatch {
+        std::array<std::int32_t, 3> vertices;
+        Vec3 weights;  // barycentric
+        Vec3 target;
+        double weight;
+      };
+      std::vector<BackMatch> back_matches;
+      for (const PartState& state : parts) {
+        if (state.samples.empty() || state.part->source_triangles.empty()) continue;
+        geo::TriMesh sub;
+        sub.positions = current.positions;
+        for (std::int32_t f : state.part->source_triangles) sub.triangles.push_back(source.triangles[static_cast<std::size_t>(f)]);
+        const geo::TriangleTree sub_tree(std::move(sub));
+        const double w = state.part->weight *
+                         std::sqrt(static_cast<double>(std::max(state.source_vertices, 1)) / static_cast<double>(state.samples.size()));
+        for (std::size_t j = 0; j < state.samples.size(); ++j) {
+          const geo::ClosestPoint c = sub_tree.closest(state.samples[j]);
+          if (c.triangle < 0 || c.distance > max_distance) continue;
+          const auto& t = sub_tree.mesh().triangles[static_cast<std::size_t>(c.triangle)];
+          const Vec3& a = current.positions[static_cast<std::size_t>(t[0])];
+          const Vec3& b = current.positions[static_cast<std::size_t>(t[1])];
+          const Vec3& d = current.positions[static_cast<std::size_t>(t[2])];
+          const Vec3 fn = (b - a).cross(d - a);
+          const double area2 = fn.squaredNorm();
+          if (!(area2 > 0) || fn.normalized().dot(state.sample_normals[j]) < min_cos) continue;
+          if (frozen[static_cast<std::size_t>(t[0])] || frozen[static_cast<std::size_t>(t[1])] || frozen[static_cast<std::size_t>(t[2])]) continue;
+          const Vec3 wb((b - c.point).cross(d - c.point).dot(fn) / area2, (d - c.point).cross(a - c.point).dot(fn) / area2, 0.0);
+          back_matches.push_back({t, Vec3(wb.x(), wb.y(), 1.0 - wb.x() - wb.y()), state.samples[j], w});
+        }
       }
       bool accepted = false;
       geo::TriMesh next;
@@ -163,8 +253,22 @@ Result<geo::TriMesh> optimal_step_nicp(const geo::TriMesh& source, const geo::Tr
           rhs_rows.emplace_back(w * u.transpose());
           ++row;
         };
-        for (const auto& [i, u] : matches) {
-          if (!frozen[static_cast<std::size_t>(i)]) data_row(i, u, 1.0);
+        for (std::size_t m = 0; m < matches.size(); ++m) {
+          const auto& [i, u] = matches[m];
+          if (!frozen[static_cast<std::size_t>(i)]) data_row(i, u, match_weights[m]);
+        }
+        for (const BackMatch& bm : back_matches) {
+          if (frozen[static_cast<std::size_t>(bm.vertices[0])] || frozen[static_cast<std::size_t>(bm.vertices[1])] ||
+              frozen[static_cast<std::size_t>(bm.vertices[2])]) {
+            continue;
+          }
+          for (int j = 0; j < 3; ++j) {
+            const Eigen::Index i = bm.vertices[static_cast<std::size_t>(j)];
+            const Vec3& v = aligned.positions[static_cast<std::size_t>(i)];
+            for (int k = 0; k < 4; ++k) trip.emplace_back(row, 4 * i + k, bm.weight * bm.weights[j] * (k < 3 ? v[k] : 1.0));
+          }
+          rhs_rows.emplace_back(bm.weight * bm.target.transpose());
+          ++row;
         }
         const double pin = std::max(options.landmark_weight, 10.0);
         for (Eigen::Index i = 0; i < n; ++i) {
@@ -252,8 +356,61 @@ Status CorrespondOptions::validate() const {
   return rigid.validate();
 }
 
+bool aligns_by_landmarks(std::size_t landmarks, bool floor) { return landmarks >= 3 || (floor && landmarks >= 2); }
+
+namespace {
+
+// Floor mode with landmarks: x' = s_x x + t_x, y' = s_y y, z' = s_z z + t_z, least squares.
+geo::TriMesh floor_axis_fit(const geo::TriMesh& source, const std::vector<Landmark>& landmarks) {
+  const double n = static_cast<double>(landmarks.size());
+  Vec3 scale = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+  Vec3 shift = Vec3::Zero();
+  double yy = 0, yt = 0;
+  for (const Landmark& l : landmarks) {
+    yy += l.source.y() * l.source.y();
+    yt += l.source.y() * l.target.y();
+  }
+  if (yy > 1e-8) scale.y() = yt / yy;
+  for (int axis : {0, 2}) {
+    double ms = 0, mt = 0;
+    for (const Landmark& l : landmarks) {
+      ms += l.source[axis] / n;
+      mt += l.target[axis] / n;
+    }
+    double ss = 0, st = 0;
+    for (const Landmark& l : landmarks) {
+      ss += (l.source[axis] - ms) * (l.source[axis] - ms);
+      st += (l.source[axis] - ms) * (l.target[axis] - mt);
+    }
+    // The landmarks must span the axis by a centimetre or more to fix its scale.
+    if (ss > n * 1e-4 / 4 && st > 0) scale[axis] = st / ss;
+    shift[axis] = mt;  // the scale is applied about the source mean below
+  }
+  double known = 0, count = 0;
+  for (int axis = 0; axis < 3; ++axis) {
+    if (std::isfinite(scale[axis])) {
+      known += scale[axis];
+      ++count;
+    }
+  }
+  const double fallback = count > 0 ? known / count : 1.0;
+  for (int axis = 0; axis < 3; ++axis) {
+    if (!std::isfinite(scale[axis])) scale[axis] = fallback;
+  }
+  Vec3 mean_source = Vec3::Zero();
+  for (const Landmark& l : landmarks) mean_source += l.source / n;
+  geo::TriMesh out = source;
+  for (Vec3& p : out.positions) {
+    p = Vec3(shift.x() + scale.x() * (p.x() - mean_source.x()), scale.y() * p.y(), shift.z() + scale.z() * (p.z() - mean_source.z()));
+  }
+  return out;
+}
+
+}  // namespace
+
 geo::TriMesh initial_alignment(const geo::TriMesh& source, const geo::TriMesh& target,
                                const std::vector<Landmark>& landmarks, bool floor) {
+  if (floor && landmarks.size() >= 2) return floor_axis_fit(source, landmarks);
   geo::TriMesh out = source;
   if (landmarks.size() >= 3) {
     Eigen::Matrix3Xd a(3, static_cast<Eigen::Index>(landmarks.size())), b(3, static_cast<Eigen::Index>(landmarks.size()));
@@ -282,6 +439,15 @@ Result<geo::TriMesh> correspond(const geo::TriMesh& source, const geo::TriMesh& 
   HOI_RETURN_IF_ERROR(options.validate());
   HOI_RETURN_IF_ERROR(geo::check_closed_oriented_manifold(source).with_context("NICP source"));
   if (target.triangles.empty()) return invalid_argument("NICP target has no triangles");
+  for (const CorrespondPart& part : options.parts) {
+    if (!(part.weight > 0)) return invalid_argument("NICP part " + part.name + ": weight must be positive");
+    for (std::int32_t f : part.source_triangles) {
+      if (f < 0 || static_cast<std::size_t>(f) >= source.triangles.size()) return invalid_argument("NICP part " + part.name + ": source triangle out of range");
+    }
+    for (std::int32_t f : part.target_triangles) {
+      if (f < 0 || static_cast<std::size_t>(f) >= target.triangles.size()) return invalid_argument("NICP part " + part.name + ": target triangle out of range");
+    }
+  }
   CorrespondSummary local;
   const geo::TriangleTree target_tree(target);
   geo::TriMesh aligned;
@@ -313,7 +479,8 @@ Result<geo::TriMesh> correspond(const geo::TriMesh& source, const geo::TriMesh& 
     aligned = initial_alignment(source, target, landmarks, options.floor);
   }
   report_progress(options.progress, 0.0, "initial alignment");
-  if (options.alignment == CorrespondOptions::Alignment::kBoundingBox && landmarks.size() < 3 && options.rigid_icp) {
+  if (options.alignment == CorrespondOptions::Alignment::kBoundingBox && !aligns_by_landmarks(landmarks.size(), options.floor) &&
+      options.rigid_icp) {
     RigidIcpOptions rigid = options.rigid;
     rigid.yaw_only = rigid.yaw_only || options.floor;
     HOI_ASSIGN_OR_RETURN(const Eigen::Isometry3d motion, rigid_icp(aligned, target, rigid, &local.rigid));
@@ -338,6 +505,20 @@ Result<geo::TriMesh> correspond(const geo::TriMesh& source, const geo::TriMesh& 
   if (local.revolution) local.flipped_triangles += flipped(source, aligned);
   geo::vertex_distance_stats(current, target_tree, &local.mean_residual_m, &local.max_residual_m);
   geo::vertex_distance_stats(target, geo::TriangleTree(current), &local.mean_back_residual_m, &local.max_back_residual_m);
+  for (const CorrespondPart& part : options.parts) {
+    double mean = 0.0;
+    if (!part.target_triangles.empty() && !part.source_triangles.empty()) {
+      geo::TriMesh from, to;
+      from.positions = target.positions;
+      for (std::int32_t f : part.target_triangles) from.triangles.push_back(target.triangles[static_cast<std::size_t>(f)]);
+      to.positions = current.positions;
+      for (std::int32_t f : part.source_triangles) to.triangles.push_back(source.triangles[static_cast<std::size_t>(f)]);
+      const geo::TriangleTree to_tree(std::move(to));
+      const std::vector<Vec3> samples = sample_surface(from, 1000, 5);
+      for (const Vec3& q : samples) mean += to_tree.closest(q).distance / static_cast<double>(samples.size());
+    }
+    local.part_back_residual_m.push_back(mean);
+  }
   local.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   report_progress(options.progress, 1.0, local.stopped_by_flip ? "NICP stopped before a flip" : "NICP done");
   if (summary != nullptr) *summary = local;

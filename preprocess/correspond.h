@@ -39,6 +39,21 @@ struct Landmark {
   Vec3 target = Vec3::Zero();
 };
 
+/// A part matched by function (the seat top onto the seat top), from both objects' contact
+/// parts (object_regions.h): the triangles of O1' and of O2' that stand for it. NICP matches
+/// the source part's vertices only onto the target part, and points spread over the target
+/// part pull the closest point of the source part — both ways, so that the seat covers the
+/// whole seat, not a corner of it — each with `weight` against the other matches' 1; no vertex
+/// outside the source part matches onto the target part. With no target triangles the part
+/// has no counterpart (a chair's back over a backless stool): its vertices get no match and
+/// follow their neighbours, so nothing of it pulls another part.
+struct CorrespondPart {
+  std::string name{};
+  std::vector<std::int32_t> source_triangles{};  ///< of O1'
+  std::vector<std::int32_t> target_triangles{};  ///< of O2'
+  double weight = 12.0;
+};
+
 struct CorrespondOptions {
   /// How O1' is first brought onto O2': kBoundingBox (landmarks when three or more, else the
   /// bounding boxes, then rigid ICP; see initial_alignment) or kRevolution, the space warp
@@ -72,6 +87,9 @@ struct CorrespondOptions {
   /// other (docs/notes/preprocess-measurements.md).
   bool nonrigid = true;
   RigidIcpOptions rigid{};
+  /// Parts matched by function (the pair pipeline fills them from the contact parts; the spec
+  /// does not set them).
+  std::vector<CorrespondPart> parts{};
   /// Optional: rigid ICP 0–0.1, then once per NICP solve.
   ProgressFn progress{};
 
@@ -95,13 +113,23 @@ struct CorrespondSummary {
   /// Pairs of O1' triangles the warp made cross (kept; see correspond.cpp). build-map
   /// must then let I2 give way (surface slack) to find a fold-free map.
   int revolution_crossing_pairs = 0;
+  /// Per CorrespondPart, in order: after NICP, the mean distance from the target part's sample
+  /// points to the source part (does the seat cover the seat?), metres.
+  std::vector<double> part_back_residual_m;
   double seconds = 0.0;
 };
 
-/// The initial alignment: from landmarks (a similarity transform, Umeyama 1991) when three or
-/// more are given, else the per-axis scaling and translation that maps O1's bounding box onto
-/// O2's (both objects in their object frames, so axes already agree); with `floor` the
-/// vertical scale is about y = 0 (top onto top), so what stands on the floor stays there.
+/// True when initial_alignment uses the landmarks (and correspond skips rigid ICP).
+bool aligns_by_landmarks(std::size_t landmarks, bool floor);
+
+/// The initial alignment. In floor mode with two or more landmarks: the per-axis scaling and
+/// translation that fits them best (least squares; the vertical scale about y = 0 and no
+/// vertical shift, so the floor stays the floor — a similarity transform fitted to seat
+/// landmarks would tilt, scale or sink the legs through it; an axis the landmarks do not span
+/// takes the mean of the other scales). Else from three or more landmarks, a similarity
+/// transform (Umeyama 1991). Else the per-axis scaling and translation that maps O1's bounding
+/// box onto O2's (both objects in their object frames, so axes already agree); with `floor`
+/// the vertical scale is about y = 0 (top onto top), so what stands on the floor stays there.
 /// correspond follows the bounding-box alignment with rigid ICP unless
 /// CorrespondOptions::rigid_icp is off.
 geo::TriMesh initial_alignment(const geo::TriMesh& source, const geo::TriMesh& target,

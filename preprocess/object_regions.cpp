@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <optional>
 #include <unordered_set>
 
 #include "core/geometry/closest_point.h"
@@ -48,8 +49,12 @@ double weighted_quantile(std::vector<std::pair<double, double>> v, double q) {
   return v.empty() ? 0.0 : v.back().first;
 }
 
+bool buried(const geo::FastWindingNumber& winding, const Tri& t, double eps) {
+  return winding(t.centroid + eps * t.normal) > 0.4 && winding(t.centroid - eps * t.normal) > 0.4;
+}
+
 Result<ObjectRegion> seat_top(const geo::TriMesh& raw) {
-  constexpr double kMinY = 0.2, kMaxY = 1.0, kBin = 0.02, kBand = 0.03;
+  constexpr double kMinY = 0.2, kMaxY = 1.0, kBin = 0.02, kBand = 0.03, kCovered = 0.03;
   const double min_cos = std::cos(30.0 * std::numbers::pi / 180.0);
   const std::vector<Tri> tris = triangles_of(raw);
   std::map<int, double> hist;
@@ -82,7 +87,10 @@ Result<ObjectRegion> seat_top(const geo::TriMesh& raw) {
   part.positions = raw.positions;
   for (const Tri& t : tris) {
     if (t.normal.y() < min_cos || std::abs(t.centroid.y() - peak_y) > kBand) continue;
-    if (winding(t.centroid + eps * t.normal) > 0.4 && winding(t.centroid - eps * t.normal) > 0.4) continue;
+    if (buried(winding, t, eps)) continue;
+    // Covered: a back cushion resting on the seat base hides the strip under it (AWS SofaB:
+    // 6 cm of its seat top lies under the back cushion's front face), where nobody sits.
+    if (winding(t.centroid + Vec3(0, kCovered, 0)) > 0.4) continue;
     r.triangles.push_back(t.index);
     r.area_m2 += t.area;
     part.triangles.push_back(raw.triangles[static_cast<std::size_t>(t.index)]);
@@ -112,6 +120,46 @@ Result<ObjectRegion> seat_top(const geo::TriMesh& raw) {
               {"seat_back", Vec3(centre.x(), y, back)},
               {"seat_left", Vec3(left, y, centre.z())},
               {"seat_right", Vec3(right, y, centre.z())}};
+  return r;
+}
+
+std::optional<ObjectRegion> backrest(const geo::TriMesh& raw, const ObjectRegion& seat) {
+  constexpr double kAbove = 0.08, kTop = 0.8, kSide = 0.05, kDepthBand = 0.12, kMinArea = 0.01;
+  const auto point = [&](const char* name) {
+    for (const auto& [n, p] : seat.points) {
+      if (n == name) return p;
+    }
+    return Vec3(Vec3::Zero());
+  };
+  const Vec3 centre = point("seat_center"), left = point("seat_left"), right = point("seat_right");
+  const double cos_forward = std::cos(50.0 * std::numbers::pi / 180.0);
+  const double max_up = std::sin(60.0 * std::numbers::pi / 180.0);
+  const geo::FastWindingNumber winding(raw);
+  const double eps = 1e-3 * geo::bounding_box(raw).diagonal().norm();
+  std::vector<Tri> candidates;
+  std::vector<std::pair<double, double>> depths;
+  for (const Tri& t : triangles_of(raw)) {
+    if (t.normal.z() < cos_forward || t.normal.y() > max_up) continue;
+    if (t.centroid.y() < centre.y() + kAbove || t.centroid.y() > centre.y() + kTop) continue;
+    if (t.centroid.z() >= centre.z() || t.centroid.x() > left.x() + kSide || t.centroid.x() < right.x() - kSide) continue;
+    if (buried(winding, t, eps)) continue;
+    candidates.push_back(t);
+    depths.emplace_back(t.centroid.z(), t.area);
+  }
+  if (candidates.empty()) return std::nullopt;
+  const double median = weighted_quantile(depths, 0.5);
+  ObjectRegion r;
+  r.name = "back";
+  r.gated = false;
+  Vec3 c = Vec3::Zero();
+  for (const Tri& t : candidates) {
+    if (std::abs(t.centroid.z() - median) > kDepthBand) continue;
+    r.triangles.push_back(t.index);
+    r.area_m2 += t.area;
+    c += t.area * t.centroid;
+  }
+  if (r.area_m2 < kMinArea) return std::nullopt;
+  r.points = {{"back_center", c / r.area_m2}};
   return r;
 }
 
@@ -148,7 +196,9 @@ Result<std::vector<ObjectRegion>> find_regions(const geo::TriMesh& raw, ObjectKi
   switch (kind) {
     case ObjectKind::kSeat: {
       HOI_ASSIGN_OR_RETURN(ObjectRegion seat, seat_top(raw));
+      std::optional<ObjectRegion> back = backrest(raw, seat);
       out.push_back(std::move(seat));
+      if (back) out.push_back(std::move(*back));
       break;
     }
     case ObjectKind::kHandheld:
@@ -160,8 +210,27 @@ Result<std::vector<ObjectRegion>> find_regions(const geo::TriMesh& raw, ObjectKi
   return out;
 }
 
+std::vector<std::int32_t> region_on_surface(const geo::TriMesh& raw, const ObjectRegion& region,
+                                            const geo::TriMesh& surface, double max_distance_m) {
+  std::vector<std::int32_t> out;
+  if (region.triangles.empty()) return out;
+  const std::unordered_set<std::int32_t> in_region(region.triangles.begin(), region.triangles.end());
+  const geo::TriangleTree raw_tree(raw);
+  const double min_cos = std::cos(60.0 * std::numbers::pi / 180.0);
+  const std::vector<Tri> raw_tris = triangles_of(raw);
+  std::vector<Vec3> raw_normals(raw.triangles.size(), Vec3::Zero());
+  for (const Tri& t : raw_tris) raw_normals[static_cast<std::size_t>(t.index)] = t.normal;
+  for (const Tri& t : triangles_of(surface)) {
+    const geo::ClosestPoint c = raw_tree.closest(t.centroid);
+    if (c.triangle < 0 || c.distance > max_distance_m || in_region.count(c.triangle) == 0) continue;
+    if (raw_normals[static_cast<std::size_t>(c.triangle)].dot(t.normal) < min_cos) continue;
+    out.push_back(t.index);
+  }
+  return out;
+}
+
 RegionFidelity region_fidelity(const geo::TriMesh& raw, const ObjectRegion& region, const geo::TriMesh& inner,
-                               int samples) {
+                               const std::vector<std::int32_t>* inner_part, int samples) {
   constexpr double kNearPart = 0.1;
   RegionFidelity f;
   f.region = region.name;
@@ -172,8 +241,20 @@ RegionFidelity region_fidelity(const geo::TriMesh& raw, const ObjectRegion& regi
     part.positions = raw.positions;
     for (std::int32_t t : region.triangles) part.triangles.push_back(raw.triangles[static_cast<std::size_t>(t)]);
   }
-  const geo::TriangleTree inner_tree(inner), raw_tree(raw);
   std::vector<double> d;
+  if (inner_part != nullptr && !inner_part->empty() && !region.triangles.empty()) {
+    geo::TriMesh image;
+    image.positions = inner.positions;
+    for (std::int32_t t : *inner_part) image.triangles.push_back(inner.triangles[static_cast<std::size_t>(t)]);
+    const geo::TriangleTree image_tree(image), part_tree(part);
+    for (const Vec3& p : sample_surface(part, samples, 3)) d.push_back(image_tree.closest(p).distance);
+    f.raw_to_inner = summarize_distances(std::move(d));
+    d.clear();
+    for (const Vec3& p : sample_surface(image, samples, 4)) d.push_back(part_tree.closest(p).distance);
+    f.inner_to_raw = summarize_distances(std::move(d));
+    return f;
+  }
+  const geo::TriangleTree inner_tree(inner), raw_tree(raw);
   for (const Vec3& p : sample_surface(part, samples, 3)) d.push_back(inner_tree.closest(p).distance);
   f.raw_to_inner = summarize_distances(std::move(d));
   d.clear();

@@ -7,16 +7,23 @@
 ///   height (area-weighted histogram of the heights of triangles within 30° of +Y, 2 cm bins,
 ///   between 0.2 and 1.0 m; the peak bin and its neighbours within 3 cm), with its centre and
 ///   the midpoints of its front (+Z), back, left (+X) and right edges (area-weighted 5th and
-///   95th percentiles across it).
+///   95th percentiles across it). Faces buried in the object or covered (the point 3 cm above
+///   them inside the object: a back cushion resting on the seat base) are not the seat.
+///   Then the backrest's front face when there is one: faces turned forward (within 50° of
+///   +Z, tilted up at most 60°) from 8 to 80 cm above the seat top, behind the seat's centre
+///   and within its width (5 cm either side), not buried; the band of ±12 cm (depth) around
+///   their area-weighted median is the backrest ("back", with back_center), when it has
+///   100 cm² or more. The back is measured and matched, not gated: people lean on it, they sit
+///   on the seat.
 /// - kHandheld (glasses, mugs, bottles): the rim — the top 10% of the object's height.
 /// - kBike: no part is detected yet; only the whole object is measured.
 /// The whole raw surface is always a region ("all").
 ///
-/// Fidelity per region: raw surface points of the region → the inner surface (does I cover
-/// the part?) and inner-surface points whose closest raw point lies in the region, within
-/// 10 cm of it → the raw mesh (does I float off it? — farther points are parts of I with no
-/// counterpart here, such as a chair's back over a backless stool), mean and 95th
-/// percentile, metres.
+/// Fidelity per region, mean and 95th percentile, metres: for a part both objects have, between
+/// the raw part and the image of the source's part in I1 or I2 (the seat's image must land on
+/// the target's seat and cover it: a part with no counterpart — a chair's arms over an
+/// armless chair's seat edge — floats near the seat without counting against it); for the
+/// others, raw points of the part → I and I points near the part → raw.
 
 #include <string>
 #include <vector>
@@ -37,7 +44,18 @@ struct ObjectRegion {
   std::vector<std::int32_t> triangles;
   double area_m2 = 0.0;
   std::vector<std::pair<std::string, Vec3>> points;  ///< e.g. seat_center, seat_front
+  /// The fidelity gate applies to this part (seat, rim); others (back) are reported only.
+  bool gated = true;
+  /// Set by the pair pipeline: the other object has this part too and the correspondence
+  /// matched the two (correspond.h, CorrespondPart).
+  bool matched = false;
 };
+
+/// The triangles of `surface` (a cleaned surface or a map's inner surface made from `raw`)
+/// that stand for `region` of `raw`: their centroid's closest raw point lies on the region,
+/// within `max_distance_m`, and they face the way that raw triangle does (within 60°).
+std::vector<std::int32_t> region_on_surface(const geo::TriMesh& raw, const ObjectRegion& region,
+                                            const geo::TriMesh& surface, double max_distance_m);
 
 /// The contact parts of `raw` (metres, +Y up, object frame) for `kind`. Errors name what is
 /// missing (kSeat: nothing faces up at sitting height).
@@ -52,8 +70,12 @@ struct RegionFidelity {
 };
 
 /// Fidelity of `inner` against `raw` on `region` (its triangles; an empty list is the whole
-/// surface). `samples` points each way.
+/// surface). With `inner_part` (triangles of `inner`: the image of the source's same part, a
+/// map's I1 and I2 sharing their triangles), the two are compared with each other both ways —
+/// does the source's seat land on this seat and cover it? — else raw points of the region →
+/// `inner`, and `inner` points whose closest raw point lies in the region within 10 cm → raw.
+/// `samples` points each way.
 RegionFidelity region_fidelity(const geo::TriMesh& raw, const ObjectRegion& region, const geo::TriMesh& inner,
-                               int samples = 3000);
+                               const std::vector<std::int32_t>* inner_part = nullptr, int samples = 3000);
 
 }  // namespace hoi::pre

@@ -7,9 +7,11 @@
 #include <filesystem>
 #include <iomanip>
 #include <limits>
+#include <memory>
 #include <sstream>
 #include <thread>
 
+#include "core/geometry/self_intersection.h"
 #include "preprocess/mesh_io.h"
 #include "preprocess/progress.h"
 
@@ -166,6 +168,24 @@ Result<map::MapData> run_pair(const PairSpec& spec, const PairRunOptions& option
     progress(1.0, msg);
   }
 
+  // The contact parts on the cleaned surfaces: a part both objects have is matched onto its
+  // counterpart by the correspondence; a part only the source has follows its neighbours.
+  std::vector<CorrespondPart> parts;
+  {
+    constexpr double kOnPart = 0.02;
+    for (ObjectRegion& a : s.source.regions) {
+      CorrespondPart part;
+      part.name = a.name;
+      part.source_triangles = region_on_surface(*raws[0], a, cleaned[0], kOnPart);
+      for (ObjectRegion& b : s.target.regions) {
+        if (b.name != a.name) continue;
+        part.target_triangles = region_on_surface(*raws[1], b, cleaned[1], kOnPart);
+        a.matched = b.matched = !part.source_triangles.empty() && !part.target_triangles.empty();
+      }
+      if (!part.source_triangles.empty()) parts.push_back(std::move(part));
+    }
+  }
+
   if (spec.floor && spec.floor_sink_m > 0.0) {
     for (geo::TriMesh& m : cleaned) {
       for (Vec3& p : m.positions) p.y() -= spec.floor_sink_m;
@@ -177,12 +197,15 @@ Result<map::MapData> run_pair(const PairSpec& spec, const PairRunOptions& option
   StageProgress correspond_progress(options.progress, "correspond");
   CorrespondOptions nicp = spec.correspond;
   nicp.progress = correspond_progress.fn();
+  if (spec.correspond.alignment == CorrespondOptions::Alignment::kBoundingBox) nicp.parts = std::move(parts);
   s.landmarks = spec.landmarks;
   if (s.landmarks.empty() && spec.auto_landmarks && spec.correspond.alignment == CorrespondOptions::Alignment::kBoundingBox) {
     // Seat onto seat: the named points both objects' parts have, paired by name.
+    // Only the gated parts' points (the seat's): a backrest's centre differs in height from
+    // chair to chair as a matter of design, and would tilt the fit of the seat.
     for (const ObjectRegion& a : s.source.regions) {
       for (const ObjectRegion& b : s.target.regions) {
-        if (a.name != b.name) continue;
+        if (a.name != b.name || !a.gated || !b.gated) continue;
         for (const auto& [name, p] : a.points) {
           for (const auto& [other, q] : b.points) {
             if (name == other) s.landmarks.push_back({name, p, q});
@@ -190,7 +213,7 @@ Result<map::MapData> run_pair(const PairSpec& spec, const PairRunOptions& option
         }
       }
     }
-    s.auto_landmarks = s.landmarks.size() >= 3;
+    s.auto_landmarks = aligns_by_landmarks(s.landmarks.size(), spec.floor);
     if (!s.auto_landmarks) s.landmarks.clear();
     // NICP pins the O1' vertex nearest a landmark's source point onto its target point, so
     // each pair is moved by that vertex's offset from the source point: a vertex is asked to
@@ -232,6 +255,22 @@ Result<map::MapData> run_pair(const PairSpec& spec, const PairRunOptions& option
   map_options.progress = map_progress.fn();
   map_options.untangle.stop_if_unfixable = options.stop_if_unfixable;
   if (s.correspond.revolution) map_options.initial_warp = s.correspond.revolution->function();
+  // The matched gated parts (the seat) give way far less than the rest (BuildMapOptions::on_contact).
+  std::shared_ptr<const geo::TriangleTree> exact_parts;
+  {
+    geo::TriMesh parts_mesh;
+    parts_mesh.positions = cleaned[0].positions;
+    for (const CorrespondPart& part : nicp.parts) {
+      const bool gated = std::any_of(s.source.regions.begin(), s.source.regions.end(),
+                                     [&](const ObjectRegion& r) { return r.name == part.name && r.gated; });
+      if (part.target_triangles.empty() || !gated) continue;
+      for (std::int32_t f : part.source_triangles) parts_mesh.triangles.push_back(cleaned[0].triangles[static_cast<std::size_t>(f)]);
+    }
+    if (!parts_mesh.triangles.empty()) {
+      exact_parts = std::make_shared<const geo::TriangleTree>(std::move(parts_mesh));
+      map_options.on_contact = [exact_parts](const Vec3& p) { return exact_parts->closest(p).distance <= 1e-9; };
+    }
+  }
   UntangleSummary untangled;
   Result<map::MapData> built = build_map(cleaned[0], *deformed, map_options, &untangled);
   if (!built.ok()) return failed("build_map", built.status());
@@ -241,11 +280,18 @@ Result<map::MapData> run_pair(const PairSpec& spec, const PairRunOptions& option
   // Strictly turned: the floor cut may leave I1 a sliver of no area, which is not a flip.
   s.final_flipped_triangles = geo::count_flipped(built->inner_source_positions, built->inner_target_positions,
                                                  built->inner_triangles, /*count_degenerate=*/false);
+  s.final_self_intersections = static_cast<int>(
+      geo::find_self_intersections(built->inner_target(), {.max_reported = 1000}).size());
   s.fold_free_stage = untangled;
   // Fidelity against the raw objects: I1 to the raw source, I2 (as the fold-free stage left
   // it) to the raw target, on each contact part and on the whole.
   {
     const geo::TriMesh inner[2] = {built->inner_source(), built->inner_target()};
+    // The image of each matched source part on I1 (and, sharing its triangles, on I2).
+    std::vector<std::pair<std::string, std::vector<std::int32_t>>> images;
+    for (const ObjectRegion& region : s.source.regions) {
+      if (region.matched) images.emplace_back(region.name, region_on_surface(*raws[0], region, inner[0], 0.02));
+    }
     for (int k = 0; k < 2; ++k) {
       PairObjectSummary& o = *object_summaries[k];
       o.fidelity.clear();
@@ -253,9 +299,13 @@ Result<map::MapData> run_pair(const PairSpec& spec, const PairRunOptions& option
       whole.name = "all";
       o.fidelity.push_back(region_fidelity(*raws[k], whole, inner[k]));
       for (const ObjectRegion& region : o.regions) {
-        o.fidelity.push_back(region_fidelity(*raws[k], region, inner[k]));
+        const std::vector<std::int32_t>* image = nullptr;
+        for (const auto& [name, triangles] : images) {
+          if (name == region.name && region.matched) image = &triangles;
+        }
+        o.fidelity.push_back(region_fidelity(*raws[k], region, inner[k], image));
         const RegionFidelity& f = o.fidelity.back();
-        if (f.p95_m() > spec.max_contact_p95_m) {
+        if (region.gated && f.p95_m() > spec.max_contact_p95_m) {
           const std::string side = k == 0 ? "source" : "target", inner_name = k == 0 ? "I1" : "I2";
           auto cm = [](double m) {
             std::ostringstream text;

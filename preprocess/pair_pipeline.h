@@ -82,10 +82,15 @@ struct PairSummary {
   /// Inverted tets after the harmonic solve whose four vertices are all fixed (on I or E):
   /// no fold-free map exists for this I1/I2 when it is positive.
   int unfixable_tets = 0;
-  /// Triangles of the map's final I2 (where the fold-free stage put I's vertices) flipped
-  /// against I1: 0 whenever the map is fold-free (a surface triangle's orientation follows
-  /// its tets), even where the correspondence's I2 had flips (the revolution warp's crossings).
+  /// Triangles of the map's final I2 (where the fold-free stage put I's vertices) turned by
+  /// more than 90° against I1. Reported only: with every tet positive and I2 free of
+  /// crossings, a turned triangle is a part the map rotates (a chair's leg foot carried up
+  /// onto a cantilever's frame), not a fold.
   int final_flipped_triangles = 0;
+  /// Pairs of triangles of the final I2 that cross each other (up to 1000 counted). Positive
+  /// tets alone do not make the map one-to-one at the boundary: the exterior around a
+  /// surface edge can wrap past itself; a crossing I2 is that, and is refused.
+  int final_self_intersections = 0;
   /// The fold-free stage's own figures: Steiner splits, slack (how far I2 gave way), time.
   UntangleSummary fold_free_stage;
   PairTimings timings;
@@ -98,11 +103,9 @@ struct PairSummary {
   bool faithful = true;
   std::string unfaithful;
 
-  /// The map was built, has no inverted tet, and its final I2 has no triangle flipped
-  /// against I1 (a surface triangle left unsplit where the fold-free stage split its tets can
-  /// turn over without any tet inverting; such a map is not served either).
+  /// The map was built, has no inverted tet, and its final I2 does not cross itself.
   bool fold_free() const {
-    return map_built && map_stats.inverted_tets_after == 0 && final_flipped_triangles == 0;
+    return map_built && map_stats.inverted_tets_after == 0 && final_self_intersections == 0;
   }
 };
 

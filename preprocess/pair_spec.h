@@ -63,12 +63,13 @@ struct PairSpec {
   /// The fidelity bound (`max_contact_p95_m`): a contact part (seat top, rim) of I1 or I2 whose
   /// 95th-percentile distance to the raw object is larger makes the map unfaithful.
   double max_contact_p95_m = 0.015;
-  /// `auto_landmarks: true`: with no `landmarks`, the named points of the contact parts found
-  /// on both raw objects (seat_center, seat_front, ... — object_regions.h) are the landmarks,
-  /// seat onto seat whatever the bounding boxes say. Off by default: on the real chair pairs
-  /// the landmark-driven NICP makes O1'' cross itself, which build-map refuses (as with
-  /// hand-given landmarks; docs/preprocess.md).
-  bool auto_landmarks = false;
+  /// `auto_landmarks` (default true): with no `landmarks`, the named points of the gated
+  /// contact parts found on both raw objects (seat_center, seat_front, ... —
+  /// object_regions.h) are the landmarks, seat onto seat whatever the bounding boxes say: in
+  /// floor mode they fix the per-axis alignment (initial_alignment) in place of the bounding
+  /// boxes and rigid ICP. The parts themselves are matched by NICP either way
+  /// (CorrespondPart).
+  bool auto_landmarks = true;
   /// Named pairs of points, metres, in the two object frames (after placement).
   std::vector<Landmark> landmarks;
   CorrespondOptions correspond;  ///< `floor` already copied in

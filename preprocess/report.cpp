@@ -75,6 +75,17 @@ void fill_correspond(const CorrespondSummary& c, hoi::v1::CorrespondReport* r) {
   r->set_seconds(finite(c.seconds));
 }
 
+void fill_region_part(const ObjectRegion& found, hoi::v1::RegionReport* region) {
+  region->set_area_m2(finite(found.area_m2));
+  region->set_gated(found.gated);
+  region->set_matched(found.matched);
+  for (const auto& [name, p] : found.points) {
+    auto* point = region->add_points();
+    point->set_name(name);
+    for (int k = 0; k < 3; ++k) point->add_position_m(finite(p[k]));
+  }
+}
+
 void fill_object(const PairObjectSummary& o, hoi::v1::PairObjectReport* r) {
   r->set_mesh(utf8_sanitized(o.mesh));
   r->set_raw_vertices(static_cast<std::uint32_t>(o.raw_vertices));
@@ -85,13 +96,7 @@ void fill_object(const PairObjectSummary& o, hoi::v1::PairObjectReport* r) {
     auto* region = r->add_regions();
     region->set_name(f.region);
     for (const ObjectRegion& found : o.regions) {
-      if (found.name != f.region) continue;
-      region->set_area_m2(finite(found.area_m2));
-      for (const auto& [name, p] : found.points) {
-        auto* point = region->add_points();
-        point->set_name(name);
-        for (int k = 0; k < 3; ++k) point->add_position_m(finite(p[k]));
-      }
+      if (found.name == f.region) fill_region_part(found, region);
     }
     fill_distances(f.raw_to_inner, region->mutable_raw_to_inner_m());
     fill_distances(f.inner_to_raw, region->mutable_inner_to_raw_m());
@@ -183,6 +188,7 @@ std::string pair_report_json(const PairSpec& spec, const PairSummary& s, const S
   if (s.map_built) {
     r.set_unfixable_inverted_tets(s.unfixable_tets);
     r.set_final_flipped_triangles(s.final_flipped_triangles);
+    r.set_final_self_intersections(s.final_self_intersections);
     const UntangleSummary& u = s.fold_free_stage;
     auto* f = r.mutable_fold_free_stage();
     f->set_steiner_splits(u.steiner_splits);
@@ -196,6 +202,18 @@ std::string pair_report_json(const PairSpec& spec, const PairSummary& s, const S
     map::map_stats_to_proto(s.map_stats, r.mutable_map());
   }
   for (const std::string& file : s.intermediate_files) r.add_intermediate_files(utf8_sanitized(file));
+  return to_json(r);
+}
+
+std::string regions_report_json(const std::string& mesh, ObjectKind kind, const std::vector<ObjectRegion>& regions) {
+  hoi::v1::RegionsReport r;
+  r.set_mesh(utf8_sanitized(mesh));
+  r.set_kind(to_string(kind));
+  for (const ObjectRegion& found : regions) {
+    auto* region = r.add_regions();
+    region->set_name(utf8_sanitized(found.name));
+    fill_region_part(found, region);
+  }
   return to_json(r);
 }
 

@@ -30,4 +30,7 @@ std::string correspond_report_json(const CorrespondSummary& summary, std::size_t
 /// stage ran.
 std::string pair_report_json(const PairSpec& spec, const PairSummary& summary, const Status& status);
 
+/// hoi.v1.RegionsReport: the contact parts of one mesh (`import --regions`).
+std::string regions_report_json(const std::string& mesh, ObjectKind kind, const std::vector<ObjectRegion>& regions);
+
 }  // namespace hoi::pre

@@ -365,7 +365,8 @@ UntangleSummary untangle(const geo::TetMesh& reference, const FixedMask& fixed,
       const bool soft = (*slack)[0][v] || (*slack)[1][v] || (*slack)[2][v];
       if (soft && length_count[v] > 0) {
         const double l = length_sum[v] / length_count[v];
-        anchor_weight[v] = options.slack_weight / std::max(l * l, 1e-18);
+        const double scale = v < options.slack_weight_scale.size() ? options.slack_weight_scale[v] : 1.0;
+        anchor_weight[v] = scale * options.slack_weight / std::max(l * l, 1e-18);
       }
     }
   }

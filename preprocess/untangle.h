@@ -55,6 +55,9 @@ struct UntangleOptions {
   /// spring of weight slack_weight / l² (l: the vertex's mean edge length), i.e. moving a
   /// vertex by one edge length costs as much as slack_weight well-shaped tets. 0 disables.
   double slack_weight = 1.0;
+  /// Optional, per vertex of the mesh: a factor on slack_weight (a contact part's vertices
+  /// get a stiff spring: they give way by millimetres where elsewhere by centimetres).
+  std::vector<double> slack_weight_scale{};
   double slack_after_s = 2.0;
   /// Outer iterations per attempt; then the region is made anew around the tets still
   /// inverted (max_outer_iterations caps the total).

@@ -6,6 +6,8 @@
 #                                              comparisons, then eval/index.md
 #   scripts/eval.sh eval/scenarios/x.yaml ...  the given scenarios
 #   scripts/eval.sh groundtruth --clip-a A.bvh --seat-a H|auto --clip-b B.bvh --seat-b H|auto [--name N]
+#   scripts/eval.sh seats [--seats chairA,chairD] the seat matrix: CMU 143_18 on each real seat,
+#                                              retargeted onto every other, judged on the raw target
 #   scripts/eval.sh clean-real                 `clean` on every real object mesh, judged on the raw
 #                                              mesh (CI runs a subset: preprocess_clean_real)
 #
@@ -17,7 +19,7 @@ cd "$(dirname "$0")/.."
 out_args=()
 if [[ "${1:-}" == "--out" ]]; then out_args=(--out "$2"); shift 2; fi
 if [[ $# -eq 0 ]]; then
-  sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'
+  sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'
   exit 2
 fi
 py=/usr/bin/python3  # Debian's interpreter: the packages below are Debian's
@@ -29,6 +31,7 @@ fi
 case "$1" in
   --all) shift; exec "$py" -m eval "${out_args[@]}" all "$@" ;;
   groundtruth) shift; exec "$py" -m eval "${out_args[@]}" groundtruth "$@" ;;
+  seats) shift; exec "$py" -m eval "${out_args[@]}" seats "$@" ;;
   clean-real) HOI_REAL_FULL=1 exec bash tests/preprocess/clean_real_test.sh "${HOI_BIN:-build/release}/preprocess/hoi-preprocess" \
                 "${HOI_DATA:-../shared/data}" ;;
   *) exec "$py" -m eval "${out_args[@]}" run "$@" ;;

@@ -40,5 +40,6 @@ Command add_import_command(CLI::App& app);
 Command add_clean_command(CLI::App& app);
 Command add_correspond_command(CLI::App& app);
 Command add_pair_command(CLI::App& app);
+Command add_distance_command(CLI::App& app);
 
 }  // namespace hoi::pre::cli

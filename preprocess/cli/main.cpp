@@ -13,7 +13,7 @@ int main(int argc, char** argv) {
   const std::vector<cli::Command> commands = {
       cli::add_build_map_command(app), cli::add_query_command(app),  cli::add_inspect_command(app),
       cli::add_template_command(app),  cli::add_import_command(app), cli::add_clean_command(app),
-      cli::add_correspond_command(app), cli::add_pair_command(app),
+      cli::add_correspond_command(app), cli::add_pair_command(app), cli::add_distance_command(app),
   };
   try {
     app.parse(argc, argv);

@@ -32,8 +32,8 @@ struct PairArgs {
 /// The message for a map that kept inverted tets, with what the user can do about it.
 std::string folds_message(const PairSummary& summary) {
   if (summary.map_stats.inverted_tets_after == 0) {
-    return "the map's I2 has " + std::to_string(summary.final_flipped_triangles) +
-           " triangles flipped against I1 (no tet is inverted); not written. Add landmarks, or pass --allow-folds to "
+    return "the map's I2 intersects itself (" + std::to_string(summary.final_self_intersections) +
+           " pairs of triangles cross; no tet is inverted); not written. Add landmarks, or pass --allow-folds to "
            "write it anyway";
   }
   return "the map still has " + std::to_string(summary.map_stats.inverted_tets_after) +

@@ -50,7 +50,7 @@ expect_error() {
   set -e
   [ $rc -ne 0 ] || fail "expected failure: $*"
   [ $rc -lt 128 ] || fail "crashed (rc $rc): $*"
-  grep -qi "$want" err.out || fail "message lacks '$want': $(cat err.out)"
+  grep -qi -- "$want" err.out || fail "message lacks '$want': $(cat err.out)"
 }
 expect_error "does not exist" "$bin" build-map --source missing.obj --target b.obj --out x.hoimap
 printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n' > open.obj
@@ -110,4 +110,42 @@ PY
 printf 'landmarks:\n  - {name: a, source: [0, 1], target: [0, 0, 0]}\n' > bad_marks.yaml
 expect_error "bad_marks.yaml:2" "$bin" correspond --source s2.obj --target t3.obj --out x.obj --landmarks bad_marks.yaml
 expect_error "bbox or revolution" "$bin" correspond --source s2.obj --target t3.obj --out x.obj --alignment pca
+# import --regions: the contact parts of a placed mesh (a template chair: seat top at its
+# known height, its backrest); --center puts it on the floor.
+"$bin" template chair --out seat45.obj --seat-height 0.45 > /dev/null
+"$bin" import --in seat45.obj --center --kind seat --regions regions.json
+python3 - regions.json <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["kind"] == "seat", r
+names = [g["name"] for g in r["regions"]]
+assert names == ["seat", "back"], names
+pts = {p["name"]: p["position_m"] for p in r["regions"][0]["points"]}
+assert abs(pts["seat_center"][1] - 0.45) < 0.005, pts
+back = r["regions"][1]["points"][0]["position_m"]
+assert back[2] < pts["seat_center"][2], (back, pts)  # behind the seat: the front is +z
+PY
+# Turned to face -z, the chair's back is in front of its seat: not a backrest (the object frame's
+# front is +z; pair specs turn models with placement.yaw_deg).
+"$bin" import --in seat45.obj --center --yaw-deg 180 --kind seat --regions turned.json
+python3 -c "import json,sys; r=json.load(open('turned.json')); assert [g['name'] for g in r['regions']] == ['seat'], r"
+expect_error "regions needs --kind" "$bin" import --in seat45.obj --regions r.json
+expect_error "give .*--out, --regions or both" "$bin" import --in seat45.obj
+
+# distance: signed distances to a mesh, negative inside (a 1 m cube).
+printf 'v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\nf 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 4 7 3\nf 4 8 7\nf 1 5 8\nf 1 8 4\nf 2 3 7\nf 2 7 6\n' > cube.obj
+# A 10 cm cube for kind seat: nothing to sit on, a clear error.
+expect_error "faces up between 0.2 and 1.0 m" "$bin" import --in cube.obj --units 0.1 --kind seat --regions r.json
+printf '0.5,0.5,0.5\n# a comment\n0.5,0.5,1.25\n0.9,0.5,0.5\n' > probe.csv
+"$bin" distance --mesh cube.obj --points probe.csv --out dist.csv
+python3 - dist.csv <<'PY'
+import sys
+d = [float(x) for x in open(sys.argv[1]).read().split()[1:]]
+assert len(d) == 3, d
+assert abs(d[0] + 0.5) < 1e-9 and abs(d[1] - 0.25) < 1e-9 and abs(d[2] + 0.1) < 1e-9, d
+PY
+printf '0.5,0.5\n' > bad_probe.csv
+expect_error "bad_probe.csv:1: expected x,y,z" "$bin" distance --mesh cube.obj --points bad_probe.csv --out d.csv
+expect_error "cannot read" "$bin" distance --mesh cube.obj --points none.csv --out d.csv
+
 echo "cli_test: all passed"

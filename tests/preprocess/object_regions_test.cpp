@@ -22,7 +22,7 @@ TEST(ObjectRegions, SeatTopOfTemplateChairsAtTheirKnownHeights) {
     const geo::TriMesh chair = test::chair(p, 2);
     auto regions = find_regions(chair, ObjectKind::kSeat);
     ASSERT_TRUE(regions.ok()) << regions.status().to_string();
-    ASSERT_EQ(regions->size(), 1u);
+    ASSERT_EQ(regions->size(), 2u);  // the seat and the backrest
     const ObjectRegion& seat = regions->front();
     EXPECT_EQ(seat.name, "seat");
     EXPECT_NEAR(point(seat, "seat_center").y(), h, 0.005) << h;
@@ -32,7 +32,44 @@ TEST(ObjectRegions, SeatTopOfTemplateChairsAtTheirKnownHeights) {
     EXPECT_GT(point(seat, "seat_front").z() - point(seat, "seat_back").z(), 0.5 * p.seat_depth_m);
     EXPECT_GT(point(seat, "seat_front").z(), point(seat, "seat_center").z());
     EXPECT_NEAR(seat.area_m2, p.seat_width_m * p.seat_depth_m, 0.08);
+    EXPECT_TRUE(seat.gated);
+    // The backrest: its front face, above the seat, behind the seat's centre, not gated.
+    const ObjectRegion& back = (*regions)[1];
+    EXPECT_EQ(back.name, "back");
+    EXPECT_FALSE(back.gated);
+    const Vec3 c = point(back, "back_center");
+    EXPECT_GT(c.y(), h + 0.08);
+    EXPECT_LT(c.y(), h + p.back_height_m);
+    EXPECT_LT(c.z(), point(seat, "seat_back").z() + 0.05);
+    EXPECT_NEAR(c.x(), 0.0, 0.02);
+    EXPECT_GT(back.area_m2, 0.01);
   }
+}
+
+// A stool (a seat on legs, nothing above it) has a seat and no backrest.
+TEST(ObjectRegions, BacklessSeatHasNoBack) {
+  geo::TriMesh stool = test::box_mesh(Vec3(-0.2, 0.40, -0.2), Vec3(0.2, 0.45, 0.2));
+  for (double x : {-0.18, 0.15}) {
+    for (double z : {-0.18, 0.15}) stool = test::merged(stool, test::box_mesh(Vec3(x, 0, z), Vec3(x + 0.03, 0.40, z + 0.03)));
+  }
+  auto regions = find_regions(stool, ObjectKind::kSeat);
+  ASSERT_TRUE(regions.ok()) << regions.status().to_string();
+  ASSERT_EQ(regions->size(), 1u);
+  EXPECT_NEAR(point(regions->front(), "seat_center").y(), 0.45, 1e-9);
+}
+
+// A back cushion resting on the seat base covers the strip under it: not part of the seat.
+TEST(ObjectRegions, SeatUnderABackCushionIsNotTheSeat) {
+  const geo::TriMesh base = test::subdivided_box(Vec3(-0.3, 0, -0.3), Vec3(0.3, 0.42, 0.3), 12);
+  const geo::TriMesh cushion = test::subdivided_box(Vec3(-0.3, 0.42, -0.3), Vec3(0.3, 0.9, -0.18), 6);
+  auto regions = find_regions(test::merged(base, cushion), ObjectKind::kSeat);
+  ASSERT_TRUE(regions.ok()) << regions.status().to_string();
+  const ObjectRegion& seat = regions->front();
+  // The sittable top runs from the cushion's front face (z = -0.18) to the front (0.3).
+  EXPECT_GT(point(seat, "seat_back").z(), -0.19);
+  EXPECT_NEAR(seat.area_m2, 0.6 * 0.48, 0.03);
+  ASSERT_EQ(regions->size(), 2u);
+  EXPECT_NEAR(point((*regions)[1], "back_center").z(), -0.18, 1e-9);
 }
 
 TEST(ObjectRegions, NoSeatAtSittingHeightIsAClearError) {

@@ -156,8 +156,11 @@ assert r["ok"] is False and r["fold_free"] is True and r["faithful"] is False an
 assert r["kind"] == "seat" and abs(r["max_contact_p95_m"] - 0.002) < 1e-12, r
 for o in ("source", "target"):
     names = [g["name"] for g in r[o]["regions"]]
-    assert names == ["all", "seat"], names
+    assert names == ["all", "seat", "back"], names
     seat = r[o]["regions"][1]
+    assert seat["gated"] is True and seat["matched"] is True, seat
+    back = r[o]["regions"][2]
+    assert back["gated"] is False and back["matched"] is True and back["points"][0]["name"] == "back_center", back
     assert {p["name"] for p in seat["points"]} == {"seat_center", "seat_front", "seat_back", "seat_left", "seat_right"}, seat
     assert 0.002 < max(seat["raw_to_inner_m"]["p95"], seat["inner_to_raw_m"]["p95"]) < 0.03, seat
 last = json.loads(open(sys.argv[2]).read().splitlines()[-1])

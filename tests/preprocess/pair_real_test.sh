@@ -45,12 +45,11 @@ case "$group" in
   chairs_c) pairs="sofaB:stool mug:wine wine:mug" ;;
   *) echo "unknown group $group"; exit 1 ;;
 esac
-# Pairs that produce a fold-free, faithful map today (measured; docs/preprocess.md). None of
-# the real chair pairs does: the correspondence does not bring O1'' onto the target's seat (the
-# fidelity gate refuses them, exit 4); the glasses keep one or two flipped I2 triangles (exit 3).
-WORKS=""
-# chairD -> stool: NICP moves a floor vertex of O1' 6 cm off the floor; build-map refuses (exit 2).
-KNOWN_BROKEN="chairD:stool"
+# Pairs that produce a fold-free, faithful map today (measured; docs/preprocess.md): ChairA ->
+# ChairD (the seat matched onto the seat, correspond.h CorrespondPart) and the two glasses (the
+# revolution alignment). The other chair pairs end exit 3 or 4 in the short budget below.
+WORKS="chairA:chairD chairD:stool mug:wine wine:mug"
+KNOWN_BROKEN=""
 
 status=0
 for p in $pairs; do
@@ -106,8 +105,9 @@ if "correspond" in r:
         c["flipped_triangles"], c["frozen_vertices"])
 if "map" in r:
     m = r["map"]
-    line += "\n    map: %d tets, inverted %d -> %d, min det J %.3g, %d flipped triangles in the final I2" % (
-        m["tets"], m["inverted_tets_before"], m["inverted_tets_after"], m["min_jacobian_det"], r["final_flipped_triangles"])
+    line += "\n    map: %d tets, inverted %d -> %d, min det J %.3g, %d turned / %d crossing triangles in the final I2" % (
+        m["tets"], m["inverted_tets_before"], m["inverted_tets_after"], m["min_jacobian_det"], r["final_flipped_triangles"],
+        r["final_self_intersections"])
     f = r.get("fold_free_stage")
     if f:
         line += "\n    fold-free stage: %.1f s, %d edge splits, I2 gave way at %d of %d vertices (mean %.4f / max %.4f m)" % (
@@ -119,7 +119,7 @@ PY
   case $rc in
     0)
       [ -s "$out" ] || { echo "FAIL $s -> $t: exit 0 but no map"; status=1; }
-      python3 -c "import json,sys; r=json.load(open(sys.argv[1])); assert r['ok'] and r['fold_free'] and r['map']['inverted_tets_after']==0 and r['final_flipped_triangles']==0 and r['faithful'] is True, r" "$report" \
+      python3 -c "import json,sys; r=json.load(open(sys.argv[1])); assert r['ok'] and r['fold_free'] and r['map']['inverted_tets_after']==0 and r['final_self_intersections']==0 and r['faithful'] is True, r" "$report" \
         || { echo "FAIL $s -> $t: exit 0 without a fold-free map"; status=1; }
       case " $WORKS " in *" $s:$t "*) ;; *) echo "NOTE $s -> $t now works: add it to WORKS and docs/preprocess.md" ;; esac
       ;;
@@ -127,7 +127,7 @@ PY
       [ ! -e "$out" ] || { echo "FAIL $s -> $t: a map with folds was written"; status=1; }
       n=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['map']['inverted_tets_after'])" "$report")
       want="still has $n inverted tets"
-      [ "$n" = 0 ] && want="triangles flipped against I1"
+      [ "$n" = 0 ] && want="I2 intersects itself"
       grep -q "$want" "$dir/err.txt" || { echo "FAIL $s -> $t: message lacks '$want': $(cat "$dir/err.txt")"; status=1; }
       case " $WORKS " in *" $s:$t "*) echo "FAIL $s -> $t: listed as working but is not fold-free"; status=1 ;; esac
       ;;

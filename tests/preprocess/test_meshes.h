@@ -54,6 +54,18 @@ inline geo::TriMesh subdivided_box(const Vec3& lo, const Vec3& hi, int n) {
 }
 
 /// Same connectivity, positions moved by p -> a * p + b.
+/// The two meshes as one (a soup: parts may touch or overlap).
+inline geo::TriMesh merged(const geo::TriMesh& a, const geo::TriMesh& b) {
+  geo::TriMesh out = a;
+  const auto offset = static_cast<std::int32_t>(a.positions.size());
+  out.positions.insert(out.positions.end(), b.positions.begin(), b.positions.end());
+  for (auto t : b.triangles) {
+    for (auto& v : t) v += offset;
+    out.triangles.push_back(t);
+  }
+  return out;
+}
+
 inline geo::TriMesh transformed(const geo::TriMesh& m, const Mat3& a, const Vec3& b) {
   geo::TriMesh out = m;
   for (Vec3& p : out.positions) p = a * p + b;
