@@ -9,9 +9,10 @@ against the *raw* target mesh, the object the user sees:
              source's (seated phase, mean of the two hip joints): within 2 cm
   inside     the deepest any avatar joint goes inside the raw target (signed distance,
              `hoi-preprocess distance`), over every frame: at most 1 cm
-  feet       while the person's foot joints are on the floor (within 1 cm of their lowest),
-             the avatar's foot joints' height minus the person's (95th percentile of the
-             absolute difference): within 1 cm
+  feet       while the person's foot joints (ankles, toes) are on the floor (within 1 cm of
+             their 5th-percentile height; frame 0, CMU's T-pose, left out), the avatar's foot
+             joints' height minus the person's (95th percentile of the absolute difference):
+             within 1 cm
   fold-free  the map was written (pair exit 0: fold-free and faithful)
 
 Beside it, the unretargeted copy: the person's joints unchanged in the target's frame.
@@ -64,6 +65,21 @@ def _seat_of(name, work, log):
     return {"mesh": mesh, "mpu": mpu, "yaw": yaw, "seat_y": centre[1], "seat_z": centre[2], "placed": placed}
 
 
+def _scaled_obj(path, scale, work, name):
+    """The placed source seat at the scale the pair spec gives it (its OBJ scaled about the origin,
+    as the spec's units scale it before the centring, which keeps y = 0 and the centre)."""
+    out = os.path.join(work, f"{name}_x{scale:.4f}.obj")
+    if not os.path.exists(out):
+        with open(path) as fh, open(out, "w") as of:
+            for line in fh:
+                if line.startswith("v "):
+                    x, y, z = (float(t) * scale for t in line.split()[1:4])
+                    of.write(f"v {x:.6f} {y:.6f} {z:.6f}\n")
+                else:
+                    of.write(line)
+    return out
+
+
 def _hips(pos, which):
     return 0.5 * (pos.role(which, "left_hip") + pos.role(which, "right_hip"))
 
@@ -74,29 +90,32 @@ def _feet(pos, which):
 
 
 def _inside_depth(points, mesh, work, tag, log):
-    """Deepest penetration (metres, >= 0) of `points` (n x 3) into `mesh`, and how many are inside."""
+    """Deepest penetration (metres, >= 0) of `points` (n x 3) into `mesh`, how many are more than
+    INSIDE_M inside, and the index of the deepest."""
     csv = os.path.join(work, f"{tag}_points.csv")
     out = os.path.join(work, f"{tag}_distances.csv")
     np.savetxt(csv, points, delimiter=",", fmt="%.6f")
     run([tool("hoi-preprocess"), "distance", "--mesh", mesh, "--points", csv, "--out", out], log)
     d = np.loadtxt(out, skiprows=1, ndmin=1)
-    return float(max(0.0, -d.min())), int((d < 0).sum())
+    return float(max(0.0, -d.min())), int((d < -INSIDE_M).sum()), int(d.argmin())
 
 
 def _measure(pos, source_seat_y, target_seat_y, target_mesh, work, tag, log, copy=False):
-    """The criteria for one retargeted clip (copy: the person's joints as the avatar's)."""
+    """The criteria for one retargeted clip (copy: the person's joints as the avatar's). Also the
+    deepest joint's name (most often a hand pressed on the seat or an armrest)."""
     av = "person" if copy else "avatar"
     seated = seated_phase(pos.role("person", "pelvis")[:, 1])
     person_hips = float(_hips(pos, "person")[seated, 1].mean() - source_seat_y)
     avatar_hips = float(_hips(pos, av)[seated, 1].mean() - target_seat_y)
     arr = pos.person if copy else pos.avatar
     step = max(1, len(arr) // 600)  # every frame up to 600, else evenly spaced
-    depth, inside = _inside_depth(arr[::step].reshape(-1, 3), target_mesh, work, tag, log)
-    pf, af = _feet(pos, "person"), _feet(pos, av)
-    on_floor = pf <= pf.min(axis=0, keepdims=True) + 0.01
+    depth, inside, deepest = _inside_depth(arr[::step].reshape(-1, 3), target_mesh, work, tag, log)
+    pf, af = _feet(pos, "person")[1:], _feet(pos, av)[1:]
+    on_floor = pf <= np.percentile(pf, 5, axis=0, keepdims=True) + 0.01
     feet = float(np.percentile(np.abs(af - pf)[on_floor], 95)) if on_floor.any() else float("nan")
     return {"person_hips_above_seat_m": person_hips, "avatar_hips_above_seat_m": avatar_hips,
             "hips_error_m": avatar_hips - person_hips, "inside_max_m": depth, "joints_inside": inside,
+            "deepest_joint": pos.names[deepest % len(pos.names)],
             "feet_error_p95_m": feet, "seated_frames": int(seated.sum())}
 
 
@@ -163,6 +182,12 @@ def seat_matrix(args):
                 run([ret, "--motion", clip, "--source-pose", pose, "--target-pose", pose, "--positions", positions,
                      "--preset", "chair", "--baseline", "copy"], log)
             pos = Positions(positions)
+            # The person on the source, measured the same way: what the placement rule leaves.
+            src_depth, _, src_deepest = _inside_depth(pos.person[::max(1, len(pos.person) // 600)].reshape(-1, 3),
+                                                      _scaled_obj(seats[s]["placed"], scale, work, s), work,
+                                                      tag + "_person", log)
+            row["person_inside_source_m"] = src_depth
+            row["person_deepest_joint"] = pos.names[src_deepest % len(pos.names)]
             row["copy"] = _measure(pos, seat_h, seats[t]["seat_y"], seats[t]["placed"], work, tag + "_copy", log, copy=True)
             if code == 0:
                 row["ours"] = _measure(pos, seat_h, seats[t]["seat_y"], seats[t]["placed"], work, tag, log)
@@ -171,7 +196,8 @@ def seat_matrix(args):
             o = row.get("ours")
             print(f"{s} -> {t}: pair exit {code} ({pair_s:.1f} s)"
                   + (f", hips {100 * o['hips_error_m']:+.1f} cm (copy {100 * row['copy']['hips_error_m']:+.1f}),"
-                     f" inside {100 * o['inside_max_m']:.1f} cm, feet {100 * o['feet_error_p95_m']:.1f} cm" if o else
+                     f" inside {100 * o['inside_max_m']:.1f} cm ({o['deepest_joint']}; the person in the source"
+                     f" {100 * row['person_inside_source_m']:.1f}), feet {100 * o['feet_error_p95_m']:.1f} cm" if o else
                      f": {row['error'][:160]}")
                   + (" — ok" if row["passed"] else " — FAILS"), flush=True)
     with open(os.path.join(out, "seats.json"), "w") as fh:
@@ -193,13 +219,14 @@ def _write_report(out, clip, seat_h, rows):
              f"Criteria: hips within {100 * HIPS_M:.0f} cm, no joint more than {100 * INSIDE_M:.0f} cm inside the raw "
              f"target, feet within {100 * FEET_M:.0f} cm while the person's are on the floor, the map written (fold-free, "
              "faithful). Figures in cm; the copy is the person's joints unchanged in the target's frame.", "",
-             "| source → target | pair | s | seat p95 | hips ours | hips copy | inside ours | inside copy | feet ours | verdict |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+             "| source → target | pair | s | seat p95 | hips ours | hips copy | inside ours | inside copy | person inside source | feet ours | verdict |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         o, c = r.get("ours"), r["copy"]
         lines.append(f"| {r['source']} → {r['target']} | exit {r['pair_exit']} | {r['pair_s']:.0f} | "
                      f"{_cm(r['target_seat_fidelity_p95_m'])} | {_cm(o['hips_error_m'], True) if o else '—'} | "
-                     f"{_cm(c['hips_error_m'], True)} | {_cm(o['inside_max_m']) if o else '—'} | {_cm(c['inside_max_m'])} | "
+                     f"{_cm(c['hips_error_m'], True)} | {_cm(o['inside_max_m']) + ' ' + o['deepest_joint'] if o else '—'} | "
+                     f"{_cm(c['inside_max_m'])} | {_cm(r['person_inside_source_m'])} {r['person_deepest_joint']} | "
                      f"{_cm(o['feet_error_p95_m']) if o else '—'} | {'ok' if r['passed'] else 'fails'} |")
     refused = [r for r in rows if r["pair_exit"] != 0]
     if refused:

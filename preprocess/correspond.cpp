@@ -360,7 +360,12 @@ bool aligns_by_landmarks(std::size_t landmarks, bool floor) { return landmarks >
 
 namespace {
 
-// Floor mode with landmarks: x' = s_x x + t_x, y' = s_y y, z' = s_z z + t_z, least squares.
+// Floor mode with landmarks: x' = s_x x + t_x, z' = s_z z + t_z (least squares), and in y the
+// scale s_y about the floor (least squares) up to the landmarks' mean height h, a shift above
+// it: y' = s_y y below h, y - h + s_y h above (continuous and increasing, so no triangle
+// flips). The legs stretch, what is above the seat moves up with it: a ChairA (seat 0.39 m)
+// onto a stool (0.58 m) scaled the space above the seat by 1.5 otherwise, and the avatar's
+// hips came out 4 cm higher above the stool than the person's above the chair.
 geo::TriMesh floor_axis_fit(const geo::TriMesh& source, const std::vector<Landmark>& landmarks) {
   const double n = static_cast<double>(landmarks.size());
   Vec3 scale = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
@@ -399,9 +404,11 @@ geo::TriMesh floor_axis_fit(const geo::TriMesh& source, const std::vector<Landma
   }
   Vec3 mean_source = Vec3::Zero();
   for (const Landmark& l : landmarks) mean_source += l.source / n;
+  const double knee = std::max(mean_source.y(), 0.0);
   geo::TriMesh out = source;
   for (Vec3& p : out.positions) {
-    p = Vec3(shift.x() + scale.x() * (p.x() - mean_source.x()), scale.y() * p.y(), shift.z() + scale.z() * (p.z() - mean_source.z()));
+    const double y = p.y() <= knee ? scale.y() * p.y() : p.y() - knee + scale.y() * knee;
+    p = Vec3(shift.x() + scale.x() * (p.x() - mean_source.x()), y, shift.z() + scale.z() * (p.z() - mean_source.z()));
   }
   return out;
 }

@@ -126,7 +126,9 @@ bool aligns_by_landmarks(std::size_t landmarks, bool floor);
 /// translation that fits them best (least squares; the vertical scale about y = 0 and no
 /// vertical shift, so the floor stays the floor — a similarity transform fitted to seat
 /// landmarks would tilt, scale or sink the legs through it; an axis the landmarks do not span
-/// takes the mean of the other scales). Else from three or more landmarks, a similarity
+/// takes the mean of the other scales), with the vertical scale applied only up to the
+/// landmarks' mean height and a shift above it (the seat's height changes, not the space
+/// above the seat). Else from three or more landmarks, a similarity
 /// transform (Umeyama 1991). Else the per-axis scaling and translation that maps O1's bounding
 /// box onto O2's (both objects in their object frames, so axes already agree); with `floor`
 /// the vertical scale is about y = 0 (top onto top), so what stands on the floor stays there.

@@ -191,6 +191,34 @@ const char* to_string(ObjectKind kind) {
   return "?";
 }
 
+geo::TriMesh refined_for_regions(const geo::TriMesh& raw, double max_edge_m) {
+  geo::TriMesh out;
+  out.positions = raw.positions;
+  for (const auto& t : raw.triangles) {
+    const Vec3 a = raw.positions[static_cast<std::size_t>(t[0])], b = raw.positions[static_cast<std::size_t>(t[1])],
+               c = raw.positions[static_cast<std::size_t>(t[2])];
+    const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
+    const int k = std::clamp(static_cast<int>(std::ceil(longest / max_edge_m)), 1, 64);
+    if (k == 1) {
+      out.triangles.push_back(t);
+      continue;
+    }
+    // Grid points p(i, j) = a + (i (b - a) + j (c - a)) / k, i + j <= k.
+    const auto first = static_cast<std::int32_t>(out.positions.size());
+    auto index = [&](int i, int j) { return first + j * (k + 1) - j * (j - 1) / 2 + i; };
+    for (int j = 0; j <= k; ++j) {
+      for (int i = 0; i + j <= k; ++i) out.positions.push_back(a + (i * (b - a) + j * (c - a)) / k);
+    }
+    for (int j = 0; j < k; ++j) {
+      for (int i = 0; i + j < k; ++i) {
+        out.triangles.push_back({index(i, j), index(i + 1, j), index(i, j + 1)});
+        if (i + j + 1 < k) out.triangles.push_back({index(i + 1, j), index(i + 1, j + 1), index(i, j + 1)});
+      }
+    }
+  }
+  return out;
+}
+
 Result<std::vector<ObjectRegion>> find_regions(const geo::TriMesh& raw, ObjectKind kind) {
   std::vector<ObjectRegion> out;
   switch (kind) {

@@ -57,6 +57,13 @@ struct ObjectRegion {
 std::vector<std::int32_t> region_on_surface(const geo::TriMesh& raw, const ObjectRegion& region,
                                             const geo::TriMesh& surface, double max_distance_m);
 
+/// `raw` with every triangle longer than `max_edge_m` split uniformly into k² triangles (k the
+/// smallest with edges under it; a soup: T-junctions are left, which closest points, samples and
+/// winding numbers do not mind). Contact parts are found on this, so that a low-poly seat whose
+/// two triangles run under the back cushion can be split where the cushion covers it (AWS
+/// SofaB: 654 triangles). The pair pipeline keeps it as the object's raw surface for the parts.
+geo::TriMesh refined_for_regions(const geo::TriMesh& raw, double max_edge_m = 0.03);
+
 /// The contact parts of `raw` (metres, +Y up, object frame) for `kind`. Errors name what is
 /// missing (kSeat: nothing faces up at sitting height).
 Result<std::vector<ObjectRegion>> find_regions(const geo::TriMesh& raw, ObjectKind kind);

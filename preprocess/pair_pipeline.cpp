@@ -123,10 +123,12 @@ Result<map::MapData> run_pair(const PairSpec& spec, const PairRunOptions& option
   const PairObjectSpec* objects[2] = {&spec.source, &spec.target};
   PairObjectSummary* object_summaries[2] = {&s.source, &s.target};
   const geo::TriMesh* raws[2] = {&*raw_source, &*raw_target};
+  // The raw surfaces the contact parts are found and measured on (refined_for_regions).
+  const geo::TriMesh part_surfaces[2] = {refined_for_regions(*raw_source), refined_for_regions(*raw_target)};
   // The contact parts, from the raw geometry: a seat pair without a seat fails here, before
   // the work.
   for (int k = 0; k < 2; ++k) {
-    auto regions = find_regions(*raws[k], spec.kind);
+    auto regions = find_regions(part_surfaces[k], spec.kind);
     if (!regions.ok()) return failed("import", regions.status().with_context(k == 0 ? "source" : "target"));
     object_summaries[k]->regions = std::move(regions).value();
   }
@@ -176,10 +178,10 @@ Result<map::MapData> run_pair(const PairSpec& spec, const PairRunOptions& option
     for (ObjectRegion& a : s.source.regions) {
       CorrespondPart part;
       part.name = a.name;
-      part.source_triangles = region_on_surface(*raws[0], a, cleaned[0], kOnPart);
+      part.source_triangles = region_on_surface(part_surfaces[0], a, cleaned[0], kOnPart);
       for (ObjectRegion& b : s.target.regions) {
         if (b.name != a.name) continue;
-        part.target_triangles = region_on_surface(*raws[1], b, cleaned[1], kOnPart);
+        part.target_triangles = region_on_surface(part_surfaces[1], b, cleaned[1], kOnPart);
         a.matched = b.matched = !part.source_triangles.empty() && !part.target_triangles.empty();
       }
       if (!part.source_triangles.empty()) parts.push_back(std::move(part));
@@ -290,20 +292,20 @@ Result<map::MapData> run_pair(const PairSpec& spec, const PairRunOptions& option
     // The image of each matched source part on I1 (and, sharing its triangles, on I2).
     std::vector<std::pair<std::string, std::vector<std::int32_t>>> images;
     for (const ObjectRegion& region : s.source.regions) {
-      if (region.matched) images.emplace_back(region.name, region_on_surface(*raws[0], region, inner[0], 0.02));
+      if (region.matched) images.emplace_back(region.name, region_on_surface(part_surfaces[0], region, inner[0], 0.02));
     }
     for (int k = 0; k < 2; ++k) {
       PairObjectSummary& o = *object_summaries[k];
       o.fidelity.clear();
       ObjectRegion whole;
       whole.name = "all";
-      o.fidelity.push_back(region_fidelity(*raws[k], whole, inner[k]));
+      o.fidelity.push_back(region_fidelity(part_surfaces[k], whole, inner[k]));
       for (const ObjectRegion& region : o.regions) {
         const std::vector<std::int32_t>* image = nullptr;
         for (const auto& [name, triangles] : images) {
           if (name == region.name && region.matched) image = &triangles;
         }
-        o.fidelity.push_back(region_fidelity(*raws[k], region, inner[k], image));
+        o.fidelity.push_back(region_fidelity(part_surfaces[k], region, inner[k], image));
         const RegionFidelity& f = o.fidelity.back();
         if (region.gated && f.p95_m() > spec.max_contact_p95_m) {
           const std::string side = k == 0 ? "source" : "target", inner_name = k == 0 ? "I1" : "I2";

@@ -52,7 +52,7 @@ int run_import(const ImportArgs& a) {
     apply_placement(placement, &*mesh);
   }
   if (!a.regions.empty()) {
-    auto regions = find_regions(*mesh, kind);
+    auto regions = find_regions(refined_for_regions(*mesh), kind);
     if (!regions.ok()) return fail(regions.status());
     if (Status st = write_text(a.regions, regions_report_json(a.in, kind, *regions)); !st.ok()) return fail(st);
   }

@@ -108,8 +108,11 @@ TEST(Correspond, CleanedTemplateChairsCorrespondWithinTwoPercentOfTheTruth) {
 // such a map, keeps y = 0 on the floor, and an axis the landmarks do not span takes the mean
 // of the other scales.
 TEST(Correspond, FloorLandmarksFitPerAxisScalesExactly) {
-  const geo::TriMesh box = test::subdivided_box(Vec3(-0.2, 0, -0.2), Vec3(0.2, 0.45, 0.2), 3);
-  auto map = [](const Vec3& p) { return Vec3(1.2 * p.x() + 0.03, 0.9 * p.y(), 1.1 * p.z() - 0.02); };
+  const geo::TriMesh box = test::subdivided_box(Vec3(-0.2, 0, -0.2), Vec3(0.2, 0.9, 0.2), 6);
+  // Landmarks at one height h = 0.45: y scales by 0.9 below it and shifts by -0.045 above.
+  auto map = [](const Vec3& p) {
+    return Vec3(1.2 * p.x() + 0.03, p.y() <= 0.45 ? 0.9 * p.y() : p.y() - 0.045, 1.1 * p.z() - 0.02);
+  };
   std::vector<Landmark> marks;
   for (const Vec3& p : {Vec3(0, 0.45, 0), Vec3(0.2, 0.45, 0.05), Vec3(-0.2, 0.45, -0.1), Vec3(0, 0.45, 0.2)}) {
     marks.push_back({"m", p, map(p)});
@@ -125,7 +128,7 @@ TEST(Correspond, FloorLandmarksFitPerAxisScalesExactly) {
                                {"b", Vec3(0, 0.45, 0.1), map(Vec3(0, 0.45, 0.1))}};
   const geo::TriMesh z_only = initial_alignment(box, box, two, true);
   const Vec3 p = box.positions.front(), q = z_only.positions.front();
-  EXPECT_NEAR(q.y(), 0.9 * p.y(), 1e-12);
+  EXPECT_NEAR(q.y(), p.y() <= 0.45 ? 0.9 * p.y() : p.y() - 0.045, 1e-12);
   EXPECT_NEAR(q.x(), p.x() + 0.03, 1e-12);  // scale 1.0 = (0.9 + 1.1) / 2
   EXPECT_NEAR(q.z(), 1.1 * p.z() - 0.02, 1e-12);
 }

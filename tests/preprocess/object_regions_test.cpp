@@ -72,6 +72,44 @@ TEST(ObjectRegions, SeatUnderABackCushionIsNotTheSeat) {
   EXPECT_NEAR(point((*regions)[1], "back_center").z(), -0.18, 1e-9);
 }
 
+// Refinement keeps the surface: the same area, every new triangle inside its parent, edges
+// under the bound.
+TEST(ObjectRegions, RefinementSplitsLongTrianglesAndKeepsTheSurface) {
+  const geo::TriMesh box = test::box_mesh(Vec3(-0.3, 0, -0.3), Vec3(0.3, 0.42, 0.3));
+  const geo::TriMesh fine = refined_for_regions(box, 0.03);
+  auto area = [](const geo::TriMesh& m) {
+    double a = 0;
+    for (const auto& t : m.triangles) {
+      a += 0.5 * (m.positions[static_cast<std::size_t>(t[1])] - m.positions[static_cast<std::size_t>(t[0])])
+                     .cross(m.positions[static_cast<std::size_t>(t[2])] - m.positions[static_cast<std::size_t>(t[0])])
+                     .norm();
+    }
+    return a;
+  };
+  EXPECT_NEAR(area(fine), area(box), 1e-9);
+  EXPECT_GT(fine.triangles.size(), 100 * box.triangles.size());
+  for (const auto& t : fine.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_LE((fine.positions[static_cast<std::size_t>(t[static_cast<std::size_t>(k)])] -
+                 fine.positions[static_cast<std::size_t>(t[static_cast<std::size_t>((k + 1) % 3)])]).norm(), 0.03 + 1e-12);
+    }
+  }
+}
+
+// The same sofa as above in two triangles a face (AWS SofaB is 654 triangles): found on the
+// refined surface, the seat still stops at the cushion.
+TEST(ObjectRegions, LowPolySeatUnderACushionIsSplitWhereTheCushionCoversIt) {
+  const geo::TriMesh sofa = test::merged(test::box_mesh(Vec3(-0.3, 0, -0.3), Vec3(0.3, 0.42, 0.3)),
+                                         test::box_mesh(Vec3(-0.3, 0.42, -0.3), Vec3(0.3, 0.9, -0.18)));
+  auto coarse = find_regions(sofa, ObjectKind::kSeat);
+  ASSERT_TRUE(coarse.ok());
+  EXPECT_GT(coarse->front().area_m2, 0.3);  // its two triangles reach under the cushion
+  auto regions = find_regions(refined_for_regions(sofa), ObjectKind::kSeat);
+  ASSERT_TRUE(regions.ok()) << regions.status().to_string();
+  EXPECT_NEAR(regions->front().area_m2, 0.6 * 0.48, 0.02);
+  EXPECT_GT(point(regions->front(), "seat_back").z(), -0.19);
+}
+
 TEST(ObjectRegions, NoSeatAtSittingHeightIsAClearError) {
   const geo::TriMesh low_box = test::box_mesh(Vec3(-0.2, 0, -0.2), Vec3(0.2, 0.1, 0.2));
   auto r = find_regions(low_box, ObjectKind::kSeat);

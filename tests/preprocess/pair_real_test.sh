@@ -45,10 +45,11 @@ case "$group" in
   chairs_c) pairs="sofaB:stool mug:wine wine:mug" ;;
   *) echo "unknown group $group"; exit 1 ;;
 esac
-# Pairs that produce a fold-free, faithful map today (measured; docs/preprocess.md): ChairA ->
-# ChairD (the seat matched onto the seat, correspond.h CorrespondPart) and the two glasses (the
-# revolution alignment). The other chair pairs end exit 3 or 4 in the short budget below.
-WORKS="chairA:chairD chairD:stool mug:wine wine:mug"
+# Pairs that produce a fold-free, faithful map today (measured; docs/preprocess.md): the chair
+# pairs whose seat is matched onto the seat (correspond.h CorrespondPart) and the fold-free
+# stage finishes, and the two glasses (the revolution alignment). ChairA -> SofaB and SofaB ->
+# stool keep inverted tets in the short budget below (exit 3).
+WORKS="chairA:chairD chairA:stool chairD:sofaB chairD:stool mug:wine wine:mug"
 KNOWN_BROKEN=""
 
 status=0
