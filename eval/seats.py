@@ -151,50 +151,15 @@ def seat_matrix(args):
         for t in names:
             if t == s:
                 continue
-            tag = f"{s}_to_{t}"
-            spec = {"version": 1,
-                    "source": {"mesh": seats[s]["mesh"], "units": seats[s]["mpu"] * scale, "up": "file",
-                               "placement": {"center": True, "yaw_deg": seats[s]["yaw"]}},
-                    "target": {"mesh": seats[t]["mesh"], "units": seats[t]["mpu"], "up": "file",
-                               "placement": {"center": True, "yaw_deg": seats[t]["yaw"]}},
-                    "floor": True, "kind": "seat"}
-            spec_path = os.path.join(work, f"{tag}.yaml")
-            with open(spec_path, "w") as fh:
-                yaml.safe_dump(spec, fh, sort_keys=False)
-            hoimap, report = os.path.join(work, f"{tag}.hoimap"), os.path.join(work, f"{tag}_report.json")
-            t0 = time.monotonic()
-            code, _ = run([pre, "pair", "--spec", spec_path, "--out", hoimap, "--report", report, "--progress=none"],
-                          log, ok_codes=(0, 1, 2, 3, 4))
-            pair_s = time.monotonic() - t0
-            with open(report) as fh:
-                rep = json.load(fh)
-            row = {"source": s, "target": t, "scale": scale, "pair_exit": code, "pair_s": pair_s,
-                   "error": rep.get("error", ""), "source_seat_m": seat_h, "target_seat_m": seats[t]["seat_y"]}
-            fid = {g["name"]: max(g["raw_to_inner_m"]["p95"], g["inner_to_raw_m"]["p95"])
-                   for g in rep.get("target", {}).get("regions", [])}
-            row["target_seat_fidelity_p95_m"] = fid.get("seat")
-            positions = os.path.join(work, f"{tag}_positions.csv")
-            if code == 0:
-                run([ret, "--motion", clip, "--map", hoimap, "--source-pose", pose, "--target-pose", pose,
-                     "--positions", positions, "--preset", "chair"], log)
-            else:
-                # No map: the copy still tells what the user would see without retargeting.
-                run([ret, "--motion", clip, "--source-pose", pose, "--target-pose", pose, "--positions", positions,
-                     "--preset", "chair", "--baseline", "copy"], log)
-            pos = Positions(positions)
-            # The person on the source, measured the same way: what the placement rule leaves.
-            src_depth, _, src_deepest = _inside_depth(pos.person[::max(1, len(pos.person) // 600)].reshape(-1, 3),
-                                                      _scaled_obj(seats[s]["placed"], scale, work, s), work,
-                                                      tag + "_person", log)
-            row["person_inside_source_m"] = src_depth
-            row["person_deepest_joint"] = pos.names[src_deepest % len(pos.names)]
-            row["copy"] = _measure(pos, seat_h, seats[t]["seat_y"], seats[t]["placed"], work, tag + "_copy", log, copy=True)
-            if code == 0:
-                row["ours"] = _measure(pos, seat_h, seats[t]["seat_y"], seats[t]["placed"], work, tag, log)
-            row["passed"] = code == 0 and _passes(row["ours"])
+            try:
+                row = _run_pair(s, t, seats, seat_h, scale, pose, clip, work, log, pre, ret)
+            except RuntimeError as e:  # a tool failed: the pair fails, the others still run
+                row = {"source": s, "target": t, "scale": scale, "pair_exit": -1, "pair_s": 0.0, "error": str(e),
+                       "source_seat_m": seat_h, "target_seat_m": seats[t]["seat_y"], "target_seat_fidelity_p95_m": None,
+                       "copy": None, "person_inside_source_m": None, "person_deepest_joint": "", "passed": False}
             rows.append(row)
             o = row.get("ours")
-            print(f"{s} -> {t}: pair exit {code} ({pair_s:.1f} s)"
+            print(f"{s} -> {t}: pair exit {row['pair_exit']} ({row['pair_s']:.1f} s)"
                   + (f", hips {100 * o['hips_error_m']:+.1f} cm (copy {100 * row['copy']['hips_error_m']:+.1f}),"
                      f" inside {100 * o['inside_max_m']:.1f} cm ({o['deepest_joint']}; the person in the source"
                      f" {100 * row['person_inside_source_m']:.1f}), feet {100 * o['feet_error_p95_m']:.1f} cm" if o else
@@ -205,6 +170,52 @@ def seat_matrix(args):
                    "feet_m": FEET_M}, "pairs": rows}, fh, indent=2, default=float)
     _write_report(out, clip, seat_h, rows)
     return rows
+
+
+def _run_pair(s, t, seats, seat_h, scale, pose, clip, work, log, pre, ret):
+    """One ordered pair: the pair spec, `pair`, `hoi-retarget`, the measures."""
+    tag = f"{s}_to_{t}"
+    spec = {"version": 1,
+            "source": {"mesh": seats[s]["mesh"], "units": seats[s]["mpu"] * scale, "up": "file",
+                       "placement": {"center": True, "yaw_deg": seats[s]["yaw"]}},
+            "target": {"mesh": seats[t]["mesh"], "units": seats[t]["mpu"], "up": "file",
+                       "placement": {"center": True, "yaw_deg": seats[t]["yaw"]}},
+            "floor": True, "kind": "seat"}
+    spec_path = os.path.join(work, f"{tag}.yaml")
+    with open(spec_path, "w") as fh:
+        yaml.safe_dump(spec, fh, sort_keys=False)
+    hoimap, report = os.path.join(work, f"{tag}.hoimap"), os.path.join(work, f"{tag}_report.json")
+    t0 = time.monotonic()
+    code, _ = run([pre, "pair", "--spec", spec_path, "--out", hoimap, "--report", report, "--progress=none"],
+                  log, ok_codes=(0, 1, 2, 3, 4))
+    pair_s = time.monotonic() - t0
+    with open(report) as fh:
+        rep = json.load(fh)
+    row = {"source": s, "target": t, "scale": scale, "pair_exit": code, "pair_s": pair_s,
+           "error": rep.get("error", ""), "source_seat_m": seat_h, "target_seat_m": seats[t]["seat_y"]}
+    fid = {g["name"]: max(g["raw_to_inner_m"]["p95"], g["inner_to_raw_m"]["p95"])
+           for g in rep.get("target", {}).get("regions", [])}
+    row["target_seat_fidelity_p95_m"] = fid.get("seat")
+    positions = os.path.join(work, f"{tag}_positions.csv")
+    if code == 0:
+        run([ret, "--motion", clip, "--map", hoimap, "--source-pose", pose, "--target-pose", pose,
+             "--positions", positions, "--preset", "chair"], log)
+    else:
+        # No map: the copy still tells what the user would see without retargeting.
+        run([ret, "--motion", clip, "--source-pose", pose, "--target-pose", pose, "--positions", positions,
+             "--preset", "chair", "--baseline", "copy"], log)
+    pos = Positions(positions)
+    # The person on the source, measured the same way: what the placement rule leaves.
+    src_depth, _, src_deepest = _inside_depth(pos.person[::max(1, len(pos.person) // 600)].reshape(-1, 3),
+                                              _scaled_obj(seats[s]["placed"], scale, work, s), work,
+                                              tag + "_person", log)
+    row["person_inside_source_m"] = src_depth
+    row["person_deepest_joint"] = pos.names[src_deepest % len(pos.names)]
+    row["copy"] = _measure(pos, seat_h, seats[t]["seat_y"], seats[t]["placed"], work, tag + "_copy", log, copy=True)
+    if code == 0:
+        row["ours"] = _measure(pos, seat_h, seats[t]["seat_y"], seats[t]["placed"], work, tag, log)
+    row["passed"] = code == 0 and _passes(row["ours"])
+    return row
 
 
 def _cm(v, sign=False):
@@ -223,6 +234,9 @@ def _write_report(out, clip, seat_h, rows):
              "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         o, c = r.get("ours"), r["copy"]
+        if c is None:
+            lines.append(f"| {r['source']} → {r['target']} | failed | — | — | — | — | — | — | — | — | fails |")
+            continue
         lines.append(f"| {r['source']} → {r['target']} | exit {r['pair_exit']} | {r['pair_s']:.0f} | "
                      f"{_cm(r['target_seat_fidelity_p95_m'])} | {_cm(o['hips_error_m'], True) if o else '—'} | "
                      f"{_cm(c['hips_error_m'], True)} | {_cm(o['inside_max_m']) + ' ' + o['deepest_joint'] if o else '—'} | "

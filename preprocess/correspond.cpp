@@ -524,7 +524,8 @@ Result<geo::TriMesh> correspond(const geo::TriMesh& source, const geo::TriMesh& 
       const std::vector<Vec3> samples = sample_surface(from, 1000, 5);
       for (const Vec3& q : samples) mean += to_tree.closest(q).distance / static_cast<double>(samples.size());
     }
-    local.part_back_residual_m.push_back(mean);
+    local.parts.push_back({part.name, static_cast<int>(part.source_triangles.size()),
+                           static_cast<int>(part.target_triangles.size()), mean});
   }
   local.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   report_progress(options.progress, 1.0, local.stopped_by_flip ? "NICP stopped before a flip" : "NICP done");

@@ -113,9 +113,15 @@ struct CorrespondSummary {
   /// Pairs of O1' triangles the warp made cross (kept; see correspond.cpp). build-map
   /// must then let I2 give way (surface slack) to find a fold-free map.
   int revolution_crossing_pairs = 0;
-  /// Per CorrespondPart, in order: after NICP, the mean distance from the target part's sample
-  /// points to the source part (does the seat cover the seat?), metres.
-  std::vector<double> part_back_residual_m;
+  /// Per CorrespondPart, in order: its triangles and, after NICP, the mean distance from the
+  /// target part's sample points to the source part's image (does the seat cover the seat?).
+  struct Part {
+    std::string name;
+    int source_triangles = 0;
+    int target_triangles = 0;
+    double back_residual_m = 0.0;
+  };
+  std::vector<Part> parts;
   double seconds = 0.0;
 };
 

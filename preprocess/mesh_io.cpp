@@ -26,41 +26,47 @@ std::string extension_of(const std::string& path) {
   return ext;
 }
 
-// What an OBJ file declares, scanned independently of OpenMesh: its reader neither reports
-// faces it refused (non-manifold) nor malformed coordinates ("nan" silently becomes 0).
-struct ObjScan {
-  long vertices = 0;
-  long triangles = 0;  // polygons count as n - 2
-};
-Result<ObjScan> scan_obj(const std::string& path) {
+// OBJ is read here rather than by OpenMesh: its reader refuses faces it cannot add to a
+// manifold half-edge mesh (a soup's fans: three faces on an edge) and duplicates vertices
+// around them, and it reads "nan" as 0. A raw object is a soup; every face is kept exactly as
+// the file has it (polygons as fans), and malformed lines are errors with their line number.
+Result<geo::TriMesh> read_obj(const std::string& path) {
   std::ifstream in(path);
   if (!in) return not_found("cannot open " + path);
-  ObjScan scan;
+  geo::TriMesh mesh;
   std::string line;
   long line_no = 0;
+  auto where = [&] { return path + ":" + std::to_string(line_no) + ": "; };
   while (std::getline(in, line)) {
     ++line_no;
     if (line.size() > 2 && line[0] == 'v' && (line[1] == ' ' || line[1] == '\t')) {
       const char* p = line.c_str() + 2;
+      Vec3 v;
       for (int k = 0; k < 3; ++k) {
         char* end = nullptr;
-        const double x = std::strtod(p, &end);
-        if (end == p || !std::isfinite(x)) {
-          return invalid_argument(path + ":" + std::to_string(line_no) +
-                                  ": vertex needs three finite coordinates");
-        }
+        v[k] = std::strtod(p, &end);
+        if (end == p || !std::isfinite(v[k])) return invalid_argument(where() + "vertex needs three finite coordinates");
         p = end;
       }
-      ++scan.vertices;
+      mesh.positions.push_back(v);
     } else if (line.size() > 2 && line[0] == 'f' && (line[1] == ' ' || line[1] == '\t')) {
       std::istringstream ss(line.substr(2));
       std::string tok;
-      long k = 0;
-      while (ss >> tok) ++k;
-      scan.triangles += std::max(0L, k - 2);
+      std::vector<std::int32_t> face;
+      while (ss >> tok) {
+        char* end = nullptr;
+        const long idx = std::strtol(tok.c_str(), &end, 10);
+        if (end == tok.c_str() || (*end != '\0' && *end != '/')) return invalid_argument(where() + "bad face index '" + tok + "'");
+        const long n = static_cast<long>(mesh.positions.size());
+        const long v = idx > 0 ? idx - 1 : n + idx;  // negative: relative to the vertices so far
+        if (idx == 0 || v < 0 || v >= n) return invalid_argument(where() + "face index " + tok + " out of range");
+        face.push_back(static_cast<std::int32_t>(v));
+      }
+      if (face.size() < 3) return invalid_argument(where() + "a face needs three or more vertices");
+      for (std::size_t k = 1; k + 1 < face.size(); ++k) mesh.triangles.push_back({face[0], face[k], face[k + 1]});
     }
   }
-  return scan;
+  return mesh;
 }
 
 }  // namespace
@@ -71,6 +77,12 @@ Result<geo::TriMesh> read_tri_mesh(const std::string& path) {
   if (ext != ".obj" && ext != ".ply" && ext != ".stl" && ext != ".off") {
     return invalid_argument("mesh file " + path + ": unsupported format '" + ext +
                             "' (use OBJ, PLY, STL or OFF)");
+  }
+  if (ext == ".obj") {
+    HOI_ASSIGN_OR_RETURN(geo::TriMesh obj, read_obj(path));
+    if (obj.triangles.empty()) return invalid_argument("mesh file " + path + " has no triangles");
+    HOI_RETURN_IF_ERROR(geo::check_indices_and_finite(obj).with_context(path));
+    return obj;
   }
   OmMesh om;
   // OpenMesh reports problems on its own log streams; we judge the result instead (and say
@@ -101,19 +113,6 @@ Result<geo::TriMesh> read_tri_mesh(const std::string& path) {
   }
   if (mesh.triangles.empty()) return invalid_argument("mesh file " + path + " has no triangles");
   HOI_RETURN_IF_ERROR(geo::check_indices_and_finite(mesh).with_context(path));
-  if (ext == ".obj") {
-    HOI_ASSIGN_OR_RETURN(const ObjScan scan, scan_obj(path));
-    if (scan.vertices != static_cast<long>(mesh.positions.size())) {
-      return invalid_argument("mesh file " + path + " declares " + std::to_string(scan.vertices) +
-                              " vertices but " + std::to_string(mesh.positions.size()) +
-                              " were read");
-    }
-    if (scan.triangles != static_cast<long>(mesh.triangles.size())) {
-      return invalid_argument("mesh file " + path + " declares " + std::to_string(scan.triangles) +
-                              " triangles but only " + std::to_string(mesh.triangles.size()) +
-                              " could be added (non-manifold or degenerate faces)");
-    }
-  }
   return mesh;
 }
 

@@ -57,11 +57,21 @@ Result<ObjectRegion> seat_top(const geo::TriMesh& raw) {
   constexpr double kMinY = 0.2, kMaxY = 1.0, kBin = 0.02, kBand = 0.03, kCovered = 0.03;
   const double min_cos = std::cos(30.0 * std::numbers::pi / 180.0);
   const std::vector<Tri> tris = triangles_of(raw);
-  std::map<int, double> hist;
+  // Faces buried inside the object (a cushion's base under it) or covered (a back cushion
+  // resting on the seat base hides the strip under it, AWS SofaB; a sofa's deck under its
+  // seat cushions, Poly Haven sofa 03, is the largest upward area of all) are not the seat
+  // anyone sits on: they are left out before the peak is looked for.
+  const geo::FastWindingNumber winding(raw);
+  const double eps = 1e-3 * geo::bounding_box(raw).diagonal().norm();
+  std::vector<Tri> up;
   for (const Tri& t : tris) {
-    if (t.normal.y() >= min_cos && t.centroid.y() >= kMinY && t.centroid.y() <= kMaxY) {
-      hist[static_cast<int>(std::floor(t.centroid.y() / kBin))] += t.area;
-    }
+    if (t.normal.y() < min_cos || t.centroid.y() < kMinY - kBand || t.centroid.y() > kMaxY + kBand) continue;
+    if (buried(winding, t, eps) || winding(t.centroid + Vec3(0, kCovered, 0)) > 0.4) continue;
+    up.push_back(t);
+  }
+  std::map<int, double> hist;
+  for (const Tri& t : up) {
+    if (t.centroid.y() >= kMinY && t.centroid.y() <= kMaxY) hist[static_cast<int>(std::floor(t.centroid.y() / kBin))] += t.area;
   }
   if (hist.empty()) {
     return invalid_argument("kind: seat, but nothing on the object faces up between 0.2 and 1.0 m above the floor "
@@ -80,17 +90,10 @@ Result<ObjectRegion> seat_top(const geo::TriMesh& raw) {
   const double peak_y = (best + 0.5) * kBin;
   ObjectRegion r;
   r.name = "seat";
-  // Faces buried inside the object (a cushion's base under it) are not the seat anyone sits on.
-  const geo::FastWindingNumber winding(raw);
-  const double eps = 1e-3 * geo::bounding_box(raw).diagonal().norm();
   geo::TriMesh part;
   part.positions = raw.positions;
-  for (const Tri& t : tris) {
-    if (t.normal.y() < min_cos || std::abs(t.centroid.y() - peak_y) > kBand) continue;
-    if (buried(winding, t, eps)) continue;
-    // Covered: a back cushion resting on the seat base hides the strip under it (AWS SofaB:
-    // 6 cm of its seat top lies under the back cushion's front face), where nobody sits.
-    if (winding(t.centroid + Vec3(0, kCovered, 0)) > 0.4) continue;
+  for (const Tri& t : up) {
+    if (std::abs(t.centroid.y() - peak_y) > kBand) continue;
     r.triangles.push_back(t.index);
     r.area_m2 += t.area;
     part.triangles.push_back(raw.triangles[static_cast<std::size_t>(t.index)]);
@@ -163,20 +166,74 @@ std::optional<ObjectRegion> backrest(const geo::TriMesh& raw, const ObjectRegion
   return r;
 }
 
-ObjectRegion rim(const geo::TriMesh& raw) {
+// Armrest tops: upward faces 10-40 cm above the seat top, at or beyond the seat's sides, over
+// its depth (10 cm either way), not buried or covered; the ±3 cm band around their
+// area-weighted median height, with arm_left / arm_right (the area centroids of each side).
+std::optional<ObjectRegion> armrests(const geo::TriMesh& raw, const ObjectRegion& seat) {
+  constexpr double kLow = 0.10, kHigh = 0.40, kInside = 0.03, kAlong = 0.10, kBand = 0.03, kMinArea = 0.004;
+  auto point = [&](const char* name) {
+    for (const auto& [n, p] : seat.points) {
+      if (n == name) return p;
+    }
+    return Vec3(Vec3::Zero());
+  };
+  const Vec3 centre = point("seat_center"), left = point("seat_left"), right = point("seat_right");
+  const Vec3 front = point("seat_front"), back = point("seat_back");
+  const double min_cos = std::cos(30.0 * std::numbers::pi / 180.0);
+  const geo::FastWindingNumber winding(raw);
+  const double eps = 1e-3 * geo::bounding_box(raw).diagonal().norm();
+  std::vector<Tri> candidates;
+  std::vector<std::pair<double, double>> heights;
+  for (const Tri& t : triangles_of(raw)) {
+    if (t.normal.y() < min_cos || t.centroid.y() < centre.y() + kLow || t.centroid.y() > centre.y() + kHigh) continue;
+    if (t.centroid.x() < left.x() - kInside && t.centroid.x() > right.x() + kInside) continue;  // over the seat
+    if (t.centroid.z() > front.z() + kAlong || t.centroid.z() < back.z() - kAlong) continue;
+    if (buried(winding, t, eps) || winding(t.centroid + Vec3(0, 0.03, 0)) > 0.4) continue;
+    candidates.push_back(t);
+    heights.emplace_back(t.centroid.y(), t.area);
+  }
+  if (candidates.empty()) return std::nullopt;
+  const double median = weighted_quantile(heights, 0.5);
+  ObjectRegion r;
+  r.name = "arms";
+  r.gated = false;
+  double area[2] = {0, 0};
+  Vec3 sum[2] = {Vec3::Zero(), Vec3::Zero()};
+  for (const Tri& t : candidates) {
+    if (std::abs(t.centroid.y() - median) > kBand) continue;
+    const int side = t.centroid.x() > centre.x() ? 0 : 1;
+    r.triangles.push_back(t.index);
+    r.area_m2 += t.area;
+    area[side] += t.area;
+    sum[side] += t.area * t.centroid;
+  }
+  if (area[0] >= kMinArea) r.points.emplace_back("arm_left", sum[0] / area[0]);
+  if (area[1] >= kMinArea) r.points.emplace_back("arm_right", sum[1] / area[1]);
+  if (r.points.empty()) return std::nullopt;
+  return r;
+}
+
+// The top (rim) or the bottom (base) tenth of the height.
+ObjectRegion end_band(const geo::TriMesh& raw, bool top_end) {
   const Eigen::AlignedBox3d box = geo::bounding_box(raw);
   const double top = box.max().y(), cut = top - 0.1 * box.sizes().y();
+  const double bottom = box.min().y(), base_cut = bottom + 0.1 * box.sizes().y();
   ObjectRegion r;
-  r.name = "rim";
+  r.name = top_end ? "rim" : "base";
+  r.gated = top_end;
   Vec3 centre = Vec3::Zero();
   for (const Tri& t : triangles_of(raw)) {
-    if (t.centroid.y() < cut) continue;
+    if (top_end ? t.centroid.y() < cut : t.centroid.y() > base_cut) continue;
     r.triangles.push_back(t.index);
     r.area_m2 += t.area;
     centre += t.area * t.centroid;
   }
   if (r.area_m2 > 0) centre /= r.area_m2;
-  r.points = {{"rim_center", Vec3(centre.x(), top, centre.z())}};
+  if (top_end) {
+    r.points = {{"rim_center", Vec3(centre.x(), top, centre.z())}};
+  } else {
+    r.points = {{"base_center", Vec3(centre.x(), bottom, centre.z())}};
+  }
   return r;
 }
 
@@ -225,12 +282,15 @@ Result<std::vector<ObjectRegion>> find_regions(const geo::TriMesh& raw, ObjectKi
     case ObjectKind::kSeat: {
       HOI_ASSIGN_OR_RETURN(ObjectRegion seat, seat_top(raw));
       std::optional<ObjectRegion> back = backrest(raw, seat);
+      std::optional<ObjectRegion> arms = armrests(raw, seat);
       out.push_back(std::move(seat));
       if (back) out.push_back(std::move(*back));
+      if (arms) out.push_back(std::move(*arms));
       break;
     }
     case ObjectKind::kHandheld:
-      out.push_back(rim(raw));
+      out.push_back(end_band(raw, true));
+      out.push_back(end_band(raw, false));
       break;
     case ObjectKind::kBike:
       break;

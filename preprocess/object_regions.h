@@ -14,9 +14,13 @@
 ///   and within its width (5 cm either side), not buried; the band of ±12 cm (depth) around
 ///   their area-weighted median is the backrest ("back", with back_center), when it has
 ///   100 cm² or more. The back is measured and matched, not gated: people lean on it, they sit
-///   on the seat.
-/// - kHandheld (glasses, mugs, bottles): the rim — the top 10% of the object's height.
-/// - kBike: no part is detected yet; only the whole object is measured.
+///   on the seat. Then the armrest tops ("arms", with arm_left / arm_right), when there are
+///   some: upward faces 10–40 cm above the seat top at or beyond its sides (3 cm in), over its
+///   depth, the ±3 cm band around their median height; measured and matched, not gated.
+/// - kHandheld (glasses, mugs, bottles): the rim — the top 10% of the object's height (gated) —
+///   and the base, the bottom 10% (reported).
+/// - kBike: no part is detected yet (saddle, grips and cranks are issue 18's); only the whole
+///   object is measured.
 /// The whole raw surface is always a region ("all").
 ///
 /// Fidelity per region, mean and 95th percentile, metres: for a part both objects have, between

@@ -20,6 +20,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// How far a given landmark named like a found point (seat_center, ...) may lie from it, metres.
+constexpr double kLandmarkTolerance = 0.1;
+
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 // Forwards a stage's progress, keeping its fractions non-decreasing (a stage that retries,
@@ -131,6 +134,25 @@ Result<map::MapData> run_pair(const PairSpec& spec, const PairRunOptions& option
     auto regions = find_regions(part_surfaces[k], spec.kind);
     if (!regions.ok()) return failed("import", regions.status().with_context(k == 0 ? "source" : "target"));
     object_summaries[k]->regions = std::move(regions).value();
+  }
+  // Given landmarks named like a found point (seat_center, ...) must agree with it: one that
+  // lies far from it is a placement or a typing mistake, and would pull the seat off the seat.
+  for (const Landmark& l : spec.landmarks) {
+    for (int k = 0; k < 2; ++k) {
+      for (const ObjectRegion& region : object_summaries[k]->regions) {
+        for (const auto& [name, p] : region.points) {
+          const Vec3& given = k == 0 ? l.source : l.target;
+          if (name != l.name || (given - p).norm() <= kLandmarkTolerance) continue;
+          std::ostringstream msg;
+          msg << std::fixed << std::setprecision(3) << "landmark " << l.name << ": its " << (k == 0 ? "source" : "target")
+              << " point [" << given.x() << ", " << given.y() << ", " << given.z() << "] is " << (given - p).norm()
+              << " m from the " << name << " found on the raw " << (k == 0 ? "source" : "target") << " [" << p.x() << ", "
+              << p.y() << ", " << p.z() << "] (more than " << kLandmarkTolerance
+              << " m): it contradicts the part found there; correct it, or give it another name to keep it";
+          return failed("import", invalid_argument(msg.str()));
+        }
+      }
+    }
   }
   // The two cleanups are independent: the target's runs on a second thread while the
   // source's reports progress here; the target's progress follows once the source is done, so

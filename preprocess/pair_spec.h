@@ -70,7 +70,9 @@ struct PairSpec {
   /// boxes and rigid ICP. The parts themselves are matched by NICP either way
   /// (CorrespondPart).
   bool auto_landmarks = true;
-  /// Named pairs of points, metres, in the two object frames (after placement).
+  /// Named pairs of points, metres, in the two object frames (after placement). One named like a
+  /// point of a found part (seat_center, seat_front, ..., back_center) must lie within 10 cm of
+  /// it on both objects, else `pair` refuses the spec (exit 2): it contradicts the part.
   std::vector<Landmark> landmarks;
   CorrespondOptions correspond;  ///< `floor` already copied in
   BuildMapOptions map;     ///< `space.floor_mode` already copied in

@@ -73,6 +73,13 @@ void fill_correspond(const CorrespondSummary& c, hoi::v1::CorrespondReport* r) {
   r->set_frozen_vertices(c.frozen_vertices);
   r->set_shortened_steps(c.shortened_steps);
   r->set_seconds(finite(c.seconds));
+  for (const CorrespondSummary::Part& part : c.parts) {
+    auto* p = r->add_parts();
+    p->set_name(utf8_sanitized(part.name));
+    p->set_source_triangles(static_cast<std::uint32_t>(part.source_triangles));
+    p->set_target_triangles(static_cast<std::uint32_t>(part.target_triangles));
+    p->set_back_residual_m(finite(part.back_residual_m));
+  }
 }
 
 void fill_region_part(const ObjectRegion& found, hoi::v1::RegionReport* region) {

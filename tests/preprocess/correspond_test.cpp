@@ -210,8 +210,10 @@ TEST(Correspond, SeatPartLandsOnTheTargetSeatWhereBoundingBoxesMislead) {
   std::printf("seat image p95 to the raw target seat: bounding boxes + NICP %.4f m, seat parts %.4f m\n", before, after);
   EXPECT_GT(before, 0.02);
   EXPECT_LT(after, 0.01);
-  ASSERT_EQ(summary.part_back_residual_m.size(), 2u);
-  EXPECT_LT(summary.part_back_residual_m[0], 0.005);
+  ASSERT_EQ(summary.parts.size(), 2u);
+  EXPECT_EQ(summary.parts[0].name, "seat");
+  EXPECT_GT(summary.parts[0].target_triangles, 0);
+  EXPECT_LT(summary.parts[0].back_residual_m, 0.005);
   EXPECT_FALSE(summary.rigid_ran);  // the landmarks aligned it
   EXPECT_EQ(summary.flipped_triangles, 0);
 }

@@ -43,13 +43,30 @@ TEST(MeshIo, BadFilesGiveClearErrors) {
   const std::string empty = temp_path("empty.off");
   std::ofstream(empty) << "OFF\n0 0 0\n";
   EXPECT_FALSE(read_tri_mesh(empty).ok());
-  // A non-manifold fan: three triangles on one edge. OpenMesh drops one; we refuse.
+  // A non-manifold fan (three triangles on one edge, a soup's everyday case), a quad, negative
+  // and v/vt/vn indices: every face is kept as the file has it, vertices are not duplicated.
   const std::string nm = temp_path("nonmanifold.obj");
   std::ofstream(nm) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\n"
-                       "f 1 2 3\nf 2 1 4\nf 1 2 5\n";
+                       "f 1 2 3\nf 2 1 4\nf 1/1 2//2 5/3/3\nf -5 -4 -3 -2\n";
   auto r = read_tri_mesh(nm);
-  ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.status().message().find("declares"), std::string::npos) << r.status().message();
+  ASSERT_TRUE(r.ok()) << r.status().to_string();
+  EXPECT_EQ(r->num_vertices(), 5u);
+  ASSERT_EQ(r->num_triangles(), 5u);
+  EXPECT_EQ(r->triangles[2], (std::array<std::int32_t, 3>{0, 1, 4}));
+  EXPECT_EQ(r->triangles[3], (std::array<std::int32_t, 3>{0, 1, 2}));
+  EXPECT_EQ(r->triangles[4], (std::array<std::int32_t, 3>{0, 2, 3}));
+  // Indices out of range or malformed: the line is named.
+  const std::string range = temp_path("range.obj");
+  std::ofstream(range) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n";
+  auto q = read_tri_mesh(range);
+  ASSERT_FALSE(q.ok());
+  EXPECT_NE(q.status().message().find("range.obj:4: face index 4 out of range"), std::string::npos) << q.status().message();
+  const std::string two = temp_path("two.obj");
+  std::ofstream(two) << "v 0 0 0\nv 1 0 0\nf 1 2\n";
+  EXPECT_FALSE(read_tri_mesh(two).ok());
+  const std::string word = temp_path("word.obj");
+  std::ofstream(word) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x\n";
+  EXPECT_FALSE(read_tri_mesh(word).ok());
   const std::string nan = temp_path("nan.obj");
   std::ofstream(nan) << "v 0 0 0\nv 1 0 nan\nv 0 1 0\nf 1 2 3\n";
   EXPECT_FALSE(read_tri_mesh(nan).ok());

@@ -46,6 +46,29 @@ TEST(ObjectRegions, SeatTopOfTemplateChairsAtTheirKnownHeights) {
   }
 }
 
+// The template chair with armrests: their tops at the known height, one each side.
+TEST(ObjectRegions, ArmrestTopsOfATemplateChair) {
+  assets::ChairParams p;
+  auto chair = assets::make_chair(p, {.armrests = true, .resolution = 2});
+  ASSERT_TRUE(chair.ok()) << chair.status().to_string();
+  auto regions = find_regions(*chair, ObjectKind::kSeat);
+  ASSERT_TRUE(regions.ok()) << regions.status().to_string();
+  ASSERT_EQ(regions->size(), 3u);
+  const ObjectRegion& arms = (*regions)[2];
+  EXPECT_EQ(arms.name, "arms");
+  EXPECT_FALSE(arms.gated);
+  const Vec3 l = point(arms, "arm_left"), r = point(arms, "arm_right");
+  const double top = p.seat_height_m + p.armrest_height_m + p.armrest_thickness_m;
+  EXPECT_NEAR(l.y(), top, 0.01);
+  EXPECT_NEAR(r.y(), top, 0.01);
+  EXPECT_GT(l.x(), 0.5 * p.seat_width_m - 0.05);
+  EXPECT_LT(r.x(), -0.5 * p.seat_width_m + 0.05);
+  // Without armrests, no "arms".
+  auto plain = find_regions(test::chair(p, 2), ObjectKind::kSeat);
+  ASSERT_TRUE(plain.ok());
+  EXPECT_EQ(plain->size(), 2u);
+}
+
 // A stool (a seat on legs, nothing above it) has a seat and no backrest.
 TEST(ObjectRegions, BacklessSeatHasNoBack) {
   geo::TriMesh stool = test::box_mesh(Vec3(-0.2, 0.40, -0.2), Vec3(0.2, 0.45, 0.2));
@@ -127,10 +150,17 @@ TEST(ObjectRegions, RimIsTheTopTenthOfAGlass) {
   ASSERT_TRUE(glass.ok());
   auto regions = find_regions(*glass, ObjectKind::kHandheld);
   ASSERT_TRUE(regions.ok());
-  ASSERT_EQ(regions->size(), 1u);
+  ASSERT_EQ(regions->size(), 2u);
   EXPECT_EQ(regions->front().name, "rim");
+  EXPECT_TRUE(regions->front().gated);
   EXPECT_NEAR(point(regions->front(), "rim_center").y(), geo::bounding_box(*glass).max().y(), 1e-9);
   EXPECT_GT(regions->front().area_m2, 0.0);
+  const ObjectRegion& base = (*regions)[1];
+  EXPECT_EQ(base.name, "base");
+  EXPECT_FALSE(base.gated);
+  EXPECT_NEAR(point(base, "base_center").y(), geo::bounding_box(*glass).min().y(), 1e-9);
+  EXPECT_NEAR(point(base, "base_center").x(), 0.0, 1e-3);
+  EXPECT_GT(base.area_m2, 0.0);
 }
 
 // Known answers: a surface that is the raw box grown by d on every side is d from it.

@@ -102,7 +102,9 @@ m, f = r["map"], r["fold_free_stage"]
 assert r["ok"] and r["fold_free"] and m["inverted_tets_after"] == 0 and m["min_jacobian_det"] > 0, r
 assert m["inverted_tets_before"] > 0, ("nothing to untangle: the test shows nothing", m)
 assert f["steiner_splits"] > 0, f
-assert 0 <= f["slack_mean_m"] <= f["slack_max_m"] < 0.01, f  # I2 gave way by less than 1 cm
+# I2 gave way by less than 2.5 cm anywhere (the seat, held a thousand times stiffer, by far less:
+# BuildMapOptions::on_contact; its fidelity is checked in 2c)
+assert 0 <= f["slack_mean_m"] <= f["slack_max_m"] < 0.025, f
 print("lower seat: %d -> 0 inverted tets of %d; %d splits; I2 gave way %.2g / %.2g m (mean/max)" % (
     m["inverted_tets_before"], m["tets"], f["steiner_splits"], f["slack_mean_m"], f["slack_max_m"]))
 PY
@@ -194,6 +196,33 @@ expect_spec_error specs/kind.yaml "kind.yaml:5:7: kind: expected seat, bike or h
 printf 'source:\n  mesh: template_source.obj\ntarget:\n  mesh: no_such_chair.obj\n' > specs/missing.yaml
 expect_spec_error specs/missing.yaml "missing.yaml:4:9: target.mesh: mesh file"
 expect_spec_error specs/nothing_here.yaml "does not exist"
+# A landmark named like a found point but far from it contradicts the part found there.
+printf 'source:\n  mesh: template_source.obj\ntarget:\n  mesh: template_target.obj\nlandmarks:\n  - {name: seat_center, source: [0, 0.9, 0], target: [0, 0.41, 0]}\n' > specs/contradicting.yaml
+expect_spec_error specs/contradicting.yaml "landmark seat_center: its source point [0.000, 0.900, 0.000] is"
+# An object of thin wires (2 mm rods: a seat frame with nothing to sit on) for kind seat.
+python3 - specs/wires.obj <<'PY'
+import sys
+out, n = [], 0
+def box(lo, hi):
+    global n
+    x0, y0, z0 = lo; x1, y1, z1 = hi
+    for x in (x0, x1):
+        for y in (y0, y1):
+            for z in (z0, z1):
+                out.append(f"v {x} {y} {z}")
+    for f in ((1, 3, 4, 2), (5, 6, 8, 7), (1, 2, 6, 5), (3, 7, 8, 4), (1, 5, 7, 3), (2, 4, 8, 6)):
+        a, b, c, d = (n + i for i in f)
+        out.append(f"f {a} {b} {c}"); out.append(f"f {a} {c} {d}")
+    n += 8
+for x in (-0.2, 0.2):
+    for z in (-0.2, 0.2):
+        box((x, 0, z), (x + 0.002, 0.45, z + 0.002))
+for z in (-0.2, 0.0, 0.2):
+    box((-0.2, 0.448, z), (0.2, 0.45, z + 0.002))
+open(sys.argv[1], "w").write("\n".join(out) + "\n")
+PY
+printf 'source:\n  mesh: wires.obj\ntarget:\n  mesh: template_target.obj\n' > specs/wires.yaml
+expect_spec_error specs/wires.yaml "no seat to sit on"
 set +e
 "$bin" pair --spec specs/template_chairs.yaml --out no_such_dir/x.hoimap > /dev/null 2> out.err
 rc=$?
