@@ -20,7 +20,7 @@ from .common import METHODS, REPO, Skip
 from .groundtruth import groundtruth, groundtruth_defaults
 from .report import fmt, write_index
 from .scenarios import run_scenario
-from .seats import SEATS, seat_matrix
+from .seats import CRITERIA, SEATS, seat_matrix
 
 
 def main():
@@ -36,6 +36,8 @@ def main():
     m.add_argument("--seats", default=",".join(SEATS), help="comma-separated (default all: %(default)s)")
     m.add_argument("--clip", default="", help="BVH of a person sitting down (default CMU 143_18 in $HOI_DATA)")
     m.add_argument("--name", default="seats")
+    m.add_argument("--gate", default="map,hips,inside,feet",
+                   help="criteria that set the exit code (all are measured and reported; default %(default)s)")
     g = sub.add_parser("groundtruth")
     g.add_argument("--clip-a", required=True)
     g.add_argument("--seat-a", required=True, help="metres, or 'auto' (from the clip's seated hips)")
@@ -55,8 +57,18 @@ def main():
         except Skip as e:
             print(f"skip: {e}")
             return 0
-        failed = [r for r in rows if not r["passed"]]
-        print(f"report: {os.path.join(args.out, args.name, 'report.md')}; {len(rows) - len(failed)} of {len(rows)} pairs pass")
+        gate = [c.strip() for c in args.gate.split(",") if c.strip()]
+        unknown = [c for c in gate if c not in CRITERIA]
+        if unknown:
+            print(f"eval seats: unknown criteria {unknown} (known: {', '.join(CRITERIA)})", file=sys.stderr)
+            return 2
+        passed = [r for r in rows if r["passed"]]
+        failed = [r for r in rows if not all(r["criteria"][c] for c in gate)]
+        print(f"report: {os.path.join(args.out, args.name, 'report.md')}; {len(passed)} of {len(rows)} pairs meet every "
+              f"criterion; {len(rows) - len(failed)} meet the gate ({', '.join(gate)})")
+        for r in failed:
+            print(f"  gate not met: {r['source']} -> {r['target']}: "
+                  + ", ".join(c for c in gate if not r["criteria"][c]), file=sys.stderr)
         return 1 if failed else 0
     if args.cmd == "groundtruth":
         try:

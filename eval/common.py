@@ -2,6 +2,7 @@
 binaries are, running a tool with its command line logged, the methods compared and the seat
 geometry constants of the procedural sit-down."""
 import os
+import shutil
 import subprocess
 import time
 
@@ -48,6 +49,17 @@ def run(cmd, log, ok_codes=(0,)):
     if p.returncode not in ok_codes:
         raise RuntimeError(f"{os.path.basename(cmd[0])} failed (exit {p.returncode}): {p.stderr.strip()[-800:]}")
     return p.returncode, p.stdout
+
+
+def fresh_output(out_root, name):
+    """An empty `out_root/name/` (a previous run's removed) with its `work/`; returns (out, work,
+    commands.log path)."""
+    out = os.path.join(out_root, name)
+    if os.path.isdir(out):
+        shutil.rmtree(out)
+    work = os.path.join(out, "work")
+    os.makedirs(work)
+    return out, work, os.path.join(out, "commands.log")
 
 
 def expand(path, base):

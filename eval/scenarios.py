@@ -30,12 +30,11 @@ Scenario YAML (eval/scenarios/*.yaml; every key documented in docs/evaluation.md
 """
 import json
 import os
-import shutil
 import time
 
 import yaml
 
-from .common import METHOD_COLOR, METHOD_LABEL, METHODS, REPO, Skip, data_dir, expand, run, tool
+from .common import METHOD_COLOR, METHOD_LABEL, METHODS, REPO, Skip, data_dir, expand, fresh_output, run, tool
 from .metrics import derive_metrics, derive_seat_placement, floor_height_auto, parse_window
 from .plots import make_plots, render_key_frames
 from .readers import Positions, read_frames_csv, read_obj
@@ -96,12 +95,7 @@ def run_scenario(path, out_root):
     name = sc["name"]
     if sc.get("requires_data") and not os.path.isdir(data_dir()):
         raise Skip(f"{name}: {data_dir()} absent (real-data scenario)")
-    out = os.path.join(out_root, name)
-    if os.path.isdir(out):
-        shutil.rmtree(out)
-    work = os.path.join(out, "work")
-    os.makedirs(work)
-    log = os.path.join(out, "commands.log")
+    out, work, log = fresh_output(out_root, name)
     pre, ret = tool("hoi-preprocess"), tool("hoi-retarget")
     kind = sc.get("kind", "chair")
     floor = kind != "glass"

@@ -25,13 +25,12 @@ target is the real object at its own size, at the same place.
 """
 import json
 import os
-import shutil
 import time
 
 import numpy as np
 import yaml
 
-from .common import Skip, data_dir, run, tool
+from .common import Skip, data_dir, fresh_output, run, tool
 from .metrics import derive_seat_placement, seated_phase
 from .readers import Positions
 
@@ -119,8 +118,16 @@ def _measure(pos, source_seat_y, target_seat_y, target_mesh, work, tag, log, cop
             "feet_error_p95_m": feet, "seated_frames": int(seated.sum())}
 
 
-def _passes(m):
-    return abs(m["hips_error_m"]) <= HIPS_M and m["inside_max_m"] <= INSIDE_M and m["feet_error_p95_m"] <= FEET_M
+CRITERIA = ("map", "hips", "inside", "feet")
+
+
+def _verdicts(row):
+    """Each criterion: True (met), False (not met)."""
+    o = row.get("ours")
+    return {"map": row["pair_exit"] == 0,
+            "hips": bool(o) and abs(o["hips_error_m"]) <= HIPS_M,
+            "inside": bool(o) and o["inside_max_m"] <= INSIDE_M,
+            "feet": bool(o) and o["feet_error_p95_m"] <= FEET_M}
 
 
 def seat_matrix(args):
@@ -131,12 +138,7 @@ def seat_matrix(args):
     clip = args.clip or os.path.join(data_dir(), "motions", "cmu_sit", "143_18_30fps.bvh")
     if not os.path.exists(clip):
         raise Skip(f"{clip} absent")
-    out = os.path.join(args.out, args.name)
-    if os.path.isdir(out):
-        shutil.rmtree(out)
-    work = os.path.join(out, "work")
-    os.makedirs(work)
-    log = os.path.join(out, "commands.log")
+    out, work, log = fresh_output(args.out, args.name)
     pre, ret = tool("hoi-preprocess"), tool("hoi-retarget")
     seats = {n: _seat_of(n, work, log) for n in names}
     ident = os.path.join(work, "identity_positions.csv")
@@ -156,7 +158,8 @@ def seat_matrix(args):
             except RuntimeError as e:  # a tool failed: the pair fails, the others still run
                 row = {"source": s, "target": t, "scale": scale, "pair_exit": -1, "pair_s": 0.0, "error": str(e),
                        "source_seat_m": seat_h, "target_seat_m": seats[t]["seat_y"], "target_seat_fidelity_p95_m": None,
-                       "copy": None, "person_inside_source_m": None, "person_deepest_joint": "", "passed": False}
+                       "copy": None, "person_inside_source_m": None, "person_deepest_joint": "", "passed": False,
+                       "criteria": {c: False for c in CRITERIA}}
             rows.append(row)
             o = row.get("ours")
             print(f"{s} -> {t}: pair exit {row['pair_exit']} ({row['pair_s']:.1f} s)"
@@ -164,7 +167,8 @@ def seat_matrix(args):
                      f" inside {100 * o['inside_max_m']:.1f} cm ({o['deepest_joint']}; the person in the source"
                      f" {100 * row['person_inside_source_m']:.1f}), feet {100 * o['feet_error_p95_m']:.1f} cm" if o else
                      f": {row['error'][:160]}")
-                  + (" — ok" if row["passed"] else " — FAILS"), flush=True)
+                  + (" — ok" if row["passed"] else " — FAILS " + ",".join(c for c, v in row["criteria"].items() if not v)),
+                  flush=True)
     with open(os.path.join(out, "seats.json"), "w") as fh:
         json.dump({"clip": clip, "seat_height_m": seat_h, "criteria": {"hips_m": HIPS_M, "inside_m": INSIDE_M,
                    "feet_m": FEET_M}, "pairs": rows}, fh, indent=2, default=float)
@@ -214,7 +218,8 @@ def _run_pair(s, t, seats, seat_h, scale, pose, clip, work, log, pre, ret):
     row["copy"] = _measure(pos, seat_h, seats[t]["seat_y"], seats[t]["placed"], work, tag + "_copy", log, copy=True)
     if code == 0:
         row["ours"] = _measure(pos, seat_h, seats[t]["seat_y"], seats[t]["placed"], work, tag, log)
-    row["passed"] = code == 0 and _passes(row["ours"])
+    row["criteria"] = _verdicts(row)
+    row["passed"] = all(row["criteria"].values())
     return row
 
 
@@ -241,7 +246,8 @@ def _write_report(out, clip, seat_h, rows):
                      f"{_cm(r['target_seat_fidelity_p95_m'])} | {_cm(o['hips_error_m'], True) if o else '—'} | "
                      f"{_cm(c['hips_error_m'], True)} | {_cm(o['inside_max_m']) + ' ' + o['deepest_joint'] if o else '—'} | "
                      f"{_cm(c['inside_max_m'])} | {_cm(r['person_inside_source_m'])} {r['person_deepest_joint']} | "
-                     f"{_cm(o['feet_error_p95_m']) if o else '—'} | {'ok' if r['passed'] else 'fails'} |")
+                     f"{_cm(o['feet_error_p95_m']) if o else '—'} | "
+                     f"{'ok' if r['passed'] else 'fails: ' + ', '.join(c for c, v in r['criteria'].items() if not v)} |")
     refused = [r for r in rows if r["pair_exit"] != 0]
     if refused:
         lines += ["", "Refused pairs (no map written, so nothing is served):", ""]

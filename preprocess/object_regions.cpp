@@ -5,6 +5,7 @@
 #include <map>
 #include <numbers>
 #include <optional>
+#include <string_view>
 #include <unordered_set>
 
 #include "core/geometry/closest_point.h"
@@ -49,24 +50,65 @@ double weighted_quantile(std::vector<std::pair<double, double>> v, double q) {
   return v.empty() ? 0.0 : v.back().first;
 }
 
-bool buried(const geo::FastWindingNumber& winding, const Tri& t, double eps) {
-  return winding(t.centroid + eps * t.normal) > 0.4 && winding(t.centroid - eps * t.normal) > 0.4;
+Vec3 named_point(const ObjectRegion& region, std::string_view name) {
+  for (const auto& [n, p] : region.points) {
+    if (n == name) return p;
+  }
+  return Vec3::Zero();
 }
 
-Result<ObjectRegion> seat_top(const geo::TriMesh& raw) {
+// The candidates within `band` of their area-weighted median of `key` (a part's one face, not
+// what else faces the same way nearby), with their area and area centroid.
+struct Band {
+  std::vector<Tri> tris;
+  double area = 0.0;
+  Vec3 centroid = Vec3::Zero();
+};
+template <typename Key>
+Band median_band(const std::vector<Tri>& candidates, Key key, double band) {
+  std::vector<std::pair<double, double>> values;
+  for (const Tri& t : candidates) values.emplace_back(key(t), t.area);
+  const double median = weighted_quantile(values, 0.5);
+  Band out;
+  for (const Tri& t : candidates) {
+    if (std::abs(key(t) - median) > band) continue;
+    out.tris.push_back(t);
+    out.area += t.area;
+    out.centroid += t.area * t.centroid;
+  }
+  if (out.area > 0) out.centroid /= out.area;
+  return out;
+}
+
+// The raw surface as the part finders read it: its triangles, one winding number, the offset
+// at which a face's two sides are probed.
+struct Surface {
+  explicit Surface(const geo::TriMesh& m)
+      : raw(m), tris(triangles_of(m)), winding(m), eps(1e-3 * geo::bounding_box(m).diagonal().norm()) {}
+  const geo::TriMesh& raw;
+  std::vector<Tri> tris;
+  geo::FastWindingNumber winding;
+  double eps;
+  /// Inside the object on both sides: a face of a soup's part buried in another.
+  bool buried(const Tri& t) const {
+    return winding(t.centroid + eps * t.normal) > 0.4 && winding(t.centroid - eps * t.normal) > 0.4;
+  }
+  /// The point `up` metres above the face is inside the object: something rests on it.
+  bool covered(const Tri& t, double up) const { return winding(t.centroid + Vec3(0, up, 0)) > 0.4; }
+};
+
+Result<ObjectRegion> seat_top(const Surface& surface) {
   constexpr double kMinY = 0.2, kMaxY = 1.0, kBin = 0.02, kBand = 0.03, kCovered = 0.03;
   const double min_cos = std::cos(30.0 * std::numbers::pi / 180.0);
-  const std::vector<Tri> tris = triangles_of(raw);
+  const geo::TriMesh& raw = surface.raw;
   // Faces buried inside the object (a cushion's base under it) or covered (a back cushion
   // resting on the seat base hides the strip under it, AWS SofaB; a sofa's deck under its
   // seat cushions, Poly Haven sofa 03, is the largest upward area of all) are not the seat
   // anyone sits on: they are left out before the peak is looked for.
-  const geo::FastWindingNumber winding(raw);
-  const double eps = 1e-3 * geo::bounding_box(raw).diagonal().norm();
   std::vector<Tri> up;
-  for (const Tri& t : tris) {
+  for (const Tri& t : surface.tris) {
     if (t.normal.y() < min_cos || t.centroid.y() < kMinY - kBand || t.centroid.y() > kMaxY + kBand) continue;
-    if (buried(winding, t, eps) || winding(t.centroid + Vec3(0, kCovered, 0)) > 0.4) continue;
+    if (surface.buried(t) || surface.covered(t, kCovered)) continue;
     up.push_back(t);
   }
   std::map<int, double> hist;
@@ -126,84 +168,58 @@ Result<ObjectRegion> seat_top(const geo::TriMesh& raw) {
   return r;
 }
 
-std::optional<ObjectRegion> backrest(const geo::TriMesh& raw, const ObjectRegion& seat) {
+std::optional<ObjectRegion> backrest(const Surface& surface, const ObjectRegion& seat) {
   constexpr double kAbove = 0.08, kTop = 0.8, kSide = 0.05, kDepthBand = 0.12, kMinArea = 0.01;
-  const auto point = [&](const char* name) {
-    for (const auto& [n, p] : seat.points) {
-      if (n == name) return p;
-    }
-    return Vec3(Vec3::Zero());
-  };
-  const Vec3 centre = point("seat_center"), left = point("seat_left"), right = point("seat_right");
+  const Vec3 centre = named_point(seat, "seat_center"), left = named_point(seat, "seat_left"),
+             right = named_point(seat, "seat_right");
   const double cos_forward = std::cos(50.0 * std::numbers::pi / 180.0);
   const double max_up = std::sin(60.0 * std::numbers::pi / 180.0);
-  const geo::FastWindingNumber winding(raw);
-  const double eps = 1e-3 * geo::bounding_box(raw).diagonal().norm();
   std::vector<Tri> candidates;
-  std::vector<std::pair<double, double>> depths;
-  for (const Tri& t : triangles_of(raw)) {
+  for (const Tri& t : surface.tris) {
     if (t.normal.z() < cos_forward || t.normal.y() > max_up) continue;
     if (t.centroid.y() < centre.y() + kAbove || t.centroid.y() > centre.y() + kTop) continue;
     if (t.centroid.z() >= centre.z() || t.centroid.x() > left.x() + kSide || t.centroid.x() < right.x() - kSide) continue;
-    if (buried(winding, t, eps)) continue;
-    candidates.push_back(t);
-    depths.emplace_back(t.centroid.z(), t.area);
+    if (!surface.buried(t)) candidates.push_back(t);
   }
   if (candidates.empty()) return std::nullopt;
-  const double median = weighted_quantile(depths, 0.5);
+  const Band band = median_band(candidates, [](const Tri& t) { return t.centroid.z(); }, kDepthBand);
+  if (band.area < kMinArea) return std::nullopt;
   ObjectRegion r;
   r.name = "back";
   r.gated = false;
-  Vec3 c = Vec3::Zero();
-  for (const Tri& t : candidates) {
-    if (std::abs(t.centroid.z() - median) > kDepthBand) continue;
-    r.triangles.push_back(t.index);
-    r.area_m2 += t.area;
-    c += t.area * t.centroid;
-  }
-  if (r.area_m2 < kMinArea) return std::nullopt;
-  r.points = {{"back_center", c / r.area_m2}};
+  for (const Tri& t : band.tris) r.triangles.push_back(t.index);
+  r.area_m2 = band.area;
+  r.points = {{"back_center", band.centroid}};
   return r;
 }
 
 // Armrest tops: upward faces 10-40 cm above the seat top, at or beyond the seat's sides, over
 // its depth (10 cm either way), not buried or covered; the ±3 cm band around their
 // area-weighted median height, with arm_left / arm_right (the area centroids of each side).
-std::optional<ObjectRegion> armrests(const geo::TriMesh& raw, const ObjectRegion& seat) {
+std::optional<ObjectRegion> armrests(const Surface& surface, const ObjectRegion& seat) {
   constexpr double kLow = 0.10, kHigh = 0.40, kInside = 0.03, kAlong = 0.10, kBand = 0.03, kMinArea = 0.004;
-  auto point = [&](const char* name) {
-    for (const auto& [n, p] : seat.points) {
-      if (n == name) return p;
-    }
-    return Vec3(Vec3::Zero());
-  };
-  const Vec3 centre = point("seat_center"), left = point("seat_left"), right = point("seat_right");
-  const Vec3 front = point("seat_front"), back = point("seat_back");
+  const Vec3 centre = named_point(seat, "seat_center"), left = named_point(seat, "seat_left"),
+             right = named_point(seat, "seat_right"), front = named_point(seat, "seat_front"),
+             back = named_point(seat, "seat_back");
   const double min_cos = std::cos(30.0 * std::numbers::pi / 180.0);
-  const geo::FastWindingNumber winding(raw);
-  const double eps = 1e-3 * geo::bounding_box(raw).diagonal().norm();
   std::vector<Tri> candidates;
-  std::vector<std::pair<double, double>> heights;
-  for (const Tri& t : triangles_of(raw)) {
+  for (const Tri& t : surface.tris) {
     if (t.normal.y() < min_cos || t.centroid.y() < centre.y() + kLow || t.centroid.y() > centre.y() + kHigh) continue;
     if (t.centroid.x() < left.x() - kInside && t.centroid.x() > right.x() + kInside) continue;  // over the seat
     if (t.centroid.z() > front.z() + kAlong || t.centroid.z() < back.z() - kAlong) continue;
-    if (buried(winding, t, eps) || winding(t.centroid + Vec3(0, 0.03, 0)) > 0.4) continue;
-    candidates.push_back(t);
-    heights.emplace_back(t.centroid.y(), t.area);
+    if (!surface.buried(t) && !surface.covered(t, 0.03)) candidates.push_back(t);
   }
   if (candidates.empty()) return std::nullopt;
-  const double median = weighted_quantile(heights, 0.5);
+  const Band band = median_band(candidates, [](const Tri& t) { return t.centroid.y(); }, kBand);
   ObjectRegion r;
   r.name = "arms";
   r.gated = false;
+  r.area_m2 = band.area;
   double area[2] = {0, 0};
   Vec3 sum[2] = {Vec3::Zero(), Vec3::Zero()};
-  for (const Tri& t : candidates) {
-    if (std::abs(t.centroid.y() - median) > kBand) continue;
+  for (const Tri& t : band.tris) {
     const int side = t.centroid.x() > centre.x() ? 0 : 1;
     r.triangles.push_back(t.index);
-    r.area_m2 += t.area;
     area[side] += t.area;
     sum[side] += t.area * t.centroid;
   }
@@ -280,9 +296,10 @@ Result<std::vector<ObjectRegion>> find_regions(const geo::TriMesh& raw, ObjectKi
   std::vector<ObjectRegion> out;
   switch (kind) {
     case ObjectKind::kSeat: {
-      HOI_ASSIGN_OR_RETURN(ObjectRegion seat, seat_top(raw));
-      std::optional<ObjectRegion> back = backrest(raw, seat);
-      std::optional<ObjectRegion> arms = armrests(raw, seat);
+      const Surface surface(raw);
+      HOI_ASSIGN_OR_RETURN(ObjectRegion seat, seat_top(surface));
+      std::optional<ObjectRegion> back = backrest(surface, seat);
+      std::optional<ObjectRegion> arms = armrests(surface, seat);
       out.push_back(std::move(seat));
       if (back) out.push_back(std::move(*back));
       if (arms) out.push_back(std::move(*arms));

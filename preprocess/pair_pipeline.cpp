@@ -1,6 +1,7 @@
 #include "preprocess/pair_pipeline.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -10,6 +11,7 @@
 #include <memory>
 #include <sstream>
 #include <thread>
+#include <unordered_map>
 
 #include "core/geometry/self_intersection.h"
 #include "preprocess/mesh_io.h"
@@ -134,6 +136,23 @@ Result<map::MapData> run_pair(const PairSpec& spec, const PairRunOptions& option
     auto regions = find_regions(part_surfaces[k], spec.kind);
     if (!regions.ok()) return failed("import", regions.status().with_context(k == 0 ? "source" : "target"));
     object_summaries[k]->regions = std::move(regions).value();
+    // --keep-intermediate: each part as a mesh of the raw faces it covers.
+    for (const ObjectRegion& region : object_summaries[k]->regions) {
+      geo::TriMesh part;
+      std::unordered_map<std::int32_t, std::int32_t> index;
+      for (std::int32_t t : region.triangles) {
+        std::array<std::int32_t, 3> tri{};
+        for (int c = 0; c < 3; ++c) {
+          const std::int32_t v = part_surfaces[k].triangles[static_cast<std::size_t>(t)][static_cast<std::size_t>(c)];
+          const auto [it, added] = index.emplace(v, static_cast<std::int32_t>(part.positions.size()));
+          if (added) part.positions.push_back(part_surfaces[k].positions[static_cast<std::size_t>(v)]);
+          tri[static_cast<std::size_t>(c)] = it->second;
+        }
+        part.triangles.push_back(tri);
+      }
+      const std::string file = std::string(k == 0 ? "source" : "target") + "_part_" + region.name + ".obj";
+      if (Status w = write_intermediate(options, file, part, &s); !w.ok()) return failed("import", w);
+    }
   }
   // Given landmarks named like a found point (seat_center, ...) must agree with it: one that
   // lies far from it is a placement or a typing mistake, and would pull the seat off the seat.

@@ -16,3 +16,8 @@ add_test(NAME eval_real_clips
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/eval_real_clips_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
           ${PROJECT_SOURCE_DIR}/../shared/data)
 set_tests_properties(eval_real_clips PROPERTIES TIMEOUT 180 SKIP_RETURN_CODE 77 LABELS eval)
+# The seat matrix on ChairA <-> ChairD (about 60 s); all 20 ordered pairs in scripts/eval.sh seats.
+add_test(NAME eval_seats_subset
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/eval_seats_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+          ${PROJECT_SOURCE_DIR}/../shared/data)
+set_tests_properties(eval_seats_subset PROPERTIES TIMEOUT 400 SKIP_RETURN_CODE 77 LABELS eval)

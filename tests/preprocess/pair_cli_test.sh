@@ -66,8 +66,11 @@ m = r["map"]
 assert m["inverted_tets_after"] == 0 and m["tets"] > 1000 and m["min_jacobian_det"] > 0, m
 for f in ("source_imported", "target_imported", "source_clean", "target_clean", "source_deformed", "I1", "I2"):
     assert any(p.endswith(f + ".obj") for p in r["intermediate_files"]), (f, r["intermediate_files"])
+c = r["correspond"]
+assert [p["name"] for p in c["parts"]][:1] == ["seat"], c["parts"]  # and the back, at fine voxels
+assert all(p["source_triangles"] > 0 and p["target_triangles"] > 0 and p["back_residual_m"] < 1e-6 for p in c["parts"]), c["parts"]
 PY
-for f in source_imported target_imported source_clean target_clean source_deformed I1 I2; do
+for f in source_imported target_imported source_clean target_clean source_deformed I1 I2 source_part_seat target_part_seat source_part_back; do
   [ -s "inter/$f.obj" ] || fail "--keep-intermediate did not write $f.obj"
 done
 "$bin" inspect --map same.hoimap | python3 -c "import json,sys; r=json.load(sys.stdin); assert r['stats']['inverted_tets_after']==0, r"
