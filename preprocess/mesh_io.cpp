@@ -6,10 +6,13 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <iterator>
 #include <sstream>
 
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+
+#include "core/geometry/obj_text.h"
 
 namespace hoi::pre {
 namespace {
@@ -26,49 +29,6 @@ std::string extension_of(const std::string& path) {
   return ext;
 }
 
-// OBJ is read here rather than by OpenMesh: its reader refuses faces it cannot add to a
-// manifold half-edge mesh (a soup's fans: three faces on an edge) and duplicates vertices
-// around them, and it reads "nan" as 0. A raw object is a soup; every face is kept exactly as
-// the file has it (polygons as fans), and malformed lines are errors with their line number.
-Result<geo::TriMesh> read_obj(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return not_found("cannot open " + path);
-  geo::TriMesh mesh;
-  std::string line;
-  long line_no = 0;
-  auto where = [&] { return path + ":" + std::to_string(line_no) + ": "; };
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (line.size() > 2 && line[0] == 'v' && (line[1] == ' ' || line[1] == '\t')) {
-      const char* p = line.c_str() + 2;
-      Vec3 v;
-      for (int k = 0; k < 3; ++k) {
-        char* end = nullptr;
-        v[k] = std::strtod(p, &end);
-        if (end == p || !std::isfinite(v[k])) return invalid_argument(where() + "vertex needs three finite coordinates");
-        p = end;
-      }
-      mesh.positions.push_back(v);
-    } else if (line.size() > 2 && line[0] == 'f' && (line[1] == ' ' || line[1] == '\t')) {
-      std::istringstream ss(line.substr(2));
-      std::string tok;
-      std::vector<std::int32_t> face;
-      while (ss >> tok) {
-        char* end = nullptr;
-        const long idx = std::strtol(tok.c_str(), &end, 10);
-        if (end == tok.c_str() || (*end != '\0' && *end != '/')) return invalid_argument(where() + "bad face index '" + tok + "'");
-        const long n = static_cast<long>(mesh.positions.size());
-        const long v = idx > 0 ? idx - 1 : n + idx;  // negative: relative to the vertices so far
-        if (idx == 0 || v < 0 || v >= n) return invalid_argument(where() + "face index " + tok + " out of range");
-        face.push_back(static_cast<std::int32_t>(v));
-      }
-      if (face.size() < 3) return invalid_argument(where() + "a face needs three or more vertices");
-      for (std::size_t k = 1; k + 1 < face.size(); ++k) mesh.triangles.push_back({face[0], face[k], face[k + 1]});
-    }
-  }
-  return mesh;
-}
-
 }  // namespace
 
 Result<geo::TriMesh> read_tri_mesh(const std::string& path) {
@@ -79,7 +39,11 @@ Result<geo::TriMesh> read_tri_mesh(const std::string& path) {
                             "' (use OBJ, PLY, STL or OFF)");
   }
   if (ext == ".obj") {
-    HOI_ASSIGN_OR_RETURN(geo::TriMesh obj, read_obj(path));
+    // Read as a soup, every face kept (geo::parse_obj; OpenMesh's reader refuses a soup's fans).
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return not_found("cannot open " + path);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    HOI_ASSIGN_OR_RETURN(geo::TriMesh obj, geo::parse_obj(text, path));
     if (obj.triangles.empty()) return invalid_argument("mesh file " + path + " has no triangles");
     HOI_RETURN_IF_ERROR(geo::check_indices_and_finite(obj).with_context(path));
     return obj;
