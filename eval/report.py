@@ -103,6 +103,8 @@ def write_report(sc, summary, plots, keys, out):
              f"{mp.get('inverted_tets_after', '?')} after the fold-free stage"
              + (f" (fold-free: {mp.get('fold_free')})" if "fold_free" in mp else "")
              + f"; offline {summary['offline_s']:.1f} s (objects + map)")
+    if mp.get("faithful") is False:
+        L.append(f"- **the fidelity gate refuses this map** (written here with --allow-unfaithful): {mp.get('unfaithful')}")
     pr = summary.get("pair_report")
     if pr:
         c = pr.get("correspond") or {}

@@ -6,7 +6,8 @@ Scenario YAML (eval/scenarios/*.yaml; every key documented in docs/evaluation.md
   source, target             {template: chair|glass, params: {seat_height: 0.45, ...}}
                              (params are hoi-preprocess template options, '_' for '-')
   pair_spec                  instead of templates: a hoi-preprocess pair spec (raw meshes +
-                             landmarks), run with --allow-folds (folds are reported)
+                             landmarks), run with --allow-folds and --allow-unfaithful (folds
+                             and the fidelity gate's verdict are reported, not hidden)
   motion                     {procedural: sit, params: {...}} | {procedural: grasp,
                              params: {...}} | {file: PATH, skeleton: ASF, scale: S,
                              joint_map: cmu}; PATH (and ASF, for an AMC clip) may start
@@ -192,12 +193,14 @@ def run_scenario(path, out_root):
         spec = pair_spec_path
         keep = os.path.join(work, "intermediate")
         run([pre, "pair", "--spec", spec, "--out", hoimap, "--report", report, "--progress=none",
-             "--keep-intermediate", keep, "--allow-folds"], log)
+             "--keep-intermediate", keep, "--allow-folds", "--allow-unfaithful"], log)
         src_mesh, tgt_mesh = os.path.join(keep, "I1.obj"), os.path.join(keep, "I2.obj")
         with open(report) as fh:
             rep = json.load(fh)
         info["map"] = dict(rep.get("map", {}))
         info["map"]["fold_free"] = rep.get("fold_free")
+        info["map"]["faithful"] = rep.get("faithful")
+        info["map"]["unfaithful"] = rep.get("unfaithful", "")
         info["pair_report"] = {k: rep.get(k) for k in ("timings", "unfixable_inverted_tets", "correspond")}
     else:
         src_mesh, tgt_mesh = os.path.join(work, "source.obj"), os.path.join(work, "target.obj")
