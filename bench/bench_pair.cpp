@@ -7,7 +7,8 @@
 // Pairs: two template chairs (seat 0.45 -> 0.42 m, the example spec's settings) and, when DIR
 // (default ../shared/data next to the source tree) holds the objects, AWS ChairA -> ChairD at
 // default settings (turned to face +Z), and the YCB mug -> rpt wine glass with the revolution
-// alignment. The goal (issue 3) is a whole pair in <= 60 s on the 2-core machine.
+// alignment. The goal is a whole pair in <= 30 s on the 2-core machine (measured medians:
+// docs/preprocess.md and the CHANGELOG).
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>

@@ -163,8 +163,8 @@ void read_map(SpecReader& r, const YAML::Node& node, BuildMapOptions* map, doubl
   if (!node) return;
   if (!r.expect_map(node, "map",
                     {"radius_m", "quality", "max_tet_volume_m3", "outer_edge_m", "floor_sink_m", "untangle",
-                     "untangle_time_limit_s", "surface_slack", "slack_weight", "split_fixed_edges",
-                     "lbfgs_history"})) {
+                     "untangle_time_limit_s", "surface_slack", "slack_weight", "contact_slack_factor",
+                     "split_fixed_edges", "lbfgs_history"})) {
     return;
   }
   r.number_or_auto(node["radius_m"], "map.radius_m", 1e-3, 1e3, &map->space.outer_radius_m);
@@ -176,6 +176,7 @@ void read_map(SpecReader& r, const YAML::Node& node, BuildMapOptions* map, doubl
   r.number(node["untangle_time_limit_s"], "map.untangle_time_limit_s", 0.1, 3600.0, &map->untangle.time_limit_s);
   r.boolean(node["surface_slack"], "map.surface_slack", &map->surface_slack);
   r.number(node["slack_weight"], "map.slack_weight", 1e-3, 1e6, &map->untangle.slack_weight);
+  r.number(node["contact_slack_factor"], "map.contact_slack_factor", 1.0, 1e6, &map->contact_slack_factor);
   r.boolean(node["split_fixed_edges"], "map.split_fixed_edges", &map->split_fixed_edges);
   r.integer(node["lbfgs_history"], "map.lbfgs_history", 1, 1024, &map->untangle.lbfgs_history);
 }

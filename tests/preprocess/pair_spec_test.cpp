@@ -87,6 +87,7 @@ map:
   untangle: false
   untangle_time_limit_s: 5
   lbfgs_history: 16
+  contact_slack_factor: 50
 )";
   auto spec = parse(text);
   ASSERT_TRUE(spec.ok()) << spec.status().to_string();
@@ -131,6 +132,8 @@ map:
   EXPECT_FALSE(s.map.untangle_enabled);
   EXPECT_EQ(s.map.untangle.time_limit_s, 5.0);
   EXPECT_EQ(s.map.untangle.lbfgs_history, 16);
+  EXPECT_EQ(s.map.contact_slack_factor, 50.0);
+  EXPECT_TRUE(s.auto_landmarks);  // the default
 }
 
 struct BadCase {
@@ -147,6 +150,7 @@ TEST_F(PairSpecTest, MalformedSpecsNameTheKeyAndTheLine) {
       {"source:\n  mesh: a.obj\n  units: cm\ntarget:\n  mesh: b.obj\n", "pair.yaml:3:10: source.units", "expected a number or \"auto\""},
       {"source:\n  mesh: a.obj\ntarget:\n  mesh: b.obj\nfloor: 3\n", "pair.yaml:5:8: floor", "expected true or false"},
       {"source:\n  mesh: a.obj\ntarget:\n  mesh: b.obj\nclean:\n  resolution: 4\n", "pair.yaml:6:15: clean.resolution", "must lie in [8, 512]"},
+      {"source:\n  mesh: a.obj\ntarget:\n  mesh: b.obj\nmap:\n  contact_slack_factor: 0.5\n", "pair.yaml:6:25: map.contact_slack_factor", "must lie in [1, 1e+06]"},
       {"source:\n  mesh: a.obj\ntarget:\n  mesh: b.obj\nclean:\n  resolution: \"64\"\n", "pair.yaml:6:15: clean.resolution", "expected an integer"},
       {"source:\n  mesh: missing.obj\ntarget:\n  mesh: b.obj\n", "pair.yaml:2:9: source.mesh", "does not exist"},
       {"source:\n  mesh: a.obj\ntarget:\n  up: y\n", "pair.yaml:4:3: target", "missing required key 'mesh'"},
