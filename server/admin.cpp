@@ -223,6 +223,7 @@ Result<hoi::v1::Pair> AdminService::install(const hoi::v1::RegisterPairRequest& 
   entry.mutable_pair()->clear_spec_yaml();
   entry.mutable_pair()->clear_replace();
   entry.mutable_pair()->clear_allow_folds();
+  entry.mutable_pair()->clear_allow_unfaithful();
   entry.set_map_sha256(sha);
   // The registry first: a pair is served only once it will survive a restart.
   HOI_RETURN_IF_ERROR(registry_->add(entry, /*replace=*/true));

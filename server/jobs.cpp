@@ -284,6 +284,7 @@ void JobRunner::supervise(const std::string& id, const hoi::v1::RegisterPairRequ
   std::vector<std::string> args = {preprocess_,  "pair",          "--spec", spec, "--out", dir + "/out.hoimap",
                                    "--report",   dir + "/report.json", "--progress=json"};
   if (req.allow_folds()) args.push_back("--allow-folds");
+  if (req.allow_unfaithful()) args.push_back("--allow-unfaithful");
   ChildOptions options;
   options.output = ChildOptions::Output::kPipe;
   options.stdin_null = true;
@@ -407,6 +408,9 @@ void JobRunner::supervise(const std::string& id, const hoi::v1::RegisterPairRequ
             ::strsignal(-code) + ")" + (why.empty() ? "" : "; last words: " + why);
     } else if (code == 3 && why.empty()) {
       why = "the map has inverted tets (RegisterPair.allow_folds writes it anyway)";
+    } else if (code == 4 && why.empty()) {
+      why = "the map does not follow the raw target where people touch it (RegisterPair.allow_unfaithful writes it "
+            "anyway)";
     } else if (why.empty()) {
       why = "hoi-preprocess exited with code " + std::to_string(code);
     }

@@ -371,6 +371,37 @@ TEST(Admin, JobBuildsAPairFromASpecAndServesIt) {
   EXPECT_EQ(pair_ids(**d), (std::set<std::string>{"chairs", "built"}));
 }
 
+// The fidelity gate through the daemon: a spec whose bound the map cannot meet fails its job
+// with the gate's message and exit code 4, and nothing is served; allow_unfaithful serves it.
+TEST(Admin, UnfaithfulMapFailsItsJobUnlessAllowed) {
+  auto d = Daemon::start("admin_unfaithful", pair_yaml(true));
+  ASSERT_TRUE(d.ok()) << d.status().to_string();
+  std::string spec = write_template_spec((*d)->dir() + "/spec");
+  {
+    std::ifstream in(spec);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string from = "max_contact_p95_m: 0.04", to = "max_contact_p95_m: 0.001";
+    ASSERT_NE(text.find(from), std::string::npos);
+    text.replace(text.find(from), from.size(), to);
+    std::ofstream(spec) << text;
+  }
+  HttpResponse r = call(**d, "RegisterPair", R"({"pair_id":"strict","spec_path":")" + spec + "\"}");
+  ASSERT_EQ(r.status, 200) << r.body;
+  hoi::v1::Job job = wait_job(**d, parse<hoi::v1::RegisterPairResponse>(r).job_id());
+  EXPECT_EQ(job.state(), hoi::v1::Job::FAILED) << job.DebugString();
+  EXPECT_EQ(job.exit_code(), 4);
+  EXPECT_NE(job.error().find("(p95) from the raw"), std::string::npos) << job.DebugString();
+  EXPECT_NE(job.error().find("seat"), std::string::npos) << job.DebugString();
+  EXPECT_EQ(pair_ids(**d), (std::set<std::string>{"chairs"}));
+  r = call(**d, "RegisterPair",
+           R"({"pair_id":"strict","spec_path":")" + spec + R"(","allow_unfaithful":true})");
+  ASSERT_EQ(r.status, 200) << r.body;
+  job = wait_job(**d, parse<hoi::v1::RegisterPairResponse>(r).job_id());
+  EXPECT_EQ(job.state(), hoi::v1::Job::SUCCEEDED) << job.DebugString();
+  EXPECT_NE(job.report_json().find("\"faithful\": false"), std::string::npos) << job.report_json();
+  EXPECT_EQ(pair_ids(**d), (std::set<std::string>{"chairs", "strict"}));
+}
+
 // A stand-in for hoi-preprocess whose behaviour the test picks by the spec's first line:
 // hang, crash, or print progress and then fail like the real tool. It writes its pid to
 // DIR/MODE.pid (a hanging one keeps that pid: it execs), so the test follows the very
