@@ -2,10 +2,10 @@
 
 #include <cmath>
 
-#include <google/protobuf/util/json_util.h>
 
 #include "core/common/utf8.h"
 #include "core/map/map_file.h"
+#include "proto/json_text.h"
 #include "hoi/v1/map.pb.h"
 #include "hoi/v1/preprocess.pb.h"
 
@@ -14,17 +14,7 @@ namespace {
 
 double finite(double v) { return std::isfinite(v) ? v : 0.0; }
 
-std::string to_json(const google::protobuf::Message& m) {
-  google::protobuf::util::JsonPrintOptions options;
-  options.add_whitespace = true;
-  options.preserve_proto_field_names = true;
-  options.always_print_primitive_fields = true;
-  std::string out;
-  // Fails only on invalid UTF-8 in a string field, which utf8_sanitized rules out.
-  (void)google::protobuf::util::MessageToJsonString(m, &out, options);
-  if (out.empty() || out.back() != '\n') out.push_back('\n');  // a text file ends with one
-  return out;
-}
+std::string to_json(const google::protobuf::Message& m) { return proto::report_json(m); }
 
 void fill_timings(const CleanSummary& c, hoi::v1::CleanTimings* t) {
   t->set_grid_s(finite(c.surface.grid_s));

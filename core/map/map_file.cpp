@@ -9,10 +9,10 @@
 #include <fstream>
 #include <limits>
 
-#include <google/protobuf/util/json_util.h>
 
 #include "core/common/sha256.h"
 #include "core/common/utf8.h"
+#include "proto/json_text.h"
 #include "hoi/v1/map.pb.h"
 
 namespace hoi::map {
@@ -139,15 +139,7 @@ void header_to_proto(const MapData& d, hoi::v1::SpatialMapFile* f) {
   stats_to_proto(d.stats, f->mutable_stats());
 }
 
-std::string to_json(const google::protobuf::Message& m) {
-  google::protobuf::util::JsonPrintOptions options;
-  options.add_whitespace = true;
-  options.preserve_proto_field_names = true;
-  options.always_print_primitive_fields = true;
-  std::string out;
-  (void)google::protobuf::util::MessageToJsonString(m, &out, options);
-  return out;
-}
+std::string to_json(const google::protobuf::Message& m) { return proto::report_json(m); }
 
 }  // namespace
 
