@@ -17,7 +17,7 @@ import time
 
 from . import scenarios
 from .common import METHODS, REPO, Skip
-from .groundtruth import groundtruth, groundtruth_defaults
+from .groundtruth import GATES, groundtruth, groundtruth_defaults
 from .report import fmt, write_index
 from .scenarios import run_scenario
 from .seats import CRITERIA, SEATS, seat_matrix
@@ -49,6 +49,8 @@ def main():
     g.add_argument("--skeleton-a", default="", help="ASF skeleton when clip A is an AMC")
     g.add_argument("--skeleton-b", default="", help="ASF skeleton when clip B is an AMC")
     g.add_argument("--name", default="groundtruth")
+    g.add_argument("--gate", default="",
+                   help="comma-separated gates that set the exit code (hips,torso,head,ankles,inside; default none)")
     args = ap.parse_args()
     os.makedirs(args.out, exist_ok=True)
     if args.cmd == "seats":
@@ -81,6 +83,19 @@ def main():
             return 1
         print(json.dumps(res["error_vs_real_b"]["ours"], indent=1))
         print(f"report: {os.path.join(args.out, args.name, 'report.md')}")
+        gate = [c.strip() for c in args.gate.split(",") if c.strip()]
+        unknown = [c for c in gate if c not in GATES]
+        if unknown:
+            print(f"eval groundtruth: unknown gates {unknown} (known: {', '.join(GATES)})", file=sys.stderr)
+            return 2
+        for k in GATES:
+            e, bound = res["gates"]["errors"]["ours"][k], GATES[k][1]
+            print(f"  {k}: ours {e:+.4f} (bound {bound}){'' if res['gates']['passed'][k] else '  NOT MET'}"
+                  f"{' [gated]' if k in gate else ''}")
+        failed = [k for k in gate if not res["gates"]["passed"][k]]
+        if failed:
+            print(f"eval groundtruth: gates not met: {', '.join(failed)}", file=sys.stderr)
+            return 1
         return 0
     paths = args.scenarios if args.cmd == "run" else sorted(
         os.path.join(args.scenarios, f) for f in os.listdir(args.scenarios) if f.endswith((".yaml", ".yml")))

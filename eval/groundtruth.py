@@ -43,6 +43,48 @@ def seat_frame(points, origin_xz, yaw_deg, seat_h):
     return np.stack([x, d[:, 1] - seat_h, z], axis=1)
 
 
+# The ground-truth gates (issue: natural posture), judged on "ours" and reported for every method.
+GATES = {
+    "hips": ("hip joints above the seat as the real sitter's on that seat", 0.02, "m"),
+    "torso": ("torso pitch (pelvis → neck, from vertical) as the person's on their own seat", 5.0, "deg"),
+    "head": ("head above the hips as the person's", 0.02, "m"),
+    "ankles": ("ankle height above the floor as the person's while theirs are on it (p95)", 0.01, "m"),
+    "inside": ("deepest avatar joint inside the target chair", 0.01, "m"),
+}
+
+
+def torso_pitch_deg(pos, which, mask, yaw):
+    """Mean forward lean of pelvis → neck (or spine3) from vertical over `mask`, degrees, in the
+    seat's frame (positive = leaning towards the seat's front)."""
+    top = pos.role(which, "neck") if "neck" in pos.role_to_joint else pos.role(which, "spine3")
+    v = seat_frame(top[mask], (0.0, 0.0), yaw, 0.0) - seat_frame(pos.role(which, "pelvis")[mask], (0.0, 0.0), yaw, 0.0)
+    return float(np.degrees(np.arctan2(v[:, 2], v[:, 1])).mean())
+
+
+def ankle_heights(pos, which):
+    """frames x 2: left and right ankle heights above the floor."""
+    return np.stack([pos.role(which, "left_ankle")[:, 1], pos.role(which, "right_ankle")[:, 1]], axis=1)
+
+
+def ankle_error_p95(person_pos, avatar_pos, avatar_which, mask):
+    """p95 over the seated frames of |avatar ankle height - person ankle height| where the
+    person's ankle is on the floor (within 2 cm of its 5th-percentile height over the clip: a
+    seated foot rolls a little on its heel)."""
+    pf, af = ankle_heights(person_pos, "person"), ankle_heights(avatar_pos, avatar_which)
+    on_floor = (pf <= np.percentile(pf, 5, axis=0, keepdims=True) + 0.02) & mask[:, None]
+    return float(np.percentile(np.abs(af - pf)[on_floor], 95)) if on_floor.any() else float("nan")
+
+
+def deepest_inside(points, mesh, work, tag, log):
+    """Deepest penetration (m, >= 0) of points (n x 3) into the closed mesh (hoi-preprocess distance)."""
+    csv = os.path.join(work, f"{tag}_points.csv")
+    out = os.path.join(work, f"{tag}_distances.csv")
+    np.savetxt(csv, points, delimiter=",", fmt="%.6f")
+    run([tool("hoi-preprocess"), "distance", "--mesh", mesh, "--points", csv, "--out", out], log)
+    d = np.loadtxt(out, skiprows=1, ndmin=1)
+    return float(max(0.0, -d.min()))
+
+
 def seated_measures(pos, which, mask, origin_xz, yaw, seat_h):
     m = {}
     for j in ("pelvis", "left_hip", "right_hip", "left_knee", "right_knee", "left_ankle", "right_ankle"):
@@ -60,6 +102,9 @@ def seated_measures(pos, which, mask, origin_xz, yaw, seat_h):
         h, k = joint_angles(pos, which, side)
         hips.append(h[mask].mean())
         knees.append(k[mask].mean())
+    head = pos.role(which, "head")[mask, 1] - 0.5 * (pos.role(which, "left_hip")[mask, 1] + pos.role(which, "right_hip")[mask, 1])
+    out["head_above_hips_m"] = float(head.mean())
+    out["torso_pitch_deg"] = torso_pitch_deg(pos, which, mask, yaw)
     out["hip_flexion_deg"] = float(np.mean(hips))
     out["knee_flexion_deg"] = float(np.mean(knees))
     # Leg length (hip → knee → ankle at this clip's skeleton), to normalise positions.
@@ -128,12 +173,32 @@ def groundtruth(args):
     for method in METHODS:
         res[method] = seated_measures(runs[method], "avatar", a["mask"], (0.0, 0.0), 0.0, b["seat_m"])
     keys = ["pelvis_above_seat_m", "hips_above_seat_m", "knee_above_seat_m", "knee_forward_of_seat_centre_m",
-            "ankle_above_seat_m", "ankle_forward_of_seat_centre_m", "hip_flexion_deg", "knee_flexion_deg"]
+            "ankle_above_seat_m", "ankle_forward_of_seat_centre_m", "head_above_hips_m", "torso_pitch_deg",
+            "hip_flexion_deg", "knee_flexion_deg"]
     res["error_vs_real_b"] = {m: {k: res[m][k] - res["real_b"][k] for k in keys} for m in METHODS}
+    # The gates: each method's error against its reference (the real sitter on the target seat for
+    # the hips; the person on their own seat for the torso, head and ankles; the target chair for
+    # the depth), and whether "ours" meets each bound.
+    src_ref = res["real_a_on_seat_a"]
+    gates = {}
+    for method in METHODS:
+        r, av = res[method], runs[method]
+        which = "avatar"
+        arr = av.avatar
+        step = max(1, len(arr) // 600)
+        gates[method] = {
+            "hips": r["hips_above_seat_m"] - res["real_b"]["hips_above_seat_m"],
+            "torso": r["torso_pitch_deg"] - src_ref["torso_pitch_deg"],
+            "head": r["head_above_hips_m"] - src_ref["head_above_hips_m"],
+            "ankles": ankle_error_p95(runs[method], av, which, a["mask"]),
+            "inside": deepest_inside(arr[::step].reshape(-1, 3), tgt, work, f"{method}_inside", log),
+        }
+    res["gates"] = {"bounds": {k: v[1] for k, v in GATES.items()}, "errors": gates,
+                    "passed": {k: bool(abs(gates["ours"][k]) <= GATES[k][1]) for k in GATES}}
     with open(os.path.join(out, "metrics.json"), "w") as fh:
         json.dump(res, fh, indent=2)
     plot_pelvis_vs_real(runs, a, b, out)
-    write_groundtruth_report(res, keys, out)
+    write_groundtruth_report(res, keys, out, GATES)
     return res
 
 
@@ -142,9 +207,10 @@ def groundtruth_defaults(out_root):
     d = os.path.join(data_dir(), "motions", "cmu_sit")
     out = []
     for name, a, b in (("groundtruth_75_17_to_143_18", "75_17_30fps.bvh", "143_18_30fps.bvh"),
+                       ("groundtruth_143_18_to_75_17", "143_18_30fps.bvh", "75_17_30fps.bvh"),
                        ("groundtruth_75_17_to_75_20", "75_17_30fps.bvh", "75_20_30fps.bvh")):
         out.append(argparse.Namespace(clip_a=os.path.join(d, a), seat_a="auto", clip_b=os.path.join(d, b),
                                       seat_b="auto", joint_map="", skeleton_a="", skeleton_b="", frames_a="", frames_b="",
-                                      name=name,
+                                      name=name, gate="",
                                       out=out_root))
     return out

@@ -168,7 +168,7 @@ def write_index(entries, out_root):
         fh.write("\n".join(L) + "\n")
 
 
-def write_groundtruth_report(res, keys, out):
+def write_groundtruth_report(res, keys, out, gates):
     same_person = os.path.basename(res["clip_a"]).split("_")[0] == os.path.basename(res["clip_b"]).split("_")[0]
     L = ["# Ground truth: a retargeted sit against a real sit at the target height", "",
          f"Clip A `{res['clip_a']}` sits on a seat of {res['seat_a_m']:.3f} m; it is retargeted onto a template chair "
@@ -199,6 +199,15 @@ def write_groundtruth_report(res, keys, out):
             L.append(f"| {k} / leg length | {fmt(res['real_a_on_seat_a'][k] / la, 3)} | " +
                      " | ".join(fmt(res[m][k] / la, 3) for m in METHODS) + f" | {fmt(res['real_b'][k] / lb, 3)} | "
                      f"{fmt(res['ours'][k] / la - res['real_b'][k] / lb, 3)} |")
+    g = res["gates"]
+    L += ["", "## Gates", "",
+          "Each method's error against its reference over A's seated phase; the gate judges ours.", "",
+          "| gate | bound | " + " | ".join(METHOD_LABEL[m] for m in METHODS) + " | ours meets it |",
+          "|---|---|" + "---|" * len(METHODS) + "---|"]
+    for k, (what, bound, unit) in gates.items():
+        nd = 1 if unit == "deg" else 3
+        L.append(f"| {k}: {what} | {bound} {unit} | " + " | ".join(fmt(g['errors'][m][k], nd) for m in METHODS)
+                 + f" | {'yes' if g['passed'][k] else '**no**'} |")
     L += ["", "![pelvis height](pelvis_vs_real.png)", "",
           "`metrics.json` holds every number; `commands.log` every command.", ""]
     with open(os.path.join(out, "report.md"), "w") as fh:

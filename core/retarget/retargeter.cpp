@@ -37,7 +37,7 @@ Status RetargetOptions::validate() const {
   if (max_iterations < 1 || max_iterations > 1000) return invalid_argument("max_iterations must be 1..1000");
   if (!(max_distance_m > 0)) return invalid_argument("max_distance_m must be positive");
   if (!(length_unit_m > 0) || !std::isfinite(length_unit_m)) return invalid_argument("length_unit_m must be positive");
-  return {};
+  return posture.validate();
 }
 
 RoleSet smpl_roles(const body::JointMap& map) {
@@ -163,6 +163,14 @@ Result<std::unique_ptr<Retargeter>> Retargeter::create(body::Skeleton skeleton, 
   rt->hints_.assign(nr, -1);
   rt->alpha_.assign(nr, options.other_weight);
   rt->person_dirs_.assign(nr, Vec3::Zero());
+  std::vector<bool> present(nr);
+  for (std::size_t r = 0; r < nr; ++r) present[r] = rt->roles_.joint[r] >= 0;
+  rt->posture_ = PostureModel(rt->roles_.parent_role, present, rt->options_.posture);
+  rt->strength_.assign(nr, 0.0);
+  rt->role_person_.assign(nr, Vec3::Zero());
+  rt->near_.assign(nr, Vec3::Zero());
+  rt->anchor_.assign(nr, 0.0);
+  rt->dir_weight_.assign(nr, 1.0);
   rt->expected_.assign(static_cast<std::size_t>(nj), Eigen::Quaterniond::Identity());
   rt->person_angle_.assign(nr, 0.0);
   rt->hull_points_.reserve(nr + 1);
@@ -252,13 +260,13 @@ double Retargeter::evaluate(const body::Pose& pose, body::FkState* fk, bool jac)
       const int k = roles_.joint[r];
       const int pk = roles_.joint[static_cast<std::size_t>(roles_.parent_role[r])];
       const Vec3 d = (fk->positions[static_cast<std::size_t>(k)] - fk->positions[static_cast<std::size_t>(pk)]) / bone_length_[r];
-      const Vec3 res = s * (d - person_dirs_[r]);
+      const Vec3 res = (s * std::sqrt(dir_weight_[r])) * (d - person_dirs_[r]);
       cost += 0.5 * res.squaredNorm();
       if (jac) {
         int nb = 0;
         for (int j : dof_ancestors_[static_cast<std::size_t>(k)]) {
           const Eigen::Matrix3d a = j == 0 ? Eigen::Matrix3d::Identity() : fk->rotations[static_cast<std::size_t>(skeleton_.parent(j))];
-          blocks_[static_cast<std::size_t>(nb++)] = {dof_of_joint_[static_cast<std::size_t>(j)], -s * skew(d) * a};
+          blocks_[static_cast<std::size_t>(nb++)] = {dof_of_joint_[static_cast<std::size_t>(j)], -(s * std::sqrt(dir_weight_[r])) * skew(d) * a};
         }
         accumulate(res, 3, nb);
       }
@@ -389,10 +397,20 @@ Status Retargeter::step(const body::Pose& person, body::Pose* avatar, FrameStats
     const double d_floor = options_.floor_contacts ? std::max(p.y(), 0.0) : std::numeric_limits<double>::infinity();
     const double d = std::min(d_object, d_floor);
     const bool contact = d < options_.contact_distance_m;
-    contact_kind_[r] = !contact ? 0 : (d_object <= d_floor ? 1 : 2);
+    // Contact strength: 1 in contact, falling to 0 over the posture band beyond it, so that
+    // weights and targets hand over smoothly as a joint leaves the surface.
+    strength_[r] = options_.posture.enabled ? posture_.strength(d, options_.contact_distance_m) : (contact ? 1.0 : 0.0);
+    // The floor wins over the object: a foot beside a chair leg stands on the floor (its
+    // height kept), not at its offset from the leg, which the map stretches with the chair.
+    contact_kind_[r] = strength_[r] <= 0 ? 0 : (d_floor < options_.contact_distance_m || d_floor <= d_object ? 2 : 1);
     if (contact) local.contacts |= 1u << r;
-    if (contact || roles_.end_effector[r]) alpha_[r] = options_.end_effector_weight;
     if (contact) hull_points_.emplace_back(p.x(), p.z());
+  }
+  // Bridges (posture.h): interior joints of short chains between contacts are no anchors.
+  posture_.bridges(strength_, contact_kind_, &anchor_, &dir_weight_);
+  for (std::size_t r = 0; r < nr; ++r) {
+    alpha_[r] = roles_.end_effector[r] ? options_.end_effector_weight
+                                       : options_.other_weight + anchor_[r] * (options_.end_effector_weight - options_.other_weight);
   }
   // Is the person statically balanced?
   balance_active_ = false;
@@ -407,10 +425,12 @@ Status Retargeter::step(const body::Pose& person, body::Pose* avatar, FrameStats
     const int k = roles_.joint[r];
     if (k < 0) continue;
     const Vec3& p = person_fk_.positions[static_cast<std::size_t>(k)];
+    role_person_[r] = p;
     if (map_) {
       const map::MappedPoint m = map_->map_point(p, &hints_[r]);
       targets_[r] = m.p_in_target;
       regions_[r] = m.region;
+      const Vec3 mapped = targets_[r];
       if (contact_kind_[r] == 1) {
         // Same offset from the corresponding point of I2, turned with the triangle.
         const auto& t = target_surface_.triangles[static_cast<std::size_t>(surface_hits_[r].triangle)];
@@ -435,15 +455,21 @@ Status Retargeter::step(const body::Pose& person, body::Pose* avatar, FrameStats
       } else if (contact_kind_[r] == 2) {
         targets_[r].y() = p.y();  // keep the height above the floor
       }
+      targets_[r] = mapped + strength_[r] * (targets_[r] - mapped);
     } else {
       targets_[r] = p;
     }
-    if (local.contacts & (1u << r)) hull_points_.emplace_back(targets_[r].x(), targets_[r].z());
+    near_[r] = targets_[r];
     person_angle_[r] = body::so3_log(pose_.local_rotations[static_cast<std::size_t>(k)]).norm();
     if (bone_length_[r] > 0) {
       const int pk = roles_.joint[static_cast<std::size_t>(roles_.parent_role[r])];
       person_dirs_[r] = (p - person_fk_.positions[static_cast<std::size_t>(pk)]) / bone_length_[r];
     }
+  }
+  // Posture: free joints ride with the contact-driven ones (posture.h).
+  posture_.ride(role_person_, near_, anchor_, &targets_);
+  for (std::size_t r = 0; r < nr; ++r) {
+    if (roles_.joint[r] >= 0 && (local.contacts & (1u << r))) hull_points_.emplace_back(targets_[r].x(), targets_[r].z());
   }
   if (local.person_balanced && options_.weights.balance > 0 && !hull_points_.empty()) {
     geo::convex_hull_2d(&hull_points_, &hull_);

@@ -52,6 +52,7 @@
 #include "core/body/skeleton.h"
 #include "core/geometry/closest_point.h"
 #include "core/map/spatial_map.h"
+#include "core/retarget/posture.h"
 
 namespace hoi::retarget {
 
@@ -97,6 +98,9 @@ struct RetargetOptions {
   int max_iterations = 12;
   /// Input whose root lies farther than this from the object's origin is rejected, metres.
   double max_distance_m = 100.0;
+  /// Where joints that touch nothing go (core/retarget/posture.h): they ride with the nearest
+  /// contact-driven joints instead of following f_M, which fades with distance from the object.
+  PostureOptions posture;
 
   Status validate() const;
 };
@@ -156,6 +160,10 @@ class Retargeter {
   const std::vector<Vec3>& person_positions() const { return person_fk_.positions; }
   const std::vector<Vec3>& targets() const { return targets_; }
   const std::vector<Vec3>& avatar_positions() const { return fk_.positions; }
+  /// Last frame's constants of the energy, per role: Ep weight α and Ed's target direction.
+  const std::vector<double>& position_weights() const { return alpha_; }
+  const std::vector<Vec3>& direction_targets() const { return person_dirs_; }
+  const std::vector<double>& direction_weights() const { return dir_weight_; }
   const body::MassModel& mass_model() const { return mass_; }
 
   /// Diagnostics and tests: for the frame of the last step(), the cost ½Σr² at `pose` and
@@ -205,6 +213,12 @@ class Retargeter {
   std::vector<std::int32_t> hints_;
   std::vector<double> alpha_;
   std::vector<Vec3> person_dirs_;
+  PostureModel posture_;
+  std::vector<double> strength_;    // per role: contact strength this frame (posture.h)
+  std::vector<double> anchor_;      // per role: strength left after bridges
+  std::vector<double> dir_weight_;  // per role: Ed weight factor of its bone
+  std::vector<Vec3> role_person_;   // per role: the person's joint
+  std::vector<Vec3> near_;          // per role: f_M / contact target before the posture
   std::vector<Eigen::Quaterniond> expected_;
   Vec3 expected_root_ = Vec3::Zero();
   std::vector<double> person_angle_;

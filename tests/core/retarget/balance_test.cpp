@@ -16,9 +16,11 @@ struct BalanceRun {
   double worst_outside_m = 0;  // largest distance of the avatar's CoM outside its support
 };
 
-BalanceRun run(std::shared_ptr<const map::SpatialMap> map, const body::Motion& motion, double balance_weight) {
+BalanceRun run(std::shared_ptr<const map::SpatialMap> map, const body::Motion& motion, double balance_weight,
+               bool posture = true) {
   RetargetOptions opt;
   opt.weights.balance = balance_weight;
+  opt.posture.enabled = posture;
   auto rt = test::smpl_retargeter(map, opt);
   BalanceRun r;
   body::Pose out;
@@ -61,8 +63,9 @@ TEST(Balance, APersonBesideALeaningPillarStaysOnTheirFeet) {
   const body::Motion sit = assets::make_sit_down_motion({.stand_frames = 40, .descend_frames = 1, .seated_frames = 1});
   body::Motion motion = sit;
   motion.frames.resize(40);
-  const BalanceRun off = run(map, motion, 0.0);
-  const BalanceRun on = run(map, motion, kChairWeights.balance);
+  // Eb alone (the posture off: every joint follows its own f_M image, as in the paper).
+  const BalanceRun off = run(map, motion, 0.0, false);
+  const BalanceRun on = run(map, motion, kChairWeights.balance, false);
   std::printf("balanced source frames %d: avatar balanced %d without Eb (worst %.3f m outside), %d with (worst %.3f m)\n",
               off.balanced_source, off.balanced_avatar, off.worst_outside_m, on.balanced_avatar, on.worst_outside_m);
   ASSERT_EQ(on.balanced_source, 40);
@@ -70,6 +73,10 @@ TEST(Balance, APersonBesideALeaningPillarStaysOnTheirFeet) {
   EXPECT_LT(off.balanced_avatar, off.balanced_source / 2);
   EXPECT_GT(off.worst_outside_m, 0.03);
   EXPECT_EQ(on.balanced_avatar, on.balanced_source);
+  // With the posture the upper body rides with the feet on the floor: balanced without Eb.
+  const BalanceRun ride = run(map, motion, 0.0, true);
+  std::printf("with the posture and without Eb: %d balanced (worst %.3f m outside)\n", ride.balanced_avatar, ride.worst_outside_m);
+  EXPECT_EQ(ride.balanced_avatar, ride.balanced_source);
 }
 
 }  // namespace

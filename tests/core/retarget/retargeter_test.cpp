@@ -1,6 +1,7 @@
 #include "core/retarget/retargeter.h"
 
 #include <filesystem>
+#include <numbers>
 #include <random>
 
 #include <ceres/jet.h>
@@ -67,7 +68,8 @@ T oracle_cost(const body::Skeleton& s, const Pose& at, const T* d, const Retarge
     if (pr >= 0) {
       const double len = (s.offset(r)).norm();
       const V3 dir = (pos[static_cast<std::size_t>(r)] - pos[static_cast<std::size_t>(pr)]) / T(len);
-      cost += T(0.5 * opt.weights.direction) * (dir - person_dirs[static_cast<std::size_t>(r)].cast<T>()).squaredNorm();
+      cost += T(0.5 * opt.weights.direction * rt.direction_weights()[static_cast<std::size_t>(r)]) *
+              (dir - person_dirs[static_cast<std::size_t>(r)].cast<T>()).squaredNorm();
     }
     // Eθ: log(q · expected⁻¹) to first order around δ = 0 is log(c) + J_l⁻¹(log c) δ; the
     // oracle evaluates the exact log of the Jet quaternion instead.
@@ -103,25 +105,10 @@ TEST(RetargeterJacobian, GradientMatchesAutodiff) {
     const double cost = rt->cost_and_gradient(at, &g);
     // Rebuild the frame's constants as the solver sees them.
     const body::Skeleton& s = rt->skeleton();
-    std::vector<double> alpha(22);
-    std::vector<Vec3> dirs(22);
-    body::FkState fk;
-    fk.resize(22);
-    body::forward_kinematics(s, motion.frames[f], &fk);
-    for (int r = 0; r < 22; ++r) {
-      const Vec3& p = fk.positions[static_cast<std::size_t>(r)];
-      const int pr = body::smpl_parent(static_cast<Smpl>(r));
-      if (pr >= 0) dirs[static_cast<std::size_t>(r)] = (p - fk.positions[static_cast<std::size_t>(pr)]) / s.offset(r).norm();
-    }
-    // α per role follows the documented rule: contact bit (from a retargeter fed the same
-    // frames) or end effector.
-    FrameStats stats;
-    auto rt2 = test::smpl_retargeter(test::chair_map(0.45, 0.38), opt);
-    for (std::size_t k = 0; k <= f; k += 7) ASSERT_TRUE(rt2->step(motion.frames[k], &out, &stats).ok());
-    for (int r = 0; r < 22; ++r) {
-      const bool contact = (stats.contacts >> r) & 1u;
-      alpha[static_cast<std::size_t>(r)] = (contact || body::smpl_is_end_effector(static_cast<Smpl>(r))) ? opt.end_effector_weight : opt.other_weight;
-    }
+    // The frame's constants (α, Ed's directions) as the retargeter set them; their rules are
+    // tested in posture_test and below.
+    const std::vector<double> alpha = rt->position_weights();
+    const std::vector<Vec3> dirs = rt->direction_targets();
     // Expected rotations of the identity-preserving Eθ: q_p · q_p,prev⁻¹ · q_solved,prev.
     std::vector<Eigen::Quaterniond> expected(22);
     const Pose& prev_person = motion.frames[f - 7];
@@ -298,6 +285,70 @@ TEST(Retargeter, SitDownOnALowerChair) {
     EXPECT_NEAR(fa.positions[static_cast<std::size_t>(side == 0 ? Smpl::kLeftAnkle : Smpl::kRightAnkle)].y(),
                 fp.positions[static_cast<std::size_t>(side == 0 ? Smpl::kLeftAnkle : Smpl::kRightAnkle)].y(), 0.01);
   }
+}
+
+// The posture (core/retarget/posture.h): on a seat 12 cm higher, the person's torso and head
+// rise with the hips and stay as upright as they were; the feet stay on the floor. Through f_M
+// alone the head stays behind (the harmonic map fades with distance from the chair).
+struct SeatedPosture {
+  double hips_error = 0, head_above_hips_error = 0, pitch_error_deg = 0, ankle_error = 0;
+};
+SeatedPosture seated_posture(double source_seat, double target_seat, bool posture) {
+  RetargetOptions opt;
+  opt.posture.enabled = posture;
+  auto rt = test::smpl_retargeter(test::chair_map(source_seat, target_seat), opt);
+  assets::SitDownParams sp;
+  sp.seat_height_m = source_seat;
+  const body::Motion motion = assets::make_sit_down_motion(sp);
+  body::FkState fa, fp;
+  fa.resize(22);
+  fp.resize(22);
+  SeatedPosture worst;
+  Pose out;
+  auto at = [](const body::FkState& f, Smpl r) { return f.positions[static_cast<std::size_t>(r)]; };
+  auto pitch = [&](const body::FkState& f) {
+    const Vec3 v = at(f, Smpl::kNeck) - at(f, Smpl::kPelvis);
+    return std::atan2(v.z(), v.y()) * 180.0 / std::numbers::pi;
+  };
+  for (int f = 0; f < static_cast<int>(motion.frames.size()); ++f) {
+    EXPECT_TRUE(rt->step(motion.frames[static_cast<std::size_t>(f)], &out).ok());
+    if (f < sp.stand_frames + sp.descend_frames + 10) continue;
+    body::forward_kinematics(rt->skeleton(), out, &fa);
+    body::forward_kinematics(rt->skeleton(), motion.frames[static_cast<std::size_t>(f)], &fp);
+    const double ha = 0.5 * (at(fa, Smpl::kLeftHip).y() + at(fa, Smpl::kRightHip).y());
+    const double hp = 0.5 * (at(fp, Smpl::kLeftHip).y() + at(fp, Smpl::kRightHip).y());
+    worst.hips_error = std::max(worst.hips_error, std::abs((ha - target_seat) - (hp - source_seat)));
+    worst.head_above_hips_error = std::max(worst.head_above_hips_error, std::abs((at(fa, Smpl::kHead).y() - ha) - (at(fp, Smpl::kHead).y() - hp)));
+    worst.pitch_error_deg = std::max(worst.pitch_error_deg, std::abs(pitch(fa) - pitch(fp)));
+    for (Smpl a : {Smpl::kLeftAnkle, Smpl::kRightAnkle}) {
+      worst.ankle_error = std::max(worst.ankle_error, std::abs(at(fa, a).y() - at(fp, a).y()));
+    }
+  }
+  return worst;
+}
+
+TEST(Retargeter, ASeatedPersonStaysUprightOnAHigherChair) {
+  const SeatedPosture on = seated_posture(0.40, 0.52, true);
+  const SeatedPosture off = seated_posture(0.40, 0.52, false);
+  std::printf("higher chair, posture on / off: hips %.4f / %.4f m, head above hips %.4f / %.4f m, torso pitch %.2f / %.2f deg, "
+              "ankles %.4f / %.4f m\n", on.hips_error, off.hips_error, on.head_above_hips_error, off.head_above_hips_error,
+              on.pitch_error_deg, off.pitch_error_deg, on.ankle_error, off.ankle_error);
+  EXPECT_LT(on.hips_error, 0.02);
+  EXPECT_LT(on.head_above_hips_error, 0.02);
+  EXPECT_LT(on.pitch_error_deg, 5.0);
+  EXPECT_LT(on.ankle_error, 0.01);
+  // The posture is what makes the difference: without it the head is left behind.
+  EXPECT_GT(off.head_above_hips_error, 2 * on.head_above_hips_error);
+}
+
+TEST(Retargeter, ASeatedPersonStaysUprightOnALowerChair) {
+  const SeatedPosture on = seated_posture(0.52, 0.40, true);
+  std::printf("lower chair: hips %.4f m, head above hips %.4f m, torso pitch %.2f deg, ankles %.4f m\n", on.hips_error,
+              on.head_above_hips_error, on.pitch_error_deg, on.ankle_error);
+  EXPECT_LT(on.hips_error, 0.02);
+  EXPECT_LT(on.head_above_hips_error, 0.02);
+  EXPECT_LT(on.pitch_error_deg, 5.0);
+  EXPECT_LT(on.ankle_error, 0.01);
 }
 
 // ---- Bad input ------------------------------------------------------------------------
