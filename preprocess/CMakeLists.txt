@@ -14,7 +14,7 @@ find_package(yaml-cpp REQUIRED)
 add_library(hoi_preprocess interaction_space.cpp harmonic_map.cpp untangle.cpp build_map.cpp
   mesh_io.cpp scene_import.cpp decimate.cpp shrink_wrap.cpp revolution_warp.cpp correspond.cpp
   rigid_icp.cpp clean.cpp progress.cpp report.cpp pair_spec.cpp pair_pipeline.cpp
-  kuhn_topology.cpp marching_tets.cpp genus0_surface.cpp fidelity.cpp object_regions.cpp)
+  kuhn_topology.cpp marching_tets.cpp genus0_surface.cpp fidelity.cpp object_regions.cpp distance_field.cpp)
 add_library(hoi::preprocess ALIAS hoi_preprocess)
 target_link_libraries(hoi_preprocess
   PUBLIC hoi::map hoi::geometry

@@ -103,6 +103,7 @@ int split_fixed_edges(InteractionSpace* space, bool floor_mode) {
 
 Status BuildMapOptions::validate() const {
   HOI_RETURN_IF_ERROR(space.validate());
+  HOI_RETURN_IF_ERROR(field.validate());
   if (!(contact_slack_factor > 0)) return invalid_argument("build-map: contact_slack_factor must be positive");
   return untangle.validate();
 }
@@ -220,6 +221,19 @@ Result<map::MapData> build_map(const geo::TriMesh& inner_source, const geo::TriM
   d.tets = std::move(space.mesh.tets);
   d.tet_regions = std::move(space.tet_regions);
   d.vertex_flags = std::move(space.vertex_flags);
+
+  if (options.distance_fields) {
+    // Each field computes its distances over the machine's threads.
+    Result<geo::DistanceGrid> fields[2] = {geo::DistanceGrid{}, geo::DistanceGrid{}};
+    const geo::TriMesh* meshes[2] = {options.raw_source ? options.raw_source : &inner_source,
+                                     options.raw_target ? options.raw_target : &inner_target};
+    for (int m = 0; m < 2; ++m) fields[m] = make_distance_grid(*meshes[m], options.field);
+    for (int m = 0; m < 2; ++m) {
+      if (!fields[m].ok()) return fields[m].status().with_context(m == 0 ? "source distance field" : "target distance field");
+    }
+    d.source_field = std::move(fields[0]).value();
+    d.target_field = std::move(fields[1]).value();
+  }
 
   map::MapStats& s = d.stats;
   s.vertices = static_cast<std::uint32_t>(nv);

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/map/map_data.h"
+#include "preprocess/distance_field.h"
 #include "preprocess/interaction_space.h"
 #include "preprocess/untangle.h"
 
@@ -39,6 +40,13 @@ struct BuildMapOptions {
   /// instead of extending the whole deformation: the interior starts one-to-one wherever the
   /// warp is (a mug's surroundings squeezed around a wine glass's stem fold otherwise).
   std::function<Vec3(const Vec3&)> initial_warp;
+  /// Signed distance fields of the raw objects in the map (MapData::source_field,
+  /// target_field): of `raw_source` / `raw_target` when given (the objects as imported, before
+  /// cleanup), else of the inputs.
+  bool distance_fields = true;
+  const geo::TriMesh* raw_source = nullptr;
+  const geo::TriMesh* raw_target = nullptr;
+  DistanceFieldOptions field;
   std::string source_name;  ///< recorded in the file, informational
   std::string target_name;
   /// Optional: TetGen 0–0.3, harmonic solve 0.3–0.4, fold-free stage 0.4–1 (its share of

@@ -314,6 +314,9 @@ Result<map::MapData> run_pair(const PairSpec& spec, const PairRunOptions& option
       map_options.on_contact = [exact_parts](const Vec3& p) { return exact_parts->closest(p).distance <= 1e-9; };
     }
   }
+  // The map's distance fields describe the objects as imported: the real surfaces.
+  map_options.raw_source = raws[0];
+  map_options.raw_target = raws[1];
   UntangleSummary untangled;
   Result<map::MapData> built = build_map(cleaned[0], *deformed, map_options, &untangled);
   if (!built.ok()) return failed("build_map", built.status());

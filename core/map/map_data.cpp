@@ -104,6 +104,10 @@ Status validate_map_data(const MapData& d) {
   if (!(std::isfinite(b.outer_radius_m) && b.outer_radius_m > 0.0) || !b.center.allFinite()) {
     return data_loss("the outer ball's centre or radius is invalid");
   }
+  for (const auto& [field, what] : {std::pair{&d.source_field, "the source's distance field"},
+                                    std::pair{&d.target_field, "the target's distance field"}}) {
+    if (Status s = geo::validate_distance_grid(*field, what); !s.ok()) return data_loss(s.message());
+  }
   return {};
 }
 

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/common/status.h"
+#include "core/geometry/distance_grid.h"
 #include "core/geometry/tet_mesh.h"
 #include "core/geometry/tri_mesh.h"
 
@@ -86,6 +87,9 @@ struct MapData {
   std::vector<Region> tet_regions;        ///< #T, kInteractionSpace or kInterior
   std::vector<std::uint8_t> vertex_flags;  ///< #V, VertexFlag bits
   MapStats stats;
+  /// Signed distance fields of the raw source and target objects (empty when not built).
+  geo::DistanceGrid source_field;
+  geo::DistanceGrid target_field;
 
   geo::TriMesh inner_source() const { return {inner_source_positions, inner_triangles}; }
   geo::TriMesh inner_target() const { return {inner_target_positions, inner_triangles}; }

@@ -141,6 +141,29 @@ void header_to_proto(const MapData& d, hoi::v1::SpatialMapFile* f) {
 
 std::string to_json(const google::protobuf::Message& m) { return proto::report_json(m); }
 
+void field_to_proto(const geo::DistanceGrid& g, hoi::v1::DistanceGrid* p) {
+  p->set_origin_x_m(g.origin.x());
+  p->set_origin_y_m(g.origin.y());
+  p->set_origin_z_m(g.origin.z());
+  p->set_cell_m(g.cell_m);
+  p->set_points_x(static_cast<std::uint32_t>(g.points.x()));
+  p->set_points_y(static_cast<std::uint32_t>(g.points.y()));
+  p->set_points_z(static_cast<std::uint32_t>(g.points.z()));
+  p->mutable_values()->Add(g.values.begin(), g.values.end());
+}
+
+Status field_from_proto(const hoi::v1::DistanceGrid& p, const char* what, geo::DistanceGrid* g) {
+  if (p.values_size() == 0) return {};
+  if (p.points_x() > 4096 || p.points_y() > 4096 || p.points_z() > 4096) {
+    return data_loss(std::string(what) + ": more than 4096 points on an axis");
+  }
+  g->origin = Vec3(p.origin_x_m(), p.origin_y_m(), p.origin_z_m());
+  g->cell_m = p.cell_m();
+  g->points = Eigen::Vector3i(static_cast<int>(p.points_x()), static_cast<int>(p.points_y()), static_cast<int>(p.points_z()));
+  g->values.assign(p.values().begin(), p.values().end());
+  return {};  // counts and values: validate_map_data
+}
+
 }  // namespace
 
 std::string encode_map(const MapData& d) {
@@ -164,6 +187,8 @@ std::string encode_map(const MapData& d) {
     (*regions)[i] = static_cast<char>(d.tet_regions[i]);
   }
   f.set_vertex_flags(std::string(d.vertex_flags.begin(), d.vertex_flags.end()));
+  if (!d.source_field.empty()) field_to_proto(d.source_field, f.mutable_source_field());
+  if (!d.target_field.empty()) field_to_proto(d.target_field, f.mutable_target_field());
 
   std::string payload;
   HOI_CHECK(f.SerializeToString(&payload));
@@ -244,6 +269,8 @@ Result<MapData> decode_map(std::string_view bytes) {
     d.tet_regions[i] = static_cast<Region>(static_cast<unsigned char>(f.tet_regions()[i]));
   }
   d.vertex_flags.assign(f.vertex_flags().begin(), f.vertex_flags().end());
+  HOI_RETURN_IF_ERROR(field_from_proto(f.source_field(), "the source's distance field", &d.source_field));
+  HOI_RETURN_IF_ERROR(field_from_proto(f.target_field(), "the target's distance field", &d.target_field));
   HOI_RETURN_IF_ERROR(validate_map_data(d));
   return d;
 }

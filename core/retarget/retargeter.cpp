@@ -26,7 +26,7 @@ Eigen::Matrix3d left_jacobian_inverse(const Eigen::Vector3d& phi) {
 Status RetargetOptions::validate() const {
   for (double w : {weights.position, weights.direction, weights.smoothness, weights.balance,
                    end_effector_weight, other_weight, limit_weight, root_translation_smoothness,
-                   balance_stiffness}) {
+                   balance_stiffness, penetration_weight}) {
     if (!std::isfinite(w) || w < 0) return invalid_argument("energy weights must be finite and >= 0");
   }
   if (!(weights.position > 0)) return invalid_argument("the position weight must be positive");
@@ -37,6 +37,9 @@ Status RetargetOptions::validate() const {
   if (max_iterations < 1 || max_iterations > 1000) return invalid_argument("max_iterations must be 1..1000");
   if (!(max_distance_m > 0)) return invalid_argument("max_distance_m must be positive");
   if (!(length_unit_m > 0) || !std::isfinite(length_unit_m)) return invalid_argument("length_unit_m must be positive");
+  if (!std::isfinite(penetration_radius_m) || penetration_radius_m < 0 || penetration_radius_m > 0.2) {
+    return invalid_argument("penetration_radius_m must lie in [0, 0.2]");
+  }
   return posture.validate();
 }
 
@@ -149,8 +152,16 @@ Result<std::unique_ptr<Retargeter>> Retargeter::create(body::Skeleton skeleton, 
   if (rt->map_) {
     rt->source_surface_ = geo::TriangleTree(rt->map_->data().inner_source());
     rt->target_surface_ = rt->map_->data().inner_target();
+    if (!rt->map_->data().source_field.empty() && !rt->map_->data().target_field.empty()) {
+      rt->source_field_ = &rt->map_->data().source_field;
+      rt->target_field_ = &rt->map_->data().target_field;
+    }
   }
   rt->surface_hits_.assign(nr, geo::ClosestPoint{});
+  rt->role_of_joint_.assign(static_cast<std::size_t>(nj), -1);
+  for (std::size_t r = 0; r < nr; ++r) {
+    if (rt->roles_.joint[r] >= 0) rt->role_of_joint_[static_cast<std::size_t>(rt->roles_.joint[r])] = static_cast<int>(r);
+  }
   rt->contact_kind_.assign(nr, 0);
 
   for (body::FkState* f : {&rt->person_fk_, &rt->fk_, &rt->candidate_fk_}) f->resize(nj);
@@ -315,6 +326,52 @@ double Retargeter::evaluate(const body::Pose& pose, body::FkState* fk, bool jac)
       }
     }
   }
+  // No penetration: a one-sided penalty on every joint of the skeleton (fingers and toes too)
+  // and on points along the role bones inside the raw target.
+  if (target_field_ != nullptr && options_.penetration_weight > 0) {
+    const double s = std::sqrt(options_.penetration_weight) / options_.length_unit_m;
+    // One sample: x fixed in the frame of joint k's parent, with the margin `radius`.
+    auto sample = [&](const Vec3& x, int k, double radius) {
+      Vec3 g;
+      const double d = target_field_->value(x, &g);
+      if (d >= radius) return;
+      const double res = s * (radius - d);
+      cost += 0.5 * res * res;
+      if (!jac) return;
+      // ∂x/∂ω_j = −[x − p_j]× R_parent(j) for every DoF joint above k (x moves rigidly with
+      // k's parent); the residual's row is −s ∇dᵀ ∂x.
+      const Eigen::RowVector3d row = -s * g.transpose();
+      int nb = 0;
+      Eigen::Matrix3d jb = Eigen::Matrix3d::Zero();
+      jb.row(0) = row;
+      blocks_[static_cast<std::size_t>(nb++)] = {0, jb};
+      for (int j : dof_ancestors_[static_cast<std::size_t>(k)]) {
+        const Vec3 arm = x - fk->positions[static_cast<std::size_t>(j)];
+        const Eigen::Matrix3d dx = j == 0 ? Eigen::Matrix3d(-skew(arm))
+                                          : Eigen::Matrix3d(-skew(arm) * fk->rotations[static_cast<std::size_t>(skeleton_.parent(j))]);
+        jb.setZero();
+        jb.row(0) = row * dx;
+        blocks_[static_cast<std::size_t>(nb++)] = {dof_of_joint_[static_cast<std::size_t>(j)], jb};
+      }
+      accumulate(Eigen::Vector3d(res, 0, 0), 1, nb);
+    };
+    // Joints in contact keep the distance the contact rule gives them (a fingertip 3 mm from
+    // the glass): the margin applies as far as a joint is free.
+    for (int k = 0; k < skeleton_.num_joints(); ++k) {
+      const int r = role_of_joint_[static_cast<std::size_t>(k)];
+      const double contact = r >= 0 ? strength_[static_cast<std::size_t>(r)] : 0.0;
+      sample(fk->positions[static_cast<std::size_t>(k)], k, (1.0 - contact) * options_.penetration_radius_m);
+    }
+    for (std::size_t r = 0; r < nr; ++r) {
+      if (bone_length_[r] <= 0) continue;
+      const int k = roles_.joint[r];
+      const std::size_t pr = static_cast<std::size_t>(roles_.parent_role[r]);
+      const Vec3& pa = fk->positions[static_cast<std::size_t>(roles_.joint[pr])];
+      const Vec3& pb = fk->positions[static_cast<std::size_t>(k)];
+      const double radius = (1.0 - std::max(strength_[r], strength_[pr])) * options_.penetration_radius_m;
+      for (double t : {1.0 / 3.0, 2.0 / 3.0}) sample(pa + t * (pb - pa), k, radius);
+    }
+  }
   // Eb (Eq. 7).
   if (balance_active_) {
     const Vec3 c = body::center_of_mass(mass_, fk->positions);
@@ -451,6 +508,24 @@ Status Retargeter::step(const body::Pose& person, body::Pose* avatar, FrameStats
           const Vec3 x2 = (1.0 - wb - wc) * a2 + wb * b2 + wc * c2;
           const Eigen::Quaterniond turn = Eigen::Quaterniond::FromTwoVectors(n1, n2);
           targets_[r] = x2 + turn * (p - x);
+        }
+        if (options_.raw_contacts && source_field_ != nullptr && source_field_->box().contains(p)) {
+          // On the raw surfaces: the person's distance to the raw source (never inside it: a
+          // joint the capture put inside the seat is held on its surface) becomes the
+          // distance to the raw target, by Newton steps along the target field's gradient
+          // from the I2 target, each at most 5 cm.
+          const double want = std::max(0.0, source_field_->value(p));
+          Vec3 q = targets_[r];
+          for (int it = 0; it < 3; ++it) {
+            Vec3 g;
+            const double have = target_field_->value(q, &g);
+            const double gg = g.squaredNorm();
+            if (!(gg > 0.25) || std::abs(have - want) < 1e-4) break;
+            Vec3 step = (have - want) * g / gg;
+            if (step.norm() > 0.05) step *= 0.05 / step.norm();
+            q -= step;
+          }
+          targets_[r] = q;
         }
       } else if (contact_kind_[r] == 2) {
         targets_[r].y() = p.y();  // keep the height above the floor

@@ -101,6 +101,16 @@ struct RetargetOptions {
   /// Where joints that touch nothing go (core/retarget/posture.h): they ride with the nearest
   /// contact-driven joints instead of following f_M, which fades with distance from the object.
   PostureOptions posture;
+  /// Contacts on the raw surfaces (maps with distance fields, map.proto DistanceGrid): a joint
+  /// in contact with the object keeps the person's distance to the raw source as its distance
+  /// to the raw target, instead of its distance to the map's surface I2.
+  bool raw_contacts = true;
+  /// No penetration: every joint and points along each role bone (at 1/3 and 2/3) are held at least
+  /// penetration_radius_m outside the raw target (a joint in contact, and its bone, only
+  /// outside: its distance is the contact rule's) by a one-sided penalty of this weight (per
+  /// sample, in Ep's units: 100 against a contact joint's λp·α = 13). 0 turns it off.
+  double penetration_weight = 100.0;
+  double penetration_radius_m = 0.005;
 
   Status validate() const;
 };
@@ -200,6 +210,7 @@ class Retargeter {
   std::vector<int> dof_of_joint_;               // column offset of a joint's rotation, or -1
   std::vector<std::vector<int>> dof_ancestors_;  // per joint: DoF joints that move it
   std::vector<double> bone_length_;             // per role: |p_r - p_parent_role| at rest
+  std::vector<int> role_of_joint_;              // per joint: its role, or -1
 
   // Per-frame state, sized at creation (stored here so step() never allocates).
   body::FkState person_fk_, fk_, candidate_fk_;
@@ -223,6 +234,8 @@ class Retargeter {
   Vec3 expected_root_ = Vec3::Zero();
   std::vector<double> person_angle_;
   std::vector<Eigen::Vector2d> hull_points_, hull_;
+  const geo::DistanceGrid* source_field_ = nullptr;  // raw source / target (from the map), or null
+  const geo::DistanceGrid* target_field_ = nullptr;
   bool balance_active_ = false;
   double balance_scale_ = 0.0;  // Σ λp·α of this frame (see balance_stiffness)
   Eigen::MatrixXd h_, h_reg_;
