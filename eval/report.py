@@ -60,6 +60,8 @@ def metric_rows(summary):
         ("body-part direction error, mean (deg)", [g(m, "direction_error_deg", "mean") for m in methods], 2),
         ("penetration into I2, max (cm)", [g(m, "penetration_cm", "max") for m in methods], 2),
         ("penetrating joint-frames", [g(m, "penetration_cm", "joint_frames") for m in methods], 0),
+        ("penetration into the raw target, any joint, max (cm)",
+         [g(m, "raw_penetration_cm", "max") if g(m, "raw_penetration_cm", "measured") else None for m in methods], 2),
         ("balance agreement (balanced source frames kept balanced)",
          [g(m, "balance_agreement") if g(m, "balanced_source_frames") else None for m in methods], 3),
         ("foot sliding (cm per floor-contact frame)", [g(m, "foot_sliding_cm_per_contact_frame") for m in methods], 3),

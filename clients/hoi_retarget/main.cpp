@@ -207,6 +207,7 @@ int main(int argc, char** argv) {
   hoi::quality::MotionQuality metrics(motion->skeleton, role_set, role_set.smpl ? &(*rt)->mass_model() : nullptr,
                             map ? &i1 : nullptr, map ? &i2 : nullptr, opt.contact_distance_m,
                             motion->frame_time_s, opt.floor_contacts);
+  if (map) metrics.set_raw_target(&map->data().target_field);
   hoi::body::Motion out = *motion;
   hoi::body::Pose person, avatar;
   const int nj = motion->skeleton.num_joints();

@@ -94,6 +94,14 @@ void MotionQuality::add_frame(const std::vector<Vec3>& person, const std::vector
   rec.iterations = stats.iterations;
   if (!stats.solved) ++failed_;
   solve_ms_.push_back(method_ms);
+  if (raw_target_ != nullptr && !raw_target_->empty()) {
+    for (const Vec3& pa : avatar) {
+      const double d = raw_target_->value(pa);
+      if (d >= 0) continue;
+      raw_penetration_cm_.push_back(-100.0 * d);
+      rec.raw_penetration_cm = std::max(rec.raw_penetration_cm, -100.0 * d);
+    }
+  }
   iterations_ += stats.iterations;
   if (stats.person_balanced) {
     ++solver_balanced_source_;
@@ -215,6 +223,7 @@ std::string MotionQuality::json(const std::string& method) const {
       "  \"ep_residual_cm\": {\"end_effectors\": %.3f, \"contacts\": %.3f, \"others\": %.3f},\n"
       "  \"direction_error_deg\": {\"mean\": %.3f, \"p95\": %.3f},\n"
       "  \"penetration_cm\": {\"max\": %.3f, \"mean\": %.3f, \"joint_frames\": %zu},\n"
+      "  \"raw_penetration_cm\": {\"max\": %.3f, \"mean\": %.3f, \"joint_frames\": %zu, \"measured\": %s},\n"
       "  \"balance_agreement\": %.4f,\n  \"balanced_source_frames\": %ld,\n"
       "  \"solver_balance_agreement\": %s,\n"
       "  \"jitter_m_per_s2\": {\"avatar\": %.4f, \"source\": %.4f},\n"
@@ -227,7 +236,8 @@ std::string MotionQuality::json(const std::string& method) const {
       contact_err_cm_.size(), mean(contact_err_cm_), percentile(contact_err_cm_, 0.95),
       maxv(contact_err_cm_), mean(ep_end_cm_), mean(ep_contact_cm_), mean(ep_other_cm_),
       mean(dir_err_deg_), percentile(dir_err_deg_, 0.95), maxv(penetration_cm_),
-      mean(penetration_cm_), penetration_cm_.size(), ratio(balanced_both_, balanced_source_),
+      mean(penetration_cm_), penetration_cm_.size(), maxv(raw_penetration_cm_), mean(raw_penetration_cm_),
+      raw_penetration_cm_.size(), raw_target_ != nullptr && !raw_target_->empty() ? "true" : "false", ratio(balanced_both_, balanced_source_),
       balanced_source_, solver_balance, mean(accel_avatar_), mean(accel_person_), bone_error_m_,
       mean(bone_err_frame_m_), mean(slide_cm_));
   return buf;
@@ -237,16 +247,16 @@ std::string MotionQuality::frames_csv() const {
   std::string out =
       "frame,solved,solve_ms,iterations,contact_error_cm,contact_joints,pelvis_y_person_m,pelvis_y_"
       "avatar_m,"
-      "bone_error_m,penetration_cm,person_balanced,avatar_balanced\n";
+      "bone_error_m,penetration_cm,person_balanced,avatar_balanced,raw_penetration_cm\n";
   char line[512];
   for (std::size_t f = 0; f < records_.size(); ++f) {
     const FrameRecord& r = records_[f];
     char ce[32] = "nan";
     if (!std::isnan(r.contact_error_cm)) std::snprintf(ce, sizeof ce, "%.4f", r.contact_error_cm);
-    std::snprintf(line, sizeof line, "%zu,%d,%.5f,%d,%s,%d,%.5f,%.5f,%.3e,%.4f,%d,%d\n", f,
+    std::snprintf(line, sizeof line, "%zu,%d,%.5f,%d,%s,%d,%.5f,%.5f,%.3e,%.4f,%d,%d,%.4f\n", f,
                   r.solved ? 1 : 0, r.solve_ms, r.iterations, ce, r.contact_joints,
                   r.pelvis_y_person_m, r.pelvis_y_avatar_m, r.bone_error_m, r.penetration_cm,
-                  r.person_balanced ? 1 : 0, r.avatar_balanced ? 1 : 0);
+                  r.person_balanced ? 1 : 0, r.avatar_balanced ? 1 : 0, r.raw_penetration_cm);
     out += line;
   }
   return out;

@@ -37,6 +37,7 @@ struct FrameRecord {
   double pelvis_y_avatar_m = 0.0;
   double bone_error_m = 0.0;     ///< max over bones of |length − rest length| this frame
   double penetration_cm = 0.0;   ///< deepest avatar role joint inside I2 (0: none)
+  double raw_penetration_cm = 0.0;  ///< deepest avatar joint (any) inside the raw target (map's field)
   bool person_balanced = false;  ///< CoM projection inside the person's support polygon
   bool avatar_balanced = false;  ///< the same for the avatar (I2 and floor contacts)
 };
@@ -58,6 +59,8 @@ class MotionQuality {
                  const std::vector<Vec3>* targets, const retarget::FrameStats& stats,
                  double method_ms);
   /// The same from poses (forward kinematics first); method_ms = stats.solve_us / 1000.
+  /// The raw target's distance field (the map's; null: not measured). Must outlive this object.
+  void set_raw_target(const geo::DistanceGrid* field) { raw_target_ = field; }
   void add_frame(const body::Pose& person, const body::Pose& avatar,
                  const std::vector<Vec3>& targets, const retarget::FrameStats& stats);
 
@@ -88,7 +91,8 @@ class MotionQuality {
   bool floor_contacts_;
   body::FkState fp_, fa_;
   std::vector<std::vector<Vec3>> avatar_history_, person_history_;  // last 3 frames
-  std::vector<double> solve_ms_, contact_err_cm_, dir_err_deg_, penetration_cm_;
+  std::vector<double> solve_ms_, contact_err_cm_, dir_err_deg_, penetration_cm_, raw_penetration_cm_;
+  const geo::DistanceGrid* raw_target_ = nullptr;
   std::vector<double> ep_end_cm_, ep_contact_cm_, ep_other_cm_, slide_cm_, bone_err_frame_m_;
   std::vector<double> accel_avatar_, accel_person_;
   std::vector<Vec3> last_foot_;

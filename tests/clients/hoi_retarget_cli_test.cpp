@@ -64,7 +64,7 @@ TEST_F(RetargetCli, IdentityMapKeepsTheMotionAndTheFile) {
   std::stringstream ss;
   ss << m.rdbuf();
   for (const char* key : {"median_ms", "p99_ms", "contact_distance_error_cm", "ep_residual_cm", "direction_error_deg",
-                          "penetration_cm", "balance_agreement", "jitter_m_per_s2", "bone_length_error_m",
+                          "penetration_cm", "raw_penetration_cm", "balance_agreement", "jitter_m_per_s2", "bone_length_error_m",
                           "foot_sliding_cm_per_contact_frame"}) {
     EXPECT_NE(ss.str().find(key), std::string::npos) << key;
   }

@@ -87,6 +87,31 @@ TEST_F(MotionQualityTest, ContactErrorComparesDistancesToEachSurface) {
   EXPECT_NE(m.frames_csv().find(",nan,0,"), std::string::npos);
 }
 
+TEST_F(MotionQualityTest, RawPenetrationIsMeasuredOnEveryJointAgainstTheField) {
+  // The raw target: everything below y = 0.40 (a plane's field on a 5 cm grid).
+  geo::DistanceGrid field;
+  field.origin = Vec3(-1, 0, -1);
+  field.cell_m = 0.05;
+  field.points = Eigen::Vector3i(41, 41, 41);
+  for (int k = 0; k < 41; ++k) {
+    for (int jj = 0; jj < 41; ++jj) {
+      for (int i = 0; i < 41; ++i) field.values.push_back(static_cast<float>(jj * 0.05 - 0.40));
+    }
+  }
+  MotionQuality m(skeleton_, roles_, &mass_, nullptr, nullptr, 0.12, 1.0 / 30);
+  m.set_raw_target(&field);
+  std::vector<Vec3> person(rest_.size(), Vec3(0, 1, 0));
+  std::vector<Vec3> avatar = person;
+  avatar.back() = Vec3(0.1, 0.37, 0.2);  // a finger or toe (any joint counts): 3 cm deep
+  m.add_frame(person, avatar, nullptr, solved_, 0.0);
+  m.add_frame(person, person, nullptr, solved_, 0.0);
+  EXPECT_NEAR(m.records()[0].raw_penetration_cm, 3.0, 1e-4);
+  EXPECT_EQ(m.records()[1].raw_penetration_cm, 0.0);
+  const std::string json = m.json("ours");
+  EXPECT_NE(json.find("\"raw_penetration_cm\": {\"max\": 3.000"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"measured\": true"), std::string::npos);
+}
+
 TEST_F(MotionQualityTest, StaticBalanceNeedsTheCentreOfMassOverTheSupport) {
   // Feet at the corners of a 20 cm square on the floor, the rest of the body above its centre.
   std::vector<Vec3> body(rest_.size(), Vec3(0, 1.0, 0));

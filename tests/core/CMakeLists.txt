@@ -8,7 +8,7 @@ hoi_add_test(core_geometry_test
   SOURCES geometry/tri_mesh_test.cpp geometry/tet_mesh_test.cpp geometry/aabb_tree_test.cpp
           geometry/tet_locator_test.cpp geometry/winding_number_test.cpp
           geometry/self_intersection_test.cpp geometry/closest_point_test.cpp geometry/polygon_2d_test.cpp
-          geometry/fast_winding_number_test.cpp
+          geometry/fast_winding_number_test.cpp geometry/distance_grid_test.cpp
   LIBS hoi::geometry hoi::assets GTest::gmock)
 
 hoi_add_test(core_assets_test

@@ -2,6 +2,7 @@ hoi_add_test(preprocess_test
   SOURCES harmonic_map_test.cpp untangle_test.cpp interaction_space_test.cpp build_map_test.cpp
           mesh_io_test.cpp tetgen_mesher_test.cpp scene_import_test.cpp clean_test.cpp correspond_test.cpp
           rigid_icp_test.cpp pair_spec_test.cpp revolution_warp_test.cpp report_test.cpp genus0_surface_test.cpp object_regions_test.cpp
+          distance_field_test.cpp
   LIBS hoi::preprocess hoi::assets hoi::map hoi::proto hoi_tetgen_mesher GTest::gmock)
 target_include_directories(preprocess_test PRIVATE ${PROJECT_SOURCE_DIR})
 
