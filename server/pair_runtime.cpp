@@ -23,6 +23,7 @@ Result<std::shared_ptr<const PairRuntime>> PairRuntime::load(const PairConfig& p
   auto sm = map::SpatialMap::create(std::move(data).value());
   if (!sm.ok()) return Status(sm.status().code(), "pair '" + pair.id + "': " + sm.status().message());
   rt->map = *sm;
+  rt->model = retarget::PairModel::create(rt->map);
   HOI_RETURN_IF_ERROR(retarget::apply_preset(pair.preset, &rt->options));
   rt->options.follow = pair.follow;
   rt->options.contact_distance_m = pair.contact_distance_m;

@@ -23,6 +23,9 @@ struct Placement {
 struct PairRuntime {
   PairConfig config;
   std::shared_ptr<const map::SpatialMap> map;
+  /// The map's per-frame data (I1 tree, I2, raw fields), built once and shared by every
+  /// performer on the pair.
+  std::shared_ptr<const retarget::PairModel> model;
   retarget::RetargetOptions options;
   Placement capture_from_source;
   Placement room_from_target;

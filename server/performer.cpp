@@ -11,7 +11,7 @@ Result<std::shared_ptr<Performer>> Performer::create(std::string name, body::Ske
                                                      Counters* counters) {
   HOI_ASSIGN_OR_RETURN(body::JointMap roles, body::make_smpl_joint_map(skeleton, joint_map.empty() ? "auto" : joint_map));
   const retarget::RoleSet role_set = retarget::smpl_roles(roles);
-  HOI_ASSIGN_OR_RETURN(auto rt, retarget::Retargeter::create(skeleton, role_set, pair->map, pair->options));
+  HOI_ASSIGN_OR_RETURN(auto rt, retarget::Retargeter::create(skeleton, role_set, pair->model, pair->options));
   std::shared_ptr<Performer> p(new Performer());
   p->name_ = std::move(name);
   p->skeleton_ = std::move(skeleton);
@@ -48,7 +48,7 @@ std::shared_ptr<const PairRuntime> Performer::pair() const {
 
 Status Performer::switch_pair(std::shared_ptr<const PairRuntime> pair) {
   if (pair->config.id != pair_id_) return invalid_argument("switch_pair: another pair's runtime");
-  HOI_ASSIGN_OR_RETURN(auto rt, retarget::Retargeter::create(skeleton_, roles_, pair->map, pair->options));
+  HOI_ASSIGN_OR_RETURN(auto rt, retarget::Retargeter::create(skeleton_, roles_, pair->model, pair->options));
   std::lock_guard lock(mu_);
   pending_pair_ = std::move(pair);
   pending_retargeter_ = std::move(rt);

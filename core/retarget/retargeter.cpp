@@ -84,6 +84,13 @@ RoleSet mano_roles() {
 Result<std::unique_ptr<Retargeter>> Retargeter::create(body::Skeleton skeleton, RoleSet roles,
                                                        std::shared_ptr<const map::SpatialMap> map,
                                                        RetargetOptions options) {
+  return create(std::move(skeleton), std::move(roles), PairModel::create(std::move(map)), options);
+}
+
+Result<std::unique_ptr<Retargeter>> Retargeter::create(body::Skeleton skeleton, RoleSet roles,
+                                                       std::shared_ptr<const PairModel> model,
+                                                       RetargetOptions options) {
+  if (!model) return invalid_argument("no pair model");
   HOI_RETURN_IF_ERROR(options.validate());
   const int nj = skeleton.num_joints();
   const std::size_t nr = roles.joint.size();
@@ -100,7 +107,12 @@ Result<std::unique_ptr<Retargeter>> Retargeter::create(body::Skeleton skeleton, 
   std::unique_ptr<Retargeter> rt(new Retargeter());
   rt->skeleton_ = std::move(skeleton);
   rt->roles_ = std::move(roles);
-  rt->map_ = std::move(map);
+  rt->model_ = std::move(model);
+  rt->map_ = rt->model_->map.get();
+  rt->source_surface_ = &rt->model_->source_surface;
+  rt->target_surface_ = &rt->model_->target_surface;
+  rt->source_field_ = rt->model_->source_field;
+  rt->target_field_ = rt->model_->target_field;
   rt->options_ = options;
   const body::Skeleton& s = rt->skeleton_;
 
@@ -148,14 +160,6 @@ Result<std::unique_ptr<Retargeter>> Retargeter::create(body::Skeleton skeleton, 
     body::JointMap jm;
     jm.role_to_joint = rt->roles_.joint;
     rt->mass_ = body::smpl_mass_model(s, jm);
-  }
-  if (rt->map_) {
-    rt->source_surface_ = geo::TriangleTree(rt->map_->data().inner_source());
-    rt->target_surface_ = rt->map_->data().inner_target();
-    if (!rt->map_->data().source_field.empty() && !rt->map_->data().target_field.empty()) {
-      rt->source_field_ = &rt->map_->data().source_field;
-      rt->target_field_ = &rt->map_->data().target_field;
-    }
   }
   rt->surface_hits_.assign(nr, geo::ClosestPoint{});
   rt->role_of_joint_.assign(static_cast<std::size_t>(nj), -1);
@@ -447,8 +451,8 @@ Status Retargeter::step(const body::Pose& person, body::Pose* avatar, FrameStats
     if (k < 0) continue;
     const Vec3& p = person_fk_.positions[static_cast<std::size_t>(k)];
     double d_object = std::numeric_limits<double>::infinity();
-    if (!source_surface_.empty()) {
-      surface_hits_[r] = source_surface_.closest(p);
+    if (!source_surface_->empty()) {
+      surface_hits_[r] = source_surface_->closest(p);
       d_object = surface_hits_[r].distance;
     }
     const double d_floor = options_.floor_contacts ? std::max(p.y(), 0.0) : std::numeric_limits<double>::infinity();
@@ -490,14 +494,14 @@ Status Retargeter::step(const body::Pose& person, body::Pose* avatar, FrameStats
       const Vec3 mapped = targets_[r];
       if (contact_kind_[r] == 1) {
         // Same offset from the corresponding point of I2, turned with the triangle.
-        const auto& t = target_surface_.triangles[static_cast<std::size_t>(surface_hits_[r].triangle)];
-        const geo::TriMesh& i1 = source_surface_.mesh();
+        const auto& t = target_surface_->triangles[static_cast<std::size_t>(surface_hits_[r].triangle)];
+        const geo::TriMesh& i1 = source_surface_->mesh();
         const Vec3& a1 = i1.positions[static_cast<std::size_t>(t[0])];
         const Vec3& b1 = i1.positions[static_cast<std::size_t>(t[1])];
         const Vec3& c1 = i1.positions[static_cast<std::size_t>(t[2])];
-        const Vec3& a2 = target_surface_.positions[static_cast<std::size_t>(t[0])];
-        const Vec3& b2 = target_surface_.positions[static_cast<std::size_t>(t[1])];
-        const Vec3& c2 = target_surface_.positions[static_cast<std::size_t>(t[2])];
+        const Vec3& a2 = target_surface_->positions[static_cast<std::size_t>(t[0])];
+        const Vec3& b2 = target_surface_->positions[static_cast<std::size_t>(t[1])];
+        const Vec3& c2 = target_surface_->positions[static_cast<std::size_t>(t[2])];
         const Vec3 n1 = (b1 - a1).cross(c1 - a1);
         const Vec3 n2 = (b2 - a2).cross(c2 - a2);
         const double area1 = n1.squaredNorm();

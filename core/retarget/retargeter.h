@@ -52,6 +52,7 @@
 #include "core/body/skeleton.h"
 #include "core/geometry/closest_point.h"
 #include "core/map/spatial_map.h"
+#include "core/retarget/pair_model.h"
 #include "core/retarget/posture.h"
 
 namespace hoi::retarget {
@@ -146,6 +147,10 @@ class Retargeter {
   static Result<std::unique_ptr<Retargeter>> create(body::Skeleton skeleton, RoleSet roles,
                                                     std::shared_ptr<const map::SpatialMap> map,
                                                     RetargetOptions options);
+  /// The same on a pair's shared model (PairModel::create; one per loaded pair).
+  static Result<std::unique_ptr<Retargeter>> create(body::Skeleton skeleton, RoleSet roles,
+                                                    std::shared_ptr<const PairModel> model,
+                                                    RetargetOptions options);
 
   /// One frame: the person's pose in the source object's frame → the avatar's pose in the
   /// target object's frame. Allocates nothing. Bad input (wrong joint count, non-finite or
@@ -200,9 +205,10 @@ class Retargeter {
 
   body::Skeleton skeleton_;
   RoleSet roles_;
-  std::shared_ptr<const map::SpatialMap> map_;
-  geo::TriangleTree source_surface_;
-  geo::TriMesh target_surface_;  // I2, same triangles as I1
+  std::shared_ptr<const PairModel> model_;
+  const map::SpatialMap* map_ = nullptr;          // model_'s, or null
+  const geo::TriangleTree* source_surface_ = nullptr;  // I1 (model_'s)
+  const geo::TriMesh* target_surface_ = nullptr;       // I2, same triangles as I1
   RetargetOptions options_;
   body::MassModel mass_;
 

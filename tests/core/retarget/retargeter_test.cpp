@@ -204,7 +204,7 @@ void expect_identity_on_real_clip(const std::string& rel, double scale, std::siz
   ASSERT_TRUE(motion.ok());
   auto map = body::make_smpl_joint_map(motion->skeleton, "auto");
   ASSERT_TRUE(map.ok()) << map.status().to_string();
-  auto rt = Retargeter::create(motion->skeleton, smpl_roles(*map), nullptr, {});
+  auto rt = Retargeter::create(motion->skeleton, smpl_roles(*map), std::shared_ptr<const map::SpatialMap>{}, {});
   ASSERT_TRUE(rt.ok()) << rt.status().to_string();
   Pose out;
   double worst = 0;
@@ -224,7 +224,7 @@ TEST(Retargeter, IdentityOnRealHdm05AsfAmcClip) {
   ASSERT_TRUE(motion.ok()) << motion.status().to_string();
   auto map = body::make_smpl_joint_map(motion->skeleton, "auto");
   ASSERT_TRUE(map.ok()) << map.status().to_string();
-  auto rt = Retargeter::create(motion->skeleton, smpl_roles(*map), nullptr, {});
+  auto rt = Retargeter::create(motion->skeleton, smpl_roles(*map), std::shared_ptr<const map::SpatialMap>{}, {});
   ASSERT_TRUE(rt.ok()) << rt.status().to_string();
   Pose out;
   double worst = 0;
@@ -349,6 +349,28 @@ TEST(Retargeter, ASeatedPersonStaysUprightOnALowerChair) {
   EXPECT_LT(on.head_above_hips_error, 0.02);
   EXPECT_LT(on.pitch_error_deg, 5.0);
   EXPECT_LT(on.ankle_error, 0.01);
+}
+
+TEST(Retargeter, PerformersOfAPairShareItsModel) {
+  const auto model = PairModel::create(test::chair_map(0.45, 0.40));
+  ASSERT_FALSE(model->source_surface.empty());
+  ASSERT_NE(model->target_field, nullptr);
+  const body::Skeleton s = body::smpl_skeleton();
+  const RoleSet roles = smpl_roles(body::make_smpl_joint_map(s, "smpl").value());
+  auto a = Retargeter::create(s, roles, model, {}).value();
+  auto b = Retargeter::create(s, roles, model, {}).value();
+  auto own = test::smpl_retargeter(model->map);  // builds its own model from the same map
+  EXPECT_EQ(model.use_count(), 3);  // the two performers and this test; nothing copied
+  const body::Motion motion = assets::make_sit_down_motion();
+  Pose oa, ob, oc;
+  for (std::size_t f = 0; f < motion.frames.size(); f += 5) {
+    ASSERT_TRUE(a->step(motion.frames[f], &oa).ok());
+    ASSERT_TRUE(b->step(motion.frames[f], &ob).ok());
+    ASSERT_TRUE(own->step(motion.frames[f], &oc).ok());
+    EXPECT_LT(max_joint_error(s, oa, ob), 1e-12);
+    EXPECT_LT(max_joint_error(s, oa, oc), 1e-12);
+  }
+  EXPECT_FALSE(Retargeter::create(s, roles, std::shared_ptr<const PairModel>{}, {}).ok());
 }
 
 // ---- Bad input ------------------------------------------------------------------------
