@@ -512,24 +512,19 @@ Status Retargeter::step(const body::Pose& person, body::Pose* avatar, FrameStats
           const Vec3 x2 = (1.0 - wb - wc) * a2 + wb * b2 + wc * c2;
           const Eigen::Quaterniond turn = Eigen::Quaterniond::FromTwoVectors(n1, n2);
           targets_[r] = x2 + turn * (p - x);
-        }
-        if (options_.raw_contacts && source_field_ != nullptr && source_field_->box().contains(p)) {
-          // On the raw surfaces: the person's distance to the raw source (never inside it: a
-          // joint the capture put inside the seat is held on its surface) becomes the
-          // distance to the raw target, by Newton steps along the target field's gradient
-          // from the I2 target, each at most 5 cm.
-          const double want = std::max(0.0, source_field_->value(p));
-          Vec3 q = targets_[r];
-          for (int it = 0; it < 3; ++it) {
+          if (options_.raw_contacts && source_field_ != nullptr) {
+            // On the raw surfaces: at the corresponding surface points x (I1) and x2 (I2), how
+            // far each raw object lies from the map's surface (signed fields). The target moves
+            // along the raw target's normal by the difference, so the joint is as far from the
+            // raw target there as the person was from the raw source. Corresponding points, not
+            // the nearest raw surface: a sofa's back cushion near the hips must not set their
+            // height above another chair's seat. At most 10 cm.
             Vec3 g;
-            const double have = target_field_->value(q, &g);
-            const double gg = g.squaredNorm();
-            if (!(gg > 0.25) || std::abs(have - want) < 1e-4) break;
-            Vec3 step = (have - want) * g / gg;
-            if (step.norm() > 0.05) step *= 0.05 / step.norm();
-            q -= step;
+            const double d_source = source_field_->value(x);
+            const double d_target = target_field_->value(x2, &g);
+            const double gn = g.norm();
+            if (gn > 0.5) targets_[r] += std::clamp(d_source - d_target, -0.1, 0.1) * (g / gn);
           }
-          targets_[r] = q;
         }
       } else if (contact_kind_[r] == 2) {
         targets_[r].y() = p.y();  // keep the height above the floor

@@ -104,7 +104,9 @@ struct RetargetOptions {
   PostureOptions posture;
   /// Contacts on the raw surfaces (maps with distance fields, map.proto DistanceGrid): a joint
   /// in contact with the object keeps the person's distance to the raw source as its distance
-  /// to the raw target, instead of its distance to the map's surface I2.
+  /// to the raw target, instead of its distance to the map's surface I2 — measured at the
+  /// corresponding surface points (the I1 contact point and its I2 image), not to the nearest
+  /// raw surface.
   bool raw_contacts = true;
   /// No penetration: every joint and points along each role bone (at 1/3 and 2/3) are held at least
   /// penetration_radius_m outside the raw target (a joint in contact, and its bone, only
