@@ -518,12 +518,17 @@ Status Retargeter::step(const body::Pose& person, body::Pose* avatar, FrameStats
             // along the raw target's normal by the difference, so the joint is as far from the
             // raw target there as the person was from the raw source. Corresponding points, not
             // the nearest raw surface: a sofa's back cushion near the hips must not set their
-            // height above another chair's seat. At most 10 cm.
+            // height above another chair's seat. Only where the map's surfaces follow the raw
+            // objects (both within 2 cm, fading out by 4 cm): the image of a part the target
+            // lacks (ChairA's armrests over ChairD's seat edge) floats 4–12 cm from anything
+            // real and must not pull a hip towards the seat below it.
             Vec3 g;
             const double d_source = source_field_->value(x);
             const double d_target = target_field_->value(x2, &g);
             const double gn = g.norm();
-            if (gn > 0.5) targets_[r] += std::clamp(d_source - d_target, -0.1, 0.1) * (g / gn);
+            const double apart = std::max(std::abs(d_source), std::abs(d_target));
+            const double trust = std::clamp(2.0 - apart / 0.02, 0.0, 1.0);
+            if (gn > 0.5 && trust > 0) targets_[r] += trust * (d_source - d_target) * (g / gn);
           }
         }
       } else if (contact_kind_[r] == 2) {
