@@ -40,7 +40,20 @@ Status RetargetOptions::validate() const {
   if (!std::isfinite(penetration_radius_m) || penetration_radius_m < 0 || penetration_radius_m > 0.2) {
     return invalid_argument("penetration_radius_m must lie in [0, 0.2]");
   }
+  HOI_RETURN_IF_ERROR(lm.validate());
   return posture.validate();
+}
+
+Status LmOptions::validate() const {
+  for (double v : {initial_damping, gradient_tolerance, cost_tolerance, relative_decrease_tolerance, step_tolerance}) {
+    if (!std::isfinite(v) || v < 0) return invalid_argument("LM tolerances and damping must be finite and >= 0");
+  }
+  if (!(initial_damping > 0)) return invalid_argument("LM initial_damping must be positive");
+  if (max_attempts < 1 || max_attempts > 100) return invalid_argument("LM max_attempts must be 1..100");
+  if (!(min_diagonal > 0 && max_diagonal >= min_diagonal && std::isfinite(max_diagonal))) {
+    return invalid_argument("LM diagonal bounds must satisfy 0 < min_diagonal <= max_diagonal");
+  }
+  return {};
 }
 
 RoleSet smpl_roles(const body::JointMap& map) {
@@ -586,16 +599,17 @@ Status Retargeter::step(const body::Pose& person, body::Pose* avatar, FrameStats
   double cost = evaluate(pose_, &fk_, true);
   local.initial_cost = cost;
   bool ok = std::isfinite(cost);
-  double mu = 1e-4;
+  const LmOptions& lm = options_.lm;
+  double mu = lm.initial_damping;
   double nu = 2.0;
   int it = 0;
   for (; ok && it < options_.max_iterations; ++it) {
-    if (g_.lpNorm<Eigen::Infinity>() < 1e-10 || cost < 1e-16) break;
+    if (g_.lpNorm<Eigen::Infinity>() < lm.gradient_tolerance || cost < lm.cost_tolerance) break;
     bool accepted = false;
     double new_cost = cost;
-    for (int attempt = 0; attempt < 12 && !accepted; ++attempt) {
+    for (int attempt = 0; attempt < lm.max_attempts && !accepted; ++attempt) {
       h_reg_ = h_;
-      for (int i = 0; i < num_dof_; ++i) h_reg_(i, i) += mu * std::clamp(h_(i, i), 1e-6, 1e32);
+      for (int i = 0; i < num_dof_; ++i) h_reg_(i, i) += mu * std::clamp(h_(i, i), lm.min_diagonal, lm.max_diagonal);
       ldlt_.compute(h_reg_);
       delta_ = ldlt_.solve(g_);
       delta_ = -delta_;
@@ -620,7 +634,7 @@ Status Retargeter::step(const body::Pose& person, body::Pose* avatar, FrameStats
     std::swap(pose_, candidate_);
     const double change = cost - new_cost;
     cost = evaluate(pose_, &fk_, true);
-    if (change < 1e-9 * cost || delta_.norm() < 1e-9) {
+    if (change < lm.relative_decrease_tolerance * cost || delta_.norm() < lm.step_tolerance) {
       ++it;
       break;
     }

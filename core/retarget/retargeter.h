@@ -72,6 +72,21 @@ inline constexpr EnergyWeights kHandGlassWeights{2.5, 1.2, 1.0, 0.0};
 
 enum class SmoothnessForm : std::uint8_t { kFollowPerson, kPaper };
 
+/// Levenberg–Marquardt (TinySolver's algorithm: Marquardt's diagonal scaling, Nielsen's
+/// damping update). The iteration count is RetargetOptions::max_iterations.
+struct LmOptions {
+  double initial_damping = 1e-4;  ///< μ at each frame's start (warm starts are near the optimum)
+  int max_attempts = 12;          ///< damping increases per iteration before giving up
+  double gradient_tolerance = 1e-10;  ///< stop at |Jᵀr|∞ below this
+  double cost_tolerance = 1e-16;      ///< stop at ½Σr² below this
+  double relative_decrease_tolerance = 1e-9;  ///< stop when a step lowers the cost by less (relative)
+  double step_tolerance = 1e-9;               ///< stop when |δ| is below this
+  double min_diagonal = 1e-6;  ///< JᵀJ's diagonal clamped into [min, max] for the scaling
+  double max_diagonal = 1e32;
+
+  Status validate() const;
+};
+
 struct RetargetOptions {
   EnergyWeights weights = kChairWeights;
   double end_effector_weight = 10.0;  ///< α for end effectors and contact joints (Eq. 4)
@@ -97,6 +112,7 @@ struct RetargetOptions {
   /// centimetres above a lower seat.
   double length_unit_m = 0.1;
   int max_iterations = 12;
+  LmOptions lm;
   /// Input whose root lies farther than this from the object's origin is rejected, metres.
   double max_distance_m = 100.0;
   /// Where joints that touch nothing go (core/retarget/posture.h): they ride with the nearest

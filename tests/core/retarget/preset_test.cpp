@@ -34,5 +34,22 @@ TEST(Preset, UnknownNamesAreRefusedWithTheKnownOnes) {
   }
 }
 
+TEST(RetargetOptionsValidation, BadSolverPostureAndPenetrationSettingsAreRefused) {
+  EXPECT_TRUE(RetargetOptions{}.validate().ok());
+  auto refused = [](auto edit) {
+    RetargetOptions o;
+    edit(o);
+    return !o.validate().ok();
+  };
+  EXPECT_TRUE(refused([](RetargetOptions& o) { o.lm.initial_damping = 0; }));
+  EXPECT_TRUE(refused([](RetargetOptions& o) { o.lm.max_attempts = 0; }));
+  EXPECT_TRUE(refused([](RetargetOptions& o) { o.lm.step_tolerance = -1; }));
+  EXPECT_TRUE(refused([](RetargetOptions& o) { o.lm.min_diagonal = 2, o.lm.max_diagonal = 1; }));
+  EXPECT_TRUE(refused([](RetargetOptions& o) { o.penetration_weight = -1; }));
+  EXPECT_TRUE(refused([](RetargetOptions& o) { o.penetration_radius_m = 0.5; }));
+  EXPECT_TRUE(refused([](RetargetOptions& o) { o.posture.falloff = 0; }));
+  EXPECT_TRUE(refused([](RetargetOptions& o) { o.posture.bridge_direction_weight = 1.5; }));
+}
+
 }  // namespace
 }  // namespace hoi::retarget
