@@ -6,6 +6,9 @@
 #include <numbers>
 
 #include "core/common/check.h"
+#include "core/common/utf8.h"
+#include "hoi/v1/retarget.pb.h"
+#include "proto/json_text.h"
 #include "core/geometry/polygon_2d.h"
 #include "core/geometry/winding_number.h"
 
@@ -206,41 +209,43 @@ void MotionQuality::add_frame(const std::vector<Vec3>& person, const std::vector
 }
 
 std::string MotionQuality::json(const std::string& method) const {
-  char solver_balance[64] = "null";
-  if (method == "ours")
-    std::snprintf(solver_balance, sizeof solver_balance, "%.4f",
-                  ratio(solver_balanced_both_, solver_balanced_source_));
-  char buf[4096];
-  std::snprintf(
-      buf, sizeof buf,
-      "{\n"
-      "  \"method\": \"%s\",\n"
-      "  \"frames\": %ld,\n  \"failed_solves\": %ld,\n"
-      "  \"solve_time\": {\"median_ms\": %.4f, \"p99_ms\": %.4f, \"max_ms\": %.4f, "
-      "\"mean_iterations\": %.2f},\n"
-      "  \"contact_distance_error_cm\": {\"count\": %zu, \"mean\": %.3f, \"p95\": %.3f, \"max\": "
-      "%.3f},\n"
-      "  \"ep_residual_cm\": {\"end_effectors\": %.3f, \"contacts\": %.3f, \"others\": %.3f},\n"
-      "  \"direction_error_deg\": {\"mean\": %.3f, \"p95\": %.3f},\n"
-      "  \"penetration_cm\": {\"max\": %.3f, \"mean\": %.3f, \"joint_frames\": %zu},\n"
-      "  \"raw_penetration_cm\": {\"max\": %.3f, \"mean\": %.3f, \"joint_frames\": %zu, \"measured\": %s},\n"
-      "  \"balance_agreement\": %.4f,\n  \"balanced_source_frames\": %ld,\n"
-      "  \"solver_balance_agreement\": %s,\n"
-      "  \"jitter_m_per_s2\": {\"avatar\": %.4f, \"source\": %.4f},\n"
-      "  \"bone_length_error_m\": %.3g,\n"
-      "  \"bone_length_error_mean_m\": %.3g,\n"
-      "  \"foot_sliding_cm_per_contact_frame\": %.4f\n"
-      "}\n",
-      method.c_str(), frames_, failed_, percentile(solve_ms_, 0.5), percentile(solve_ms_, 0.99),
-      maxv(solve_ms_), frames_ > 0 ? iterations_ / static_cast<double>(frames_) : 0.0,
-      contact_err_cm_.size(), mean(contact_err_cm_), percentile(contact_err_cm_, 0.95),
-      maxv(contact_err_cm_), mean(ep_end_cm_), mean(ep_contact_cm_), mean(ep_other_cm_),
-      mean(dir_err_deg_), percentile(dir_err_deg_, 0.95), maxv(penetration_cm_),
-      mean(penetration_cm_), penetration_cm_.size(), maxv(raw_penetration_cm_), mean(raw_penetration_cm_),
-      raw_penetration_cm_.size(), raw_target_ != nullptr && !raw_target_->empty() ? "true" : "false", ratio(balanced_both_, balanced_source_),
-      balanced_source_, solver_balance, mean(accel_avatar_), mean(accel_person_), bone_error_m_,
-      mean(bone_err_frame_m_), mean(slide_cm_));
-  return buf;
+  hoi::v1::RetargetMetrics m;
+  m.set_method(utf8_sanitized(method));
+  m.set_frames(static_cast<std::uint32_t>(frames_));
+  m.set_failed_solves(static_cast<std::uint32_t>(failed_));
+  auto* t = m.mutable_solve_time();
+  t->set_median_ms(percentile(solve_ms_, 0.5));
+  t->set_p99_ms(percentile(solve_ms_, 0.99));
+  t->set_max_ms(maxv(solve_ms_));
+  t->set_mean_iterations(frames_ > 0 ? iterations_ / static_cast<double>(frames_) : 0.0);
+  auto* c = m.mutable_contact_distance_error_cm();
+  c->set_count(static_cast<std::uint32_t>(contact_err_cm_.size()));
+  c->set_mean(mean(contact_err_cm_));
+  c->set_p95(percentile(contact_err_cm_, 0.95));
+  c->set_max(maxv(contact_err_cm_));
+  auto* ep = m.mutable_ep_residual_cm();
+  ep->set_end_effectors(mean(ep_end_cm_));
+  ep->set_contacts(mean(ep_contact_cm_));
+  ep->set_others(mean(ep_other_cm_));
+  m.mutable_direction_error_deg()->set_mean(mean(dir_err_deg_));
+  m.mutable_direction_error_deg()->set_p95(percentile(dir_err_deg_, 0.95));
+  auto penetration = [](const std::vector<double>& v, bool measured, hoi::v1::RetargetMetrics::Penetration* p) {
+    p->set_max(maxv(v));
+    p->set_mean(mean(v));
+    p->set_joint_frames(static_cast<std::uint32_t>(v.size()));
+    p->set_measured(measured);
+  };
+  penetration(penetration_cm_, !target_mesh_.triangles.empty(), m.mutable_penetration_cm());
+  penetration(raw_penetration_cm_, raw_target_ != nullptr && !raw_target_->empty(), m.mutable_raw_penetration_cm());
+  m.set_balance_agreement(ratio(balanced_both_, balanced_source_));
+  m.set_balanced_source_frames(static_cast<std::uint32_t>(balanced_source_));
+  if (method == "ours") m.set_solver_balance_agreement(ratio(solver_balanced_both_, solver_balanced_source_));
+  m.mutable_jitter_m_per_s2()->set_avatar(mean(accel_avatar_));
+  m.mutable_jitter_m_per_s2()->set_source(mean(accel_person_));
+  m.set_bone_length_error_m(bone_error_m_);
+  m.set_bone_length_error_mean_m(mean(bone_err_frame_m_));
+  m.set_foot_sliding_cm_per_contact_frame(mean(slide_cm_));
+  return proto::report_json(m);
 }
 
 std::string MotionQuality::frames_csv() const {

@@ -4,7 +4,7 @@ target_compile_definitions(hoi_retarget_cli_test PRIVATE
   HOI_RETARGET_BIN="$<TARGET_FILE:hoi-retarget>" HOI_PREPROCESS_BIN="$<TARGET_FILE:hoi-preprocess>")
 add_dependencies(hoi_retarget_cli_test hoi-retarget hoi-preprocess)
 
-hoi_add_test(hoi_retarget_quality_test SOURCES motion_quality_test.cpp LIBS hoi_retarget_quality hoi::assets)
+hoi_add_test(hoi_retarget_quality_test SOURCES motion_quality_test.cpp LIBS hoi_retarget_quality hoi::assets hoi::proto)
 # web.viewer: the browser viewer in Debian's headless Chromium (playwright-core from
 # clients/web/node_modules) against the real daemon and hoi-rig; screenshots in
 # web_artifacts/. Skips (exit 77) without /usr/bin/chromium or node_modules; scripts/setup.sh

@@ -3,15 +3,24 @@
 // positions with known answers.
 #include "clients/hoi_retarget/motion_quality.h"
 
+#include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "core/assets/chair_template.h"
+#include "hoi/v1/retarget.pb.h"
 #include "core/body/joint_map.h"
 
 namespace hoi::quality {
 namespace {
+
+// metrics.json back into its message (fails the test on bad JSON).
+hoi::v1::RetargetMetrics parse(const std::string& json) {
+  hoi::v1::RetargetMetrics m;
+  EXPECT_TRUE(google::protobuf::util::JsonStringToMessage(json, &m).ok()) << json;
+  return m;
+}
 
 using body::Smpl;
 
@@ -53,8 +62,7 @@ TEST_F(MotionQualityTest, BoneLengthErrorIsZeroForRigidMotionAndMeasuresAStretch
   stretched[j(Smpl::kLeftWrist)] += 0.03 * forearm;
   m.add_frame(rest_, stretched, nullptr, solved_, 0.0);
   EXPECT_NEAR(m.records()[1].bone_error_m, 0.03, 1e-9);
-  EXPECT_NE(m.json("no-ik").find("\"bone_length_error_m\": 0.03"), std::string::npos)
-      << m.json("no-ik");
+  EXPECT_NEAR(parse(m.json("no-ik")).bone_length_error_m(), 0.03, 5e-4) << m.json("no-ik");
 }
 
 TEST_F(MotionQualityTest, ContactErrorComparesDistancesToEachSurface) {
@@ -108,8 +116,15 @@ TEST_F(MotionQualityTest, RawPenetrationIsMeasuredOnEveryJointAgainstTheField) {
   EXPECT_NEAR(m.records()[0].raw_penetration_cm, 3.0, 1e-4);
   EXPECT_EQ(m.records()[1].raw_penetration_cm, 0.0);
   const std::string json = m.json("ours");
-  EXPECT_NE(json.find("\"raw_penetration_cm\": {\"max\": 3.000"), std::string::npos) << json;
-  EXPECT_NE(json.find("\"measured\": true"), std::string::npos);
+  // The JSON (protobuf's mapping of hoi.v1.RetargetMetrics) carries it with the field names.
+  const hoi::v1::RetargetMetrics parsed = parse(json);
+  EXPECT_NEAR(parsed.raw_penetration_cm().max(), 3.0, 1e-4);
+  EXPECT_TRUE(parsed.raw_penetration_cm().measured());
+  EXPECT_FALSE(parsed.penetration_cm().measured());  // no I2 given
+  EXPECT_EQ(parsed.raw_penetration_cm().joint_frames(), 1u);
+  EXPECT_EQ(parsed.method(), "ours");
+  EXPECT_TRUE(parsed.has_solver_balance_agreement());
+  EXPECT_FALSE(hoi::v1::RetargetMetrics{}.has_solver_balance_agreement());
 }
 
 TEST_F(MotionQualityTest, StaticBalanceNeedsTheCentreOfMassOverTheSupport) {
@@ -133,8 +148,8 @@ TEST_F(MotionQualityTest, StaticBalanceNeedsTheCentreOfMassOverTheSupport) {
   m.add_frame(body, body, nullptr, solved_, 0.0);
   m.add_frame(body, leaning, nullptr, solved_, 0.0);
   m.add_frame(leaning, leaning, nullptr, solved_, 0.0);
-  EXPECT_NE(m.json().find("\"balance_agreement\": 0.5000"), std::string::npos) << m.json();
-  EXPECT_NE(m.json().find("\"balanced_source_frames\": 2"), std::string::npos);
+  EXPECT_DOUBLE_EQ(parse(m.json()).balance_agreement(), 0.5) << m.json();
+  EXPECT_EQ(parse(m.json()).balanced_source_frames(), 2u);
 }
 
 }  // namespace
