@@ -27,18 +27,18 @@
 /// interior joint (the knee at the seat's front edge) is not an anchor but where the two ends
 /// and the bone lengths put it. On a bridge, Ed's weight drops to `bridge_direction_weight`
 /// and interior joints in contact with the object lose their contact strength (Ep weight and
-/// target as a free joint); interior floor contacts (the ankle between hip and toes) keep theirs.
-/// On a one-bone bridge (a knee at the seat's edge above an ankle on the floor) the object
-/// end yields to the floor end.
-/// Chains between two contacts with the object (pelvis, hips and knees all on a seat) are not
-/// bridges: they all rest on it.
-/// Long chains are not bridges: hands on armrests must not unbend the torso, which keeps the
-/// person's own world directions.
+/// target as a free joint); interior floor contacts (the ankle between a knee at the seat's
+/// edge and the toes on the floor) keep theirs. On a one-bone bridge (a knee at the seat's edge
+/// above an ankle on the floor) the object end yields to the floor end. Chains between two
+/// contacts with the object (pelvis, hips and knees all on a seat) are not bridges: they all
+/// rest on it. Long chains are not bridges either: hands on armrests must not unbend the
+/// torso, which keeps the person's own world directions.
 ///
-/// Identity in, identity out: on the identity map every displacement is zero, every target
-/// is the person's joint and every bridged direction the person's own.
+/// Identity in, identity out: on the identity map every displacement is zero and every target
+/// is the person's joint; Ed always aims at the person's own directions.
 ///
-/// Thread safety: the model is immutable after construction; `apply` writes only its outputs.
+/// Thread safety: the model is immutable after construction; `bridges` and `ride` write only
+/// their outputs.
 
 #include <cstdint>
 #include <vector>
