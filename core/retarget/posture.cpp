@@ -30,6 +30,9 @@ PostureModel::PostureModel(const std::vector<int>& parent_role, const std::vecto
     }
     return false;
   };
+  // A joint's own f_M displacement weighs less than any contact on the skeleton: it counts
+  // only when no joint is in contact.
+  self_weight_ = options_.self_weight * std::pow(options_.falloff, -static_cast<double>(nr));
   kernel_.assign(nr * nr, 0.0);
   for (std::size_t r = 0; r < nr; ++r) {
     for (std::size_t c = 0; c < nr; ++c) {
@@ -97,16 +100,13 @@ void PostureModel::ride(const std::vector<Vec3>& person, const std::vector<Vec3>
     for (std::size_t r = 0; r < nr; ++r) (*target)[r] = near[r];
     return;
   }
-  // A joint's own f_M displacement weighs less than any contact on the skeleton: it counts
-  // only when no joint is in contact.
-  const double self = options_.self_weight * std::pow(options_.falloff, -static_cast<double>(nr));
   for (std::size_t r = 0; r < nr; ++r) {
     if (!present_[r]) {
       (*target)[r] = near[r];
       continue;
     }
-    Vec3 sum = self * (near[r] - person[r]);
-    double wsum = self;
+    Vec3 sum = self_weight_ * (near[r] - person[r]);
+    double wsum = self_weight_;
     for (std::size_t c = 0; c < nr; ++c) {
       const double w = anchor[c] * kernel_[r * nr + c];
       if (w <= 0) continue;

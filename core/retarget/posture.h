@@ -96,6 +96,7 @@ class PostureModel {
   std::vector<int> parent_;
   std::vector<bool> present_;
   std::vector<double> kernel_;         // nr × nr: β^(−L_rc), 0 across absent roles
+  double self_weight_ = 0.0;           // a joint's own f_M displacement in its ride
   struct Bridge {
     int a, c;                  // the two end roles
     std::uint32_t bones;       // bit r: the bone parent_role(r) → r lies on the path
