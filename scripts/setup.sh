@@ -26,7 +26,7 @@ packages=(
   libbenchmark-dev
   python3 python3-protobuf python3-numpy python3-yaml python3-matplotlib
   curl prometheus procps openssl
-  clang-14 libclang-rt-14-dev
+  clang-14 libclang-rt-14-dev clang-format clang-tidy
   chromium
 )
 # The viewer's build needs node >= 20.19 (vite); this machine kind ships it. Debian's own

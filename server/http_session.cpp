@@ -4,6 +4,8 @@
 #include <boost/beast/websocket.hpp>
 #include <boost/beast/websocket/ssl.hpp>
 
+#include <variant>
+
 #include "server/ws_session.h"
 
 namespace hoi::srv {
@@ -29,8 +31,8 @@ Tls make_stream<Tls>(ServerContext* ctx, asio::ip::tcp::socket socket) {
 }  // namespace
 
 template <class Stream>
-HttpSessionT<Stream>::HttpSessionT(ServerContext* ctx, const HttpHooks* hooks, asio::ip::tcp::socket socket)
-    : ctx_(ctx), hooks_(hooks), stream_(make_stream<Stream>(ctx, std::move(socket))) {}
+HttpSessionT<Stream>::HttpSessionT(ServerContext* ctx, const HttpRouter* router, asio::ip::tcp::socket socket)
+    : ctx_(ctx), router_(router), stream_(make_stream<Stream>(ctx, std::move(socket))) {}
 
 template <class Stream>
 void HttpSessionT<Stream>::start() {
@@ -95,41 +97,23 @@ void HttpSessionT<Stream>::handle() {
     ws->run(std::move(req));
     return;
   }
-  if (req.method() == http::verb::post && target.rfind("/twirp/", 0) == 0 && hooks_->admin != nullptr) {
-    // The call may read and validate a whole map: off the I/O strand, on the worker pool.
+  auto resolved = router_->resolve(req);
+  if (auto* error = std::get_if<HttpResponse>(&resolved)) {
+    send(std::move(*error));
+    return;
+  }
+  const HttpRouter::Route* route = std::get<const HttpRouter::Route*>(resolved);
+  if (route->run == HttpRouter::Run::kWorker) {
+    // The handler may block (read and validate a whole map): off the I/O strand.
     auto self = this->shared_from_this();
-    ctx_->room->run_on_worker([self, target, type = std::string(req[http::field::content_type]),
-                               auth = std::string(req[http::field::authorization]), body = std::move(req.body())] {
-      HttpReply r = self->hooks_->admin->handle(target, type, auth, body);
-      asio::post(self->stream_.get_executor(), [self, r = std::move(r)]() mutable {
-        self->reply(static_cast<http::status>(r.status), std::move(r.body), r.content_type.c_str());
-      });
+    auto shared = std::make_shared<const HttpRequest>(std::move(req));
+    ctx_->room->run_on_worker([self, route, shared] {
+      HttpResponse r = route->handler(*shared);
+      asio::post(self->stream_.get_executor(), [self, r = std::move(r)]() mutable { self->send(std::move(r)); });
     });
     return;
   }
-  if (req.method() != http::verb::get && req.method() != http::verb::head) {
-    reply(http::status::method_not_allowed, "only GET here\n", "text/plain");
-    return;
-  }
-  if (target == "/healthz") {
-    reply(http::status::ok, "ok\n", "text/plain");
-  } else if (target == "/readyz") {
-    const bool ready = hooks_->ready && hooks_->ready();
-    reply(ready ? http::status::ok : http::status::service_unavailable, ready ? "ready\n" : "not ready\n",
-          "text/plain");
-  } else if (target == "/metrics") {
-    reply(http::status::ok, hooks_->metrics ? hooks_->metrics() : std::string(), "text/plain; version=0.0.4");
-  } else if (hooks_->web != nullptr) {
-    const beast::string_view inm = req[http::field::if_none_match];
-    auto r = hooks_->web->handle(target, req.method() == http::verb::head, std::string_view(inm.data(), inm.size()));
-    if (r) {
-      send(std::move(*r));
-    } else {
-      reply(http::status::not_found, "not found\n", "text/plain");
-    }
-  } else {
-    reply(http::status::not_found, "not found\n", "text/plain");
-  }
+  send(route->handler(req));
 }
 
 template <class Stream>

@@ -84,7 +84,8 @@ struct Server::Impl {
   asio::steady_timer drain_timer{strand};
   std::shared_ptr<TcpListener> ingest_tcp, subscribe_tcp, http;
   std::shared_ptr<UdpIngest> ingest_udp;
-  HttpHooks hooks;
+  // Every route of the HTTP port (filled before the listeners open).
+  HttpRouter router;
   std::unique_ptr<WebRoutes> web;
   std::atomic<bool> ready{false};
   int loaded_pairs = 0;
@@ -98,6 +99,50 @@ struct Server::Impl {
     ctx.config = &live;
     ctx.room = &room;
     ctx.counters = &counters;
+  }
+
+  // The HTTP port's route table: health, metrics, the admin RPC, the viewer and its API.
+  void add_http_routes(const RoomConfig& c) {
+    using Match = HttpRouter::Match;
+    namespace http = boost::beast::http;
+    router.get(Match::kExact, "/healthz", [](const HttpRequest&) {
+      return make_response(http::status::ok, "ok\n", "text/plain");
+    });
+    router.get(Match::kExact, "/readyz", [this](const HttpRequest&) {
+      const bool up = ready.load() && loaded_pairs > 0;
+      return make_response(up ? http::status::ok : http::status::service_unavailable, up ? "ready\n" : "not ready\n",
+                           "text/plain");
+    });
+    router.get(Match::kExact, "/metrics", [this](const HttpRequest&) {
+      return make_response(http::status::ok, metrics_text(), "text/plain; version=0.0.4");
+    });
+    router.get(Match::kExact, "/v1/stream", [](const HttpRequest&) {
+      HttpResponse r = make_response(http::status::upgrade_required,
+                                     "/v1/stream is a WebSocket endpoint (send Upgrade: websocket)\n", "text/plain");
+      r.set(http::field::upgrade, "websocket");
+      return r;
+    });
+    admin->add_routes(&router);
+    if (c.http.enabled) {
+      // Files are read here, once: no request reads the disk on an I/O strand.
+      web = std::make_unique<WebRoutes>(&live, c.web_root.empty() ? default_web_root() : c.web_root, &room);
+      web->add_routes(&router);
+    }
+  }
+
+  std::string metrics_text() {
+    std::string out = prometheus_metrics(counters, room, started_us);
+    append_job_metrics(&out, jobs->counts());
+    std::size_t messages = 0, bytes = 0;
+    ctx.for_each_session([&](const std::shared_ptr<Session>& s) {
+      const auto [n, b] = s->queued();
+      messages += n;
+      bytes += b;
+    });
+    std::size_t frames = 0;
+    for (const auto& p : room.performers()) frames += p.stats.queued;
+    append_queue_metrics(&out, messages, bytes, frames);
+    return out;
   }
 
   void arm_sweep() {
@@ -203,33 +248,13 @@ int Server::run() {
   }
   if (!created.empty()) spdlog::info("admin token created in {} (mode 0600)", created);
   m.admin = std::make_unique<AdminService>(ctx, m.registry.get(), *token, m.options.config_path);
-  m.loaded_pairs += m.admin->restore();
-  m.jobs = std::make_unique<JobRunner>(
-      c.jobs, m.options.preprocess, c.store + "/jobs",
-      [&m](const hoi::v1::RegisterPairRequest& req, const std::string& map) { return m.admin->install(req, map); });
+  m.loaded_pairs += m.admin->pairs().restore();
+  m.jobs = std::make_unique<JobRunner>(c.jobs, m.options.preprocess, c.store + "/jobs",
+                                       [&m](const hoi::v1::RegisterPairRequest& req, const std::string& map) {
+                                         return m.admin->pairs().install(req, map);
+                                       });
   m.admin->set_jobs(m.jobs.get());
-  m.hooks.admin = m.admin.get();
-  m.hooks.metrics = [&m] {
-    std::string out = prometheus_metrics(m.counters, m.room, m.started_us);
-    append_job_metrics(&out, m.jobs->counts());
-    std::size_t messages = 0, bytes = 0;
-    m.ctx.for_each_session([&](const std::shared_ptr<Session>& s) {
-      const auto [n, b] = s->queued();
-      messages += n;
-      bytes += b;
-    });
-    std::size_t frames = 0;
-    for (const auto& p : m.room.performers()) frames += p.stats.queued;
-    append_queue_metrics(&out, messages, bytes, frames);
-    return out;
-  };
-  m.hooks.ready = [&m] { return m.ready.load() && m.loaded_pairs > 0; };
-  if (c.http.enabled) {
-    // Files are read here, once: no request reads the disk on an I/O strand.
-    m.web = std::make_unique<WebRoutes>(&m.live, c.web_root.empty() ? default_web_root() : c.web_root, &m.room);
-    m.hooks.web = m.web.get();
-  }
-
+  m.add_http_routes(c);
   std::vector<std::pair<std::string, std::string>> bound;
   auto tcp_listener = [&](const Endpoint& e, const char* role, Accept accept) -> Result<std::shared_ptr<TcpListener>> {
     if (!e.enabled) return std::shared_ptr<TcpListener>();
@@ -274,9 +299,9 @@ int Server::run() {
     m.subscribe_tcp = *r;
   }
   if (c.http.enabled) {
-    const HttpHooks* hooks = &m.hooks;
+    const HttpRouter* router = &m.router;
     m.http = std::make_shared<TcpListener>(
-        m.io, ctx, [ctx, hooks, https = c.tls.on("http")](asio::ip::tcp::socket socket, bool over,
+        m.io, ctx, [ctx, router, https = c.tls.on("http")](asio::ip::tcp::socket socket, bool over,
                                                           std::unique_ptr<ConnectionSlot> slot) {
           if (over) return;  // counted by the listener; the socket closes here
           auto run = [&](auto s) {
@@ -284,9 +309,9 @@ int Server::run() {
             s->start();  // its first operation is async, on its own strand
           };
           if (https) {
-            run(std::make_shared<HttpsSession>(ctx, hooks, std::move(socket)));
+            run(std::make_shared<HttpsSession>(ctx, router, std::move(socket)));
           } else {
-            run(std::make_shared<HttpSession>(ctx, hooks, std::move(socket)));
+            run(std::make_shared<HttpSession>(ctx, router, std::move(socket)));
           }
         });
     if (Status s = m.http->open(c.http); !s.ok()) return fail(s);

@@ -279,56 +279,67 @@ WebResponse WebRoutes::room_json() const {
   return r;
 }
 
-std::optional<WebResponse> WebRoutes::handle(std::string_view target, bool head,
-                                             std::string_view if_none_match) const {
-  const std::string_view path = target.substr(0, target.find('?'));
-  if (path == "/v1/room") {
+namespace {
+bool is_head(const HttpRequest& req) { return req.method() == http::verb::head; }
+std::string_view if_none_match(const HttpRequest& req) {
+  const auto v = req[http::field::if_none_match];
+  return std::string_view(v.data(), v.size());
+}
+std::string_view path_of(const HttpRequest& req) {
+  return HttpRouter::path_of(std::string_view(req.target().data(), req.target().size()));
+}
+}  // namespace
+
+void WebRoutes::add_routes(HttpRouter* router) const {
+  router->get(HttpRouter::Match::kExact, "/v1/room", [this](const HttpRequest& req) {
     WebResponse r = room_json();
-    if (head) {
+    if (is_head(req)) {
       const std::size_t n = r.body().size();
       r.body().clear();
       r.content_length(n);
     }
     return r;
-  }
+  });
+  router->get(HttpRouter::Match::kPrefix, "/v1/objects/", [this](const HttpRequest& req) { return mesh(req); });
+  router->get(HttpRouter::Match::kPrefix, "/", [this](const HttpRequest& req) { return static_file(req); });
+}
+
+WebResponse WebRoutes::mesh(const HttpRequest& req) const {
+  const std::string_view path = path_of(req);
   constexpr std::string_view kObjects = "/v1/objects/";
   constexpr std::string_view kMesh = "/mesh";
-  if (path.rfind(kObjects, 0) == 0) {
-    const bool shaped = path.size() > kObjects.size() + kMesh.size() &&
-                        path.substr(path.size() - kMesh.size()) == kMesh;
-    if (!shaped)
-      return text_response(http::status::not_found,
-                           "not found (objects: GET /v1/objects/{id}/mesh)\n");
-    const std::string_view id =
-        path.substr(kObjects.size(), path.size() - kObjects.size() - kMesh.size());
-    const auto config = config_->get();
-    const ObjectConfig* object = config->find_object(id);
-    const auto meshes = meshes_.load();  // held: `mesh` points into it
-    const File* mesh = object == nullptr ? nullptr : find_mesh(*meshes, *object);
-    if (mesh == nullptr) {
-      return text_response(http::status::not_found,
-                           object != nullptr ? "this object has no mesh (set objects[].mesh in room.yaml)\n"
-                                             : "no such object (see GET /v1/room)\n");
-    }
-    return file_response(*mesh, head, if_none_match);
+  const bool shaped =
+      path.size() > kObjects.size() + kMesh.size() && path.substr(path.size() - kMesh.size()) == kMesh;
+  if (!shaped) return text_response(http::status::not_found, "not found (objects: GET /v1/objects/{id}/mesh)\n");
+  const std::string_view id = path.substr(kObjects.size(), path.size() - kObjects.size() - kMesh.size());
+  const auto config = config_->get();
+  const ObjectConfig* object = config->find_object(id);
+  const auto meshes = meshes_.load();  // held: `mesh` points into it
+  const File* mesh = object == nullptr ? nullptr : find_mesh(*meshes, *object);
+  if (mesh == nullptr) {
+    return text_response(http::status::not_found, object != nullptr
+                                                      ? "this object has no mesh (set objects[].mesh in room.yaml)\n"
+                                                      : "no such object (see GET /v1/room)\n");
   }
-  if (path.rfind("/v1/", 0) == 0)
-    return std::nullopt;  // the API's other routes, or the caller's 404
+  return file_response(*mesh, is_head(req), if_none_match(req));
+}
+
+WebResponse WebRoutes::static_file(const HttpRequest& req) const {
+  const std::string_view path = path_of(req);
   if (!safe_path(path)) return text_response(http::status::bad_request, "bad path\n");
   std::string key(path);
   if (key.back() == '/') key += "index.html";
   const auto it = files_.find(key);
   if (it == files_.end()) {
     if (key == "/index.html") {
-      return text_response(
-          http::status::not_found,
-          "The hoi viewer is not built, or hoi-serverd cannot find it (looked in '" + web_root_ +
-              "'). Run scripts/setup.sh (npm ci and the vite build of clients/web), or set "
-              "http.web_root in room.yaml.\n");
+      return text_response(http::status::not_found,
+                           "The hoi viewer is not built, or hoi-serverd cannot find it (looked in '" + web_root_ +
+                               "'). Run scripts/setup.sh (npm ci and the vite build of clients/web), or set "
+                               "http.web_root in room.yaml.\n");
     }
     return text_response(http::status::not_found, "not found\n");
   }
-  return file_response(it->second, head, if_none_match);
+  return file_response(it->second, is_head(req), if_none_match(req));
 }
 
 }  // namespace hoi::srv

@@ -17,7 +17,7 @@
 /// is told apart from a missing file (404). A viewer rebuilt while the daemon runs is served
 /// after a restart. `/v1/room` describes the live config's current snapshot.
 ///
-/// Thread safety: handle() may be called from any thread; the mesh table is an immutable
+/// Thread safety: the routes may run on any thread; the mesh table is an immutable
 /// snapshot swapped when the config is.
 
 #include <boost/beast/http.hpp>
@@ -30,14 +30,14 @@
 #include <string_view>
 #include <vector>
 
+#include "server/http_router.h"
 #include "server/live_config.h"
 
 namespace hoi::srv {
 
 class Room;
 
-/// A response ready to write (keep-alive and the Server header are set by the session).
-using WebResponse = boost::beast::http::response<boost::beast::http::string_body>;
+using WebResponse = HttpResponse;
 
 class WebRoutes {
  public:
@@ -53,11 +53,9 @@ class WebRoutes {
   /// be null) says which pairs are loaded. Both must outlive this object.
   WebRoutes(LiveConfig* config, std::string web_root, const Room* room);
 
-  /// The response for a GET or HEAD of `target` (path and optional query), or nullopt when
-  /// the target is not one of these routes (`/healthz` and the others stay with the caller).
-  /// `if_none_match` is the request's If-None-Match header (an ETag match answers 304).
-  std::optional<WebResponse> handle(std::string_view target, bool head,
-                                    std::string_view if_none_match) const;
+  /// Adds GET/HEAD `/v1/room`, `/v1/objects/` and `/` (the web root's files) to `router`.
+  /// An If-None-Match that names a file's ETag answers 304.
+  void add_routes(HttpRouter* router) const;
 
   /// True when the web root held an index.html.
   bool viewer_available() const { return files_.count("/index.html") != 0; }
@@ -89,6 +87,8 @@ class WebRoutes {
   static std::shared_ptr<const MeshTable> load_meshes(const RoomConfig& config);
   WebResponse file_response(const File& f, bool head, std::string_view if_none_match) const;
   WebResponse room_json() const;
+  WebResponse mesh(const HttpRequest& req) const;
+  WebResponse static_file(const HttpRequest& req) const;
 
   std::string web_root_;
   std::map<std::string, File, std::less<>> files_;  // URL path ("/index.html") → file

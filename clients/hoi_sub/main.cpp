@@ -15,6 +15,8 @@
 
 #include "clients/stream/stream_client.h"
 #include "core/body/bvh.h"
+#include "hoi/v1/subscriber.pb.h"
+#include "proto/json_text.h"
 #include "protocol/codec.h"
 #include "protocol/recording.h"
 
@@ -199,19 +201,22 @@ int main(int argc, char** argv) {
   const double span_s = last_pose > first_pose ? static_cast<double>(last_pose - first_pose) * 1e-6 : 0.0;
   std::uint64_t gaps = 0;
   for (const auto& [name, t] : tracks) gaps += t.gaps;
-  char summary[1024];
-  std::snprintf(summary, sizeof summary,
-                "{\"poses\": %ld, \"performers\": %zu, \"rate_hz\": %.2f, \"sequence_gaps\": %llu, "
-                "\"latency_ms\": {\"p50\": %.3f, \"p99\": %.3f, \"max\": %.3f}, "
-                "\"server_ms\": {\"p50\": %.3f, \"p99\": %.3f, \"max\": %.3f}}",
-                poses, tracks.size(), span_s > 0 ? static_cast<double>(poses - 1) / span_s : 0.0,
-                static_cast<unsigned long long>(gaps), percentile(latency_ms, 0.5), percentile(latency_ms, 0.99),
-                percentile(latency_ms, 1.0), percentile(server_ms, 0.5), percentile(server_ms, 0.99),
-                percentile(server_ms, 1.0));
-  if (stats) std::printf("%s\n", summary);
+  hoi::v1::SubscriberStats summary_msg;
+  summary_msg.set_poses(static_cast<std::uint32_t>(poses));
+  summary_msg.set_performers(static_cast<std::uint32_t>(tracks.size()));
+  summary_msg.set_rate_hz(span_s > 0 ? static_cast<double>(poses - 1) / span_s : 0.0);
+  summary_msg.set_sequence_gaps(static_cast<std::uint32_t>(gaps));
+  for (auto [out, ms] : {std::pair{summary_msg.mutable_latency_ms(), &latency_ms},
+                         std::pair{summary_msg.mutable_server_ms(), &server_ms}}) {
+    out->set_p50(percentile(*ms, 0.5));
+    out->set_p99(percentile(*ms, 0.99));
+    out->set_max(percentile(*ms, 1.0));
+  }
+  const std::string summary = hoi::proto::report_json(summary_msg);
+  if (stats) std::fputs(summary.c_str(), stdout);
   if (!stats_json.empty()) {
     std::ofstream out(stats_json);
-    out << summary << "\n";
+    out << summary;
     if (!out) {
       std::fprintf(stderr, "hoi-sub: cannot write %s\n", stats_json.c_str());
       exit_code = 1;

@@ -28,6 +28,7 @@ struct World {
   hoi::srv::ServerContext ctx;
   std::unique_ptr<hoi::srv::Registry> registry;
   std::unique_ptr<hoi::srv::AdminService> admin;
+  hoi::srv::HttpRouter router;
   World() {
     google::protobuf::SetLogHandler(nullptr);
     config.store = hoi_fuzz_temp_dir("admin");
@@ -42,6 +43,7 @@ struct World {
     registry = std::make_unique<hoi::srv::Registry>(config.store);
     (void)registry->load();
     admin = std::make_unique<hoi::srv::AdminService>(&ctx, registry.get(), kToken, "");
+    admin->add_routes(&router);
   }
 };
 
@@ -62,13 +64,21 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string method = kMethods[data[0] % kMethods.size()];
   const char* type = (data[1] & 1) != 0 ? "application/protobuf" : "application/json";
   const std::string body(reinterpret_cast<const char*>(data) + 2, size - 2);
-  const hoi::srv::HttpReply r =
-      w.admin->handle("/twirp/hoi.v1.Admin/" + method, type, std::string("Bearer ") + kToken, body);
+  hoi::srv::HttpRequest req(boost::beast::http::verb::post, "/twirp/hoi.v1.Admin/" + method, 11);
+  req.set(boost::beast::http::field::content_type, type);
+  req.set(boost::beast::http::field::authorization, std::string("Bearer ") + kToken);
+  req.body() = body;
+  // Through the route table, as the daemon's HTTP session runs it (routing included).
+  const hoi::srv::HttpResponse r = w.router.respond(req);
+  const unsigned status = r.result_int();
   static const std::array<unsigned, 12> known = {200, 400, 401, 403, 404, 408, 409, 412, 429, 500, 501, 503};
   bool ok = false;
-  for (unsigned s : known) ok = ok || r.status == s;
+  for (unsigned s : known) ok = ok || status == s;
   if (!ok) __builtin_trap();
-  if (r.status != 200 && (r.content_type != "application/json" || r.body.rfind("{\"code\":\"", 0) != 0)) __builtin_trap();
+  if (status != 200 && (r[boost::beast::http::field::content_type] != "application/json" ||
+                        r.body().rfind("{\"code\":\"", 0) != 0)) {
+    __builtin_trap();
+  }
   return 0;
 }
 

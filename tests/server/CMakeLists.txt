@@ -13,6 +13,7 @@ endif()
 hoi_add_test(server_protocol_test SOURCES protocol_test.cpp LIBS hoi::protocol hoi::body)
 hoi_add_test(server_config_test SOURCES config_test.cpp LIBS hoi::server)
 hoi_add_test(server_json_reply_test SOURCES json_reply_test.cpp LIBS hoi::server)
+hoi_add_test(server_http_router_test SOURCES http_router_test.cpp LIBS hoi::server)
 hoi_add_test(server_child_process_test SOURCES child_process_test.cpp LIBS hoi::server)
 # Outbound messages are pooled: the test counts heap allocations per published pose.
 hoi_add_test(server_message_test SOURCES message_test.cpp ../core/allocation_counter.cpp LIBS hoi::server Threads::Threads)

@@ -85,6 +85,17 @@ hoi::v1::RoomView room_view(const std::string& json) {
   return view;
 }
 
+// A request through a route table holding `web`'s routes, as the daemon's HTTP session sends
+// it (always a response: the optional keeps the tests' `->`).
+std::optional<srv::HttpResponse> serve(const WebRoutes& web, const std::string& target, bool head,
+                                       const std::string& if_none_match, http::verb verb = http::verb::get) {
+  srv::HttpRouter router;
+  web.add_routes(&router);
+  srv::HttpRequest req(head ? http::verb::head : verb, target, 11);
+  if (!if_none_match.empty()) req.set(http::field::if_none_match, if_none_match);
+  return router.respond(req);
+}
+
 // "x y z yaw DEG" of an object's placement.
 std::string placement(const hoi::v1::RoomObject& o) {
   std::ostringstream s;
@@ -125,7 +136,7 @@ TEST(WebRoutes, ServesFilesWithTypesCachingAndEtags) {
   const WebRoutes web(&c, root.dir.string(), nullptr);
   EXPECT_TRUE(web.viewer_available());
 
-  auto index = web.handle("/", false, "");
+  auto index = serve(web, "/", false, "");
   ASSERT_TRUE(index);
   EXPECT_EQ(index->result(), http::status::ok);
   EXPECT_EQ(index->body(), "<!doctype html><title>hoi</title>");
@@ -136,28 +147,28 @@ TEST(WebRoutes, ServesFilesWithTypesCachingAndEtags) {
   ASSERT_GE(etag.size(), 3u);
   EXPECT_EQ(etag.front(), '"');
 
-  auto same = web.handle("/index.html?v=1", false, "");
+  auto same = serve(web, "/index.html?v=1", false, "");
   ASSERT_TRUE(same);
   EXPECT_EQ(same->body(), index->body());
 
-  auto revalidated = web.handle("/index.html", false, etag);
+  auto revalidated = serve(web, "/index.html", false, etag);
   ASSERT_TRUE(revalidated);
   EXPECT_EQ(revalidated->result(), http::status::not_modified);
   EXPECT_TRUE(revalidated->body().empty());
 
-  auto js = web.handle("/assets/index-abc123.js", false, "\"other\"");
+  auto js = serve(web, "/assets/index-abc123.js", false, "\"other\"");
   ASSERT_TRUE(js);
   EXPECT_EQ(js->result(), http::status::ok);
   EXPECT_EQ((*js)[http::field::content_type], "text/javascript; charset=utf-8");
   EXPECT_EQ((*js)[http::field::cache_control], "public, max-age=31536000, immutable");
 
-  auto head = web.handle("/assets/index-abc123.css", true, "");
+  auto head = serve(web, "/assets/index-abc123.css", true, "");
   ASSERT_TRUE(head);
   EXPECT_EQ(head->result(), http::status::ok);
   EXPECT_TRUE(head->body().empty());
   EXPECT_EQ((*head)[http::field::content_length], "6");
 
-  auto bin = web.handle("/data.bin", false, "");
+  auto bin = serve(web, "/data.bin", false, "");
   ASSERT_TRUE(bin);
   EXPECT_EQ(bin->body(), std::string("\0\1\2", 3));
   EXPECT_EQ((*bin)[http::field::content_type], "application/octet-stream");
@@ -171,28 +182,28 @@ TEST(WebRoutes, RefusesTraversalHiddenFilesAndSymlinks) {
        {"/../secret.txt", "/assets/../../secret.txt", "/%2e%2e/secret.txt", "/%2E%2E%2Fsecret.txt",
         "/.hidden", "//secret.txt", "/assets\\..\\..\\secret.txt", "/./index.html",
         "http://localhost/index.html"}) {
-    auto r = web.handle(bad, false, "");
+    auto r = serve(web, bad, false, "");
     ASSERT_TRUE(r) << bad;
     EXPECT_EQ(r->result(), http::status::bad_request) << bad;
     EXPECT_EQ(r->body().find("top secret"), std::string::npos) << bad;
   }
   // A symlink inside the web root is not served (it could point anywhere), nor a directory.
   for (const char* missing : {"/link.txt", "/assets", "/assets/", "/nope.js"}) {
-    auto r = web.handle(missing, false, "");
+    auto r = serve(web, missing, false, "");
     ASSERT_TRUE(r) << missing;
     EXPECT_EQ(r->result(), http::status::not_found) << missing;
     EXPECT_EQ(r->body().find("top secret"), std::string::npos) << missing;
   }
   // API paths under /v1/ that are not ours are left to the caller.
-  EXPECT_FALSE(web.handle("/v1/stream", false, ""));
-  EXPECT_FALSE(web.handle("/v1/other", false, ""));
+  EXPECT_EQ(serve(web, "/v1/other", false, "")->result(), http::status::not_found);
+  EXPECT_EQ(serve(web, "/assets/x.js", false, "", http::verb::post)->result(), http::status::method_not_allowed);
 }
 
 TEST(WebRoutes, NotBuiltSays404WithAHint) {
   srv::LiveConfig c(room_with_mesh(""));
   const WebRoutes web(&c, "/nonexistent/hoi/web", nullptr);
   EXPECT_FALSE(web.viewer_available());
-  auto r = web.handle("/", false, "");
+  auto r = serve(web, "/", false, "");
   ASSERT_TRUE(r);
   EXPECT_EQ(r->result(), http::status::not_found);
   EXPECT_NE(r->body().find("viewer is not built"), std::string::npos) << r->body();
@@ -200,7 +211,7 @@ TEST(WebRoutes, NotBuiltSays404WithAHint) {
   EXPECT_NE(r->body().find("/nonexistent/hoi/web"), std::string::npos);
   // An empty web root (no executable path known) behaves the same.
   const WebRoutes none(&c, "", nullptr);
-  EXPECT_EQ(none.handle("/index.html", false, "")->result(), http::status::not_found);
+  EXPECT_EQ(serve(none, "/index.html", false, "")->result(), http::status::not_found);
 }
 
 TEST(WebRoutes, RoomJsonAndMeshEndpoint) {
@@ -210,7 +221,7 @@ TEST(WebRoutes, RoomJsonAndMeshEndpoint) {
   srv::LiveConfig c(room_with_mesh(mesh.string()));
   const WebRoutes web(&c, root.dir.string(), nullptr);
 
-  auto room = web.handle("/v1/room", false, "");
+  auto room = serve(web, "/v1/room", false, "");
   ASSERT_TRUE(room);
   EXPECT_EQ(room->result(), http::status::ok);
   EXPECT_EQ((*room)[http::field::content_type], "application/json");
@@ -237,17 +248,17 @@ TEST(WebRoutes, RoomJsonAndMeshEndpoint) {
   }
   EXPECT_EQ(room->body().find("null"), std::string::npos) << room->body();
 
-  auto m = web.handle("/v1/objects/local_chair/mesh", false, "");
+  auto m = serve(web, "/v1/objects/local_chair/mesh", false, "");
   ASSERT_TRUE(m);
   EXPECT_EQ(m->result(), http::status::ok);
   EXPECT_EQ(m->body(), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
   EXPECT_EQ((*m)[http::field::content_type], "model/obj");
 
   const auto status_of = [&](const char* target) {
-    return web.handle(target, false, "")->result();
+    return serve(web, target, false, "")->result();
   };
   EXPECT_EQ(status_of("/v1/objects/no_mesh/mesh"), http::status::not_found);
-  EXPECT_NE(web.handle("/v1/objects/no_mesh/mesh", false, "")->body().find("has no mesh"),
+  EXPECT_NE(serve(web, "/v1/objects/no_mesh/mesh", false, "")->body().find("has no mesh"),
             std::string::npos);
   EXPECT_EQ(status_of("/v1/objects/unknown/mesh"), http::status::not_found);
   EXPECT_EQ(status_of("/v1/objects/../../etc/passwd/mesh"), http::status::not_found);
@@ -266,24 +277,24 @@ TEST(WebRoutes, FollowsThePublishedConfig) {
   write_file(other, "v 0 0 0\nv 2 0 0\nv 0 2 0\nf 1 2 3\n");
   srv::LiveConfig live(room_with_mesh(mesh.string()));
   const WebRoutes web(&live, root.dir.string(), nullptr);
-  EXPECT_EQ(placement(room_view(web.handle("/v1/room", false, "")->body()).objects(0)), "1 0 -0.5 yaw 90");
+  EXPECT_EQ(placement(room_view(serve(web, "/v1/room", false, "")->body()).objects(0)), "1 0 -0.5 yaw 90");
 
   srv::RoomConfig moved = *live.get();
   moved.objects[0].room_from_object.position = Vec3(2.0, 0.0, 0.25);
   moved.objects[1].mesh = other.string();
   live.publish(moved);
-  const hoi::v1::RoomView j = room_view(web.handle("/v1/room", false, "")->body());
+  const hoi::v1::RoomView j = room_view(serve(web, "/v1/room", false, "")->body());
   ASSERT_EQ(j.objects_size(), 2);
   EXPECT_EQ(placement(j.objects(0)), "2 0 0.25 yaw 90");
   EXPECT_EQ(j.objects(1).mesh_url(), "/v1/objects/no_mesh/mesh");
-  EXPECT_EQ(web.handle("/v1/objects/no_mesh/mesh", false, "")->body(), "v 0 0 0\nv 2 0 0\nv 0 2 0\nf 1 2 3\n");
+  EXPECT_EQ(serve(web, "/v1/objects/no_mesh/mesh", false, "")->body(), "v 0 0 0\nv 2 0 0\nv 0 2 0\nf 1 2 3\n");
 
   moved.objects.erase(moved.objects.begin());
   live.publish(moved);
-  const hoi::v1::RoomView gone = room_view(web.handle("/v1/room", false, "")->body());
+  const hoi::v1::RoomView gone = room_view(serve(web, "/v1/room", false, "")->body());
   ASSERT_EQ(gone.objects_size(), 1);
   EXPECT_EQ(gone.objects(0).id(), "no_mesh");
-  EXPECT_EQ(web.handle("/v1/objects/local_chair/mesh", false, "")->result(), http::status::not_found);
+  EXPECT_EQ(serve(web, "/v1/objects/local_chair/mesh", false, "")->result(), http::status::not_found);
 }
 
 // A raw HTTP exchange (the harness's): `request` is sent as is; the whole response comes back.
