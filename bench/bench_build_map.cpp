@@ -19,9 +19,12 @@ void BM_BuildMapChairPair(benchmark::State& state) {
   const Size size = kSizes[state.range(0)];
   const hoi::assets::ChairTemplate tmpl{.armrests = false, .resolution = size.resolution};
   const auto source = hoi::assets::make_chair({}, tmpl).value();
-  const auto target = hoi::assets::make_chair(
-      {.seat_height_m = 0.30, .seat_width_m = 0.70, .back_height_m = 0.6, .back_angle_rad = 0.5},
-      tmpl).value();
+  const auto target = hoi::assets::make_chair({.seat_height_m = 0.30,
+                                               .seat_width_m = 0.70,
+                                               .back_height_m = 0.6,
+                                               .back_angle_rad = 0.5},
+                                              tmpl)
+                          .value();
   hoi::pre::BuildMapOptions opt;
   opt.space.floor_mode = true;
   opt.space.max_tet_volume_m3 = size.max_tet_volume_m3;

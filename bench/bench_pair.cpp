@@ -25,10 +25,13 @@ namespace {
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+  return v.empty()      ? 0.0
+         : v.size() % 2 ? v[v.size() / 2]
+                        : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
-void run(const std::string& name, const std::string& yaml, const std::filesystem::path& base, int repeats) {
+void run(const std::string& name, const std::string& yaml, const std::filesystem::path& base,
+         int repeats) {
   auto spec = hoi::pre::parse_pair_spec(yaml, name, base);
   if (!spec.ok()) {
     std::printf("%s: %s\n", name.c_str(), spec.status().to_string().c_str());
@@ -39,12 +42,14 @@ void run(const std::string& name, const std::string& yaml, const std::filesystem
     hoi::pre::PairSummary s;
     auto built = hoi::pre::run_pair(*spec, {}, &s);
     const hoi::pre::PairTimings& t = s.timings;
-    std::printf("%s #%d: import %.2f s, clean source %.2f s, clean target %.2f s, correspond %.2f s, build-map %.2f s "
-                "(tetgen %.2f, untangle %.2f), total %.2f s; %u tets, inverted %u -> %u%s\n",
-                name.c_str(), r + 1, t.import_s, t.clean_source_s, t.clean_target_s, t.correspond_s, t.build_map_s,
-                s.map_stats.timings.tetgen_s, s.map_stats.timings.untangle_s, t.total_s, s.map_stats.tets,
-                s.map_stats.inverted_tets_before, s.map_stats.inverted_tets_after,
-                built.ok() ? "" : (" — " + built.status().to_string()).c_str());
+    std::printf(
+        "%s #%d: import %.2f s, clean source %.2f s, clean target %.2f s, correspond %.2f s, "
+        "build-map %.2f s "
+        "(tetgen %.2f, untangle %.2f), total %.2f s; %u tets, inverted %u -> %u%s\n",
+        name.c_str(), r + 1, t.import_s, t.clean_source_s, t.clean_target_s, t.correspond_s,
+        t.build_map_s, s.map_stats.timings.tetgen_s, s.map_stats.timings.untangle_s, t.total_s,
+        s.map_stats.tets, s.map_stats.inverted_tets_before, s.map_stats.inverted_tets_after,
+        built.ok() ? "" : (" — " + built.status().to_string()).c_str());
     std::fflush(stdout);
     import_s.push_back(t.import_s);
     clean_s.push_back(t.clean_source_s);
@@ -53,10 +58,12 @@ void run(const std::string& name, const std::string& yaml, const std::filesystem
     build.push_back(t.build_map_s);
     total.push_back(t.total_s);
   }
-  std::printf("%s median of %d: import %.2f s, clean source %.2f s, clean target %.2f s, correspond %.2f s, "
-              "build-map %.2f s, total %.2f s\n",
-              name.c_str(), repeats, median(import_s), median(clean_s), median(clean_t), median(correspond), median(build),
-              median(total));
+  std::printf(
+      "%s median of %d: import %.2f s, clean source %.2f s, clean target %.2f s, correspond %.2f "
+      "s, "
+      "build-map %.2f s, total %.2f s\n",
+      name.c_str(), repeats, median(import_s), median(clean_s), median(clean_t), median(correspond),
+      median(build), median(total));
 }
 
 }  // namespace
@@ -85,14 +92,18 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bench_pair: cannot write the template chairs into %s\n", dir.c_str());
     return 1;
   }
-  run("template chairs", "source: {mesh: source.obj}\ntarget: {mesh: target.obj}\nclean: {resolution: 48, target_vertices: 1500}\n",
+  run("template chairs",
+      "source: {mesh: source.obj}\ntarget: {mesh: target.obj}\nclean: {resolution: 48, "
+      "target_vertices: 1500}\n",
       dir, repeats);
   const std::filesystem::path chairs = data / "objects" / "chairs";
   if (std::filesystem::exists(chairs / "aws_ChairA_01" / "aws_ChairA_01_visual.dae")) {
     // The AWS models face along X, ChairA opposite to ChairD: both are turned to face +Z.
     run("AWS ChairA -> ChairD",
-        "source: {mesh: aws_ChairA_01/aws_ChairA_01_visual.dae, placement: {center: true, yaw_deg: 90}}\n"
-        "target: {mesh: aws_ChairD_01/aws_ChairD_01_visual.dae, placement: {center: true, yaw_deg: -90}}\n",
+        "source: {mesh: aws_ChairA_01/aws_ChairA_01_visual.dae, placement: {center: true, yaw_deg: "
+        "90}}\n"
+        "target: {mesh: aws_ChairD_01/aws_ChairD_01_visual.dae, placement: {center: true, yaw_deg: "
+        "-90}}\n",
         chairs, repeats);
   } else {
     std::printf("no real chairs under %s: skipped\n", chairs.c_str());
@@ -103,7 +114,8 @@ int main(int argc, char** argv) {
     // Units and up axes as tests/preprocess/pair_real_test.sh; the revolution alignment.
     run("YCB mug -> rpt wine glass",
         "source: {mesh: ycb_025_mug/textured.obj, units: 0.01, up: z, placement: {center: true}}\n"
-        "target: {mesh: rpt_wine_glass/wine_glass.obj, units: 0.1, up: y, placement: {center: true}}\n"
+        "target: {mesh: rpt_wine_glass/wine_glass.obj, units: 0.1, up: y, placement: {center: "
+        "true}}\n"
         "floor: false\ncorrespond: {alignment: revolution, nonrigid: false}\n",
         glasses, repeats);
   } else {

@@ -2,10 +2,10 @@
 // sit-down motion on a chair pair (seat 0.48 m -> 0.40 m, floor mode), 3000 frames. The paper
 // reports 20-72 ms per frame. Every frame is timed on its own; p50 and p99 are counters.
 // Run: build/release/bench/bench_retarget
+#include <benchmark/benchmark.h>
+
 #include <algorithm>
 #include <chrono>
-
-#include <benchmark/benchmark.h>
 
 #include "core/assets/chair_template.h"
 #include "core/assets/glass_template.h"
@@ -19,8 +19,10 @@ namespace {
 constexpr int kFrames = 3000;
 
 // Runs kFrames frames through a fresh retargeter, timing each, and reports p50/p99/max.
-void time_frames(benchmark::State& state, const hoi::body::Skeleton& skeleton, const hoi::retarget::RoleSet& roles,
-                 const std::shared_ptr<const hoi::map::SpatialMap>& map, const hoi::retarget::RetargetOptions& opt,
+void time_frames(benchmark::State& state, const hoi::body::Skeleton& skeleton,
+                 const hoi::retarget::RoleSet& roles,
+                 const std::shared_ptr<const hoi::map::SpatialMap>& map,
+                 const hoi::retarget::RetargetOptions& opt,
                  const std::vector<hoi::body::Pose>& frames) {
   std::vector<double> ms;
   ms.reserve(kFrames);
@@ -34,7 +36,8 @@ void time_frames(benchmark::State& state, const hoi::body::Skeleton& skeleton, c
       hoi::retarget::FrameStats stats;
       const auto t0 = std::chrono::steady_clock::now();
       (void)rt->step(frames[static_cast<std::size_t>(f) % frames.size()], &out, &stats);
-      ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      ms.push_back(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
       iterations += stats.iterations;
     }
   }
@@ -66,14 +69,17 @@ BENCHMARK(BM_RetargetSmplChair)->Unit(benchmark::kMillisecond)->Iterations(1);
 // weights), the scripted grasp sliding along it, 3000 frames.
 void BM_RetargetManoGlass(benchmark::State& state) {
   const auto g1 = hoi::assets::make_glass({}).value();
-  const auto g2 = hoi::assets::make_glass({.height_m = 0.18, .bottom_radius_m = 0.026, .top_radius_m = 0.033}).value();
+  const auto g2 =
+      hoi::assets::make_glass({.height_m = 0.18, .bottom_radius_m = 0.026, .top_radius_m = 0.033})
+          .value();
   auto map = hoi::map::SpatialMap::create(hoi::pre::build_map(g1, g2, {}).value()).value();
   const auto grasp = hoi::assets::make_grasp_motion(g1);
   hoi::retarget::RetargetOptions opt;
   opt.weights = hoi::retarget::kHandGlassWeights;
   opt.floor_contacts = false;
   opt.contact_distance_m = 0.01;
-  time_frames(state, grasp.motion.skeleton, hoi::retarget::mano_roles(), map, opt, grasp.motion.frames);
+  time_frames(state, grasp.motion.skeleton, hoi::retarget::mano_roles(), map, opt,
+              grasp.motion.frames);
 }
 BENCHMARK(BM_RetargetManoGlass)->Unit(benchmark::kMillisecond)->Iterations(1);
 

@@ -1,11 +1,11 @@
 // SpatialMap queries: one 22-joint skeleton frame per iteration, as the daemon does per frame.
 // "warm" carries each joint's hint from the previous frame (joints move ~1 cm per frame);
 // "cold" starts every query from the tree. Run: build/release/bench/bench_spatial_map
+#include <benchmark/benchmark.h>
+
 #include <algorithm>
 #include <chrono>
 #include <random>
-
-#include <benchmark/benchmark.h>
 
 #include "core/assets/chair_template.h"
 #include "core/map/spatial_map.h"
@@ -81,7 +81,8 @@ void BM_MapFrameLatency(benchmark::State& state) {
     map->map_points(frames.frames[f], out, regions, hints);
     const auto t1 = std::chrono::steady_clock::now();
     benchmark::DoNotOptimize(out.data());
-    if (samples.size() < samples.capacity()) samples.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    if (samples.size() < samples.capacity())
+      samples.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
     f = (f + 1) % frames.frames.size();
   }
   std::sort(samples.begin(), samples.end());

@@ -27,13 +27,19 @@ int split_fixed_edges(InteractionSpace* space, bool floor_mode) {
   std::vector<std::uint8_t>& flags = space->vertex_flags;
   std::unordered_set<std::uint64_t> surface_edges;
   for (const auto& t : space->inner_triangles) {
-    for (int k = 0; k < 3; ++k) surface_edges.insert(edge_key(t[static_cast<std::size_t>(k)], t[static_cast<std::size_t>((k + 1) % 3)]));
+    for (int k = 0; k < 3; ++k)
+      surface_edges.insert(
+          edge_key(t[static_cast<std::size_t>(k)], t[static_cast<std::size_t>((k + 1) % 3)]));
   }
-  auto fully_fixed = [&](std::int32_t v) { return (flags[static_cast<std::size_t>(v)] & (map::kVertexInner | map::kVertexOuter)) != 0; };
+  auto fully_fixed = [&](std::int32_t v) {
+    return (flags[static_cast<std::size_t>(v)] & (map::kVertexInner | map::kVertexOuter)) != 0;
+  };
   auto candidate = [&](std::int32_t a, std::int32_t b) {
     if (!fully_fixed(a) || !fully_fixed(b)) return false;
     // E's own edges stay: both ends keep the identity, and a midpoint would leave the sphere.
-    if ((flags[static_cast<std::size_t>(a)] & map::kVertexOuter) && (flags[static_cast<std::size_t>(b)] & map::kVertexOuter)) return false;
+    if ((flags[static_cast<std::size_t>(a)] & map::kVertexOuter) &&
+        (flags[static_cast<std::size_t>(b)] & map::kVertexOuter))
+      return false;
     return surface_edges.count(edge_key(a, b)) == 0;
   };
   int splits = 0;
@@ -45,13 +51,17 @@ int split_fixed_edges(InteractionSpace* space, bool floor_mode) {
     std::unordered_map<std::uint64_t, std::vector<std::int32_t>> edge_tets;
     for (std::size_t t = 0; t < tets.size(); ++t) {
       const geo::Tet& tet = tets[t];
-      if (!(fully_fixed(tet[0]) && fully_fixed(tet[1]) && fully_fixed(tet[2]) && fully_fixed(tet[3]))) continue;
+      if (!(fully_fixed(tet[0]) && fully_fixed(tet[1]) && fully_fixed(tet[2]) &&
+            fully_fixed(tet[3])))
+        continue;
       double best = -1.0;
       std::uint64_t best_key = 0;
       for (const auto& e : kTetEdges) {
-        const std::int32_t a = tet[static_cast<std::size_t>(e[0])], b = tet[static_cast<std::size_t>(e[1])];
+        const std::int32_t a = tet[static_cast<std::size_t>(e[0])],
+                           b = tet[static_cast<std::size_t>(e[1])];
         if (!candidate(a, b)) continue;
-        const double l = (pos[static_cast<std::size_t>(a)] - pos[static_cast<std::size_t>(b)]).squaredNorm();
+        const double l =
+            (pos[static_cast<std::size_t>(a)] - pos[static_cast<std::size_t>(b)]).squaredNorm();
         if (l > best) {
           best = l;
           best_key = edge_key(a, b);
@@ -63,7 +73,8 @@ int split_fixed_edges(InteractionSpace* space, bool floor_mode) {
     for (std::size_t t = 0; t < tets.size(); ++t) {
       const geo::Tet& tet = tets[t];
       for (const auto& e : kTetEdges) {
-        const auto it = edge_tets.find(edge_key(tet[static_cast<std::size_t>(e[0])], tet[static_cast<std::size_t>(e[1])]));
+        const auto it = edge_tets.find(
+            edge_key(tet[static_cast<std::size_t>(e[0])], tet[static_cast<std::size_t>(e[1])]));
         if (it != edge_tets.end()) it->second.push_back(static_cast<std::int32_t>(t));
       }
     }
@@ -74,13 +85,17 @@ int split_fixed_edges(InteractionSpace* space, bool floor_mode) {
     std::vector<char> used(tets.size(), 0);
     for (std::uint64_t k : keys) {
       const std::vector<std::int32_t>& around = edge_tets[k];
-      if (std::any_of(around.begin(), around.end(), [&](std::int32_t t) { return used[static_cast<std::size_t>(t)] != 0; })) continue;
-      const auto a = static_cast<std::int32_t>(k >> 32), b = static_cast<std::int32_t>(k & 0xffffffffu);
+      if (std::any_of(around.begin(), around.end(),
+                      [&](std::int32_t t) { return used[static_cast<std::size_t>(t)] != 0; }))
+        continue;
+      const auto a = static_cast<std::int32_t>(k >> 32),
+                 b = static_cast<std::int32_t>(k & 0xffffffffu);
       const auto m = static_cast<std::int32_t>(pos.size());
       const Vec3 mid = 0.5 * (pos[static_cast<std::size_t>(a)] + pos[static_cast<std::size_t>(b)]);
       pos.push_back(mid);
       // On the floor disk (both ends at y = 0) the midpoint is a floor vertex: y stays 0.
-      const bool on_floor = floor_mode && pos[static_cast<std::size_t>(a)].y() == 0.0 && pos[static_cast<std::size_t>(b)].y() == 0.0;
+      const bool on_floor = floor_mode && pos[static_cast<std::size_t>(a)].y() == 0.0 &&
+                            pos[static_cast<std::size_t>(b)].y() == 0.0;
       flags.push_back(on_floor ? map::kVertexFloor : 0);
       if (on_floor) pos.back().y() = 0.0;
       for (std::int32_t t : around) {
@@ -104,7 +119,8 @@ int split_fixed_edges(InteractionSpace* space, bool floor_mode) {
 Status BuildMapOptions::validate() const {
   HOI_RETURN_IF_ERROR(space.validate());
   HOI_RETURN_IF_ERROR(field.validate());
-  if (!(contact_slack_factor > 0)) return invalid_argument("build-map: contact_slack_factor must be positive");
+  if (!(contact_slack_factor > 0))
+    return invalid_argument("build-map: contact_slack_factor must be positive");
   return untangle.validate();
 }
 
@@ -115,15 +131,18 @@ Result<map::MapData> build_map(const geo::TriMesh& inner_source, const geo::TriM
   HOI_RETURN_IF_ERROR(options.validate());
   report_progress(options.progress, 0.0, "interaction space (TetGen)");
   InteractionSpaceOptions space_options = options.space;
-  space_options.target_may_intersect = space_options.target_may_intersect ||
-                                       (options.initial_warp && options.surface_slack && options.untangle_enabled);
-  HOI_ASSIGN_OR_RETURN(InteractionSpace space, build_interaction_space(inner_source, inner_target, space_options));
+  space_options.target_may_intersect =
+      space_options.target_may_intersect ||
+      (options.initial_warp && options.surface_slack && options.untangle_enabled);
+  HOI_ASSIGN_OR_RETURN(InteractionSpace space,
+                       build_interaction_space(inner_source, inner_target, space_options));
 
   // A tet whose four vertices are all on I or E has its image fixed by f_I and f_E: where
   // I2 folds it, no motion of the free vertices can help (the `unfixable` tets). Splitting
   // one volume-crossing edge of each such tet gives every tet a free vertex.
   int steiner_splits = 0;
-  if (options.split_fixed_edges) steiner_splits = split_fixed_edges(&space, options.space.floor_mode);
+  if (options.split_fixed_edges)
+    steiner_splits = split_fixed_edges(&space, options.space.floor_mode);
 
   const std::size_t nv = space.mesh.positions.size();
   const std::size_t ni = space.inner_target.size();
@@ -149,23 +168,28 @@ Result<map::MapData> build_map(const geo::TriMesh& inner_source, const geo::TriM
     displacement.resize(nv);
     for (std::size_t v = 0; v < nv; ++v) {
       warped[v] = options.initial_warp(space.mesh.positions[v]);
-      if (!warped[v].allFinite()) return internal_error("build-map: the initial warp gave a non-finite point");
+      if (!warped[v].allFinite())
+        return internal_error("build-map: the initial warp gave a non-finite point");
       // Exact for any warp: on E (and the floor's y) the fixed displacement is e - W(e), so
       // the map is e there whatever W does; a warp that is the identity on E only keeps that
       // displacement zero.
       displacement[v] = values[v] - warped[v];
     }
   }
-  report_progress(options.progress, 0.3, "harmonic solve, " + std::to_string(space.mesh.tets.size()) + " tets");
+  report_progress(options.progress, 0.3,
+                  "harmonic solve, " + std::to_string(space.mesh.tets.size()) + " tets");
   const auto t_solve = Clock::now();
   const Eigen::SparseMatrix<double> k = stiffness_matrix(space.mesh);
-  HOI_ASSIGN_OR_RETURN(std::vector<Vec3> target, solve_harmonic(k, fixed, warped.empty() ? values : displacement));
+  HOI_ASSIGN_OR_RETURN(std::vector<Vec3> target,
+                       solve_harmonic(k, fixed, warped.empty() ? values : displacement));
   if (!warped.empty()) {
     for (std::size_t v = 0; v < nv; ++v) {
       for (std::size_t c = 0; c < 3; ++c) {
         // Fixed coordinates exactly as given (the sum may round them).
-        target[v][static_cast<Eigen::Index>(c)] = fixed[c][v] ? values[v][static_cast<Eigen::Index>(c)]
-                                                              : target[v][static_cast<Eigen::Index>(c)] + warped[v][static_cast<Eigen::Index>(c)];
+        target[v][static_cast<Eigen::Index>(c)] =
+            fixed[c][v]
+                ? values[v][static_cast<Eigen::Index>(c)]
+                : target[v][static_cast<Eigen::Index>(c)] + warped[v][static_cast<Eigen::Index>(c)];
       }
     }
   }
@@ -188,14 +212,16 @@ Result<map::MapData> build_map(const geo::TriMesh& inner_source, const geo::TriM
       slack[0][v] = slack[2][v] = 1;
       slack[1][v] = (space.vertex_flags[v] & map::kVertexFloor) ? 0 : 1;
     }
-    untangled = untangle(space.mesh, fixed, &target, untangle_options, options.surface_slack ? &slack : nullptr);
+    untangled = untangle(space.mesh, fixed, &target, untangle_options,
+                         options.surface_slack ? &slack : nullptr);
     // f(I1) = I2 by definition: the stored I2 is where the fold-free map put I's vertices.
     for (std::size_t v = 0; v < ni; ++v) space.inner_target[v] = target[v];
   } else {
     const std::vector<double> dets = jacobian_determinants(space.mesh, target);
-    untangled.min_det_before = untangled.min_det_after = *std::min_element(dets.begin(), dets.end());
-    untangled.inverted_before = untangled.inverted_after =
-        static_cast<int>(std::count_if(dets.begin(), dets.end(), [](double d) { return d <= 0.0; }));
+    untangled.min_det_before = untangled.min_det_after =
+        *std::min_element(dets.begin(), dets.end());
+    untangled.inverted_before = untangled.inverted_after = static_cast<int>(
+        std::count_if(dets.begin(), dets.end(), [](double d) { return d <= 0.0; }));
   }
 
   untangled.steiner_splits = steiner_splits;
@@ -213,7 +239,8 @@ Result<map::MapData> build_map(const geo::TriMesh& inner_source, const geo::TriM
   d.build.radius_edge_ratio = options.space.radius_edge_ratio;
   d.build.outer_edge_m = space.outer_edge_m;
   d.build.tetgen_switches = space.tetgen_switches;
-  d.inner_source_positions.assign(space.mesh.positions.begin(), space.mesh.positions.begin() + static_cast<std::ptrdiff_t>(ni));
+  d.inner_source_positions.assign(space.mesh.positions.begin(),
+                                  space.mesh.positions.begin() + static_cast<std::ptrdiff_t>(ni));
   d.inner_target_positions = space.inner_target;
   d.inner_triangles = space.inner_triangles;
   d.source_positions = std::move(space.mesh.positions);
@@ -229,7 +256,9 @@ Result<map::MapData> build_map(const geo::TriMesh& inner_source, const geo::TriM
                                      options.raw_target ? options.raw_target : &inner_target};
     for (int m = 0; m < 2; ++m) fields[m] = make_distance_grid(*meshes[m], options.field);
     for (int m = 0; m < 2; ++m) {
-      if (!fields[m].ok()) return fields[m].status().with_context(m == 0 ? "source distance field" : "target distance field");
+      if (!fields[m].ok())
+        return fields[m].status().with_context(m == 0 ? "source distance field"
+                                                      : "target distance field");
     }
     d.source_field = std::move(fields[0]).value();
     d.target_field = std::move(fields[1]).value();
@@ -240,7 +269,8 @@ Result<map::MapData> build_map(const geo::TriMesh& inner_source, const geo::TriM
   s.tets = static_cast<std::uint32_t>(d.tets.size());
   s.inner_vertices = static_cast<std::uint32_t>(ni);
   s.inner_triangles = static_cast<std::uint32_t>(d.inner_triangles.size());
-  s.interior_tets = static_cast<std::uint32_t>(std::count(d.tet_regions.begin(), d.tet_regions.end(), map::Region::kInterior));
+  s.interior_tets = static_cast<std::uint32_t>(
+      std::count(d.tet_regions.begin(), d.tet_regions.end(), map::Region::kInterior));
   for (std::uint8_t f : d.vertex_flags) {
     s.floor_vertices += (f & map::kVertexFloor) ? 1 : 0;
     s.outer_vertices += (f & map::kVertexOuter) ? 1 : 0;
@@ -255,7 +285,9 @@ Result<map::MapData> build_map(const geo::TriMesh& inner_source, const geo::TriM
   s.timings.solve_s = solve_s;
   s.timings.untangle_s = untangled.seconds;
   s.timings.total_s = std::chrono::duration<double>(Clock::now() - t_start).count();
-  report_progress(options.progress, 1.0, std::to_string(s.tets) + " tets, " + std::to_string(s.inverted_tets_after) + " inverted");
+  report_progress(
+      options.progress, 1.0,
+      std::to_string(s.tets) + " tets, " + std::to_string(s.inverted_tets_after) + " inverted");
   return d;
 }
 

@@ -68,6 +68,7 @@ int split_fixed_edges(InteractionSpace* space, bool floor_mode);
 /// timings are in the returned MapData's `stats`, the fold-free stage's own summary (with
 /// the count of inverted tets no motion can fix) in `untangle_summary` if given.
 Result<map::MapData> build_map(const geo::TriMesh& inner_source, const geo::TriMesh& inner_target,
-                               const BuildMapOptions& options, UntangleSummary* untangle_summary = nullptr);
+                               const BuildMapOptions& options,
+                               UntangleSummary* untangle_summary = nullptr);
 
 }  // namespace hoi::pre

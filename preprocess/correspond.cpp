@@ -1,15 +1,14 @@
 #include "preprocess/correspond.h"
 
+#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <array>
 #include <chrono>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <set>
-
-#include <Eigen/SparseCholesky>
 
 #include "core/geometry/closest_point.h"
 #include "core/geometry/self_intersection.h"
@@ -22,7 +21,8 @@ std::vector<Vec3> vertex_normals(const geo::TriMesh& m) {
   std::vector<Vec3> n(m.positions.size(), Vec3::Zero());
   for (const auto& t : m.triangles) {
     const Vec3& a = m.positions[static_cast<std::size_t>(t[0])];
-    const Vec3 fn = (m.positions[static_cast<std::size_t>(t[1])] - a).cross(m.positions[static_cast<std::size_t>(t[2])] - a);
+    const Vec3 fn = (m.positions[static_cast<std::size_t>(t[1])] - a)
+                        .cross(m.positions[static_cast<std::size_t>(t[2])] - a);
     for (std::int32_t v : t) n[static_cast<std::size_t>(v)] += fn;
   }
   for (Vec3& v : n) {
@@ -56,23 +56,28 @@ void keep_floor(const geo::TriMesh& source, std::size_t i, Vec3* q) {
 /// the vertices involved and is solved again, else shortened; a step that cannot be made valid
 /// ends the iteration (summary->stopped_by_flip). Returns the last valid deformation and adds
 /// to `summary`'s solves, frozen_vertices and shortened_steps.
-Result<geo::TriMesh> optimal_step_nicp(const geo::TriMesh& source, const geo::TriMesh& aligned, geo::TriMesh start,
-                                       const geo::TriMesh& target, const geo::TriangleTree& target_tree,
-                                       const std::vector<Landmark>& landmarks,
-                                       const std::set<std::pair<std::int32_t, std::int32_t>>& crossing_at_start,
-                                       const CorrespondOptions& options, CorrespondSummary* local) {
+Result<geo::TriMesh> optimal_step_nicp(
+    const geo::TriMesh& source, const geo::TriMesh& aligned, geo::TriMesh start,
+    const geo::TriMesh& target, const geo::TriangleTree& target_tree,
+    const std::vector<Landmark>& landmarks,
+    const std::set<std::pair<std::int32_t, std::int32_t>>& crossing_at_start,
+    const CorrespondOptions& options, CorrespondSummary* local) {
   const std::vector<Vec3> target_face_normals = [&] {
     std::vector<Vec3> n;
     for (const auto& t : target.triangles) {
       const Vec3& a = target.positions[static_cast<std::size_t>(t[0])];
-      n.push_back((target.positions[static_cast<std::size_t>(t[1])] - a).cross(target.positions[static_cast<std::size_t>(t[2])] - a).normalized());
+      n.push_back((target.positions[static_cast<std::size_t>(t[1])] - a)
+                      .cross(target.positions[static_cast<std::size_t>(t[2])] - a)
+                      .normalized());
     }
     return n;
   }();
-  const double max_distance = options.max_match_distance * geo::bounding_box(target).diagonal().norm();
+  const double max_distance =
+      options.max_match_distance * geo::bounding_box(target).diagonal().norm();
   const double min_cos = std::cos(options.max_normal_angle_deg * std::numbers::pi / 180.0);
   geo::TriMesh current = std::move(start);
-  const int planned_iterations = static_cast<int>(options.stiffness.size()) * options.iterations_per_stiffness;
+  const int planned_iterations =
+      static_cast<int>(options.stiffness.size()) * options.iterations_per_stiffness;
   int done_iterations = 0;
   const auto n = static_cast<Eigen::Index>(source.positions.size());
   std::set<std::pair<int, int>> edge_set;
@@ -135,7 +140,8 @@ Result<geo::TriMesh> optimal_step_nicp(const geo::TriMesh& source, const geo::Tr
     state.samples = sample_surface(sub, count, 11 + static_cast<std::uint32_t>(k));
     for (const Vec3& q : state.samples) {
       const geo::ClosestPoint c = sub_tree.closest(q);
-      state.sample_normals.push_back(target_face_normals[static_cast<std::size_t>(state.target_triangle[static_cast<std::size_t>(c.triangle)])]);
+      state.sample_normals.push_back(target_face_normals[static_cast<std::size_t>(
+          state.target_triangle[static_cast<std::size_t>(c.triangle)])]);
     }
     state.target_tree = geo::TriangleTree(std::move(sub));
   }
@@ -153,7 +159,8 @@ Result<geo::TriMesh> optimal_step_nicp(const geo::TriMesh& source, const geo::Tr
       const auto& t = m.triangles[f];
       auto normal = [&](const geo::TriMesh& mm) {
         const Vec3& p = mm.positions[static_cast<std::size_t>(t[0])];
-        return Vec3((mm.positions[static_cast<std::size_t>(t[1])] - p).cross(mm.positions[static_cast<std::size_t>(t[2])] - p));
+        return Vec3((mm.positions[static_cast<std::size_t>(t[1])] - p)
+                        .cross(mm.positions[static_cast<std::size_t>(t[2])] - p));
       };
       if (normal(aligned).dot(normal(m)) <= 0.0) bad.push_back(f);
     }
@@ -180,7 +187,8 @@ Result<geo::TriMesh> optimal_step_nicp(const geo::TriMesh& source, const geo::Tr
         const Vec3& p = current.positions[static_cast<std::size_t>(i)];
         const Vec3& normal = normals[static_cast<std::size_t>(i)];
         const int k = part_of_vertex[static_cast<std::size_t>(i)];
-        const geo::TriangleTree& tree = k >= 0 ? parts[static_cast<std::size_t>(k)].target_tree : target_tree;
+        const geo::TriangleTree& tree =
+            k >= 0 ? parts[static_cast<std::size_t>(k)].target_tree : target_tree;
         if (k >= 0 && tree.empty()) continue;  // a part with no counterpart: no match
         geo::ClosestPoint c;
         std::int32_t face = -1;
@@ -191,9 +199,14 @@ Result<geo::TriMesh> optimal_step_nicp(const geo::TriMesh& source, const geo::Tr
           c = tree.closest(p);
           if (c.triangle < 0 || c.distance > max_distance) continue;
         }
-        face = k >= 0 ? parts[static_cast<std::size_t>(k)].target_triangle[static_cast<std::size_t>(c.triangle)] : c.triangle;
-        if (!options.match_facing && normal.dot(target_face_normals[static_cast<std::size_t>(face)]) < min_cos) continue;
-        if (k < 0 && target_in_part[static_cast<std::size_t>(face)]) continue;  // a part matches only its own
+        face = k >= 0 ? parts[static_cast<std::size_t>(k)]
+                            .target_triangle[static_cast<std::size_t>(c.triangle)]
+                      : c.triangle;
+        if (!options.match_facing &&
+            normal.dot(target_face_normals[static_cast<std::size_t>(face)]) < min_cos)
+          continue;
+        if (k < 0 && target_in_part[static_cast<std::size_t>(face)])
+          continue;  // a part matches only its own
         matches.emplace_back(i, c.point);
         match_weights.push_back(k >= 0 ? parts[static_cast<std::size_t>(k)].part->weight : 1.0);
       }
@@ -210,10 +223,12 @@ Result<geo::TriMesh> optimal_step_nicp(const geo::TriMesh& source, const geo::Tr
         if (state.samples.empty() || state.part->source_triangles.empty()) continue;
         geo::TriMesh sub;
         sub.positions = current.positions;
-        for (std::int32_t f : state.part->source_triangles) sub.triangles.push_back(source.triangles[static_cast<std::size_t>(f)]);
+        for (std::int32_t f : state.part->source_triangles)
+          sub.triangles.push_back(source.triangles[static_cast<std::size_t>(f)]);
         const geo::TriangleTree sub_tree(std::move(sub));
-        const double w = state.part->weight *
-                         std::sqrt(static_cast<double>(std::max(state.source_vertices, 1)) / static_cast<double>(state.samples.size()));
+        const double w =
+            state.part->weight * std::sqrt(static_cast<double>(std::max(state.source_vertices, 1)) /
+                                           static_cast<double>(state.samples.size()));
         for (std::size_t j = 0; j < state.samples.size(); ++j) {
           const geo::ClosestPoint c = sub_tree.closest(state.samples[j]);
           if (c.triangle < 0 || c.distance > max_distance) continue;
@@ -224,9 +239,13 @@ Result<geo::TriMesh> optimal_step_nicp(const geo::TriMesh& source, const geo::Tr
           const Vec3 fn = (b - a).cross(d - a);
           const double area2 = fn.squaredNorm();
           if (!(area2 > 0) || fn.normalized().dot(state.sample_normals[j]) < min_cos) continue;
-          if (frozen[static_cast<std::size_t>(t[0])] || frozen[static_cast<std::size_t>(t[1])] || frozen[static_cast<std::size_t>(t[2])]) continue;
-          const Vec3 wb((b - c.point).cross(d - c.point).dot(fn) / area2, (d - c.point).cross(a - c.point).dot(fn) / area2, 0.0);
-          back_matches.push_back({t, Vec3(wb.x(), wb.y(), 1.0 - wb.x() - wb.y()), state.samples[j], w});
+          if (frozen[static_cast<std::size_t>(t[0])] || frozen[static_cast<std::size_t>(t[1])] ||
+              frozen[static_cast<std::size_t>(t[2])])
+            continue;
+          const Vec3 wb((b - c.point).cross(d - c.point).dot(fn) / area2,
+                        (d - c.point).cross(a - c.point).dot(fn) / area2, 0.0);
+          back_matches.push_back(
+              {t, Vec3(wb.x(), wb.y(), 1.0 - wb.x() - wb.y()), state.samples[j], w});
         }
       }
       bool accepted = false;
@@ -258,21 +277,24 @@ Result<geo::TriMesh> optimal_step_nicp(const geo::TriMesh& source, const geo::Tr
           if (!frozen[static_cast<std::size_t>(i)]) data_row(i, u, match_weights[m]);
         }
         for (const BackMatch& bm : back_matches) {
-          if (frozen[static_cast<std::size_t>(bm.vertices[0])] || frozen[static_cast<std::size_t>(bm.vertices[1])] ||
+          if (frozen[static_cast<std::size_t>(bm.vertices[0])] ||
+              frozen[static_cast<std::size_t>(bm.vertices[1])] ||
               frozen[static_cast<std::size_t>(bm.vertices[2])]) {
             continue;
           }
           for (int j = 0; j < 3; ++j) {
             const Eigen::Index i = bm.vertices[static_cast<std::size_t>(j)];
             const Vec3& v = aligned.positions[static_cast<std::size_t>(i)];
-            for (int k = 0; k < 4; ++k) trip.emplace_back(row, 4 * i + k, bm.weight * bm.weights[j] * (k < 3 ? v[k] : 1.0));
+            for (int k = 0; k < 4; ++k)
+              trip.emplace_back(row, 4 * i + k, bm.weight * bm.weights[j] * (k < 3 ? v[k] : 1.0));
           }
           rhs_rows.emplace_back(bm.weight * bm.target.transpose());
           ++row;
         }
         const double pin = std::max(options.landmark_weight, 10.0);
         for (Eigen::Index i = 0; i < n; ++i) {
-          if (frozen[static_cast<std::size_t>(i)]) data_row(i, current.positions[static_cast<std::size_t>(i)], pin);
+          if (frozen[static_cast<std::size_t>(i)])
+            data_row(i, current.positions[static_cast<std::size_t>(i)], pin);
         }
         for (const auto& [i, u] : marks) data_row(i, u, options.landmark_weight);
         Eigen::SparseMatrix<double> a(row, 4 * n);
@@ -281,7 +303,8 @@ Result<geo::TriMesh> optimal_step_nicp(const geo::TriMesh& source, const geo::Tr
         for (int r = 0; r < row; ++r) b.row(r) = rhs_rows[static_cast<std::size_t>(r)];
         const Eigen::SparseMatrix<double> ata = a.transpose() * a;
         solver.compute(ata);
-        if (solver.info() != Eigen::Success) return internal_error("NICP: the normal equations could not be factored");
+        if (solver.info() != Eigen::Success)
+          return internal_error("NICP: the normal equations could not be factored");
         const Eigen::MatrixXd x_new = solver.solve(a.transpose() * b);
         ++local->solves;
         if (!x_new.allFinite()) break;
@@ -294,7 +317,8 @@ Result<geo::TriMesh> optimal_step_nicp(const geo::TriMesh& source, const geo::Tr
           // Frozen means frozen: the pin above keeps the neighbours consistent, this keeps a
           // thin triangle whose vertices all froze from flipping by the pin's slack. Since the
           // current surface is valid, every round either freezes a new vertex or succeeds.
-          if (frozen[static_cast<std::size_t>(i)]) q = current.positions[static_cast<std::size_t>(i)];
+          if (frozen[static_cast<std::size_t>(i)])
+            q = current.positions[static_cast<std::size_t>(i)];
         }
         // The deformation must stay flip-free and free of self-intersections (O1'' is I2,
         // which TetGen meshes).
@@ -324,7 +348,8 @@ Result<geo::TriMesh> optimal_step_nicp(const geo::TriMesh& source, const geo::Tr
       }
       if (options.progress) {
         char msg[96];
-        std::snprintf(msg, sizeof msg, "NICP iteration %d/%d, stiffness %g", ++done_iterations, planned_iterations, alpha);
+        std::snprintf(msg, sizeof msg, "NICP iteration %d/%d, stiffness %g", ++done_iterations,
+                      planned_iterations, alpha);
         options.progress(0.1 + 0.9 * done_iterations / planned_iterations, msg);
       }
       if (!accepted) {
@@ -345,18 +370,21 @@ Status CorrespondOptions::validate() const {
   for (double s : stiffness) {
     if (!(s > 0)) return invalid_argument("NICP stiffnesses must be positive");
   }
-  if (iterations_per_stiffness < 1 || !(landmark_weight >= 0) || !(gamma > 0) || !(max_match_distance > 0) ||
-      !(max_normal_angle_deg > 0 && max_normal_angle_deg <= 180)) {
+  if (iterations_per_stiffness < 1 || !(landmark_weight >= 0) || !(gamma > 0) ||
+      !(max_match_distance > 0) || !(max_normal_angle_deg > 0 && max_normal_angle_deg <= 180)) {
     return invalid_argument("NICP options out of range");
   }
   if (alignment == Alignment::kRevolution && floor) {
-    return invalid_argument("NICP: the revolution alignment is for objects without a floor (floor mode off)");
+    return invalid_argument(
+        "NICP: the revolution alignment is for objects without a floor (floor mode off)");
   }
   HOI_RETURN_IF_ERROR(revolution.validate());
   return rigid.validate();
 }
 
-bool aligns_by_landmarks(std::size_t landmarks, bool floor) { return landmarks >= 3 || (floor && landmarks >= 2); }
+bool aligns_by_landmarks(std::size_t landmarks, bool floor) {
+  return landmarks >= 3 || (floor && landmarks >= 2);
+}
 
 namespace {
 
@@ -408,7 +436,8 @@ geo::TriMesh floor_axis_fit(const geo::TriMesh& source, const std::vector<Landma
   geo::TriMesh out = source;
   for (Vec3& p : out.positions) {
     const double y = p.y() <= knee ? scale.y() * p.y() : p.y() - knee + scale.y() * knee;
-    p = Vec3(shift.x() + scale.x() * (p.x() - mean_source.x()), y, shift.z() + scale.z() * (p.z() - mean_source.z()));
+    p = Vec3(shift.x() + scale.x() * (p.x() - mean_source.x()), y,
+             shift.z() + scale.z() * (p.z() - mean_source.z()));
   }
   return out;
 }
@@ -420,7 +449,8 @@ geo::TriMesh initial_alignment(const geo::TriMesh& source, const geo::TriMesh& t
   if (floor && landmarks.size() >= 2) return floor_axis_fit(source, landmarks);
   geo::TriMesh out = source;
   if (landmarks.size() >= 3) {
-    Eigen::Matrix3Xd a(3, static_cast<Eigen::Index>(landmarks.size())), b(3, static_cast<Eigen::Index>(landmarks.size()));
+    Eigen::Matrix3Xd a(3, static_cast<Eigen::Index>(landmarks.size())),
+        b(3, static_cast<Eigen::Index>(landmarks.size()));
     for (std::size_t i = 0; i < landmarks.size(); ++i) {
       a.col(static_cast<Eigen::Index>(i)) = landmarks[i].source;
       b.col(static_cast<Eigen::Index>(i)) = landmarks[i].target;
@@ -434,25 +464,29 @@ geo::TriMesh initial_alignment(const geo::TriMesh& source, const geo::TriMesh& t
   for (Vec3& p : out.positions) p = tb.min() + (p - sb.min()).cwiseProduct(scale);
   if (floor && sb.max().y() > 0.0 && tb.max().y() > 0.0) {
     const double sy = tb.max().y() / sb.max().y();
-    for (std::size_t i = 0; i < out.positions.size(); ++i) out.positions[i].y() = sy * source.positions[i].y();
+    for (std::size_t i = 0; i < out.positions.size(); ++i)
+      out.positions[i].y() = sy * source.positions[i].y();
   }
   return out;
 }
 
 Result<geo::TriMesh> correspond(const geo::TriMesh& source, const geo::TriMesh& target,
-                                const std::vector<Landmark>& landmarks, const CorrespondOptions& options,
-                                CorrespondSummary* summary) {
+                                const std::vector<Landmark>& landmarks,
+                                const CorrespondOptions& options, CorrespondSummary* summary) {
   const auto t0 = std::chrono::steady_clock::now();
   HOI_RETURN_IF_ERROR(options.validate());
   HOI_RETURN_IF_ERROR(geo::check_closed_oriented_manifold(source).with_context("NICP source"));
   if (target.triangles.empty()) return invalid_argument("NICP target has no triangles");
   for (const CorrespondPart& part : options.parts) {
-    if (!(part.weight > 0)) return invalid_argument("NICP part " + part.name + ": weight must be positive");
+    if (!(part.weight > 0))
+      return invalid_argument("NICP part " + part.name + ": weight must be positive");
     for (std::int32_t f : part.source_triangles) {
-      if (f < 0 || static_cast<std::size_t>(f) >= source.triangles.size()) return invalid_argument("NICP part " + part.name + ": source triangle out of range");
+      if (f < 0 || static_cast<std::size_t>(f) >= source.triangles.size())
+        return invalid_argument("NICP part " + part.name + ": source triangle out of range");
     }
     for (std::int32_t f : part.target_triangles) {
-      if (f < 0 || static_cast<std::size_t>(f) >= target.triangles.size()) return invalid_argument("NICP part " + part.name + ": target triangle out of range");
+      if (f < 0 || static_cast<std::size_t>(f) >= target.triangles.size())
+        return invalid_argument("NICP part " + part.name + ": target triangle out of range");
     }
   }
   CorrespondSummary local;
@@ -461,8 +495,9 @@ Result<geo::TriMesh> correspond(const geo::TriMesh& source, const geo::TriMesh& 
   std::set<std::pair<std::int32_t, std::int32_t>> crossing_at_start;  // revolution alignment only
   if (options.alignment == CorrespondOptions::Alignment::kRevolution) {
     if (!landmarks.empty() && !options.nonrigid) {
-      return invalid_argument("NICP: landmarks need the non-rigid stage with the revolution alignment (they do not "
-                              "steer the warp); drop them or set correspond.nonrigid: true");
+      return invalid_argument(
+          "NICP: landmarks need the non-rigid stage with the revolution alignment (they do not "
+          "steer the warp); drop them or set correspond.nonrigid: true");
     }
     Result<RevolutionWarp> warp = RevolutionWarp::fit(source, target, options.revolution);
     if (!warp.ok()) return warp.status().with_context("NICP alignment");
@@ -486,49 +521,58 @@ Result<geo::TriMesh> correspond(const geo::TriMesh& source, const geo::TriMesh& 
     aligned = initial_alignment(source, target, landmarks, options.floor);
   }
   report_progress(options.progress, 0.0, "initial alignment");
-  if (options.alignment == CorrespondOptions::Alignment::kBoundingBox && !aligns_by_landmarks(landmarks.size(), options.floor) &&
-      options.rigid_icp) {
+  if (options.alignment == CorrespondOptions::Alignment::kBoundingBox &&
+      !aligns_by_landmarks(landmarks.size(), options.floor) && options.rigid_icp) {
     RigidIcpOptions rigid = options.rigid;
     rigid.yaw_only = rigid.yaw_only || options.floor;
-    HOI_ASSIGN_OR_RETURN(const Eigen::Isometry3d motion, rigid_icp(aligned, target, rigid, &local.rigid));
+    HOI_ASSIGN_OR_RETURN(const Eigen::Isometry3d motion,
+                         rigid_icp(aligned, target, rigid, &local.rigid));
     for (Vec3& p : aligned.positions) p = motion * p;
     local.rigid_ran = true;
     char msg[96];
-    std::snprintf(msg, sizeof msg, "rigid ICP: turned %.2f deg, moved %.4f m", local.rigid.angle_deg, local.rigid.translation_m);
+    std::snprintf(msg, sizeof msg, "rigid ICP: turned %.2f deg, moved %.4f m",
+                  local.rigid.angle_deg, local.rigid.translation_m);
     report_progress(options.progress, 0.1, msg);
   }
   // Floor mode: build-map cuts I1 at y = 0 and needs every kept vertex (source y >= 0) to stay
   // on or above the floor in I2, and source vertices on the floor to stay on it.
   geo::TriMesh current = aligned;
   if (options.floor) {
-    for (std::size_t i = 0; i < current.positions.size(); ++i) keep_floor(source, i, &current.positions[i]);
+    for (std::size_t i = 0; i < current.positions.size(); ++i)
+      keep_floor(source, i, &current.positions[i]);
   }
   if (options.nonrigid) {
-    HOI_ASSIGN_OR_RETURN(current, optimal_step_nicp(source, aligned, std::move(current), target, target_tree, landmarks,
-                                                    crossing_at_start, options, &local));
+    HOI_ASSIGN_OR_RETURN(current,
+                         optimal_step_nicp(source, aligned, std::move(current), target, target_tree,
+                                           landmarks, crossing_at_start, options, &local));
   }
   local.flipped_triangles = flipped(aligned, current);
   // The warp's own flips count too (a rigid or similarity alignment has none).
   if (local.revolution) local.flipped_triangles += flipped(source, aligned);
   geo::vertex_distance_stats(current, target_tree, &local.mean_residual_m, &local.max_residual_m);
-  geo::vertex_distance_stats(target, geo::TriangleTree(current), &local.mean_back_residual_m, &local.max_back_residual_m);
+  geo::vertex_distance_stats(target, geo::TriangleTree(current), &local.mean_back_residual_m,
+                             &local.max_back_residual_m);
   for (const CorrespondPart& part : options.parts) {
     double mean = 0.0;
     if (!part.target_triangles.empty() && !part.source_triangles.empty()) {
       geo::TriMesh from, to;
       from.positions = target.positions;
-      for (std::int32_t f : part.target_triangles) from.triangles.push_back(target.triangles[static_cast<std::size_t>(f)]);
+      for (std::int32_t f : part.target_triangles)
+        from.triangles.push_back(target.triangles[static_cast<std::size_t>(f)]);
       to.positions = current.positions;
-      for (std::int32_t f : part.source_triangles) to.triangles.push_back(source.triangles[static_cast<std::size_t>(f)]);
+      for (std::int32_t f : part.source_triangles)
+        to.triangles.push_back(source.triangles[static_cast<std::size_t>(f)]);
       const geo::TriangleTree to_tree(std::move(to));
       const std::vector<Vec3> samples = sample_surface(from, 1000, 5);
-      for (const Vec3& q : samples) mean += to_tree.closest(q).distance / static_cast<double>(samples.size());
+      for (const Vec3& q : samples)
+        mean += to_tree.closest(q).distance / static_cast<double>(samples.size());
     }
     local.parts.push_back({part.name, static_cast<int>(part.source_triangles.size()),
                            static_cast<int>(part.target_triangles.size()), mean});
   }
   local.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  report_progress(options.progress, 1.0, local.stopped_by_flip ? "NICP stopped before a flip" : "NICP done");
+  report_progress(options.progress, 1.0,
+                  local.stopped_by_flip ? "NICP stopped before a flip" : "NICP done");
   if (summary != nullptr) *summary = local;
   return current;
 }

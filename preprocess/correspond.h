@@ -12,7 +12,8 @@
 ///      decreasing stiffness α it repeatedly matches every deformed vertex to its closest point
 ///      on O2' (dropped when farther than a bound or when the normals disagree) and solves the
 ///      sparse least-squares problem
-///          α² Σ_edges ||(X_i − X_j) G||² + Σ_i w_i ||X_i v_i − u_i||² + β² Σ_landmarks ||X_l v_l − u_l||²
+///          α² Σ_edges ||(X_i − X_j) G||² + Σ_i w_i ||X_i v_i − u_i||² + β² Σ_landmarks ||X_l v_l −
+///          u_l||²
 ///      with G = diag(1, 1, 1, γ).
 /// Landmarks (pairs of points such as "seat_center") steer it where the shapes differ a lot.
 /// O1'' must be meshable by TetGen: a step that would flip a triangle or make the surface
@@ -97,11 +98,12 @@ struct CorrespondOptions {
 };
 
 struct CorrespondSummary {
-  double mean_residual_m = 0.0;   ///< O1'' vertices to O2'
+  double mean_residual_m = 0.0;  ///< O1'' vertices to O2'
   double max_residual_m = 0.0;
   double mean_back_residual_m = 0.0;  ///< O2' vertices to O1''
   double max_back_residual_m = 0.0;
-  int flipped_triangles = 0;      ///< of O1'' against the aligned O1' (rigid motions do not count); 0 by construction
+  int flipped_triangles =
+      0;  ///< of O1'' against the aligned O1' (rigid motions do not count); 0 by construction
   int solves = 0;
   bool stopped_by_flip = false;  ///< a flip or self-intersection ended the iteration
   int frozen_vertices = 0;       ///< vertices pinned where a step would flip or self-intersect
@@ -148,7 +150,8 @@ geo::TriMesh initial_alignment(const geo::TriMesh& source, const geo::TriMesh& t
 /// O1'' (source's connectivity). Fails on invalid options or input, or when the revolution
 /// warp cannot be fitted.
 Result<geo::TriMesh> correspond(const geo::TriMesh& source, const geo::TriMesh& target,
-                                const std::vector<Landmark>& landmarks, const CorrespondOptions& options = {},
+                                const std::vector<Landmark>& landmarks,
+                                const CorrespondOptions& options = {},
                                 CorrespondSummary* summary = nullptr);
 
 }  // namespace hoi::pre

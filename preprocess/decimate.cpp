@@ -1,12 +1,11 @@
 #include "preprocess/decimate.h"
 
-#include <chrono>
-
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <OpenMesh/Tools/Decimater/DecimaterT.hh>
 #include <OpenMesh/Tools/Decimater/ModAspectRatioT.hh>
 #include <OpenMesh/Tools/Decimater/ModNormalFlippingT.hh>
 #include <OpenMesh/Tools/Decimater/ModQuadricT.hh>
+#include <chrono>
 
 namespace hoi::pre {
 namespace {
@@ -17,8 +16,8 @@ struct DoubleTraits : OpenMesh::DefaultTraits {
 using OmMesh = OpenMesh::TriMesh_ArrayKernelT<DoubleTraits>;
 }  // namespace
 
-Result<geo::TriMesh> decimate(const geo::TriMesh& mesh, int target_vertices, DecimateSummary* summary,
-                              double max_error_m) {
+Result<geo::TriMesh> decimate(const geo::TriMesh& mesh, int target_vertices,
+                              DecimateSummary* summary, double max_error_m) {
   const auto t0 = std::chrono::steady_clock::now();
   if (target_vertices < 8) return invalid_argument("target_vertices must be at least 8");
   HOI_RETURN_IF_ERROR(geo::check_closed_oriented_manifold(mesh).with_context("decimate"));
@@ -33,9 +32,12 @@ Result<geo::TriMesh> decimate(const geo::TriMesh& mesh, int target_vertices, Dec
   OmMesh om;
   std::vector<OmMesh::VertexHandle> vh;
   vh.reserve(mesh.positions.size());
-  for (const Vec3& p : mesh.positions) vh.push_back(om.add_vertex(OmMesh::Point(p.x(), p.y(), p.z())));
+  for (const Vec3& p : mesh.positions)
+    vh.push_back(om.add_vertex(OmMesh::Point(p.x(), p.y(), p.z())));
   for (const auto& t : mesh.triangles) {
-    if (!om.add_face(vh[static_cast<std::size_t>(t[0])], vh[static_cast<std::size_t>(t[1])], vh[static_cast<std::size_t>(t[2])]).is_valid()) {
+    if (!om.add_face(vh[static_cast<std::size_t>(t[0])], vh[static_cast<std::size_t>(t[1])],
+                     vh[static_cast<std::size_t>(t[2])])
+             .is_valid()) {
       return invalid_argument("decimate: the surface is not manifold");
     }
   }
@@ -56,7 +58,8 @@ Result<geo::TriMesh> decimate(const geo::TriMesh& mesh, int target_vertices, Dec
   decimater.module(flipping).set_max_normal_deviation(45.0);
   decimater.module(aspect).set_aspect_ratio(12.0);
   decimater.module(aspect).set_binary(true);
-  if (!decimater.initialize()) return internal_error("decimate: OpenMesh decimater did not initialise");
+  if (!decimater.initialize())
+    return internal_error("decimate: OpenMesh decimater did not initialise");
   decimater.decimate_to(static_cast<std::size_t>(target_vertices));
   om.garbage_collection();
   geo::TriMesh out;
@@ -72,7 +75,8 @@ Result<geo::TriMesh> decimate(const geo::TriMesh& mesh, int target_vertices, Dec
     out.triangles.push_back(t);
   }
   HOI_RETURN_IF_ERROR(geo::check_closed_oriented_manifold(out).with_context("decimated surface"));
-  if (geo::euler_characteristic(out) != euler) return internal_error("decimation changed the surface's topology");
+  if (geo::euler_characteristic(out) != euler)
+    return internal_error("decimation changed the surface's topology");
   local.vertices_after = static_cast<int>(out.num_vertices());
   local.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (summary != nullptr) *summary = local;

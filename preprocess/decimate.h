@@ -21,7 +21,7 @@ struct DecimateSummary {
 /// the decimation may stop above the target: on boxy shapes an unbounded quadric decimation
 /// down to a few hundred vertices cuts corners by centimetres. Fails if the result is no
 /// longer closed and manifold with the same Euler characteristic.
-Result<geo::TriMesh> decimate(const geo::TriMesh& mesh, int target_vertices, DecimateSummary* summary = nullptr,
-                              double max_error_m = 0.0);
+Result<geo::TriMesh> decimate(const geo::TriMesh& mesh, int target_vertices,
+                              DecimateSummary* summary = nullptr, double max_error_m = 0.0);
 
 }  // namespace hoi::pre

@@ -26,6 +26,7 @@ struct DistanceFieldOptions {
   Status validate() const;
 };
 
-Result<geo::DistanceGrid> make_distance_grid(const geo::TriMesh& mesh, const DistanceFieldOptions& options = {});
+Result<geo::DistanceGrid> make_distance_grid(const geo::TriMesh& mesh,
+                                             const DistanceFieldOptions& options = {});
 
 }  // namespace hoi::pre

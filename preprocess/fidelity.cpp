@@ -40,7 +40,8 @@ std::vector<Vec3> sample_surface(const geo::TriMesh& mesh, int count, std::uint3
   out.reserve(static_cast<std::size_t>(count));
   for (int i = 0; i < count; ++i) {
     const double r = u(rng) * total;
-    const auto f = static_cast<std::size_t>(std::lower_bound(cumulative.begin(), cumulative.end(), r) - cumulative.begin());
+    const auto f = static_cast<std::size_t>(
+        std::lower_bound(cumulative.begin(), cumulative.end(), r) - cumulative.begin());
     const auto& t = mesh.triangles[std::min(f, mesh.triangles.size() - 1)];
     double a = u(rng), b = u(rng);
     if (a + b > 1) {
@@ -48,12 +49,14 @@ std::vector<Vec3> sample_surface(const geo::TriMesh& mesh, int count, std::uint3
       b = 1 - b;
     }
     out.push_back((1 - a - b) * mesh.positions[static_cast<std::size_t>(t[0])] +
-                  a * mesh.positions[static_cast<std::size_t>(t[1])] + b * mesh.positions[static_cast<std::size_t>(t[2])]);
+                  a * mesh.positions[static_cast<std::size_t>(t[1])] +
+                  b * mesh.positions[static_cast<std::size_t>(t[2])]);
   }
   return out;
 }
 
-SurfaceDeviation surface_deviation(const geo::TriMesh& raw, const geo::TriMesh& surface, int samples) {
+SurfaceDeviation surface_deviation(const geo::TriMesh& raw, const geo::TriMesh& surface,
+                                   int samples) {
   SurfaceDeviation dev;
   const geo::TriangleTree raw_tree(raw), surface_tree(surface);
   std::vector<double> d;
@@ -63,8 +66,10 @@ SurfaceDeviation surface_deviation(const geo::TriMesh& raw, const geo::TriMesh& 
     const geo::ClosestPoint c = raw_tree.closest(p);
     const auto& t = raw.triangles[static_cast<std::size_t>(c.triangle)];
     const Vec3& a = raw.positions[static_cast<std::size_t>(t[0])];
-    const Vec3 n = (raw.positions[static_cast<std::size_t>(t[1])] - a).cross(raw.positions[static_cast<std::size_t>(t[2])] - a);
-    if (n.norm() > 0 && winding(p + eps * n.normalized()) > 0.4 && winding(p - eps * n.normalized()) > 0.4) {
+    const Vec3 n = (raw.positions[static_cast<std::size_t>(t[1])] - a)
+                       .cross(raw.positions[static_cast<std::size_t>(t[2])] - a);
+    if (n.norm() > 0 && winding(p + eps * n.normalized()) > 0.4 &&
+        winding(p - eps * n.normalized()) > 0.4) {
       ++dev.buried_raw_samples;
       continue;
     }
@@ -72,7 +77,8 @@ SurfaceDeviation surface_deviation(const geo::TriMesh& raw, const geo::TriMesh& 
   }
   dev.raw_to_surface = summarize_distances(std::move(d));
   d.clear();
-  for (const Vec3& p : sample_surface(surface, samples, 2)) d.push_back(raw_tree.closest(p).distance);
+  for (const Vec3& p : sample_surface(surface, samples, 2))
+    d.push_back(raw_tree.closest(p).distance);
   dev.surface_to_raw = summarize_distances(std::move(d));
   dev.extent_growth_m = geo::bounding_box(surface).sizes() - geo::bounding_box(raw).sizes();
   return dev;

@@ -6,10 +6,9 @@
 /// Points are sampled on a surface uniformly by area (a seeded generator: the same meshes
 /// give the same figures) and their unsigned distances to the other surface are summarised.
 
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "core/geometry/closest_point.h"
 #include "core/geometry/tri_mesh.h"
@@ -44,6 +43,7 @@ struct SurfaceDeviation {
   Vec3 extent_growth_m = Vec3::Zero();
 };
 
-SurfaceDeviation surface_deviation(const geo::TriMesh& raw, const geo::TriMesh& surface, int samples = 4000);
+SurfaceDeviation surface_deviation(const geo::TriMesh& raw, const geo::TriMesh& surface,
+                                   int samples = 4000);
 
 }  // namespace hoi::pre

@@ -19,11 +19,14 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double seconds_since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 int find_root(std::vector<int>& parent, int x) {
   while (parent[static_cast<std::size_t>(x)] != x) {
-    parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
+    parent[static_cast<std::size_t>(x)] =
+        parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
     x = parent[static_cast<std::size_t>(x)];
   }
   return x;
@@ -32,7 +35,8 @@ int find_root(std::vector<int>& parent, int x) {
 // Runs body(z) for every z-slab 0..nz-1 over up to four threads; the calling thread takes a
 // share and reports progress (callbacks run on the caller's thread only).
 template <class Body>
-void for_slabs(int nz, const ProgressFn& progress, double begin, double end, const char* what, Body body) {
+void for_slabs(int nz, const ProgressFn& progress, double begin, double end, const char* what,
+               Body body) {
   const unsigned threads = std::max(1u, std::min(4u, std::thread::hardware_concurrency()));
   auto run = [&](unsigned t, bool report) {
     for (int k = static_cast<int>(t); k < nz; k += static_cast<int>(threads)) {
@@ -49,7 +53,8 @@ void for_slabs(int nz, const ProgressFn& progress, double begin, double end, con
 // Neighbour k of point s as a flat index step (the grid is x-fastest).
 std::array<std::ptrdiff_t, kuhn::kNeighbours> neighbour_steps(const GridFrame& g) {
   std::array<std::ptrdiff_t, kuhn::kNeighbours> step{};
-  const auto nx = static_cast<std::ptrdiff_t>(g.cells.x()), ny = static_cast<std::ptrdiff_t>(g.cells.y());
+  const auto nx = static_cast<std::ptrdiff_t>(g.cells.x()),
+             ny = static_cast<std::ptrdiff_t>(g.cells.y());
   for (int k = 0; k < kuhn::kNeighbours; ++k) {
     const Eigen::Vector3i& d = kuhn::neighbour_offsets()[static_cast<std::size_t>(k)];
     step[static_cast<std::size_t>(k)] = d.x() + nx * (d.y() + ny * d.z());
@@ -59,8 +64,8 @@ std::array<std::ptrdiff_t, kuhn::kNeighbours> neighbour_steps(const GridFrame& g
 
 bool on_border(const GridFrame& g, std::size_t s) {
   const Eigen::Vector3i c = g.coords(s);
-  return c.x() == 0 || c.y() == 0 || c.z() == 0 || c.x() + 1 == g.cells.x() || c.y() + 1 == g.cells.y() ||
-         c.z() + 1 == g.cells.z();
+  return c.x() == 0 || c.y() == 0 || c.z() == 0 || c.x() + 1 == g.cells.x() ||
+         c.y() + 1 == g.cells.y() || c.z() + 1 == g.cells.z();
 }
 
 // Connected components (Kuhn adjacency) of the points where `member` is true; -1 elsewhere.
@@ -82,7 +87,8 @@ int label_components(const GridFrame& g, const std::vector<char>& member, std::v
           const Eigen::Vector3i w = cc + kuhn::neighbour_offsets()[static_cast<std::size_t>(k)];
           if ((w.array() < 0).any() || (w.array() >= g.cells.array()).any()) continue;
         }
-        const auto u = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(c) + step[static_cast<std::size_t>(k)]);
+        const auto u = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(c) +
+                                                step[static_cast<std::size_t>(k)]);
         if (member[u] && (*label)[u] < 0) {
           (*label)[u] = count;
           queue.push_back(u);
@@ -97,7 +103,8 @@ int label_components(const GridFrame& g, const std::vector<char>& member, std::v
 // Squared Euclidean distance transform, in grid units, to the nearest point where `feature`
 // is set (Felzenszwalb & Huttenlocher 2012: the lower envelope of parabolas, one pass per
 // axis). Points with no feature on the grid get a huge value.
-std::vector<float> squared_distance_transform(const GridFrame& g, const std::vector<char>& feature) {
+std::vector<float> squared_distance_transform(const GridFrame& g,
+                                              const std::vector<char>& feature) {
   constexpr float kFar = 1e20f;
   std::vector<float> f(g.size());
   for (std::size_t s = 0; s < g.size(); ++s) f[s] = feature[s] ? 0.0f : kFar;
@@ -143,16 +150,19 @@ std::vector<float> squared_distance_transform(const GridFrame& g, const std::vec
       out[static_cast<std::size_t>(q)] = std::min(kFar, d * d + line[static_cast<std::size_t>(p)]);
     }
   };
-  const std::ptrdiff_t stride[3] = {1, g.cells.x(), static_cast<std::ptrdiff_t>(g.cells.x()) * g.cells.y()};
+  const std::ptrdiff_t stride[3] = {1, g.cells.x(),
+                                    static_cast<std::ptrdiff_t>(g.cells.x()) * g.cells.y()};
   for (int axis = 0; axis < 3; ++axis) {
     const int n = g.cells[axis];
     const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
     for (int u = 0; u < g.cells[a2]; ++u) {
       for (int w = 0; w < g.cells[a1]; ++w) {
         const std::ptrdiff_t base = stride[a1] * w + stride[a2] * u;
-        for (int q = 0; q < n; ++q) line[static_cast<std::size_t>(q)] = f[static_cast<std::size_t>(base + stride[axis] * q)];
+        for (int q = 0; q < n; ++q)
+          line[static_cast<std::size_t>(q)] = f[static_cast<std::size_t>(base + stride[axis] * q)];
         pass(n);
-        for (int q = 0; q < n; ++q) f[static_cast<std::size_t>(base + stride[axis] * q)] = out[static_cast<std::size_t>(q)];
+        for (int q = 0; q < n; ++q)
+          f[static_cast<std::size_t>(base + stride[axis] * q)] = out[static_cast<std::size_t>(q)];
       }
     }
   }
@@ -163,21 +173,28 @@ std::vector<float> squared_distance_transform(const GridFrame& g, const std::vec
 
 const char* to_string(TopologySite::Kind kind) {
   switch (kind) {
-    case TopologySite::Kind::kCut: return "cut";
-    case TopologySite::Kind::kFill: return "fill";
-    case TopologySite::Kind::kDropped: return "dropped";
+    case TopologySite::Kind::kCut:
+      return "cut";
+    case TopologySite::Kind::kFill:
+      return "fill";
+    case TopologySite::Kind::kDropped:
+      return "dropped";
   }
   return "?";
 }
 
 Status Genus0Options::validate() const {
-  if (!(voxel_m > 0) || !std::isfinite(voxel_m)) return invalid_argument("voxel_m must be positive");
+  if (!(voxel_m > 0) || !std::isfinite(voxel_m))
+    return invalid_argument("voxel_m must be positive");
   if (min_cells < 8 || max_cells > 512 || min_cells > max_cells) {
     return invalid_argument("need 8 <= min_cells <= max_cells <= 512");
   }
-  if (cells != 0 && (cells < 8 || cells > 512)) return invalid_argument("cells must be 0 (from voxel_m) or lie in [8, 512]");
-  if (!(band_voxels >= 0.5 && band_voxels <= 4)) return invalid_argument("band_voxels must lie in [0.5, 4]");
-  if (!(fill_max_voxels >= 0 && fill_max_voxels <= 16)) return invalid_argument("fill_max_voxels must lie in [0, 16]");
+  if (cells != 0 && (cells < 8 || cells > 512))
+    return invalid_argument("cells must be 0 (from voxel_m) or lie in [8, 512]");
+  if (!(band_voxels >= 0.5 && band_voxels <= 4))
+    return invalid_argument("band_voxels must lie in [0.5, 4]");
+  if (!(fill_max_voxels >= 0 && fill_max_voxels <= 16))
+    return invalid_argument("fill_max_voxels must lie in [0, 16]");
   return {};
 }
 
@@ -201,21 +218,25 @@ int triangle_components(const geo::TriMesh& mesh, std::vector<int>* comp) {
   return static_cast<int>(label.size());
 }
 
-Result<geo::TriMesh> genus0_surface(const geo::TriMesh& raw, const Genus0Options& options, Genus0Summary* summary) {
+Result<geo::TriMesh> genus0_surface(const geo::TriMesh& raw, const Genus0Options& options,
+                                    Genus0Summary* summary) {
   HOI_RETURN_IF_ERROR(options.validate());
   if (raw.triangles.empty()) return invalid_argument("the mesh has no triangles");
   HOI_RETURN_IF_ERROR(geo::check_indices_and_finite(raw));
   const Eigen::AlignedBox3d box = geo::bounding_box(raw);
   const double longest = box.sizes().maxCoeff();
   if (!(longest > 0)) return invalid_argument("the mesh is degenerate (zero extent)");
-  if (geo::surface_area(raw) <= 1e-12 * longest * longest) return invalid_argument("the mesh has no area");
+  if (geo::surface_area(raw) <= 1e-12 * longest * longest)
+    return invalid_argument("the mesh has no area");
   const ProgressFn& progress = options.progress;
   Genus0Summary local;
 
   // --- The grid: voxel h, a margin that keeps every candidate point 3 cells off the border.
   const auto t_grid = Clock::now();
-  const double h = options.cells > 0 ? longest / options.cells
-                                     : std::max(std::min(options.voxel_m, longest / options.min_cells), longest / options.max_cells);
+  const double h = options.cells > 0
+                       ? longest / options.cells
+                       : std::max(std::min(options.voxel_m, longest / options.min_cells),
+                                  longest / options.max_cells);
   const double band = options.band_voxels * h;
   const double fill = options.fill_max_voxels * h;
   const double pad = band + fill + 3 * h;
@@ -236,7 +257,9 @@ Result<geo::TriMesh> genus0_surface(const geo::TriMesh& raw, const Genus0Options
   const geo::TriangleTree tree(raw);
   std::vector<double> dist(total, 0.0);
   constexpr int kCoarse = 4;
-  const auto coarse_of = [&](int i, int n) { return std::min((i + kCoarse / 2) / kCoarse * kCoarse, (n - 1) / kCoarse * kCoarse); };
+  const auto coarse_of = [&](int i, int n) {
+    return std::min((i + kCoarse / 2) / kCoarse * kCoarse, (n - 1) / kCoarse * kCoarse);
+  };
   for_slabs(g.cells.z(), progress, 0.0, 0.1, "coarse distance grid", [&](int k) {
     if (k % kCoarse != 0) return;
     for (int j = 0; j < g.cells.y(); j += kCoarse) {
@@ -279,8 +302,9 @@ Result<geo::TriMesh> genus0_surface(const geo::TriMesh& raw, const Genus0Options
       bool touches_border = false;  // the space around the object is one such region
       for (std::size_t q = 0; q < queue.size(); ++q) {
         const Eigen::Vector3i c = g.coords(queue[q]);
-        const int nb[6][3] = {{c.x() - 1, c.y(), c.z()}, {c.x() + 1, c.y(), c.z()}, {c.x(), c.y() - 1, c.z()},
-                              {c.x(), c.y() + 1, c.z()}, {c.x(), c.y(), c.z() - 1}, {c.x(), c.y(), c.z() + 1}};
+        const int nb[6][3] = {{c.x() - 1, c.y(), c.z()}, {c.x() + 1, c.y(), c.z()},
+                              {c.x(), c.y() - 1, c.z()}, {c.x(), c.y() + 1, c.z()},
+                              {c.x(), c.y(), c.z() - 1}, {c.x(), c.y(), c.z() + 1}};
         for (const auto& v : nb) {
           if (v[0] < 0 || v[1] < 0 || v[2] < 0 || v[0] >= nx || v[1] >= ny || v[2] >= nz) {
             touches_border = true;
@@ -330,7 +354,8 @@ Result<geo::TriMesh> genus0_surface(const geo::TriMesh& raw, const Genus0Options
     for (std::size_t s = 0; s < total; ++s) outside[s] = inside[s] ? 0 : 1;
     const std::vector<float> edt2 = squared_distance_transform(g, outside);
     for (std::size_t s = 0; s < total; ++s) {
-      const double depth = inside[s] ? std::max(dist[s], h * (std::sqrt(static_cast<double>(edt2[s])) - 0.5)) : 0.0;
+      const double depth =
+          inside[s] ? std::max(dist[s], h * (std::sqrt(static_cast<double>(edt2[s])) - 0.5)) : 0.0;
       phi[s] = inside[s] ? -(depth + band) : dist[s] - band;
       solid[s] = phi[s] <= 0 ? 1 : 0;
     }
@@ -354,7 +379,8 @@ Result<geo::TriMesh> genus0_surface(const geo::TriMesh& raw, const Genus0Options
     }
   }
   const int n_parts = label_components(g, solid, &comp);
-  if (n_parts == 0) return invalid_argument("the mesh encloses no volume on a " + std::to_string(h) + " m grid");
+  if (n_parts == 0)
+    return invalid_argument("the mesh encloses no volume on a " + std::to_string(h) + " m grid");
   local.solid_voxels = static_cast<int>(std::count(solid.begin(), solid.end(), 1));
   local.grid_s = seconds_since(t_grid);
 
@@ -381,7 +407,8 @@ Result<geo::TriMesh> genus0_surface(const geo::TriMesh& raw, const Genus0Options
   auto mask_of = [&](std::size_t s) {
     std::uint16_t m = 0;
     for (int k = 0; k < kuhn::kNeighbours; ++k) {
-      const auto u = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(s) + step[static_cast<std::size_t>(k)]);
+      const auto u = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(s) +
+                                              step[static_cast<std::size_t>(k)]);
       if (region[u]) m = static_cast<std::uint16_t>(m | (1u << k));
     }
     return m;
@@ -391,7 +418,8 @@ Result<geo::TriMesh> genus0_surface(const geo::TriMesh& raw, const Genus0Options
     std::priority_queue<Entry, std::vector<Entry>, std::greater<>> frontier;
     auto push_neighbours = [&](std::size_t s) {
       for (int k = 0; k < kuhn::kNeighbours; ++k) {
-        const auto u = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(s) + step[static_cast<std::size_t>(k)]);
+        const auto u = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(s) +
+                                                step[static_cast<std::size_t>(k)]);
         if (!region[u] && !queued[u] && phi[u] <= fill) {
           queued[u] = 1;
           frontier.emplace(phi[u], u);
@@ -427,7 +455,8 @@ Result<geo::TriMesh> genus0_surface(const geo::TriMesh& raw, const Genus0Options
       if (!region[s] || !kuhn::is_simple(mask_of(s))) continue;
       region[s] = 0;
       for (int k = 0; k < kuhn::kNeighbours; ++k) {
-        const auto u = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(s) + step[static_cast<std::size_t>(k)]);
+        const auto u = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(s) +
+                                                step[static_cast<std::size_t>(k)]);
         if (region[u] && !queued[u] && phi[u] > 0) {
           queued[u] = 1;
           outer.emplace(phi[u], u);
@@ -440,7 +469,8 @@ Result<geo::TriMesh> genus0_surface(const geo::TriMesh& raw, const Genus0Options
   // --- Sites: connected groups of cut, filled and never-reached points.
   {
     std::vector<char> changed(total);
-    for (std::size_t s = 0; s < total; ++s) changed[s] = (region[s] != 0) != (solid[s] != 0) ? 1 : 0;
+    for (std::size_t s = 0; s < total; ++s)
+      changed[s] = (region[s] != 0) != (solid[s] != 0) ? 1 : 0;
     std::vector<int> site_of;
     const int n_sites = label_components(g, changed, &site_of);
     std::vector<TopologySite> sites(static_cast<std::size_t>(n_sites));
@@ -459,7 +489,8 @@ Result<geo::TriMesh> genus0_surface(const geo::TriMesh& raw, const Genus0Options
       auto& site = sites[i];
       site.center_m /= site.voxels;
       site.area_m2 = site.voxels * h * h;
-      if (site.kind == TopologySite::Kind::kCut && !touches_region[i]) site.kind = TopologySite::Kind::kDropped;
+      if (site.kind == TopologySite::Kind::kCut && !touches_region[i])
+        site.kind = TopologySite::Kind::kDropped;
       switch (site.kind) {
         case TopologySite::Kind::kCut:
           local.cut_voxels += site.voxels;
@@ -475,7 +506,8 @@ Result<geo::TriMesh> genus0_surface(const geo::TriMesh& raw, const Genus0Options
           break;
       }
     }
-    std::sort(sites.begin(), sites.end(), [](const auto& a, const auto& b) { return a.voxels > b.voxels; });
+    std::sort(sites.begin(), sites.end(),
+              [](const auto& a, const auto& b) { return a.voxels > b.voxels; });
     if (sites.size() > 64) sites.resize(64);
     local.sites = std::move(sites);
   }

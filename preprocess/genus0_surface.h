@@ -75,8 +75,8 @@ const char* to_string(TopologySite::Kind kind);
 struct Genus0Summary {
   double voxel_m = 0.0;
   Eigen::Vector3i cells = Eigen::Vector3i::Zero();
-  int solid_voxels = 0;    ///< grid points in S (cavities filled)
-  int region_voxels = 0;   ///< grid points inside the final surface
+  int solid_voxels = 0;   ///< grid points in S (cavities filled)
+  int region_voxels = 0;  ///< grid points inside the final surface
   int cut_voxels = 0;
   int filled_voxels = 0;
   int dropped_voxels = 0;

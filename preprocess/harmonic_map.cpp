@@ -1,9 +1,8 @@
 #include "preprocess/harmonic_map.h"
 
-#include <cmath>
-
-#include <Eigen/Dense>
 #include <Eigen/CholmodSupport>
+#include <Eigen/Dense>
+#include <cmath>
 
 namespace hoi::pre {
 
@@ -14,7 +13,8 @@ Eigen::SparseMatrix<double> stiffness_matrix(const geo::TetMesh& mesh) {
   for (const geo::Tet& t : mesh.tets) {
     const Vec3& p0 = mesh.positions[static_cast<std::size_t>(t[0])];
     Eigen::Matrix3d d;
-    for (int k = 0; k < 3; ++k) d.col(k) = mesh.positions[static_cast<std::size_t>(t[static_cast<std::size_t>(k) + 1])] - p0;
+    for (int k = 0; k < 3; ++k)
+      d.col(k) = mesh.positions[static_cast<std::size_t>(t[static_cast<std::size_t>(k) + 1])] - p0;
     const double vol = std::abs(d.determinant()) / 6.0;
     // Rows of inverse(d) are the gradients of barycentric functions 1..3; function 0's
     // gradient is minus their sum.
@@ -25,7 +25,8 @@ Eigen::SparseMatrix<double> stiffness_matrix(const geo::TetMesh& mesh) {
     const Eigen::Matrix4d local = vol * g * g.transpose();
     for (int a = 0; a < 4; ++a) {
       for (int b = 0; b < 4; ++b) {
-        triplets.emplace_back(t[static_cast<std::size_t>(a)], t[static_cast<std::size_t>(b)], local(a, b));
+        triplets.emplace_back(t[static_cast<std::size_t>(a)], t[static_cast<std::size_t>(b)],
+                              local(a, b));
       }
     }
   }
@@ -116,8 +117,9 @@ Result<std::vector<Vec3>> solve_harmonic(const Eigen::SparseMatrix<double>& stif
         }
       }
       if (queue.size() != n) {
-        return failed_precondition("the harmonic system is singular: " + std::to_string(n - queue.size()) +
-                                   " vertices are not connected to any fixed vertex");
+        return failed_precondition(
+            "the harmonic system is singular: " + std::to_string(n - queue.size()) +
+            " vertices are not connected to any fixed vertex");
       }
     }
     std::vector<Eigen::Triplet<double>> trip;
@@ -143,8 +145,9 @@ Result<std::vector<Vec3>> solve_harmonic(const Eigen::SparseMatrix<double>& stif
     // chair map: 1.37 s with Eigen's SimplicialLDLT, see README for CHOLMOD's figure.
     Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> llt(kff);
     if (llt.info() != Eigen::Success) {
-      return failed_precondition("the harmonic system is not positive definite: a part of "
-                                 "the mesh has no fixed vertex");
+      return failed_precondition(
+          "the harmonic system is not positive definite: a part of "
+          "the mesh has no fixed vertex");
     }
     const Eigen::MatrixXd x = llt.solve(rhs);
     if (llt.info() != Eigen::Success || !x.allFinite()) {

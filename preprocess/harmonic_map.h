@@ -13,11 +13,10 @@
 /// a floor vertex fixes y = 0 and leaves x and z free (natural boundary condition), so it
 /// slides on the floor.
 
+#include <Eigen/SparseCore>
 #include <array>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/SparseCore>
 
 #include "core/common/status.h"
 #include "core/geometry/tet_mesh.h"

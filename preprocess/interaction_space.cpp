@@ -1,13 +1,12 @@
 #include "preprocess/interaction_space.h"
 
-#include <string_view>
-
 #include <algorithm>
-#include <cstdio>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <queue>
+#include <string_view>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -30,12 +29,13 @@ Status check_surface(const geo::TriMesh& mesh, const char* name) {
   const auto hits = geo::find_self_intersections(mesh, {.max_reported = 1});
   if (!hits.empty()) {
     const bool source = std::string_view(name) == "source surface";
-    return failed_precondition(std::string(name) + " intersects itself (triangles " + std::to_string(hits[0].first) +
-                               " and " + std::to_string(hits[0].second) + "); " +
-                               (source ? "TetGen cannot mesh a self-intersecting surface"
-                                       : "no fold-free map reaches it unless I2 may give way, which `hoi-preprocess "
-                                         "pair` allows when correspond.alignment: revolution starts the map (with "
-                                         "map.surface_slack)"));
+    return failed_precondition(
+        std::string(name) + " intersects itself (triangles " + std::to_string(hits[0].first) +
+        " and " + std::to_string(hits[0].second) + "); " +
+        (source ? "TetGen cannot mesh a self-intersecting surface"
+                : "no fold-free map reaches it unless I2 may give way, which `hoi-preprocess "
+                  "pair` allows when correspond.alignment: revolution starts the map (with "
+                  "map.surface_slack)"));
   }
   return {};
 }
@@ -68,10 +68,9 @@ void zip_rings(const Ring& a, const Ring& b, std::vector<Triangle>* out) {
     }
   }
   // Drop the degenerate triangles a pole (a one-vertex ring) produces.
-  out->erase(std::remove_if(out->begin(), out->end(),
-                            [](const Triangle& t) {
-                              return t[0] == t[1] || t[1] == t[2] || t[0] == t[2];
-                            }),
+  out->erase(std::remove_if(
+                 out->begin(), out->end(),
+                 [](const Triangle& t) { return t[0] == t[1] || t[1] == t[2] || t[0] == t[2]; }),
              out->end());
 }
 
@@ -108,8 +107,8 @@ Status InteractionSpaceOptions::validate() const {
 }
 
 Result<FloorCut> cut_at_floor(const geo::TriMesh& src, const geo::TriMesh& dst, double snap_m) {
-  const double size = std::max(geo::bounding_box(src).diagonal().norm(),
-                               geo::bounding_box(dst).diagonal().norm());
+  const double size =
+      std::max(geo::bounding_box(src).diagonal().norm(), geo::bounding_box(dst).diagonal().norm());
   std::vector<Vec3> p1 = src.positions;
   std::vector<Vec3> p2 = dst.positions;
   for (Vec3& p : p1) {
@@ -137,7 +136,8 @@ Result<FloorCut> cut_at_floor(const geo::TriMesh& src, const geo::TriMesh& dst, 
     const Vec3& b1 = p1[static_cast<std::size_t>(b)];
     const double t = a1.y() / (a1.y() - b1.y());
     Vec3 x1 = a1 + t * (b1 - a1);
-    Vec3 x2 = p2[static_cast<std::size_t>(a)] + t * (p2[static_cast<std::size_t>(b)] - p2[static_cast<std::size_t>(a)]);
+    Vec3 x2 = p2[static_cast<std::size_t>(a)] +
+              t * (p2[static_cast<std::size_t>(b)] - p2[static_cast<std::size_t>(a)]);
     x1.y() = 0.0;
     x2.y() = 0.0;
     const auto idx = static_cast<std::int32_t>(p1.size());
@@ -173,8 +173,9 @@ Result<FloorCut> cut_at_floor(const geo::TriMesh& src, const geo::TriMesh& dst, 
     }
     for (std::size_t k = 1; k + 1 < poly.size(); ++k) {
       const Triangle tri = {poly[0], poly[k], poly[k + 1]};
-      const Vec3 n = (p1[static_cast<std::size_t>(tri[1])] - p1[static_cast<std::size_t>(tri[0])])
-                         .cross(p1[static_cast<std::size_t>(tri[2])] - p1[static_cast<std::size_t>(tri[0])]);
+      const Vec3 n =
+          (p1[static_cast<std::size_t>(tri[1])] - p1[static_cast<std::size_t>(tri[0])])
+              .cross(p1[static_cast<std::size_t>(tri[2])] - p1[static_cast<std::size_t>(tri[0])]);
       const bool flat = p1[static_cast<std::size_t>(tri[0])].y() == 0.0 &&
                         p1[static_cast<std::size_t>(tri[1])].y() == 0.0 &&
                         p1[static_cast<std::size_t>(tri[2])].y() == 0.0;
@@ -220,12 +221,12 @@ Result<InteractionSpace> build_interaction_space(const geo::TriMesh& inner_sourc
                             std::to_string(inner_source.num_vertices()) + "/" +
                             std::to_string(inner_source.num_triangles()) + " vs " +
                             std::to_string(inner_target.num_vertices()) + "/" +
-                            std::to_string(inner_target.num_triangles()) +
-                            " vertices/triangles)");
+                            std::to_string(inner_target.num_triangles()) + " vertices/triangles)");
   }
   HOI_RETURN_IF_ERROR(check_surface(inner_source, "source surface"));
   if (options.target_may_intersect) {
-    HOI_RETURN_IF_ERROR(geo::check_closed_oriented_manifold(inner_target).with_context("target surface is not a closed oriented surface"));
+    HOI_RETURN_IF_ERROR(geo::check_closed_oriented_manifold(inner_target)
+                            .with_context("target surface is not a closed oriented surface"));
   } else {
     HOI_RETURN_IF_ERROR(check_surface(inner_target, "target surface"));
   }
@@ -233,7 +234,8 @@ Result<InteractionSpace> build_interaction_space(const geo::TriMesh& inner_sourc
   geo::TriMesh src = inner_source;
   geo::TriMesh dst = inner_target;
   if (options.floor_mode) {
-    HOI_ASSIGN_OR_RETURN(FloorCut cut, cut_at_floor(inner_source, inner_target, options.floor_snap_m));
+    HOI_ASSIGN_OR_RETURN(FloorCut cut,
+                         cut_at_floor(inner_source, inner_target, options.floor_snap_m));
     src = std::move(cut.source);
     dst = std::move(cut.target);
   }
@@ -254,8 +256,8 @@ Result<InteractionSpace> build_interaction_space(const geo::TriMesh& inner_sourc
                             : options.radius_factor * r_obj + options.radius_margin_m;
   if (radius <= 1.05 * r_obj) {
     return invalid_argument("outer radius " + std::to_string(radius) +
-                            " m does not clear the objects (they reach " +
-                            std::to_string(r_obj) + " m from the centre)");
+                            " m does not clear the objects (they reach " + std::to_string(r_obj) +
+                            " m from the centre)");
   }
   space.outer_radius_m = radius;
   const double h_outer = options.outer_edge_m > 0 ? options.outer_edge_m : radius / 3.0;
@@ -274,12 +276,15 @@ Result<InteractionSpace> build_interaction_space(const geo::TriMesh& inner_sourc
     const double theta = theta_max * k / n_rings;
     const double ring_r = radius * std::sin(theta);
     const bool pole = k == 0 || (!options.floor_mode && k == n_rings);
-    const int m = pole ? 1 : std::max(3, static_cast<int>(std::lround(2 * std::numbers::pi * ring_r / h_outer)));
+    const int m =
+        pole ? 1
+             : std::max(3, static_cast<int>(std::lround(2 * std::numbers::pi * ring_r / h_outer)));
     Ring ring;
     ring.offset = (k % 2) * std::numbers::pi / m;
     for (int s = 0; s < m; ++s) {
       const double phi = ring.offset + 2.0 * std::numbers::pi * s / m;
-      Vec3 p = space.center + Vec3(ring_r * std::cos(phi), radius * std::cos(theta), ring_r * std::sin(phi));
+      Vec3 p = space.center +
+               Vec3(ring_r * std::cos(phi), radius * std::cos(theta), ring_r * std::sin(phi));
       if (options.floor_mode && k == n_rings) p.y() = 0.0;
       if (pole) p = space.center + Vec3(0.0, k == 0 ? radius : -radius, 0.0);
       ring.vertices.push_back(static_cast<std::int32_t>(plc.points.size()));
@@ -290,7 +295,8 @@ Result<InteractionSpace> build_interaction_space(const geo::TriMesh& inner_sourc
   const auto outer_begin = ni;
   const auto outer_end = static_cast<std::int32_t>(plc.points.size());
   std::vector<Triangle> sphere_tris;
-  for (std::size_t k = 0; k + 1 < rings.size(); ++k) zip_rings(rings[k], rings[k + 1], &sphere_tris);
+  for (std::size_t k = 0; k + 1 < rings.size(); ++k)
+    zip_rings(rings[k], rings[k + 1], &sphere_tris);
   for (const Triangle& t : sphere_tris) plc.facets.push_back({{t[0], t[1], t[2]}});
 
   std::int32_t floor_begin = outer_end;
@@ -300,7 +306,9 @@ Result<InteractionSpace> build_interaction_space(const geo::TriMesh& inner_sourc
     // The cut loops: boundary edges of the cut surface (all at y = 0).
     std::unordered_set<std::uint64_t> directed;
     for (const Triangle& t : src.triangles) {
-      for (int k = 0; k < 3; ++k) directed.insert(edge_key(t[static_cast<std::size_t>(k)], t[static_cast<std::size_t>((k + 1) % 3)]));
+      for (int k = 0; k < 3; ++k)
+        directed.insert(
+            edge_key(t[static_cast<std::size_t>(k)], t[static_cast<std::size_t>((k + 1) % 3)]));
     }
     std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> segments;
     std::vector<Eigen::Vector2d> fixed_points;
@@ -328,7 +336,8 @@ Result<InteractionSpace> build_interaction_space(const geo::TriMesh& inner_sourc
     for (std::int32_t i = 0; i < ni; ++i) {
       const Vec3& p = src.positions[static_cast<std::size_t>(i)];
       if (p.y() != 0.0) continue;
-      footprint_r = std::max(footprint_r, Eigen::Vector2d(p.x() - space.center.x(), p.z() - space.center.z()).norm());
+      footprint_r = std::max(
+          footprint_r, Eigen::Vector2d(p.x() - space.center.x(), p.z() - space.center.z()).norm());
       if (!on_surface[static_cast<std::size_t>(i)]) {
         floor_facet.push_back({i});
         fixed_points.emplace_back(p.x(), p.z());
@@ -338,10 +347,12 @@ Result<InteractionSpace> build_interaction_space(const geo::TriMesh& inner_sourc
     // near the footprints to E's edge length at the rim.
     double near_h = 0.0;
     for (const auto& [a, b] : segments) near_h += (b - a).norm();
-    near_h = segments.empty() ? geo::mean_edge_length(src) : 1.5 * near_h / static_cast<double>(segments.size());
+    near_h = segments.empty() ? geo::mean_edge_length(src)
+                              : 1.5 * near_h / static_cast<double>(segments.size());
     near_h = std::clamp(near_h, 1e-3 * radius, h_outer);
     auto spacing = [&](double r) {
-      const double s = std::clamp((r - footprint_r) / std::max(radius - footprint_r, 1e-9), 0.0, 1.0);
+      const double s =
+          std::clamp((r - footprint_r) / std::max(radius - footprint_r, 1e-9), 0.0, 1.0);
       return near_h + (h_outer - near_h) * s;
     };
     floor_begin = static_cast<std::int32_t>(plc.points.size());
@@ -349,11 +360,13 @@ Result<InteractionSpace> build_interaction_space(const geo::TriMesh& inner_sourc
     int ring_index = 0;
     while (r < radius - 0.6 * h_outer) {
       const double h = spacing(r);
-      const int m = r == 0.0 ? 1 : std::max(3, static_cast<int>(std::lround(2 * std::numbers::pi * r / h)));
+      const int m =
+          r == 0.0 ? 1 : std::max(3, static_cast<int>(std::lround(2 * std::numbers::pi * r / h)));
       const double offset = (ring_index % 2) * std::numbers::pi / m;
       for (int s = 0; s < m; ++s) {
         const double phi = offset + 2.0 * std::numbers::pi * s / m;
-        const Eigen::Vector2d q(space.center.x() + r * std::cos(phi), space.center.z() + r * std::sin(phi));
+        const Eigen::Vector2d q(space.center.x() + r * std::cos(phi),
+                                space.center.z() + r * std::sin(phi));
         bool clear = true;
         for (const auto& [a, b] : segments) {
           if (point_segment_distance(q, a, b) < 0.6 * h) {
@@ -419,8 +432,11 @@ Result<InteractionSpace> build_interaction_space(const geo::TriMesh& inner_sourc
     const geo::Tet& tet = space.mesh.tets[t];
     for (int f = 0; f < 4; ++f) {
       const auto& lf = geo::kTetFaces[static_cast<std::size_t>(f)];
-      faces.emplace(geo::sorted_face_key(tet[static_cast<std::size_t>(lf[0])], tet[static_cast<std::size_t>(lf[1])], tet[static_cast<std::size_t>(lf[2])]),
-                    std::pair<std::int32_t, std::int8_t>{static_cast<std::int32_t>(t), static_cast<std::int8_t>(f)});
+      faces.emplace(geo::sorted_face_key(tet[static_cast<std::size_t>(lf[0])],
+                                         tet[static_cast<std::size_t>(lf[1])],
+                                         tet[static_cast<std::size_t>(lf[2])]),
+                    std::pair<std::int32_t, std::int8_t>{static_cast<std::int32_t>(t),
+                                                         static_cast<std::int8_t>(f)});
     }
   }
   std::unordered_set<std::uint64_t> inner_faces;
@@ -431,9 +447,12 @@ Result<InteractionSpace> build_interaction_space(const geo::TriMesh& inner_sourc
       const Vec3& b = src.positions[static_cast<std::size_t>(t[1])];
       const Vec3& c = src.positions[static_cast<std::size_t>(t[2])];
       char detail[200];
-      std::snprintf(detail, sizeof detail, " (vertices %d %d %d, area %.3g m², edges %.3g %.3g %.3g m)", t[0], t[1], t[2],
-                    0.5 * (b - a).cross(c - a).norm(), (b - a).norm(), (c - b).norm(), (a - c).norm());
-      return internal_error(std::string("TetGen did not preserve an inner-surface triangle") + detail);
+      std::snprintf(detail, sizeof detail,
+                    " (vertices %d %d %d, area %.3g m², edges %.3g %.3g %.3g m)", t[0], t[1], t[2],
+                    0.5 * (b - a).cross(c - a).norm(), (b - a).norm(), (c - b).norm(),
+                    (a - c).norm());
+      return internal_error(std::string("TetGen did not preserve an inner-surface triangle") +
+                            detail);
     }
     inner_faces.insert(key);
   }
@@ -445,7 +464,9 @@ Result<InteractionSpace> build_interaction_space(const geo::TriMesh& inner_sourc
     const geo::Tet& t = space.mesh.tets[static_cast<std::size_t>(bf.tet)];
     bool touches_outer = false;
     for (int k : geo::kTetFaces[static_cast<std::size_t>(bf.local_face)]) {
-      touches_outer |= (space.vertex_flags[static_cast<std::size_t>(t[static_cast<std::size_t>(k)])] & map::kVertexOuter) != 0;
+      touches_outer |=
+          (space.vertex_flags[static_cast<std::size_t>(t[static_cast<std::size_t>(k)])] &
+           map::kVertexOuter) != 0;
     }
     if (touches_outer && !seen[static_cast<std::size_t>(bf.tet)]) {
       seen[static_cast<std::size_t>(bf.tet)] = 1;
@@ -461,7 +482,10 @@ Result<InteractionSpace> build_interaction_space(const geo::TriMesh& inner_sourc
       const std::int32_t n = nbrs[static_cast<std::size_t>(t)][static_cast<std::size_t>(f)];
       if (n < 0 || seen[static_cast<std::size_t>(n)]) continue;
       const auto& lf = geo::kTetFaces[static_cast<std::size_t>(f)];
-      if (inner_faces.count(geo::sorted_face_key(tet[static_cast<std::size_t>(lf[0])], tet[static_cast<std::size_t>(lf[1])], tet[static_cast<std::size_t>(lf[2])]))) continue;
+      if (inner_faces.count(geo::sorted_face_key(tet[static_cast<std::size_t>(lf[0])],
+                                                 tet[static_cast<std::size_t>(lf[1])],
+                                                 tet[static_cast<std::size_t>(lf[2])])))
+        continue;
       seen[static_cast<std::size_t>(n)] = 1;
       queue.push(n);
     }

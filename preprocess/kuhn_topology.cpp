@@ -10,7 +10,8 @@ namespace {
 
 // The six tets of a cube (corner bits: x = 1, y = 2, z = 4), all around the diagonal 0–7;
 // marching_tets.cpp splits cubes the same way.
-constexpr int kCubeTets[6][4] = {{0, 1, 3, 7}, {0, 3, 2, 7}, {0, 2, 6, 7}, {0, 6, 4, 7}, {0, 4, 5, 7}, {0, 5, 1, 7}};
+constexpr int kCubeTets[6][4] = {{0, 1, 3, 7}, {0, 3, 2, 7}, {0, 2, 6, 7},
+                                 {0, 6, 4, 7}, {0, 4, 5, 7}, {0, 5, 1, 7}};
 
 Eigen::Vector3i corner_offset(int c) { return {c & 1, (c >> 1) & 1, (c >> 2) & 1}; }
 
@@ -22,7 +23,8 @@ struct Link {
 
 Link build_link() {
   Link link;
-  const Eigen::Vector3i base[7] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 0}, {1, 0, 1}, {0, 1, 1}, {1, 1, 1}};
+  const Eigen::Vector3i base[7] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 0},
+                                   {1, 0, 1}, {0, 1, 1}, {1, 1, 1}};
   for (int m = 0; m < 7; ++m) {
     link.offsets[static_cast<std::size_t>(2 * m)] = base[m];
     link.offsets[static_cast<std::size_t>(2 * m + 1)] = -base[m];
@@ -56,11 +58,13 @@ Link build_link() {
   for (std::size_t f = 0; f < 24; ++f) {
     link.triangles[f] = tris[f];
     for (int e = 0; e < 3; ++e) {
-      const int a = tris[f][static_cast<std::size_t>(e)], b = tris[f][static_cast<std::size_t>((e + 1) % 3)];
+      const int a = tris[f][static_cast<std::size_t>(e)],
+                b = tris[f][static_cast<std::size_t>((e + 1) % 3)];
       auto& adj = link.adjacent[static_cast<std::size_t>(a)];
       if (!(adj & (1u << b))) ++edges;
       adj = static_cast<std::uint16_t>(adj | (1u << b));
-      link.adjacent[static_cast<std::size_t>(b)] = static_cast<std::uint16_t>(link.adjacent[static_cast<std::size_t>(b)] | (1u << a));
+      link.adjacent[static_cast<std::size_t>(b)] =
+          static_cast<std::uint16_t>(link.adjacent[static_cast<std::size_t>(b)] | (1u << a));
     }
   }
   HOI_CHECK_MSG(edges == 36, "the Kuhn link must have 36 edges");  // V - E + F = 14 - 36 + 24 = 2
@@ -79,7 +83,8 @@ bool connected(std::uint16_t set, const Link& l) {
   while (frontier != 0) {
     std::uint16_t next = 0;
     for (std::uint16_t f = frontier; f != 0; f = static_cast<std::uint16_t>(f & (f - 1))) {
-      next = static_cast<std::uint16_t>(next | (l.adjacent[static_cast<std::size_t>(__builtin_ctz(f))] & set));
+      next = static_cast<std::uint16_t>(
+          next | (l.adjacent[static_cast<std::size_t>(__builtin_ctz(f))] & set));
     }
     frontier = static_cast<std::uint16_t>(next & ~seen);
     seen = static_cast<std::uint16_t>(seen | next);

@@ -17,10 +17,9 @@
 /// that holds iff A and B are both non-empty and connected (Alexander duality: the reduced
 /// H0 of B is H1 of A). Bertrand & Malandain 1994 give the cube-grid analogue.
 
+#include <Eigen/Core>
 #include <array>
 #include <cstdint>
-
-#include <Eigen/Core>
 
 namespace hoi::pre::kuhn {
 

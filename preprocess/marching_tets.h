@@ -8,9 +8,8 @@
 /// grid points with negative values. Vertices sit on the tet edges at the linear zero
 /// crossing; triangles are oriented with normals pointing from negative to positive values.
 
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 #include "core/geometry/tri_mesh.h"
 
@@ -28,13 +27,15 @@ struct GridFrame {
            static_cast<std::size_t>(cells.z());
   }
   std::size_t index(int i, int j, int k) const {
-    return (static_cast<std::size_t>(k) * static_cast<std::size_t>(cells.y()) + static_cast<std::size_t>(j)) *
+    return (static_cast<std::size_t>(k) * static_cast<std::size_t>(cells.y()) +
+            static_cast<std::size_t>(j)) *
                static_cast<std::size_t>(cells.x()) +
            static_cast<std::size_t>(i);
   }
   Eigen::Vector3i coords(std::size_t s) const {
     const auto nx = static_cast<std::size_t>(cells.x()), ny = static_cast<std::size_t>(cells.y());
-    return {static_cast<int>(s % nx), static_cast<int>((s / nx) % ny), static_cast<int>(s / (nx * ny))};
+    return {static_cast<int>(s % nx), static_cast<int>((s / nx) % ny),
+            static_cast<int>(s / (nx * ny))};
   }
   Vec3 point(std::size_t s) const { return origin_m + voxel_m * coords(s).cast<double>(); }
 };

@@ -1,16 +1,15 @@
 #include "preprocess/mesh_io.h"
 
+#include <OpenMesh/Core/IO/MeshIO.hh>
+#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <algorithm>
-#include <filesystem>
-#include <fstream>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <iterator>
 #include <sstream>
-
-#include <OpenMesh/Core/IO/MeshIO.hh>
-#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 
 #include "core/geometry/obj_text.h"
 
@@ -25,7 +24,8 @@ using OmMesh = OpenMesh::TriMesh_ArrayKernelT<DoubleTraits>;
 
 std::string extension_of(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return ext;
 }
 
@@ -85,11 +85,15 @@ Result<geo::TriMesh> read_tri_mesh(const std::string& path) {
 Status write_obj_exact(const std::string& path, const geo::TriMesh& mesh) {
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (f == nullptr) return Status(StatusCode::kUnavailable, "cannot write mesh file " + path);
-  std::fprintf(f, "# hoi mesh: %zu vertices, %zu triangles\n", mesh.positions.size(), mesh.triangles.size());
-  for (const Vec3& p : mesh.positions) std::fprintf(f, "v %.17g %.17g %.17g\n", p.x(), p.y(), p.z());
-  for (const auto& t : mesh.triangles) std::fprintf(f, "f %d %d %d\n", t[0] + 1, t[1] + 1, t[2] + 1);
+  std::fprintf(f, "# hoi mesh: %zu vertices, %zu triangles\n", mesh.positions.size(),
+               mesh.triangles.size());
+  for (const Vec3& p : mesh.positions)
+    std::fprintf(f, "v %.17g %.17g %.17g\n", p.x(), p.y(), p.z());
+  for (const auto& t : mesh.triangles)
+    std::fprintf(f, "f %d %d %d\n", t[0] + 1, t[1] + 1, t[2] + 1);
   const bool ok = std::ferror(f) == 0;
-  if (std::fclose(f) != 0 || !ok) return Status(StatusCode::kUnavailable, "cannot write mesh file " + path);
+  if (std::fclose(f) != 0 || !ok)
+    return Status(StatusCode::kUnavailable, "cannot write mesh file " + path);
   return {};
 }
 
@@ -103,11 +107,14 @@ Status write_tri_mesh(const std::string& path, const geo::TriMesh& mesh) {
   OmMesh om;
   std::vector<OmMesh::VertexHandle> handles;
   handles.reserve(mesh.positions.size());
-  for (const Vec3& p : mesh.positions) handles.push_back(om.add_vertex(OmMesh::Point(p.x(), p.y(), p.z())));
+  for (const Vec3& p : mesh.positions)
+    handles.push_back(om.add_vertex(OmMesh::Point(p.x(), p.y(), p.z())));
   for (const auto& t : mesh.triangles) {
-    const auto fh = om.add_face(handles[static_cast<std::size_t>(t[0])], handles[static_cast<std::size_t>(t[1])],
+    const auto fh = om.add_face(handles[static_cast<std::size_t>(t[0])],
+                                handles[static_cast<std::size_t>(t[1])],
                                 handles[static_cast<std::size_t>(t[2])]);
-    if (!fh.is_valid()) return invalid_argument("the mesh is not manifold; OpenMesh cannot store it");
+    if (!fh.is_valid())
+      return invalid_argument("the mesh is not manifold; OpenMesh cannot store it");
   }
   OpenMesh::IO::Options opt;
   if (ext == ".ply" || ext == ".stl") opt += OpenMesh::IO::Options::Binary;

@@ -84,7 +84,10 @@ Band median_band(const std::vector<Tri>& candidates, Key key, double band) {
 // at which a face's two sides are probed.
 struct Surface {
   explicit Surface(const geo::TriMesh& m)
-      : raw(m), tris(triangles_of(m)), winding(m), eps(1e-3 * geo::bounding_box(m).diagonal().norm()) {}
+      : raw(m),
+        tris(triangles_of(m)),
+        winding(m),
+        eps(1e-3 * geo::bounding_box(m).diagonal().norm()) {}
   const geo::TriMesh& raw;
   std::vector<Tri> tris;
   geo::FastWindingNumber winding;
@@ -107,23 +110,27 @@ Result<ObjectRegion> seat_top(const Surface& surface) {
   // anyone sits on: they are left out before the peak is looked for.
   std::vector<Tri> up;
   for (const Tri& t : surface.tris) {
-    if (t.normal.y() < min_cos || t.centroid.y() < kMinY - kBand || t.centroid.y() > kMaxY + kBand) continue;
+    if (t.normal.y() < min_cos || t.centroid.y() < kMinY - kBand || t.centroid.y() > kMaxY + kBand)
+      continue;
     if (surface.buried(t) || surface.covered(t, kCovered)) continue;
     up.push_back(t);
   }
   std::map<int, double> hist;
   for (const Tri& t : up) {
-    if (t.centroid.y() >= kMinY && t.centroid.y() <= kMaxY) hist[static_cast<int>(std::floor(t.centroid.y() / kBin))] += t.area;
+    if (t.centroid.y() >= kMinY && t.centroid.y() <= kMaxY)
+      hist[static_cast<int>(std::floor(t.centroid.y() / kBin))] += t.area;
   }
   if (hist.empty()) {
-    return invalid_argument("kind: seat, but nothing on the object faces up between 0.2 and 1.0 m above the floor "
-                            "(is it placed on the floor, +Y up, in metres?)");
+    return invalid_argument(
+        "kind: seat, but nothing on the object faces up between 0.2 and 1.0 m above the floor "
+        "(is it placed on the floor, +Y up, in metres?)");
   }
   // The peak with its neighbours: a seat top spans a few centimetres of height (a dished seat).
   int best = hist.begin()->first;
   double best_area = -1;
   for (const auto& [bin, area] : hist) {
-    const double around = area + (hist.count(bin - 1) ? hist[bin - 1] : 0.0) + (hist.count(bin + 1) ? hist[bin + 1] : 0.0);
+    const double around = area + (hist.count(bin - 1) ? hist[bin - 1] : 0.0) +
+                          (hist.count(bin + 1) ? hist[bin + 1] : 0.0);
     if (around > best_area) {
       best_area = around;
       best = bin;
@@ -141,9 +148,10 @@ Result<ObjectRegion> seat_top(const Surface& surface) {
     part.triangles.push_back(raw.triangles[static_cast<std::size_t>(t.index)]);
   }
   if (r.area_m2 < 0.01) {
-    return invalid_argument("kind: seat, but the largest upward-facing area at sitting height is only " +
-                            std::to_string(r.area_m2 * 1e4) + " cm² (at " + std::to_string(peak_y) +
-                            " m): no seat to sit on");
+    return invalid_argument(
+        "kind: seat, but the largest upward-facing area at sitting height is only " +
+        std::to_string(r.area_m2 * 1e4) + " cm² (at " + std::to_string(peak_y) +
+        " m): no seat to sit on");
   }
   // Percentiles over points spread on the seat by area, not over triangle centroids (a seat
   // top of two triangles has its centroids a third of the way in).
@@ -178,11 +186,14 @@ std::optional<ObjectRegion> backrest(const Surface& surface, const ObjectRegion&
   for (const Tri& t : surface.tris) {
     if (t.normal.z() < cos_forward || t.normal.y() > max_up) continue;
     if (t.centroid.y() < centre.y() + kAbove || t.centroid.y() > centre.y() + kTop) continue;
-    if (t.centroid.z() >= centre.z() || t.centroid.x() > left.x() + kSide || t.centroid.x() < right.x() - kSide) continue;
+    if (t.centroid.z() >= centre.z() || t.centroid.x() > left.x() + kSide ||
+        t.centroid.x() < right.x() - kSide)
+      continue;
     if (!surface.buried(t)) candidates.push_back(t);
   }
   if (candidates.empty()) return std::nullopt;
-  const Band band = median_band(candidates, [](const Tri& t) { return t.centroid.z(); }, kDepthBand);
+  const Band band = median_band(
+      candidates, [](const Tri& t) { return t.centroid.z(); }, kDepthBand);
   if (band.area < kMinArea) return std::nullopt;
   ObjectRegion r;
   r.name = "back";
@@ -197,20 +208,25 @@ std::optional<ObjectRegion> backrest(const Surface& surface, const ObjectRegion&
 // its depth (10 cm either way), not buried or covered; the ±3 cm band around their
 // area-weighted median height, with arm_left / arm_right (the area centroids of each side).
 std::optional<ObjectRegion> armrests(const Surface& surface, const ObjectRegion& seat) {
-  constexpr double kLow = 0.10, kHigh = 0.40, kInside = 0.03, kAlong = 0.10, kBand = 0.03, kMinArea = 0.004;
+  constexpr double kLow = 0.10, kHigh = 0.40, kInside = 0.03, kAlong = 0.10, kBand = 0.03,
+                   kMinArea = 0.004;
   const Vec3 centre = named_point(seat, "seat_center"), left = named_point(seat, "seat_left"),
              right = named_point(seat, "seat_right"), front = named_point(seat, "seat_front"),
              back = named_point(seat, "seat_back");
   const double min_cos = std::cos(30.0 * std::numbers::pi / 180.0);
   std::vector<Tri> candidates;
   for (const Tri& t : surface.tris) {
-    if (t.normal.y() < min_cos || t.centroid.y() < centre.y() + kLow || t.centroid.y() > centre.y() + kHigh) continue;
-    if (t.centroid.x() < left.x() - kInside && t.centroid.x() > right.x() + kInside) continue;  // over the seat
+    if (t.normal.y() < min_cos || t.centroid.y() < centre.y() + kLow ||
+        t.centroid.y() > centre.y() + kHigh)
+      continue;
+    if (t.centroid.x() < left.x() - kInside && t.centroid.x() > right.x() + kInside)
+      continue;  // over the seat
     if (t.centroid.z() > front.z() + kAlong || t.centroid.z() < back.z() - kAlong) continue;
     if (!surface.buried(t) && !surface.covered(t, 0.03)) candidates.push_back(t);
   }
   if (candidates.empty()) return std::nullopt;
-  const Band band = median_band(candidates, [](const Tri& t) { return t.centroid.y(); }, kBand);
+  const Band band = median_band(
+      candidates, [](const Tri& t) { return t.centroid.y(); }, kBand);
   ObjectRegion r;
   r.name = "arms";
   r.gated = false;
@@ -257,9 +273,12 @@ ObjectRegion end_band(const geo::TriMesh& raw, bool top_end) {
 
 const char* to_string(ObjectKind kind) {
   switch (kind) {
-    case ObjectKind::kSeat: return "seat";
-    case ObjectKind::kBike: return "bike";
-    case ObjectKind::kHandheld: return "handheld";
+    case ObjectKind::kSeat:
+      return "seat";
+    case ObjectKind::kBike:
+      return "bike";
+    case ObjectKind::kHandheld:
+      return "handheld";
   }
   return "?";
 }
@@ -268,7 +287,8 @@ geo::TriMesh refined_for_regions(const geo::TriMesh& raw, double max_edge_m) {
   geo::TriMesh out;
   out.positions = raw.positions;
   for (const auto& t : raw.triangles) {
-    const Vec3 a = raw.positions[static_cast<std::size_t>(t[0])], b = raw.positions[static_cast<std::size_t>(t[1])],
+    const Vec3 a = raw.positions[static_cast<std::size_t>(t[0])],
+               b = raw.positions[static_cast<std::size_t>(t[1])],
                c = raw.positions[static_cast<std::size_t>(t[2])];
     const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
     const int k = std::clamp(static_cast<int>(std::ceil(longest / max_edge_m)), 1, 64);
@@ -285,7 +305,8 @@ geo::TriMesh refined_for_regions(const geo::TriMesh& raw, double max_edge_m) {
     for (int j = 0; j < k; ++j) {
       for (int i = 0; i + j < k; ++i) {
         out.triangles.push_back({index(i, j), index(i + 1, j), index(i, j + 1)});
-        if (i + j + 1 < k) out.triangles.push_back({index(i + 1, j), index(i + 1, j + 1), index(i, j + 1)});
+        if (i + j + 1 < k)
+          out.triangles.push_back({index(i + 1, j), index(i + 1, j + 1), index(i, j + 1)});
       }
     }
   }
@@ -319,7 +340,8 @@ std::vector<std::int32_t> region_on_surface(const geo::TriMesh& raw, const Objec
                                             const geo::TriMesh& surface, double max_distance_m) {
   std::vector<std::int32_t> out;
   if (region.triangles.empty()) return out;
-  const std::unordered_set<std::int32_t> in_region(region.triangles.begin(), region.triangles.end());
+  const std::unordered_set<std::int32_t> in_region(region.triangles.begin(),
+                                                   region.triangles.end());
   const geo::TriangleTree raw_tree(raw);
   const double min_cos = std::cos(60.0 * std::numbers::pi / 180.0);
   const std::vector<Tri> raw_tris = triangles_of(raw);
@@ -334,7 +356,8 @@ std::vector<std::int32_t> region_on_surface(const geo::TriMesh& raw, const Objec
   return out;
 }
 
-RegionFidelity region_fidelity(const geo::TriMesh& raw, const ObjectRegion& region, const geo::TriMesh& inner,
+RegionFidelity region_fidelity(const geo::TriMesh& raw, const ObjectRegion& region,
+                               const geo::TriMesh& inner,
                                const std::vector<std::int32_t>* inner_part, int samples) {
   constexpr double kNearPart = 0.1;
   RegionFidelity f;
@@ -344,23 +367,28 @@ RegionFidelity region_fidelity(const geo::TriMesh& raw, const ObjectRegion& regi
     part = raw;
   } else {
     part.positions = raw.positions;
-    for (std::int32_t t : region.triangles) part.triangles.push_back(raw.triangles[static_cast<std::size_t>(t)]);
+    for (std::int32_t t : region.triangles)
+      part.triangles.push_back(raw.triangles[static_cast<std::size_t>(t)]);
   }
   std::vector<double> d;
   if (inner_part != nullptr && !inner_part->empty() && !region.triangles.empty()) {
     geo::TriMesh image;
     image.positions = inner.positions;
-    for (std::int32_t t : *inner_part) image.triangles.push_back(inner.triangles[static_cast<std::size_t>(t)]);
+    for (std::int32_t t : *inner_part)
+      image.triangles.push_back(inner.triangles[static_cast<std::size_t>(t)]);
     const geo::TriangleTree image_tree(image), part_tree(part);
-    for (const Vec3& p : sample_surface(part, samples, 3)) d.push_back(image_tree.closest(p).distance);
+    for (const Vec3& p : sample_surface(part, samples, 3))
+      d.push_back(image_tree.closest(p).distance);
     f.raw_to_inner = summarize_distances(std::move(d));
     d.clear();
-    for (const Vec3& p : sample_surface(image, samples, 4)) d.push_back(part_tree.closest(p).distance);
+    for (const Vec3& p : sample_surface(image, samples, 4))
+      d.push_back(part_tree.closest(p).distance);
     f.inner_to_raw = summarize_distances(std::move(d));
     return f;
   }
   const geo::TriangleTree inner_tree(inner), raw_tree(raw);
-  for (const Vec3& p : sample_surface(part, samples, 3)) d.push_back(inner_tree.closest(p).distance);
+  for (const Vec3& p : sample_surface(part, samples, 3))
+    d.push_back(inner_tree.closest(p).distance);
   f.raw_to_inner = summarize_distances(std::move(d));
   d.clear();
   std::unordered_set<std::int32_t> in_region(region.triangles.begin(), region.triangles.end());
@@ -368,7 +396,8 @@ RegionFidelity region_fidelity(const geo::TriMesh& raw, const ObjectRegion& regi
     const geo::ClosestPoint c = raw_tree.closest(p);
     // A part of I with no counterpart on this object (a chair's back over a backless
     // stool's seat) is not the part's fidelity; raw → inner catches an I that misses it.
-    if (region.triangles.empty() || (in_region.count(c.triangle) && c.distance <= kNearPart)) d.push_back(c.distance);
+    if (region.triangles.empty() || (in_region.count(c.triangle) && c.distance <= kNearPart))
+      d.push_back(c.distance);
   }
   f.inner_to_raw = summarize_distances(std::move(d));
   return f;

@@ -44,7 +44,7 @@ const char* to_string(ObjectKind kind);
 
 /// A detected part: the raw triangles it covers and its named points (object frame, metres).
 struct ObjectRegion {
-  std::string name;               ///< "seat", "rim"
+  std::string name;  ///< "seat", "rim"
   std::vector<std::int32_t> triangles;
   double area_m2 = 0.0;
   std::vector<std::pair<std::string, Vec3>> points;  ///< e.g. seat_center, seat_front
@@ -86,7 +86,9 @@ struct RegionFidelity {
 /// does the source's seat land on this seat and cover it? — else raw points of the region →
 /// `inner`, and `inner` points whose closest raw point lies in the region within 10 cm → raw.
 /// `samples` points each way.
-RegionFidelity region_fidelity(const geo::TriMesh& raw, const ObjectRegion& region, const geo::TriMesh& inner,
-                               const std::vector<std::int32_t>* inner_part = nullptr, int samples = 3000);
+RegionFidelity region_fidelity(const geo::TriMesh& raw, const ObjectRegion& region,
+                               const geo::TriMesh& inner,
+                               const std::vector<std::int32_t>* inner_part = nullptr,
+                               int samples = 3000);
 
 }  // namespace hoi::pre

@@ -25,7 +25,9 @@ using Clock = std::chrono::steady_clock;
 // How far a given landmark named like a found point (seat_center, ...) may lie from it, metres.
 constexpr double kLandmarkTolerance = 0.1;
 
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 // Forwards a stage's progress, keeping its fractions non-decreasing (a stage that retries,
 // such as the offset surface on a wider grid, must not make a bar run backwards).
@@ -48,8 +50,8 @@ class StageProgress {
   double last_ = 0.0;
 };
 
-Status write_intermediate(const PairRunOptions& options, const std::string& file, const geo::TriMesh& mesh,
-                          PairSummary* summary) {
+Status write_intermediate(const PairRunOptions& options, const std::string& file,
+                          const geo::TriMesh& mesh, PairSummary* summary) {
   if (options.keep_intermediate_dir.empty()) return {};
   const std::string path = (std::filesystem::path(options.keep_intermediate_dir) / file).string();
   HOI_RETURN_IF_ERROR(write_tri_mesh(path, mesh).with_context("--keep-intermediate"));
@@ -76,7 +78,8 @@ std::string num(double v) {
 }
 }  // namespace
 
-Result<map::MapData> run_pair(const PairSpec& spec, const PairRunOptions& options, PairSummary* summary) {
+Result<map::MapData> run_pair(const PairSpec& spec, const PairRunOptions& options,
+                              PairSummary* summary) {
   const auto t_start = Clock::now();
   PairSummary local_summary;
   PairSummary& s = summary != nullptr ? *summary : local_summary;
@@ -89,7 +92,9 @@ Result<map::MapData> run_pair(const PairSpec& spec, const PairRunOptions& option
   if (!options.keep_intermediate_dir.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(options.keep_intermediate_dir, ec);
-    if (ec) return failed("import", invalid_argument("cannot create " + options.keep_intermediate_dir + ": " + ec.message()));
+    if (ec)
+      return failed("import", invalid_argument("cannot create " + options.keep_intermediate_dir +
+                                               ": " + ec.message()));
   }
 
   // import
@@ -109,14 +114,17 @@ Result<map::MapData> run_pair(const PairSpec& spec, const PairRunOptions& option
       const Eigen::AlignedBox3d box = geo::bounding_box(k == 0 ? *raw_source : *raw_target);
       const double tol = 0.05 * box.sizes().maxCoeff();
       if (box.max().y() <= 0.0 || box.min().y() > tol) {
-        return failed("import", invalid_argument(std::string(name) + " spans y = " + num(box.min().y()) + ".." +
-                                                 num(box.max().y()) + " m: in floor mode it must stand on y = 0 "
+        return failed("import", invalid_argument(std::string(name) + " spans y = " +
+                                                 num(box.min().y()) + ".." + num(box.max().y()) +
+                                                 " m: in floor mode it must stand on y = 0 "
                                                  "(check placement and up)"));
       }
     }
   }
-  if (Status w = write_intermediate(options, "source_imported.obj", *raw_source, &s); !w.ok()) return failed("import", w);
-  if (Status w = write_intermediate(options, "target_imported.obj", *raw_target, &s); !w.ok()) return failed("import", w);
+  if (Status w = write_intermediate(options, "source_imported.obj", *raw_source, &s); !w.ok())
+    return failed("import", w);
+  if (Status w = write_intermediate(options, "target_imported.obj", *raw_target, &s); !w.ok())
+    return failed("import", w);
   s.timings.import_s = seconds_since(t0);
   import_progress(1.0, "imported " + std::to_string(s.source.raw_triangles) + " + " +
                            std::to_string(s.target.raw_triangles) + " triangles");
@@ -129,12 +137,14 @@ Result<map::MapData> run_pair(const PairSpec& spec, const PairRunOptions& option
   PairObjectSummary* object_summaries[2] = {&s.source, &s.target};
   const geo::TriMesh* raws[2] = {&*raw_source, &*raw_target};
   // The raw surfaces the contact parts are found and measured on (refined_for_regions).
-  const geo::TriMesh part_surfaces[2] = {refined_for_regions(*raw_source), refined_for_regions(*raw_target)};
+  const geo::TriMesh part_surfaces[2] = {refined_for_regions(*raw_source),
+                                         refined_for_regions(*raw_target)};
   // The contact parts, from the raw geometry: a seat pair without a seat fails here, before
   // the work.
   for (int k = 0; k < 2; ++k) {
     auto regions = find_regions(part_surfaces[k], spec.kind);
-    if (!regions.ok()) return failed("import", regions.status().with_context(k == 0 ? "source" : "target"));
+    if (!regions.ok())
+      return failed("import", regions.status().with_context(k == 0 ? "source" : "target"));
     object_summaries[k]->regions = std::move(regions).value();
     // --keep-intermediate: each part as a mesh of the raw faces it covers.
     for (const ObjectRegion& region : object_summaries[k]->regions) {
@@ -143,15 +153,20 @@ Result<map::MapData> run_pair(const PairSpec& spec, const PairRunOptions& option
       for (std::int32_t t : region.triangles) {
         std::array<std::int32_t, 3> tri{};
         for (int c = 0; c < 3; ++c) {
-          const std::int32_t v = part_surfaces[k].triangles[static_cast<std::size_t>(t)][static_cast<std::size_t>(c)];
-          const auto [it, added] = index.emplace(v, static_cast<std::int32_t>(part.positions.size()));
-          if (added) part.positions.push_back(part_surfaces[k].positions[static_cast<std::size_t>(v)]);
+          const std::int32_t v =
+              part_surfaces[k].triangles[static_cast<std::size_t>(t)][static_cast<std::size_t>(c)];
+          const auto [it, added] =
+              index.emplace(v, static_cast<std::int32_t>(part.positions.size()));
+          if (added)
+            part.positions.push_back(part_surfaces[k].positions[static_cast<std::size_t>(v)]);
           tri[static_cast<std::size_t>(c)] = it->second;
         }
         part.triangles.push_back(tri);
       }
-      const std::string file = std::string(k == 0 ? "source" : "target") + "_part_" + region.name + ".obj";
-      if (Status w = write_intermediate(options, file, part, &s); !w.ok()) return failed("import", w);
+      const std::string file =
+          std::string(k == 0 ? "source" : "target") + "_part_" + region.name + ".obj";
+      if (Status w = write_intermediate(options, file, part, &s); !w.ok())
+        return failed("import", w);
     }
   }
   // Given landmarks named like a found point (seat_center, ...) must agree with it: one that
@@ -163,11 +178,13 @@ Result<map::MapData> run_pair(const PairSpec& spec, const PairRunOptions& option
           const Vec3& given = k == 0 ? l.source : l.target;
           if (name != l.name || (given - p).norm() <= kLandmarkTolerance) continue;
           std::ostringstream msg;
-          msg << std::fixed << std::setprecision(3) << "landmark " << l.name << ": its " << (k == 0 ? "source" : "target")
-              << " point [" << given.x() << ", " << given.y() << ", " << given.z() << "] is " << (given - p).norm()
-              << " m from the " << name << " found on the raw " << (k == 0 ? "source" : "target") << " [" << p.x() << ", "
+          msg << std::fixed << std::setprecision(3) << "landmark " << l.name << ": its "
+              << (k == 0 ? "source" : "target") << " point [" << given.x() << ", " << given.y()
+              << ", " << given.z() << "] is " << (given - p).norm() << " m from the " << name
+              << " found on the raw " << (k == 0 ? "source" : "target") << " [" << p.x() << ", "
               << p.y() << ", " << p.z() << "] (more than " << kLandmarkTolerance
-              << " m): it contradicts the part found there; correct it, or give it another name to keep it";
+              << " m): it contradicts the part found there; correct it, or give it another name to "
+                 "keep it";
           return failed("import", invalid_argument(msg.str()));
         }
       }
@@ -198,12 +215,15 @@ Result<map::MapData> run_pair(const PairSpec& spec, const PairRunOptions& option
   }
   for (int k = 0; k < 2; ++k) {
     StageProgress progress(options.progress, stage_names[k]);
-    if (k == 1) progress(0.0, "cleaning " + std::to_string(raws[k]->num_triangles()) + " triangles (in parallel)");
+    if (k == 1)
+      progress(0.0,
+               "cleaning " + std::to_string(raws[k]->num_triangles()) + " triangles (in parallel)");
     if (!runs[k].mesh.ok()) return failed(stage_names[k], runs[k].mesh.status());
     cleaned[k] = std::move(runs[k].mesh).value();
     object_summaries[k]->cleaned = true;
     object_summaries[k]->clean_vertices = cleaned[k].num_vertices();
-    if (Status w = write_intermediate(options, clean_files[k], cleaned[k], &s); !w.ok()) return failed(stage_names[k], w);
+    if (Status w = write_intermediate(options, clean_files[k], cleaned[k], &s); !w.ok())
+      return failed(stage_names[k], w);
     (k == 0 ? s.timings.clean_source_s : s.timings.clean_target_s) = runs[k].seconds;
     char msg[128];
     std::snprintf(msg, sizeof msg, "%zu vertices, mean offset %.4f m", cleaned[k].num_vertices(),
@@ -240,9 +260,11 @@ Result<map::MapData> run_pair(const PairSpec& spec, const PairRunOptions& option
   StageProgress correspond_progress(options.progress, "correspond");
   CorrespondOptions nicp = spec.correspond;
   nicp.progress = correspond_progress.fn();
-  if (spec.correspond.alignment == CorrespondOptions::Alignment::kBoundingBox) nicp.parts = std::move(parts);
+  if (spec.correspond.alignment == CorrespondOptions::Alignment::kBoundingBox)
+    nicp.parts = std::move(parts);
   s.landmarks = spec.landmarks;
-  if (s.landmarks.empty() && spec.auto_landmarks && spec.correspond.alignment == CorrespondOptions::Alignment::kBoundingBox) {
+  if (s.landmarks.empty() && spec.auto_landmarks &&
+      spec.correspond.alignment == CorrespondOptions::Alignment::kBoundingBox) {
     // Seat onto seat: the named points both objects' parts have, paired by name.
     // Only the gated parts' points (the seat's): a backrest's centre differs in height from
     // chair to chair as a matter of design, and would tilt the fit of the seat.
@@ -277,15 +299,17 @@ Result<map::MapData> run_pair(const PairSpec& spec, const PairRunOptions& option
       l.target = to + (l.source - from);
     }
   }
-  Result<geo::TriMesh> deformed = correspond(cleaned[0], cleaned[1], s.landmarks, nicp, &s.correspond);
+  Result<geo::TriMesh> deformed =
+      correspond(cleaned[0], cleaned[1], s.landmarks, nicp, &s.correspond);
   if (!deformed.ok()) return failed("correspond", deformed.status());
   s.corresponded = true;
-  if (Status w = write_intermediate(options, "source_deformed.obj", *deformed, &s); !w.ok()) return failed("correspond", w);
+  if (Status w = write_intermediate(options, "source_deformed.obj", *deformed, &s); !w.ok())
+    return failed("correspond", w);
   s.timings.correspond_s = seconds_since(t0);
   {
     char msg[128];
-    std::snprintf(msg, sizeof msg, "residual mean %.4f m, back %.4f m", s.correspond.mean_residual_m,
-                  s.correspond.mean_back_residual_m);
+    std::snprintf(msg, sizeof msg, "residual mean %.4f m, back %.4f m",
+                  s.correspond.mean_residual_m, s.correspond.mean_back_residual_m);
     correspond_progress(1.0, msg);
   }
 
@@ -298,20 +322,25 @@ Result<map::MapData> run_pair(const PairSpec& spec, const PairRunOptions& option
   map_options.progress = map_progress.fn();
   map_options.untangle.stop_if_unfixable = options.stop_if_unfixable;
   if (s.correspond.revolution) map_options.initial_warp = s.correspond.revolution->function();
-  // The matched gated parts (the seat) give way far less than the rest (BuildMapOptions::on_contact).
+  // The matched gated parts (the seat) give way far less than the rest
+  // (BuildMapOptions::on_contact).
   std::shared_ptr<const geo::TriangleTree> exact_parts;
   {
     geo::TriMesh parts_mesh;
     parts_mesh.positions = cleaned[0].positions;
     for (const CorrespondPart& part : nicp.parts) {
-      const bool gated = std::any_of(s.source.regions.begin(), s.source.regions.end(),
-                                     [&](const ObjectRegion& r) { return r.name == part.name && r.gated; });
+      const bool gated =
+          std::any_of(s.source.regions.begin(), s.source.regions.end(),
+                      [&](const ObjectRegion& r) { return r.name == part.name && r.gated; });
       if (part.target_triangles.empty() || !gated) continue;
-      for (std::int32_t f : part.source_triangles) parts_mesh.triangles.push_back(cleaned[0].triangles[static_cast<std::size_t>(f)]);
+      for (std::int32_t f : part.source_triangles)
+        parts_mesh.triangles.push_back(cleaned[0].triangles[static_cast<std::size_t>(f)]);
     }
     if (!parts_mesh.triangles.empty()) {
       exact_parts = std::make_shared<const geo::TriangleTree>(std::move(parts_mesh));
-      map_options.on_contact = [exact_parts](const Vec3& p) { return exact_parts->closest(p).distance <= 1e-9; };
+      map_options.on_contact = [exact_parts](const Vec3& p) {
+        return exact_parts->closest(p).distance <= 1e-9;
+      };
     }
   }
   // The map's distance fields describe the objects as imported: the real surfaces.
@@ -324,8 +353,9 @@ Result<map::MapData> run_pair(const PairSpec& spec, const PairRunOptions& option
   s.map_stats = built->stats;
   s.unfixable_tets = untangled.unfixable;
   // Strictly turned: the floor cut may leave I1 a sliver of no area, which is not a flip.
-  s.final_flipped_triangles = geo::count_flipped(built->inner_source_positions, built->inner_target_positions,
-                                                 built->inner_triangles, /*count_degenerate=*/false);
+  s.final_flipped_triangles =
+      geo::count_flipped(built->inner_source_positions, built->inner_target_positions,
+                         built->inner_triangles, /*count_degenerate=*/false);
   s.final_self_intersections = static_cast<int>(
       geo::find_self_intersections(built->inner_target(), {.max_reported = 1000}).size());
   s.fold_free_stage = untangled;
@@ -336,7 +366,9 @@ Result<map::MapData> run_pair(const PairSpec& spec, const PairRunOptions& option
     // The image of each matched source part on I1 (and, sharing its triangles, on I2).
     std::vector<std::pair<std::string, std::vector<std::int32_t>>> images;
     for (const ObjectRegion& region : s.source.regions) {
-      if (region.matched) images.emplace_back(region.name, region_on_surface(part_surfaces[0], region, inner[0], 0.02));
+      if (region.matched)
+        images.emplace_back(region.name,
+                            region_on_surface(part_surfaces[0], region, inner[0], 0.02));
     }
     for (int k = 0; k < 2; ++k) {
       PairObjectSummary& o = *object_summaries[k];
@@ -358,10 +390,11 @@ Result<map::MapData> run_pair(const PairSpec& spec, const PairRunOptions& option
             text << std::fixed << std::setprecision(1) << 100 * m << " cm";
             return text.str();
           };
-          const std::string msg = (s.unfaithful.empty() ? "" : "; ") + side + " " + region.name + ": " + inner_name +
-                                  " is " + cm(f.p95_m()) + " (p95) from the raw " + side + "'s " + region.name +
-                                  " (raw to " + inner_name + " " + cm(f.raw_to_inner.p95_m) + ", " + inner_name +
-                                  " to raw " + cm(f.inner_to_raw.p95_m) + "; bound " + cm(spec.max_contact_p95_m) + ")";
+          const std::string msg =
+              (s.unfaithful.empty() ? "" : "; ") + side + " " + region.name + ": " + inner_name +
+              " is " + cm(f.p95_m()) + " (p95) from the raw " + side + "'s " + region.name +
+              " (raw to " + inner_name + " " + cm(f.raw_to_inner.p95_m) + ", " + inner_name +
+              " to raw " + cm(f.inner_to_raw.p95_m) + "; bound " + cm(spec.max_contact_p95_m) + ")";
           s.unfaithful += msg;
           s.faithful = false;
         }
@@ -373,11 +406,14 @@ Result<map::MapData> run_pair(const PairSpec& spec, const PairRunOptions& option
     i1.positions = built->inner_source_positions;
     i2.positions = built->inner_target_positions;
     i1.triangles = i2.triangles = built->inner_triangles;
-    if (Status w = write_intermediate(options, "I1.obj", i1, &s); !w.ok()) return failed("build_map", w);
-    if (Status w = write_intermediate(options, "I2.obj", i2, &s); !w.ok()) return failed("build_map", w);
+    if (Status w = write_intermediate(options, "I1.obj", i1, &s); !w.ok())
+      return failed("build_map", w);
+    if (Status w = write_intermediate(options, "I2.obj", i2, &s); !w.ok())
+      return failed("build_map", w);
   }
   s.timings.build_map_s = seconds_since(t0);
-  map_progress(1.0, std::to_string(s.map_stats.tets) + " tets, " + std::to_string(s.map_stats.inverted_tets_after) +
+  map_progress(1.0, std::to_string(s.map_stats.tets) + " tets, " +
+                        std::to_string(s.map_stats.inverted_tets_after) +
                         " inverted after the fold-free stage");
   s.timings.total_s = seconds_since(t_start);
   return built;

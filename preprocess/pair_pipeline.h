@@ -27,7 +27,8 @@ namespace hoi::pre {
 
 /// One progress event: the stage's name, its fraction done (0..1, non-decreasing within the
 /// stage), and a message.
-using PairProgressFn = std::function<void(std::string_view stage, double fraction, std::string_view message)>;
+using PairProgressFn =
+    std::function<void(std::string_view stage, double fraction, std::string_view message)>;
 
 struct PairRunOptions {
   PairProgressFn progress;  ///< optional; called on the calling thread

@@ -18,23 +18,29 @@ namespace {
 // Collects every problem of a spec with its key path and position; the spec is refused if any.
 using SpecReader = yaml::Reader;
 
-void read_clean(SpecReader& r, const YAML::Node& node, const std::string& path, CleanOptions* clean) {
+void read_clean(SpecReader& r, const YAML::Node& node, const std::string& path,
+                CleanOptions* clean) {
   if (!node) return;
-  if (!r.expect_map(node, path, {"resolution", "voxel_m", "band_voxels", "fill_max_voxels", "target_vertices",
-                                  "shrink_steps", "min_offset_voxels"})) {
+  if (!r.expect_map(node, path,
+                    {"resolution", "voxel_m", "band_voxels", "fill_max_voxels", "target_vertices",
+                     "shrink_steps", "min_offset_voxels"})) {
     return;
   }
   r.integer(node["resolution"], path + ".resolution", 8, 512, &clean->surface.cells);
   r.number(node["voxel_m"], path + ".voxel_m", 1e-4, 1.0, &clean->surface.voxel_m);
   r.number(node["band_voxels"], path + ".band_voxels", 0.5, 4.0, &clean->surface.band_voxels);
-  r.number(node["fill_max_voxels"], path + ".fill_max_voxels", 0.0, 16.0, &clean->surface.fill_max_voxels);
-  r.integer(node["target_vertices"], path + ".target_vertices", 100, 200000, &clean->target_vertices);
+  r.number(node["fill_max_voxels"], path + ".fill_max_voxels", 0.0, 16.0,
+           &clean->surface.fill_max_voxels);
+  r.integer(node["target_vertices"], path + ".target_vertices", 100, 200000,
+            &clean->target_vertices);
   r.integer(node["shrink_steps"], path + ".shrink_steps", 1, 10000, &clean->shrink.max_steps);
-  r.number(node["min_offset_voxels"], path + ".min_offset_voxels", 0.0, 10.0, &clean->min_offset_voxels);
+  r.number(node["min_offset_voxels"], path + ".min_offset_voxels", 0.0, 10.0,
+           &clean->min_offset_voxels);
 }
 
-void read_object(SpecReader& r, const YAML::Node& node, const std::string& path, const std::filesystem::path& base_dir,
-                 const CleanOptions& clean, PairObjectSpec* object) {
+void read_object(SpecReader& r, const YAML::Node& node, const std::string& path,
+                 const std::filesystem::path& base_dir, const CleanOptions& clean,
+                 PairObjectSpec* object) {
   object->clean = clean;
   if (!r.expect_map(node, path, {"mesh", "units", "up", "placement", "clean"})) return;
   std::string mesh;
@@ -47,7 +53,8 @@ void read_object(SpecReader& r, const YAML::Node& node, const std::string& path,
     object->mesh = p.lexically_normal().string();
     std::error_code ec;
     if (!std::filesystem::is_regular_file(p, ec)) {
-      r.missing_file(mesh_node.Mark(), path + ".mesh", "mesh file " + object->mesh + " does not exist");
+      r.missing_file(mesh_node.Mark(), path + ".mesh",
+                     "mesh file " + object->mesh + " does not exist");
     }
   }
   r.number_or_auto(node["units"], path + ".units", 1e-6, 1e6, &object->import.metres_per_unit);
@@ -77,8 +84,10 @@ void read_object(SpecReader& r, const YAML::Node& node, const std::string& path,
         r.vec3(pl["translation"], pp + ".translation", &object->placement.translation_m);
       }
     } else {
-      r.error(pl.Mark(), pp, "expected auto, file or a map {center: true|false, yaw_deg: d, translation: [x, y, z]}, got " +
-                                 SpecReader::describe(pl));
+      r.error(pl.Mark(), pp,
+              "expected auto, file or a map {center: true|false, yaw_deg: d, translation: [x, y, "
+              "z]}, got " +
+                  SpecReader::describe(pl));
     }
   }
   read_clean(r, node["clean"], path + ".clean", &object->clean);
@@ -87,7 +96,8 @@ void read_object(SpecReader& r, const YAML::Node& node, const std::string& path,
 void read_landmarks(SpecReader& r, const YAML::Node& node, std::vector<Landmark>* out) {
   if (!node) return;
   if (!node.IsSequence()) {
-    r.error(node.Mark(), "landmarks", "expected a list of {name, source, target}, got " + SpecReader::describe(node));
+    r.error(node.Mark(), "landmarks",
+            "expected a list of {name, source, target}, got " + SpecReader::describe(node));
     return;
   }
   std::set<std::string> names;
@@ -118,65 +128,79 @@ void read_landmarks(SpecReader& r, const YAML::Node& node, std::vector<Landmark>
 void read_correspond(SpecReader& r, const YAML::Node& node, CorrespondOptions* nicp) {
   if (!node) return;
   if (!r.expect_map(node, "correspond",
-                    {"rigid_icp", "rigid_iterations", "rigid_trim_fraction", "rigid_max_angle_deg", "stiffness",
-                     "iterations_per_stiffness",
-                     "landmark_weight", "max_match_distance", "max_normal_angle_deg", "match_facing", "alignment",
+                    {"rigid_icp", "rigid_iterations", "rigid_trim_fraction", "rigid_max_angle_deg",
+                     "stiffness", "iterations_per_stiffness", "landmark_weight",
+                     "max_match_distance", "max_normal_angle_deg", "match_facing", "alignment",
                      "revolution_smoothing", "revolution_wall_band", "nonrigid"})) {
     return;
   }
   r.boolean(node["nonrigid"], "correspond.nonrigid", &nicp->nonrigid);
-  r.integer(node["revolution_smoothing"], "correspond.revolution_smoothing", 0, 10000, &nicp->revolution.smoothing_passes);
-  r.number(node["revolution_wall_band"], "correspond.revolution_wall_band", 0.0, 0.95, &nicp->revolution.wall_band);
+  r.integer(node["revolution_smoothing"], "correspond.revolution_smoothing", 0, 10000,
+            &nicp->revolution.smoothing_passes);
+  r.number(node["revolution_wall_band"], "correspond.revolution_wall_band", 0.0, 0.95,
+           &nicp->revolution.wall_band);
   if (std::string a; node["alignment"] && r.string(node["alignment"], "correspond.alignment", &a)) {
     if (a == "bbox") {
       nicp->alignment = CorrespondOptions::Alignment::kBoundingBox;
     } else if (a == "revolution") {
       nicp->alignment = CorrespondOptions::Alignment::kRevolution;
     } else {
-      r.error(node["alignment"].Mark(), "correspond.alignment", "expected bbox or revolution, got '" + a + "'");
+      r.error(node["alignment"].Mark(), "correspond.alignment",
+              "expected bbox or revolution, got '" + a + "'");
     }
   }
   r.boolean(node["rigid_icp"], "correspond.rigid_icp", &nicp->rigid_icp);
-  r.integer(node["rigid_iterations"], "correspond.rigid_iterations", 1, 1000, &nicp->rigid.max_iterations);
-  r.number(node["rigid_trim_fraction"], "correspond.rigid_trim_fraction", 0.05, 1.0, &nicp->rigid.trim_fraction);
-  r.number(node["rigid_max_angle_deg"], "correspond.rigid_max_angle_deg", 0.1, 180.0, &nicp->rigid.max_angle_deg);
+  r.integer(node["rigid_iterations"], "correspond.rigid_iterations", 1, 1000,
+            &nicp->rigid.max_iterations);
+  r.number(node["rigid_trim_fraction"], "correspond.rigid_trim_fraction", 0.05, 1.0,
+           &nicp->rigid.trim_fraction);
+  r.number(node["rigid_max_angle_deg"], "correspond.rigid_max_angle_deg", 0.1, 180.0,
+           &nicp->rigid.max_angle_deg);
   if (const YAML::Node s = node["stiffness"]) {
     if (!s.IsSequence() || s.size() == 0) {
-      r.error(s.Mark(), "correspond.stiffness", "expected a non-empty list of positive numbers, got " + SpecReader::describe(s));
+      r.error(s.Mark(), "correspond.stiffness",
+              "expected a non-empty list of positive numbers, got " + SpecReader::describe(s));
     } else {
       std::vector<double> values;
       for (std::size_t i = 0; i < s.size(); ++i) {
         double v = 0;
-        if (r.number(s[i], "correspond.stiffness[" + std::to_string(i) + "]", 1e-6, 1e6, &v)) values.push_back(v);
+        if (r.number(s[i], "correspond.stiffness[" + std::to_string(i) + "]", 1e-6, 1e6, &v))
+          values.push_back(v);
       }
       if (values.size() == s.size()) nicp->stiffness = values;
     }
   }
-  r.integer(node["iterations_per_stiffness"], "correspond.iterations_per_stiffness", 1, 100, &nicp->iterations_per_stiffness);
+  r.integer(node["iterations_per_stiffness"], "correspond.iterations_per_stiffness", 1, 100,
+            &nicp->iterations_per_stiffness);
   r.number(node["landmark_weight"], "correspond.landmark_weight", 0.0, 1e6, &nicp->landmark_weight);
-  r.number(node["max_match_distance"], "correspond.max_match_distance", 1e-4, 10.0, &nicp->max_match_distance);
-  r.number(node["max_normal_angle_deg"], "correspond.max_normal_angle_deg", 1.0, 180.0, &nicp->max_normal_angle_deg);
+  r.number(node["max_match_distance"], "correspond.max_match_distance", 1e-4, 10.0,
+           &nicp->max_match_distance);
+  r.number(node["max_normal_angle_deg"], "correspond.max_normal_angle_deg", 1.0, 180.0,
+           &nicp->max_normal_angle_deg);
   r.boolean(node["match_facing"], "correspond.match_facing", &nicp->match_facing);
 }
 
 void read_map(SpecReader& r, const YAML::Node& node, BuildMapOptions* map, double* floor_sink_m) {
   if (!node) return;
   if (!r.expect_map(node, "map",
-                    {"radius_m", "quality", "max_tet_volume_m3", "outer_edge_m", "floor_sink_m", "untangle",
-                     "untangle_time_limit_s", "surface_slack", "slack_weight", "contact_slack_factor",
-                     "split_fixed_edges", "lbfgs_history"})) {
+                    {"radius_m", "quality", "max_tet_volume_m3", "outer_edge_m", "floor_sink_m",
+                     "untangle", "untangle_time_limit_s", "surface_slack", "slack_weight",
+                     "contact_slack_factor", "split_fixed_edges", "lbfgs_history"})) {
     return;
   }
   r.number_or_auto(node["radius_m"], "map.radius_m", 1e-3, 1e3, &map->space.outer_radius_m);
   r.number(node["quality"], "map.quality", 1.1, 10.0, &map->space.radius_edge_ratio);
-  r.number(node["max_tet_volume_m3"], "map.max_tet_volume_m3", 0.0, 1e3, &map->space.max_tet_volume_m3);
+  r.number(node["max_tet_volume_m3"], "map.max_tet_volume_m3", 0.0, 1e3,
+           &map->space.max_tet_volume_m3);
   r.number_or_auto(node["outer_edge_m"], "map.outer_edge_m", 1e-3, 1e3, &map->space.outer_edge_m);
   r.number(node["floor_sink_m"], "map.floor_sink_m", 0.0, 0.05, floor_sink_m);
   r.boolean(node["untangle"], "map.untangle", &map->untangle_enabled);
-  r.number(node["untangle_time_limit_s"], "map.untangle_time_limit_s", 0.1, 3600.0, &map->untangle.time_limit_s);
+  r.number(node["untangle_time_limit_s"], "map.untangle_time_limit_s", 0.1, 3600.0,
+           &map->untangle.time_limit_s);
   r.boolean(node["surface_slack"], "map.surface_slack", &map->surface_slack);
   r.number(node["slack_weight"], "map.slack_weight", 1e-3, 1e6, &map->untangle.slack_weight);
-  r.number(node["contact_slack_factor"], "map.contact_slack_factor", 1.0, 1e6, &map->contact_slack_factor);
+  r.number(node["contact_slack_factor"], "map.contact_slack_factor", 1.0, 1e6,
+           &map->contact_slack_factor);
   r.boolean(node["split_fixed_edges"], "map.split_fixed_edges", &map->split_fixed_edges);
   r.integer(node["lbfgs_history"], "map.lbfgs_history", 1, 1024, &map->untangle.lbfgs_history);
 }
@@ -194,13 +218,15 @@ Result<PairSpec> parse_pair_spec(const std::string& yaml_text, const std::string
   // yaml-cpp reports conversion errors by exception; every read above checks types first, so
   // one here is a bug in this reader, reported as such rather than as the user's mistake.
   try {
-    if (!r.expect_map(root, "", {"version", "source", "target", "floor", "kind", "max_contact_p95_m", "auto_landmarks", "landmarks", "clean",
-                                 "correspond", "map"})) {
+    if (!r.expect_map(root, "",
+                      {"version", "source", "target", "floor", "kind", "max_contact_p95_m",
+                       "auto_landmarks", "landmarks", "clean", "correspond", "map"})) {
       return invalid_argument(r.errors().front());
     }
     int version = 1;
     if (r.integer(root["version"], "version", 0, 1000, &version) && version != 1) {
-      r.error(root["version"].Mark(), "version", "unsupported spec version " + std::to_string(version) + " (this tool reads 1)");
+      r.error(root["version"].Mark(), "version",
+              "unsupported spec version " + std::to_string(version) + " (this tool reads 1)");
     }
     CleanOptions clean;
     read_clean(r, root["clean"], "clean", &clean);
@@ -210,7 +236,8 @@ Result<PairSpec> parse_pair_spec(const std::string& yaml_text, const std::string
         r.error(root.Mark(), "", std::string("missing required key '") + key + "'");
         continue;
       }
-      read_object(r, object, key, base_dir, clean, std::string_view(key) == "source" ? &spec.source : &spec.target);
+      read_object(r, object, key, base_dir, clean,
+                  std::string_view(key) == "source" ? &spec.source : &spec.target);
     }
     r.boolean(root["floor"], "floor", &spec.floor);
     spec.kind = spec.floor ? ObjectKind::kSeat : ObjectKind::kHandheld;
@@ -248,7 +275,8 @@ Result<PairSpec> parse_pair_spec(const std::string& yaml_text, const std::string
   return spec;
 }
 
-Result<std::vector<Landmark>> parse_landmarks(const std::string& yaml_text, const std::string& name) {
+Result<std::vector<Landmark>> parse_landmarks(const std::string& yaml_text,
+                                              const std::string& name) {
   SpecReader r(name);
   HOI_ASSIGN_OR_RETURN(const YAML::Node loaded, load_yaml(r, yaml_text));
   // Read through a const node: a non-const operator[] would insert the keys it looks up.
@@ -274,12 +302,14 @@ Result<std::vector<Landmark>> parse_landmarks(const std::string& yaml_text, cons
 
 Result<PairSpec> load_pair_spec(const std::string& path) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) return not_found("pair spec " + path + " does not exist");
+  if (!std::filesystem::is_regular_file(path, ec))
+    return not_found("pair spec " + path + " does not exist");
   std::ifstream in(path, std::ios::binary);
   if (!in) return not_found("pair spec " + path + " cannot be read");
   std::ostringstream text;
   text << in.rdbuf();
-  const std::filesystem::path base = std::filesystem::absolute(std::filesystem::path(path)).parent_path();
+  const std::filesystem::path base =
+      std::filesystem::absolute(std::filesystem::path(path)).parent_path();
   return parse_pair_spec(text.str(), path, base);
 }
 
@@ -296,7 +326,8 @@ void apply_placement(const Placement& placement, geo::TriMesh* mesh) {
     }
     case Placement::Mode::kExplicit: {
       if (placement.center) apply_placement({}, mesh);
-      const Mat3 r = Eigen::AngleAxisd(placement.yaw_deg * std::numbers::pi / 180.0, Vec3::UnitY()).toRotationMatrix();
+      const Mat3 r = Eigen::AngleAxisd(placement.yaw_deg * std::numbers::pi / 180.0, Vec3::UnitY())
+                         .toRotationMatrix();
       for (Vec3& p : mesh->positions) p = r * p + placement.translation_m;
       return;
     }

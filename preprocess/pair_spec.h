@@ -19,8 +19,8 @@
 #include "core/common/status.h"
 #include "preprocess/build_map.h"
 #include "preprocess/clean.h"
-#include "preprocess/object_regions.h"
 #include "preprocess/correspond.h"
+#include "preprocess/object_regions.h"
 #include "preprocess/scene_import.h"
 
 namespace hoi::pre {
@@ -47,7 +47,7 @@ struct PairObjectSpec {
   std::string mesh;
   ImportOptions import;  ///< units (0 = the file's own, else 1) and up axis
   Placement placement;
-  CleanOptions clean;    ///< the spec's `clean` block with this object's own overrides
+  CleanOptions clean;  ///< the spec's `clean` block with this object's own overrides
 };
 
 struct PairSpec {
@@ -75,7 +75,7 @@ struct PairSpec {
   /// it on both objects, else `pair` refuses the spec (exit 2): it contradicts the part.
   std::vector<Landmark> landmarks;
   CorrespondOptions correspond;  ///< `floor` already copied in
-  BuildMapOptions map;     ///< `space.floor_mode` already copied in
+  BuildMapOptions map;           ///< `space.floor_mode` already copied in
   /// Floor mode: both cleaned surfaces are lowered by this much before the correspondence, so
   /// the floor cut crosses the legs' side walls instead of the cleaned surface's underside,
   /// which the shrink leaves within micrometres of y = 0 and slightly uneven (TetGen crashed
@@ -96,7 +96,8 @@ Result<PairSpec> parse_pair_spec(const std::string& yaml_text, const std::string
 /// A landmark file for `hoi-preprocess correspond`: the pair spec's `landmarks` list, either
 /// alone or under a `landmarks:` key, read and checked as in a spec (messages name the file,
 /// line and column).
-Result<std::vector<Landmark>> parse_landmarks(const std::string& yaml_text, const std::string& name);
+Result<std::vector<Landmark>> parse_landmarks(const std::string& yaml_text,
+                                              const std::string& name);
 
 /// Applies `placement` to a mesh in metres, +Y up.
 void apply_placement(const Placement& placement, geo::TriMesh* mesh);

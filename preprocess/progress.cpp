@@ -1,11 +1,11 @@
 #include "preprocess/progress.h"
 
+#include <google/protobuf/util/json_util.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
-
-#include <google/protobuf/util/json_util.h>
 
 #include "core/common/utf8.h"
 #include "hoi/v1/admin.pb.h"
@@ -52,7 +52,8 @@ void ProgressPrinter::event(std::string_view stage, double fraction, std::string
   using Clock = std::chrono::steady_clock;
   const auto now = Clock::now();
   const bool new_stage = stage != stage_;
-  const bool due = new_stage || fraction >= last_fraction_ + 0.01 || (fraction >= 1.0 && last_fraction_ < 1.0) ||
+  const bool due = new_stage || fraction >= last_fraction_ + 0.01 ||
+                   (fraction >= 1.0 && last_fraction_ < 1.0) ||
                    now - last_time_ >= std::chrono::seconds(1);
   if (!due) return;
   if (new_stage && mode_ == ProgressMode::kBar && !stage_.empty()) std::fputc('\n', stderr);
@@ -68,8 +69,8 @@ void ProgressPrinter::event(std::string_view stage, double fraction, std::string
     std::string bar(static_cast<std::size_t>(filled), '#');
     bar.resize(kWidth, '.');
     std::string msg(message.substr(0, 60));
-    std::fprintf(stderr, "\r%-13s [%s] %3d%% %-60s", stage_.c_str(), bar.c_str(), static_cast<int>(fraction * 100 + 0.5),
-                 msg.c_str());
+    std::fprintf(stderr, "\r%-13s [%s] %3d%% %-60s", stage_.c_str(), bar.c_str(),
+                 static_cast<int>(fraction * 100 + 0.5), msg.c_str());
     std::fflush(stderr);
   }
 }
@@ -90,7 +91,8 @@ void ProgressPrinter::done(const std::string& message, const ProgressOutcome& ou
   std::fflush(stdout);
 }
 
-void ProgressPrinter::error(const std::string& message, const std::string& failed_stage, int exit_code) {
+void ProgressPrinter::error(const std::string& message, const std::string& failed_stage,
+                            int exit_code) {
   finish_bar();
   if (mode_ != ProgressMode::kJson) return;
   hoi::v1::PreprocessProgress line;

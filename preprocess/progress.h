@@ -36,11 +36,11 @@ std::string progress_json_line(std::string_view stage, double fraction, std::str
 
 /// The outcome a successful run's "done" line carries.
 struct ProgressOutcome {
-  std::string out;               ///< the map file written
-  bool fold_free = false;        ///< no inverted tet
+  std::string out;         ///< the map file written
+  bool fold_free = false;  ///< no inverted tet
   std::uint32_t tets = 0;
   std::uint32_t inverted_tets = 0;  ///< after the fold-free stage
-  double seconds = 0.0;          ///< the whole run, wall clock
+  double seconds = 0.0;             ///< the whole run, wall clock
 };
 
 /// How `hoi-preprocess pair` shows progress. kBar: one line per stage on stderr, redrawn in

@@ -2,12 +2,11 @@
 
 #include <cmath>
 
-
 #include "core/common/utf8.h"
 #include "core/map/map_file.h"
-#include "proto/json_text.h"
 #include "hoi/v1/map.pb.h"
 #include "hoi/v1/preprocess.pb.h"
+#include "proto/json_text.h"
 
 namespace hoi::pre {
 namespace {
@@ -121,7 +120,8 @@ void fill_object(const PairObjectSummary& o, hoi::v1::PairObjectReport* r) {
 
 }  // namespace
 
-std::string clean_report_json(const geo::TriMesh& raw, const geo::TriMesh& cleaned, const CleanSummary& c) {
+std::string clean_report_json(const geo::TriMesh& raw, const geo::TriMesh& cleaned,
+                              const CleanSummary& c) {
   hoi::v1::CleanReport r;
   r.set_raw_vertices(static_cast<std::uint32_t>(raw.num_vertices()));
   r.set_raw_triangles(static_cast<std::uint32_t>(raw.num_triangles()));
@@ -163,7 +163,8 @@ std::string pair_report_json(const PairSpec& spec, const PairSummary& s, const S
   }
   r.set_spec(utf8_sanitized(spec.spec_path));
   r.set_floor(spec.floor);
-  r.set_landmarks(static_cast<std::uint32_t>(s.landmarks.empty() ? spec.landmarks.size() : s.landmarks.size()));
+  r.set_landmarks(
+      static_cast<std::uint32_t>(s.landmarks.empty() ? spec.landmarks.size() : s.landmarks.size()));
   r.set_auto_landmarks(s.auto_landmarks);
   r.set_fold_free(s.fold_free());
   r.set_kind(to_string(spec.kind));
@@ -198,11 +199,13 @@ std::string pair_report_json(const PairSpec& spec, const PairSummary& s, const S
     f->set_seconds(finite(u.seconds));
     map::map_stats_to_proto(s.map_stats, r.mutable_map());
   }
-  for (const std::string& file : s.intermediate_files) r.add_intermediate_files(utf8_sanitized(file));
+  for (const std::string& file : s.intermediate_files)
+    r.add_intermediate_files(utf8_sanitized(file));
   return to_json(r);
 }
 
-std::string regions_report_json(const std::string& mesh, ObjectKind kind, const std::vector<ObjectRegion>& regions) {
+std::string regions_report_json(const std::string& mesh, ObjectKind kind,
+                                const std::vector<ObjectRegion>& regions) {
   hoi::v1::RegionsReport r;
   r.set_mesh(utf8_sanitized(mesh));
   r.set_kind(to_string(kind));

@@ -19,7 +19,8 @@
 namespace hoi::pre {
 
 /// hoi.v1.CleanReport: the raw and cleaned meshes' sizes and the cleanup's figures.
-std::string clean_report_json(const geo::TriMesh& raw, const geo::TriMesh& cleaned, const CleanSummary& summary);
+std::string clean_report_json(const geo::TriMesh& raw, const geo::TriMesh& cleaned,
+                              const CleanSummary& summary);
 
 /// hoi.v1.CorrespondReport of `correspond`, with the number of landmarks it was given.
 std::string correspond_report_json(const CorrespondSummary& summary, std::size_t landmarks);
@@ -28,9 +29,11 @@ std::string correspond_report_json(const CorrespondSummary& summary, std::size_t
 /// both ways, flipped triangles, rigid ICP figures, the fold-free stage and the map's stats,
 /// plus "ok" and, on failure, "error" and "failed_stage". A stage's block is present once the
 /// stage ran.
-std::string pair_report_json(const PairSpec& spec, const PairSummary& summary, const Status& status);
+std::string pair_report_json(const PairSpec& spec, const PairSummary& summary,
+                             const Status& status);
 
 /// hoi.v1.RegionsReport: the contact parts of one mesh (`import --regions`).
-std::string regions_report_json(const std::string& mesh, ObjectKind kind, const std::vector<ObjectRegion>& regions);
+std::string regions_report_json(const std::string& mesh, ObjectKind kind,
+                                const std::vector<ObjectRegion>& regions);
 
 }  // namespace hoi::pre

@@ -1,10 +1,9 @@
 #include "preprocess/revolution_warp.h"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-
-#include <Eigen/Dense>
 
 namespace hoi::pre {
 namespace {
@@ -24,7 +23,8 @@ void section_points(const geo::TriMesh& mesh, double y, std::vector<Eigen::Vecto
     int n = 0;
     for (int k = 0; k < 3; ++k) {
       const Vec3& a = mesh.positions[static_cast<std::size_t>(t[static_cast<std::size_t>(k)])];
-      const Vec3& b = mesh.positions[static_cast<std::size_t>(t[static_cast<std::size_t>((k + 1) % 3)])];
+      const Vec3& b =
+          mesh.positions[static_cast<std::size_t>(t[static_cast<std::size_t>((k + 1) % 3)])];
       if ((a.y() < y) == (b.y() < y)) continue;
       const double s = (y - a.y()) / (b.y() - a.y());
       const Vec3 p = a + s * (b - a);
@@ -66,7 +66,8 @@ bool fit_circle_center(const std::vector<Eigen::Vector2d>& pts, Eigen::Vector2d*
       if (keep[i]) residual.push_back(std::abs((pts[i] - c).norm() - r));
     }
     const double cut = 2.5 * median(residual) + 1e-6 * r;
-    for (std::size_t i = 0; i < pts.size(); ++i) keep[i] = keep[i] && std::abs((pts[i] - c).norm() - r) <= cut;
+    for (std::size_t i = 0; i < pts.size(); ++i)
+      keep[i] = keep[i] && std::abs((pts[i] - c).norm() - r) <= cut;
   }
   *center = c;
   return true;
@@ -84,16 +85,22 @@ double RevolutionProfile::at(double t) const {
 }
 
 Status RevolutionWarpOptions::validate() const {
-  if (height_bins < 8 || height_bins > 4096 || sectors < 4 || sectors > 360 || smoothing_passes < 0 || smoothing_passes > 10000 || !(support_factor >= 1.1 && support_factor <= 10.0) ||
+  if (height_bins < 8 || height_bins > 4096 || sectors < 4 || sectors > 360 ||
+      smoothing_passes < 0 || smoothing_passes > 10000 ||
+      !(support_factor >= 1.1 && support_factor <= 10.0) ||
       !(wall_band >= 0.0 && wall_band < 1.0)) {
-    return invalid_argument("revolution warp: height_bins 8..4096, sectors 4..360, smoothing_passes 0..10000, support_factor 1.1..10, wall_band [0, 1)");
+    return invalid_argument(
+        "revolution warp: height_bins 8..4096, sectors 4..360, smoothing_passes 0..10000, "
+        "support_factor 1.1..10, wall_band [0, 1)");
   }
   return {};
 }
 
-Result<RevolutionProfile> fit_revolution_profile(const geo::TriMesh& mesh, const RevolutionWarpOptions& options) {
+Result<RevolutionProfile> fit_revolution_profile(const geo::TriMesh& mesh,
+                                                 const RevolutionWarpOptions& options) {
   HOI_RETURN_IF_ERROR(options.validate());
-  if (mesh.triangles.empty()) return invalid_argument("revolution profile: the mesh has no triangles");
+  if (mesh.triangles.empty())
+    return invalid_argument("revolution profile: the mesh has no triangles");
   for (const Vec3& v : mesh.positions) {
     if (!v.allFinite()) return invalid_argument("revolution profile: non-finite vertex");
   }
@@ -115,8 +122,9 @@ Result<RevolutionProfile> fit_revolution_profile(const geo::TriMesh& mesh, const
     }
   }
   if (cx.size() < static_cast<std::size_t>(n / 4)) {
-    return invalid_argument("revolution profile: no round horizontal sections on " + std::to_string(n - cx.size()) + " of " +
-                            std::to_string(n) + " heights; is the object a solid of revolution about +Y?");
+    return invalid_argument("revolution profile: no round horizontal sections on " +
+                            std::to_string(n - cx.size()) + " of " + std::to_string(n) +
+                            " heights; is the object a solid of revolution about +Y?");
   }
   p.axis_x = median(cx);
   p.axis_z = median(cz);
@@ -131,7 +139,9 @@ Result<RevolutionProfile> fit_revolution_profile(const geo::TriMesh& mesh, const
     for (const Eigen::Vector2d& q : sections[static_cast<std::size_t>(i)]) {
       const Eigen::Vector2d d = q - axis;
       const double a = std::atan2(d.y(), d.x()) + std::numbers::pi;
-      const auto s = std::min(static_cast<std::size_t>(a / (2 * std::numbers::pi) * options.sectors), sector_max.size() - 1);
+      const auto s =
+          std::min(static_cast<std::size_t>(a / (2 * std::numbers::pi) * options.sectors),
+                   sector_max.size() - 1);
       sector_max[s] = std::max(sector_max[s], d.norm());
     }
     std::vector<double> filled;
@@ -144,8 +154,9 @@ Result<RevolutionProfile> fit_revolution_profile(const geo::TriMesh& mesh, const
     }
   }
   if (valid * 4 < n) {
-    return invalid_argument("revolution profile: sections surround the axis on only " + std::to_string(valid) + " of " +
-                            std::to_string(n) + " heights; is the object a solid of revolution about +Y?");
+    return invalid_argument("revolution profile: sections surround the axis on only " +
+                            std::to_string(valid) + " of " + std::to_string(n) +
+                            " heights; is the object a solid of revolution about +Y?");
   }
   // Heights without a usable section take the linear interpolation of their neighbours.
   for (int i = 0; i < n; ++i) {
@@ -159,7 +170,8 @@ Result<RevolutionProfile> fit_revolution_profile(const geo::TriMesh& mesh, const
       radius[static_cast<std::size_t>(i)] = radius[static_cast<std::size_t>(lo)];
     } else {
       const double f = static_cast<double>(i - lo) / (hi - lo);
-      radius[static_cast<std::size_t>(i)] = (1 - f) * radius[static_cast<std::size_t>(lo)] + f * radius[static_cast<std::size_t>(hi)];
+      radius[static_cast<std::size_t>(i)] =
+          (1 - f) * radius[static_cast<std::size_t>(lo)] + f * radius[static_cast<std::size_t>(hi)];
     }
   }
   // Smoothing (RevolutionWarpOptions::smoothing_passes); it also evens out a coarse mesh's
@@ -169,14 +181,16 @@ Result<RevolutionProfile> fit_revolution_profile(const geo::TriMesh& mesh, const
     for (int i = 0; i < n; ++i) {
       const double a = radius[static_cast<std::size_t>(std::max(i - 1, 0))];
       const double b = radius[static_cast<std::size_t>(std::min(i + 1, n - 1))];
-      s[static_cast<std::size_t>(i)] = 0.25 * a + 0.5 * radius[static_cast<std::size_t>(i)] + 0.25 * b;
+      s[static_cast<std::size_t>(i)] =
+          0.25 * a + 0.5 * radius[static_cast<std::size_t>(i)] + 0.25 * b;
     }
     radius = std::move(s);
   }
   const double floor_radius = 1e-3 * std::max(h, box.sizes().maxCoeff());
   for (double& r : radius) r = std::max(r, floor_radius);
   p.radius = std::move(radius);
-  for (const Vec3& v : mesh.positions) p.max_radius = std::max(p.max_radius, (Eigen::Vector2d(v.x(), v.z()) - axis).norm());
+  for (const Vec3& v : mesh.positions)
+    p.max_radius = std::max(p.max_radius, (Eigen::Vector2d(v.x(), v.z()) - axis).norm());
   p.max_radius = std::max(p.max_radius, *std::max_element(p.radius.begin(), p.radius.end()));
   return p;
 }
@@ -190,10 +204,14 @@ Result<RevolutionWarp> RevolutionWarp::fit(const geo::TriMesh& source, const geo
   return RevolutionWarp(std::move(s).value(), std::move(t).value(), options);
 }
 
-RevolutionWarp::RevolutionWarp(RevolutionProfile source, RevolutionProfile target, const RevolutionWarpOptions& options)
+RevolutionWarp::RevolutionWarp(RevolutionProfile source, RevolutionProfile target,
+                               const RevolutionWarpOptions& options)
     : source_(std::move(source)), target_(std::move(target)), options_(options) {
-  const double axis_shift = std::hypot(target_.axis_x - source_.axis_x, target_.axis_z - source_.axis_z);
-  rf_ = std::max(options.support_factor * std::max(source_.max_radius, target_.max_radius + axis_shift), 3.5 * axis_shift);
+  const double axis_shift =
+      std::hypot(target_.axis_x - source_.axis_x, target_.axis_z - source_.axis_z);
+  rf_ = std::max(
+      options.support_factor * std::max(source_.max_radius, target_.max_radius + axis_shift),
+      3.5 * axis_shift);
   rh_ = 2.0 * rf_;
   // g must increase on the margins too: below, from (y1min - m) to (y1min -> y2min), it does
   // when m > y1min - y2min; above when m > y2max - y1max. 1.5 times the mismatch plus a
@@ -231,7 +249,8 @@ Vec3 RevolutionWarp::operator()(const Vec3& p) const {
   const double dx = p.x() - source_.axis_x, dz = p.z() - source_.axis_z;
   const double r = std::hypot(dx, dz);
   if (r >= rh_) return p;
-  const double shift_x = w * (target_.axis_x - source_.axis_x), shift_z = w * (target_.axis_z - source_.axis_z);
+  const double shift_x = w * (target_.axis_x - source_.axis_x),
+               shift_z = w * (target_.axis_z - source_.axis_z);
   if (r >= rf_) {
     // Region B: radially the identity; the height map and the axis shift fade out.
     const double rho = (rh_ - r) / (rh_ - rf_);

@@ -76,13 +76,15 @@ struct RevolutionWarpOptions {
 
 /// Fits the axis and outer profile of one object (at least 1 mm tall, finite, with
 /// sections on at least a quarter of its height bins; else an error naming why).
-Result<RevolutionProfile> fit_revolution_profile(const geo::TriMesh& mesh, const RevolutionWarpOptions& options = {});
+Result<RevolutionProfile> fit_revolution_profile(const geo::TriMesh& mesh,
+                                                 const RevolutionWarpOptions& options = {});
 
 class RevolutionWarp {
  public:
   static Result<RevolutionWarp> fit(const geo::TriMesh& source, const geo::TriMesh& target,
                                     const RevolutionWarpOptions& options = {});
-  RevolutionWarp(RevolutionProfile source, RevolutionProfile target, const RevolutionWarpOptions& options);
+  RevolutionWarp(RevolutionProfile source, RevolutionProfile target,
+                 const RevolutionWarpOptions& options);
 
   Vec3 operator()(const Vec3& p) const;
   /// Outside this distance from the source's axis, or beyond [y_min - margin_below, y_max +

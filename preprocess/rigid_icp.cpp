@@ -1,24 +1,24 @@
 #include "preprocess/rigid_icp.h"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <vector>
 
-#include <Eigen/Dense>
-
 #include "core/geometry/closest_point.h"
 
 namespace hoi::pre {
 namespace {
 
-std::vector<Vec3> area_weighted_vertex_normals(const std::vector<Vec3>& positions,
-                                               const std::vector<std::array<std::int32_t, 3>>& triangles) {
+std::vector<Vec3> area_weighted_vertex_normals(
+    const std::vector<Vec3>& positions, const std::vector<std::array<std::int32_t, 3>>& triangles) {
   std::vector<Vec3> n(positions.size(), Vec3::Zero());
   for (const auto& t : triangles) {
     const Vec3& a = positions[static_cast<std::size_t>(t[0])];
-    const Vec3 fn = (positions[static_cast<std::size_t>(t[1])] - a).cross(positions[static_cast<std::size_t>(t[2])] - a);
+    const Vec3 fn = (positions[static_cast<std::size_t>(t[1])] - a)
+                        .cross(positions[static_cast<std::size_t>(t[2])] - a);
     for (std::int32_t v : t) n[static_cast<std::size_t>(v)] += fn;
   }
   for (Vec3& v : n) {
@@ -39,11 +39,13 @@ struct Match {
 
 Status RigidIcpOptions::validate() const {
   if (max_iterations < 1) return invalid_argument("rigid ICP: max_iterations must be >= 1");
-  if (!(trim_fraction > 0.0 && trim_fraction <= 1.0)) return invalid_argument("rigid ICP: trim_fraction must lie in (0, 1]");
+  if (!(trim_fraction > 0.0 && trim_fraction <= 1.0))
+    return invalid_argument("rigid ICP: trim_fraction must lie in (0, 1]");
   if (!(max_normal_angle_deg > 0.0 && max_normal_angle_deg <= 180.0)) {
     return invalid_argument("rigid ICP: max_normal_angle_deg must lie in (0, 180]");
   }
-  if (!(converged_rad >= 0.0) || !(converged_m >= 0.0)) return invalid_argument("rigid ICP: convergence bounds must be >= 0");
+  if (!(converged_rad >= 0.0) || !(converged_m >= 0.0))
+    return invalid_argument("rigid ICP: convergence bounds must be >= 0");
   if (!(max_angle_deg > 0.0)) return invalid_argument("rigid ICP: max_angle_deg must be positive");
   return {};
 }
@@ -51,8 +53,10 @@ Status RigidIcpOptions::validate() const {
 Result<Eigen::Isometry3d> rigid_icp(const geo::TriMesh& source, const geo::TriMesh& target,
                                     const RigidIcpOptions& options, RigidIcpSummary* summary) {
   HOI_RETURN_IF_ERROR(options.validate());
-  if (source.positions.empty() || source.triangles.empty()) return invalid_argument("rigid ICP: the source mesh is empty");
-  if (target.triangles.empty()) return invalid_argument("rigid ICP: the target mesh has no triangles");
+  if (source.positions.empty() || source.triangles.empty())
+    return invalid_argument("rigid ICP: the source mesh is empty");
+  if (target.triangles.empty())
+    return invalid_argument("rigid ICP: the target mesh has no triangles");
   HOI_RETURN_IF_ERROR(geo::check_indices_and_finite(source).with_context("rigid ICP source"));
   HOI_RETURN_IF_ERROR(geo::check_indices_and_finite(target).with_context("rigid ICP target"));
   const geo::TriangleTree tree(target);
@@ -60,7 +64,8 @@ Result<Eigen::Isometry3d> rigid_icp(const geo::TriMesh& source, const geo::TriMe
   for (std::size_t f = 0; f < target.triangles.size(); ++f) {
     const auto& t = target.triangles[f];
     const Vec3& a = target.positions[static_cast<std::size_t>(t[0])];
-    const Vec3 c = (target.positions[static_cast<std::size_t>(t[1])] - a).cross(target.positions[static_cast<std::size_t>(t[2])] - a);
+    const Vec3 c = (target.positions[static_cast<std::size_t>(t[1])] - a)
+                       .cross(target.positions[static_cast<std::size_t>(t[2])] - a);
     const double l = c.norm();
     face_normal[f] = l > 0 ? Vec3(c / l) : Vec3::Zero();
   }
@@ -86,15 +91,19 @@ Result<Eigen::Isometry3d> rigid_icp(const geo::TriMesh& source, const geo::TriMe
       matches.push_back({moved[i], c.point, n, n.dot(moved[i] - c.point)});
     }
     if (matches.size() < static_cast<std::size_t>(dof)) {
-      if (it == 0) return failed_precondition("rigid ICP: too few compatible matches between the surfaces");
+      if (it == 0)
+        return failed_precondition("rigid ICP: too few compatible matches between the surfaces");
       break;
     }
     // Trimming: keep the closest share of the matches.
-    const auto keep = std::max<std::size_t>(static_cast<std::size_t>(dof),
-                                            static_cast<std::size_t>(options.trim_fraction * static_cast<double>(matches.size())));
+    const auto keep = std::max<std::size_t>(
+        static_cast<std::size_t>(dof),
+        static_cast<std::size_t>(options.trim_fraction * static_cast<double>(matches.size())));
     if (keep < matches.size()) {
-      std::nth_element(matches.begin(), matches.begin() + static_cast<std::ptrdiff_t>(keep), matches.end(),
-                       [](const Match& a, const Match& b) { return std::abs(a.residual) < std::abs(b.residual); });
+      std::nth_element(matches.begin(), matches.begin() + static_cast<std::ptrdiff_t>(keep),
+                       matches.end(), [](const Match& a, const Match& b) {
+                         return std::abs(a.residual) < std::abs(b.residual);
+                       });
       matches.resize(keep);
     }
     double sq = 0.0;
@@ -129,7 +138,8 @@ Result<Eigen::Isometry3d> rigid_icp(const geo::TriMesh& source, const geo::TriMe
     // plane) from drifting.
     const double damping = 1e-9 * std::max(jtj.trace(), 1e-30);
     Eigen::Matrix<double, 6, 1> delta = Eigen::Matrix<double, 6, 1>::Zero();
-    const Eigen::MatrixXd a = jtj.topLeftCorner(dof, dof) + damping * Eigen::MatrixXd::Identity(dof, dof);
+    const Eigen::MatrixXd a =
+        jtj.topLeftCorner(dof, dof) + damping * Eigen::MatrixXd::Identity(dof, dof);
     delta.head(dof) = a.ldlt().solve(-jtr.head(dof));
     if (!delta.allFinite()) break;
     Vec3 omega, shift;

@@ -42,12 +42,12 @@ struct RigidIcpOptions {
 
 struct RigidIcpSummary {
   int iterations = 0;
-  int matches = 0;                 ///< matches kept in the last iteration
-  double initial_rms_m = 0.0;      ///< trimmed point-to-plane RMS before the first step
-  double final_rms_m = 0.0;        ///< and after the last
-  double angle_deg = 0.0;          ///< rotation angle of the result
-  double translation_m = 0.0;      ///< length of the result's translation
-  bool rejected = false;           ///< turned more than max_angle_deg: the identity is returned
+  int matches = 0;             ///< matches kept in the last iteration
+  double initial_rms_m = 0.0;  ///< trimmed point-to-plane RMS before the first step
+  double final_rms_m = 0.0;    ///< and after the last
+  double angle_deg = 0.0;      ///< rotation angle of the result
+  double translation_m = 0.0;  ///< length of the result's translation
+  bool rejected = false;       ///< turned more than max_angle_deg: the identity is returned
 };
 
 /// The rigid motion target_from_source (applied to `source`'s positions) that best fits

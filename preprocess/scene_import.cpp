@@ -1,16 +1,16 @@
 #include "preprocess/scene_import.h"
 
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
 #include <algorithm>
+#include <assimp/Importer.hpp>
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
-
-#include <assimp/Importer.hpp>
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
 
 namespace hoi::pre {
 
@@ -28,7 +28,8 @@ ColladaAsset read_collada_asset(const std::string& path) {
   const std::string_view block(head.data() + asset_begin, asset_end - asset_begin);
   if (const std::size_t u = block.find("<unit"); u != std::string_view::npos) {
     const std::size_t close = block.find('>', u);
-    const std::string_view tag = block.substr(u, close == std::string_view::npos ? std::string_view::npos : close - u);
+    const std::string_view tag =
+        block.substr(u, close == std::string_view::npos ? std::string_view::npos : close - u);
     if (const std::size_t m = tag.find("meter"); m != std::string_view::npos) {
       std::size_t q = tag.find_first_of("\"'", m);
       if (q != std::string_view::npos) {
@@ -69,7 +70,8 @@ Result<geo::TriMesh> import_scene(const std::string& path, const ImportOptions& 
   const aiScene* scene = importer.ReadFile(
       path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
   if (scene == nullptr || scene->mRootNode == nullptr) {
-    return invalid_argument("mesh file " + path + " could not be read: " + importer.GetErrorString());
+    return invalid_argument("mesh file " + path +
+                            " could not be read: " + importer.GetErrorString());
   }
   ImportSummary local;
   // Z up -> Y up: (x, y, z) -> (x, z, -y), a quarter turn about +X (Assimp's own for COLLADA).
@@ -79,7 +81,8 @@ Result<geo::TriMesh> import_scene(const std::string& path, const ImportOptions& 
   Eigen::Matrix3d up = Eigen::Matrix3d::Identity();
   if (options.up == UpAxis::kZ) up = z_to_y;
   std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   if (ext == ".dae") {
     // Assimp has already scaled by <unit meter> and turned <up_axis> to Y; what the options
     // say is about the file's own numbers, so undo Assimp's part where they speak.
@@ -95,7 +98,8 @@ Result<geo::TriMesh> import_scene(const std::string& path, const ImportOptions& 
       up.setIdentity();
     } else if (asset.up == 'X') {
       // Assimp turns X_UP its own way; undoing it is not implemented, so say so.
-      return invalid_argument("mesh file " + path + " says <up_axis>X_UP</up_axis>: use up: file for it");
+      return invalid_argument("mesh file " + path +
+                              " says <up_axis>X_UP</up_axis>: use up: file for it");
     } else {
       const Eigen::Matrix3d assimp_turn = asset.up == 'Z' ? z_to_y : Eigen::Matrix3d::Identity();
       up = up * assimp_turn.transpose();
@@ -104,14 +108,16 @@ Result<geo::TriMesh> import_scene(const std::string& path, const ImportOptions& 
     if (unit <= 0) {
       unit = 1.0;
       double fbx_scale = 0.0;  // FBX: centimetres per unit
-      if (scene->mMetaData != nullptr && scene->mMetaData->Get("UnitScaleFactor", fbx_scale) && fbx_scale > 0) {
+      if (scene->mMetaData != nullptr && scene->mMetaData->Get("UnitScaleFactor", fbx_scale) &&
+          fbx_scale > 0) {
         unit = fbx_scale / 100.0;
       }
     }
     local.metres_per_unit = unit;
   }
   geo::TriMesh mesh;
-  std::function<void(const aiNode*, const aiMatrix4x4&)> visit = [&](const aiNode* node, const aiMatrix4x4& parent) {
+  std::function<void(const aiNode*, const aiMatrix4x4&)> visit = [&](const aiNode* node,
+                                                                     const aiMatrix4x4& parent) {
     const aiMatrix4x4 world = parent * node->mTransformation;
     for (unsigned m = 0; m < node->mNumMeshes; ++m) {
       const aiMesh* am = scene->mMeshes[node->mMeshes[m]];

@@ -15,7 +15,7 @@ namespace hoi::pre {
 enum class UpAxis : std::uint8_t {
   kFromFile,  ///< trust the file (glTF is Y up by spec; COLLADA says so in <up_axis>)
   kY,
-  kZ,         ///< rotate Z up to Y up
+  kZ,  ///< rotate Z up to Y up
 };
 
 struct ImportOptions {
@@ -32,8 +32,8 @@ struct ImportOptions {
 };
 
 struct ImportSummary {
-  int meshes = 0;       ///< meshes merged
-  int dropped_faces = 0;  ///< points and lines skipped (only triangles are kept)
+  int meshes = 0;                ///< meshes merged
+  int dropped_faces = 0;         ///< points and lines skipped (only triangles are kept)
   double metres_per_unit = 1.0;  ///< the unit applied
 };
 

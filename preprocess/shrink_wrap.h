@@ -4,10 +4,10 @@
 /// raw mesh by non-rigid ICP in small steps. Each step matches every vertex to its closest
 /// point on the raw mesh (kept only when it lies inwards of the vertex's normal) and solves
 /// (matches farther than twice the initial mean offset — over holes of the raw mesh — are
-/// rejected too) for a smooth displacement field, (W + α L) d = W (c − p), with L the graph Laplacian of O'
-/// and α going from stiff to soft over the steps (the stiffness schedule of Amberg et al.
-/// 2007, with per-vertex translations instead of affine transforms); no vertex moves more than
-/// a third of its shortest edge per step. Where a step would flip a triangle, fold two
+/// rejected too) for a smooth displacement field, (W + α L) d = W (c − p), with L the graph
+/// Laplacian of O' and α going from stiff to soft over the steps (the stiffness schedule of Amberg
+/// et al. 2007, with per-vertex translations instead of affine transforms); no vertex moves more
+/// than a third of its shortest edge per step. Where a step would flip a triangle, fold two
 /// neighbours more than 120 degrees against each other, or make the surface intersect itself,
 /// the vertices involved are frozen — the shrink stops there — and
 /// the rest of the step goes on; every accepted surface is flip-free and free of
@@ -49,6 +49,7 @@ struct ShrinkSummary {
 };
 
 Result<geo::TriMesh> shrink_wrap(const geo::TriMesh& surface, const geo::TriMesh& raw,
-                                 const ShrinkOptions& options = {}, ShrinkSummary* summary = nullptr);
+                                 const ShrinkOptions& options = {},
+                                 ShrinkSummary* summary = nullptr);
 
 }  // namespace hoi::pre

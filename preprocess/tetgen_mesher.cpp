@@ -1,9 +1,9 @@
 // The one file that includes tetgen.h (AGPL-3.0). Keep it that way: hoi-serverd must never
 // link this translation unit (enforced by cmake/LicenceFence.cmake).
 #define TETLIBRARY
-#include <tetgen.h>
-
 #include "preprocess/tetgen_mesher.h"
+
+#include <tetgen.h>
 
 #include <cmath>
 #include <cstdio>
@@ -14,14 +14,21 @@ namespace {
 
 std::string tetgen_error_text(int code) {
   switch (code) {
-    case 1: return "out of memory";
-    case 2: return "internal error (please report)";
-    case 3: return "a self-intersection was detected in the input facets";
-    case 4: return "a very small input feature size was detected (input too fine or nearly "
-                   "degenerate)";
-    case 5: return "two very close input facets were detected";
-    case 10: return "an input error was detected";
-    default: return "error code " + std::to_string(code);
+    case 1:
+      return "out of memory";
+    case 2:
+      return "internal error (please report)";
+    case 3:
+      return "a self-intersection was detected in the input facets";
+    case 4:
+      return "a very small input feature size was detected (input too fine or nearly "
+             "degenerate)";
+    case 5:
+      return "two very close input facets were detected";
+    case 10:
+      return "an input error was detected";
+    default:
+      return "error code " + std::to_string(code);
   }
 }
 
@@ -66,9 +73,11 @@ Result<TetgenResult> tetrahedralize(const Plc& plc, const TetgenOptions& options
   // Validate everything before touching tetgenio: its destructor frees every facet, so a
   // half-filled facet list must never exist.
   for (std::size_t f = 0; f < plc.facets.size(); ++f) {
-    if (plc.facets[f].empty()) return invalid_argument("PLC facet " + std::to_string(f) + " is empty");
+    if (plc.facets[f].empty())
+      return invalid_argument("PLC facet " + std::to_string(f) + " is empty");
     for (const auto& poly : plc.facets[f]) {
-      if (poly.empty()) return invalid_argument("PLC facet " + std::to_string(f) + " has an empty polygon");
+      if (poly.empty())
+        return invalid_argument("PLC facet " + std::to_string(f) + " has an empty polygon");
       for (std::int32_t idx : poly) {
         if (idx < 0 || static_cast<std::size_t>(idx) >= plc.points.size()) {
           return invalid_argument("PLC facet " + std::to_string(f) + " references point " +
@@ -86,7 +95,8 @@ Result<TetgenResult> tetrahedralize(const Plc& plc, const TetgenOptions& options
   in.numberofpoints = static_cast<int>(plc.points.size());
   in.pointlist = new REAL[3 * plc.points.size()];
   for (std::size_t i = 0; i < plc.points.size(); ++i) {
-    for (int k = 0; k < 3; ++k) in.pointlist[3 * i + static_cast<std::size_t>(k)] = plc.points[i][k];
+    for (int k = 0; k < 3; ++k)
+      in.pointlist[3 * i + static_cast<std::size_t>(k)] = plc.points[i][k];
   }
   in.numberoffacets = static_cast<int>(plc.facets.size());
   in.facetlist = new tetgenio::facet[plc.facets.size()];

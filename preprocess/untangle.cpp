@@ -1,15 +1,14 @@
 #include "preprocess/untangle.h"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <deque>
 #include <cstdio>
 #include <cstdlib>
+#include <deque>
 #include <limits>
 #include <thread>
-
-#include <Eigen/Dense>
 
 namespace hoi::pre {
 namespace {
@@ -42,7 +41,10 @@ class Problem {
           const std::vector<std::int32_t>& tets, double theta,
           const std::vector<double>* anchor_weight = nullptr,
           const std::vector<Vec3>* anchor_home = nullptr)
-      : ref_(reference), dof_(dof_of_vertex), theta_(theta), work_(positions),
+      : ref_(reference),
+        dof_(dof_of_vertex),
+        theta_(theta),
+        work_(positions),
         grad_(positions.size(), Vec3::Zero()) {
     tets_.reserve(tets.size());
     inverse_.reserve(tets.size());
@@ -66,7 +68,8 @@ class Problem {
       if (d[0] >= 0 || d[1] >= 0 || d[2] >= 0) {
         free_vertices_.push_back(static_cast<std::int32_t>(v));
         if (anchor_weight != nullptr && (*anchor_weight)[v] > 0.0) {
-          anchors_.push_back({static_cast<std::int32_t>(v), (*anchor_weight)[v], (*anchor_home)[v]});
+          anchors_.push_back(
+              {static_cast<std::int32_t>(v), (*anchor_weight)[v], (*anchor_home)[v]});
         }
       }
     }
@@ -97,7 +100,8 @@ class Problem {
   double energy(const Eigen::VectorXd& x, double eps, Eigen::VectorXd* grad) {
     scatter(x);
     double e = 0.0;
-    for (const Anchor& a : anchors_) e += a.weight * (work_[static_cast<std::size_t>(a.vertex)] - a.home).squaredNorm();
+    for (const Anchor& a : anchors_)
+      e += a.weight * (work_[static_cast<std::size_t>(a.vertex)] - a.home).squaredNorm();
     // The tets in `threads_` contiguous ranges, each with its own gradient buffer; the sum
     // order is fixed, so the result does not depend on scheduling.
     const std::size_t nthreads = extra_grad_.size() + 1;
@@ -107,7 +111,8 @@ class Problem {
         for (std::int32_t v : free_vertices_) g[static_cast<std::size_t>(v)].setZero();
       }
       double sum = 0.0;
-      const std::size_t begin = tets_.size() * k / nthreads, end = tets_.size() * (k + 1) / nthreads;
+      const std::size_t begin = tets_.size() * k / nthreads,
+                        end = tets_.size() * (k + 1) / nthreads;
       for (std::size_t i = begin; i < end; ++i) {
         if (grad == nullptr) {
           sum += untangle_tet_energy(jacobian(i), eps, theta_, nullptr);
@@ -120,7 +125,8 @@ class Problem {
         const Eigen::Matrix3d de_dd = de_dj * inverse_[i].transpose();
         const geo::Tet& t = tets_[i];
         g[static_cast<std::size_t>(t[0])] -= de_dd.rowwise().sum();
-        for (int c = 0; c < 3; ++c) g[static_cast<std::size_t>(t[static_cast<std::size_t>(c) + 1])] += de_dd.col(c);
+        for (int c = 0; c < 3; ++c)
+          g[static_cast<std::size_t>(t[static_cast<std::size_t>(c) + 1])] += de_dd.col(c);
       }
       partial_[k] = sum;
     };
@@ -136,16 +142,19 @@ class Problem {
     for (std::size_t k = 0; k < nthreads; ++k) e += partial_[k];
     if (grad == nullptr) return e;
     for (const std::vector<Vec3>& g : extra_grad_) {
-      for (std::int32_t v : free_vertices_) grad_[static_cast<std::size_t>(v)] += g[static_cast<std::size_t>(v)];
+      for (std::int32_t v : free_vertices_)
+        grad_[static_cast<std::size_t>(v)] += g[static_cast<std::size_t>(v)];
     }
     for (const Anchor& a : anchors_) {
-      grad_[static_cast<std::size_t>(a.vertex)] += 2.0 * a.weight * (work_[static_cast<std::size_t>(a.vertex)] - a.home);
+      grad_[static_cast<std::size_t>(a.vertex)] +=
+          2.0 * a.weight * (work_[static_cast<std::size_t>(a.vertex)] - a.home);
     }
     grad->resize(x.size());
     for (std::int32_t v : free_vertices_) {
       const auto& d = dof_[static_cast<std::size_t>(v)];
       for (int c = 0; c < 3; ++c) {
-        if (d[static_cast<std::size_t>(c)] >= 0) (*grad)[d[static_cast<std::size_t>(c)]] = grad_[static_cast<std::size_t>(v)][c];
+        if (d[static_cast<std::size_t>(c)] >= 0)
+          (*grad)[d[static_cast<std::size_t>(c)]] = grad_[static_cast<std::size_t>(v)][c];
       }
     }
     return e;
@@ -160,7 +169,8 @@ class Problem {
     const geo::Tet& t = tets_[i];
     const Vec3& q0 = work_[static_cast<std::size_t>(t[0])];
     Eigen::Matrix3d d;
-    for (int k = 0; k < 3; ++k) d.col(k) = work_[static_cast<std::size_t>(t[static_cast<std::size_t>(k) + 1])] - q0;
+    for (int k = 0; k < 3; ++k)
+      d.col(k) = work_[static_cast<std::size_t>(t[static_cast<std::size_t>(k) + 1])] - q0;
     return d * inverse_[i];
   }
 
@@ -173,8 +183,8 @@ class Problem {
   std::vector<Anchor> anchors_;
   const std::vector<std::array<std::int32_t, 3>>& dof_;
   double theta_;
-  std::vector<geo::Tet> tets_;                 // the tets touching a free coordinate
-  std::vector<Eigen::Matrix3d> inverse_;       // inverse of each tet's M1 edge matrix
+  std::vector<geo::Tet> tets_;            // the tets touching a free coordinate
+  std::vector<Eigen::Matrix3d> inverse_;  // inverse of each tet's M1 edge matrix
   std::vector<std::int32_t> free_vertices_;
   std::vector<Vec3> work_;  // current positions of all vertices, stored here to avoid
                             // allocating in every evaluation
@@ -201,7 +211,8 @@ int minimize_lbfgs(Problem& problem, double eps, Eigen::VectorXd* x, int max_ite
     Eigen::VectorXd q = g;
     std::vector<double> alpha(s_hist.size());
     for (int k = static_cast<int>(s_hist.size()) - 1; k >= 0; --k) {
-      alpha[static_cast<std::size_t>(k)] = rho_hist[static_cast<std::size_t>(k)] * s_hist[static_cast<std::size_t>(k)].dot(q);
+      alpha[static_cast<std::size_t>(k)] =
+          rho_hist[static_cast<std::size_t>(k)] * s_hist[static_cast<std::size_t>(k)].dot(q);
       q -= alpha[static_cast<std::size_t>(k)] * y_hist[static_cast<std::size_t>(k)];
     }
     double gamma = 1.0;
@@ -265,8 +276,8 @@ int minimize_lbfgs(Problem& problem, double eps, Eigen::VectorXd* x, int max_ite
 
 Status UntangleOptions::validate() const {
   if (!(theta > 0.0 && theta < 1.0)) return invalid_argument("theta must lie in (0, 1)");
-  if (max_outer_iterations < 1 || attempt_outer_iterations < 1 || max_lbfgs_iterations < 1 || lbfgs_history < 1 ||
-      !(slack_weight >= 0) || !(slack_after_s >= 0)) {
+  if (max_outer_iterations < 1 || attempt_outer_iterations < 1 || max_lbfgs_iterations < 1 ||
+      lbfgs_history < 1 || !(slack_weight >= 0) || !(slack_after_s >= 0)) {
     return invalid_argument("iteration counts must be positive");
   }
   if (initial_rings < 1) return invalid_argument("initial_rings must be >= 1");
@@ -286,7 +297,8 @@ double untangle_tet_energy(const Eigen::Matrix3d& j, double eps, double theta,
   const double f_volume = (det * det + 1.0) / chi;
   if (d_energy_d_j != nullptr) {
     const Eigen::Matrix3d cof = cofactor(j);
-    const Eigen::Matrix3d d_shape = 2.0 * j / chi_23 - (2.0 / 3.0) * f_shape / chi * chi_prime * cof;
+    const Eigen::Matrix3d d_shape =
+        2.0 * j / chi_23 - (2.0 / 3.0) * f_shape / chi * chi_prime * cof;
     const Eigen::Matrix3d d_volume = (2.0 * det / chi - f_volume / chi * chi_prime) * cof;
     *d_energy_d_j = (1.0 - theta) * d_shape + theta * d_volume;
   }
@@ -311,13 +323,16 @@ UntangleSummary untangle(const geo::TetMesh& reference, const FixedMask& fixed,
                          std::vector<Vec3>* positions, const UntangleOptions& options,
                          const FixedMask* slack) {
   const auto start = std::chrono::steady_clock::now();
-  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
   UntangleSummary summary;
   const std::size_t nv = reference.positions.size();
   const std::size_t nt = reference.tets.size();
   std::vector<double> dets = jacobian_determinants(reference, *positions);
   summary.min_det_before = dets.empty() ? 0.0 : *std::min_element(dets.begin(), dets.end());
-  summary.inverted_before = static_cast<int>(std::count_if(dets.begin(), dets.end(), [](double d) { return d <= 0.0; }));
+  summary.inverted_before =
+      static_cast<int>(std::count_if(dets.begin(), dets.end(), [](double d) { return d <= 0.0; }));
   summary.inverted_after = summary.inverted_before;
   summary.min_det_after = summary.min_det_before;
   if (summary.inverted_before == 0) return summary;
@@ -339,10 +354,11 @@ UntangleSummary untangle(const geo::TetMesh& reference, const FixedMask& fixed,
   // Vertex -> tets, for growing the free region ring by ring.
   std::vector<std::vector<std::int32_t>> vertex_tets(nv);
   for (std::size_t t = 0; t < nt; ++t) {
-    for (std::int32_t v : reference.tets[t]) vertex_tets[static_cast<std::size_t>(v)].push_back(static_cast<std::int32_t>(t));
+    for (std::int32_t v : reference.tets[t])
+      vertex_tets[static_cast<std::size_t>(v)].push_back(static_cast<std::int32_t>(t));
   }
-  // Slack weights: w / l² with l the mean length of the M1 tet edges at the vertex, so that moving a slack
-  // vertex by one edge length costs `slack_weight`, whatever the mesh's scale.
+  // Slack weights: w / l² with l the mean length of the M1 tet edges at the vertex, so that moving
+  // a slack vertex by one edge length costs `slack_weight`, whatever the mesh's scale.
   std::vector<double> anchor_weight;
   if (slack_enabled) {
     anchor_weight.assign(nv, 0.0);
@@ -365,7 +381,8 @@ UntangleSummary untangle(const geo::TetMesh& reference, const FixedMask& fixed,
       const bool soft = (*slack)[0][v] || (*slack)[1][v] || (*slack)[2][v];
       if (soft && length_count[v] > 0) {
         const double l = length_sum[v] / length_count[v];
-        const double scale = v < options.slack_weight_scale.size() ? options.slack_weight_scale[v] : 1.0;
+        const double scale =
+            v < options.slack_weight_scale.size() ? options.slack_weight_scale[v] : 1.0;
         anchor_weight[v] = scale * options.slack_weight / std::max(l * l, 1e-18);
       }
     }
@@ -431,12 +448,14 @@ UntangleSummary untangle(const geo::TetMesh& reference, const FixedMask& fixed,
     Eigen::VectorXd x(ndof);
     for (std::size_t v = 0; v < nv; ++v) {
       for (int c = 0; c < 3; ++c) {
-        if (dof[v][static_cast<std::size_t>(c)] >= 0) x[dof[v][static_cast<std::size_t>(c)]] = (*positions)[v][c];
+        if (dof[v][static_cast<std::size_t>(c)] >= 0)
+          x[dof[v][static_cast<std::size_t>(c)]] = (*positions)[v][c];
       }
     }
     // Slack vertices are anchored where f_I puts them (`home`), not where an earlier attempt
     // left them.
-    Problem problem(reference, *positions, dof, tets, options.theta, with_slack ? &anchor_weight : nullptr, &home);
+    Problem problem(reference, *positions, dof, tets, options.theta,
+                    with_slack ? &anchor_weight : nullptr, &home);
     int inverted = 0;
     double detmin = problem.min_det(x, &inverted);
     double e_prev = std::numeric_limits<double>::infinity();
@@ -444,23 +463,25 @@ UntangleSummary untangle(const geo::TetMesh& reference, const FixedMask& fixed,
     for (int outer = 0; outer < max_outer; ++outer) {
       const double eps = std::sqrt(1e-12 + 0.04 * std::pow(std::min(detmin, 0.0), 2));
       minimize_lbfgs(problem, eps, &x, options.max_lbfgs_iterations, options.lbfgs_history,
-                     options.lbfgs_relative_tolerance,
-                     &summary.energy_evaluations);
+                     options.lbfgs_relative_tolerance, &summary.energy_evaluations);
       ++summary.outer_iterations;
       detmin = problem.min_det(x, &inverted);
       const double e = problem.energy(x, eps, nullptr);
       const bool converged = options.polish ? std::abs(e_prev - e) <= 1e-4 * std::abs(e) : true;
       e_prev = e;
       report_progress(options.progress, std::min(elapsed() / options.time_limit_s, 0.99),
-                      std::to_string(inverted) + " inverted tets, " + std::to_string(free_vertices) + " free vertices" +
+                      std::to_string(inverted) + " inverted tets, " +
+                          std::to_string(free_vertices) + " free vertices" +
                           (with_slack ? ", surface slack" : ""));
       if (inverted == 0 && converged) break;
       if (elapsed() - t_begin > time_limit || elapsed() > options.time_limit_s) break;
     }
     std::vector<Vec3> candidate = *positions;
-    for (std::size_t v = 0; v < nv; ++v) candidate[v] = problem.position(x, static_cast<std::int32_t>(v));
+    for (std::size_t v = 0; v < nv; ++v)
+      candidate[v] = problem.position(x, static_cast<std::int32_t>(v));
     std::vector<double> new_dets = jacobian_determinants(reference, candidate);
-    const int after = static_cast<int>(std::count_if(new_dets.begin(), new_dets.end(), [](double d) { return d <= 0.0; }));
+    const int after = static_cast<int>(
+        std::count_if(new_dets.begin(), new_dets.end(), [](double d) { return d <= 0.0; }));
     if (after < summary.inverted_after) {
       *positions = std::move(candidate);
       dets = std::move(new_dets);
@@ -475,10 +496,12 @@ UntangleSummary untangle(const geo::TetMesh& reference, const FixedMask& fixed,
   // tets (a large, ill-conditioned region), which a fresh small region then fixed at once.
   auto phase = [&](bool with_slack, int first_rings, double until_s, bool allow_global) {
     int rings = first_rings;
-    while (summary.inverted_after > 0 && elapsed() < until_s && summary.outer_iterations < options.max_outer_iterations) {
+    while (summary.inverted_after > 0 && elapsed() < until_s &&
+           summary.outer_iterations < options.max_outer_iterations) {
       const int before = summary.inverted_after;
       attempt(rings, with_slack, until_s - elapsed(),
-              std::min(options.attempt_outer_iterations, options.max_outer_iterations - summary.outer_iterations));
+              std::min(options.attempt_outer_iterations,
+                       options.max_outer_iterations - summary.outer_iterations));
       if (rings >= 1000) break;
       if (summary.inverted_after >= before) {
         rings = rings >= 12 ? 1000 : rings * 2;
@@ -489,7 +512,8 @@ UntangleSummary untangle(const geo::TetMesh& reference, const FixedMask& fixed,
   // Hard phase: the fixed coordinates stay exactly. With slack available it gets the first
   // slack_after_s seconds and no global attempt.
   if (summary.unfixable == 0 || !options.stop_if_unfixable) {
-    phase(false, options.initial_rings, slack_enabled ? options.slack_after_s : options.time_limit_s, !slack_enabled);
+    phase(false, options.initial_rings,
+          slack_enabled ? options.slack_after_s : options.time_limit_s, !slack_enabled);
   }
   // Slack phase: I's coordinates may move too, each held to where f_I puts it by its anchor,
   // so I2 gives way exactly where it admits no fold-free map (folds, near-touching parts).
@@ -508,7 +532,8 @@ UntangleSummary untangle(const geo::TetMesh& reference, const FixedMask& fixed,
     summary.slack_mean_m = summary.slack_candidates > 0 ? sum / summary.slack_candidates : 0.0;
   }
   summary.seconds = elapsed();
-  report_progress(options.progress, 1.0, std::to_string(summary.inverted_after) + " inverted tets left");
+  report_progress(options.progress, 1.0,
+                  std::to_string(summary.inverted_after) + " inverted tets left");
   return summary;
 }
 

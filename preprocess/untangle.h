@@ -27,7 +27,7 @@
 namespace hoi::pre {
 
 struct UntangleOptions {
-  double theta = 0.5;          ///< weight of the volume term (1-θ shape, θ volume)
+  double theta = 0.5;              ///< weight of the volume term (1-θ shape, θ volume)
   int max_outer_iterations = 400;  ///< over all attempts (each ε update is one)
   int max_lbfgs_iterations = 200;  ///< per outer iteration
   /// L-BFGS memory: pairs of vectors of the free coordinates, so 2 × 8 bytes per pair and free
@@ -36,7 +36,7 @@ struct UntangleOptions {
   int lbfgs_history = 64;
   /// An L-BFGS run stops when an iteration lowers the energy by less than this share of it.
   double lbfgs_relative_tolerance = 1e-12;
-  int initial_rings = 1;       ///< vertex rings around inverted tets freed at first
+  int initial_rings = 1;  ///< vertex rings around inverted tets freed at first
   /// Continue after the last inversion is gone until the energy settles (relative change
   /// 1e-4 per outer iteration). Off: the stop at zero inversions already runs with a barrier
   /// (ε ≈ 1e-6 once min det J > 0 in the previous round, or a small ε), and polishing raises
@@ -76,7 +76,7 @@ struct UntangleSummary {
   double min_det_after = 0.0;
   int outer_iterations = 0;
   int energy_evaluations = 0;
-  int free_vertices = 0;       ///< vertices the last attempt could move
+  int free_vertices = 0;  ///< vertices the last attempt could move
   /// Inverted tets (before) whose four vertices are all fully fixed: no motion can fix them.
   int unfixable = 0;
   /// Edges split by build-map before the solve so that no tet is wholly fixed (build_map.h).

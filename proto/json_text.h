@@ -4,9 +4,9 @@
 /// mapping, indented, with the proto field names and every field printed, ending in a
 /// newline (a text file). Used by hoi-preprocess's reports and the map's stats; the daemon's
 /// compact replies are server/json_reply.h.
-#include <string>
-
 #include <google/protobuf/message.h>
+
+#include <string>
 
 namespace hoi::proto {
 

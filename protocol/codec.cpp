@@ -26,7 +26,8 @@ Result<body::Skeleton> decode_skeleton(const hoi::v1::SkeletonDefinition& def) {
   if (def.parents_size() != n || def.offsets_m_size() != 3 * n) {
     return invalid_argument("skeleton arrays disagree: " + std::to_string(n) + " names, " +
                             std::to_string(def.parents_size()) + " parents, " +
-                            std::to_string(def.offsets_m_size()) + " offset values (want 3 per joint)");
+                            std::to_string(def.offsets_m_size()) +
+                            " offset values (want 3 per joint)");
   }
   std::vector<std::string> names;
   std::vector<int> parents;
@@ -38,11 +39,13 @@ Result<body::Skeleton> decode_skeleton(const hoi::v1::SkeletonDefinition& def) {
     if (name.empty() || name.size() > 128) {
       return invalid_argument("joint " + std::to_string(j) + " has an empty or over-long name");
     }
-    if (!seen.insert(name).second) return invalid_argument("joint name '" + name + "' appears twice");
+    if (!seen.insert(name).second)
+      return invalid_argument("joint name '" + name + "' appears twice");
     const int p = def.parents(j);
     if ((j == 0 && p != -1) || (j > 0 && (p < 0 || p >= j))) {
       return invalid_argument("joint " + std::to_string(j) + " ('" + name + "') has parent " +
-                              std::to_string(p) + "; joints must be in topological order with the root first");
+                              std::to_string(p) +
+                              "; joints must be in topological order with the root first");
     }
     Vec3 o(def.offsets_m(3 * j), def.offsets_m(3 * j + 1), def.offsets_m(3 * j + 2));
     if (!o.allFinite() || o.norm() > 10.0) {
@@ -73,14 +76,16 @@ Status decode_frame(const hoi::v1::SkeletonFrame& frame, int num_joints, body::P
                             " values; the skeleton needs " + std::to_string(4 * num_joints));
   }
   const Vec3 root(frame.root_position_m(0), frame.root_position_m(1), frame.root_position_m(2));
-  if (!root.allFinite() || root.norm() > 1000.0) return invalid_argument("root position is non-finite or over 1 km away");
+  if (!root.allFinite() || root.norm() > 1000.0)
+    return invalid_argument("root position is non-finite or over 1 km away");
   // Check everything before writing anything, so a refused frame leaves the pose intact.
   const float* q = frame.local_rotations().data();
   for (int j = 0; j < num_joints; ++j) {
     const double x = q[4 * j], y = q[4 * j + 1], z = q[4 * j + 2], w = q[4 * j + 3];
     const double norm2 = x * x + y * y + z * z + w * w;
     if (!std::isfinite(norm2) || norm2 < 0.25 || norm2 > 4.0) {
-      return invalid_argument("rotation of joint " + std::to_string(j) + " is not a unit quaternion");
+      return invalid_argument("rotation of joint " + std::to_string(j) +
+                              " is not a unit quaternion");
     }
   }
   pose->root_position = root;
@@ -92,7 +97,8 @@ Status decode_frame(const hoi::v1::SkeletonFrame& frame, int num_joints, body::P
   return Status();
 }
 
-void encode_pose_arrays(const body::Pose& pose, google::protobuf::RepeatedField<float>* root_position_m,
+void encode_pose_arrays(const body::Pose& pose,
+                        google::protobuf::RepeatedField<float>* root_position_m,
                         google::protobuf::RepeatedField<float>* local_rotations) {
   root_position_m->Clear();
   local_rotations->Clear();
@@ -111,10 +117,11 @@ void encode_frame(const body::Pose& pose, hoi::v1::SkeletonFrame* frame) {
 
 Status check_version(const hoi::v1::Hello& hello) {
   if (!hello.has_version() || hello.version().major() != kProtocolMajor) {
-    return failed_precondition("protocol version " +
-                               (hello.has_version() ? std::to_string(hello.version().major()) : std::string("(none)")) +
-                               " is not supported; this daemon speaks " + std::to_string(kProtocolMajor) + "." +
-                               std::to_string(kProtocolMinor));
+    return failed_precondition(
+        "protocol version " +
+        (hello.has_version() ? std::to_string(hello.version().major()) : std::string("(none)")) +
+        " is not supported; this daemon speaks " + std::to_string(kProtocolMajor) + "." +
+        std::to_string(kProtocolMinor));
   }
   return Status();
 }

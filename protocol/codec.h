@@ -46,7 +46,8 @@ void encode_frame(const body::Pose& pose, hoi::v1::SkeletonFrame* frame);
 /// Writes the root position (3 floats) and the local rotations (x, y, z, w per joint) into
 /// cleared repeated fields, reusing their capacity (SkeletonFrame and AvatarPose share this
 /// layout).
-void encode_pose_arrays(const body::Pose& pose, google::protobuf::RepeatedField<float>* root_position_m,
+void encode_pose_arrays(const body::Pose& pose,
+                        google::protobuf::RepeatedField<float>* root_position_m,
                         google::protobuf::RepeatedField<float>* local_rotations);
 
 /// Validates a Hello's version: unsupported_version is returned as failed_precondition with

@@ -17,8 +17,8 @@ bool append_delimited(const google::protobuf::MessageLite& message, std::string*
   append_varint(size, out);
   const std::size_t at = out->size();
   out->resize(at + size);
-  return message.SerializeWithCachedSizesToArray(reinterpret_cast<std::uint8_t*>(out->data() + at)) ==
-         reinterpret_cast<std::uint8_t*>(out->data() + at + size);
+  return message.SerializeWithCachedSizesToArray(reinterpret_cast<std::uint8_t*>(
+             out->data() + at)) == reinterpret_cast<std::uint8_t*>(out->data() + at + size);
 }
 
 Result<bool> DelimitedReader::next(std::string_view* message) {
@@ -43,14 +43,15 @@ Result<bool> DelimitedReader::next(std::string_view* message) {
     // A prefix already over the limit is refused before the rest of it arrives.
     if (shift >= 28 && size > max_) {
       failed_ = true;
-      return Status(StatusCode::kResourceExhausted, "message size prefix exceeds the limit of " +
-                                                        std::to_string(max_) + " bytes");
+      return Status(StatusCode::kResourceExhausted,
+                    "message size prefix exceeds the limit of " + std::to_string(max_) + " bytes");
     }
   }
   if (size > max_) {
     failed_ = true;
     return Status(StatusCode::kResourceExhausted, "message of " + std::to_string(size) +
-                                                      " bytes exceeds the limit of " + std::to_string(max_) + " bytes");
+                                                      " bytes exceeds the limit of " +
+                                                      std::to_string(max_) + " bytes");
   }
   const std::size_t body = i + 1;
   if (buffer_.size() - body < size) return false;

@@ -21,7 +21,8 @@ RecordingWriter::~RecordingWriter() {
 Status RecordingWriter::open(const std::string& path) {
   if (file_ != nullptr) return failed_precondition("recording already open");
   file_ = std::fopen(path.c_str(), "wb");
-  if (file_ == nullptr) return Status(StatusCode::kUnavailable, "cannot create " + path + ": " + std::strerror(errno));
+  if (file_ == nullptr)
+    return Status(StatusCode::kUnavailable, "cannot create " + path + ": " + std::strerror(errno));
   path_ = path;
   if (std::fwrite(kRecordingMagic, 1, kMagicBytes, file_) != kMagicBytes) {
     return Status(StatusCode::kUnavailable, "cannot write " + path);
@@ -49,7 +50,8 @@ Status RecordingWriter::close() {
 }
 
 Result<std::vector<hoi::v1::Envelope>> parse_recording(std::string_view bytes) {
-  if (bytes.size() < kMagicBytes || bytes.substr(0, kMagicBytes) != std::string_view(kRecordingMagic, kMagicBytes)) {
+  if (bytes.size() < kMagicBytes ||
+      bytes.substr(0, kMagicBytes) != std::string_view(kRecordingMagic, kMagicBytes)) {
     return invalid_argument("not a .hoirec recording (wrong magic)");
   }
   DelimitedReader reader(kMaxRecordedMessage);
@@ -59,21 +61,25 @@ Result<std::vector<hoi::v1::Envelope>> parse_recording(std::string_view bytes) {
     const std::size_t offset = bytes.size() - reader.buffered();
     std::string_view msg;
     auto got = reader.next(&msg);
-    if (!got.ok()) return invalid_argument("recording, byte " + std::to_string(offset) + ": " + got.status().message());
+    if (!got.ok())
+      return invalid_argument("recording, byte " + std::to_string(offset) + ": " +
+                              got.status().message());
     if (!*got) {
       if (reader.buffered() == 0) break;
       return invalid_argument("recording is truncated at byte " + std::to_string(offset));
     }
     hoi::v1::Envelope e;
     if (!e.ParseFromArray(msg.data(), static_cast<int>(msg.size()))) {
-      return invalid_argument("recording, byte " + std::to_string(offset) + ": undecodable envelope");
+      return invalid_argument("recording, byte " + std::to_string(offset) +
+                              ": undecodable envelope");
     }
     out.push_back(std::move(e));
   }
   return out;
 }
 
-Result<RecordedMotion> recorded_motion(const std::vector<hoi::v1::Envelope>& envelopes, const std::string& performer) {
+Result<RecordedMotion> recorded_motion(const std::vector<hoi::v1::Envelope>& envelopes,
+                                       const std::string& performer) {
   RecordedMotion m;
   std::string who = performer;
   if (who.empty()) {
@@ -83,7 +89,8 @@ Result<RecordedMotion> recorded_motion(const std::vector<hoi::v1::Envelope>& env
                                                          : nullptr;
       if (name == nullptr) continue;
       if (!who.empty() && *name != who) {
-        return invalid_argument("the recording holds several performers ('" + who + "', '" + *name + "'); name one");
+        return invalid_argument("the recording holds several performers ('" + who + "', '" + *name +
+                                "'); name one");
       }
       who = *name;
     }
@@ -93,7 +100,8 @@ Result<RecordedMotion> recorded_motion(const std::vector<hoi::v1::Envelope>& env
     if (e.has_hello() && e.hello().performer() == who) {
       m.skeleton = e.hello().skeleton();
       have_skeleton = true;
-    } else if (e.has_performer_info() && e.performer_info().performer() == who && e.performer_info().active()) {
+    } else if (e.has_performer_info() && e.performer_info().performer() == who &&
+               e.performer_info().active()) {
       m.skeleton = e.performer_info().skeleton();
       have_skeleton = true;
     } else if (e.has_frame() && have_skeleton) {
@@ -107,7 +115,9 @@ Result<RecordedMotion> recorded_motion(const std::vector<hoi::v1::Envelope>& env
       m.frames.push_back(std::move(f));
     }
   }
-  if (!have_skeleton) return invalid_argument("the recording has no skeleton (Hello or PerformerInfo) for '" + who + "'");
+  if (!have_skeleton)
+    return invalid_argument("the recording has no skeleton (Hello or PerformerInfo) for '" + who +
+                            "'");
   if (m.frames.empty()) return invalid_argument("the recording has no frames for '" + who + "'");
   const std::int64_t span = m.frames.back().capture_time_us() - m.frames.front().capture_time_us();
   if (m.frames.size() > 1 && span > 0) {

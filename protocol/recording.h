@@ -44,7 +44,8 @@ struct RecordedMotion {
 /// Extracts one performer's motion from a rig recording (a Hello, then SkeletonFrames) or a
 /// subscriber recording (PerformerInfo, then AvatarPoses, whose poses become frames).
 /// `performer` may be empty when the recording holds one performer.
-Result<RecordedMotion> recorded_motion(const std::vector<hoi::v1::Envelope>& envelopes, const std::string& performer);
+Result<RecordedMotion> recorded_motion(const std::vector<hoi::v1::Envelope>& envelopes,
+                                       const std::string& performer);
 
 /// Reads every envelope of a recording. Refuses a wrong magic, a truncated or oversized
 /// message (limit 1 MiB) and undecodable bytes, naming the offset.

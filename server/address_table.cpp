@@ -1,6 +1,5 @@
 #include "server/address_table.h"
 
-
 namespace hoi::srv {
 
 int AddressTable::acquire(const std::string& address) {

@@ -1,11 +1,10 @@
 #include "server/admin.h"
 
+#include <openssl/rand.h>
+#include <spdlog/spdlog.h>
 #include <sys/stat.h>
 
 #include <filesystem>
-
-#include <openssl/rand.h>
-#include <spdlog/spdlog.h>
 
 #include "server/tokens.h"
 
@@ -14,7 +13,8 @@ namespace hoi::srv {
 namespace fs = std::filesystem;
 namespace v1 = hoi::v1;
 
-Result<std::string> load_admin_token(const std::string& file, const std::string& store, std::string* created_path) {
+Result<std::string> load_admin_token(const std::string& file, const std::string& store,
+                                     std::string* created_path) {
   const std::string path = file.empty() ? store + "/admin.token" : file;
   std::error_code ec;
   if (fs::exists(path, ec)) return read_token_file(path);
@@ -34,7 +34,8 @@ Result<std::string> load_admin_token(const std::string& file, const std::string&
   return token;
 }
 
-AdminService::AdminService(ServerContext* ctx, Registry* registry, std::string admin_token, std::string config_path)
+AdminService::AdminService(ServerContext* ctx, Registry* registry, std::string admin_token,
+                           std::string config_path)
     : ctx_(ctx),
       store_(ctx, registry),
       reloader_(ctx, &store_, std::move(config_path)),
@@ -44,32 +45,37 @@ AdminService::AdminService(ServerContext* ctx, Registry* registry, std::string a
 
 void AdminService::add_methods() {
   twirp_.method<v1::ListPairsRequest, v1::ListPairsResponse>(
-      "ListPairs", [this](const v1::ListPairsRequest&) -> Result<v1::ListPairsResponse> { return store_.list(); });
+      "ListPairs", [this](const v1::ListPairsRequest&) -> Result<v1::ListPairsResponse> {
+        return store_.list();
+      });
   twirp_.method<v1::GetPairRequest, v1::Pair>(
       "GetPair", [this](const v1::GetPairRequest& req) { return store_.get(req.pair_id()); });
   twirp_.method<v1::RegisterPairRequest, v1::RegisterPairResponse>(
-      "RegisterPair", [this](const v1::RegisterPairRequest& req) -> Result<v1::RegisterPairResponse> {
+      "RegisterPair",
+      [this](const v1::RegisterPairRequest& req) -> Result<v1::RegisterPairResponse> {
         HOI_RETURN_IF_ERROR(store_.validate(req));
         v1::RegisterPairResponse res;
         if (!req.map_path().empty()) {
           HOI_ASSIGN_OR_RETURN(*res.mutable_pair(), store_.install(req, req.map_path()));
           return res;
         }
-        if (jobs_ == nullptr) return Status(StatusCode::kUnavailable, "background jobs are not available");
+        if (jobs_ == nullptr)
+          return Status(StatusCode::kUnavailable, "background jobs are not available");
         HOI_ASSIGN_OR_RETURN(const std::string id, jobs_->submit(req));
         spdlog::info("admin: {} queued to build pair '{}'", id, req.pair_id());
         res.set_job_id(id);
         return res;
       });
-  twirp_.method<v1::GetJobRequest, v1::Job>("GetJob", [this](const v1::GetJobRequest& req) -> Result<v1::Job> {
-    if (jobs_ == nullptr) return not_found("no job '" + req.job_id() + "'");
-    return jobs_->get(req.job_id());
-  });
-  twirp_.method<v1::CancelJobRequest, v1::Job>("CancelJob",
-                                               [this](const v1::CancelJobRequest& req) -> Result<v1::Job> {
-                                                 if (jobs_ == nullptr) return not_found("no job '" + req.job_id() + "'");
-                                                 return jobs_->cancel(req.job_id());
-                                               });
+  twirp_.method<v1::GetJobRequest, v1::Job>(
+      "GetJob", [this](const v1::GetJobRequest& req) -> Result<v1::Job> {
+        if (jobs_ == nullptr) return not_found("no job '" + req.job_id() + "'");
+        return jobs_->get(req.job_id());
+      });
+  twirp_.method<v1::CancelJobRequest, v1::Job>(
+      "CancelJob", [this](const v1::CancelJobRequest& req) -> Result<v1::Job> {
+        if (jobs_ == nullptr) return not_found("no job '" + req.job_id() + "'");
+        return jobs_->cancel(req.job_id());
+      });
   twirp_.method<v1::ListJobsRequest, v1::ListJobsResponse>(
       "ListJobs", [this](const v1::ListJobsRequest&) -> Result<v1::ListJobsResponse> {
         v1::ListJobsResponse res;

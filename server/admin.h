@@ -24,7 +24,8 @@ class AdminService {
  public:
   /// `config_path`: the room.yaml ReloadConfig re-reads (empty: the embedded default, which
   /// cannot be reloaded). `jobs` may be set later (set_jobs), before serving.
-  AdminService(ServerContext* ctx, Registry* registry, std::string admin_token, std::string config_path);
+  AdminService(ServerContext* ctx, Registry* registry, std::string admin_token,
+               std::string config_path);
   void set_jobs(JobRunner* jobs) { jobs_ = jobs; }
 
   /// Adds every method's route to `router`.
@@ -45,6 +46,7 @@ class AdminService {
 /// Reads the admin token from `file`, or (empty `file`) from STORE/admin.token, creating it
 /// (32 random bytes as hex, mode 0600) on first start. Returns the token; `*created_path` is
 /// set when a new one was made.
-Result<std::string> load_admin_token(const std::string& file, const std::string& store, std::string* created_path);
+Result<std::string> load_admin_token(const std::string& file, const std::string& store,
+                                     std::string* created_path);
 
 }  // namespace hoi::srv

@@ -3,9 +3,9 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
-#include <sys/syscall.h>
 #include <sys/prctl.h>
 #include <sys/resource.h>
+#include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -31,7 +31,8 @@ int open_pidfd(pid_t pid) { return static_cast<int>(::syscall(SYS_pidfd_open, pi
 
 }  // namespace
 
-Result<ChildProcess> ChildProcess::spawn(const std::vector<std::string>& args, const ChildOptions& options) {
+Result<ChildProcess> ChildProcess::spawn(const std::vector<std::string>& args,
+                                         const ChildOptions& options) {
   if (args.empty()) return invalid_argument("no program to run");
   // Everything the child needs is made before fork: after it, only async-signal-safe calls.
   std::vector<std::string> copy = args;
@@ -42,7 +43,8 @@ Result<ChildProcess> ChildProcess::spawn(const std::vector<std::string>& args, c
   auto close_all = [&] {
     for (int* fd : {&out[0], &out[1], &err[0], &err[1]}) close_fd(fd);
   };
-  if (options.output == ChildOptions::Output::kPipe && (::pipe2(out, O_CLOEXEC) != 0 || ::pipe2(err, O_CLOEXEC) != 0)) {
+  if (options.output == ChildOptions::Output::kPipe &&
+      (::pipe2(out, O_CLOEXEC) != 0 || ::pipe2(err, O_CLOEXEC) != 0)) {
     const std::string why = std::strerror(errno);
     close_all();
     return Status(StatusCode::kUnavailable, "pipe: " + why);
@@ -50,7 +52,9 @@ Result<ChildProcess> ChildProcess::spawn(const std::vector<std::string>& args, c
   int log_fd = -1;
   if (options.output == ChildOptions::Output::kLogFile) {
     log_fd = ::open(options.log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-    if (log_fd < 0) return Status(StatusCode::kUnavailable, "cannot open " + options.log_path + ": " + std::strerror(errno));
+    if (log_fd < 0)
+      return Status(StatusCode::kUnavailable,
+                    "cannot open " + options.log_path + ": " + std::strerror(errno));
   }
   const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
@@ -155,7 +159,8 @@ bool ChildProcess::wait_for(double timeout_s) {
   if (pid_ <= 0) return true;
   using Clock = std::chrono::steady_clock;
   const bool forever = !std::isfinite(timeout_s);
-  const auto deadline = Clock::now() + std::chrono::microseconds(forever ? 0 : static_cast<long long>(timeout_s * 1e6));
+  const auto deadline = Clock::now() + std::chrono::microseconds(
+                                           forever ? 0 : static_cast<long long>(timeout_s * 1e6));
   for (;;) {
     int status = 0;
     const pid_t r = ::waitpid(pid_, &status, WNOHANG);
@@ -172,7 +177,8 @@ bool ChildProcess::wait_for(double timeout_s) {
     }
     int wait_ms = -1;
     if (!forever) {
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
+      const auto left =
+          std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
       if (left <= 0) return false;
       wait_ms = static_cast<int>(std::min<long long>(left, 1 << 30));
     }
@@ -181,13 +187,15 @@ bool ChildProcess::wait_for(double timeout_s) {
   }
 }
 
-Result<int> run_child(const std::vector<std::string>& args, const ChildOptions& options, double timeout_s) {
+Result<int> run_child(const std::vector<std::string>& args, const ChildOptions& options,
+                      double timeout_s) {
   HOI_ASSIGN_OR_RETURN(ChildProcess child, ChildProcess::spawn(args, options));
   if (!child.wait_for(timeout_s)) {
     child.kill(SIGKILL);
     child.wait_for();
     return Status(StatusCode::kDeadlineExceeded, args[0] + " did not finish within " +
-                                                     std::to_string(static_cast<int>(timeout_s)) + " s and was killed");
+                                                     std::to_string(static_cast<int>(timeout_s)) +
+                                                     " s and was killed");
   }
   return child.exit_code();
 }

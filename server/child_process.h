@@ -27,9 +27,9 @@ struct ChildOptions {
     kLogFile,  ///< both appended to `log_path`
   };
   Output output = Output::kInherit;
-  std::string log_path;     ///< kLogFile: the file (created if missing)
-  bool stdin_null = false;  ///< stdin from /dev/null (else the parent's)
-  std::string working_dir;  ///< empty: the parent's
+  std::string log_path;      ///< kLogFile: the file (created if missing)
+  bool stdin_null = false;   ///< stdin from /dev/null (else the parent's)
+  std::string working_dir;   ///< empty: the parent's
   bool search_path = false;  ///< args[0] is looked up in PATH (execvp); else it is a path
   /// The child leads its own process group, and kill() signals the whole group (a shell and
   /// what it started).
@@ -41,7 +41,8 @@ struct ChildOptions {
 class ChildProcess {
  public:
   /// Starts `args` (args[0] the program). The child's exec failing shows as exit code 127.
-  static Result<ChildProcess> spawn(const std::vector<std::string>& args, const ChildOptions& options = {});
+  static Result<ChildProcess> spawn(const std::vector<std::string>& args,
+                                    const ChildOptions& options = {});
 
   ChildProcess() = default;
   ChildProcess(ChildProcess&& other) noexcept;
@@ -82,6 +83,7 @@ class ChildProcess {
 
 /// Runs `args` to completion within `timeout_s` (else killed): its exit code (as exit_code()),
 /// or an error when it could not be started or did not finish in time.
-Result<int> run_child(const std::vector<std::string>& args, const ChildOptions& options, double timeout_s);
+Result<int> run_child(const std::vector<std::string>& args, const ChildOptions& options,
+                      double timeout_s);
 
 }  // namespace hoi::srv

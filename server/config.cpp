@@ -7,12 +7,11 @@
 #include <set>
 #include <sstream>
 
-
 #include "core/common/check.h"
 #include "core/retarget/preset.h"
+#include "core/yaml/yaml_reader.h"
 #include "protocol/codec.h"
 #include "protocol/host_port.h"
-#include "core/yaml/yaml_reader.h"
 
 namespace hoi::srv {
 
@@ -99,7 +98,9 @@ namespace {
 
 using yaml::Reader;
 
-std::string join(const std::string& path, const std::string& key) { return Reader::join(path, key); }
+std::string join(const std::string& path, const std::string& key) {
+  return Reader::join(path, key);
+}
 
 // The node itself when present, else `parent`: where a message about a missing key points.
 YAML::Node at(const YAML::Node& node, const YAML::Node& parent) { return node ? node : parent; }
@@ -108,7 +109,8 @@ YAML::Node at(const YAML::Node& node, const YAML::Node& parent) { return node ? 
 bool present(const YAML::Node& node) { return node && !node.IsNull(); }
 
 // "host:port", "[v6]:port", "" (disabled); `def` when absent.
-Endpoint read_endpoint(Reader& r, const YAML::Node& parent, const char* key, const std::string& path, Endpoint def) {
+Endpoint read_endpoint(Reader& r, const YAML::Node& parent, const char* key,
+                       const std::string& path, Endpoint def) {
   const YAML::Node n = parent[key];
   if (!n) return def;
   if (n.IsNull()) return Endpoint{};
@@ -124,7 +126,8 @@ Endpoint read_endpoint(Reader& r, const YAML::Node& parent, const char* key, con
   return Endpoint{true, e->host, e->port};
 }
 
-FloorPose read_floor_pose(Reader& r, const YAML::Node& parent, const char* key, const std::string& path) {
+FloorPose read_floor_pose(Reader& r, const YAML::Node& parent, const char* key,
+                          const std::string& path) {
   FloorPose pose;
   const YAML::Node n = parent[key];
   if (!present(n)) return pose;
@@ -158,12 +161,15 @@ void read_file_path(Reader& r, const YAML::Node& parent, const char* key, const 
   *out = resolve(base_dir, *out);
   if (check && !out->empty()) {
     std::ifstream in(*out, std::ios::binary);
-    if (!in) r.missing_file(n.Mark(), join(path, key), "file '" + *out + "' does not exist or cannot be read");
+    if (!in)
+      r.missing_file(n.Mark(), join(path, key),
+                     "file '" + *out + "' does not exist or cannot be read");
   }
 }
 
 void check_id(Reader& r, const YAML::Node& node, const std::string& path, const std::string& id) {
-  if (!wire::valid_name(id)) r.error(node.Mark(), path, "must be 1-64 characters of [A-Za-z0-9_.-], got '" + id + "'");
+  if (!wire::valid_name(id))
+    r.error(node.Mark(), path, "must be 1-64 characters of [A-Za-z0-9_.-], got '" + id + "'");
 }
 
 // A string key that must be one of `allowed`.
@@ -182,7 +188,8 @@ void read_choice(Reader& r, const YAML::Node& node, const std::string& path,
   r.error(node.Mark(), path, "must be one of " + list + ", got '" + v + "'");
 }
 
-void read_objects(Reader& r, const YAML::Node& objs, const std::string& base_dir, bool check_files, RoomConfig* c) {
+void read_objects(Reader& r, const YAML::Node& objs, const std::string& base_dir, bool check_files,
+                  RoomConfig* c) {
   if (!objs.IsSequence()) {
     r.error(objs.Mark(), "objects", "expected a list of objects, got " + Reader::describe(objs));
     return;
@@ -194,14 +201,16 @@ void read_objects(Reader& r, const YAML::Node& objs, const std::string& base_dir
     ObjectConfig oc;
     r.text(o["id"], join(p, "id"), &oc.id);
     check_id(r, at(o["id"], o), join(p, "id"), oc.id);
-    if (c->find_object(oc.id) != nullptr) r.error(at(o["id"], o).Mark(), join(p, "id"), "object '" + oc.id + "' is defined twice");
+    if (c->find_object(oc.id) != nullptr)
+      r.error(at(o["id"], o).Mark(), join(p, "id"), "object '" + oc.id + "' is defined twice");
     read_file_path(r, o, "mesh", p, base_dir, check_files, &oc.mesh);
     oc.room_from_object = read_floor_pose(r, o, "room_from_object", p);
     c->objects.push_back(oc);
   }
 }
 
-void read_pairs(Reader& r, const YAML::Node& pairs, const std::string& base_dir, bool check_files, RoomConfig* c) {
+void read_pairs(Reader& r, const YAML::Node& pairs, const std::string& base_dir, bool check_files,
+                RoomConfig* c) {
   if (!pairs.IsSequence()) {
     r.error(pairs.Mark(), "pairs", "expected a list of pairs, got " + Reader::describe(pairs));
     return;
@@ -209,14 +218,17 @@ void read_pairs(Reader& r, const YAML::Node& pairs, const std::string& base_dir,
   for (std::size_t i = 0; i < pairs.size(); ++i) {
     const std::string p = "pairs[" + std::to_string(i) + "]";
     const YAML::Node n = pairs[i];
-    if (!r.expect_map(n, p, {"id", "map", "target_object", "source_object", "capture_from_source", "preset", "follow",
-                             "contact_distance_m", "smoothness", "latest_frame_wins"})) {
+    if (!r.expect_map(
+            n, p,
+            {"id", "map", "target_object", "source_object", "capture_from_source", "preset",
+             "follow", "contact_distance_m", "smoothness", "latest_frame_wins"})) {
       continue;
     }
     PairConfig pc;
     r.text(n["id"], join(p, "id"), &pc.id);
     check_id(r, at(n["id"], n), join(p, "id"), pc.id);
-    if (c->find_pair(pc.id) != nullptr) r.error(at(n["id"], n).Mark(), join(p, "id"), "pair '" + pc.id + "' is defined twice");
+    if (c->find_pair(pc.id) != nullptr)
+      r.error(at(n["id"], n).Mark(), join(p, "id"), "pair '" + pc.id + "' is defined twice");
     if (!present(n["map"])) {
       r.error(n.Mark(), join(p, "map"), "is required: the pair's .hoimap file");
     } else {
@@ -232,12 +244,15 @@ void read_pairs(Reader& r, const YAML::Node& pairs, const std::string& base_dir,
       if (retarget::find_preset(preset).ok()) {
         pc.preset = preset;
       } else {
-        r.error(n["preset"].Mark(), join(p, "preset"), "must be one of " + retarget::preset_names() + ", got '" + preset + "'");
+        r.error(n["preset"].Mark(), join(p, "preset"),
+                "must be one of " + retarget::preset_names() + ", got '" + preset + "'");
       }
     }
     r.number(n["follow"], join(p, "follow"), 1e-3, 1.0, &pc.follow);
-    r.number(n["contact_distance_m"], join(p, "contact_distance_m"), 0.0, 1.0, &pc.contact_distance_m);
-    read_choice(r, n["smoothness"], join(p, "smoothness"), {"follow-person", "paper"}, &pc.smoothness);
+    r.number(n["contact_distance_m"], join(p, "contact_distance_m"), 0.0, 1.0,
+             &pc.contact_distance_m);
+    read_choice(r, n["smoothness"], join(p, "smoothness"), {"follow-person", "paper"},
+                &pc.smoothness);
     r.boolean(n["latest_frame_wins"], join(p, "latest_frame_wins"), &pc.latest_frame_wins);
     c->pairs.push_back(pc);
   }
@@ -245,7 +260,8 @@ void read_pairs(Reader& r, const YAML::Node& pairs, const std::string& base_dir,
 
 void read_performers(Reader& r, const YAML::Node& perf, RoomConfig* c) {
   if (!perf.IsSequence()) {
-    r.error(perf.Mark(), "performers", "expected a list of {name, pair}, got " + Reader::describe(perf));
+    r.error(perf.Mark(), "performers",
+            "expected a list of {name, pair}, got " + Reader::describe(perf));
     return;
   }
   for (std::size_t i = 0; i < perf.size(); ++i) {
@@ -256,42 +272,50 @@ void read_performers(Reader& r, const YAML::Node& perf, RoomConfig* c) {
     r.text(n["name"], join(p, "name"), &pc.name);
     check_id(r, at(n["name"], n), join(p, "name"), pc.name);
     for (const PerformerConfig& other : c->performers) {
-      if (other.name == pc.name) r.error(at(n["name"], n).Mark(), join(p, "name"), "performer '" + pc.name + "' is assigned twice");
+      if (other.name == pc.name)
+        r.error(at(n["name"], n).Mark(), join(p, "name"),
+                "performer '" + pc.name + "' is assigned twice");
     }
     r.text(n["pair"], join(p, "pair"), &pc.pair);
-    if (c->find_pair(pc.pair) == nullptr) r.error(at(n["pair"], n).Mark(), join(p, "pair"), "names no pair in 'pairs'");
+    if (c->find_pair(pc.pair) == nullptr)
+      r.error(at(n["pair"], n).Mark(), join(p, "pair"), "names no pair in 'pairs'");
     c->performers.push_back(pc);
   }
 }
 
-void read_tls(Reader& r, const YAML::Node& t, const std::string& base_dir, bool check_files, TlsConfig* tls) {
+void read_tls(Reader& r, const YAML::Node& t, const std::string& base_dir, bool check_files,
+              TlsConfig* tls) {
   if (!r.expect_map(t, "tls", {"cert_file", "key_file", "listeners"})) return;
   read_file_path(r, t, "cert_file", "tls", base_dir, false, &tls->cert_file);
   read_file_path(r, t, "key_file", "tls", base_dir, false, &tls->key_file);
   if (tls->cert_file.empty() != tls->key_file.empty()) {
-    r.error(t.Mark(), tls->cert_file.empty() ? "tls.cert_file" : "tls.key_file", "give both cert_file and key_file");
+    r.error(t.Mark(), tls->cert_file.empty() ? "tls.cert_file" : "tls.key_file",
+            "give both cert_file and key_file");
   } else if (check_files && !tls->cert_file.empty()) {
     read_file_path(r, t, "cert_file", "tls", base_dir, true, &tls->cert_file);
     read_file_path(r, t, "key_file", "tls", base_dir, true, &tls->key_file);
   }
   if (const YAML::Node l = t["listeners"]; l) {
     if (!l.IsSequence()) {
-      r.error(l.Mark(), "tls.listeners", "expected a list of ingest_tcp, subscribe_tcp, http, got " + Reader::describe(l));
+      r.error(l.Mark(), "tls.listeners",
+              "expected a list of ingest_tcp, subscribe_tcp, http, got " + Reader::describe(l));
       return;
     }
     tls->listeners.clear();
     for (std::size_t i = 0; i < l.size(); ++i) {
       std::string name;
-      read_choice(r, l[i], "tls.listeners[" + std::to_string(i) + "]", {"ingest_tcp", "subscribe_tcp", "http"}, &name);
+      read_choice(r, l[i], "tls.listeners[" + std::to_string(i) + "]",
+                  {"ingest_tcp", "subscribe_tcp", "http"}, &name);
       if (!name.empty()) tls->listeners.push_back(name);
     }
   }
 }
 
 void read_limits(Reader& r, const YAML::Node& l, LimitsConfig* limits) {
-  if (!r.expect_map(l, "limits", {"max_connections", "max_message_bytes", "idle_timeout_s", "subscriber_queue",
-                                  "performer_linger_s", "frame_queue", "max_performers", "send_buffer_bytes",
-                                  "max_connections_per_address", "max_frame_rate_hz"})) {
+  if (!r.expect_map(l, "limits",
+                    {"max_connections", "max_message_bytes", "idle_timeout_s", "subscriber_queue",
+                     "performer_linger_s", "frame_queue", "max_performers", "send_buffer_bytes",
+                     "max_connections_per_address", "max_frame_rate_hz"})) {
     return;
   }
   r.integer(l["max_connections"], "limits.max_connections", 1, 100000, &limits->max_connections);
@@ -301,25 +325,31 @@ void read_limits(Reader& r, const YAML::Node& l, LimitsConfig* limits) {
   }
   r.number(l["idle_timeout_s"], "limits.idle_timeout_s", 0.1, 86400.0, &limits->idle_timeout_s);
   r.integer(l["subscriber_queue"], "limits.subscriber_queue", 1, 100000, &limits->subscriber_queue);
-  r.number(l["performer_linger_s"], "limits.performer_linger_s", 0.0, 86400.0, &limits->performer_linger_s);
+  r.number(l["performer_linger_s"], "limits.performer_linger_s", 0.0, 86400.0,
+           &limits->performer_linger_s);
   r.integer(l["frame_queue"], "limits.frame_queue", 1, 100000, &limits->frame_queue);
   r.integer(l["max_performers"], "limits.max_performers", 1, 100000, &limits->max_performers);
-  r.integer(l["send_buffer_bytes"], "limits.send_buffer_bytes", 0, 64 << 20, &limits->send_buffer_bytes);
+  r.integer(l["send_buffer_bytes"], "limits.send_buffer_bytes", 0, 64 << 20,
+            &limits->send_buffer_bytes);
   r.integer(l["max_connections_per_address"], "limits.max_connections_per_address", 0, 100000,
             &limits->max_connections_per_address);
-  r.number(l["max_frame_rate_hz"], "limits.max_frame_rate_hz", 0.0, 100000.0, &limits->max_frame_rate_hz);
+  r.number(l["max_frame_rate_hz"], "limits.max_frame_rate_hz", 0.0, 100000.0,
+           &limits->max_frame_rate_hz);
 }
 
 RoomConfig parse(Reader& r, const YAML::Node& root, const std::string& base_dir, bool check_files) {
   RoomConfig c;
   if (!present(root)) return c;
-  if (!r.expect_map(root, "", {"room", "listen", "http", "store", "log", "threads", "objects", "pairs", "performers",
-                               "limits", "auth", "jobs", "tls"})) {
+  if (!r.expect_map(root, "",
+                    {"room", "listen", "http", "store", "log", "threads", "objects", "pairs",
+                     "performers", "limits", "auth", "jobs", "tls"})) {
     return c;
   }
   if (r.text(root["room"], "room", &c.room)) check_id(r, root["room"], "room", c.room);
 
-  if (const YAML::Node l = root["listen"]; present(l) && r.expect_map(l, "listen", {"ingest_tcp", "ingest_udp", "subscribe_tcp", "http"})) {
+  if (const YAML::Node l = root["listen"];
+      present(l) &&
+      r.expect_map(l, "listen", {"ingest_tcp", "ingest_udp", "subscribe_tcp", "http"})) {
     c.ingest_tcp = read_endpoint(r, l, "ingest_tcp", "listen", c.ingest_tcp);
     c.ingest_udp = read_endpoint(r, l, "ingest_udp", "listen", c.ingest_udp);
     c.subscribe_tcp = read_endpoint(r, l, "subscribe_tcp", "listen", c.subscribe_tcp);
@@ -329,7 +359,8 @@ RoomConfig parse(Reader& r, const YAML::Node& root, const std::string& base_dir,
     read_file_path(r, h, "web_root", "http", base_dir, false, &c.web_root);
     std::error_code ec;
     if (check_files && !c.web_root.empty() && !fs::is_directory(c.web_root, ec)) {
-      r.missing_file(h["web_root"].Mark(), "http.web_root", "directory '" + c.web_root + "' does not exist");
+      r.missing_file(h["web_root"].Mark(), "http.web_root",
+                     "directory '" + c.web_root + "' does not exist");
     }
   }
   if (present(root["store"])) {
@@ -340,8 +371,10 @@ RoomConfig parse(Reader& r, const YAML::Node& root, const std::string& base_dir,
   }
   c.store = resolve(base_dir, c.store);
 
-  if (const YAML::Node l = root["log"]; present(l) && r.expect_map(l, "log", {"level", "file", "max_file_bytes", "max_files"})) {
-    read_choice(r, l["level"], "log.level", {"trace", "debug", "info", "warn", "error", "off"}, &c.log.level);
+  if (const YAML::Node l = root["log"];
+      present(l) && r.expect_map(l, "log", {"level", "file", "max_file_bytes", "max_files"})) {
+    read_choice(r, l["level"], "log.level", {"trace", "debug", "info", "warn", "error", "off"},
+                &c.log.level);
     read_file_path(r, l, "file", "log", base_dir, false, &c.log.file);
     double bytes = static_cast<double>(c.log.max_file_bytes);
     if (r.number(l["max_file_bytes"], "log.max_file_bytes", 4096, 1e12, &bytes)) {
@@ -349,18 +382,25 @@ RoomConfig parse(Reader& r, const YAML::Node& root, const std::string& base_dir,
     }
     r.integer(l["max_files"], "log.max_files", 1, 1000, &c.log.max_files);
   }
-  if (const YAML::Node t = root["threads"]; present(t) && r.expect_map(t, "threads", {"io", "workers"})) {
+  if (const YAML::Node t = root["threads"];
+      present(t) && r.expect_map(t, "threads", {"io", "workers"})) {
     r.integer(t["io"], "threads.io", 1, 64, &c.io_threads);
     r.integer(t["workers"], "threads.workers", 0, 256, &c.worker_threads);
   }
-  if (const YAML::Node objs = root["objects"]; present(objs)) read_objects(r, objs, base_dir, check_files, &c);
-  if (const YAML::Node pairs = root["pairs"]; present(pairs)) read_pairs(r, pairs, base_dir, check_files, &c);
+  if (const YAML::Node objs = root["objects"]; present(objs))
+    read_objects(r, objs, base_dir, check_files, &c);
+  if (const YAML::Node pairs = root["pairs"]; present(pairs))
+    read_pairs(r, pairs, base_dir, check_files, &c);
   if (const YAML::Node perf = root["performers"]; present(perf)) read_performers(r, perf, &c);
   if (const YAML::Node a = root["auth"];
-      present(a) && r.expect_map(a, "auth", {"admin_token_file", "rig_token_file", "subscriber_token_file", "allow_open"})) {
-    read_file_path(r, a, "admin_token_file", "auth", base_dir, check_files, &c.auth.admin_token_file);
+      present(a) &&
+      r.expect_map(a, "auth",
+                   {"admin_token_file", "rig_token_file", "subscriber_token_file", "allow_open"})) {
+    read_file_path(r, a, "admin_token_file", "auth", base_dir, check_files,
+                   &c.auth.admin_token_file);
     read_file_path(r, a, "rig_token_file", "auth", base_dir, check_files, &c.auth.rig_token_file);
-    read_file_path(r, a, "subscriber_token_file", "auth", base_dir, check_files, &c.auth.subscriber_token_file);
+    read_file_path(r, a, "subscriber_token_file", "auth", base_dir, check_files,
+                   &c.auth.subscriber_token_file);
     r.boolean(a["allow_open"], "auth.allow_open", &c.auth.allow_open);
   }
   if (const YAML::Node t = root["tls"]; present(t)) read_tls(r, t, base_dir, check_files, &c.tls);
@@ -378,13 +418,16 @@ RoomConfig parse(Reader& r, const YAML::Node& root, const std::string& base_dir,
   };
   if (!c.auth.allow_open) {
     const YAML::Node auth = at(root["auth"], root);
-    if (c.auth.rig_token_file.empty() && (!loopback(c.ingest_tcp) || !loopback(c.ingest_udp) || !loopback(c.http))) {
-      r.error(auth.Mark(), "auth.rig_token_file",
-              "is required when ingest listeners are not on loopback (or set auth.allow_open: true)");
+    if (c.auth.rig_token_file.empty() &&
+        (!loopback(c.ingest_tcp) || !loopback(c.ingest_udp) || !loopback(c.http))) {
+      r.error(
+          auth.Mark(), "auth.rig_token_file",
+          "is required when ingest listeners are not on loopback (or set auth.allow_open: true)");
     }
     if (c.auth.subscriber_token_file.empty() && (!loopback(c.subscribe_tcp) || !loopback(c.http))) {
       r.error(auth.Mark(), "auth.subscriber_token_file",
-              "is required when subscriber listeners are not on loopback (or set auth.allow_open: true)");
+              "is required when subscriber listeners are not on loopback (or set auth.allow_open: "
+              "true)");
     }
   }
   return c;
@@ -412,7 +455,8 @@ Result<RoomConfig> load_room_config(const std::string& path) {
 }
 
 std::string embedded_default_config(const std::string& store) {
-  std::string text = R"(# The embedded default room: two template chairs, built into @STORE@/demo on first start.
+  std::string text =
+      R"(# The embedded default room: two template chairs, built into @STORE@/demo on first start.
 room: demo
 listen:
   ingest_tcp: 127.0.0.1:7400
@@ -430,7 +474,8 @@ pairs:
     source_object: template chair (seat 0.45 m)
     preset: chair
 )";
-  for (std::size_t at = 0; (at = text.find("@STORE@", at)) != std::string::npos; at += store.size()) {
+  for (std::size_t at = 0; (at = text.find("@STORE@", at)) != std::string::npos;
+       at += store.size()) {
     text.replace(at, 7, store);
   }
   return text;

@@ -41,9 +41,9 @@ struct ObjectConfig {
 
 struct PairConfig {
   std::string id;
-  std::string map;            ///< .hoimap file, absolute path
-  std::string target_object;  ///< an ObjectConfig id: the local object
-  std::string source_object;  ///< free text: the object at the remote site
+  std::string map;                ///< .hoimap file, absolute path
+  std::string target_object;      ///< an ObjectConfig id: the local object
+  std::string source_object;      ///< free text: the object at the remote site
   FloorPose capture_from_source;  ///< where the source object stands in the capture frame
   std::string preset = "chair";   ///< chair | bike | hand-glass
   double follow = 1.0;            ///< w of Eq. 2
@@ -62,12 +62,12 @@ struct PerformerConfig {
 };
 
 struct LimitsConfig {
-  int max_connections = 256;          ///< per listener
+  int max_connections = 256;  ///< per listener
   std::size_t max_message_bytes = 65536;
-  double idle_timeout_s = 30.0;       ///< a connection silent this long is closed
-  int subscriber_queue = 64;          ///< poses queued per subscriber before the oldest drops
-  double performer_linger_s = 60.0;   ///< a rig may come back this long and resume
-  int frame_queue = 256;              ///< lossless pairs: frames queued per performer
+  double idle_timeout_s = 30.0;      ///< a connection silent this long is closed
+  int subscriber_queue = 64;         ///< poses queued per subscriber before the oldest drops
+  double performer_linger_s = 60.0;  ///< a rig may come back this long and resume
+  int frame_queue = 256;             ///< lossless pairs: frames queued per performer
   int max_performers = 64;
   /// SO_SNDBUF of subscriber connections, bytes (0: the kernel's autotuning). A small buffer
   /// bounds what a stuck subscriber holds in the kernel and makes the daemon's own

@@ -1,10 +1,10 @@
 #include "server/config_reload.h"
 
+#include <spdlog/spdlog.h>
+
 #include <filesystem>
 #include <optional>
 #include <set>
-
-#include <spdlog/spdlog.h>
 
 namespace hoi::srv {
 
@@ -34,7 +34,8 @@ std::string ConfigReloader::map_stamp(const std::string& path) {
 
 Result<hoi::v1::ReloadConfigResponse> ConfigReloader::reload() {
   if (config_path_.empty()) {
-    return failed_precondition("the daemon runs the embedded default room; start it with --config to reload one");
+    return failed_precondition(
+        "the daemon runs the embedded default room; start it with --config to reload one");
   }
   HOI_ASSIGN_OR_RETURN(RoomConfig fresh, load_room_config(config_path_));
   const auto lock = store_->lock();
@@ -54,13 +55,14 @@ Result<hoi::v1::ReloadConfigResponse> ConfigReloader::reload() {
     const std::string stamp = map_stamp(pc.map);
     auto it = loaded.find(pc.id);
     if (it != loaded.end() && it->second->from_registry) {
-      res.add_errors("pair '" + pc.id + "' is registered over the admin RPC; remove it there first");
+      res.add_errors("pair '" + pc.id +
+                     "' is registered over the admin RPC; remove it there first");
       refused.insert(pc.id);
       continue;
     }
     const PairConfig* was = old.find_pair(pc.id);
-    if (it != loaded.end() && was != nullptr && *was == pc && placement(old, *was) == placement(fresh, pc) &&
-        map_stamps_[pc.id] == stamp) {
+    if (it != loaded.end() && was != nullptr && *was == pc &&
+        placement(old, *was) == placement(fresh, pc) && map_stamps_[pc.id] == stamp) {
       stamps[pc.id] = stamp;
       continue;  // unchanged
     }
@@ -107,8 +109,9 @@ Result<hoi::v1::ReloadConfigResponse> ConfigReloader::reload() {
   std::erase_if(next.pairs, [&](const PairConfig& pc) { return refused.count(pc.id) != 0; });
   map_stamps_ = std::move(stamps);
   ctx_->config->publish(std::move(next));
-  spdlog::info("config reloaded from {}: {} added, {} removed, {} replaced, {} error(s){}", config_path_,
-               res.added_size(), res.removed_size(), res.replaced_size(), res.errors_size(),
+  spdlog::info("config reloaded from {}: {} added, {} removed, {} replaced, {} error(s){}",
+               config_path_, res.added_size(), res.removed_size(), res.replaced_size(),
+               res.errors_size(),
                res.restart_required_size() > 0 ? "; some changes wait for a restart" : "");
   return res;
 }

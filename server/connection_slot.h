@@ -13,8 +13,8 @@ namespace hoi::srv {
 /// Holds one of a listener's connection slots (and its source address's) while alive.
 class ConnectionSlot {
  public:
-  explicit ConnectionSlot(std::shared_ptr<std::atomic<int>> active, std::shared_ptr<AddressTable> table = nullptr,
-                          std::string address = {})
+  explicit ConnectionSlot(std::shared_ptr<std::atomic<int>> active,
+                          std::shared_ptr<AddressTable> table = nullptr, std::string address = {})
       : active_(std::move(active)), table_(std::move(table)), address_(std::move(address)) {
     if (active_) active_->fetch_add(1);
   }

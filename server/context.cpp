@@ -19,7 +19,8 @@ void ServerContext::remove_session(std::uint64_t id) {
   if (last && on_all_closed) on_all_closed();
 }
 
-void ServerContext::for_each_session(const std::function<void(const std::shared_ptr<Session>&)>& f) {
+void ServerContext::for_each_session(
+    const std::function<void(const std::shared_ptr<Session>&)>& f) {
   std::vector<std::shared_ptr<Session>> live;
   {
     std::lock_guard lock(mu_);

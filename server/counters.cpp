@@ -11,7 +11,8 @@ void Histogram::observe(double value_us) {
   while (i < kBoundsUs.size() && value_us > kBoundsUs[i]) ++i;
   buckets_[i].fetch_add(1, std::memory_order_relaxed);
   count_.fetch_add(1, std::memory_order_relaxed);
-  sum_us_.fetch_add(static_cast<std::uint64_t>(value_us < 0 ? 0 : value_us), std::memory_order_relaxed);
+  sum_us_.fetch_add(static_cast<std::uint64_t>(value_us < 0 ? 0 : value_us),
+                    std::memory_order_relaxed);
 }
 
 std::string Histogram::prometheus(const std::string& name, const std::string& help) const {
@@ -21,8 +22,8 @@ std::string Histogram::prometheus(const std::string& name, const std::string& he
   for (std::size_t i = 0; i <= kBoundsUs.size(); ++i) {
     cumulative += buckets_[i].load(std::memory_order_relaxed);
     if (i < kBoundsUs.size()) {
-      std::snprintf(line, sizeof line, "%s_bucket{le=\"%g\"} %llu\n", name.c_str(), kBoundsUs[i] * 1e-6,
-                    static_cast<unsigned long long>(cumulative));
+      std::snprintf(line, sizeof line, "%s_bucket{le=\"%g\"} %llu\n", name.c_str(),
+                    kBoundsUs[i] * 1e-6, static_cast<unsigned long long>(cumulative));
     } else {
       std::snprintf(line, sizeof line, "%s_bucket{le=\"+Inf\"} %llu\n", name.c_str(),
                     static_cast<unsigned long long>(cumulative));

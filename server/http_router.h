@@ -12,13 +12,12 @@
 /// Thread safety: routes are added before serving; after that the table is read-only and
 /// resolve()/respond() may run on any thread.
 
+#include <boost/beast/http.hpp>
 #include <functional>
 #include <string>
 #include <string_view>
 #include <variant>
 #include <vector>
-
-#include <boost/beast/http.hpp>
 
 namespace hoi::srv {
 
@@ -27,7 +26,8 @@ using HttpRequest = boost::beast::http::request<boost::beast::http::string_body>
 using HttpResponse = boost::beast::http::response<boost::beast::http::string_body>;
 
 /// A complete response with `body` and `content_type` (Content-Length set).
-HttpResponse make_response(boost::beast::http::status status, std::string body, std::string_view content_type);
+HttpResponse make_response(boost::beast::http::status status, std::string body,
+                           std::string_view content_type);
 
 class HttpRouter {
  public:

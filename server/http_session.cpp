@@ -3,7 +3,6 @@
 #include <boost/asio/ssl.hpp>
 #include <boost/beast/websocket.hpp>
 #include <boost/beast/websocket/ssl.hpp>
-
 #include <variant>
 
 #include "server/ws_session.h"
@@ -31,7 +30,8 @@ Tls make_stream<Tls>(ServerContext* ctx, asio::ip::tcp::socket socket) {
 }  // namespace
 
 template <class Stream>
-HttpSessionT<Stream>::HttpSessionT(ServerContext* ctx, const HttpRouter* router, asio::ip::tcp::socket socket)
+HttpSessionT<Stream>::HttpSessionT(ServerContext* ctx, const HttpRouter* router,
+                                   asio::ip::tcp::socket socket)
     : ctx_(ctx), router_(router), stream_(make_stream<Stream>(ctx, std::move(socket))) {}
 
 template <class Stream>
@@ -40,17 +40,19 @@ void HttpSessionT<Stream>::start() {
     read_request();
   } else {
     const double limit_s = std::min(10.0, ctx_->config->get()->limits.idle_timeout_s);
-    beast::get_lowest_layer(stream_).expires_after(std::chrono::milliseconds(static_cast<long>(limit_s * 1000)));
-    stream_.async_handshake(asio::ssl::stream_base::server, [self = this->shared_from_this()](beast::error_code ec) {
-      if (ec) {
-        self->ctx_->counters->tls_handshake_failures.fetch_add(1, std::memory_order_relaxed);
-        self->ctx_->warn.warn("tls", "HTTPS handshake failed: " + ec.message());
-        beast::error_code ignored;
-        beast::get_lowest_layer(self->stream_).socket().close(ignored);
-        return;
-      }
-      self->read_request();
-    });
+    beast::get_lowest_layer(stream_).expires_after(
+        std::chrono::milliseconds(static_cast<long>(limit_s * 1000)));
+    stream_.async_handshake(
+        asio::ssl::stream_base::server, [self = this->shared_from_this()](beast::error_code ec) {
+          if (ec) {
+            self->ctx_->counters->tls_handshake_failures.fetch_add(1, std::memory_order_relaxed);
+            self->ctx_->warn.warn("tls", "HTTPS handshake failed: " + ec.message());
+            beast::error_code ignored;
+            beast::get_lowest_layer(self->stream_).socket().close(ignored);
+            return;
+          }
+          self->read_request();
+        });
   }
 }
 
@@ -61,26 +63,32 @@ void HttpSessionT<Stream>::read_request() {
   parser_->body_limit(ctx_->config->get()->limits.max_message_bytes);
   // Slow-header (and slow-body) protection: the whole request within min(10 s, idle timeout).
   const double limit_s = std::min(10.0, ctx_->config->get()->limits.idle_timeout_s);
-  beast::get_lowest_layer(stream_).expires_after(std::chrono::milliseconds(static_cast<long>(limit_s * 1000)));
-  http::async_read(stream_, buffer_, *parser_, [self = this->shared_from_this()](beast::error_code ec, std::size_t) {
-    if (ec) {
-      if (ec == http::error::header_limit || ec == http::error::body_limit) {
-        self->ctx_->counters->oversized_messages.fetch_add(1, std::memory_order_relaxed);
-        self->reply(http::status::payload_too_large, "request too large\n", "text/plain");
-        return;
-      }
-      if (ec == beast::error::timeout) {
-        // A request begun and not finished in time (an idle keep-alive connection is not one).
-        if (self->parser_->got_some()) self->ctx_->counters->slow_requests.fetch_add(1, std::memory_order_relaxed);
-      } else if (ec != http::error::end_of_stream && ec != asio::error::eof) {
-        self->ctx_->counters->bad_messages.fetch_add(1, std::memory_order_relaxed);
-      }
-      beast::error_code ignored;
-      beast::get_lowest_layer(self->stream_).socket().shutdown(asio::ip::tcp::socket::shutdown_both, ignored);
-      return;
-    }
-    self->handle();
-  });
+  beast::get_lowest_layer(stream_).expires_after(
+      std::chrono::milliseconds(static_cast<long>(limit_s * 1000)));
+  http::async_read(
+      stream_, buffer_, *parser_,
+      [self = this->shared_from_this()](beast::error_code ec, std::size_t) {
+        if (ec) {
+          if (ec == http::error::header_limit || ec == http::error::body_limit) {
+            self->ctx_->counters->oversized_messages.fetch_add(1, std::memory_order_relaxed);
+            self->reply(http::status::payload_too_large, "request too large\n", "text/plain");
+            return;
+          }
+          if (ec == beast::error::timeout) {
+            // A request begun and not finished in time (an idle keep-alive connection is not one).
+            if (self->parser_->got_some())
+              self->ctx_->counters->slow_requests.fetch_add(1, std::memory_order_relaxed);
+          } else if (ec != http::error::end_of_stream && ec != asio::error::eof) {
+            self->ctx_->counters->bad_messages.fetch_add(1, std::memory_order_relaxed);
+          }
+          beast::error_code ignored;
+          beast::get_lowest_layer(self->stream_)
+              .socket()
+              .shutdown(asio::ip::tcp::socket::shutdown_both, ignored);
+          return;
+        }
+        self->handle();
+      });
 }
 
 template <class Stream>
@@ -109,7 +117,8 @@ void HttpSessionT<Stream>::handle() {
     auto shared = std::make_shared<const HttpRequest>(std::move(req));
     ctx_->room->run_on_worker([self, route, shared] {
       HttpResponse r = route->handler(*shared);
-      asio::post(self->stream_.get_executor(), [self, r = std::move(r)]() mutable { self->send(std::move(r)); });
+      asio::post(self->stream_.get_executor(),
+                 [self, r = std::move(r)]() mutable { self->send(std::move(r)); });
     });
     return;
   }
@@ -131,10 +140,13 @@ void HttpSessionT<Stream>::send(http::response<http::string_body> response) {
   response_ = std::make_shared<http::response<http::string_body>>(std::move(response));
   response_->set(http::field::server, "hoi-serverd");
   response_->keep_alive(false);
-  http::async_write(stream_, *response_, [self = this->shared_from_this()](beast::error_code, std::size_t) {
-    beast::error_code ignored;
-    beast::get_lowest_layer(self->stream_).socket().shutdown(asio::ip::tcp::socket::shutdown_both, ignored);
-  });
+  http::async_write(stream_, *response_,
+                    [self = this->shared_from_this()](beast::error_code, std::size_t) {
+                      beast::error_code ignored;
+                      beast::get_lowest_layer(self->stream_)
+                          .socket()
+                          .shutdown(asio::ip::tcp::socket::shutdown_both, ignored);
+                    });
 }
 
 template class HttpSessionT<Plain>;

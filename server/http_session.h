@@ -2,18 +2,17 @@
 /// \file
 /// One HTTP/1.1 connection on the daemon's HTTP port (Boost.Beast): the WebSocket upgrade at
 /// /v1/stream, and every other request answered by the route table (server/http_router.h;
-/// routes marked kWorker run on the worker pool, off the I/O strand). Slow-header protection: a request must
-/// arrive whole within min(10 s, limits.idle_timeout_s); headers are limited to 8 KiB and bodies to
-/// limits.max_message_bytes.
-
-#include <functional>
-#include <memory>
-#include <optional>
-#include <string>
+/// routes marked kWorker run on the worker pool, off the I/O strand). Slow-header protection: a
+/// request must arrive whole within min(10 s, limits.idle_timeout_s); headers are limited to 8 KiB
+/// and bodies to limits.max_message_bytes.
 
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <boost/beast/ssl/ssl_stream.hpp>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
 
 #include "server/context.h"
 #include "server/http_router.h"

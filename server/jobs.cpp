@@ -1,7 +1,9 @@
 #include "server/jobs.h"
 
+#include <google/protobuf/util/json_util.h>
 #include <poll.h>
 #include <signal.h>
+#include <spdlog/spdlog.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -11,9 +13,6 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-
-#include <google/protobuf/util/json_util.h>
-#include <spdlog/spdlog.h>
 
 #include "server/child_process.h"
 #include "server/registry.h"
@@ -25,26 +24,30 @@ using hoi::v1::Job;
 
 namespace {
 
-constexpr std::size_t kKeep = 100;          // finished jobs remembered
-constexpr std::size_t kLogLines = 20;       // stderr lines kept per job
-constexpr std::size_t kLineBytes = 300;     // ... each at most this long
-constexpr std::size_t kMaxLine = 64 * 1024; // a longer stdout line is not a progress event
+constexpr std::size_t kKeep = 100;           // finished jobs remembered
+constexpr std::size_t kLogLines = 20;        // stderr lines kept per job
+constexpr std::size_t kLineBytes = 300;      // ... each at most this long
+constexpr std::size_t kMaxLine = 64 * 1024;  // a longer stdout line is not a progress event
 constexpr std::size_t kMaxReport = 256 * 1024;
 constexpr double kTermGraceS = 2.0;
 
 std::int64_t unix_ms() {
-  return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch())
+  return std::chrono::duration_cast<std::chrono::milliseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
       .count();
 }
 double mono_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-bool terminal(Job::State s) { return s == Job::SUCCEEDED || s == Job::FAILED || s == Job::CANCELLED; }
+bool terminal(Job::State s) {
+  return s == Job::SUCCEEDED || s == Job::FAILED || s == Job::CANCELLED;
+}
 
 /// Splits what a pipe delivered into lines; `partial` carries an unfinished line over.
 template <class F>
-void split_lines(std::string* partial, const char* data, std::size_t n, std::size_t cap, F&& on_line) {
+void split_lines(std::string* partial, const char* data, std::size_t n, std::size_t cap,
+                 F&& on_line) {
   for (std::size_t i = 0; i < n; ++i) {
     if (data[i] == '\n') {
       on_line(*partial);
@@ -65,8 +68,11 @@ std::string clip(std::string s) {
 
 }  // namespace
 
-JobRunner::JobRunner(JobsConfig config, std::string preprocess, std::string work_dir, InstallFn install)
-    : config_(std::move(config)), preprocess_(std::move(preprocess)), work_dir_(std::move(work_dir)),
+JobRunner::JobRunner(JobsConfig config, std::string preprocess, std::string work_dir,
+                     InstallFn install)
+    : config_(std::move(config)),
+      preprocess_(std::move(preprocess)),
+      work_dir_(std::move(work_dir)),
       install_(std::move(install)) {
   // Leftovers of a daemon that died mid-job: their pairs were never registered.
   std::error_code ec;
@@ -146,7 +152,8 @@ Result<std::string> JobRunner::submit(const hoi::v1::RegisterPairRequest& req) {
 Result<Job> JobRunner::get(const std::string& id) const {
   std::lock_guard lock(mu_);
   const Entry* e = find_locked(id);
-  if (e == nullptr) return not_found("no job '" + id + "' (jobs are forgotten when the daemon restarts)");
+  if (e == nullptr)
+    return not_found("no job '" + id + "' (jobs are forgotten when the daemon restarts)");
   return e->job;
 }
 
@@ -174,7 +181,10 @@ std::vector<Job> JobRunner::list() const {
 
 std::map<Job::State, int> JobRunner::counts() const {
   std::lock_guard lock(mu_);
-  std::map<Job::State, int> out{{Job::QUEUED, 0}, {Job::RUNNING, 0}, {Job::SUCCEEDED, 0}, {Job::FAILED, 0},
+  std::map<Job::State, int> out{{Job::QUEUED, 0},
+                                {Job::RUNNING, 0},
+                                {Job::SUCCEEDED, 0},
+                                {Job::FAILED, 0},
                                 {Job::CANCELLED, 0}};
   for (const Entry& e : jobs_) ++out[e.job.state()];
   return out;
@@ -261,11 +271,13 @@ void JobRunner::run_one(const std::string& id) {
     spdlog::info("job {}: pair '{}' built and installed ({:.1f} s)", id, req.pair_id(),
                  static_cast<double>(done.finished_unix_ms() - done.started_unix_ms()) / 1000.0);
   } else {
-    spdlog::warn("job {}: pair '{}' {}: {}", id, req.pair_id(), Job::State_Name(done.state()), done.error());
+    spdlog::warn("job {}: pair '{}' {}: {}", id, req.pair_id(), Job::State_Name(done.state()),
+                 done.error());
   }
 }
 
-void JobRunner::supervise(const std::string& id, const hoi::v1::RegisterPairRequest& req, const std::string& dir) {
+void JobRunner::supervise(const std::string& id, const hoi::v1::RegisterPairRequest& req,
+                          const std::string& dir) {
   auto set_error = [&](const std::string& error, int exit_code) {
     std::lock_guard lock(mu_);
     if (Entry* e = find_locked(id)) {
@@ -281,8 +293,11 @@ void JobRunner::supervise(const std::string& id, const hoi::v1::RegisterPairRequ
       return;
     }
   }
-  std::vector<std::string> args = {preprocess_,  "pair",          "--spec", spec, "--out", dir + "/out.hoimap",
-                                   "--report",   dir + "/report.json", "--progress=json"};
+  std::vector<std::string> args = {preprocess_,      "pair",
+                                   "--spec",         spec,
+                                   "--out",          dir + "/out.hoimap",
+                                   "--report",       dir + "/report.json",
+                                   "--progress=json"};
   if (req.allow_folds()) args.push_back("--allow-folds");
   if (req.allow_unfaithful()) args.push_back("--allow-unfaithful");
   ChildOptions options;
@@ -311,7 +326,8 @@ void JobRunner::supervise(const std::string& id, const hoi::v1::RegisterPairRequ
   std::string out_partial, err_partial, tool_error;
   std::deque<std::string> tail;
   // The child's two pipes and its exit, in one poll: nothing waits by sleeping.
-  pollfd fds[3] = {{child.stdout_fd(), POLLIN, 0}, {child.stderr_fd(), POLLIN, 0}, {child.exit_fd(), POLLIN, 0}};
+  pollfd fds[3] = {
+      {child.stdout_fd(), POLLIN, 0}, {child.stderr_fd(), POLLIN, 0}, {child.exit_fd(), POLLIN, 0}};
   int open_fds = 2;
   char buf[4096];
   auto on_stdout = [&](const std::string& line) {
@@ -325,7 +341,8 @@ void JobRunner::supervise(const std::string& id, const hoi::v1::RegisterPairRequ
     Entry* e = find_locked(id);
     if (e == nullptr) return;
     if (ev.stage() == "error") {
-      tool_error = ev.failed_stage().empty() ? ev.message() : ev.failed_stage() + ": " + ev.message();
+      tool_error =
+          ev.failed_stage().empty() ? ev.message() : ev.failed_stage() + ": " + ev.message();
       return;
     }
     e->job.set_stage(clip(ev.stage()));
@@ -397,7 +414,8 @@ void JobRunner::supervise(const std::string& id, const hoi::v1::RegisterPairRequ
   }
   const int code = child.exit_code();
   if (timed_out) {
-    set_error("hoi-preprocess exceeded the time limit of " + std::to_string(static_cast<int>(config_.time_limit_s)) +
+    set_error("hoi-preprocess exceeded the time limit of " +
+                  std::to_string(static_cast<int>(config_.time_limit_s)) +
                   " s (jobs.time_limit_s) and was killed",
               code);
   } else if (code != 0) {
@@ -409,8 +427,10 @@ void JobRunner::supervise(const std::string& id, const hoi::v1::RegisterPairRequ
     } else if (code == 3 && why.empty()) {
       why = "the map has inverted tets (RegisterPair.allow_folds writes it anyway)";
     } else if (code == 4 && why.empty()) {
-      why = "the map does not follow the raw target where people touch it (RegisterPair.allow_unfaithful writes it "
-            "anyway)";
+      why =
+          "the map does not follow the raw target where people touch it "
+          "(RegisterPair.allow_unfaithful writes it "
+          "anyway)";
     } else if (why.empty()) {
       why = "hoi-preprocess exited with code " + std::to_string(code);
     }

@@ -33,7 +33,8 @@ class JobRunner {
  public:
   /// Called on the runner thread with a finished, fold-checked map file; installs it (stores,
   /// registers, swaps in) and returns the pair as served.
-  using InstallFn = std::function<Result<hoi::v1::Pair>(const hoi::v1::RegisterPairRequest&, const std::string& map)>;
+  using InstallFn = std::function<Result<hoi::v1::Pair>(const hoi::v1::RegisterPairRequest&,
+                                                        const std::string& map)>;
 
   /// `work_dir` holds one directory per job (removed when it ends; emptied at start).
   JobRunner(JobsConfig config, std::string preprocess, std::string work_dir, InstallFn install);
@@ -61,7 +62,8 @@ class JobRunner {
   void run_loop();
   void run_one(const std::string& id);
   /// Runs the child to completion, updating the job as it reports; fills exit code/error.
-  void supervise(const std::string& id, const hoi::v1::RegisterPairRequest& req, const std::string& dir);
+  void supervise(const std::string& id, const hoi::v1::RegisterPairRequest& req,
+                 const std::string& dir);
   Entry* find_locked(const std::string& id);
   const Entry* find_locked(const std::string& id) const;
 

@@ -1,8 +1,8 @@
 #include "server/json_reply.h"
 
-#include <cstdint>
-
 #include <google/protobuf/util/json_util.h>
+
+#include <cstdint>
 
 namespace hoi::srv {
 
@@ -12,7 +12,9 @@ Result<std::string> to_json(const google::protobuf::Message& message) {
   opt.always_print_primitive_fields = true;
   std::string out;
   const auto st = google::protobuf::util::MessageToJsonString(message, &out, opt);
-  if (!st.ok()) return internal_error("cannot write " + message.GetTypeName() + " as JSON: " + std::string(st.message()));
+  if (!st.ok())
+    return internal_error("cannot write " + message.GetTypeName() +
+                          " as JSON: " + std::string(st.message()));
   return out;
 }
 

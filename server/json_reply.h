@@ -4,10 +4,10 @@
 /// with the proto field names and every field printed (the admin RPC's replies and errors,
 /// the viewer's /v1/room).
 
+#include <google/protobuf/message.h>
+
 #include <string>
 #include <string_view>
-
-#include <google/protobuf/message.h>
 
 #include "core/common/status.h"
 

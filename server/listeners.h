@@ -3,16 +3,16 @@
 /// The daemon's listeners: a TCP acceptor that makes one session per connection (each on
 /// its own strand), with a connection limit, and the UDP frame ingest.
 
+#include <google/protobuf/arena.h>
+
 #include <array>
 #include <atomic>
-#include <functional>
-#include <memory>
-
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/ip/udp.hpp>
 #include <boost/asio/steady_timer.hpp>
-#include <google/protobuf/arena.h>
+#include <functional>
+#include <memory>
 
 #include "server/context.h"
 
@@ -23,7 +23,8 @@ class TcpListener : public std::enable_shared_from_this<TcpListener> {
   /// `on_accept(socket, over_limit, slot)` takes the connection; the session keeps `slot`
   /// (its share of the listener's and its address's connection counts) for its life.
   /// over_limit: limits.max_connections or max_connections_per_address is reached.
-  using Handler = std::function<void(boost::asio::ip::tcp::socket, bool over_limit, std::unique_ptr<ConnectionSlot> slot)>;
+  using Handler = std::function<void(boost::asio::ip::tcp::socket, bool over_limit,
+                                     std::unique_ptr<ConnectionSlot> slot)>;
   TcpListener(boost::asio::io_context& io, ServerContext* ctx, Handler handler);
   /// Binds and listens; the error names the endpoint.
   Status open(const Endpoint& endpoint);
@@ -46,7 +47,8 @@ class TcpListener : public std::enable_shared_from_this<TcpListener> {
 
 /// One UDP datagram: an Envelope with a frame and a live session token goes to its performer;
 /// anything else is dropped and counted. `arena` is reset first (no heap allocation).
-void handle_datagram(ServerContext* ctx, google::protobuf::Arena* arena, const char* data, std::size_t n);
+void handle_datagram(ServerContext* ctx, google::protobuf::Arena* arena, const char* data,
+                     std::size_t n);
 
 /// Frames over UDP: one Envelope per datagram with a live session token.
 class UdpIngest : public std::enable_shared_from_this<UdpIngest> {

@@ -29,7 +29,9 @@ class LiveConfig {
 
   /// Called with every new snapshot before readers can see it (say, to load the files it
   /// names), on the publisher's thread. Register before serving.
-  void on_publish(std::function<void(const RoomConfig&)> prepare) { prepare_.push_back(std::move(prepare)); }
+  void on_publish(std::function<void(const RoomConfig&)> prepare) {
+    prepare_.push_back(std::move(prepare));
+  }
 
   /// Makes `next` the current snapshot. Readers holding the previous one keep it until they
   /// drop their pointer.

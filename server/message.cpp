@@ -60,10 +60,13 @@ Pool& pool() {
 
 }  // namespace
 
-void intrusive_ptr_add_ref(const OutMessage* m) noexcept { m->refs_.fetch_add(1, std::memory_order_relaxed); }
+void intrusive_ptr_add_ref(const OutMessage* m) noexcept {
+  m->refs_.fetch_add(1, std::memory_order_relaxed);
+}
 
 void intrusive_ptr_release(const OutMessage* m) noexcept {
-  if (m->refs_.fetch_sub(1, std::memory_order_acq_rel) == 1) pool().give_back(const_cast<OutMessage*>(m));
+  if (m->refs_.fetch_sub(1, std::memory_order_acq_rel) == 1)
+    pool().give_back(const_cast<OutMessage*>(m));
 }
 
 OutMessagePtr make_message(const hoi::v1::Envelope& envelope, bool droppable, bool is_pose) {

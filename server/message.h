@@ -12,11 +12,10 @@
 /// only rewritten after every reader's last use of it.
 
 #include <atomic>
+#include <boost/smart_ptr/intrusive_ptr.hpp>
 #include <cstddef>
 #include <string>
 #include <string_view>
-
-#include <boost/smart_ptr/intrusive_ptr.hpp>
 
 #include "hoi/v1/stream.pb.h"
 
@@ -27,7 +26,8 @@ class OutMessage {
   std::string bytes;
   std::size_t prefix = 0;  ///< length of the varint size prefix
   bool is_pose = false;    ///< counted as hoi_drops_total{reason="subscriber_queue"} when dropped
-  bool droppable = false;  ///< poses, echoes and non-fatal errors may drop from a full queue; the rest never
+  bool droppable =
+      false;  ///< poses, echoes and non-fatal errors may drop from a full queue; the rest never
 
   std::string_view framed() const { return bytes; }
   std::string_view envelope() const { return std::string_view(bytes).substr(prefix); }
@@ -40,7 +40,8 @@ class OutMessage {
 using OutMessagePtr = boost::intrusive_ptr<const OutMessage>;
 
 /// Serializes `envelope` (with its size prefix) into a recycled message.
-OutMessagePtr make_message(const hoi::v1::Envelope& envelope, bool droppable = false, bool is_pose = false);
+OutMessagePtr make_message(const hoi::v1::Envelope& envelope, bool droppable = false,
+                           bool is_pose = false);
 
 /// The recycling pool's state, for tests: messages ever allocated (grows only while more
 /// messages are in flight than the pool has held).

@@ -1,10 +1,9 @@
 #include "server/pair_runtime.h"
 
-#include "core/retarget/preset.h"
-
 #include <numbers>
 
 #include "core/map/map_file.h"
+#include "core/retarget/preset.h"
 
 namespace hoi::srv {
 
@@ -15,23 +14,27 @@ Placement Placement::from(const FloorPose& pose) {
   return p;
 }
 
-Result<std::shared_ptr<const PairRuntime>> PairRuntime::load(const PairConfig& pair, const RoomConfig& room) {
+Result<std::shared_ptr<const PairRuntime>> PairRuntime::load(const PairConfig& pair,
+                                                             const RoomConfig& room) {
   auto rt = std::make_shared<PairRuntime>();
   rt->config = pair;
   auto data = map::read_map_file(pair.map);
-  if (!data.ok()) return Status(data.status().code(), "pair '" + pair.id + "': " + data.status().message());
+  if (!data.ok())
+    return Status(data.status().code(), "pair '" + pair.id + "': " + data.status().message());
   auto sm = map::SpatialMap::create(std::move(data).value());
-  if (!sm.ok()) return Status(sm.status().code(), "pair '" + pair.id + "': " + sm.status().message());
+  if (!sm.ok())
+    return Status(sm.status().code(), "pair '" + pair.id + "': " + sm.status().message());
   rt->map = *sm;
   rt->model = retarget::PairModel::create(rt->map);
   HOI_RETURN_IF_ERROR(retarget::apply_preset(pair.preset, &rt->options));
   rt->options.follow = pair.follow;
   rt->options.contact_distance_m = pair.contact_distance_m;
-  rt->options.smoothness =
-      pair.smoothness == "paper" ? retarget::SmoothnessForm::kPaper : retarget::SmoothnessForm::kFollowPerson;
+  rt->options.smoothness = pair.smoothness == "paper" ? retarget::SmoothnessForm::kPaper
+                                                      : retarget::SmoothnessForm::kFollowPerson;
   HOI_RETURN_IF_ERROR(rt->options.validate());
   rt->capture_from_source = Placement::from(pair.capture_from_source);
-  if (const ObjectConfig* o = room.find_object(pair.target_object)) rt->room_from_target = Placement::from(o->room_from_object);
+  if (const ObjectConfig* o = room.find_object(pair.target_object))
+    rt->room_from_target = Placement::from(o->room_from_object);
   return std::shared_ptr<const PairRuntime>(std::move(rt));
 }
 

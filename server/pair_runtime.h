@@ -35,7 +35,8 @@ struct PairRuntime {
 
   /// Reads and validates the map file, builds the options. The map's checksum and contents
   /// are checked (map::read_map_file); a bad file is an error naming it.
-  static Result<std::shared_ptr<const PairRuntime>> load(const PairConfig& pair, const RoomConfig& room);
+  static Result<std::shared_ptr<const PairRuntime>> load(const PairConfig& pair,
+                                                         const RoomConfig& room);
 };
 
 }  // namespace hoi::srv

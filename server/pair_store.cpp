@@ -1,8 +1,8 @@
 #include "server/pair_store.h"
 
-#include <filesystem>
-
 #include <spdlog/spdlog.h>
+
+#include <filesystem>
 
 #include "core/retarget/preset.h"
 #include "protocol/codec.h"
@@ -45,8 +45,8 @@ void fill_pair(const Room::PairView& v, hoi::v1::Pair* out) {
 
 PairStore::PairStore(ServerContext* ctx, Registry* registry) : ctx_(ctx), registry_(registry) {}
 
-Result<std::shared_ptr<const PairRuntime>> PairStore::load_registered(const PairConfig& pc, const RoomConfig& room,
-                                                                      const std::string& map_sha256) {
+Result<std::shared_ptr<const PairRuntime>> PairStore::load_registered(
+    const PairConfig& pc, const RoomConfig& room, const std::string& map_sha256) {
   HOI_ASSIGN_OR_RETURN(auto rt, PairRuntime::load(pc, room));
   auto mutable_rt = std::const_pointer_cast<PairRuntime>(rt);
   mutable_rt->from_registry = true;
@@ -62,7 +62,9 @@ int PairStore::restore() {
     return 0;
   }
   if (const int n = registry_->collect_garbage(); n > 0) {
-    spdlog::info("store: removed {} file(s) no registry entry names (left by an interrupted registration)", n);
+    spdlog::info(
+        "store: removed {} file(s) no registry entry names (left by an interrupted registration)",
+        n);
   }
   int restored = 0;
   for (const auto& e : *entries) {
@@ -99,7 +101,8 @@ Result<hoi::v1::Pair> PairStore::get(const std::string& pair_id) {
   if (!p.ok()) {
     std::lock_guard lock(mu_);
     if (auto it = unrestored_.find(pair_id); it != unrestored_.end()) {
-      return data_loss("pair '" + pair_id + "' is registered but its map could not be loaded: " + it->second);
+      return data_loss("pair '" + pair_id +
+                       "' is registered but its map could not be loaded: " + it->second);
     }
   }
   return p;
@@ -112,25 +115,32 @@ hoi::v1::ListPairsResponse PairStore::list() const {
 }
 
 Status PairStore::validate(const hoi::v1::RegisterPairRequest& req) {
-  if (!wire::valid_name(req.pair_id())) return invalid_argument("pair_id must be 1-64 characters of [A-Za-z0-9_.-]");
+  if (!wire::valid_name(req.pair_id()))
+    return invalid_argument("pair_id must be 1-64 characters of [A-Za-z0-9_.-]");
   const int sources = !req.map_path().empty() + !req.spec_path().empty() + !req.spec_yaml().empty();
-  if (sources != 1) return invalid_argument("give exactly one of map_path, spec_path and spec_yaml");
+  if (sources != 1)
+    return invalid_argument("give exactly one of map_path, spec_path and spec_yaml");
   for (const std::string* path : {&req.map_path(), &req.spec_path()}) {
     if (path->empty()) continue;
     if (!fs::path(*path).is_absolute()) {
       return invalid_argument("'" + *path + "' must be an absolute path on the daemon's host");
     }
     std::error_code ec;
-    if (!fs::is_regular_file(*path, ec)) return not_found(*path + " does not exist on the daemon's host");
+    if (!fs::is_regular_file(*path, ec))
+      return not_found(*path + " does not exist on the daemon's host");
   }
   const std::string preset = req.preset().empty() ? "chair" : req.preset();
   if (!retarget::find_preset(preset).ok()) {
-    return invalid_argument("preset must be one of " + retarget::preset_names() + ", got '" + preset + "'");
+    return invalid_argument("preset must be one of " + retarget::preset_names() + ", got '" +
+                            preset + "'");
   }
-  if (!(req.follow() >= 0 && req.follow() <= 1) || !(req.contact_distance_m() >= 0 && req.contact_distance_m() <= 1)) {
-    return invalid_argument("follow must lie in (0, 1] (0: default) and contact_distance_m in [0, 1]");
+  if (!(req.follow() >= 0 && req.follow() <= 1) ||
+      !(req.contact_distance_m() >= 0 && req.contact_distance_m() <= 1)) {
+    return invalid_argument(
+        "follow must lie in (0, 1] (0: default) and contact_distance_m in [0, 1]");
   }
-  if (!req.target_object().empty() && ctx_->config->get()->find_object(req.target_object()) == nullptr) {
+  if (!req.target_object().empty() &&
+      ctx_->config->get()->find_object(req.target_object()) == nullptr) {
     return not_found("object '" + req.target_object() + "' is not in the room");
   }
   std::lock_guard lock(mu_);
@@ -145,14 +155,16 @@ Status PairStore::validate_existing_locked(const hoi::v1::RegisterPairRequest& r
                                  "' comes from the room config; edit room.yaml and ReloadConfig");
     }
     if (!req.replace()) {
-      return Status(StatusCode::kAlreadyExists,
-                    "pair '" + req.pair_id() + "' already exists (set replace to give it a new map)");
+      return Status(
+          StatusCode::kAlreadyExists,
+          "pair '" + req.pair_id() + "' already exists (set replace to give it a new map)");
     }
   }
   return Status();
 }
 
-Result<hoi::v1::Pair> PairStore::install(const hoi::v1::RegisterPairRequest& req_in, const std::string& map_path) {
+Result<hoi::v1::Pair> PairStore::install(const hoi::v1::RegisterPairRequest& req_in,
+                                         const std::string& map_path) {
   std::lock_guard lock(mu_);
   hoi::v1::RegisterPairRequest req = req_in;
   if (req.preset().empty()) req.set_preset("chair");
@@ -177,8 +189,9 @@ Result<hoi::v1::Pair> PairStore::install(const hoi::v1::RegisterPairRequest& req
     return s;
   }
   unrestored_.erase(req.pair_id());
-  spdlog::info("admin: pair '{}' {} (map {}, {} tets)", pc.id, req.replace() ? "registered or replaced" : "registered",
-               pc.map, rt->map->data().tets.size());
+  spdlog::info("admin: pair '{}' {} (map {}, {} tets)", pc.id,
+               req.replace() ? "registered or replaced" : "registered", pc.map,
+               rt->map->data().tets.size());
   return find(pc.id);
 }
 

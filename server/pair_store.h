@@ -34,7 +34,8 @@ class PairStore {
   /// Stores, registers and serves a finished map for `req` (RegisterPair with map_path, and
   /// finished jobs). With req.replace, performers on the pair switch at their next frame
   /// boundary.
-  Result<hoi::v1::Pair> install(const hoi::v1::RegisterPairRequest& req, const std::string& map_path);
+  Result<hoi::v1::Pair> install(const hoi::v1::RegisterPairRequest& req,
+                                const std::string& map_path);
 
   /// Removes a registered pair (also one whose map failed to load at start).
   Status remove(const std::string& pair_id);
@@ -50,7 +51,8 @@ class PairStore {
 
   /// A registered pair's runtime: loaded like a config pair, marked as the registry's, with
   /// the SHA-256 of its stored map.
-  static Result<std::shared_ptr<const PairRuntime>> load_registered(const PairConfig& pc, const RoomConfig& room,
+  static Result<std::shared_ptr<const PairRuntime>> load_registered(const PairConfig& pc,
+                                                                    const RoomConfig& room,
                                                                     const std::string& map_sha256);
 
  private:

@@ -6,12 +6,15 @@
 
 namespace hoi::srv {
 
-Result<std::shared_ptr<Performer>> Performer::create(std::string name, body::Skeleton skeleton, std::string joint_map,
-                                                     std::shared_ptr<const PairRuntime> pair, int queue, Room* room,
-                                                     Counters* counters) {
-  HOI_ASSIGN_OR_RETURN(body::JointMap roles, body::make_smpl_joint_map(skeleton, joint_map.empty() ? "auto" : joint_map));
+Result<std::shared_ptr<Performer>> Performer::create(std::string name, body::Skeleton skeleton,
+                                                     std::string joint_map,
+                                                     std::shared_ptr<const PairRuntime> pair,
+                                                     int queue, Room* room, Counters* counters) {
+  HOI_ASSIGN_OR_RETURN(body::JointMap roles,
+                       body::make_smpl_joint_map(skeleton, joint_map.empty() ? "auto" : joint_map));
   const retarget::RoleSet role_set = retarget::smpl_roles(roles);
-  HOI_ASSIGN_OR_RETURN(auto rt, retarget::Retargeter::create(skeleton, role_set, pair->model, pair->options));
+  HOI_ASSIGN_OR_RETURN(
+      auto rt, retarget::Retargeter::create(skeleton, role_set, pair->model, pair->options));
   std::shared_ptr<Performer> p(new Performer());
   p->name_ = std::move(name);
   p->skeleton_ = std::move(skeleton);
@@ -48,7 +51,8 @@ std::shared_ptr<const PairRuntime> Performer::pair() const {
 
 Status Performer::switch_pair(std::shared_ptr<const PairRuntime> pair) {
   if (pair->config.id != pair_id_) return invalid_argument("switch_pair: another pair's runtime");
-  HOI_ASSIGN_OR_RETURN(auto rt, retarget::Retargeter::create(skeleton_, roles_, pair->model, pair->options));
+  HOI_ASSIGN_OR_RETURN(auto rt,
+                       retarget::Retargeter::create(skeleton_, roles_, pair->model, pair->options));
   std::lock_guard lock(mu_);
   pending_pair_ = std::move(pair);
   pending_retargeter_ = std::move(rt);
@@ -65,7 +69,10 @@ void Performer::set_rate_limit(double hz) {
 Status Performer::submit(const hoi::v1::SkeletonFrame& frame, std::int64_t receive_us) {
   std::unique_lock lock(mu_);
   if (rate_hz_ > 0) {
-    bucket_ = std::min(rate_hz_, bucket_ + rate_hz_ * static_cast<double>(std::max<std::int64_t>(receive_us - bucket_us_, 0)) * 1e-6);
+    bucket_ = std::min(rate_hz_, bucket_ + rate_hz_ *
+                                               static_cast<double>(std::max<std::int64_t>(
+                                                   receive_us - bucket_us_, 0)) *
+                                               1e-6);
     bucket_us_ = receive_us;
     if (bucket_ < 1.0) {
       counters_->drop_rate_limit.fetch_add(1, std::memory_order_relaxed);
@@ -89,7 +96,8 @@ Status Performer::submit(const hoi::v1::SkeletonFrame& frame, std::int64_t recei
     return s;
   }
   if (full) {
-    (ring_.size() == 1 ? counters_->drop_stale : counters_->drop_frame_queue).fetch_add(1, std::memory_order_relaxed);
+    (ring_.size() == 1 ? counters_->drop_stale : counters_->drop_frame_queue)
+        .fetch_add(1, std::memory_order_relaxed);
     ++stats_.dropped;
     head_ = (head_ + 1) % ring_.size();
   } else {
@@ -113,7 +121,8 @@ Status Performer::submit(const hoi::v1::SkeletonFrame& frame, std::int64_t recei
 Status Performer::attach(std::uint64_t session) {
   std::lock_guard lock(mu_);
   if (session_ != 0 && session_ != session) {
-    return Status(StatusCode::kAlreadyExists, "performer '" + name_ + "' is driven by another live rig");
+    return Status(StatusCode::kAlreadyExists,
+                  "performer '" + name_ + "' is driven by another live rig");
   }
   session_ = session;
   detached_since_us_ = -1;
@@ -180,14 +189,16 @@ void Performer::run() {
     // The target object's frame → the room.
     const Placement& rt = pair_->room_from_target;
     out_.root_position = rt.rotation * avatar_.root_position + rt.translation;
-    for (std::size_t j = 0; j < avatar_.local_rotations.size(); ++j) out_.local_rotations[j] = avatar_.local_rotations[j];
+    for (std::size_t j = 0; j < avatar_.local_rotations.size(); ++j)
+      out_.local_rotations[j] = avatar_.local_rotations[j];
     out_.local_rotations[0] = rt.rotation * avatar_.local_rotations[0];
     body::forward_kinematics(skeleton_, out_, &fk_);
     hoi::v1::AvatarPose* pose = envelope_.mutable_pose();
     pose->set_source_sequence(work_.sequence);
     pose->set_capture_time_us(work_.capture_us);
     pose->set_server_receive_time_us(work_.receive_us);
-    wire::encode_pose_arrays(out_, pose->mutable_root_position_m(), pose->mutable_local_rotations());
+    wire::encode_pose_arrays(out_, pose->mutable_root_position_m(),
+                             pose->mutable_local_rotations());
     pose->clear_joint_positions_m();
     for (const Vec3& p : fk_.positions) {
       for (int k = 0; k < 3; ++k) pose->add_joint_positions_m(static_cast<float>(p[k]));

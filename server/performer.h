@@ -32,9 +32,10 @@ class Room;
 class Performer : public std::enable_shared_from_this<Performer> {
  public:
   /// `queue` ≥ 1 frames (1 = latest frame wins).
-  static Result<std::shared_ptr<Performer>> create(std::string name, body::Skeleton skeleton, std::string joint_map,
-                                                   std::shared_ptr<const PairRuntime> pair, int queue, Room* room,
-                                                   Counters* counters);
+  static Result<std::shared_ptr<Performer>> create(std::string name, body::Skeleton skeleton,
+                                                   std::string joint_map,
+                                                   std::shared_ptr<const PairRuntime> pair,
+                                                   int queue, Room* room, Counters* counters);
 
   const std::string& name() const { return name_; }
   const body::Skeleton& skeleton() const { return skeleton_; }

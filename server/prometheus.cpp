@@ -1,8 +1,9 @@
 #include "server/prometheus.h"
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <fstream>
-#include <unistd.h>
 
 namespace hoi::srv {
 
@@ -40,13 +41,18 @@ double resident_bytes() {
 std::string prometheus_metrics(const Counters& c, const Room& room, std::int64_t started_us) {
   std::string out;
   out.reserve(8192);
-  counter(&out, "hoi_frames_in_total", "Skeleton frames accepted (all transports).", c.frames_in.load());
-  counter(&out, "hoi_frames_in_udp_total", "Frame datagrams with a live session token.", c.frames_in_udp.load());
+  counter(&out, "hoi_frames_in_total", "Skeleton frames accepted (all transports).",
+          c.frames_in.load());
+  counter(&out, "hoi_frames_in_udp_total", "Frame datagrams with a live session token.",
+          c.frames_in_udp.load());
   counter(&out, "hoi_frames_solved_total", "Frames retargeted.", c.frames_solved.load());
-  counter(&out, "hoi_solve_failures_total", "Frames whose solve failed (the last good pose was sent).",
-          c.solve_failed.load());
-  counter(&out, "hoi_poses_out_total", "Avatar poses handed to subscriber connections.", c.poses_out.load());
-  out += "# HELP hoi_drops_total Frames, datagrams and poses dropped, by reason.\n# TYPE hoi_drops_total counter\n";
+  counter(&out, "hoi_solve_failures_total",
+          "Frames whose solve failed (the last good pose was sent).", c.solve_failed.load());
+  counter(&out, "hoi_poses_out_total", "Avatar poses handed to subscriber connections.",
+          c.poses_out.load());
+  out +=
+      "# HELP hoi_drops_total Frames, datagrams and poses dropped, by reason.\n# TYPE "
+      "hoi_drops_total counter\n";
   const std::pair<const char*, std::uint64_t> drops[] = {
       {"stale", c.drop_stale.load()},
       {"out_of_order", c.drop_out_of_order.load()},
@@ -61,16 +67,21 @@ std::string prometheus_metrics(const Counters& c, const Room& room, std::int64_t
   };
   char line[128];
   for (const auto& [reason, v] : drops) {
-    std::snprintf(line, sizeof line, "hoi_drops_total{reason=\"%s\"} %llu\n", reason, static_cast<unsigned long long>(v));
+    std::snprintf(line, sizeof line, "hoi_drops_total{reason=\"%s\"} %llu\n", reason,
+                  static_cast<unsigned long long>(v));
     out += line;
   }
-  counter(&out, "hoi_bad_messages_total", "Undecodable or out-of-protocol messages.", c.bad_messages.load());
-  counter(&out, "hoi_oversized_messages_total", "Messages over limits.max_message_bytes.", c.oversized_messages.load());
+  counter(&out, "hoi_bad_messages_total", "Undecodable or out-of-protocol messages.",
+          c.bad_messages.load());
+  counter(&out, "hoi_oversized_messages_total", "Messages over limits.max_message_bytes.",
+          c.oversized_messages.load());
   counter(&out, "hoi_refused_connections_total", "Connections refused at limits.max_connections.",
           c.refused_connections.load());
-  counter(&out, "hoi_refused_per_address_total", "Connections refused at limits.max_connections_per_address.",
+  counter(&out, "hoi_refused_per_address_total",
+          "Connections refused at limits.max_connections_per_address.",
           c.refused_per_address.load());
-  counter(&out, "hoi_slow_requests_total", "HTTP requests not complete within their deadline (slow headers or body).",
+  counter(&out, "hoi_slow_requests_total",
+          "HTTP requests not complete within their deadline (slow headers or body).",
           c.slow_requests.load());
   counter(&out, "hoi_tls_handshake_failures_total", "TLS handshakes that failed or timed out.",
           c.tls_handshake_failures.load());
@@ -78,11 +89,14 @@ std::string prometheus_metrics(const Counters& c, const Room& room, std::int64_t
           c.map_load_failures.load());
   counter(&out, "hoi_version_mismatches_total", "Hellos with an unsupported protocol version.",
           c.version_mismatches.load());
-  counter(&out, "hoi_idle_timeouts_total", "Connections closed for silence.", c.idle_timeouts.load());
+  counter(&out, "hoi_idle_timeouts_total", "Connections closed for silence.",
+          c.idle_timeouts.load());
   counter(&out, "hoi_queue_overflows_total", "Connections closed for leaving too much unread.",
           c.queue_overflows.load());
-  counter(&out, "hoi_connections_opened_total", "Stream connections opened.", c.connections_opened.load());
-  counter(&out, "hoi_connections_closed_total", "Stream connections closed.", c.connections_closed.load());
+  counter(&out, "hoi_connections_opened_total", "Stream connections opened.",
+          c.connections_opened.load());
+  counter(&out, "hoi_connections_closed_total", "Stream connections closed.",
+          c.connections_closed.load());
   counter(&out, "hoi_admin_requests_total", "Admin RPC calls.", c.admin_requests.load());
   counter(&out, "hoi_auth_failures_total", "Calls and Hellos refused for a missing or wrong token.",
           c.auth_failures.load());
@@ -91,23 +105,29 @@ std::string prometheus_metrics(const Counters& c, const Room& room, std::int64_t
                                      "Frame received to pose handed to the subscriber queues.");
   gauge(&out, "hoi_performers", "Performers in the room (attached or lingering).",
         static_cast<double>(room.performer_count()));
-  gauge(&out, "hoi_subscribers", "Subscribed connections.", static_cast<double>(room.subscriber_count()));
+  gauge(&out, "hoi_subscribers", "Subscribed connections.",
+        static_cast<double>(room.subscriber_count()));
   gauge(&out, "hoi_pairs", "Object pairs loaded.", static_cast<double>(room.pair_ids().size()));
   gauge(&out, "hoi_process_resident_memory_bytes", "Resident set size.", resident_bytes());
-  gauge(&out, "hoi_uptime_seconds", "Seconds since start.", static_cast<double>(now_us() - started_us) * 1e-6);
+  gauge(&out, "hoi_uptime_seconds", "Seconds since start.",
+        static_cast<double>(now_us() - started_us) * 1e-6);
   return out;
 }
 
-void append_queue_metrics(std::string* out, std::size_t out_messages, std::size_t out_bytes, std::size_t frames) {
+void append_queue_metrics(std::string* out, std::size_t out_messages, std::size_t out_bytes,
+                          std::size_t frames) {
   gauge(out, "hoi_outbound_queued_messages", "Messages waiting in connections' outbound queues.",
         static_cast<double>(out_messages));
   gauge(out, "hoi_outbound_queued_bytes", "Bytes waiting in connections' outbound queues.",
         static_cast<double>(out_bytes));
-  gauge(out, "hoi_frames_queued", "Frames waiting for the solver, all performers.", static_cast<double>(frames));
+  gauge(out, "hoi_frames_queued", "Frames waiting for the solver, all performers.",
+        static_cast<double>(frames));
 }
 
 void append_job_metrics(std::string* out, const std::map<hoi::v1::Job::State, int>& counts) {
-  *out += "# HELP hoi_jobs Preprocessing jobs remembered by the daemon, by state.\n# TYPE hoi_jobs gauge\n";
+  *out +=
+      "# HELP hoi_jobs Preprocessing jobs remembered by the daemon, by state.\n# TYPE hoi_jobs "
+      "gauge\n";
   for (const auto& [state, n] : counts) {
     std::string name = hoi::v1::Job::State_Name(state);
     for (char& ch : name) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));

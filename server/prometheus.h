@@ -7,7 +7,6 @@
 #include <string>
 
 #include "hoi/v1/admin.pb.h"
-
 #include "server/counters.h"
 #include "server/room.h"
 
@@ -18,6 +17,7 @@ std::string prometheus_metrics(const Counters& counters, const Room& room, std::
 void append_job_metrics(std::string* out, const std::map<hoi::v1::Job::State, int>& counts);
 /// Queue depths now: messages and bytes waiting in every connection's outbound queue, frames
 /// waiting for the solver in every performer's queue.
-void append_queue_metrics(std::string* out, std::size_t out_messages, std::size_t out_bytes, std::size_t frames);
+void append_queue_metrics(std::string* out, std::size_t out_messages, std::size_t out_bytes,
+                          std::size_t frames);
 
 }  // namespace hoi::srv

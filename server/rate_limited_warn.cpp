@@ -21,7 +21,8 @@ void RateLimitedWarn::warn(const char* kind, const std::string& message) {
     s.last_us = now;
   }
   if (suppressed > 0) {
-    spdlog::warn("{} ({} more warnings of this kind suppressed in the last second)", message, suppressed);
+    spdlog::warn("{} ({} more warnings of this kind suppressed in the last second)", message,
+                 suppressed);
   } else {
     spdlog::warn("{}", message);
   }

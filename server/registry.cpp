@@ -1,6 +1,7 @@
 #include "server/registry.h"
 
 #include <fcntl.h>
+#include <google/protobuf/util/json_util.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -10,8 +11,6 @@
 #include <fstream>
 #include <set>
 #include <sstream>
-
-#include <google/protobuf/util/json_util.h>
 
 #include "core/common/sha256.h"
 #include "core/map/map_file.h"
@@ -73,7 +72,9 @@ Status write_file_atomically(const std::string& path, const std::string& bytes, 
   return Status();
 }
 
-std::string Registry::map_path(const std::string& sha256) const { return dir_ + "/maps/" + sha256 + ".hoimap"; }
+std::string Registry::map_path(const std::string& sha256) const {
+  return dir_ + "/maps/" + sha256 + ".hoimap";
+}
 
 Result<std::vector<hoi::v1::RegistryEntry>> Registry::load() {
   std::lock_guard lock(mu_);
@@ -91,9 +92,10 @@ Result<std::vector<hoi::v1::RegistryEntry>> Registry::load() {
   const auto st = google::protobuf::util::JsonStringToMessage(*text, &file);
   if (!st.ok() || file.version() != 1) {
     corrupt_ = true;
-    return data_loss(path + " is corrupt or of an unknown version (" +
-                     (st.ok() ? "version " + std::to_string(file.version()) : std::string(st.message())) +
-                     "); registered pairs are not restored and registry writes are refused until it is fixed");
+    return data_loss(
+        path + " is corrupt or of an unknown version (" +
+        (st.ok() ? "version " + std::to_string(file.version()) : std::string(st.message())) +
+        "); registered pairs are not restored and registry writes are refused until it is fixed");
   }
   for (const auto& e : file.entries()) entries_.push_back(e);
   return entries_;
@@ -107,14 +109,16 @@ Result<std::string> Registry::store_map(const std::string& map_path_in) {
   const std::string sha = to_hex(sha256(bytes));
   std::error_code ec;
   fs::create_directories(dir_ + "/maps", ec);
-  if (ec) return Status(StatusCode::kUnavailable, "cannot create " + dir_ + "/maps: " + ec.message());
+  if (ec)
+    return Status(StatusCode::kUnavailable, "cannot create " + dir_ + "/maps: " + ec.message());
   const std::string dest = map_path(sha);
   if (!fs::exists(dest, ec)) HOI_RETURN_IF_ERROR(write_file_atomically(dest, bytes));
   return sha;
 }
 
 Status Registry::write_locked(const std::vector<hoi::v1::RegistryEntry>& entries) {
-  if (corrupt_) return failed_precondition(dir_ + "/registry.json is corrupt; fix or remove it first");
+  if (corrupt_)
+    return failed_precondition(dir_ + "/registry.json is corrupt; fix or remove it first");
   hoi::v1::RegistryFile file;
   file.set_version(1);
   for (const auto& e : entries) *file.add_entries() = e;
@@ -122,7 +126,8 @@ Status Registry::write_locked(const std::vector<hoi::v1::RegistryEntry>& entries
   google::protobuf::util::JsonPrintOptions opt;
   opt.add_whitespace = true;
   opt.preserve_proto_field_names = true;
-  if (!google::protobuf::util::MessageToJsonString(file, &json, opt).ok()) return internal_error("registry encoding failed");
+  if (!google::protobuf::util::MessageToJsonString(file, &json, opt).ok())
+    return internal_error("registry encoding failed");
   std::error_code ec;
   fs::create_directories(dir_, ec);
   return write_file_atomically(dir_ + "/registry.json", json);
@@ -135,7 +140,8 @@ Status Registry::add(const hoi::v1::RegistryEntry& entry, bool replace) {
   for (auto& e : next) {
     if (e.pair().pair_id() == entry.pair().pair_id()) {
       if (!replace) {
-        return Status(StatusCode::kAlreadyExists, "pair '" + entry.pair().pair_id() + "' is already registered");
+        return Status(StatusCode::kAlreadyExists,
+                      "pair '" + entry.pair().pair_id() + "' is already registered");
       }
       e = entry;
       replaced = true;

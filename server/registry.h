@@ -52,6 +52,7 @@ class Registry {
 };
 
 /// Writes `bytes` to `path` atomically: PATH.tmp, fsync, rename, fsync of the directory.
-Status write_file_atomically(const std::string& path, const std::string& bytes, unsigned mode = 0644);
+Status write_file_atomically(const std::string& path, const std::string& bytes,
+                             unsigned mode = 0644);
 
 }  // namespace hoi::srv

@@ -1,17 +1,19 @@
 #include "server/room.h"
 
-#include <algorithm>
-
-#include <boost/asio/post.hpp>
 #include <openssl/rand.h>
 #include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <boost/asio/post.hpp>
 
 #include "protocol/codec.h"
 
 namespace hoi::srv {
 
 Room::Room(const LiveConfig* config, Counters* counters, boost::asio::thread_pool* workers)
-    : config_(config), counters_(counters), workers_(workers),
+    : config_(config),
+      counters_(counters),
+      workers_(workers),
       sinks_(std::make_shared<const std::vector<std::shared_ptr<PoseSink>>>()) {}
 
 std::string Room::id() const { return config_->get()->room; }
@@ -26,8 +28,8 @@ int Room::load_pairs() {
       continue;
     }
     const auto& stats = (*rt)->map->data();
-    spdlog::info("pair '{}' loaded from {} ({} tets, target object '{}')", pc.id, pc.map, stats.tets.size(),
-                 pc.target_object);
+    spdlog::info("pair '{}' loaded from {} ({} tets, target object '{}')", pc.id, pc.map,
+                 stats.tets.size(), pc.target_object);
     std::lock_guard lock(mu_);
     pairs_[pc.id] = *rt;
     ++loaded;
@@ -35,8 +37,10 @@ int Room::load_pairs() {
   return loaded;
 }
 
-Result<std::shared_ptr<Performer>> Room::attach_rig(const std::string& name, const body::Skeleton& skeleton,
-                                                    const std::string& joint_map, const std::string& pair_id,
+Result<std::shared_ptr<Performer>> Room::attach_rig(const std::string& name,
+                                                    const body::Skeleton& skeleton,
+                                                    const std::string& joint_map,
+                                                    const std::string& pair_id,
                                                     std::uint64_t session, bool* resumed) {
   *resumed = false;
   const std::string map_name = joint_map.empty() ? "auto" : joint_map;
@@ -53,17 +57,20 @@ Result<std::shared_ptr<Performer>> Room::attach_rig(const std::string& name, con
     }
     if (want.empty()) {
       if (pairs_.size() != 1) {
-        return not_found("the room has " + std::to_string(pairs_.size()) +
-                         " pairs; name one in Hello.pair_id (or assign the performer in the config)");
+        return not_found(
+            "the room has " + std::to_string(pairs_.size()) +
+            " pairs; name one in Hello.pair_id (or assign the performer in the config)");
       }
       want = pairs_.begin()->first;
     }
     auto pit = pairs_.find(want);
-    if (pit == pairs_.end()) return not_found("pair '" + want + "' is not loaded in room '" + config->room + "'");
+    if (pit == pairs_.end())
+      return not_found("pair '" + want + "' is not loaded in room '" + config->room + "'");
     pair = pit->second;
     if (auto it = performers_.find(name); it != performers_.end()) {
       std::shared_ptr<Performer> p = it->second.performer;
-      if (p->pair_id() == pair->config.id && wire::same_skeleton(p->skeleton(), skeleton) && p->joint_map() == map_name) {
+      if (p->pair_id() == pair->config.id && wire::same_skeleton(p->skeleton(), skeleton) &&
+          p->joint_map() == map_name) {
         HOI_RETURN_IF_ERROR(p->attach(session));
         *resumed = true;
         it->second.latest_pose = nullptr;  // late joiners must not get the old stream's pose
@@ -72,30 +79,35 @@ Result<std::shared_ptr<Performer>> Room::attach_rig(const std::string& name, con
         return p;
       }
       if (p->detached_since() < 0) {
-        return Status(StatusCode::kAlreadyExists, "performer '" + name + "' is driven by another live rig");
+        return Status(StatusCode::kAlreadyExists,
+                      "performer '" + name + "' is driven by another live rig");
       }
     } else if (static_cast<int>(performers_.size()) >= config->limits.max_performers) {
-      return Status(StatusCode::kResourceExhausted, "the room has its maximum of " +
-                                                         std::to_string(config->limits.max_performers) + " performers");
+      return Status(StatusCode::kResourceExhausted,
+                    "the room has its maximum of " + std::to_string(config->limits.max_performers) +
+                        " performers");
     }
   }
   // Build the performer (and its retargeter) without holding the lock: publish() needs it.
   const int queue = pair->config.latest_frame_wins ? 1 : config->limits.frame_queue;
-  HOI_ASSIGN_OR_RETURN(auto p, Performer::create(name, skeleton, map_name, pair, queue, this, counters_));
+  HOI_ASSIGN_OR_RETURN(auto p,
+                       Performer::create(name, skeleton, map_name, pair, queue, this, counters_));
   p->set_rate_limit(config->limits.max_frame_rate_hz);
   HOI_RETURN_IF_ERROR(p->attach(session));
   std::lock_guard lock(mu_);
   if (auto it = performers_.find(name); it != performers_.end()) {
     if (it->second.performer->detached_since() < 0) {
-      return Status(StatusCode::kAlreadyExists, "performer '" + name + "' is driven by another live rig");
+      return Status(StatusCode::kAlreadyExists,
+                    "performer '" + name + "' is driven by another live rig");
     }
     // A different skeleton or pair: the old performer leaves, the new one starts.
     broadcast_locked(*it->second.performer, it->second.performer->info(false));
     performers_.erase(it);
   }
   if (static_cast<int>(performers_.size()) >= config->limits.max_performers) {
-    return Status(StatusCode::kResourceExhausted, "the room has its maximum of " +
-                                                       std::to_string(config->limits.max_performers) + " performers");
+    return Status(StatusCode::kResourceExhausted,
+                  "the room has its maximum of " + std::to_string(config->limits.max_performers) +
+                      " performers");
   }
   performers_[name] = PerformerEntry{p, nullptr};
   broadcast_locked(*p, p->info(true));
@@ -162,7 +174,9 @@ void Room::drop_all() {
   tokens_.clear();
 }
 
-void Room::run_on_worker(std::function<void()> task) { boost::asio::post(*workers_, std::move(task)); }
+void Room::run_on_worker(std::function<void()> task) {
+  boost::asio::post(*workers_, std::move(task));
+}
 
 SessionToken Room::issue_token(const std::shared_ptr<Performer>& performer) {
   SessionToken t{};
@@ -216,12 +230,14 @@ Status Room::add_pair(std::shared_ptr<const PairRuntime> pair, bool replace) {
     pairs_[pair->config.id] = pair;
     // Performers on this pair id (live or lingering, e.g. after a remove and re-add) switch.
     for (const auto& [name, e] : performers_) {
-      if (e.performer->pair_id() == pair->config.id && e.performer->pair() != pair) on_pair.push_back(e.performer);
+      if (e.performer->pair_id() == pair->config.id && e.performer->pair() != pair)
+        on_pair.push_back(e.performer);
     }
   }
   for (const auto& p : on_pair) {
     if (Status s = p->switch_pair(pair); !s.ok()) {
-      spdlog::error("performer '{}' keeps its old map of pair '{}': {}", p->name(), pair->config.id, s.message());
+      spdlog::error("performer '{}' keeps its old map of pair '{}': {}", p->name(), pair->config.id,
+                    s.message());
     }
   }
   return Status();

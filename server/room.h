@@ -8,6 +8,7 @@
 /// registries; publish() holds it only to read the subscriber list and store the latest pose.
 
 #include <array>
+#include <boost/asio/thread_pool.hpp>
 #include <functional>
 #include <map>
 #include <memory>
@@ -15,10 +16,8 @@
 #include <string>
 #include <vector>
 
-#include <boost/asio/thread_pool.hpp>
-
-#include "server/live_config.h"
 #include "server/counters.h"
+#include "server/live_config.h"
 #include "server/message.h"
 #include "server/pair_runtime.h"
 #include "server/performer.h"
@@ -41,9 +40,11 @@ class Room {
 
   /// A rig's Hello: finds or creates its performer. A detached performer with the same
   /// skeleton and pair resumes (`*resumed`); one driven by a live rig is already_exists.
-  Result<std::shared_ptr<Performer>> attach_rig(const std::string& performer, const body::Skeleton& skeleton,
-                                                const std::string& joint_map, const std::string& pair_id,
-                                                std::uint64_t session, bool* resumed);
+  Result<std::shared_ptr<Performer>> attach_rig(const std::string& performer,
+                                                const body::Skeleton& skeleton,
+                                                const std::string& joint_map,
+                                                const std::string& pair_id, std::uint64_t session,
+                                                bool* resumed);
   void detach_rig(const std::shared_ptr<Performer>& performer, std::uint64_t session);
 
   /// Adds a subscriber and, atomically with it, queues what a late joiner needs: each wanted

@@ -1,24 +1,24 @@
 #include "server/server.h"
 
-#include <fstream>
-#include <thread>
-
-#include <boost/asio/dispatch.hpp>
-#include <boost/asio/io_context.hpp>
-#include <boost/asio/strand.hpp>
-#include <boost/asio/signal_set.hpp>
-#include <boost/asio/ssl/context.hpp>
-#include <boost/asio/steady_timer.hpp>
-#include <boost/asio/thread_pool.hpp>
 #include <spdlog/sinks/rotating_file_sink.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <boost/asio/dispatch.hpp>
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/signal_set.hpp>
+#include <boost/asio/ssl/context.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <boost/asio/strand.hpp>
+#include <boost/asio/thread_pool.hpp>
+#include <fstream>
+#include <thread>
+
 #include "server/admin.h"
 #include "server/http_session.h"
-#include "server/registry.h"
 #include "server/listeners.h"
 #include "server/prometheus.h"
+#include "server/registry.h"
 #include "server/tcp_session.h"
 #include "server/web_routes.h"
 
@@ -31,8 +31,8 @@ Status setup_logging(const LogConfig& log) {
     std::vector<spdlog::sink_ptr> sinks;
     sinks.push_back(std::make_shared<spdlog::sinks::stderr_color_sink_mt>());
     if (!log.file.empty()) {
-      sinks.push_back(std::make_shared<spdlog::sinks::rotating_file_sink_mt>(log.file, log.max_file_bytes,
-                                                                             static_cast<std::size_t>(log.max_files)));
+      sinks.push_back(std::make_shared<spdlog::sinks::rotating_file_sink_mt>(
+          log.file, log.max_file_bytes, static_cast<std::size_t>(log.max_files)));
     }
     auto logger = std::make_shared<spdlog::logger>("hoi", sinks.begin(), sinks.end());
     logger->set_level(spdlog::level::from_str(log.level));
@@ -49,11 +49,14 @@ namespace {
 
 /// Says at start who may do what, without ever printing a token.
 void log_access_policy(const RoomConfig& c) {
-  for (auto [role, file] : {std::pair{"rigs", &c.auth.rig_token_file}, std::pair{"subscribers", &c.auth.subscriber_token_file}}) {
+  for (auto [role, file] : {std::pair{"rigs", &c.auth.rig_token_file},
+                            std::pair{"subscribers", &c.auth.subscriber_token_file}}) {
     if (file->empty()) {
-      spdlog::warn("{} need no token (auth.{}_token_file unset){}", role, role[0] == 'r' ? "rig" : "subscriber",
-                   c.auth.allow_open ? " and auth.allow_open is set: anyone who reaches the port may connect"
-                                     : ": acceptable on loopback only");
+      spdlog::warn("{} need no token (auth.{}_token_file unset){}", role,
+                   role[0] == 'r' ? "rig" : "subscriber",
+                   c.auth.allow_open
+                       ? " and auth.allow_open is set: anyone who reaches the port may connect"
+                       : ": acceptable on loopback only");
     } else {
       spdlog::info("{} authenticate with the token in {}", role, *file);
     }
@@ -92,9 +95,12 @@ struct Server::Impl {
   std::int64_t started_us = now_us();
 
   Impl(RoomConfig c, ServerOptions o)
-      : config(std::move(c)), live(config), options(std::move(o)),
-        workers(static_cast<std::size_t>(config.worker_threads > 0 ? config.worker_threads
-                                                                   : std::max(1u, std::thread::hardware_concurrency()))),
+      : config(std::move(c)),
+        live(config),
+        options(std::move(o)),
+        workers(static_cast<std::size_t>(config.worker_threads > 0
+                                             ? config.worker_threads
+                                             : std::max(1u, std::thread::hardware_concurrency()))),
         room(&live, &counters, &workers) {
     ctx.config = &live;
     ctx.room = &room;
@@ -110,22 +116,24 @@ struct Server::Impl {
     });
     router.get(Match::kExact, "/readyz", [this](const HttpRequest&) {
       const bool up = ready.load() && loaded_pairs > 0;
-      return make_response(up ? http::status::ok : http::status::service_unavailable, up ? "ready\n" : "not ready\n",
-                           "text/plain");
+      return make_response(up ? http::status::ok : http::status::service_unavailable,
+                           up ? "ready\n" : "not ready\n", "text/plain");
     });
     router.get(Match::kExact, "/metrics", [this](const HttpRequest&) {
       return make_response(http::status::ok, metrics_text(), "text/plain; version=0.0.4");
     });
     router.get(Match::kExact, "/v1/stream", [](const HttpRequest&) {
-      HttpResponse r = make_response(http::status::upgrade_required,
-                                     "/v1/stream is a WebSocket endpoint (send Upgrade: websocket)\n", "text/plain");
+      HttpResponse r = make_response(
+          http::status::upgrade_required,
+          "/v1/stream is a WebSocket endpoint (send Upgrade: websocket)\n", "text/plain");
       r.set(http::field::upgrade, "websocket");
       return r;
     });
     admin->add_routes(&router);
     if (c.http.enabled) {
       // Files are read here, once: no request reads the disk on an I/O strand.
-      web = std::make_unique<WebRoutes>(&live, c.web_root.empty() ? default_web_root() : c.web_root, &room);
+      web = std::make_unique<WebRoutes>(&live, c.web_root.empty() ? default_web_root() : c.web_root,
+                                        &room);
       web->add_routes(&router);
     }
   }
@@ -186,7 +194,8 @@ struct Server::Impl {
     // Sessions close once their last message is written; a stuck peer gets 3 s.
     drain_timer.expires_after(std::chrono::seconds(3));
     drain_timer.async_wait([this](const boost::system::error_code& ec) {
-      if (!ec) spdlog::warn("{} session(s) did not close in time; stopping anyway", ctx.session_count());
+      if (!ec)
+        spdlog::warn("{} session(s) did not close in time; stopping anyway", ctx.session_count());
       io.stop();
     });
     if (open_sessions == 0) drain_timer.cancel();
@@ -215,12 +224,13 @@ int Server::run() {
     try {
       m.tls = std::make_unique<asio::ssl::context>(asio::ssl::context::tls_server);
       m.tls->set_options(asio::ssl::context::default_workarounds | asio::ssl::context::no_sslv2 |
-                         asio::ssl::context::no_sslv3 | asio::ssl::context::no_tlsv1 | asio::ssl::context::no_tlsv1_1 |
-                         asio::ssl::context::single_dh_use);
+                         asio::ssl::context::no_sslv3 | asio::ssl::context::no_tlsv1 |
+                         asio::ssl::context::no_tlsv1_1 | asio::ssl::context::single_dh_use);
       m.tls->use_certificate_chain_file(c.tls.cert_file);
       m.tls->use_private_key_file(c.tls.key_file, asio::ssl::context::pem);
     } catch (const boost::system::system_error& e) {
-      spdlog::critical("tls: cannot load {} / {}: {}", c.tls.cert_file, c.tls.key_file, e.code().message());
+      spdlog::critical("tls: cannot load {} / {}: {}", c.tls.cert_file, c.tls.key_file,
+                       e.code().message());
       return 2;
     }
     m.ctx.tls = m.tls.get();
@@ -249,18 +259,22 @@ int Server::run() {
   if (!created.empty()) spdlog::info("admin token created in {} (mode 0600)", created);
   m.admin = std::make_unique<AdminService>(ctx, m.registry.get(), *token, m.options.config_path);
   m.loaded_pairs += m.admin->pairs().restore();
-  m.jobs = std::make_unique<JobRunner>(c.jobs, m.options.preprocess, c.store + "/jobs",
-                                       [&m](const hoi::v1::RegisterPairRequest& req, const std::string& map) {
-                                         return m.admin->pairs().install(req, map);
-                                       });
+  m.jobs = std::make_unique<JobRunner>(
+      c.jobs, m.options.preprocess, c.store + "/jobs",
+      [&m](const hoi::v1::RegisterPairRequest& req, const std::string& map) {
+        return m.admin->pairs().install(req, map);
+      });
   m.admin->set_jobs(m.jobs.get());
   m.add_http_routes(c);
   std::vector<std::pair<std::string, std::string>> bound;
-  auto tcp_listener = [&](const Endpoint& e, const char* role, Accept accept) -> Result<std::shared_ptr<TcpListener>> {
+  auto tcp_listener = [&](const Endpoint& e, const char* role,
+                          Accept accept) -> Result<std::shared_ptr<TcpListener>> {
     if (!e.enabled) return std::shared_ptr<TcpListener>();
     const bool tls = c.tls.on(role);
     auto l = std::make_shared<TcpListener>(
-        m.io, ctx, [ctx, accept, tls](asio::ip::tcp::socket socket, bool over, std::unique_ptr<ConnectionSlot> slot) {
+        m.io, ctx,
+        [ctx, accept, tls](asio::ip::tcp::socket socket, bool over,
+                           std::unique_ptr<ConnectionSlot> slot) {
           auto run = [&](auto session) {
             session->adopt_slot(std::move(slot));
             asio::dispatch(session->strand(), [session, over] { session->open(over); });
@@ -291,7 +305,8 @@ int Server::run() {
     if (Status s = m.ingest_udp->open(c.ingest_udp); !s.ok()) return fail(s);
     const auto ep = m.ingest_udp->local_endpoint();
     m.ctx.udp_port = ep.port();
-    bound.emplace_back("ingest_udp", Endpoint{true, ep.address().to_string(), ep.port()}.to_string());
+    bound.emplace_back("ingest_udp",
+                       Endpoint{true, ep.address().to_string(), ep.port()}.to_string());
   }
   {
     auto r = tcp_listener(c.subscribe_tcp, "subscribe_tcp", Accept::kSubscriber);
@@ -301,8 +316,9 @@ int Server::run() {
   if (c.http.enabled) {
     const HttpRouter* router = &m.router;
     m.http = std::make_shared<TcpListener>(
-        m.io, ctx, [ctx, router, https = c.tls.on("http")](asio::ip::tcp::socket socket, bool over,
-                                                          std::unique_ptr<ConnectionSlot> slot) {
+        m.io, ctx,
+        [ctx, router, https = c.tls.on("http")](asio::ip::tcp::socket socket, bool over,
+                                                std::unique_ptr<ConnectionSlot> slot) {
           if (over) return;  // counted by the listener; the socket closes here
           auto run = [&](auto s) {
             s->adopt_slot(std::move(slot));
@@ -330,8 +346,10 @@ int Server::run() {
   m.wait_signals();
   m.arm_sweep();
   for (const auto& [role, ep] : bound) spdlog::info("listening: {} {}", role, ep);
-  spdlog::info("room '{}' serving {} pair(s) with {} I/O and {} worker thread(s)", c.room, m.loaded_pairs, c.io_threads,
-               c.worker_threads > 0 ? c.worker_threads : static_cast<int>(std::thread::hardware_concurrency()));
+  spdlog::info("room '{}' serving {} pair(s) with {} I/O and {} worker thread(s)", c.room,
+               m.loaded_pairs, c.io_threads,
+               c.worker_threads > 0 ? c.worker_threads
+                                    : static_cast<int>(std::thread::hardware_concurrency()));
   if (!m.options.ready_file.empty()) {
     const std::string tmp = m.options.ready_file + ".tmp";
     {
@@ -340,7 +358,8 @@ int Server::run() {
       if (!out) return fail(Status(StatusCode::kUnavailable, "cannot write the ready file " + tmp));
     }
     if (std::rename(tmp.c_str(), m.options.ready_file.c_str()) != 0) {
-      return fail(Status(StatusCode::kUnavailable, "cannot write the ready file " + m.options.ready_file));
+      return fail(
+          Status(StatusCode::kUnavailable, "cannot write the ready file " + m.options.ready_file));
     }
   }
   m.ready = true;
@@ -352,11 +371,13 @@ int Server::run() {
   m.workers.join();
   m.room.drop_all();
   const Counters& k = m.counters;
-  spdlog::info("stopped: {} frames in ({} over UDP), {} solved, {} poses out; dropped {} stale, {} out of order, {} bad, "
-               "{} unknown-token datagrams, {} subscriber-queue",
-               k.frames_in.load(), k.frames_in_udp.load(), k.frames_solved.load(), k.poses_out.load(),
-               k.drop_stale.load(), k.drop_out_of_order.load(), k.drop_bad_frame.load(), k.drop_unknown_token.load(),
-               k.drop_subscriber_queue.load());
+  spdlog::info(
+      "stopped: {} frames in ({} over UDP), {} solved, {} poses out; dropped {} stale, {} out of "
+      "order, {} bad, "
+      "{} unknown-token datagrams, {} subscriber-queue",
+      k.frames_in.load(), k.frames_in_udp.load(), k.frames_solved.load(), k.poses_out.load(),
+      k.drop_stale.load(), k.drop_out_of_order.load(), k.drop_bad_frame.load(),
+      k.drop_unknown_token.load(), k.drop_subscriber_queue.load());
   return 0;
 }
 

@@ -9,13 +9,13 @@
 #include <string>
 #include <vector>
 
-#include "server/config.h"
 #include "core/common/status.h"
+#include "server/config.h"
 
 namespace hoi::srv {
 
 struct ServerOptions {
-  std::string ready_file;  ///< written once every listener is up: "ROLE HOST:PORT" lines
+  std::string ready_file;   ///< written once every listener is up: "ROLE HOST:PORT" lines
   std::string config_path;  ///< the room.yaml ReloadConfig re-reads (empty: embedded default)
   std::string preprocess;   ///< the hoi-preprocess binary background jobs run
 };

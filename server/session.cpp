@@ -1,9 +1,9 @@
 #include "server/session.h"
 
-#include <algorithm>
-
-#include <boost/asio/post.hpp>
 #include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <boost/asio/post.hpp>
 
 #include "protocol/codec.h"
 
@@ -23,11 +23,18 @@ std::string printable(const std::string& text) {
 }
 }  // namespace
 
-Session::Session(ServerContext* ctx, Accept accept, std::string peer, const asio::any_io_executor& strand,
-                 const char* transport)
-    : ctx_(ctx), strand_(strand), peer_(std::move(peer)), transport_(transport), accept_(accept),
-      id_(ctx->next_session.fetch_add(1)), max_poses_(static_cast<std::size_t>(ctx->config->get()->limits.subscriber_queue)),
-      idle_timer_(strand), close_timer_(strand), last_read_us_(now_us()) {
+Session::Session(ServerContext* ctx, Accept accept, std::string peer,
+                 const asio::any_io_executor& strand, const char* transport)
+    : ctx_(ctx),
+      strand_(strand),
+      peer_(std::move(peer)),
+      transport_(transport),
+      accept_(accept),
+      id_(ctx->next_session.fetch_add(1)),
+      max_poses_(static_cast<std::size_t>(ctx->config->get()->limits.subscriber_queue)),
+      idle_timer_(strand),
+      close_timer_(strand),
+      last_read_us_(now_us()) {
   batch_.reserve(64);
   arena_block_.reset(new char[kArenaBlockBytes]);
   google::protobuf::ArenaOptions options;
@@ -48,9 +55,10 @@ void Session::start(bool refuse) {
   ctx_->add_session(id_, shared_from_this());
   registered_ = true;
   if (refuse) {  // counted by the listener
-    ctx_->warn.warn("refused", fmt::format("{} connection from {} refused: listener at its connection limit "
-                                           "(limits.max_connections or max_connections_per_address)",
-                                           transport_, peer_));
+    ctx_->warn.warn("refused",
+                    fmt::format("{} connection from {} refused: listener at its connection limit "
+                                "(limits.max_connections or max_connections_per_address)",
+                                transport_, peer_));
     send_error(Error::RESOURCE_EXHAUSTED, "the daemon is at its connection limit", true);
     return;
   }
@@ -82,9 +90,11 @@ void Session::deliver(const OutMessagePtr& message) {
     if (message->droppable) {
       if (queued_poses_ >= max_poses_) {
         // Drop the oldest droppable message: a slow subscriber sees gaps, never stalls others.
-        auto it = std::find_if(queue_.begin(), queue_.end(), [](const OutMessagePtr& m) { return m->droppable; });
+        auto it = std::find_if(queue_.begin(), queue_.end(),
+                               [](const OutMessagePtr& m) { return m->droppable; });
         if (it != queue_.end()) {
-          if ((*it)->is_pose) ctx_->counters->drop_subscriber_queue.fetch_add(1, std::memory_order_relaxed);
+          if ((*it)->is_pose)
+            ctx_->counters->drop_subscriber_queue.fetch_add(1, std::memory_order_relaxed);
           queued_bytes_ -= (*it)->bytes.size();
           queue_.erase(it);
           --queued_poses_;
@@ -113,9 +123,11 @@ void Session::deliver(const OutMessagePtr& message) {
 
 void Session::on_overflow() {
   ctx_->counters->queue_overflows.fetch_add(1, std::memory_order_relaxed);
-  ctx_->warn.warn("queue_overflow", fmt::format("{} {} (session {}): over {} MiB queued for a peer that does not read; "
-                                                "closing",
-                                                transport_, peer_, id_, kMaxQueuedBytes >> 20));
+  ctx_->warn.warn(
+      "queue_overflow",
+      fmt::format("{} {} (session {}): over {} MiB queued for a peer that does not read; "
+                  "closing",
+                  transport_, peer_, id_, kMaxQueuedBytes >> 20));
   finish();
 }
 
@@ -190,21 +202,27 @@ void Session::send_error(Error::Code code, const std::string& message, bool fata
 
 void Session::fail(Error::Code code, const std::string& message, bool fatal) {
   // Every protocol violation is counted here, whoever detects it.
-  if (code == Error::BAD_MESSAGE) ctx_->counters->bad_messages.fetch_add(1, std::memory_order_relaxed);
-  ctx_->warn.warn("bad_input", fmt::format("{} {} (session {}): {}", transport_, peer_, id_, message));
+  if (code == Error::BAD_MESSAGE)
+    ctx_->counters->bad_messages.fetch_add(1, std::memory_order_relaxed);
+  ctx_->warn.warn("bad_input",
+                  fmt::format("{} {} (session {}): {}", transport_, peer_, id_, message));
   send_error(code, message, fatal);
 }
 
 void Session::arm_idle_timer() {
   const double idle_s = ctx_->config->get()->limits.idle_timeout_s;
-  const auto period = std::chrono::microseconds(std::max<std::int64_t>(static_cast<std::int64_t>(idle_s * 1e6 / 4), 20000));
+  const auto period = std::chrono::microseconds(
+      std::max<std::int64_t>(static_cast<std::int64_t>(idle_s * 1e6 / 4), 20000));
   idle_timer_.expires_after(period);
   idle_timer_.async_wait([self = shared_from_this(), idle_s](const boost::system::error_code& ec) {
     if (ec || self->state_ == State::kClosing || self->state_ == State::kClosed) return;
     if (static_cast<double>(now_us() - self->last_read_us_) > idle_s * 1e6) {
       self->ctx_->counters->idle_timeouts.fetch_add(1, std::memory_order_relaxed);
-      spdlog::info("{} {} (session {}) idle for {:.1f} s: closing", self->transport_, self->peer_, self->id_, idle_s);
-      self->send_error(Error::UNAVAILABLE, "idle timeout (send a Heartbeat at least every limits.idle_timeout_s)", true);
+      spdlog::info("{} {} (session {}) idle for {:.1f} s: closing", self->transport_, self->peer_,
+                   self->id_, idle_s);
+      self->send_error(Error::UNAVAILABLE,
+                       "idle timeout (send a Heartbeat at least every limits.idle_timeout_s)",
+                       true);
       return;
     }
     self->arm_idle_timer();
@@ -241,8 +259,8 @@ bool Session::on_message(std::string_view bytes) {
         return false;
       }
       if (Status s = performer_->submit(in_.frame(), last_read_us_); !s.ok()) {
-        fail(Error::INVALID_ARGUMENT, "frame " + std::to_string(in_.frame().sequence()) + " refused: " + s.message(),
-             false);
+        fail(Error::INVALID_ARGUMENT,
+             "frame " + std::to_string(in_.frame().sequence()) + " refused: " + s.message(), false);
       }
       break;
     }
@@ -291,23 +309,27 @@ void Session::handle_hello(const hoi::v1::Hello& hello) {
     return;
   }
   if ((rig && accept_ == Accept::kSubscriber) || (sub && accept_ == Accept::kRig)) {
-    fail(Error::BAD_MESSAGE, std::string("this endpoint serves ") + (accept_ == Accept::kRig ? "rigs" : "subscribers") +
-                                 " only",
+    fail(Error::BAD_MESSAGE,
+         std::string("this endpoint serves ") + (accept_ == Accept::kRig ? "rigs" : "subscribers") +
+             " only",
          true);
     return;
   }
   if (const std::string& want = rig ? ctx_->rig_token : ctx_->subscriber_token;
       !want.empty() && !token_equal(hello.auth_token(), want)) {
     ctx_->counters->auth_failures.fetch_add(1, std::memory_order_relaxed);
-    ctx_->warn.warn("stream_auth", std::string("a ") + (rig ? "rig" : "subscriber") + " Hello without the room's token from " +
-                                       peer_);
-    send_error(Error::UNAUTHENTICATED, std::string("Hello.auth_token is missing or wrong for a ") + (rig ? "rig" : "subscriber"),
-         true);
+    ctx_->warn.warn("stream_auth", std::string("a ") + (rig ? "rig" : "subscriber") +
+                                       " Hello without the room's token from " + peer_);
+    send_error(
+        Error::UNAUTHENTICATED,
+        std::string("Hello.auth_token is missing or wrong for a ") + (rig ? "rig" : "subscriber"),
+        true);
     return;
   }
   if (rig) {
     if (!wire::valid_name(hello.performer())) {
-      fail(Error::INVALID_ARGUMENT, "Hello.performer must be 1-64 characters of [A-Za-z0-9_.-]", true);
+      fail(Error::INVALID_ARGUMENT, "Hello.performer must be 1-64 characters of [A-Za-z0-9_.-]",
+           true);
       return;
     }
     auto skeleton = wire::decode_skeleton(hello.skeleton());
@@ -319,14 +341,17 @@ void Session::handle_hello(const hoi::v1::Hello& hello) {
     // this connection's strand and the room's lock never wait for it.
     state_ = State::kAttaching;
     auto self = shared_from_this();
-    ctx_->room->run_on_worker([self, name = hello.performer(), skeleton = std::move(skeleton).value(),
+    ctx_->room->run_on_worker([self, name = hello.performer(),
+                               skeleton = std::move(skeleton).value(),
                                joint_map = hello.skeleton().joint_map(), pair = hello.pair_id(),
                                client = printable(hello.client_name())]() mutable {
       auto resumed = std::make_shared<bool>(false);
-      auto performer = self->ctx_->room->attach_rig(name, skeleton, joint_map, pair, self->id_, resumed.get());
-      boost::asio::post(self->strand_, [self, performer = std::move(performer), resumed, client]() mutable {
-        self->finish_attach(std::move(performer), *resumed, client);
-      });
+      auto performer =
+          self->ctx_->room->attach_rig(name, skeleton, joint_map, pair, self->id_, resumed.get());
+      boost::asio::post(self->strand_,
+                        [self, performer = std::move(performer), resumed, client]() mutable {
+                          self->finish_attach(std::move(performer), *resumed, client);
+                        });
     });
     return;
   }
@@ -344,7 +369,8 @@ hoi::v1::Envelope Session::welcome() const {
   return e;
 }
 
-void Session::finish_attach(Result<std::shared_ptr<Performer>> performer, bool resumed, const std::string& client) {
+void Session::finish_attach(Result<std::shared_ptr<Performer>> performer, bool resumed,
+                            const std::string& client) {
   if (state_ != State::kAttaching) {
     // The connection closed meanwhile: let the performer linger as after any disconnect.
     if (performer.ok()) ctx_->room->detach_rig(*performer, id_);
@@ -370,14 +396,15 @@ void Session::finish_attach(Result<std::shared_ptr<Performer>> performer, bool r
   w->set_resumed(resumed);
   state_ = State::kRig;
   send(make_message(e));
-  spdlog::info("rig {} over {} (session {}, '{}'): performer '{}' on pair '{}'{}, {} joints", peer_, transport_, id_,
-               client, performer_->name(), performer_->pair_id(), resumed ? " (resumed)" : "",
-               performer_->skeleton().num_joints());
+  spdlog::info("rig {} over {} (session {}, '{}'): performer '{}' on pair '{}'{}, {} joints", peer_,
+               transport_, id_, client, performer_->name(), performer_->pair_id(),
+               resumed ? " (resumed)" : "", performer_->skeleton().num_joints());
 }
 
 void Session::handle_subscribe(const hoi::v1::Subscribe& subscribe) {
   if (!subscribe.room().empty() && subscribe.room() != ctx_->room->id()) {
-    fail(Error::NOT_FOUND, "room '" + subscribe.room() + "' is not served here (this is '" + ctx_->room->id() + "')",
+    fail(Error::NOT_FOUND,
+         "room '" + subscribe.room() + "' is not served here (this is '" + ctx_->room->id() + "')",
          false);
     return;
   }
@@ -389,7 +416,8 @@ void Session::handle_subscribe(const hoi::v1::Subscribe& subscribe) {
   sink_added_ = true;
   ctx_->room->add_sink(std::static_pointer_cast<PoseSink>(shared_from_this()));
   spdlog::info("subscriber {} over {} (session {}): {}", peer_, transport_, id_,
-               all_performers_ ? std::string("all performers") : fmt::format("{} performer(s)", filter_.size()));
+               all_performers_ ? std::string("all performers")
+                               : fmt::format("{} performer(s)", filter_.size()));
 }
 
 void Session::on_transport_closed() { finish(); }
@@ -417,8 +445,8 @@ void Session::finish() {
   slot_.reset();
   ctx_->counters->connections_closed.fetch_add(1, std::memory_order_relaxed);
   if (was_rig) {
-    spdlog::info("rig {} (session {}) closed; performer '{}' waits {:.0f} s for it", peer_, id_, performer_->name(),
-                 ctx_->config->get()->limits.performer_linger_s);
+    spdlog::info("rig {} (session {}) closed; performer '{}' waits {:.0f} s for it", peer_, id_,
+                 performer_->name(), ctx_->config->get()->limits.performer_linger_s);
   } else if (was_sub) {
     spdlog::info("subscriber {} (session {}) closed", peer_, id_);
   } else {

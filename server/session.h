@@ -7,17 +7,16 @@
 /// Threading: everything but deliver() runs on the connection's strand. deliver() is called
 /// by workers; it only touches the queue under its mutex and posts a write to the strand.
 
+#include <google/protobuf/arena.h>
+
+#include <boost/asio/any_io_executor.hpp>
+#include <boost/asio/steady_timer.hpp>
 #include <cstdint>
-#include <vector>
 #include <memory>
 #include <mutex>
 #include <set>
 #include <string>
 #include <vector>
-
-#include <boost/asio/any_io_executor.hpp>
-#include <boost/asio/steady_timer.hpp>
-#include <google/protobuf/arena.h>
 
 #include "server/context.h"
 #include "server/message.h"
@@ -29,8 +28,8 @@ enum class Accept : std::uint8_t { kRig, kSubscriber, kAny };
 
 class Session : public PoseSink, public std::enable_shared_from_this<Session> {
  public:
-  Session(ServerContext* ctx, Accept accept, std::string peer, const boost::asio::any_io_executor& strand,
-          const char* transport);
+  Session(ServerContext* ctx, Accept accept, std::string peer,
+          const boost::asio::any_io_executor& strand, const char* transport);
   ~Session() override;
   Session(const Session&) = delete;
   Session& operator=(const Session&) = delete;
@@ -72,12 +71,21 @@ class Session : public PoseSink, public std::enable_shared_from_this<Session> {
   const char* transport_;
 
  private:
-  enum class State : std::uint8_t { kHello, kAttaching, kRig, kAwaitSubscribe, kSubscriber, kClosing, kClosed };
+  enum class State : std::uint8_t {
+    kHello,
+    kAttaching,
+    kRig,
+    kAwaitSubscribe,
+    kSubscriber,
+    kClosing,
+    kClosed
+  };
   void handle_hello(const hoi::v1::Hello& hello);
   void handle_subscribe(const hoi::v1::Subscribe& subscribe);
   /// A Welcome with the version, room and server time (rigs add their session fields).
   hoi::v1::Envelope welcome() const;
-  void finish_attach(Result<std::shared_ptr<Performer>> performer, bool resumed, const std::string& client);
+  void finish_attach(Result<std::shared_ptr<Performer>> performer, bool resumed,
+                     const std::string& client);
   void send(const OutMessagePtr& message);
   void send_error(hoi::v1::Error::Code code, const std::string& message, bool fatal);
   void pump();
@@ -89,7 +97,7 @@ class Session : public PoseSink, public std::enable_shared_from_this<Session> {
   std::uint64_t id_;
   State state_ = State::kHello;
   static constexpr std::size_t kArenaBlockBytes = 16 * 1024;
-  std::unique_ptr<char[]> arena_block_;            // the arena's first block, ours
+  std::unique_ptr<char[]> arena_block_;             // the arena's first block, ours
   std::unique_ptr<google::protobuf::Arena> arena_;  // received messages, reset per message
 
   // Rig.

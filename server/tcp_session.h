@@ -6,7 +6,6 @@
 /// and closes the connection.
 
 #include <array>
-
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/ssl/stream.hpp>
 #include <boost/asio/steady_timer.hpp>

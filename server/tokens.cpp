@@ -18,7 +18,8 @@ Result<std::string> read_token_file(const std::string& path) {
   std::string token;
   std::getline(in, token);
   while (!token.empty() && std::isspace(static_cast<unsigned char>(token.back()))) token.pop_back();
-  if (token.size() < 16) return invalid_argument("the token in " + path + " is shorter than 16 characters");
+  if (token.size() < 16)
+    return invalid_argument("the token in " + path + " is shorter than 16 characters");
   return token;
 }
 

@@ -49,7 +49,8 @@ HttpResponse error_reply(unsigned status, const std::string& code, const std::st
   error.set_msg(utf8_or_replaced(msg));  // may quote a client's bytes (a method name, a path)
   auto json = to_json(error);
   HOI_CHECK_MSG(json.ok(), "a UTF-8 TwirpError always prints");
-  HttpResponse r = make_response(static_cast<http::status>(status), std::move(*json), "application/json");
+  HttpResponse r =
+      make_response(static_cast<http::status>(status), std::move(*json), "application/json");
   if (status == 401) r.set(http::field::www_authenticate, "Bearer");
   return r;
 }
@@ -63,25 +64,31 @@ bool token_matches(std::string_view header, const std::string& token) {
 
 }  // namespace
 
-TwirpService::TwirpService(std::string service, std::string token, Counters* counters, RateLimitedWarn* warn)
+TwirpService::TwirpService(std::string service, std::string token, Counters* counters,
+                           RateLimitedWarn* warn)
     : service_(std::move(service)), token_(std::move(token)), counters_(counters), warn_(warn) {}
 
 HttpResponse TwirpService::error(const Status& status) {
-  return error_reply(http_status(status.code()), std::string(status_code_name(status.code())), status.message());
+  return error_reply(http_status(status.code()), std::string(status_code_name(status.code())),
+                     status.message());
 }
 
-HttpResponse TwirpService::malformed(const Status& s) { return error_reply(400, "malformed", s.message()); }
+HttpResponse TwirpService::malformed(const Status& s) {
+  return error_reply(400, "malformed", s.message());
+}
 
 Status TwirpService::Codec::parse(google::protobuf::Message* m) const {
   if (json) {
     google::protobuf::util::JsonParseOptions opt;
     const auto st = google::protobuf::util::JsonStringToMessage(body.empty() ? "{}" : body, m, opt);
     if (!st.ok()) {
-      return invalid_argument("the request body is not a valid " + m->GetTypeName() + ": " + std::string(st.message()));
+      return invalid_argument("the request body is not a valid " + m->GetTypeName() + ": " +
+                              std::string(st.message()));
     }
     return Status();
   }
-  if (!m->ParseFromString(body)) return invalid_argument("the request body is not a valid " + m->GetTypeName());
+  if (!m->ParseFromString(body))
+    return invalid_argument("the request body is not a valid " + m->GetTypeName());
   return Status();
 }
 
@@ -102,7 +109,8 @@ HttpResponse TwirpService::call(const std::string& method, const HttpRequest& re
   if (!token_matches(std::string_view(auth.data(), auth.size()), token_)) {
     counters_->auth_failures.fetch_add(1, std::memory_order_relaxed);
     warn_->warn("admin_auth", "admin RPC call without a valid bearer token");
-    return error_reply(401, "unauthenticated", "a valid 'Authorization: Bearer <admin token>' header is required");
+    return error_reply(401, "unauthenticated",
+                       "a valid 'Authorization: Bearer <admin token>' header is required");
   }
   const auto it = methods_.find(method);
   if (it == methods_.end()) return error_reply(404, "bad_route", "no such method: " + method);
@@ -111,20 +119,23 @@ HttpResponse TwirpService::call(const std::string& method, const HttpRequest& re
   const bool json = content_type.substr(0, 16) == "application/json";
   const bool binary = content_type.substr(0, 20) == "application/protobuf";
   if (!json && !binary) {
-    return error_reply(400, "malformed", "Content-Type must be application/json or application/protobuf");
+    return error_reply(400, "malformed",
+                       "Content-Type must be application/json or application/protobuf");
   }
   return it->second(Codec{req.body(), json});
 }
 
 void TwirpService::add_routes(HttpRouter* router) const {
   for (const auto& [name, fn] : methods_) {
-    router->add({http::verb::post}, HttpRouter::Match::kExact, prefix() + name, HttpRouter::Run::kWorker,
+    router->add({http::verb::post}, HttpRouter::Match::kExact, prefix() + name,
+                HttpRouter::Run::kWorker,
                 [this, name = name](const HttpRequest& req) { return call(name, req); });
   }
   // Any other path under the service: its method name, for Twirp's bad_route (after the token).
   router->add({http::verb::post}, HttpRouter::Match::kPrefix, prefix(), HttpRouter::Run::kInline,
               [this](const HttpRequest& req) {
-                const std::string_view path = HttpRouter::path_of(std::string_view(req.target().data(), req.target().size()));
+                const std::string_view path =
+                    HttpRouter::path_of(std::string_view(req.target().data(), req.target().size()));
                 return call(std::string(path.substr(prefix().size())), req);
               });
 }

@@ -10,11 +10,11 @@
 ///
 /// Thread safety: methods are added before add_routes(); calls may run on any thread.
 
+#include <google/protobuf/message.h>
+
 #include <functional>
 #include <map>
 #include <string>
-
-#include <google/protobuf/message.h>
 
 #include "core/common/status.h"
 #include "server/counters.h"

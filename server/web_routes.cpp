@@ -2,9 +2,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cctype>
 #include <filesystem>
-#include <algorithm>
 #include <fstream>
 
 #include "core/common/sha256.h"
@@ -269,7 +269,8 @@ WebResponse WebRoutes::room_json() const {
   if (!json.ok()) {
     // Text of room.yaml that is not UTF-8 (the config reader takes the bytes as they are).
     spdlog::error("/v1/room: {}", json.status().message());
-    return text_response(http::status::internal_server_error, "the room cannot be described: " + json.status().message() + "\n");
+    return text_response(http::status::internal_server_error,
+                         "the room cannot be described: " + json.status().message() + "\n");
   }
   WebResponse r(http::status::ok, 11);
   r.set(http::field::content_type, "application/json");
@@ -300,26 +301,32 @@ void WebRoutes::add_routes(HttpRouter* router) const {
     }
     return r;
   });
-  router->get(HttpRouter::Match::kPrefix, "/v1/objects/", [this](const HttpRequest& req) { return mesh(req); });
-  router->get(HttpRouter::Match::kPrefix, "/", [this](const HttpRequest& req) { return static_file(req); });
+  router->get(HttpRouter::Match::kPrefix, "/v1/objects/",
+              [this](const HttpRequest& req) { return mesh(req); });
+  router->get(HttpRouter::Match::kPrefix, "/",
+              [this](const HttpRequest& req) { return static_file(req); });
 }
 
 WebResponse WebRoutes::mesh(const HttpRequest& req) const {
   const std::string_view path = path_of(req);
   constexpr std::string_view kObjects = "/v1/objects/";
   constexpr std::string_view kMesh = "/mesh";
-  const bool shaped =
-      path.size() > kObjects.size() + kMesh.size() && path.substr(path.size() - kMesh.size()) == kMesh;
-  if (!shaped) return text_response(http::status::not_found, "not found (objects: GET /v1/objects/{id}/mesh)\n");
-  const std::string_view id = path.substr(kObjects.size(), path.size() - kObjects.size() - kMesh.size());
+  const bool shaped = path.size() > kObjects.size() + kMesh.size() &&
+                      path.substr(path.size() - kMesh.size()) == kMesh;
+  if (!shaped)
+    return text_response(http::status::not_found,
+                         "not found (objects: GET /v1/objects/{id}/mesh)\n");
+  const std::string_view id =
+      path.substr(kObjects.size(), path.size() - kObjects.size() - kMesh.size());
   const auto config = config_->get();
   const ObjectConfig* object = config->find_object(id);
   const auto meshes = meshes_.load();  // held: `mesh` points into it
   const File* mesh = object == nullptr ? nullptr : find_mesh(*meshes, *object);
   if (mesh == nullptr) {
-    return text_response(http::status::not_found, object != nullptr
-                                                      ? "this object has no mesh (set objects[].mesh in room.yaml)\n"
-                                                      : "no such object (see GET /v1/room)\n");
+    return text_response(http::status::not_found,
+                         object != nullptr
+                             ? "this object has no mesh (set objects[].mesh in room.yaml)\n"
+                             : "no such object (see GET /v1/room)\n");
   }
   return file_response(*mesh, is_head(req), if_none_match(req));
 }
@@ -332,10 +339,11 @@ WebResponse WebRoutes::static_file(const HttpRequest& req) const {
   const auto it = files_.find(key);
   if (it == files_.end()) {
     if (key == "/index.html") {
-      return text_response(http::status::not_found,
-                           "The hoi viewer is not built, or hoi-serverd cannot find it (looked in '" + web_root_ +
-                               "'). Run scripts/setup.sh (npm ci and the vite build of clients/web), or set "
-                               "http.web_root in room.yaml.\n");
+      return text_response(
+          http::status::not_found,
+          "The hoi viewer is not built, or hoi-serverd cannot find it (looked in '" + web_root_ +
+              "'). Run scripts/setup.sh (npm ci and the vite build of clients/web), or set "
+              "http.web_root in room.yaml.\n");
     }
     return text_response(http::status::not_found, "not found\n");
   }

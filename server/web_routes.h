@@ -20,8 +20,8 @@
 /// Thread safety: the routes may run on any thread; the mesh table is an immutable
 /// snapshot swapped when the config is.
 
-#include <boost/beast/http.hpp>
 #include <atomic>
+#include <boost/beast/http.hpp>
 #include <cstddef>
 #include <map>
 #include <memory>

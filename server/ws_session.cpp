@@ -32,7 +32,8 @@ void WsSessionT<Stream>::run(beast::http::request<beast::http::string_body> requ
   beast::get_lowest_layer(ws_).socket().set_option(asio::ip::tcp::no_delay(true), option_ec);
   if (ctx_->config->get()->limits.send_buffer_bytes > 0) {
     beast::get_lowest_layer(ws_).socket().set_option(
-        asio::socket_base::send_buffer_size(ctx_->config->get()->limits.send_buffer_bytes), option_ec);
+        asio::socket_base::send_buffer_size(ctx_->config->get()->limits.send_buffer_bytes),
+        option_ec);
   }
   ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
   ws_.set_option(websocket::stream_base::decorator(
@@ -40,7 +41,8 @@ void WsSessionT<Stream>::run(beast::http::request<beast::http::string_body> requ
   ws_.read_message_max(ctx_->config->get()->limits.max_message_bytes);
   ws_.binary(true);
   auto req = std::make_shared<beast::http::request<beast::http::string_body>>(std::move(request));
-  ws_.async_accept(*req, [self = std::static_pointer_cast<WsSessionT>(shared_from_this()), req](beast::error_code ec) {
+  ws_.async_accept(*req, [self = std::static_pointer_cast<WsSessionT>(shared_from_this()),
+                          req](beast::error_code ec) {
     if (ec) {
       self->ctx_->counters->bad_messages.fetch_add(1, std::memory_order_relaxed);
       return;  // a failed handshake: nothing was registered, the socket closes with us
@@ -50,12 +52,14 @@ void WsSessionT<Stream>::run(beast::http::request<beast::http::string_body> requ
 }
 
 template <class Stream>
-void WsSessionT<Stream>::start_reading() { read_more(); }
+void WsSessionT<Stream>::start_reading() {
+  read_more();
+}
 
 template <class Stream>
 void WsSessionT<Stream>::read_more() {
-  ws_.async_read(buffer_, [self = std::static_pointer_cast<WsSessionT>(shared_from_this())](beast::error_code ec,
-                                                                                          std::size_t) {
+  ws_.async_read(buffer_, [self = std::static_pointer_cast<WsSessionT>(shared_from_this())](
+                              beast::error_code ec, std::size_t) {
     if (ec) {
       if (ec == websocket::error::message_too_big) {
         self->ctx_->counters->oversized_messages.fetch_add(1, std::memory_order_relaxed);
@@ -86,8 +90,8 @@ void WsSessionT<Stream>::write_next(std::size_t index) {
   const std::string_view env = (*batch_)[index]->envelope();
   write_pending_ = true;
   ws_.async_write(asio::buffer(env.data(), env.size()),
-                  [self = std::static_pointer_cast<WsSessionT>(shared_from_this()), index](beast::error_code ec,
-                                                                                         std::size_t) {
+                  [self = std::static_pointer_cast<WsSessionT>(shared_from_this()), index](
+                      beast::error_code ec, std::size_t) {
                     self->write_pending_ = false;
                     if (ec) {
                       self->on_written(false);
@@ -111,9 +115,8 @@ void WsSessionT<Stream>::close_transport() {
     t.keep_alive_pings = false;
     ws_.set_option(t);
     ws_.async_close(websocket::close_code::normal,
-                    [self = std::static_pointer_cast<WsSessionT>(shared_from_this())](beast::error_code) {
-                      self->shutdown_socket();
-                    });
+                    [self = std::static_pointer_cast<WsSessionT>(shared_from_this())](
+                        beast::error_code) { self->shutdown_socket(); });
     return;
   }
   shutdown_socket();

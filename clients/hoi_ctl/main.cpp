@@ -10,8 +10,15 @@
 // The token: --token-file, else $HOI_ADMIN_TOKEN, else ./store/admin.token.
 // Exit codes: 0 ok, 1 the RPC failed (its Twirp code and message on stderr), 2 usage, 3 a
 // waited-for job failed or was cancelled, 4 the daemon could not be reached.
+#include <google/protobuf/util/json_util.h>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
+#include <boost/asio/connect.hpp>
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/beast/core.hpp>
+#include <boost/beast/http.hpp>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -19,14 +26,6 @@
 #include <sstream>
 #include <string>
 #include <thread>
-
-#include <boost/asio/connect.hpp>
-#include <boost/asio/io_context.hpp>
-#include <boost/asio/ip/tcp.hpp>
-#include <boost/beast/core.hpp>
-#include <boost/beast/http.hpp>
-#include <CLI/CLI.hpp>
-#include <google/protobuf/util/json_util.h>
 
 #include "hoi/v1/admin.pb.h"
 #include "protocol/host_port.h"
@@ -51,11 +50,15 @@ struct RpcError {
 std::string read_token(const Options& o) {
   std::string path = o.token_file;
   if (path.empty()) {
-    if (const char* env = std::getenv("HOI_ADMIN_TOKEN"); env != nullptr && *env != '\0') return env;
+    if (const char* env = std::getenv("HOI_ADMIN_TOKEN"); env != nullptr && *env != '\0')
+      return env;
     path = "store/admin.token";
   }
   std::ifstream in(path);
-  if (!in) throw RpcError{2, "no admin token: give --token-file, set HOI_ADMIN_TOKEN, or run where store/admin.token is"};
+  if (!in)
+    throw RpcError{2,
+                   "no admin token: give --token-file, set HOI_ADMIN_TOKEN, or run where "
+                   "store/admin.token is"};
   std::string token;
   std::getline(in, token);
   while (!token.empty() && std::isspace(static_cast<unsigned char>(token.back()))) token.pop_back();
@@ -73,7 +76,8 @@ std::string to_json(const google::protobuf::Message& m) {
 }
 
 // One RPC in binary protobuf; throws RpcError.
-void rpc(const Options& o, const std::string& method, const google::protobuf::Message& req, google::protobuf::Message* res) {
+void rpc(const Options& o, const std::string& method, const google::protobuf::Message& req,
+         google::protobuf::Message* res) {
   const std::string token = read_token(o);
   const auto hp = hoi::wire::parse_host_port(o.server, hoi::wire::PortZero::kRefused);
   if (!hp.ok()) throw RpcError{2, "--server " + hp.status().message()};
@@ -98,13 +102,15 @@ void rpc(const Options& o, const std::string& method, const google::protobuf::Me
       std::string code = "http " + std::to_string(reply.result_int()), msg = reply.body();
       google::protobuf::util::JsonParseOptions opt;
       opt.ignore_unknown_fields = true;
-      if (google::protobuf::util::JsonStringToMessage(reply.body(), &err, opt).ok() && !err.code().empty()) {
+      if (google::protobuf::util::JsonStringToMessage(reply.body(), &err, opt).ok() &&
+          !err.code().empty()) {
         code = err.code();
         msg = err.msg();
       }
       throw RpcError{1, method + ": " + code + ": " + msg};
     }
-    if (!res->ParseFromString(reply.body())) throw RpcError{1, method + ": the daemon's reply does not parse"};
+    if (!res->ParseFromString(reply.body()))
+      throw RpcError{1, method + ": the daemon's reply does not parse"};
   } catch (const boost::system::system_error& e) {
     throw RpcError{4, "cannot reach hoi-serverd at " + o.server + ": " + e.code().message()};
   }
@@ -117,16 +123,16 @@ std::string state_name(hoi::v1::Job::State s) {
 }
 
 void print_pair(const hoi::v1::Pair& p) {
-  std::printf("%-20s %-8s %-16s %-10s %8llu tets  %2u performer(s)  %s\n", p.pair_id().c_str(), p.origin().c_str(),
-              p.target_object().empty() ? "-" : p.target_object().c_str(), p.preset().c_str(),
-              static_cast<unsigned long long>(p.map_tets()), p.performers(),
+  std::printf("%-20s %-8s %-16s %-10s %8llu tets  %2u performer(s)  %s\n", p.pair_id().c_str(),
+              p.origin().c_str(), p.target_object().empty() ? "-" : p.target_object().c_str(),
+              p.preset().c_str(), static_cast<unsigned long long>(p.map_tets()), p.performers(),
               p.map_sha256().empty() ? p.map_path().c_str() : p.map_sha256().substr(0, 12).c_str());
 }
 
 void print_job(const hoi::v1::Job& j) {
   std::printf("%-8s %-20s %-10s %-13s %5.1f%%  %s\n", j.job_id().c_str(), j.pair_id().c_str(),
-              state_name(j.state()).c_str(), j.stage().empty() ? "-" : j.stage().c_str(), 100.0 * j.fraction(),
-              j.error().empty() ? j.message().c_str() : j.error().c_str());
+              state_name(j.state()).c_str(), j.stage().empty() ? "-" : j.stage().c_str(),
+              100.0 * j.fraction(), j.error().empty() ? j.message().c_str() : j.error().c_str());
 }
 
 bool finished(const hoi::v1::Job& j) {
@@ -136,7 +142,8 @@ bool finished(const hoi::v1::Job& j) {
 
 // Polls GetJob until the job ends; a progress line on stderr when it is a terminal.
 int wait_job(const Options& o, const std::string& id, double timeout_s) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<long>(timeout_s * 1000));
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::milliseconds(static_cast<long>(timeout_s * 1000));
   const bool tty = ::isatty(2) != 0;
   hoi::v1::GetJobRequest req;
   req.set_job_id(id);
@@ -145,7 +152,8 @@ int wait_job(const Options& o, const std::string& id, double timeout_s) {
   for (;;) {
     rpc(o, "GetJob", req, &job);
     const std::string line = state_name(job.state()) + " " + job.stage() + " " +
-                             std::to_string(static_cast<int>(100 * job.fraction())) + "% " + job.message();
+                             std::to_string(static_cast<int>(100 * job.fraction())) + "% " +
+                             job.message();
     if (line != last) {
       if (tty) {
         std::fprintf(stderr, "\r\033[K%s %s", id.c_str(), line.c_str());
@@ -157,7 +165,8 @@ int wait_job(const Options& o, const std::string& id, double timeout_s) {
     if (finished(job)) break;
     if (std::chrono::steady_clock::now() > deadline) {
       if (tty) std::fprintf(stderr, "\n");
-      throw RpcError{3, "job " + id + " still " + state_name(job.state()) + " after " + std::to_string(timeout_s) + " s"};
+      throw RpcError{3, "job " + id + " still " + state_name(job.state()) + " after " +
+                            std::to_string(timeout_s) + " s"};
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(250));
   }
@@ -176,8 +185,10 @@ int wait_job(const Options& o, const std::string& id, double timeout_s) {
 int main(int argc, char** argv) {
   CLI::App app{"hoi-ctl: operate hoi-serverd over its admin RPC"};
   Options o;
-  app.add_option("--server", o.server, "The daemon's HTTP endpoint HOST:PORT")->capture_default_str();
-  app.add_option("--token-file", o.token_file, "File holding the admin token (default: $HOI_ADMIN_TOKEN, store/admin.token)");
+  app.add_option("--server", o.server, "The daemon's HTTP endpoint HOST:PORT")
+      ->capture_default_str();
+  app.add_option("--token-file", o.token_file,
+                 "File holding the admin token (default: $HOI_ADMIN_TOKEN, store/admin.token)");
   app.add_flag("--json", o.json, "Print replies as JSON (protobuf's JSON mapping)");
   app.require_subcommand(1);
 
@@ -189,15 +200,20 @@ int main(int argc, char** argv) {
   pairs_show->add_option("id", pair_id)->required();
   auto* pairs_remove = pairs->add_subcommand("remove", "Remove a registered pair");
   pairs_remove->add_option("id", pair_id)->required();
-  auto* pairs_register = pairs->add_subcommand("register", "Register a pair from a map, or build it from a pair spec");
+  auto* pairs_register =
+      pairs->add_subcommand("register", "Register a pair from a map, or build it from a pair spec");
   hoi::v1::RegisterPairRequest reg;
   std::string map, spec, spec_text, target, preset, source;
   bool replace = false, allow_folds = false, lossless = false, wait = false;
   double timeout_s = 3600;
   pairs_register->add_option("id", pair_id)->required();
-  auto* opt_map = pairs_register->add_option("--map", map, ".hoimap on the daemon's host (absolute path)");
-  auto* opt_spec = pairs_register->add_option("--spec", spec, "Pair spec on the daemon's host (absolute path): a job");
-  auto* opt_text = pairs_register->add_option("--spec-text", spec_text, "Local pair spec file sent as text (mesh paths absolute on the daemon's host): a job");
+  auto* opt_map =
+      pairs_register->add_option("--map", map, ".hoimap on the daemon's host (absolute path)");
+  auto* opt_spec = pairs_register->add_option(
+      "--spec", spec, "Pair spec on the daemon's host (absolute path): a job");
+  auto* opt_text = pairs_register->add_option(
+      "--spec-text", spec_text,
+      "Local pair spec file sent as text (mesh paths absolute on the daemon's host): a job");
   opt_map->excludes(opt_spec)->excludes(opt_text);
   opt_spec->excludes(opt_text);
   pairs_register->add_option("--target-object", target, "Local object id of the room");
@@ -205,9 +221,11 @@ int main(int argc, char** argv) {
   pairs_register->add_option("--preset", preset, "chair | bike | hand-glass");
   pairs_register->add_flag("--replace", replace, "Give an existing registered pair this map");
   pairs_register->add_flag("--allow-folds", allow_folds, "Jobs: accept a map with inverted tets");
-  pairs_register->add_flag("--lossless", lossless, "Solve every frame in order (latest_frame_wins: false)");
+  pairs_register->add_flag("--lossless", lossless,
+                           "Solve every frame in order (latest_frame_wins: false)");
   pairs_register->add_flag("--wait", wait, "Jobs: wait for the job and exit with its outcome");
-  pairs_register->add_option("--timeout", timeout_s, "With --wait: give up after this many seconds");
+  pairs_register->add_option("--timeout", timeout_s,
+                             "With --wait: give up after this many seconds");
 
   auto* jobs = app.add_subcommand("jobs", "Background preprocessing jobs");
   jobs->require_subcommand(1);
@@ -215,7 +233,8 @@ int main(int argc, char** argv) {
   auto* jobs_list = jobs->add_subcommand("list", "The last jobs");
   auto* jobs_show = jobs->add_subcommand("show", "One job");
   jobs_show->add_option("id", job_id)->required();
-  auto* jobs_wait = jobs->add_subcommand("wait", "Wait for a job; exit 0 if it succeeded, 3 otherwise");
+  auto* jobs_wait =
+      jobs->add_subcommand("wait", "Wait for a job; exit 0 if it succeeded, 3 otherwise");
   jobs_wait->add_option("id", job_id)->required();
   jobs_wait->add_option("--timeout", timeout_s, "Give up after this many seconds");
   auto* jobs_cancel = jobs->add_subcommand("cancel", "Cancel a queued or running job");
@@ -229,7 +248,9 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   try {
-    auto show = [&](const google::protobuf::Message& m) { std::printf("%s\n", to_json(m).c_str()); };
+    auto show = [&](const google::protobuf::Message& m) {
+      std::printf("%s\n", to_json(m).c_str());
+    };
     if (pairs_list->parsed()) {
       hoi::v1::ListPairsResponse res;
       rpc(o, "ListPairs", hoi::v1::ListPairsRequest(), &res);
@@ -312,9 +333,11 @@ int main(int argc, char** argv) {
       } else {
         std::printf("%u connection(s), %u subscriber(s)\n", res.connections(), res.subscribers());
         for (const auto& p : res.performers()) {
-          std::printf("%-20s %-20s %-9s %8llu frames %8llu solved %6llu dropped  %.0f us\n", p.performer().c_str(),
-                      p.pair_id().c_str(), p.attached() ? "attached" : "lingering",
-                      static_cast<unsigned long long>(p.frames()), static_cast<unsigned long long>(p.solved()),
+          std::printf("%-20s %-20s %-9s %8llu frames %8llu solved %6llu dropped  %.0f us\n",
+                      p.performer().c_str(), p.pair_id().c_str(),
+                      p.attached() ? "attached" : "lingering",
+                      static_cast<unsigned long long>(p.frames()),
+                      static_cast<unsigned long long>(p.solved()),
                       static_cast<unsigned long long>(p.dropped()), p.last_solve_us());
         }
       }

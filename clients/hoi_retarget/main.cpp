@@ -1,6 +1,7 @@
 // hoi-retarget: retargets a motion file through a spatial map, without the network.
 //   hoi-retarget --motion in.bvh [--map pair.hoimap] --out out.bvh [--metrics m.json] ...
 // Links core only (no TetGen). See README "hoi-retarget".
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -8,8 +9,6 @@
 #include <numbers>
 #include <sstream>
 #include <string>
-
-#include <CLI/CLI.hpp>
 
 #include "clients/hoi_retarget/motion_quality.h"
 #include "core/body/asf_amc.h"
@@ -27,7 +26,8 @@ using hoi::Status;
 
 // A .hoirec recording (rig or subscriber) as a Motion in metres, written back as BVH with
 // ZXY rotation channels (root: position too).
-hoi::Result<hoi::body::Motion> load_recording(const std::string& path, const std::string& performer) {
+hoi::Result<hoi::body::Motion> load_recording(const std::string& path,
+                                              const std::string& performer) {
   HOI_ASSIGN_OR_RETURN(auto envelopes, hoi::wire::read_recording(path));
   HOI_ASSIGN_OR_RETURN(auto rec, hoi::wire::recorded_motion(envelopes, performer));
   hoi::body::Motion m;
@@ -36,7 +36,8 @@ hoi::Result<hoi::body::Motion> load_recording(const std::string& path, const std
   m.channels = hoi::body::zxy_channels(m.skeleton);
   hoi::body::Pose pose = hoi::body::Pose::rest(m.skeleton);
   for (std::size_t i = 0; i < rec.frames.size(); ++i) {
-    if (Status s = hoi::wire::decode_frame(rec.frames[i], m.skeleton.num_joints(), &pose); !s.ok()) {
+    if (Status s = hoi::wire::decode_frame(rec.frames[i], m.skeleton.num_joints(), &pose);
+        !s.ok()) {
       return hoi::invalid_argument(path + ": frame " + std::to_string(i) + ": " + s.message());
     }
     m.frames.push_back(pose);
@@ -47,7 +48,9 @@ using hoi::Vec3;
 
 int fail(const Status& s) {
   std::fprintf(stderr, "hoi-retarget: %s\n", s.to_string().c_str());
-  return s.code() == hoi::StatusCode::kInvalidArgument || s.code() == hoi::StatusCode::kNotFound ? 2 : 1;
+  return s.code() == hoi::StatusCode::kInvalidArgument || s.code() == hoi::StatusCode::kNotFound
+             ? 2
+             : 1;
 }
 
 // "X,Y,Z,YAW" (metres, degrees about +Y) -> frame_from_object.
@@ -60,7 +63,8 @@ hoi::Result<ObjectPose> parse_pose(const std::string& text, const char* what) {
   char tail = 0;
   if (std::sscanf(text.c_str(), "%lf,%lf,%lf,%lf%c", &x, &y, &z, &yaw, &tail) != 4 ||
       !std::isfinite(x + y + z + yaw)) {
-    return hoi::invalid_argument(std::string(what) + " must be X,Y,Z,YAW (metres, degrees), got '" + text + "'");
+    return hoi::invalid_argument(std::string(what) + " must be X,Y,Z,YAW (metres, degrees), got '" +
+                                 text + "'");
   }
   ObjectPose p;
   p.t = Vec3(x, y, z);
@@ -73,33 +77,43 @@ hoi::Result<ObjectPose> parse_pose(const std::string& text, const char* what) {
 int main(int argc, char** argv) {
   CLI::App app{"hoi-retarget: retarget a motion onto another object through a spatial map"};
   std::string motion_path, map_path, joint_map = "auto", out_path, metrics_path, skeleton_path;
-  std::string source_pose_text = "0,0,0,0", target_pose_text, preset = "chair", smoothness = "follow-person";
+  std::string source_pose_text = "0,0,0,0", target_pose_text, preset = "chair",
+              smoothness = "follow-person";
   double scale = 0.0, follow = 1.0, contact = -1.0;
-  app.add_option("--motion", motion_path, "Input motion: BVH, AMC (with --skeleton) or .hoirec")->required();
+  app.add_option("--motion", motion_path, "Input motion: BVH, AMC (with --skeleton) or .hoirec")
+      ->required();
   std::string performer;
   app.add_option("--performer", performer, "Performer in a .hoirec with several");
   app.add_option("--skeleton", skeleton_path, "ASF skeleton, for AMC motions");
   app.add_option("--map", map_path, ".hoimap spatial map (default: the identity map)");
-  app.add_option("--joint-map", joint_map, "cmu|mixamo|unity|cc|asf|smpl|auto or a file of 'role = joint' lines");
-  app.add_option("--scale", scale, "Metres per file unit (default: guessed from the skeleton's size)");
-  app.add_option("--source-pose", source_pose_text, "Source object in the motion's frame: X,Y,Z,YAW");
-  app.add_option("--target-pose", target_pose_text, "Target object in the output's frame (default: as the source)");
+  app.add_option("--joint-map", joint_map,
+                 "cmu|mixamo|unity|cc|asf|smpl|auto or a file of 'role = joint' lines");
+  app.add_option("--scale", scale,
+                 "Metres per file unit (default: guessed from the skeleton's size)");
+  app.add_option("--source-pose", source_pose_text,
+                 "Source object in the motion's frame: X,Y,Z,YAW");
+  app.add_option("--target-pose", target_pose_text,
+                 "Target object in the output's frame (default: as the source)");
   app.add_option("--preset", preset, "Energy weights: chair|bike|hand-glass");
   std::string weights_text;
-  app.add_option("--weights", weights_text, "λp,λd,λθ,λb of Eq. 3, overriding the preset's (e.g. 1.3,1,0.9,0: no balance)");
+  app.add_option("--weights", weights_text,
+                 "λp,λd,λθ,λb of Eq. 3, overriding the preset's (e.g. 1.3,1,0.9,0: no balance)");
   app.add_option("--follow", follow, "w of Eq. 2 in (0, 1]; 1 turns the follower off");
   app.add_option("--smoothness", smoothness, "follow-person (identity-preserving) or paper");
   app.add_option("--contact-distance", contact, "Contact distance in metres (default 0.12)");
   app.add_option("--out", out_path, "Output BVH (the input's hierarchy, units and frame rate)");
   std::string baseline = "ours", frames_path, positions_path;
-  app.add_option("--baseline", baseline,
-                 "ours (default) | copy: the unretargeted motion | no-ik: every joint through f_M, no solve "
-                 "(bone lengths not kept; no BVH)");
+  app.add_option(
+      "--baseline", baseline,
+      "ours (default) | copy: the unretargeted motion | no-ik: every joint through f_M, no solve "
+      "(bone lengths not kept; no BVH)");
   app.add_option("--frames", frames_path, "Write per-frame measurements as CSV");
-  app.add_option("--positions", positions_path,
-                 "Write joint positions as CSV: person in the source object's frame, avatar in the target's");
+  app.add_option(
+      "--positions", positions_path,
+      "Write joint positions as CSV: person in the source object's frame, avatar in the target's");
   double out_units = 0.0;
-  app.add_option("--out-units", out_units, "Metres per unit of the output BVH (default: the input's)");
+  app.add_option("--out-units", out_units,
+                 "Metres per unit of the output BVH (default: the input's)");
   app.add_option("--metrics", metrics_path, "Write quality metrics as JSON");
   try {
     app.parse(argc, argv);
@@ -107,21 +121,27 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   if (baseline != "ours" && baseline != "copy" && baseline != "no-ik") {
-    return fail(hoi::invalid_argument("--baseline must be ours, copy or no-ik, got '" + baseline + "'"));
+    return fail(
+        hoi::invalid_argument("--baseline must be ours, copy or no-ik, got '" + baseline + "'"));
   }
   if (baseline == "no-ik" && !out_path.empty()) {
-    return fail(hoi::invalid_argument("--baseline no-ik has no joint rotations to write as BVH; drop --out"));
+    return fail(hoi::invalid_argument(
+        "--baseline no-ik has no joint rotations to write as BVH; drop --out"));
   }
   if (out_path.empty() && metrics_path.empty() && frames_path.empty() && positions_path.empty()) {
-    return fail(hoi::invalid_argument("nothing to write: give --out, --metrics, --frames or --positions"));
+    return fail(
+        hoi::invalid_argument("nothing to write: give --out, --metrics, --frames or --positions"));
   }
   const std::string ext = motion_path.size() >= 4 ? motion_path.substr(motion_path.size() - 4) : "";
   const bool amc = ext == ".amc" || ext == ".AMC";
-  const bool hoirec = motion_path.size() >= 7 && motion_path.substr(motion_path.size() - 7) == ".hoirec";
-  if (amc && skeleton_path.empty()) return fail(hoi::invalid_argument("an AMC motion needs --skeleton file.asf"));
+  const bool hoirec =
+      motion_path.size() >= 7 && motion_path.substr(motion_path.size() - 7) == ".hoirec";
+  if (amc && skeleton_path.empty())
+    return fail(hoi::invalid_argument("an AMC motion needs --skeleton file.asf"));
   auto load = [&](double s) -> hoi::Result<hoi::body::Motion> {
     if (hoirec) return load_recording(motion_path, performer);  // always metres
-    return amc ? hoi::body::read_asf_amc(skeleton_path, motion_path, s) : hoi::body::read_bvh(motion_path, s);
+    return amc ? hoi::body::read_asf_amc(skeleton_path, motion_path, s)
+               : hoi::body::read_bvh(motion_path, s);
   };
   // Units: read once in file units to guess, then in metres.
   double metres_per_unit = hoirec ? 1.0 : scale;
@@ -129,7 +149,8 @@ int main(int argc, char** argv) {
     auto raw = load(1.0);
     if (!raw.ok()) return fail(raw.status());
     metres_per_unit = hoi::body::guess_metres_per_unit(raw->skeleton);
-    std::fprintf(stderr, "hoi-retarget: --scale not given; guessed %g m per unit\n", metres_per_unit);
+    std::fprintf(stderr, "hoi-retarget: --scale not given; guessed %g m per unit\n",
+                 metres_per_unit);
   }
   auto motion = load(metres_per_unit);
   if (!motion.ok()) return fail(motion.status());
@@ -180,10 +201,12 @@ int main(int argc, char** argv) {
   if (!weights_text.empty()) {
     double w[4];
     char tail = 0;
-    if (std::sscanf(weights_text.c_str(), "%lf,%lf,%lf,%lf%c", &w[0], &w[1], &w[2], &w[3], &tail) != 4 ||
-        !(w[0] >= 0 && w[1] >= 0 && w[2] >= 0 && w[3] >= 0 && std::isfinite(w[0] + w[1] + w[2] + w[3]))) {
-      return fail(hoi::invalid_argument("--weights must be four non-negative numbers LP,LD,LT,LB, got '" +
-                                        weights_text + "'"));
+    if (std::sscanf(weights_text.c_str(), "%lf,%lf,%lf,%lf%c", &w[0], &w[1], &w[2], &w[3], &tail) !=
+            4 ||
+        !(w[0] >= 0 && w[1] >= 0 && w[2] >= 0 && w[3] >= 0 &&
+          std::isfinite(w[0] + w[1] + w[2] + w[3]))) {
+      return fail(hoi::invalid_argument(
+          "--weights must be four non-negative numbers LP,LD,LT,LB, got '" + weights_text + "'"));
     }
     opt.weights = {w[0], w[1], w[2], w[3]};
   }
@@ -196,17 +219,20 @@ int main(int argc, char** argv) {
   }
   auto source_pose = parse_pose(source_pose_text, "--source-pose");
   if (!source_pose.ok()) return fail(source_pose.status());
-  auto target_pose = parse_pose(target_pose_text.empty() ? source_pose_text : target_pose_text, "--target-pose");
+  auto target_pose =
+      parse_pose(target_pose_text.empty() ? source_pose_text : target_pose_text, "--target-pose");
   if (!target_pose.ok()) return fail(target_pose.status());
-  const hoi::retarget::RoleSet role_set = mano ? hoi::retarget::mano_roles() : hoi::retarget::smpl_roles(*roles);
+  const hoi::retarget::RoleSet role_set =
+      mano ? hoi::retarget::mano_roles() : hoi::retarget::smpl_roles(*roles);
   auto rt = hoi::retarget::Retargeter::create(motion->skeleton, role_set, map, opt);
   if (!rt.ok()) return fail(rt.status());
 
   const hoi::geo::TriMesh i1 = map ? map->data().inner_source() : hoi::geo::TriMesh{};
   const hoi::geo::TriMesh i2 = map ? map->data().inner_target() : hoi::geo::TriMesh{};
-  hoi::quality::MotionQuality metrics(motion->skeleton, role_set, role_set.smpl ? &(*rt)->mass_model() : nullptr,
-                            map ? &i1 : nullptr, map ? &i2 : nullptr, opt.contact_distance_m,
-                            motion->frame_time_s, opt.floor_contacts);
+  hoi::quality::MotionQuality metrics(
+      motion->skeleton, role_set, role_set.smpl ? &(*rt)->mass_model() : nullptr,
+      map ? &i1 : nullptr, map ? &i2 : nullptr, opt.contact_distance_m, motion->frame_time_s,
+      opt.floor_contacts);
   if (map) metrics.set_raw_target(&map->data().target_field);
   hoi::body::Motion out = *motion;
   hoi::body::Pose person, avatar;
@@ -251,7 +277,8 @@ int main(int argc, char** argv) {
       } else {
         map->map_points(person_fk.positions, mapped, regions, hints);
       }
-      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      const double ms =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       metrics.add_frame(person_fk.positions, mapped, nullptr, stats, baseline == "copy" ? 0.0 : ms);
       avatar = person;
       avatar_positions = &mapped;
@@ -262,14 +289,15 @@ int main(int argc, char** argv) {
       af.resize(nj);
       hoi::body::forward_kinematics(motion->skeleton, person, &pf);
       hoi::body::forward_kinematics(motion->skeleton, avatar, &af);
-      const std::vector<hoi::Vec3>& ap = avatar_positions != nullptr ? *avatar_positions : af.positions;
+      const std::vector<hoi::Vec3>& ap =
+          avatar_positions != nullptr ? *avatar_positions : af.positions;
       char line[512];
       for (int j = 0; j < nj; ++j) {
         const auto jj = static_cast<std::size_t>(j);
         std::snprintf(line, sizeof line, "%zu,%d,%s,%d,%s,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", f, j,
-                      motion->skeleton.name(j).c_str(), motion->skeleton.parent(j), role_of[jj].c_str(),
-                      pf.positions[jj].x(), pf.positions[jj].y(), pf.positions[jj].z(), ap[jj].x(), ap[jj].y(),
-                      ap[jj].z());
+                      motion->skeleton.name(j).c_str(), motion->skeleton.parent(j),
+                      role_of[jj].c_str(), pf.positions[jj].x(), pf.positions[jj].y(),
+                      pf.positions[jj].z(), ap[jj].x(), ap[jj].y(), ap[jj].z());
         positions_csv += line;
       }
     }
@@ -280,7 +308,9 @@ int main(int argc, char** argv) {
     o.local_rotations[0] = target_pose->r * avatar.local_rotations[0];
   }
   if (!out_path.empty()) {
-    if (Status w = hoi::body::write_bvh(out_path, out, out_units > 0 ? out_units : metres_per_unit); !w.ok()) return fail(w);
+    if (Status w = hoi::body::write_bvh(out_path, out, out_units > 0 ? out_units : metres_per_unit);
+        !w.ok())
+      return fail(w);
   }
   auto write_text = [](const std::string& path, const std::string& text) -> Status {
     std::ofstream m(path);
@@ -300,7 +330,7 @@ int main(int argc, char** argv) {
   const auto& c = (*rt)->counters();
   std::printf("%s: %zu frames retargeted (%s; %ld rejected, %llu failed solves)\n",
               out_path.empty() ? "(no BVH)" : out_path.c_str(),
-              motion->frames.size() - static_cast<std::size_t>(rejected), baseline.c_str(), rejected,
-              static_cast<unsigned long long>(c.failed_solves));
+              motion->frames.size() - static_cast<std::size_t>(rejected), baseline.c_str(),
+              rejected, static_cast<unsigned long long>(c.failed_solves));
   return 0;
 }

@@ -7,10 +7,10 @@
 
 #include "core/common/check.h"
 #include "core/common/utf8.h"
-#include "hoi/v1/retarget.pb.h"
-#include "proto/json_text.h"
 #include "core/geometry/polygon_2d.h"
 #include "core/geometry/winding_number.h"
+#include "hoi/v1/retarget.pb.h"
+#include "proto/json_text.h"
 
 namespace hoi::quality {
 namespace {
@@ -36,9 +36,9 @@ double ratio(long a, long b) {
 }  // namespace
 
 MotionQuality::MotionQuality(const body::Skeleton& skeleton, const retarget::RoleSet& roles,
-                 const body::MassModel* mass, const geo::TriMesh* source_surface,
-                 const geo::TriMesh* target_surface, double contact_distance_m, double frame_time_s,
-                 bool floor_contacts)
+                             const body::MassModel* mass, const geo::TriMesh* source_surface,
+                             const geo::TriMesh* target_surface, double contact_distance_m,
+                             double frame_time_s, bool floor_contacts)
     : skeleton_(skeleton),
       roles_(roles),
       mass_(mass),
@@ -57,9 +57,9 @@ MotionQuality::MotionQuality(const body::Skeleton& skeleton, const retarget::Rol
 }
 
 bool MotionQuality::statically_balanced(const body::MassModel& mass, const retarget::RoleSet& roles,
-                                  const std::vector<Vec3>& positions,
-                                  const geo::TriangleTree* surface, bool floor,
-                                  double contact_distance_m) {
+                                        const std::vector<Vec3>& positions,
+                                        const geo::TriangleTree* surface, bool floor,
+                                        double contact_distance_m) {
   if (mass.segments.empty()) return false;
   std::vector<Eigen::Vector2d> points, hull;
   for (const int k : roles.joint) {
@@ -78,7 +78,7 @@ bool MotionQuality::statically_balanced(const body::MassModel& mass, const retar
 }
 
 void MotionQuality::add_frame(const body::Pose& person, const body::Pose& avatar,
-                        const std::vector<Vec3>& targets, const retarget::FrameStats& stats) {
+                              const std::vector<Vec3>& targets, const retarget::FrameStats& stats) {
   body::forward_kinematics(skeleton_, person, &fp_);
   body::forward_kinematics(skeleton_, avatar, &fa_);
   // The positions overload reads fp_ and fa_ only through these references.
@@ -86,8 +86,8 @@ void MotionQuality::add_frame(const body::Pose& person, const body::Pose& avatar
 }
 
 void MotionQuality::add_frame(const std::vector<Vec3>& person, const std::vector<Vec3>& avatar,
-                        const std::vector<Vec3>* targets, const retarget::FrameStats& stats,
-                        double method_ms) {
+                              const std::vector<Vec3>* targets, const retarget::FrameStats& stats,
+                              double method_ms) {
   HOI_CHECK(person.size() == static_cast<std::size_t>(skeleton_.num_joints()) &&
             avatar.size() == person.size());
   ++frames_;
@@ -229,17 +229,20 @@ std::string MotionQuality::json(const std::string& method) const {
   ep->set_others(mean(ep_other_cm_));
   m.mutable_direction_error_deg()->set_mean(mean(dir_err_deg_));
   m.mutable_direction_error_deg()->set_p95(percentile(dir_err_deg_, 0.95));
-  auto penetration = [](const std::vector<double>& v, bool measured, hoi::v1::RetargetMetrics::Penetration* p) {
+  auto penetration = [](const std::vector<double>& v, bool measured,
+                        hoi::v1::RetargetMetrics::Penetration* p) {
     p->set_max(maxv(v));
     p->set_mean(mean(v));
     p->set_joint_frames(static_cast<std::uint32_t>(v.size()));
     p->set_measured(measured);
   };
   penetration(penetration_cm_, !target_mesh_.triangles.empty(), m.mutable_penetration_cm());
-  penetration(raw_penetration_cm_, raw_target_ != nullptr && !raw_target_->empty(), m.mutable_raw_penetration_cm());
+  penetration(raw_penetration_cm_, raw_target_ != nullptr && !raw_target_->empty(),
+              m.mutable_raw_penetration_cm());
   m.set_balance_agreement(ratio(balanced_both_, balanced_source_));
   m.set_balanced_source_frames(static_cast<std::uint32_t>(balanced_source_));
-  if (method == "ours") m.set_solver_balance_agreement(ratio(solver_balanced_both_, solver_balanced_source_));
+  if (method == "ours")
+    m.set_solver_balance_agreement(ratio(solver_balanced_both_, solver_balanced_source_));
   m.mutable_jitter_m_per_s2()->set_avatar(mean(accel_avatar_));
   m.mutable_jitter_m_per_s2()->set_source(mean(accel_person_));
   m.set_bone_length_error_m(bone_error_m_);

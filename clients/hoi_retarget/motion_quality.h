@@ -35,9 +35,10 @@ struct FrameRecord {
   int contact_joints = 0;
   double pelvis_y_person_m = 0.0;  ///< height above the floor of the pelvis role joint
   double pelvis_y_avatar_m = 0.0;
-  double bone_error_m = 0.0;     ///< max over bones of |length − rest length| this frame
-  double penetration_cm = 0.0;   ///< deepest avatar role joint inside I2 (0: none)
-  double raw_penetration_cm = 0.0;  ///< deepest avatar joint (any) inside the raw target (map's field)
+  double bone_error_m = 0.0;    ///< max over bones of |length − rest length| this frame
+  double penetration_cm = 0.0;  ///< deepest avatar role joint inside I2 (0: none)
+  double raw_penetration_cm =
+      0.0;                       ///< deepest avatar joint (any) inside the raw target (map's field)
   bool person_balanced = false;  ///< CoM projection inside the person's support polygon
   bool avatar_balanced = false;  ///< the same for the avatar (I2 and floor contacts)
 };
@@ -48,9 +49,9 @@ class MotionQuality {
   /// `source_surface` is I1 and `target_surface` I2 (both null without a map: floor only).
   /// `floor_contacts`: whether y = 0 counts as a support and contact surface.
   MotionQuality(const body::Skeleton& skeleton, const retarget::RoleSet& roles,
-          const body::MassModel* mass, const geo::TriMesh* source_surface,
-          const geo::TriMesh* target_surface, double contact_distance_m, double frame_time_s,
-          bool floor_contacts = true);
+                const body::MassModel* mass, const geo::TriMesh* source_surface,
+                const geo::TriMesh* target_surface, double contact_distance_m, double frame_time_s,
+                bool floor_contacts = true);
 
   /// One frame from joint positions (one per skeleton joint, metres). `targets` (may be null)
   /// are the solver's Ep targets per role, for the Ep residual. `stats` gives the solve's
@@ -91,7 +92,8 @@ class MotionQuality {
   bool floor_contacts_;
   body::FkState fp_, fa_;
   std::vector<std::vector<Vec3>> avatar_history_, person_history_;  // last 3 frames
-  std::vector<double> solve_ms_, contact_err_cm_, dir_err_deg_, penetration_cm_, raw_penetration_cm_;
+  std::vector<double> solve_ms_, contact_err_cm_, dir_err_deg_, penetration_cm_,
+      raw_penetration_cm_;
   const geo::DistanceGrid* raw_target_ = nullptr;
   std::vector<double> ep_end_cm_, ep_contact_cm_, ep_other_cm_, slide_cm_, bone_err_frame_m_;
   std::vector<double> accel_avatar_, accel_person_;

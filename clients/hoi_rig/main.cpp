@@ -4,16 +4,15 @@
 // Each frame is stamped with the steady clock when it is sent (its capture time), so a
 // subscriber on the same host measures end-to-end latency. --performers N runs N
 // independent streams (NAME-0 … NAME-N-1), one thread each, for load.
+#include <CLI/CLI.hpp>
 #include <atomic>
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/ip/udp.hpp>
 #include <chrono>
 #include <cstdio>
 #include <string>
 #include <thread>
 #include <vector>
-
-#include <boost/asio/io_context.hpp>
-#include <boost/asio/ip/udp.hpp>
-#include <CLI/CLI.hpp>
 
 #include "clients/stream/stream_client.h"
 #include "core/body/bvh.h"
@@ -26,7 +25,8 @@ namespace {
 using hoi::Status;
 
 std::int64_t now_us() {
-  return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now().time_since_epoch())
+  return std::chrono::duration_cast<std::chrono::microseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
       .count();
 }
 
@@ -53,7 +53,8 @@ hoi::Result<Source> load(const std::string& path, double scale, const std::strin
     mpu = hoi::body::guess_metres_per_unit(raw.skeleton);
   }
   HOI_ASSIGN_OR_RETURN(auto motion, hoi::body::read_bvh(path, mpu));
-  hoi::wire::encode_skeleton(motion.skeleton, joint_map.empty() ? "auto" : joint_map, &src.skeleton);
+  hoi::wire::encode_skeleton(motion.skeleton, joint_map.empty() ? "auto" : joint_map,
+                             &src.skeleton);
   for (const auto& pose : motion.frames) {
     hoi::v1::SkeletonFrame f;
     hoi::wire::encode_frame(pose, &f);
@@ -108,8 +109,9 @@ void run_performer(const Args& a, const Source& src, const std::string& name, Re
     const auto hp = hoi::wire::parse_host_port(a.server, hoi::wire::PortZero::kRefused);
     const std::string host = hp.ok() ? hp->host : "127.0.0.1";
     boost::system::error_code ec;
-    udp_to = boost::asio::ip::udp::endpoint(boost::asio::ip::make_address(host == "localhost" ? "127.0.0.1" : host, ec),
-                                            static_cast<std::uint16_t>(welcome->udp_port()));
+    udp_to = boost::asio::ip::udp::endpoint(
+        boost::asio::ip::make_address(host == "localhost" ? "127.0.0.1" : host, ec),
+        static_cast<std::uint16_t>(welcome->udp_port()));
     udp.open(udp_to.protocol(), ec);
     if (ec) {
       std::fprintf(stderr, "hoi-rig %s: UDP: %s\n", name.c_str(), ec.message().c_str());
@@ -144,7 +146,9 @@ void run_performer(const Args& a, const Source& src, const std::string& name, Re
       i = 0;
     }
     const auto now = std::chrono::steady_clock::now();
-    if (a.duration > 0 && now - start >= std::chrono::microseconds(static_cast<long>(a.duration * 1e6))) break;
+    if (a.duration > 0 &&
+        now - start >= std::chrono::microseconds(static_cast<long>(a.duration * 1e6)))
+      break;
     std::this_thread::sleep_until(next);
     next += period;
     hoi::v1::SkeletonFrame* f = env.mutable_frame();
@@ -186,7 +190,9 @@ void run_performer(const Args& a, const Source& src, const std::string& name, Re
       if (!*got) break;
       if (reply.has_error()) {
         ++out->errors;
-        if (out->errors <= 5) std::fprintf(stderr, "hoi-rig %s: daemon: %s\n", name.c_str(), reply.error().message().c_str());
+        if (out->errors <= 5)
+          std::fprintf(stderr, "hoi-rig %s: daemon: %s\n", name.c_str(),
+                       reply.error().message().c_str());
         if (reply.error().fatal()) {
           out->failed = true;
           return;
@@ -209,20 +215,28 @@ int main(int argc, char** argv) {
   std::string motion, joint_map;
   double scale = 0;
   int performers = 1;
-  app.add_option("--server", a.server, "The daemon's ingest TCP endpoint HOST:PORT (tls://HOST:PORT with TLS)")->required();
-  app.add_option("--motion", motion, "BVH file, or a .hoirec recording (rig or subscriber)")->required();
+  app.add_option("--server", a.server,
+                 "The daemon's ingest TCP endpoint HOST:PORT (tls://HOST:PORT with TLS)")
+      ->required();
+  app.add_option("--motion", motion, "BVH file, or a .hoirec recording (rig or subscriber)")
+      ->required();
   app.add_option("--performer", a.performer, "Performer name")->default_val("performer");
-  app.add_option("--joint-map", joint_map, "Joint table: auto|cmu|mixamo|unity|cc|asf|smpl (default auto)");
+  app.add_option("--joint-map", joint_map,
+                 "Joint table: auto|cmu|mixamo|unity|cc|asf|smpl (default auto)");
   app.add_option("--scale", scale, "Metres per BVH unit (default: guessed)");
   app.add_flag("--udp", a.udp, "Send frames over UDP (the TCP connection stays for control)");
   app.add_option("--rate", a.rate, "Frames per second (default: the motion's)");
   app.add_flag("--loop", a.loop, "Loop the motion");
-  app.add_option("--performers", performers, "Independent streams NAME-0..NAME-(N-1)")->check(CLI::Range(1, 1024));
+  app.add_option("--performers", performers, "Independent streams NAME-0..NAME-(N-1)")
+      ->check(CLI::Range(1, 1024));
   app.add_option("--duration", a.duration, "Stop after this many seconds");
   app.add_option("--token", a.token, "Room token for rigs");
-  app.add_option("--tls-ca", a.tls_ca, "With tls://HOST:PORT: CA certificate to verify the daemon (default $HOI_TLS_CA, system)");
+  app.add_option(
+      "--tls-ca", a.tls_ca,
+      "With tls://HOST:PORT: CA certificate to verify the daemon (default $HOI_TLS_CA, system)");
   app.add_option("--pair", a.pair, "Object pair id (default: the room's assignment)");
-  app.add_option("--record", a.record, "Record the frames sent (.hoirec; NAME-i suffixes with --performers)");
+  app.add_option("--record", a.record,
+                 "Record the frames sent (.hoirec; NAME-i suffixes with --performers)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -245,7 +259,8 @@ int main(int argc, char** argv) {
   std::vector<std::thread> threads;
   for (int i = 0; i < performers; ++i) {
     const std::string name = performers == 1 ? a.performer : a.performer + "-" + std::to_string(i);
-    threads.emplace_back(run_performer, std::cref(a), std::cref(*src), name, &results[static_cast<std::size_t>(i)]);
+    threads.emplace_back(run_performer, std::cref(a), std::cref(*src), name,
+                         &results[static_cast<std::size_t>(i)]);
   }
   std::uint64_t sent = 0, errors = 0;
   int failed = 0;
@@ -255,7 +270,8 @@ int main(int argc, char** argv) {
     errors += results[static_cast<std::size_t>(i)].errors;
     failed += results[static_cast<std::size_t>(i)].failed ? 1 : 0;
   }
-  std::printf("hoi-rig: %d performer(s), %llu frames sent over %s, %llu errors, %d failed\n", performers,
-              static_cast<unsigned long long>(sent), a.udp ? "UDP" : "TCP", static_cast<unsigned long long>(errors), failed);
+  std::printf("hoi-rig: %d performer(s), %llu frames sent over %s, %llu errors, %d failed\n",
+              performers, static_cast<unsigned long long>(sent), a.udp ? "UDP" : "TCP",
+              static_cast<unsigned long long>(errors), failed);
   return failed > 0 ? 1 : 0;
 }

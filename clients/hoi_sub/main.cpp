@@ -1,8 +1,10 @@
 // hoi-sub: subscribes to hoi-serverd and prints, records or converts avatar poses.
-//   hoi-sub --server HOST:PORT|tls://HOST:PORT|ws://HOST:PORT/v1/stream|wss://HOST:PORT/v1/stream [--performer NAME]... [--count N]
+//   hoi-sub --server HOST:PORT|tls://HOST:PORT|ws://HOST:PORT/v1/stream|wss://HOST:PORT/v1/stream
+//   [--performer NAME]... [--count N]
 //           [--duration S] [--stats] [--stats-json F] [--record out.hoirec] [--bvh out.bvh]
 // Latency is capture time (the rig's steady clock) → receipt here, so it is end to end when
 // rig and subscriber share a host (CLOCK_MONOTONIC).
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -10,8 +12,6 @@
 #include <map>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
 
 #include "clients/stream/stream_client.h"
 #include "core/body/bvh.h"
@@ -23,7 +23,8 @@
 namespace {
 
 std::int64_t now_us() {
-  return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now().time_since_epoch())
+  return std::chrono::duration_cast<std::chrono::microseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
       .count();
 }
 
@@ -49,7 +50,10 @@ int main(int argc, char** argv) {
   long count = 0;
   double duration = 0, frame_time = 1.0 / 60.0, bvh_units = 0.01, idle_exit = 0;
   bool stats = false, quiet = false;
-  app.add_option("--server", server, "Subscribe endpoint HOST:PORT, tls://HOST:PORT, ws://HOST:PORT/v1/stream or wss://HOST:PORT/v1/stream")->required();
+  app.add_option("--server", server,
+                 "Subscribe endpoint HOST:PORT, tls://HOST:PORT, ws://HOST:PORT/v1/stream or "
+                 "wss://HOST:PORT/v1/stream")
+      ->required();
   app.add_option("--performer", performers, "Only these performers (repeatable; default all)");
   app.add_option("--room", room, "Room id (default: the daemon's)");
   app.add_option("--count", count, "Stop after N poses");
@@ -62,7 +66,9 @@ int main(int argc, char** argv) {
   app.add_option("--bvh-units", bvh_units, "Metres per BVH unit (default 0.01: centimetres)");
   app.add_option("--frame-time", frame_time, "BVH frame time in seconds (default 1/60)");
   app.add_option("--token", token, "Room token for subscribers");
-  app.add_option("--tls-ca", tls_ca, "With tls://HOST:PORT: CA certificate to verify the daemon (default $HOI_TLS_CA, system)");
+  app.add_option(
+      "--tls-ca", tls_ca,
+      "With tls://HOST:PORT: CA certificate to verify the daemon (default $HOI_TLS_CA, system)");
   app.add_flag("--quiet", quiet, "No per-performer lines");
   try {
     app.parse(argc, argv);
@@ -108,7 +114,9 @@ int main(int argc, char** argv) {
     const std::int64_t now = now_us();
     if (count > 0 && poses >= count) break;
     if (duration > 0 && now - start >= static_cast<std::int64_t>(duration * 1e6)) break;
-    if (idle_exit > 0 && last_pose > 0 && now - last_pose >= static_cast<std::int64_t>(idle_exit * 1e6)) break;
+    if (idle_exit > 0 && last_pose > 0 &&
+        now - last_pose >= static_cast<std::int64_t>(idle_exit * 1e6))
+      break;
     if (now - last_heartbeat > 2'000'000) {
       hoi::v1::Envelope hb;
       hb.mutable_heartbeat()->set_time_us(now);
@@ -124,7 +132,8 @@ int main(int argc, char** argv) {
     if (!*got) continue;
     const std::int64_t received = now_us();
     if (e.has_error()) {
-      std::fprintf(stderr, "hoi-sub: daemon: %s: %s\n", hoi::v1::Error::Code_Name(e.error().code()).c_str(),
+      std::fprintf(stderr, "hoi-sub: daemon: %s: %s\n",
+                   hoi::v1::Error::Code_Name(e.error().code()).c_str(),
                    e.error().message().c_str());
       if (e.error().fatal()) {
         exit_code = e.error().code() == hoi::v1::Error::UNAVAILABLE ? 0 : 1;
@@ -136,8 +145,9 @@ int main(int argc, char** argv) {
       PerformerTrack& t = tracks[e.performer_info().performer()];
       t.info = e.performer_info();
       if (!quiet) {
-        std::fprintf(stderr, "hoi-sub: performer '%s' %s on pair '%s' (%d joints)\n", t.info.performer().c_str(),
-                     t.info.active() ? "active" : "left", t.info.pair_id().c_str(), t.info.skeleton().names_size());
+        std::fprintf(stderr, "hoi-sub: performer '%s' %s on pair '%s' (%d joints)\n",
+                     t.info.performer().c_str(), t.info.active() ? "active" : "left",
+                     t.info.pair_id().c_str(), t.info.skeleton().names_size());
       }
       if (!record.empty()) (void)writer.write(e);
       continue;
@@ -148,18 +158,22 @@ int main(int argc, char** argv) {
     if (first_pose == 0) first_pose = received;
     last_pose = received;
     PerformerTrack& t = tracks[p.performer()];
-    if (t.poses > 0 && p.source_sequence() > t.last_seq + 1) t.gaps += p.source_sequence() - t.last_seq - 1;
+    if (t.poses > 0 && p.source_sequence() > t.last_seq + 1)
+      t.gaps += p.source_sequence() - t.last_seq - 1;
     t.last_seq = p.source_sequence();
     ++t.poses;
     latency_ms.push_back(static_cast<double>(received - p.capture_time_us()) * 1e-3);
-    server_ms.push_back(static_cast<double>(p.server_send_time_us() - p.server_receive_time_us()) * 1e-3);
+    server_ms.push_back(static_cast<double>(p.server_send_time_us() - p.server_receive_time_us()) *
+                        1e-3);
     if (!record.empty()) (void)writer.write(e);
     if (!bvh.empty() && t.info.skeleton().names_size() * 4 == p.local_rotations_size()) {
       hoi::body::Pose pose;
-      pose.root_position = hoi::Vec3(p.root_position_m(0), p.root_position_m(1), p.root_position_m(2));
+      pose.root_position =
+          hoi::Vec3(p.root_position_m(0), p.root_position_m(1), p.root_position_m(2));
       for (int j = 0; j < t.info.skeleton().names_size(); ++j) {
         pose.local_rotations.emplace_back(p.local_rotations(4 * j + 3), p.local_rotations(4 * j),
-                                          p.local_rotations(4 * j + 1), p.local_rotations(4 * j + 2));
+                                          p.local_rotations(4 * j + 1),
+                                          p.local_rotations(4 * j + 2));
         pose.local_rotations.back().normalize();
       }
       t.frames.push_back(std::move(pose));
@@ -198,7 +212,8 @@ int main(int argc, char** argv) {
       }
     }
   }
-  const double span_s = last_pose > first_pose ? static_cast<double>(last_pose - first_pose) * 1e-6 : 0.0;
+  const double span_s =
+      last_pose > first_pose ? static_cast<double>(last_pose - first_pose) * 1e-6 : 0.0;
   std::uint64_t gaps = 0;
   for (const auto& [name, t] : tracks) gaps += t.gaps;
   hoi::v1::SubscriberStats summary_msg;

@@ -1,10 +1,5 @@
 #include "clients/stream/stream_client.h"
 
-#include "protocol/host_port.h"
-
-#include <chrono>
-#include <optional>
-
 #include <boost/asio/connect.hpp>
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/tcp.hpp>
@@ -13,9 +8,12 @@
 #include <boost/beast/core.hpp>
 #include <boost/beast/websocket.hpp>
 #include <boost/beast/websocket/ssl.hpp>
+#include <chrono>
+#include <optional>
 
 #include "protocol/codec.h"
 #include "protocol/framing.h"
+#include "protocol/host_port.h"
 
 namespace hoi::stream {
 
@@ -46,7 +44,8 @@ struct StreamClient::Impl {
   // Runs handlers until `done` or the deadline, without cancelling anything.
   bool wait(const bool& done, double timeout_s) {
     io.restart();
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::microseconds(static_cast<long>(timeout_s * 1e6));
+    const auto deadline = std::chrono::steady_clock::now() +
+                          std::chrono::microseconds(static_cast<long>(timeout_s * 1e6));
     while (!done) {
       if (io.run_one_until(deadline) == 0) break;
     }
@@ -65,7 +64,8 @@ struct StreamClient::Impl {
   // Runs the io_context until `done` or the deadline; cancels what is pending on timeout.
   bool run_until(const bool& done, double timeout_s) {
     io.restart();
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::microseconds(static_cast<long>(timeout_s * 1e6));
+    const auto deadline = std::chrono::steady_clock::now() +
+                          std::chrono::microseconds(static_cast<long>(timeout_s * 1e6));
     while (!done) {
       if (io.run_one_until(deadline) == 0) break;
     }
@@ -83,7 +83,8 @@ StreamClient::~StreamClient() { close(); }
 
 bool StreamClient::websocket() const { return impl_->is_ws(); }
 
-Result<std::unique_ptr<StreamClient>> StreamClient::connect(const std::string& address, double timeout_s,
+Result<std::unique_ptr<StreamClient>> StreamClient::connect(const std::string& address,
+                                                            double timeout_s,
                                                             const std::string& ca_file) {
   std::unique_ptr<StreamClient> c(new StreamClient());
   Impl& m = *c->impl_;
@@ -99,7 +100,8 @@ Result<std::unique_ptr<StreamClient>> StreamClient::connect(const std::string& a
     path = slash == std::string::npos ? "/v1/stream" : hostport.substr(slash);
     if (slash != std::string::npos) hostport = hostport.substr(0, slash);
   }
-  HOI_ASSIGN_OR_RETURN(const wire::HostPort hp, wire::parse_host_port(hostport, wire::PortZero::kRefused));
+  HOI_ASSIGN_OR_RETURN(const wire::HostPort hp,
+                       wire::parse_host_port(hostport, wire::PortZero::kRefused));
   std::string host = hp.host;  // SSL_ctrl below takes a mutable pointer
   const std::uint16_t port = hp.port;
   tcp::resolver resolver(m.io);
@@ -109,12 +111,16 @@ Result<std::unique_ptr<StreamClient>> StreamClient::connect(const std::string& a
   m.socket.emplace(m.io);
   bool done = false;
   boost::system::error_code result;
-  asio::async_connect(*m.socket, endpoints, [&](const boost::system::error_code& e, const tcp::endpoint&) {
-    result = e;
-    done = true;
-  });
-  if (!m.run_until(done, timeout_s)) return Status(StatusCode::kUnavailable, "connecting to " + address + " timed out");
-  if (result) return Status(StatusCode::kUnavailable, "cannot connect to " + address + ": " + result.message());
+  asio::async_connect(*m.socket, endpoints,
+                      [&](const boost::system::error_code& e, const tcp::endpoint&) {
+                        result = e;
+                        done = true;
+                      });
+  if (!m.run_until(done, timeout_s))
+    return Status(StatusCode::kUnavailable, "connecting to " + address + " timed out");
+  if (result)
+    return Status(StatusCode::kUnavailable,
+                  "cannot connect to " + address + ": " + result.message());
   m.socket->set_option(tcp::no_delay(true), ec);
   if (tls) {
     m.ssl_ctx.emplace(asio::ssl::context::tls_client);
@@ -130,14 +136,18 @@ Result<std::unique_ptr<StreamClient>> StreamClient::connect(const std::string& a
     m.tls.emplace(*m.socket, *m.ssl_ctx);
     m.tls->set_verify_callback(asio::ssl::host_name_verification(host));
     // SNI (SSL_set_tlsext_host_name is a macro with an old-style cast).
-    SSL_ctrl(m.tls->native_handle(), SSL_CTRL_SET_TLSEXT_HOSTNAME, TLSEXT_NAMETYPE_host_name, host.data());
+    SSL_ctrl(m.tls->native_handle(), SSL_CTRL_SET_TLSEXT_HOSTNAME, TLSEXT_NAMETYPE_host_name,
+             host.data());
     done = false;
     m.tls->async_handshake(asio::ssl::stream_base::client, [&](const boost::system::error_code& e) {
       result = e;
       done = true;
     });
-    if (!m.run_until(done, timeout_s)) return Status(StatusCode::kUnavailable, "TLS handshake timed out");
-    if (result) return Status(StatusCode::kUnavailable, "TLS handshake with " + address + " failed: " + result.message());
+    if (!m.run_until(done, timeout_s))
+      return Status(StatusCode::kUnavailable, "TLS handshake timed out");
+    if (result)
+      return Status(StatusCode::kUnavailable,
+                    "TLS handshake with " + address + " failed: " + result.message());
   }
   if (ws) {
     if (wss) {
@@ -150,13 +160,17 @@ Result<std::unique_ptr<StreamClient>> StreamClient::connect(const std::string& a
     m.on_ws([&](auto& w) {
       w.binary(true);
       w.read_message_max(64 << 20);
-      w.async_handshake(host + ":" + std::to_string(port), path, [&](const boost::system::error_code& e) {
-        result = e;
-        done = true;
-      });
+      w.async_handshake(host + ":" + std::to_string(port), path,
+                        [&](const boost::system::error_code& e) {
+                          result = e;
+                          done = true;
+                        });
     });
-    if (!m.run_until(done, timeout_s)) return Status(StatusCode::kUnavailable, "WebSocket handshake timed out");
-    if (result) return Status(StatusCode::kUnavailable, "WebSocket handshake with " + address + " failed: " + result.message());
+    if (!m.run_until(done, timeout_s))
+      return Status(StatusCode::kUnavailable, "WebSocket handshake timed out");
+    if (result)
+      return Status(StatusCode::kUnavailable,
+                    "WebSocket handshake with " + address + " failed: " + result.message());
   }
   return c;
 }
@@ -198,7 +212,8 @@ Result<bool> StreamClient::receive(hoi::v1::Envelope* out, double timeout_s) {
       auto got = m.reader.next(&msg);
       if (!got.ok()) return data_loss(got.status().message());
       if (*got) {
-        if (!out->ParseFromArray(msg.data(), static_cast<int>(msg.size()))) return data_loss("undecodable Envelope");
+        if (!out->ParseFromArray(msg.data(), static_cast<int>(msg.size())))
+          return data_loss("undecodable Envelope");
         return true;
       }
     }
@@ -224,7 +239,8 @@ Result<bool> StreamClient::receive(hoi::v1::Envelope* out, double timeout_s) {
     const std::size_t n = m.read_n;
     if (m.is_ws() && result == beast::websocket::error::closed) {
       const int code = m.on_ws([](auto& w) { return static_cast<int>(w.reason().code); });
-      return Status(StatusCode::kUnavailable, "connection closed by the peer: WebSocket close " + std::to_string(code));
+      return Status(StatusCode::kUnavailable,
+                    "connection closed by the peer: WebSocket close " + std::to_string(code));
     }
     if (result) return Status(StatusCode::kUnavailable, "connection closed: " + result.message());
     if (m.is_ws()) {
@@ -248,10 +264,13 @@ Result<hoi::v1::Welcome> StreamClient::hello(const hoi::v1::Hello& hello, double
   HOI_RETURN_IF_ERROR(send(e));
   hoi::v1::Envelope reply;
   HOI_ASSIGN_OR_RETURN(const bool got, receive(&reply, timeout_s));
-  if (!got) return Status(StatusCode::kDeadlineExceeded, "no Welcome within " + std::to_string(timeout_s) + " s");
+  if (!got)
+    return Status(StatusCode::kDeadlineExceeded,
+                  "no Welcome within " + std::to_string(timeout_s) + " s");
   if (reply.has_error()) {
-    return Status(StatusCode::kFailedPrecondition, "the daemon refused: " + hoi::v1::Error::Code_Name(reply.error().code()) +
-                                                        ": " + reply.error().message());
+    return Status(StatusCode::kFailedPrecondition,
+                  "the daemon refused: " + hoi::v1::Error::Code_Name(reply.error().code()) + ": " +
+                      reply.error().message());
   }
   if (!reply.has_welcome()) return data_loss("expected a Welcome");
   return reply.welcome();
@@ -265,7 +284,8 @@ void StreamClient::close_gracefully(double timeout_s) {
   } else if (m.socket) {
     m.socket->shutdown(tcp::socket::shutdown_send, ec);
     hoi::v1::Envelope e;
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::microseconds(static_cast<long>(timeout_s * 1e6));
+    const auto deadline = std::chrono::steady_clock::now() +
+                          std::chrono::microseconds(static_cast<long>(timeout_s * 1e6));
     while (std::chrono::steady_clock::now() < deadline) {
       auto got = receive(&e, timeout_s);
       if (!got.ok() || !*got) break;

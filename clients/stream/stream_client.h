@@ -20,7 +20,8 @@ class StreamClient {
  public:
   /// `address`: "HOST:PORT" (TCP), "tls://HOST:PORT" (TCP in TLS), "ws://HOST:PORT/PATH"
   /// (WebSocket) or "wss://HOST:PORT/PATH" (WebSocket in TLS).
-  static Result<std::unique_ptr<StreamClient>> connect(const std::string& address, double timeout_s = 5.0,
+  static Result<std::unique_ptr<StreamClient>> connect(const std::string& address,
+                                                       double timeout_s = 5.0,
                                                        const std::string& ca_file = "");
   ~StreamClient();
   StreamClient(const StreamClient&) = delete;

@@ -42,8 +42,8 @@ struct Axis {
 }  // namespace
 
 Status ChairParams::validate(bool armrests) const {
-  const std::array<double, 8> lengths = {seat_height_m,    seat_width_m,    seat_depth_m,
-                                         seat_thickness_m, back_height_m,   leg_thickness_m,
+  const std::array<double, 8> lengths = {seat_height_m,    seat_width_m,       seat_depth_m,
+                                         seat_thickness_m, back_height_m,      leg_thickness_m,
                                          armrest_height_m, armrest_thickness_m};
   for (double v : lengths) {
     if (!std::isfinite(v) || v <= 0) return invalid_argument("chair lengths must be positive");
@@ -94,9 +94,9 @@ Result<geo::TriMesh> make_chair(const ChairParams& p, const ChairTemplate& tmpl)
   auto occupied = [&](int ix, int iy, int iz) {
     if (ix < 0 || iy < 0 || iz < 0 || ix >= nx || iy >= ny || iz >= nz) return false;
     if (iy == 0) return (ix == 0 || ix == 2) && (iz == 0 || iz == 2);  // legs
-    if (iy == 1) return true;                                           // seat
-    if (iz == 0) return true;                                           // back row
-    return tmpl.armrests && iy == arm_layer && (ix == 0 || ix == 2);    // armrests
+    if (iy == 1) return true;                                          // seat
+    if (iz == 0) return true;                                          // back row
+    return tmpl.armrests && iy == arm_layer && (ix == 0 || ix == 2);   // armrests
   };
 
   // Fine node -> position, including the back tilt: nodes of the back row above the seat
@@ -129,7 +129,8 @@ Result<geo::TriMesh> make_chair(const ChairParams& p, const ChairTemplate& tmpl)
   geo::TriMesh mesh;
   std::map<std::array<int, 3>, std::int32_t> index;
   auto vertex = [&](int i, int j, int k) {
-    auto [it, inserted] = index.try_emplace(std::array<int, 3>{i, j, k}, static_cast<std::int32_t>(mesh.positions.size()));
+    auto [it, inserted] = index.try_emplace(std::array<int, 3>{i, j, k},
+                                            static_cast<std::int32_t>(mesh.positions.size()));
     if (inserted) mesh.positions.push_back(position(i, j, k));
     return it->second;
   };
@@ -201,8 +202,9 @@ Result<geo::TriMesh> make_chair(const ChairParams& p, const ChairTemplate& tmpl)
   // A strong forward tilt with thick legs can fold the back's first row into the seat; the
   // parameter checks cannot see that, the surface can.
   if (!geo::find_self_intersections(mesh, {.max_reported = 1}).empty()) {
-    return invalid_argument("these chair parameters make a self-intersecting surface (back "
-                            "tilted forward too far for its thickness?)");
+    return invalid_argument(
+        "these chair parameters make a self-intersecting surface (back "
+        "tilted forward too far for its thickness?)");
   }
   return mesh;
 }

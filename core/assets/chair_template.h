@@ -19,9 +19,9 @@ namespace hoi::assets {
 
 /// Shape parameters; every length in metres.
 struct ChairParams {
-  double seat_height_m = 0.45;     ///< floor to top of the seat
-  double seat_width_m = 0.46;      ///< along x
-  double seat_depth_m = 0.42;      ///< along z
+  double seat_height_m = 0.45;  ///< floor to top of the seat
+  double seat_width_m = 0.46;   ///< along x
+  double seat_depth_m = 0.42;   ///< along z
   double seat_thickness_m = 0.05;
   double back_height_m = 0.45;     ///< top of the seat to top of the back
   double back_angle_rad = 0.12;    ///< backward tilt of the back from vertical

@@ -21,8 +21,9 @@ Status GlassParams::validate() const {
   // The inner wall must stay inside the outer one at the cavity's floor (both are straight
   // lines, and at the rim they are wall_thickness_m apart).
   if ((bottom_radius_m - top_radius_m) * base_thickness_m / height_m >= 0.5 * wall_thickness_m) {
-    return invalid_argument("the glass tapers too fast for its wall: the inner wall would cross "
-                            "the outer one (reduce the taper or the base, or thicken the wall)");
+    return invalid_argument(
+        "the glass tapers too fast for its wall: the inner wall would cross "
+        "the outer one (reduce the taper or the base, or thicken the wall)");
   }
   return {};
 }
@@ -47,8 +48,7 @@ Result<geo::TriMesh> make_glass(const GlassParams& p, const GlassTemplate& tmpl)
   const double rti = rt - wt;
   for (int i = 0; i <= nw; ++i) {
     const double s = static_cast<double>(i) / nw;
-    profile.emplace_back(rti + (rbi - rti) * s,
-                         p.height_m + (p.base_thickness_m - p.height_m) * s);
+    profile.emplace_back(rti + (rbi - rti) * s, p.height_m + (p.base_thickness_m - p.height_m) * s);
   }
   for (int i = nb - 1; i >= 1; --i) profile.emplace_back(rbi * i / nb, p.base_thickness_m);
 
@@ -69,7 +69,8 @@ Result<geo::TriMesh> make_glass(const GlassParams& p, const GlassTemplate& tmpl)
   };
   // Orientation: with phi increasing from +x towards +z, a profile step outward along the
   // bottom and the ring step span a normal pointing to -y when ordered (pole, s+1, s).
-  for (int s = 0; s < ns; ++s) mesh.triangles.push_back({0, ring_vertex(0, s + 1), ring_vertex(0, s)});
+  for (int s = 0; s < ns; ++s)
+    mesh.triangles.push_back({0, ring_vertex(0, s + 1), ring_vertex(0, s)});
   for (std::int32_t k = 0; k + 1 < ring_count; ++k) {
     for (int s = 0; s < ns; ++s) {
       const std::int32_t a = ring_vertex(k, s), b = ring_vertex(k, s + 1);
@@ -79,7 +80,8 @@ Result<geo::TriMesh> make_glass(const GlassParams& p, const GlassTemplate& tmpl)
     }
   }
   for (int s = 0; s < ns; ++s) {
-    mesh.triangles.push_back({inner_pole, ring_vertex(ring_count - 1, s), ring_vertex(ring_count - 1, s + 1)});
+    mesh.triangles.push_back(
+        {inner_pole, ring_vertex(ring_count - 1, s), ring_vertex(ring_count - 1, s + 1)});
   }
   if (geo::signed_volume(mesh) < 0) {
     for (auto& t : mesh.triangles) std::swap(t[1], t[2]);

@@ -15,7 +15,8 @@ GraspMotion make_grasp_motion(const geo::TriMesh& glass, const GraspParams& p) {
   m.skeleton = body::mano_skeleton();
   m.frame_time_s = 1.0 / p.fps;
   const int nj = m.skeleton.num_joints();
-  m.channels.assign(static_cast<std::size_t>(nj), {body::Channel::kZrot, body::Channel::kXrot, body::Channel::kYrot});
+  m.channels.assign(static_cast<std::size_t>(nj),
+                    {body::Channel::kZrot, body::Channel::kXrot, body::Channel::kYrot});
   m.channels[0] = {body::Channel::kXpos, body::Channel::kYpos, body::Channel::kZpos,
                    body::Channel::kZrot, body::Channel::kXrot, body::Channel::kYrot};
   const geo::TriangleTree tree(glass);

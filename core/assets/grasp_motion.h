@@ -16,7 +16,7 @@ struct GraspParams {
   double slide_m = 0.02;         ///< amplitude of the slide
   int frames = 90;
   double fps = 30.0;
-  double palm_gap_m = 0.012;     ///< palm to glass surface
+  double palm_gap_m = 0.012;  ///< palm to glass surface
 };
 
 /// The motion in the glass's frame, and per frame which fingertips touch (bit f for finger f,

@@ -16,8 +16,12 @@ double smoothstep(double t) {
   return t * t * (3.0 - 2.0 * t);
 }
 
-Eigen::Quaterniond rot_x(double a) { return Eigen::Quaterniond(Eigen::AngleAxisd(a, Vec3::UnitX())); }
-Eigen::Quaterniond rot_z(double a) { return Eigen::Quaterniond(Eigen::AngleAxisd(a, Vec3::UnitZ())); }
+Eigen::Quaterniond rot_x(double a) {
+  return Eigen::Quaterniond(Eigen::AngleAxisd(a, Vec3::UnitX()));
+}
+Eigen::Quaterniond rot_z(double a) {
+  return Eigen::Quaterniond(Eigen::AngleAxisd(a, Vec3::UnitZ()));
+}
 
 // Angle about +x that turns direction -Y towards (dy, dz) in the y-z plane.
 double sagittal_angle(double dy, double dz) { return std::atan2(-dz, -dy); }
@@ -55,8 +59,9 @@ body::Motion make_sit_down_motion(const SitDownParams& p) {
     body::Pose pose = body::Pose::rest(s);
     // The pelvis travels back first, then down (a person lowers once over the seat).
     const double back = smoothstep(t * 1.4);
-    pose.root_position = Vec3(0.0, stand_pelvis.y() + sdown * (seated_pelvis.y() - stand_pelvis.y()),
-                              stand_pelvis.z() + back * (seated_pelvis.z() - stand_pelvis.z()));
+    pose.root_position =
+        Vec3(0.0, stand_pelvis.y() + sdown * (seated_pelvis.y() - stand_pelvis.y()),
+             stand_pelvis.z() + back * (seated_pelvis.z() - stand_pelvis.z()));
     // Torso leans forward mid-descent (up to 30°), upright when seated.
     const double lean = 0.52 * std::sin(std::numbers::pi * std::clamp(t, 0.0, 1.0));
     pose.local_rotations[idx(Smpl::kSpine1)] = rot_x(0.5 * lean);
@@ -66,8 +71,10 @@ body::Motion make_sit_down_motion(const SitDownParams& p) {
     // Arms down at the sides, elbows slightly bent, forward while leaning.
     pose.local_rotations[idx(Smpl::kLeftShoulder)] = rot_x(-0.6 * lean) * rot_z(-1.35);
     pose.local_rotations[idx(Smpl::kRightShoulder)] = rot_x(-0.6 * lean) * rot_z(1.35);
-    pose.local_rotations[idx(Smpl::kLeftElbow)] = Eigen::Quaterniond(Eigen::AngleAxisd(0.3 + 0.6 * sdown, Vec3::UnitY()));
-    pose.local_rotations[idx(Smpl::kRightElbow)] = Eigen::Quaterniond(Eigen::AngleAxisd(-0.3 - 0.6 * sdown, Vec3::UnitY()));
+    pose.local_rotations[idx(Smpl::kLeftElbow)] =
+        Eigen::Quaterniond(Eigen::AngleAxisd(0.3 + 0.6 * sdown, Vec3::UnitY()));
+    pose.local_rotations[idx(Smpl::kRightElbow)] =
+        Eigen::Quaterniond(Eigen::AngleAxisd(-0.3 - 0.6 * sdown, Vec3::UnitY()));
     // Legs: planar two-bone IK from the hip joint to the planted ankle, feet flat.
     for (int side = 0; side < 2; ++side) {
       const Smpl hip = side == 0 ? Smpl::kLeftHip : Smpl::kRightHip;
@@ -80,7 +87,8 @@ body::Motion make_sit_down_motion(const SitDownParams& p) {
       const double d = std::min(std::hypot(dy, dz), 0.9999 * (l1 + l2));
       // Knee bends forward: the thigh turns from the hip-ankle line by the law of cosines.
       const double to_ankle = sagittal_angle(dy, dz);
-      const double inner = std::acos(std::clamp((l1 * l1 + d * d - l2 * l2) / (2 * l1 * d), -1.0, 1.0));
+      const double inner =
+          std::acos(std::clamp((l1 * l1 + d * d - l2 * l2) / (2 * l1 * d), -1.0, 1.0));
       const double a_thigh = to_ankle - inner;  // knee in front (more negative: forward)
       const Vec3 k(h.x(), h.y() - l1 * std::cos(a_thigh), h.z() - l1 * std::sin(a_thigh));
       const double a_shank = sagittal_angle(a.y() - k.y(), a.z() - k.z());

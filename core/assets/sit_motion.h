@@ -10,9 +10,9 @@
 namespace hoi::assets {
 
 struct SitDownParams {
-  double seat_height_m = 0.45;   ///< top of the seat
-  double seat_z_m = -0.02;       ///< where the hip joints come to rest along z
-  double feet_z_m = 0.36;        ///< ankles, planted
+  double seat_height_m = 0.45;  ///< top of the seat
+  double seat_z_m = -0.02;      ///< where the hip joints come to rest along z
+  double feet_z_m = 0.36;       ///< ankles, planted
   double body_height_m = 1.75;
   double fps = 30.0;
   int stand_frames = 20;

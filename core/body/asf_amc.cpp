@@ -85,7 +85,8 @@ Result<AsfSkeleton> parse_asf(std::string_view text, double scale) {
       continue;
     }
     if (section == ":units") {
-      if (t[0] == "angle" && t.size() > 1) angle_unit = (t[1] == "rad") ? 1.0 : std::numbers::pi / 180.0;
+      if (t[0] == "angle" && t.size() > 1)
+        angle_unit = (t[1] == "rad") ? 1.0 : std::numbers::pi / 180.0;
     } else if (section == ":root") {
       if (t[0] == "order") {
         for (std::size_t k = 1; k < t.size(); ++k) {
@@ -97,7 +98,8 @@ Result<AsfSkeleton> parse_asf(std::string_view text, double scale) {
         root.axis_order = t[1];
       } else if (t[0] == "orientation" && t.size() >= 4) {
         for (int k = 0; k < 3; ++k) {
-          if (!to_double(t[static_cast<std::size_t>(k) + 1], &root.axis[k])) return asf_error(n, "bad orientation");
+          if (!to_double(t[static_cast<std::size_t>(k) + 1], &root.axis[k]))
+            return asf_error(n, "bad orientation");
         }
       }
     } else if (section == ":bonedata") {
@@ -116,13 +118,16 @@ Result<AsfSkeleton> parse_asf(std::string_view text, double scale) {
         current.name = t[1];
       } else if (t[0] == "direction" && t.size() >= 4) {
         for (int k = 0; k < 3; ++k) {
-          if (!to_double(t[static_cast<std::size_t>(k) + 1], &current.direction[k])) return asf_error(n, "bad direction");
+          if (!to_double(t[static_cast<std::size_t>(k) + 1], &current.direction[k]))
+            return asf_error(n, "bad direction");
         }
       } else if (t[0] == "length" && t.size() > 1) {
-        if (!to_double(t[1], &current.length) || current.length < 0) return asf_error(n, "bad length");
+        if (!to_double(t[1], &current.length) || current.length < 0)
+          return asf_error(n, "bad length");
       } else if (t[0] == "axis" && t.size() >= 5) {
         for (int k = 0; k < 3; ++k) {
-          if (!to_double(t[static_cast<std::size_t>(k) + 1], &current.axis[k])) return asf_error(n, "bad axis");
+          if (!to_double(t[static_cast<std::size_t>(k) + 1], &current.axis[k]))
+            return asf_error(n, "bad axis");
         }
         current.axis_order = t[4];
         if (current.axis_order.size() != 3) return asf_error(n, "axis order must be three letters");
@@ -142,7 +147,8 @@ Result<AsfSkeleton> parse_asf(std::string_view text, double scale) {
   if (bones.empty()) return invalid_argument("ASF file has no bones");
   std::map<std::string, std::size_t> bone_index;
   for (std::size_t b = 0; b < bones.size(); ++b) {
-    if (!bone_index.emplace(bones[b].name, b).second) return invalid_argument("ASF bone '" + bones[b].name + "' defined twice");
+    if (!bone_index.emplace(bones[b].name, b).second)
+      return invalid_argument("ASF bone '" + bones[b].name + "' defined twice");
   }
   // Depth-first from the root: each bone is a joint at its start.
   AsfSkeleton out;
@@ -151,9 +157,10 @@ Result<AsfSkeleton> parse_asf(std::string_view text, double scale) {
   std::vector<int> parents = {-1};
   std::vector<Vec3> offsets = {Vec3::Zero()};
   std::vector<bool> end_sites = {false};
-  out.dofs.push_back(root_order.empty() ? std::vector<Channel>{Channel::kXpos, Channel::kYpos, Channel::kZpos,
-                                                               Channel::kXrot, Channel::kYrot, Channel::kZrot}
-                                        : root_order);
+  out.dofs.push_back(root_order.empty()
+                         ? std::vector<Channel>{Channel::kXpos, Channel::kYpos, Channel::kZpos,
+                                                Channel::kXrot, Channel::kYrot, Channel::kZrot}
+                         : root_order);
   out.axis.push_back(ordered_rotation(root.axis, root.axis_order, angle_unit));
   struct Item {
     std::string name;
@@ -161,11 +168,13 @@ Result<AsfSkeleton> parse_asf(std::string_view text, double scale) {
     Vec3 offset;
   };
   std::vector<Item> stack;
-  auto push_children = [&](const std::string& parent, int parent_joint, const Vec3& offset) -> Status {
+  auto push_children = [&](const std::string& parent, int parent_joint,
+                           const Vec3& offset) -> Status {
     const auto it = children.find(parent);
     if (it == children.end()) return {};
     for (auto c = it->second.rbegin(); c != it->second.rend(); ++c) {
-      if (!bone_index.count(*c)) return invalid_argument("ASF hierarchy names unknown bone '" + *c + "'");
+      if (!bone_index.count(*c))
+        return invalid_argument("ASF hierarchy names unknown bone '" + *c + "'");
       stack.push_back({*c, parent_joint, offset});
     }
     return {};
@@ -214,7 +223,8 @@ Result<Motion> parse_amc(std::string_view text, const AsfSkeleton& asf, double f
   for (int j = 0; j < nj; ++j) {
     if (asf.skeleton.is_end_site(j)) m.channels[static_cast<std::size_t>(j)].clear();
   }
-  m.channels[0] = {Channel::kXpos, Channel::kYpos, Channel::kZpos, Channel::kZrot, Channel::kXrot, Channel::kYrot};
+  m.channels[0] = {Channel::kXpos, Channel::kYpos, Channel::kZpos,
+                   Channel::kZrot, Channel::kXrot, Channel::kYrot};
   const double deg = std::numbers::pi / 180.0;
   bool in_frame = false;
   Pose pose = Pose::rest(asf.skeleton);
@@ -235,7 +245,9 @@ Result<Motion> parse_amc(std::string_view text, const AsfSkeleton& asf, double f
       in_frame = true;
       continue;
     }
-    if (!in_frame) return invalid_argument("AMC line " + std::to_string(n) + ": data before the first frame number");
+    if (!in_frame)
+      return invalid_argument("AMC line " + std::to_string(n) +
+                              ": data before the first frame number");
     const int j = asf.skeleton.find(t[0]);
     if (j < 0 || asf.skeleton.is_end_site(j)) {
       return invalid_argument("AMC line " + std::to_string(n) + ": unknown bone '" + t[0] + "'");
@@ -249,7 +261,9 @@ Result<Motion> parse_amc(std::string_view text, const AsfSkeleton& asf, double f
     Vec3 translation = Vec3::Zero();
     for (std::size_t k = 0; k < dofs.size(); ++k) {
       double v = 0;
-      if (!to_double(t[k + 1], &v)) return invalid_argument("AMC line " + std::to_string(n) + ": bad number '" + t[k + 1] + "'");
+      if (!to_double(t[k + 1], &v))
+        return invalid_argument("AMC line " + std::to_string(n) + ": bad number '" + t[k + 1] +
+                                "'");
       const int axis = static_cast<int>(dofs[k]) % 3;
       if (dofs[k] >= Channel::kXrot) {
         mrot = Eigen::Quaterniond(Eigen::AngleAxisd(v * deg, Vec3::Unit(axis))) * mrot;

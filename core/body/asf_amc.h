@@ -29,7 +29,8 @@ Result<AsfSkeleton> parse_asf(std::string_view text, double metres_per_unit);
 
 /// Parses an AMC file against its skeleton. The result has BVH-style channels (root: XYZ
 /// position and ZXY rotation, others ZXY) so it can be written as BVH.
-Result<Motion> parse_amc(std::string_view text, const AsfSkeleton& asf, double frame_time_s = 1.0 / 120.0);
+Result<Motion> parse_amc(std::string_view text, const AsfSkeleton& asf,
+                         double frame_time_s = 1.0 / 120.0);
 
 Result<Motion> read_asf_amc(const std::string& asf_path, const std::string& amc_path,
                             double metres_per_unit, double frame_time_s = 1.0 / 120.0);

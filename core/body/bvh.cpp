@@ -51,12 +51,14 @@ bool is_rotation(Channel c) { return c >= Channel::kXrot; }
 
 }  // namespace
 
-Eigen::Quaterniond rotation_from_channels(const std::vector<Channel>& channels, const double* values) {
+Eigen::Quaterniond rotation_from_channels(const std::vector<Channel>& channels,
+                                          const double* values) {
   Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
   int k = 0;
   for (Channel c : channels) {
     if (is_rotation(c)) {
-      q = q * Eigen::Quaterniond(Eigen::AngleAxisd(values[k] * kDeg, Eigen::Vector3d::Unit(axis_of(c))));
+      q = q * Eigen::Quaterniond(
+                  Eigen::AngleAxisd(values[k] * kDeg, Eigen::Vector3d::Unit(axis_of(c))));
     }
     ++k;
   }
@@ -64,7 +66,8 @@ Eigen::Quaterniond rotation_from_channels(const std::vector<Channel>& channels, 
 }
 
 Result<Motion> parse_bvh(std::string_view text, double scale) {
-  if (!(scale > 0) || !std::isfinite(scale)) return invalid_argument("metres_per_unit must be positive");
+  if (!(scale > 0) || !std::isfinite(scale))
+    return invalid_argument("metres_per_unit must be positive");
   Lexer lx(text);
   std::string_view tok;
   if (!lx.next(&tok) || tok != "HIERARCHY") return error_at(lx, "expected HIERARCHY");
@@ -80,7 +83,8 @@ Result<Motion> parse_bvh(std::string_view text, double scale) {
     if (tok == "MOTION") break;
     if (tok == "ROOT" || tok == "JOINT" || tok == "End") {
       const bool end = tok == "End";
-      if ((tok == "ROOT") != stack.empty() && !end) return error_at(lx, "ROOT must come first and only once");
+      if ((tok == "ROOT") != stack.empty() && !end)
+        return error_at(lx, "ROOT must come first and only once");
       if (end && stack.empty()) return error_at(lx, "End Site outside a joint");
       std::string name;
       if (end) {
@@ -100,7 +104,8 @@ Result<Motion> parse_bvh(std::string_view text, double scale) {
       if (!end) {
         if (!lx.next(&tok) || tok != "CHANNELS") return error_at(lx, "expected CHANNELS");
         double n = 0;
-        if (!lx.number(&n) || n < 0 || n > 6 || n != std::floor(n)) return error_at(lx, "CHANNELS count must be 0..6");
+        if (!lx.number(&n) || n < 0 || n > 6 || n != std::floor(n))
+          return error_at(lx, "CHANNELS count must be 0..6");
         for (int k = 0; k < static_cast<int>(n); ++k) {
           if (!lx.next(&tok)) return error_at(lx, "missing channel name");
           static constexpr std::string_view kNames[] = {"Xposition", "Yposition", "Zposition",
@@ -113,7 +118,8 @@ Result<Motion> parse_bvh(std::string_view text, double scale) {
           // Each channel at most once per joint (so at most three rotations: the writer and
           // the Euler decomposition rely on it; found by fuzz_bvh).
           for (Channel prev : ch) {
-            if (prev == static_cast<Channel>(found)) return error_at(lx, "channel '" + std::string(tok) + "' repeated");
+            if (prev == static_cast<Channel>(found))
+              return error_at(lx, "channel '" + std::string(tok) + "' repeated");
           }
           ch.push_back(static_cast<Channel>(found));
         }
@@ -140,12 +146,15 @@ Result<Motion> parse_bvh(std::string_view text, double scale) {
   auto skeleton = Skeleton::create(names, parents, offsets, end_sites);
   if (!skeleton.ok()) return skeleton.status();
   double frames = 0;
-  if (!lx.next(&tok) || tok != "Frames:" || !lx.number(&frames) || frames < 0 || frames != std::floor(frames) || frames > 1e7) {
+  if (!lx.next(&tok) || tok != "Frames:" || !lx.number(&frames) || frames < 0 ||
+      frames != std::floor(frames) || frames > 1e7) {
     return error_at(lx, "expected 'Frames: N'");
   }
-  if (!lx.next(&tok) || tok != "Frame" || !lx.next(&tok) || tok != "Time:") return error_at(lx, "expected 'Frame Time:'");
+  if (!lx.next(&tok) || tok != "Frame" || !lx.next(&tok) || tok != "Time:")
+    return error_at(lx, "expected 'Frame Time:'");
   Motion m;
-  if (!lx.number(&m.frame_time_s) || !(m.frame_time_s > 0)) return error_at(lx, "Frame Time must be positive");
+  if (!lx.number(&m.frame_time_s) || !(m.frame_time_s > 0))
+    return error_at(lx, "Frame Time must be positive");
   m.skeleton = std::move(skeleton).value();
   m.channels = std::move(channels);
   const int n = m.skeleton.num_joints();
@@ -153,7 +162,8 @@ Result<Motion> parse_bvh(std::string_view text, double scale) {
   m.frames.reserve(static_cast<std::size_t>(frames));
   for (long f = 0; f < static_cast<long>(frames); ++f) {
     for (double& v : values) {
-      if (!lx.number(&v)) return error_at(lx, "frame " + std::to_string(f) + " has too few finite values");
+      if (!lx.number(&v))
+        return error_at(lx, "frame " + std::to_string(f) + " has too few finite values");
     }
     Pose pose = Pose::rest(m.skeleton);
     std::size_t k = 0;
@@ -168,7 +178,8 @@ Result<Motion> parse_bvh(std::string_view text, double scale) {
           translation[axis_of(ch[c])] = values[k + c] * scale;
         }
       }
-      pose.local_rotations[static_cast<std::size_t>(j)] = rotation_from_channels(ch, values.data() + k);
+      pose.local_rotations[static_cast<std::size_t>(j)] =
+          rotation_from_channels(ch, values.data() + k);
       if (j == 0) pose.root_position = translation;
       k += ch.size();
     }
@@ -194,7 +205,8 @@ namespace {
 Eigen::Vector3d euler_closest(const Eigen::Quaterniond& q, const std::array<int, 3>& axes,
                               const Eigen::Vector3d& previous) {
   const Eigen::Vector3d e = q.toRotationMatrix().eulerAngles(axes[0], axes[1], axes[2]);
-  const Eigen::Vector3d alt(e[0] + std::numbers::pi, std::numbers::pi - e[1], e[2] + std::numbers::pi);
+  const Eigen::Vector3d alt(e[0] + std::numbers::pi, std::numbers::pi - e[1],
+                            e[2] + std::numbers::pi);
   auto wrap_near = [](double a, double ref) {
     return a + 2.0 * std::numbers::pi * std::round((ref - a) / (2.0 * std::numbers::pi));
   };
@@ -222,8 +234,8 @@ void write_joint(std::ostringstream& out, const Motion& m, int j, int depth, dou
   }
   out << indent << "{\n";
   char buf[128];
-  std::snprintf(buf, sizeof buf, "%s  OFFSET %.9g %.9g %.9g\n", indent.c_str(), s.offset(j).x() * inv,
-                s.offset(j).y() * inv, s.offset(j).z() * inv);
+  std::snprintf(buf, sizeof buf, "%s  OFFSET %.9g %.9g %.9g\n", indent.c_str(),
+                s.offset(j).x() * inv, s.offset(j).y() * inv, s.offset(j).z() * inv);
   out << buf;
   if (!s.is_end_site(j)) {
     static constexpr const char* kNames[] = {"Xposition", "Yposition", "Zposition",
@@ -271,7 +283,8 @@ std::string format_bvh(const Motion& m, double scale) {
       }
       Eigen::Vector3d euler = Eigen::Vector3d::Zero();
       if (nr == 3) {
-        euler = euler_closest(pose.local_rotations[static_cast<std::size_t>(j)], axes, previous[static_cast<std::size_t>(j)]);
+        euler = euler_closest(pose.local_rotations[static_cast<std::size_t>(j)], axes,
+                              previous[static_cast<std::size_t>(j)]);
         previous[static_cast<std::size_t>(j)] = euler;
       }
       const Vec3 t = j == 0 ? pose.root_position : m.skeleton.offset(j);

@@ -38,7 +38,8 @@ std::string format_bvh(const Motion& motion, double metres_per_unit);
 Status write_bvh(const std::string& path, const Motion& motion, double metres_per_unit);
 
 /// Rotation of one joint from its rotation channel values (degrees, in channel order).
-Eigen::Quaterniond rotation_from_channels(const std::vector<Channel>& channels, const double* values);
+Eigen::Quaterniond rotation_from_channels(const std::vector<Channel>& channels,
+                                          const double* values);
 
 /// A size-based guess of the file's unit (metres per unit), from the rest skeleton's height
 /// in file units: values near a person's height in m, cm, inches or CMU units.

@@ -15,9 +15,28 @@ namespace hoi::body {
 
 /// SMPL-22 joints (DESIGN.md "Conventions"), in SMPL's order.
 enum class Smpl : std::uint8_t {
-  kPelvis, kLeftHip, kRightHip, kSpine1, kLeftKnee, kRightKnee, kSpine2, kLeftAnkle,
-  kRightAnkle, kSpine3, kLeftFoot, kRightFoot, kNeck, kLeftCollar, kRightCollar, kHead,
-  kLeftShoulder, kRightShoulder, kLeftElbow, kRightElbow, kLeftWrist, kRightWrist,
+  kPelvis,
+  kLeftHip,
+  kRightHip,
+  kSpine1,
+  kLeftKnee,
+  kRightKnee,
+  kSpine2,
+  kLeftAnkle,
+  kRightAnkle,
+  kSpine3,
+  kLeftFoot,
+  kRightFoot,
+  kNeck,
+  kLeftCollar,
+  kRightCollar,
+  kHead,
+  kLeftShoulder,
+  kRightShoulder,
+  kLeftElbow,
+  kRightElbow,
+  kLeftWrist,
+  kRightWrist,
 };
 inline constexpr int kSmplJoints = 22;
 
@@ -47,11 +66,13 @@ struct JointMap {
 /// own names).
 /// "auto" picks the table that matches most joints. A FILE holds "role = joint" lines that
 /// override or complete a table. Fails if the pelvis is not found.
-Result<JointMap> make_smpl_joint_map(const Skeleton& skeleton, std::string_view table,
-                                     const std::vector<std::pair<std::string, std::string>>& overrides = {});
+Result<JointMap> make_smpl_joint_map(
+    const Skeleton& skeleton, std::string_view table,
+    const std::vector<std::pair<std::string, std::string>>& overrides = {});
 
 /// Parses "role = joint_name" lines (# comments) into overrides.
-Result<std::vector<std::pair<std::string, std::string>>> parse_joint_map_overrides(std::string_view text);
+Result<std::vector<std::pair<std::string, std::string>>> parse_joint_map_overrides(
+    std::string_view text);
 
 /// A skeleton whose joints are exactly SMPL-22, with offsets of an average adult (metres) —
 /// the procedural test body. Joint i is role i.

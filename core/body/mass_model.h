@@ -13,8 +13,8 @@
 namespace hoi::body {
 
 struct Segment {
-  int joint = -1;       ///< skeleton joint where the segment starts
-  int end_joint = -1;   ///< skeleton joint towards which it runs (== joint: a point mass)
+  int joint = -1;              ///< skeleton joint where the segment starts
+  int end_joint = -1;          ///< skeleton joint towards which it runs (== joint: a point mass)
   double mass_fraction = 0.0;  ///< of the whole body
   double com_fraction = 0.0;   ///< 0 at `joint`, 1 at `end_joint`
 };

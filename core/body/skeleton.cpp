@@ -16,13 +16,15 @@ Result<Skeleton> Skeleton::create(std::vector<std::string> names, std::vector<in
   std::unordered_set<std::string> seen;
   for (std::size_t i = 0; i < n; ++i) {
     if (names[i].empty()) return invalid_argument("joint " + std::to_string(i) + " has no name");
-    if (!seen.insert(names[i]).second) return invalid_argument("joint name '" + names[i] + "' is used twice");
+    if (!seen.insert(names[i]).second)
+      return invalid_argument("joint name '" + names[i] + "' is used twice");
     const int p = parents[i];
     if (i == 0 ? p != -1 : (p < 0 || p >= static_cast<int>(i))) {
       return invalid_argument("joint '" + names[i] + "' has parent " + std::to_string(p) +
                               "; parents must precede children and only joint 0 is the root");
     }
-    if (!offsets[i].allFinite()) return invalid_argument("joint '" + names[i] + "' has a non-finite offset");
+    if (!offsets[i].allFinite())
+      return invalid_argument("joint '" + names[i] + "' has a non-finite offset");
   }
   Skeleton s;
   s.names_ = std::move(names);
@@ -30,7 +32,8 @@ Result<Skeleton> Skeleton::create(std::vector<std::string> names, std::vector<in
   s.offsets_ = std::move(offsets);
   s.end_sites_ = std::move(end_sites);
   s.children_.resize(n);
-  for (std::size_t i = 1; i < n; ++i) s.children_[static_cast<std::size_t>(s.parents_[i])].push_back(static_cast<int>(i));
+  for (std::size_t i = 1; i < n; ++i)
+    s.children_[static_cast<std::size_t>(s.parents_[i])].push_back(static_cast<int>(i));
   return s;
 }
 
@@ -58,7 +61,8 @@ Skeleton Skeleton::scaled(double s) const {
 Pose Pose::rest(const Skeleton& skeleton) {
   Pose p;
   p.root_position = skeleton.offset(0);
-  p.local_rotations.assign(static_cast<std::size_t>(skeleton.num_joints()), Eigen::Quaterniond::Identity());
+  p.local_rotations.assign(static_cast<std::size_t>(skeleton.num_joints()),
+                           Eigen::Quaterniond::Identity());
   return p;
 }
 

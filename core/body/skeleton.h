@@ -7,12 +7,11 @@
 ///
 /// Thread safety: immutable; share freely.
 
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "core/common/conventions.h"
 #include "core/common/status.h"

@@ -4,16 +4,16 @@
 /// vectors (axis × angle, radians) and unit quaternions, and the left Jacobian of SO(3).
 /// Quaternions are Hamilton, unit, Eigen's (x, y, z, w) storage (core/common/conventions.h).
 
-#include <cmath>
-
 #include <Eigen/Geometry>
+#include <cmath>
 
 namespace hoi::body {
 
 /// exp: rotation vector (radians) -> unit quaternion.
 inline Eigen::Quaterniond so3_exp(const Eigen::Vector3d& v) {
   const double theta = v.norm();
-  if (theta < 1e-12) return Eigen::Quaterniond(1.0, 0.5 * v.x(), 0.5 * v.y(), 0.5 * v.z()).normalized();
+  if (theta < 1e-12)
+    return Eigen::Quaterniond(1.0, 0.5 * v.x(), 0.5 * v.y(), 0.5 * v.z()).normalized();
   const Eigen::Vector3d axis = v / theta;
   return Eigen::Quaterniond(Eigen::AngleAxisd(theta, axis));
 }

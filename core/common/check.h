@@ -9,14 +9,14 @@ namespace hoi::detail {
                                const char* message);
 }  // namespace hoi::detail
 
-#define HOI_CHECK(cond)                                                     \
-  do {                                                                      \
-    if (!(cond)) [[unlikely]]                                               \
-      ::hoi::detail::check_failed(__FILE__, __LINE__, #cond, "");           \
+#define HOI_CHECK(cond)                                           \
+  do {                                                            \
+    if (!(cond)) [[unlikely]]                                     \
+      ::hoi::detail::check_failed(__FILE__, __LINE__, #cond, ""); \
   } while (false)
 
-#define HOI_CHECK_MSG(cond, msg)                                            \
-  do {                                                                      \
-    if (!(cond)) [[unlikely]]                                               \
-      ::hoi::detail::check_failed(__FILE__, __LINE__, #cond, (msg));        \
+#define HOI_CHECK_MSG(cond, msg)                                     \
+  do {                                                               \
+    if (!(cond)) [[unlikely]]                                        \
+      ::hoi::detail::check_failed(__FILE__, __LINE__, #cond, (msg)); \
   } while (false)

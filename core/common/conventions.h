@@ -9,10 +9,9 @@
 /// - Transforms are named target_from_source (room_from_object); points p_in_frame.
 /// - Quaternions: Hamilton, unit; on the wire (x, y, z, w), which is Eigen's storage order.
 
-#include <cstdint>
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cstdint>
 
 namespace hoi {
 

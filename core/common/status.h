@@ -19,14 +19,14 @@ namespace hoi {
 /// Codes follow the gRPC/Twirp vocabulary so the daemon can forward them unchanged.
 enum class StatusCode : std::uint8_t {
   kOk = 0,
-  kInvalidArgument,   ///< the caller's input is malformed or out of range
-  kNotFound,          ///< a named file, pair or object does not exist
+  kInvalidArgument,  ///< the caller's input is malformed or out of range
+  kNotFound,         ///< a named file, pair or object does not exist
   kAlreadyExists,
-  kFailedPrecondition,///< input is well-formed but cannot be processed (e.g. self-intersecting)
+  kFailedPrecondition,  ///< input is well-formed but cannot be processed (e.g. self-intersecting)
   kOutOfRange,
-  kDataLoss,          ///< a file is truncated, corrupt or fails its checksum
+  kDataLoss,  ///< a file is truncated, corrupt or fails its checksum
   kUnimplemented,
-  kInternal,          ///< a third-party tool failed in a way we did not expect
+  kInternal,  ///< a third-party tool failed in a way we did not expect
   kResourceExhausted,
   kDeadlineExceeded,
   kCancelled,
@@ -72,7 +72,7 @@ Status out_of_range(std::string message);
 template <typename T>
 class [[nodiscard]] Result {
  public:
-  Result(T value) : data_(std::move(value)) {}  // NOLINT(google-explicit-constructor)
+  Result(T value) : data_(std::move(value)) {}        // NOLINT(google-explicit-constructor)
   Result(Status status) : data_(std::move(status)) {  // NOLINT(google-explicit-constructor)
     HOI_CHECK_MSG(!std::get<Status>(data_).ok(), "Result constructed from an OK Status");
   }
@@ -107,9 +107,9 @@ class [[nodiscard]] Result {
 }  // namespace hoi
 
 /// Returns early from a function returning Status or Result<T> when `expr` is not OK.
-#define HOI_RETURN_IF_ERROR(expr)            \
-  do {                                       \
-    ::hoi::Status hoi_status_ = (expr);      \
+#define HOI_RETURN_IF_ERROR(expr)              \
+  do {                                         \
+    ::hoi::Status hoi_status_ = (expr);        \
     if (!hoi_status_.ok()) return hoi_status_; \
   } while (false)
 
@@ -117,8 +117,8 @@ class [[nodiscard]] Result {
 #define HOI_CONCAT_(a, b) HOI_CONCAT_INNER_(a, b)
 
 /// `HOI_ASSIGN_OR_RETURN(auto x, make_x());` — binds the value or returns the error.
-#define HOI_ASSIGN_OR_RETURN(lhs, expr)                                  \
-  auto HOI_CONCAT_(hoi_result_, __LINE__) = (expr);                      \
-  if (!HOI_CONCAT_(hoi_result_, __LINE__).ok())                          \
-    return HOI_CONCAT_(hoi_result_, __LINE__).status();                  \
+#define HOI_ASSIGN_OR_RETURN(lhs, expr)                 \
+  auto HOI_CONCAT_(hoi_result_, __LINE__) = (expr);     \
+  if (!HOI_CONCAT_(hoi_result_, __LINE__).ok())         \
+    return HOI_CONCAT_(hoi_result_, __LINE__).status(); \
   lhs = std::move(HOI_CONCAT_(hoi_result_, __LINE__)).value()

@@ -3,11 +3,10 @@
 /// A bounding-volume hierarchy over axis-aligned boxes (tets, triangles, anything with a box).
 /// Built once, queried many times; queries allocate nothing (fixed-depth stack).
 
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <limits>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "core/common/check.h"
 
@@ -33,7 +32,8 @@ class AabbTree {
   /// pruning by box distance. Returns -1 for an empty tree; `*best_distance2` receives the
   /// distance.
   template <typename ItemDistance2>
-  std::int32_t nearest(const Eigen::Vector3d& p, ItemDistance2&& item_distance2, double* best_distance2) const {
+  std::int32_t nearest(const Eigen::Vector3d& p, ItemDistance2&& item_distance2,
+                       double* best_distance2) const {
     double best = std::numeric_limits<double>::infinity();
     std::int32_t best_item = -1;
     if (!nodes_.empty()) {
@@ -55,8 +55,10 @@ class AabbTree {
           }
         } else {
           HOI_CHECK(top + 2 <= kMaxDepth);
-          const double dl = nodes_[static_cast<std::size_t>(n.first)].box.squaredExteriorDistance(p);
-          const double dr = nodes_[static_cast<std::size_t>(n.second)].box.squaredExteriorDistance(p);
+          const double dl =
+              nodes_[static_cast<std::size_t>(n.first)].box.squaredExteriorDistance(p);
+          const double dr =
+              nodes_[static_cast<std::size_t>(n.second)].box.squaredExteriorDistance(p);
           // Push the farther child first so the nearer one is visited next.
           stack[top++] = dl < dr ? n.second : n.first;
           stack[top++] = dl < dr ? n.first : n.second;

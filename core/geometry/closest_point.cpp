@@ -31,7 +31,8 @@ Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, cons
 TriangleTree::TriangleTree(TriMesh mesh) : mesh_(std::move(mesh)) {
   std::vector<Eigen::AlignedBox3d> boxes(mesh_.triangles.size());
   for (std::size_t f = 0; f < boxes.size(); ++f) {
-    for (std::int32_t v : mesh_.triangles[f]) boxes[f].extend(mesh_.positions[static_cast<std::size_t>(v)]);
+    for (std::int32_t v : mesh_.triangles[f])
+      boxes[f].extend(mesh_.positions[static_cast<std::size_t>(v)]);
   }
   tree_ = AabbTree(boxes);
 }
@@ -76,7 +77,8 @@ ClosestPoint TriangleTree::closest_facing(const Vec3& p, const Vec3& normal, dou
         corners(f, &a, &b, &c);
         const Vec3 n = (*b - *a).cross(*c - *a);
         const double len = n.norm();
-        if (!(len > 0.0) || n.dot(normal) < min_cos * len) return std::numeric_limits<double>::infinity();
+        if (!(len > 0.0) || n.dot(normal) < min_cos * len)
+          return std::numeric_limits<double>::infinity();
         return (closest_point_on_triangle(p, *a, *b, *c) - p).squaredNorm();
       },
       &d2);

@@ -21,13 +21,17 @@ double DistanceGrid::value(const Vec3& p, Vec3* gradient) const {
     f[a] = std::clamp(u[a] - idx[a], 0.0, 1.0);
   }
   const std::size_t sx = 1, sy = static_cast<std::size_t>(points.x()),
-                    sz = static_cast<std::size_t>(points.x()) * static_cast<std::size_t>(points.y());
-  const std::size_t base = static_cast<std::size_t>(idx[0]) * sx + static_cast<std::size_t>(idx[1]) * sy +
+                    sz =
+                        static_cast<std::size_t>(points.x()) * static_cast<std::size_t>(points.y());
+  const std::size_t base = static_cast<std::size_t>(idx[0]) * sx +
+                           static_cast<std::size_t>(idx[1]) * sy +
                            static_cast<std::size_t>(idx[2]) * sz;
   double c[2][2][2];
   for (int k = 0; k < 2; ++k) {
     for (int j = 0; j < 2; ++j) {
-      for (int i = 0; i < 2; ++i) c[i][j][k] = values[base + static_cast<std::size_t>(i) * sx + static_cast<std::size_t>(j) * sy + static_cast<std::size_t>(k) * sz];
+      for (int i = 0; i < 2; ++i)
+        c[i][j][k] = values[base + static_cast<std::size_t>(i) * sx +
+                            static_cast<std::size_t>(j) * sy + static_cast<std::size_t>(k) * sz];
     }
   }
   const double x = f[0], y = f[1], z = f[2];
@@ -73,15 +77,18 @@ double DistanceGrid::value(const Vec3& p, Vec3* gradient) const {
 Status validate_distance_grid(const DistanceGrid& g, const char* what) {
   if (g.values.empty()) return {};
   const std::string w(what);
-  if (!(g.cell_m > 0) || !std::isfinite(g.cell_m)) return invalid_argument(w + ": cell size must be positive");
+  if (!(g.cell_m > 0) || !std::isfinite(g.cell_m))
+    return invalid_argument(w + ": cell size must be positive");
   if (!g.origin.allFinite()) return invalid_argument(w + ": origin is not finite");
   if ((g.points.array() < 2).any() || (g.points.array() > 4096).any()) {
     return invalid_argument(w + ": 2..4096 points per axis");
   }
-  const std::size_t n = static_cast<std::size_t>(g.points.x()) * static_cast<std::size_t>(g.points.y()) *
+  const std::size_t n = static_cast<std::size_t>(g.points.x()) *
+                        static_cast<std::size_t>(g.points.y()) *
                         static_cast<std::size_t>(g.points.z());
   if (n != g.values.size()) {
-    return invalid_argument(w + ": " + std::to_string(g.values.size()) + " values for " + std::to_string(n) + " points");
+    return invalid_argument(w + ": " + std::to_string(g.values.size()) + " values for " +
+                            std::to_string(n) + " points");
   }
   for (float v : g.values) {
     if (!std::isfinite(v)) return invalid_argument(w + ": a value is not finite");

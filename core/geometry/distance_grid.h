@@ -11,10 +11,9 @@
 ///
 /// Thread safety: immutable after construction; queries are const and allocate nothing.
 
+#include <Eigen/Dense>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Dense>
 
 #include "core/common/conventions.h"
 #include "core/common/status.h"
@@ -22,10 +21,10 @@
 namespace hoi::geo {
 
 struct DistanceGrid {
-  Vec3 origin = Vec3::Zero();  ///< position of grid point (0, 0, 0), metres
-  double cell_m = 0.0;         ///< spacing of the grid points
+  Vec3 origin = Vec3::Zero();                        ///< position of grid point (0, 0, 0), metres
+  double cell_m = 0.0;                               ///< spacing of the grid points
   Eigen::Vector3i points = Eigen::Vector3i::Zero();  ///< grid points per axis (each >= 2)
-  std::vector<float> values;   ///< signed distance per point, x fastest, then y, then z
+  std::vector<float> values;  ///< signed distance per point, x fastest, then y, then z
 
   bool empty() const { return values.empty(); }
   /// Signed distance at p (negative inside the object), and its gradient when asked. Outside

@@ -15,8 +15,10 @@ FastWindingNumber::FastWindingNumber(const TriMesh& mesh, double beta) : mesh_(m
   for (std::size_t f = 0; f < n; ++f) {
     order_[f] = static_cast<std::int32_t>(f);
     const auto& t = mesh.triangles[f];
-    centroids_[f] = (mesh.positions[static_cast<std::size_t>(t[0])] + mesh.positions[static_cast<std::size_t>(t[1])] +
-                     mesh.positions[static_cast<std::size_t>(t[2])]) / 3.0;
+    centroids_[f] = (mesh.positions[static_cast<std::size_t>(t[0])] +
+                     mesh.positions[static_cast<std::size_t>(t[1])] +
+                     mesh.positions[static_cast<std::size_t>(t[2])]) /
+                    3.0;
   }
   nodes_.reserve(2 * n / 4 + 2);
   if (n > 0) build(0, static_cast<std::int32_t>(n), 0);
@@ -32,7 +34,8 @@ std::int32_t FastWindingNumber::build(std::int32_t begin, std::int32_t end, int 
     const auto f = static_cast<std::size_t>(order_[static_cast<std::size_t>(i)]);
     const auto& t = mesh_.triangles[f];
     const Vec3& a = mesh_.positions[static_cast<std::size_t>(t[0])];
-    const Vec3 cr = (mesh_.positions[static_cast<std::size_t>(t[1])] - a).cross(mesh_.positions[static_cast<std::size_t>(t[2])] - a);
+    const Vec3 cr = (mesh_.positions[static_cast<std::size_t>(t[1])] - a)
+                        .cross(mesh_.positions[static_cast<std::size_t>(t[2])] - a);
     const double area = 0.5 * cr.norm();
     node.normal_sum += 0.5 * cr;
     node.center += area * centroids_[f];
@@ -42,7 +45,9 @@ std::int32_t FastWindingNumber::build(std::int32_t begin, std::int32_t end, int 
   node.center = area_sum > 0 ? Vec3(node.center / area_sum) : cbox.center();
   for (std::int32_t i = begin; i < end; ++i) {
     const auto& t = mesh_.triangles[static_cast<std::size_t>(order_[static_cast<std::size_t>(i)])];
-    for (std::int32_t v : t) node.radius = std::max(node.radius, (mesh_.positions[static_cast<std::size_t>(v)] - node.center).norm());
+    for (std::int32_t v : t)
+      node.radius = std::max(node.radius,
+                             (mesh_.positions[static_cast<std::size_t>(v)] - node.center).norm());
   }
   if (end - begin <= 8 || depth > 40) {
     node.first = begin;
@@ -55,7 +60,8 @@ std::int32_t FastWindingNumber::build(std::int32_t begin, std::int32_t end, int 
   const std::int32_t mid = begin + (end - begin) / 2;
   std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end,
                    [&](std::int32_t x, std::int32_t y) {
-                     return centroids_[static_cast<std::size_t>(x)][axis] < centroids_[static_cast<std::size_t>(y)][axis];
+                     return centroids_[static_cast<std::size_t>(x)][axis] <
+                            centroids_[static_cast<std::size_t>(y)][axis];
                    });
   node.left = build(begin, mid, depth + 1);
   node.right = build(mid, end, depth + 1);
@@ -80,8 +86,10 @@ double FastWindingNumber::operator()(const Vec3& p) const {
     }
     if (n.left < 0) {
       for (std::int32_t i = n.first; i < n.first + n.count; ++i) {
-        const auto& t = mesh_.triangles[static_cast<std::size_t>(order_[static_cast<std::size_t>(i)])];
-        sum += solid_angle(p, mesh_.positions[static_cast<std::size_t>(t[0])], mesh_.positions[static_cast<std::size_t>(t[1])],
+        const auto& t =
+            mesh_.triangles[static_cast<std::size_t>(order_[static_cast<std::size_t>(i)])];
+        sum += solid_angle(p, mesh_.positions[static_cast<std::size_t>(t[0])],
+                           mesh_.positions[static_cast<std::size_t>(t[1])],
                            mesh_.positions[static_cast<std::size_t>(t[2])]);
       }
     } else {

@@ -6,8 +6,9 @@
 /// triangles' area-weighted normals placed at their area-weighted centroid; near nodes are
 /// opened, and leaves use the exact solid angles. Error is controlled by β: the paper pairs
 /// β = 2 with second-order terms; with the first-order term alone we use β = 3 (measured on
-/// a 5K-triangle chair: max error 0.08 at β = 2, see the test for β = 3). Used to sign distances on voxel grids for mesh cleanup, where the
-/// brute-force sum over all triangles per grid point is far too slow.
+/// a 5K-triangle chair: max error 0.08 at β = 2, see the test for β = 3). Used to sign distances on
+/// voxel grids for mesh cleanup, where the brute-force sum over all triangles per grid point is far
+/// too slow.
 ///
 /// Thread safety: immutable after construction; queries are const.
 
@@ -26,9 +27,9 @@ class FastWindingNumber {
 
  private:
   struct Node {
-    Vec3 center = Vec3::Zero();     // area-weighted centroid
-    Vec3 normal_sum = Vec3::Zero(); // Σ area · unit normal (= ½ Σ cross products)
-    double radius = 0.0;            // max distance from center to the node's vertices
+    Vec3 center = Vec3::Zero();      // area-weighted centroid
+    Vec3 normal_sum = Vec3::Zero();  // Σ area · unit normal (= ½ Σ cross products)
+    double radius = 0.0;             // max distance from center to the node's vertices
     std::int32_t left = -1, right = -1;
     std::int32_t first = 0, count = 0;
   };

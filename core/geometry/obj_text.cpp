@@ -47,22 +47,28 @@ Result<TriMesh> parse_obj(std::string_view text, std::string_view name) {
       mesh.positions.push_back(v);
     } else if (key == "f") {
       face.clear();
-      for (std::string_view tok = next_token(line, &pos); !tok.empty(); tok = next_token(line, &pos)) {
+      for (std::string_view tok = next_token(line, &pos); !tok.empty();
+           tok = next_token(line, &pos)) {
         const std::string_view index_text = tok.substr(0, tok.find('/'));
         long index = 0;
-        const auto [ptr, ec] = std::from_chars(index_text.data(), index_text.data() + index_text.size(), index);
-        if (ec != std::errc() || ptr != index_text.data() + index_text.size() || index_text.empty()) {
+        const auto [ptr, ec] =
+            std::from_chars(index_text.data(), index_text.data() + index_text.size(), index);
+        if (ec != std::errc() || ptr != index_text.data() + index_text.size() ||
+            index_text.empty()) {
           return invalid_argument(where() + "bad face index '" + std::string(tok) + "'");
         }
         const long n = static_cast<long>(mesh.positions.size());
-        const long v = index > 0 ? index - 1 : n + index;  // negative: relative to the vertices so far
+        const long v =
+            index > 0 ? index - 1 : n + index;  // negative: relative to the vertices so far
         if (index == 0 || v < 0 || v >= n) {
-          return invalid_argument(where() + "face index " + std::string(index_text) + " out of range");
+          return invalid_argument(where() + "face index " + std::string(index_text) +
+                                  " out of range");
         }
         face.push_back(static_cast<std::int32_t>(v));
       }
       if (face.size() < 3) return invalid_argument(where() + "a face needs three or more vertices");
-      for (std::size_t k = 1; k + 1 < face.size(); ++k) mesh.triangles.push_back({face[0], face[k], face[k + 1]});
+      for (std::size_t k = 1; k + 1 < face.size(); ++k)
+        mesh.triangles.push_back({face[0], face[k], face[k + 1]});
     }
     if (end == text.size()) break;
   }

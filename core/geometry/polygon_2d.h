@@ -3,9 +3,8 @@
 /// 2-D convex hulls and signed distances, for support polygons (ground projections, x and z).
 /// Both work in caller-provided buffers so the per-frame path allocates nothing.
 
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 namespace hoi::geo {
 

@@ -24,9 +24,12 @@ bool coplanar_overlap(const std::array<Vec3, 3>& a, const std::array<Vec3, 3>& b
   const double eps = tol * tol;
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) {
-      const auto p = p2(a[static_cast<std::size_t>(i)]), q = p2(a[static_cast<std::size_t>((i + 1) % 3)]);
-      const auto r = p2(b[static_cast<std::size_t>(j)]), s = p2(b[static_cast<std::size_t>((j + 1) % 3)]);
-      const double d1 = orient(p, q, r), d2 = orient(p, q, s), d3 = orient(r, s, p), d4 = orient(r, s, q);
+      const auto p = p2(a[static_cast<std::size_t>(i)]),
+                 q = p2(a[static_cast<std::size_t>((i + 1) % 3)]);
+      const auto r = p2(b[static_cast<std::size_t>(j)]),
+                 s = p2(b[static_cast<std::size_t>((j + 1) % 3)]);
+      const double d1 = orient(p, q, r), d2 = orient(p, q, s), d3 = orient(r, s, p),
+                   d4 = orient(r, s, q);
       if (((d1 > eps && d2 < -eps) || (d1 < -eps && d2 > eps)) &&
           ((d3 > eps && d4 < -eps) || (d3 < -eps && d4 > eps))) {
         return true;
@@ -78,12 +81,15 @@ std::vector<std::pair<std::int32_t, std::int32_t>> find_self_intersections(
   const double tol = options.relative_tolerance * bounding_box(mesh).diagonal().norm();
   std::vector<Eigen::AlignedBox3d> boxes(mesh.triangles.size());
   for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
-    for (std::int32_t v : mesh.triangles[f]) boxes[f].extend(mesh.positions[static_cast<std::size_t>(v)]);
+    for (std::int32_t v : mesh.triangles[f])
+      boxes[f].extend(mesh.positions[static_cast<std::size_t>(v)]);
     boxes[f].min().array() -= tol;
     boxes[f].max().array() += tol;
   }
   const AabbTree tree(boxes);
-  auto pos = [&](std::int32_t v) -> const Vec3& { return mesh.positions[static_cast<std::size_t>(v)]; };
+  auto pos = [&](std::int32_t v) -> const Vec3& {
+    return mesh.positions[static_cast<std::size_t>(v)];
+  };
   for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
     const auto& ti = mesh.triangles[i];
     tree.visit_overlapping(boxes[i], [&](std::int32_t j) {
@@ -97,7 +103,8 @@ std::vector<std::pair<std::int32_t, std::int32_t>> find_self_intersections(
       bool hit = false;
       // Test the edges of each triangle against the other; with one shared vertex only the
       // edge opposite it can cross (the others meet the other triangle at that vertex).
-      auto test_edges = [&](const std::array<std::int32_t, 3>& e, const std::array<std::int32_t, 3>& t) {
+      auto test_edges = [&](const std::array<std::int32_t, 3>& e,
+                            const std::array<std::int32_t, 3>& t) {
         for (int k = 0; k < 3 && !hit; ++k) {
           const std::int32_t u = e[static_cast<std::size_t>(k)];
           const std::int32_t w = e[static_cast<std::size_t>((k + 1) % 3)];

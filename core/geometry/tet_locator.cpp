@@ -12,7 +12,8 @@ TetLocator::TetLocator(const TetMesh& mesh) {
     const Vec3& p0 = mesh.positions[static_cast<std::size_t>(tet[0])];
     Eigen::Matrix3d edges;
     for (int k = 0; k < 3; ++k) {
-      edges.col(k) = mesh.positions[static_cast<std::size_t>(tet[static_cast<std::size_t>(k) + 1])] - p0;
+      edges.col(k) =
+          mesh.positions[static_cast<std::size_t>(tet[static_cast<std::size_t>(k) + 1])] - p0;
     }
     HOI_CHECK_MSG(edges.determinant() != 0.0, "degenerate tet in TetLocator");
     inverse_edges_[t] = edges.inverse();

@@ -7,10 +7,9 @@
 ///
 /// Thread safety: immutable after construction; `locate` may run concurrently.
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "core/geometry/aabb_tree.h"
 #include "core/geometry/tet_mesh.h"

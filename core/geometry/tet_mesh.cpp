@@ -42,8 +42,8 @@ bool try_tet_face_neighbors(const std::vector<Tet>& tets,
       const std::uint64_t key = sorted_face_key(tets[t][static_cast<std::size_t>(lf[0])],
                                                 tets[t][static_cast<std::size_t>(lf[1])],
                                                 tets[t][static_cast<std::size_t>(lf[2])]);
-      auto [it, inserted] = open.try_emplace(key, static_cast<std::int32_t>(t),
-                                             static_cast<std::int8_t>(f));
+      auto [it, inserted] =
+          open.try_emplace(key, static_cast<std::int32_t>(t), static_cast<std::int8_t>(f));
       if (!inserted) {
         const auto [other, of] = it->second;
         if (other < 0) return false;

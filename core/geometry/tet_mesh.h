@@ -22,8 +22,8 @@ struct TetMesh {
 
 /// Local face k of a tet is the face opposite local vertex k; its vertices, in an order whose
 /// right-hand normal points out of a positively oriented tet.
-inline constexpr std::array<std::array<int, 3>, 4> kTetFaces = {{
-    {1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}}};
+inline constexpr std::array<std::array<int, 3>, 4> kTetFaces = {
+    {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}}};
 
 /// Signed volume (b-a)·((c-a)×(d-a))/6, m^3: positive when (a, b, c) turns counter-clockwise
 /// seen from d's side reversed, i.e. for the canonical tet (0, e1, e2, e3).

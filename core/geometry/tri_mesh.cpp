@@ -75,11 +75,10 @@ Status check_closed_oriented_manifold(const TriMesh& mesh) {
     for (int k = 0; k < 3; ++k) {
       const std::uint64_t key = edge_key(t[k], t[(k + 1) % 3]);
       if (!directed.emplace(key, static_cast<std::int32_t>(f)).second) {
-        return invalid_argument("edge " + std::to_string(t[k]) + "-" +
-                                std::to_string(t[(k + 1) % 3]) +
-                                " is used twice in the same direction (triangles " +
-                                std::to_string(directed[key]) + " and " + std::to_string(f) +
-                                "): non-manifold or inconsistently oriented");
+        return invalid_argument(
+            "edge " + std::to_string(t[k]) + "-" + std::to_string(t[(k + 1) % 3]) +
+            " is used twice in the same direction (triangles " + std::to_string(directed[key]) +
+            " and " + std::to_string(f) + "): non-manifold or inconsistently oriented");
       }
     }
   }
@@ -135,12 +134,14 @@ double mean_edge_length(const TriMesh& mesh) {
 }
 
 int count_flipped(const std::vector<Vec3>& from, const std::vector<Vec3>& to,
-                  const std::vector<std::array<std::int32_t, 3>>& triangles, bool count_degenerate) {
+                  const std::vector<std::array<std::int32_t, 3>>& triangles,
+                  bool count_degenerate) {
   int n = 0;
   for (const auto& t : triangles) {
     auto normal = [&](const std::vector<Vec3>& p) {
       const Vec3& a = p[static_cast<std::size_t>(t[0])];
-      return Vec3((p[static_cast<std::size_t>(t[1])] - a).cross(p[static_cast<std::size_t>(t[2])] - a));
+      return Vec3(
+          (p[static_cast<std::size_t>(t[1])] - a).cross(p[static_cast<std::size_t>(t[2])] - a));
     };
     const double d = normal(from).dot(normal(to));
     n += (count_degenerate ? d <= 0.0 : d < 0.0) ? 1 : 0;

@@ -2,11 +2,10 @@
 /// \file
 /// Triangle meshes as flat arrays, and the checks the spatial map needs of its inner surfaces.
 
+#include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "core/common/conventions.h"
 #include "core/common/status.h"

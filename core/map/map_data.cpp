@@ -1,9 +1,8 @@
 #include "core/map/map_data.h"
 
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
-
-#include <Eigen/LU>
 #include <string>
 
 #include "core/common/sha256.h"
@@ -61,8 +60,8 @@ Status validate_map_data(const MapData& d) {
                      " region entries");
   }
   if (d.vertex_flags.size() != nv) {
-    return data_loss(std::to_string(nv) + " vertices but " +
-                     std::to_string(d.vertex_flags.size()) + " vertex flags");
+    return data_loss(std::to_string(nv) + " vertices but " + std::to_string(d.vertex_flags.size()) +
+                     " vertex flags");
   }
   for (std::size_t t = 0; t < nt; ++t) {
     const geo::Tet& tet = d.tets[t];
@@ -87,7 +86,8 @@ Status validate_map_data(const MapData& d) {
     Eigen::Matrix3d edges;
     double longest = 0.0;
     for (int k = 0; k < 3; ++k) {
-      edges.col(k) = d.source_positions[static_cast<std::size_t>(tet[static_cast<std::size_t>(k) + 1])] - p0;
+      edges.col(k) =
+          d.source_positions[static_cast<std::size_t>(tet[static_cast<std::size_t>(k) + 1])] - p0;
       longest = std::max(longest, edges.col(k).norm());
     }
     const double det = edges.determinant();
@@ -106,7 +106,8 @@ Status validate_map_data(const MapData& d) {
   }
   for (const auto& [field, what] : {std::pair{&d.source_field, "the source's distance field"},
                                     std::pair{&d.target_field, "the target's distance field"}}) {
-    if (Status s = geo::validate_distance_grid(*field, what); !s.ok()) return data_loss(s.message());
+    if (Status s = geo::validate_distance_grid(*field, what); !s.ok())
+      return data_loss(s.message());
   }
   return {};
 }

@@ -84,7 +84,7 @@ struct MapData {
   std::vector<Vec3> source_positions;
   std::vector<Vec3> target_positions;
   std::vector<geo::Tet> tets;
-  std::vector<Region> tet_regions;        ///< #T, kInteractionSpace or kInterior
+  std::vector<Region> tet_regions;         ///< #T, kInteractionSpace or kInterior
   std::vector<std::uint8_t> vertex_flags;  ///< #V, VertexFlag bits
   MapStats stats;
   /// Signed distance fields of the raw source and target objects (empty when not built).

@@ -9,11 +9,10 @@
 #include <fstream>
 #include <limits>
 
-
 #include "core/common/sha256.h"
 #include "core/common/utf8.h"
-#include "proto/json_text.h"
 #include "hoi/v1/map.pb.h"
+#include "proto/json_text.h"
 
 namespace hoi::map {
 namespace {
@@ -29,7 +28,8 @@ void put_u64(std::string& s, std::uint64_t v) {
 std::uint64_t get_le(std::string_view s, std::size_t offset, int bytes) {
   std::uint64_t v = 0;
   for (int i = 0; i < bytes; ++i) {
-    v |= static_cast<std::uint64_t>(static_cast<unsigned char>(s[offset + static_cast<std::size_t>(i)]))
+    v |= static_cast<std::uint64_t>(
+             static_cast<unsigned char>(s[offset + static_cast<std::size_t>(i)]))
          << (8 * i);
   }
   return v;
@@ -159,7 +159,8 @@ Status field_from_proto(const hoi::v1::DistanceGrid& p, const char* what, geo::D
   }
   g->origin = Vec3(p.origin_x_m(), p.origin_y_m(), p.origin_z_m());
   g->cell_m = p.cell_m();
-  g->points = Eigen::Vector3i(static_cast<int>(p.points_x()), static_cast<int>(p.points_y()), static_cast<int>(p.points_z()));
+  g->points = Eigen::Vector3i(static_cast<int>(p.points_x()), static_cast<int>(p.points_y()),
+                              static_cast<int>(p.points_z()));
   g->values.assign(p.values().begin(), p.values().end());
   return {};  // counts and values: validate_map_data
 }
@@ -221,7 +222,8 @@ Result<MapData> decode_map(std::string_view bytes) {
                      " is not supported (this build reads version " +
                      std::to_string(kMapFormatVersion) + "); rebuild the map");
   }
-  if (get_le(bytes, 12, 4) != 0) return data_loss("reserved header bytes are not zero: the file is corrupt");
+  if (get_le(bytes, 12, 4) != 0)
+    return data_loss("reserved header bytes are not zero: the file is corrupt");
   const std::uint64_t length = get_le(bytes, 16, 8);
   if (length > kMaxMapPayloadBytes) {
     return data_loss("payload length " + std::to_string(length) + " exceeds the 1 GiB limit");
@@ -269,8 +271,10 @@ Result<MapData> decode_map(std::string_view bytes) {
     d.tet_regions[i] = static_cast<Region>(static_cast<unsigned char>(f.tet_regions()[i]));
   }
   d.vertex_flags.assign(f.vertex_flags().begin(), f.vertex_flags().end());
-  HOI_RETURN_IF_ERROR(field_from_proto(f.source_field(), "the source's distance field", &d.source_field));
-  HOI_RETURN_IF_ERROR(field_from_proto(f.target_field(), "the target's distance field", &d.target_field));
+  HOI_RETURN_IF_ERROR(
+      field_from_proto(f.source_field(), "the source's distance field", &d.source_field));
+  HOI_RETURN_IF_ERROR(
+      field_from_proto(f.target_field(), "the target's distance field", &d.target_field));
   HOI_RETURN_IF_ERROR(validate_map_data(d));
   return d;
 }
@@ -340,7 +344,9 @@ std::string map_stats_json(const MapStats& stats) {
   return to_json(p);
 }
 
-void map_stats_to_proto(const MapStats& stats, hoi::v1::MapStats* out) { stats_to_proto(stats, out); }
+void map_stats_to_proto(const MapStats& stats, hoi::v1::MapStats* out) {
+  stats_to_proto(stats, out);
+}
 
 std::string map_summary_json(const MapData& data) {
   hoi::v1::SpatialMapFile f;

@@ -28,7 +28,8 @@ MappedPoint SpatialMap::map_point(const Vec3& p_in_source, std::int32_t* hint) c
   const geo::Tet& t = data_.tets[static_cast<std::size_t>(loc.tet)];
   Vec3 p = Vec3::Zero();
   for (int k = 0; k < 4; ++k) {
-    p += loc.bary[k] * data_.target_positions[static_cast<std::size_t>(t[static_cast<std::size_t>(k)])];
+    p += loc.bary[k] *
+         data_.target_positions[static_cast<std::size_t>(t[static_cast<std::size_t>(k)])];
   }
   p.y() += below_floor_m;  // f(x, 0, z) + (0, y, 0) below the floor; a no-op above it
   out.p_in_target = p;

@@ -7,10 +7,14 @@ namespace hoi::retarget {
 
 Status PostureOptions::validate() const {
   if (!std::isfinite(band_m) || band_m < 0) return invalid_argument("posture band_m must be >= 0");
-  if (!std::isfinite(falloff) || falloff < 1) return invalid_argument("posture falloff must be >= 1");
-  if (!std::isfinite(self_weight) || self_weight <= 0) return invalid_argument("posture self_weight must be > 0");
-  if (bridge_max_bones < 0 || bridge_max_bones > 32) return invalid_argument("posture bridge_max_bones must be 0..32");
-  if (!std::isfinite(bridge_direction_weight) || bridge_direction_weight < 0 || bridge_direction_weight > 1) {
+  if (!std::isfinite(falloff) || falloff < 1)
+    return invalid_argument("posture falloff must be >= 1");
+  if (!std::isfinite(self_weight) || self_weight <= 0)
+    return invalid_argument("posture self_weight must be > 0");
+  if (bridge_max_bones < 0 || bridge_max_bones > 32)
+    return invalid_argument("posture bridge_max_bones must be 0..32");
+  if (!std::isfinite(bridge_direction_weight) || bridge_direction_weight < 0 ||
+      bridge_direction_weight > 1) {
     return invalid_argument("posture bridge_direction_weight must lie in [0, 1]");
   }
   return {};
@@ -38,7 +42,8 @@ PostureModel::PostureModel(const std::vector<int>& parent_role, const std::vecto
     for (std::size_t c = 0; c < nr; ++c) {
       if (!present_[r] || !present_[c]) continue;
       int lca = static_cast<int>(c);
-      while (lca >= 0 && !is_ancestor_or_self(lca, static_cast<int>(r))) lca = parent_[static_cast<std::size_t>(lca)];
+      while (lca >= 0 && !is_ancestor_or_self(lca, static_cast<int>(r)))
+        lca = parent_[static_cast<std::size_t>(lca)];
       if (lca < 0) continue;  // different trees
       // Bones between r and c: up from each to their lowest common ancestor.
       std::uint32_t bones = 0, interior = 0;
@@ -66,8 +71,8 @@ double PostureModel::strength(double d, double contact_m) const {
   return 1.0 - (d - contact_m) / options_.band_m;
 }
 
-void PostureModel::bridges(const std::vector<double>& strength, const std::vector<std::uint8_t>& kind,
-                           std::vector<double>* anchor,
+void PostureModel::bridges(const std::vector<double>& strength,
+                           const std::vector<std::uint8_t>& kind, std::vector<double>* anchor,
                            std::vector<double>* direction_weight) const {
   const std::size_t nr = parent_.size();
   for (std::size_t r = 0; r < nr; ++r) {
@@ -77,17 +82,21 @@ void PostureModel::bridges(const std::vector<double>& strength, const std::vecto
   if (!options_.enabled) return;
   // Per role: how strongly it is an interior joint / a bone of some bridge.
   for (const Bridge& b : bridges_) {
-    const std::uint8_t ka = kind[static_cast<std::size_t>(b.a)], kc = kind[static_cast<std::size_t>(b.c)];
+    const std::uint8_t ka = kind[static_cast<std::size_t>(b.a)],
+                       kc = kind[static_cast<std::size_t>(b.c)];
     if (ka == 0 || kc == 0 || ka == kc) continue;  // a bridge joins the object and the floor
-    const double s = std::min(strength[static_cast<std::size_t>(b.a)], strength[static_cast<std::size_t>(b.c)]);
+    const double s =
+        std::min(strength[static_cast<std::size_t>(b.a)], strength[static_cast<std::size_t>(b.c)]);
     if (s <= 0) continue;
     // Adjacent (one bone): the joint on the object yields to the one on the floor — a knee
     // near the seat's front edge above a foot on the floor is where the shank puts it.
     const std::uint32_t yielding = b.interior != 0 ? b.interior : (1u << (ka == 1 ? b.a : b.c));
     for (std::size_t r = 0; r < nr; ++r) {
-      if ((yielding & (1u << r)) && kind[r] == 1) (*anchor)[r] = std::min((*anchor)[r], strength[r] * (1.0 - s));
+      if ((yielding & (1u << r)) && kind[r] == 1)
+        (*anchor)[r] = std::min((*anchor)[r], strength[r] * (1.0 - s));
       if (b.bones & (1u << r)) {
-        (*direction_weight)[r] = std::min((*direction_weight)[r], 1.0 - s * (1.0 - options_.bridge_direction_weight));
+        (*direction_weight)[r] =
+            std::min((*direction_weight)[r], 1.0 - s * (1.0 - options_.bridge_direction_weight));
       }
     }
   }

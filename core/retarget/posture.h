@@ -43,8 +43,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/common/status.h"
 #include "core/common/conventions.h"
+#include "core/common/status.h"
 
 namespace hoi::retarget {
 
@@ -71,7 +71,8 @@ class PostureModel {
   PostureModel() = default;
   /// `parent_role[r]`: the role hierarchy (-1 for the root); `present[r]` false for roles
   /// the skeleton lacks. At most 32 roles.
-  PostureModel(const std::vector<int>& parent_role, const std::vector<bool>& present, PostureOptions options);
+  PostureModel(const std::vector<int>& parent_role, const std::vector<bool>& present,
+               PostureOptions options);
 
   /// Contact strength of a joint at distance d from the nearest contact surface, for the
   /// contact distance `contact_m`: 1 at d ≤ contact_m, 0 at d ≥ contact_m + band_m.
@@ -81,13 +82,13 @@ class PostureModel {
   /// writes `anchor[r]`, the strength left after bridges (interior joints lose it), and
   /// `direction_weight[r]`, Ed's weight factor for the bone parent_role(r) → r. Allocates nothing.
   /// `kind[r]`: 0 none, 1 the object, 2 the floor.
-  void bridges(const std::vector<double>& strength, const std::vector<std::uint8_t>& kind, std::vector<double>* anchor,
-               std::vector<double>* direction_weight) const;
+  void bridges(const std::vector<double>& strength, const std::vector<std::uint8_t>& kind,
+               std::vector<double>* anchor, std::vector<double>* direction_weight) const;
 
   /// Second half: `person[r]` the person's joint, `near[r]` its f_M / contact target; writes
   /// `target[r]`, Ep's target. Allocates nothing.
-  void ride(const std::vector<Vec3>& person, const std::vector<Vec3>& near, const std::vector<double>& anchor,
-            std::vector<Vec3>* target) const;
+  void ride(const std::vector<Vec3>& person, const std::vector<Vec3>& near,
+            const std::vector<double>& anchor, std::vector<Vec3>* target) const;
 
   const PostureOptions& options() const { return options_; }
 
@@ -95,12 +96,12 @@ class PostureModel {
   PostureOptions options_;
   std::vector<int> parent_;
   std::vector<bool> present_;
-  std::vector<double> kernel_;         // nr × nr: β^(−L_rc), 0 across absent roles
-  double self_weight_ = 0.0;           // a joint's own f_M displacement in its ride
+  std::vector<double> kernel_;  // nr × nr: β^(−L_rc), 0 across absent roles
+  double self_weight_ = 0.0;    // a joint's own f_M displacement in its ride
   struct Bridge {
-    int a, c;                  // the two end roles
-    std::uint32_t bones;       // bit r: the bone parent_role(r) → r lies on the path
-    std::uint32_t interior;    // bit r: role r lies strictly inside the path
+    int a, c;                // the two end roles
+    std::uint32_t bones;     // bit r: the bone parent_role(r) → r lies on the path
+    std::uint32_t interior;  // bit r: role r lies strictly inside the path
   };
   std::vector<Bridge> bridges_;  // every pair of roles at most bridge_max_bones apart
 };

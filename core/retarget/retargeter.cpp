@@ -17,7 +17,8 @@ Eigen::Matrix3d left_jacobian_inverse(const Eigen::Vector3d& phi) {
   const double theta = phi.norm();
   const Eigen::Matrix3d k = skew(phi);
   if (theta < 1e-6) return Eigen::Matrix3d::Identity() - 0.5 * k + k * k / 12.0;
-  const double coef = 1.0 / (theta * theta) - (1.0 + std::cos(theta)) / (2.0 * theta * std::sin(theta));
+  const double coef =
+      1.0 / (theta * theta) - (1.0 + std::cos(theta)) / (2.0 * theta * std::sin(theta));
   return Eigen::Matrix3d::Identity() - 0.5 * k + coef * k * k;
 }
 
@@ -27,17 +28,22 @@ Status RetargetOptions::validate() const {
   for (double w : {weights.position, weights.direction, weights.smoothness, weights.balance,
                    end_effector_weight, other_weight, limit_weight, root_translation_smoothness,
                    balance_stiffness, penetration_weight}) {
-    if (!std::isfinite(w) || w < 0) return invalid_argument("energy weights must be finite and >= 0");
+    if (!std::isfinite(w) || w < 0)
+      return invalid_argument("energy weights must be finite and >= 0");
   }
   if (!(weights.position > 0)) return invalid_argument("the position weight must be positive");
   if (!std::isfinite(contact_distance_m) || contact_distance_m < 0) {
     return invalid_argument("contact_distance_m must be >= 0");
   }
-  if (!(follow > 0 && follow <= 1)) return invalid_argument("follow (w of Eq. 2) must lie in (0, 1]");
-  if (max_iterations < 1 || max_iterations > 1000) return invalid_argument("max_iterations must be 1..1000");
+  if (!(follow > 0 && follow <= 1))
+    return invalid_argument("follow (w of Eq. 2) must lie in (0, 1]");
+  if (max_iterations < 1 || max_iterations > 1000)
+    return invalid_argument("max_iterations must be 1..1000");
   if (!(max_distance_m > 0)) return invalid_argument("max_distance_m must be positive");
-  if (!(length_unit_m > 0) || !std::isfinite(length_unit_m)) return invalid_argument("length_unit_m must be positive");
-  if (!std::isfinite(penetration_radius_m) || penetration_radius_m < 0 || penetration_radius_m > 0.2) {
+  if (!(length_unit_m > 0) || !std::isfinite(length_unit_m))
+    return invalid_argument("length_unit_m must be positive");
+  if (!std::isfinite(penetration_radius_m) || penetration_radius_m < 0 ||
+      penetration_radius_m > 0.2) {
     return invalid_argument("penetration_radius_m must lie in [0, 0.2]");
   }
   HOI_RETURN_IF_ERROR(lm.validate());
@@ -45,11 +51,14 @@ Status RetargetOptions::validate() const {
 }
 
 Status LmOptions::validate() const {
-  for (double v : {initial_damping, gradient_tolerance, cost_tolerance, relative_decrease_tolerance, step_tolerance}) {
-    if (!std::isfinite(v) || v < 0) return invalid_argument("LM tolerances and damping must be finite and >= 0");
+  for (double v : {initial_damping, gradient_tolerance, cost_tolerance, relative_decrease_tolerance,
+                   step_tolerance}) {
+    if (!std::isfinite(v) || v < 0)
+      return invalid_argument("LM tolerances and damping must be finite and >= 0");
   }
   if (!(initial_damping > 0)) return invalid_argument("LM initial_damping must be positive");
-  if (max_attempts < 1 || max_attempts > 100) return invalid_argument("LM max_attempts must be 1..100");
+  if (max_attempts < 1 || max_attempts > 100)
+    return invalid_argument("LM max_attempts must be 1..100");
   if (!(min_diagonal > 0 && max_diagonal >= min_diagonal && std::isfinite(max_diagonal))) {
     return invalid_argument("LM diagonal bounds must satisfy 0 < min_diagonal <= max_diagonal");
   }
@@ -70,13 +79,20 @@ RoleSet smpl_roles(const body::JointMap& map) {
       case body::Smpl::kLeftKnee:
       case body::Smpl::kRightKnee:
       case body::Smpl::kLeftElbow:
-      case body::Smpl::kRightElbow: limit = 160.0 * std::numbers::pi / 180.0; break;
+      case body::Smpl::kRightElbow:
+        limit = 160.0 * std::numbers::pi / 180.0;
+        break;
       case body::Smpl::kSpine1:
       case body::Smpl::kSpine2:
-      case body::Smpl::kSpine3: limit = 60.0 * std::numbers::pi / 180.0; break;
+      case body::Smpl::kSpine3:
+        limit = 60.0 * std::numbers::pi / 180.0;
+        break;
       case body::Smpl::kNeck:
-      case body::Smpl::kHead: limit = 80.0 * std::numbers::pi / 180.0; break;
-      default: break;
+      case body::Smpl::kHead:
+        limit = 80.0 * std::numbers::pi / 180.0;
+        break;
+      default:
+        break;
     }
     r.limit_rad.push_back(limit);
   }
@@ -114,7 +130,8 @@ Result<std::unique_ptr<Retargeter>> Retargeter::create(body::Skeleton skeleton, 
   if (nr > 32) return invalid_argument("at most 32 roles");
   for (std::size_t r = 0; r < nr; ++r) {
     if (roles.joint[r] >= nj) return invalid_argument("role joint out of range");
-    if (roles.parent_role[r] >= static_cast<int>(nr)) return invalid_argument("role parent out of range");
+    if (roles.parent_role[r] >= static_cast<int>(nr))
+      return invalid_argument("role parent out of range");
   }
   if (roles.joint[0] < 0) return invalid_argument("the first role (pelvis / wrist) must be mapped");
   std::unique_ptr<Retargeter> rt(new Retargeter());
@@ -143,7 +160,8 @@ Result<std::unique_ptr<Retargeter>> Retargeter::create(body::Skeleton skeleton, 
   rt->dof_ancestors_.resize(static_cast<std::size_t>(nj));
   for (int k = 0; k < nj; ++k) {
     for (int j = s.parent(k); j >= 0; j = s.parent(j)) {
-      if (rt->dof_of_joint_[static_cast<std::size_t>(j)] >= 0) rt->dof_ancestors_[static_cast<std::size_t>(k)].push_back(j);
+      if (rt->dof_of_joint_[static_cast<std::size_t>(j)] >= 0)
+        rt->dof_ancestors_[static_cast<std::size_t>(k)].push_back(j);
     }
     if (rt->dof_ancestors_[static_cast<std::size_t>(k)].size() + 1 > rt->blocks_.size()) {
       return invalid_argument("the skeleton is too deep for the solver");
@@ -161,13 +179,17 @@ Result<std::unique_ptr<Retargeter>> Retargeter::create(body::Skeleton skeleton, 
     const int pr = rt->roles_.parent_role[r];
     if (k < 0 || pr < 0 || rt->roles_.joint[static_cast<std::size_t>(pr)] < 0) continue;
     const int pk = rt->roles_.joint[static_cast<std::size_t>(pr)];
-    if (!s.is_ancestor_or_self(pk, k) || pk == k) return invalid_argument("a role does not descend from its parent role");
+    if (!s.is_ancestor_or_self(pk, k) || pk == k)
+      return invalid_argument("a role does not descend from its parent role");
     for (int j = s.parent(k); j != pk; j = s.parent(j)) {
       if (rt->dof_of_joint_[static_cast<std::size_t>(j)] >= 0) {
-        return invalid_argument("joint '" + s.name(j) + "' lies between two roles and has one itself");
+        return invalid_argument("joint '" + s.name(j) +
+                                "' lies between two roles and has one itself");
       }
     }
-    rt->bone_length_[r] = (rest_fk.positions[static_cast<std::size_t>(k)] - rest_fk.positions[static_cast<std::size_t>(pk)]).norm();
+    rt->bone_length_[r] = (rest_fk.positions[static_cast<std::size_t>(k)] -
+                           rest_fk.positions[static_cast<std::size_t>(pk)])
+                              .norm();
   }
   if (rt->roles_.smpl) {
     body::JointMap jm;
@@ -177,7 +199,8 @@ Result<std::unique_ptr<Retargeter>> Retargeter::create(body::Skeleton skeleton, 
   rt->surface_hits_.assign(nr, geo::ClosestPoint{});
   rt->role_of_joint_.assign(static_cast<std::size_t>(nj), -1);
   for (std::size_t r = 0; r < nr; ++r) {
-    if (rt->roles_.joint[r] >= 0) rt->role_of_joint_[static_cast<std::size_t>(rt->roles_.joint[r])] = static_cast<int>(r);
+    if (rt->roles_.joint[r] >= 0)
+      rt->role_of_joint_[static_cast<std::size_t>(rt->roles_.joint[r])] = static_cast<int>(r);
   }
   rt->contact_kind_.assign(nr, 0);
 
@@ -222,7 +245,8 @@ void Retargeter::reset() {
 
 bool Retargeter::validate_input(const body::Pose& person) const {
   if (static_cast<int>(person.local_rotations.size()) != skeleton_.num_joints()) return false;
-  if (!person.root_position.allFinite() || person.root_position.norm() > options_.max_distance_m) return false;
+  if (!person.root_position.allFinite() || person.root_position.norm() > options_.max_distance_m)
+    return false;
   for (const Eigen::Quaterniond& q : person.local_rotations) {
     const double n = q.norm();
     if (!std::isfinite(n) || n < 0.5 || n > 2.0) return false;
@@ -240,7 +264,8 @@ void Retargeter::position_blocks(const body::FkState& fk, int k, double s, int* 
     if (j == 0) {
       blocks_[static_cast<std::size_t>(n++)] = {col, -s * skew(arm)};
     } else {
-      blocks_[static_cast<std::size_t>(n++)] = {col, -s * skew(arm) * fk.rotations[static_cast<std::size_t>(skeleton_.parent(j))]};
+      blocks_[static_cast<std::size_t>(n++)] = {
+          col, -s * skew(arm) * fk.rotations[static_cast<std::size_t>(skeleton_.parent(j))]};
     }
   }
   *nblocks = n;
@@ -249,7 +274,8 @@ void Retargeter::position_blocks(const body::FkState& fk, int k, double s, int* 
 void Retargeter::accumulate(const Eigen::Vector3d& r, int rows, int nblocks) {
   for (int a = 0; a < nblocks; ++a) {
     const Block& ba = blocks_[static_cast<std::size_t>(a)];
-    const Eigen::Matrix3d ja = rows == 3 ? ba.j : Eigen::Matrix3d(ba.j.array().colwise() * Eigen::Array3d(1, 0, 0));
+    const Eigen::Matrix3d ja =
+        rows == 3 ? ba.j : Eigen::Matrix3d(ba.j.array().colwise() * Eigen::Array3d(1, 0, 0));
     g_.segment<3>(ba.col).noalias() += ja.transpose() * r;
     for (int b = 0; b < nblocks; ++b) {
       const Block& bb = blocks_[static_cast<std::size_t>(b)];
@@ -287,14 +313,20 @@ double Retargeter::evaluate(const body::Pose& pose, body::FkState* fk, bool jac)
       if (bone_length_[r] <= 0) continue;
       const int k = roles_.joint[r];
       const int pk = roles_.joint[static_cast<std::size_t>(roles_.parent_role[r])];
-      const Vec3 d = (fk->positions[static_cast<std::size_t>(k)] - fk->positions[static_cast<std::size_t>(pk)]) / bone_length_[r];
+      const Vec3 d = (fk->positions[static_cast<std::size_t>(k)] -
+                      fk->positions[static_cast<std::size_t>(pk)]) /
+                     bone_length_[r];
       const Vec3 res = (s * std::sqrt(dir_weight_[r])) * (d - person_dirs_[r]);
       cost += 0.5 * res.squaredNorm();
       if (jac) {
         int nb = 0;
         for (int j : dof_ancestors_[static_cast<std::size_t>(k)]) {
-          const Eigen::Matrix3d a = j == 0 ? Eigen::Matrix3d::Identity() : fk->rotations[static_cast<std::size_t>(skeleton_.parent(j))];
-          blocks_[static_cast<std::size_t>(nb++)] = {dof_of_joint_[static_cast<std::size_t>(j)], -(s * std::sqrt(dir_weight_[r])) * skew(d) * a};
+          const Eigen::Matrix3d a =
+              j == 0 ? Eigen::Matrix3d::Identity()
+                     : fk->rotations[static_cast<std::size_t>(skeleton_.parent(j))];
+          blocks_[static_cast<std::size_t>(nb++)] = {
+              dof_of_joint_[static_cast<std::size_t>(j)],
+              -(s * std::sqrt(dir_weight_[r])) * skew(d) * a};
         }
         accumulate(res, 3, nb);
       }
@@ -364,8 +396,10 @@ double Retargeter::evaluate(const body::Pose& pose, body::FkState* fk, bool jac)
       blocks_[static_cast<std::size_t>(nb++)] = {0, jb};
       for (int j : dof_ancestors_[static_cast<std::size_t>(k)]) {
         const Vec3 arm = x - fk->positions[static_cast<std::size_t>(j)];
-        const Eigen::Matrix3d dx = j == 0 ? Eigen::Matrix3d(-skew(arm))
-                                          : Eigen::Matrix3d(-skew(arm) * fk->rotations[static_cast<std::size_t>(skeleton_.parent(j))]);
+        const Eigen::Matrix3d dx =
+            j == 0 ? Eigen::Matrix3d(-skew(arm))
+                   : Eigen::Matrix3d(-skew(arm) *
+                                     fk->rotations[static_cast<std::size_t>(skeleton_.parent(j))]);
         jb.setZero();
         jb.row(0) = row * dx;
         blocks_[static_cast<std::size_t>(nb++)] = {dof_of_joint_[static_cast<std::size_t>(j)], jb};
@@ -377,7 +411,8 @@ double Retargeter::evaluate(const body::Pose& pose, body::FkState* fk, bool jac)
     for (int k = 0; k < skeleton_.num_joints(); ++k) {
       const int r = role_of_joint_[static_cast<std::size_t>(k)];
       const double contact = r >= 0 ? strength_[static_cast<std::size_t>(r)] : 0.0;
-      sample(fk->positions[static_cast<std::size_t>(k)], k, (1.0 - contact) * options_.penetration_radius_m);
+      sample(fk->positions[static_cast<std::size_t>(k)], k,
+             (1.0 - contact) * options_.penetration_radius_m);
     }
     for (std::size_t r = 0; r < nr; ++r) {
       if (bone_length_[r] <= 0) continue;
@@ -385,7 +420,8 @@ double Retargeter::evaluate(const body::Pose& pose, body::FkState* fk, bool jac)
       const std::size_t pr = static_cast<std::size_t>(roles_.parent_role[r]);
       const Vec3& pa = fk->positions[static_cast<std::size_t>(roles_.joint[pr])];
       const Vec3& pb = fk->positions[static_cast<std::size_t>(k)];
-      const double radius = (1.0 - std::max(strength_[r], strength_[pr])) * options_.penetration_radius_m;
+      const double radius =
+          (1.0 - std::max(strength_[r], strength_[pr])) * options_.penetration_radius_m;
       for (double t : {1.0 / 3.0, 2.0 / 3.0}) sample(pa + t * (pb - pa), k, radius);
     }
   }
@@ -393,9 +429,11 @@ double Retargeter::evaluate(const body::Pose& pose, body::FkState* fk, bool jac)
   if (balance_active_) {
     const Vec3 c = body::center_of_mass(mass_, fk->positions);
     Eigen::Vector2d closest;
-    const double sd = geo::signed_distance_to_convex(hull_, Eigen::Vector2d(c.x(), c.z()), &closest);
+    const double sd =
+        geo::signed_distance_to_convex(hull_, Eigen::Vector2d(c.x(), c.z()), &closest);
     if (sd > 0) {
-      const double s = std::sqrt(w.balance * options_.balance_stiffness * balance_scale_) / options_.length_unit_m;
+      const double s = std::sqrt(w.balance * options_.balance_stiffness * balance_scale_) /
+                       options_.length_unit_m;
       const double res = s * sd;
       cost += 0.5 * res * res;
       if (jac) {
@@ -404,11 +442,15 @@ double Retargeter::evaluate(const body::Pose& pose, body::FkState* fk, bool jac)
         for (const body::Segment& seg : mass_.segments) {
           for (int end = 0; end < 2; ++end) {
             const int k = end == 0 ? seg.joint : seg.end_joint;
-            const double wk = seg.mass_fraction * (end == 0 ? 1.0 - seg.com_fraction : seg.com_fraction) / mass_.total_fraction;
+            const double wk = seg.mass_fraction *
+                              (end == 0 ? 1.0 - seg.com_fraction : seg.com_fraction) /
+                              mass_.total_fraction;
             if (wk == 0.0) continue;
             int nb = 0;
             position_blocks(*fk, k, wk, &nb);
-            for (int b = 0; b < nb; ++b) jcom_.middleCols<3>(blocks_[static_cast<std::size_t>(b)].col) += blocks_[static_cast<std::size_t>(b)].j;
+            for (int b = 0; b < nb; ++b)
+              jcom_.middleCols<3>(blocks_[static_cast<std::size_t>(b)].col) +=
+                  blocks_[static_cast<std::size_t>(b)].j;
           }
         }
         com_row_.noalias() = s * (n.x() * jcom_.row(0) + n.y() * jcom_.row(2)).transpose();
@@ -426,7 +468,8 @@ double Retargeter::cost_and_gradient(const body::Pose& pose, Eigen::VectorXd* gr
   return c;
 }
 
-void Retargeter::apply_step(const Eigen::VectorXd& delta, const body::Pose& from, body::Pose* to) const {
+void Retargeter::apply_step(const Eigen::VectorXd& delta, const body::Pose& from,
+                            body::Pose* to) const {
   to->root_position = from.root_position + delta.segment<3>(0);
   for (int j = 0; j < skeleton_.num_joints(); ++j) {
     const int col = dof_of_joint_[static_cast<std::size_t>(j)];
@@ -434,7 +477,8 @@ void Retargeter::apply_step(const Eigen::VectorXd& delta, const body::Pose& from
     if (col < 0) {
       to->local_rotations[i] = from.local_rotations[i];
     } else {
-      to->local_rotations[i] = (body::so3_exp(delta.segment<3>(col)) * from.local_rotations[i]).normalized();
+      to->local_rotations[i] =
+          (body::so3_exp(delta.segment<3>(col)) * from.local_rotations[i]).normalized();
     }
   }
 }
@@ -443,7 +487,8 @@ Status Retargeter::step(const body::Pose& person, body::Pose* avatar, FrameStats
   const auto t0 = std::chrono::steady_clock::now();
   if (!validate_input(person)) {
     ++counters_.rejected_inputs;
-    return invalid_argument(static_cast<int>(person.local_rotations.size()) != skeleton_.num_joints()
+    return invalid_argument(static_cast<int>(person.local_rotations.size()) !=
+                                    skeleton_.num_joints()
                                 ? "frame has the wrong number of joint rotations"
                                 : "frame has a non-finite or out-of-range value");
   }
@@ -468,30 +513,37 @@ Status Retargeter::step(const body::Pose& person, body::Pose* avatar, FrameStats
       surface_hits_[r] = source_surface_->closest(p);
       d_object = surface_hits_[r].distance;
     }
-    const double d_floor = options_.floor_contacts ? std::max(p.y(), 0.0) : std::numeric_limits<double>::infinity();
+    const double d_floor =
+        options_.floor_contacts ? std::max(p.y(), 0.0) : std::numeric_limits<double>::infinity();
     const double d = std::min(d_object, d_floor);
     const bool contact = d < options_.contact_distance_m;
     // Contact strength: 1 in contact, falling to 0 over the posture band beyond it, so that
     // weights and targets hand over smoothly as a joint leaves the surface.
-    strength_[r] = options_.posture.enabled ? posture_.strength(d, options_.contact_distance_m) : (contact ? 1.0 : 0.0);
+    strength_[r] = options_.posture.enabled ? posture_.strength(d, options_.contact_distance_m)
+                                            : (contact ? 1.0 : 0.0);
     // The floor wins over the object: a foot beside a chair leg stands on the floor (its
     // height kept), not at its offset from the leg, which the map stretches with the chair.
-    contact_kind_[r] = strength_[r] <= 0 ? 0 : (d_floor < options_.contact_distance_m || d_floor <= d_object ? 2 : 1);
+    contact_kind_[r] = strength_[r] <= 0
+                           ? 0
+                           : (d_floor < options_.contact_distance_m || d_floor <= d_object ? 2 : 1);
     if (contact) local.contacts |= 1u << r;
     if (contact) hull_points_.emplace_back(p.x(), p.z());
   }
   // Bridges (posture.h): interior joints of short chains between contacts are no anchors.
   posture_.bridges(strength_, contact_kind_, &anchor_, &dir_weight_);
   for (std::size_t r = 0; r < nr; ++r) {
-    alpha_[r] = roles_.end_effector[r] ? options_.end_effector_weight
-                                       : options_.other_weight + anchor_[r] * (options_.end_effector_weight - options_.other_weight);
+    alpha_[r] = roles_.end_effector[r]
+                    ? options_.end_effector_weight
+                    : options_.other_weight +
+                          anchor_[r] * (options_.end_effector_weight - options_.other_weight);
   }
   // Is the person statically balanced?
   balance_active_ = false;
   if (roles_.smpl && !hull_points_.empty()) {
     geo::convex_hull_2d(&hull_points_, &hull_);
     const Vec3 c = body::center_of_mass(mass_, person_fk_.positions);
-    local.person_balanced = geo::signed_distance_to_convex(hull_, Eigen::Vector2d(c.x(), c.z())) <= 0.0;
+    local.person_balanced =
+        geo::signed_distance_to_convex(hull_, Eigen::Vector2d(c.x(), c.z())) <= 0.0;
   }
   // Map every role joint through f_M (identity without a map).
   hull_points_.clear();
@@ -507,7 +559,8 @@ Status Retargeter::step(const body::Pose& person, body::Pose* avatar, FrameStats
       const Vec3 mapped = targets_[r];
       if (contact_kind_[r] == 1) {
         // Same offset from the corresponding point of I2, turned with the triangle.
-        const auto& t = target_surface_->triangles[static_cast<std::size_t>(surface_hits_[r].triangle)];
+        const auto& t =
+            target_surface_->triangles[static_cast<std::size_t>(surface_hits_[r].triangle)];
         const geo::TriMesh& i1 = source_surface_->mesh();
         const Vec3& a1 = i1.positions[static_cast<std::size_t>(t[0])];
         const Vec3& b1 = i1.positions[static_cast<std::size_t>(t[1])];
@@ -561,7 +614,8 @@ Status Retargeter::step(const body::Pose& person, body::Pose* avatar, FrameStats
   // Posture: free joints ride with the contact-driven ones (posture.h).
   posture_.ride(role_person_, near_, anchor_, &targets_);
   for (std::size_t r = 0; r < nr; ++r) {
-    if (roles_.joint[r] >= 0 && (local.contacts & (1u << r))) hull_points_.emplace_back(targets_[r].x(), targets_[r].z());
+    if (roles_.joint[r] >= 0 && (local.contacts & (1u << r)))
+      hull_points_.emplace_back(targets_[r].x(), targets_[r].z());
   }
   if (local.person_balanced && options_.weights.balance > 0 && !hull_points_.empty()) {
     geo::convex_hull_2d(&hull_points_, &hull_);
@@ -581,9 +635,10 @@ Status Retargeter::step(const body::Pose& person, body::Pose* avatar, FrameStats
                          : pose_.local_rotations[i] * person_prev_.local_rotations[i].conjugate() *
                                solved_prev_.local_rotations[i];
     }
-    expected_root_ = options_.smoothness == SmoothnessForm::kPaper
-                         ? solved_prev_.root_position
-                         : Vec3(solved_prev_.root_position + (pose_.root_position - person_prev_.root_position));
+    expected_root_ =
+        options_.smoothness == SmoothnessForm::kPaper
+            ? solved_prev_.root_position
+            : Vec3(solved_prev_.root_position + (pose_.root_position - person_prev_.root_position));
   }
 
   // Levenberg–Marquardt, warm-started from the expected pose (the last solution moved as the
@@ -609,7 +664,8 @@ Status Retargeter::step(const body::Pose& person, body::Pose* avatar, FrameStats
     double new_cost = cost;
     for (int attempt = 0; attempt < lm.max_attempts && !accepted; ++attempt) {
       h_reg_ = h_;
-      for (int i = 0; i < num_dof_; ++i) h_reg_(i, i) += mu * std::clamp(h_(i, i), lm.min_diagonal, lm.max_diagonal);
+      for (int i = 0; i < num_dof_; ++i)
+        h_reg_(i, i) += mu * std::clamp(h_(i, i), lm.min_diagonal, lm.max_diagonal);
       ldlt_.compute(h_reg_);
       delta_ = ldlt_.solve(g_);
       delta_ = -delta_;
@@ -656,17 +712,20 @@ Status Retargeter::step(const body::Pose& person, body::Pose* avatar, FrameStats
     // The follower (Eq. 2): q = q̃ + w (q* − q̃), slerp on rotations.
     const double wf = options_.follow;
     if (has_history_ && wf < 1.0) {
-      avatar->root_position = output_prev_.root_position + wf * (reference_.root_position - output_prev_.root_position);
+      avatar->root_position =
+          output_prev_.root_position + wf * (reference_.root_position - output_prev_.root_position);
       avatar->local_rotations.resize(reference_.local_rotations.size());
       for (std::size_t i = 0; i < reference_.local_rotations.size(); ++i) {
-        avatar->local_rotations[i] = output_prev_.local_rotations[i].slerp(wf, reference_.local_rotations[i]);
+        avatar->local_rotations[i] =
+            output_prev_.local_rotations[i].slerp(wf, reference_.local_rotations[i]);
       }
     } else {
       *avatar = reference_;
     }
     if (local.person_balanced && roles_.smpl && !hull_.empty()) {
       const Vec3 c = body::center_of_mass(mass_, fk_.positions);
-      local.avatar_balanced = geo::signed_distance_to_convex(hull_, Eigen::Vector2d(c.x(), c.z())) <= 1e-3;
+      local.avatar_balanced =
+          geo::signed_distance_to_convex(hull_, Eigen::Vector2d(c.x(), c.z())) <= 1e-3;
     }
     person_prev_ = person;
     for (auto& q : person_prev_.local_rotations) q.normalize();
@@ -674,7 +733,8 @@ Status Retargeter::step(const body::Pose& person, body::Pose* avatar, FrameStats
     output_prev_ = *avatar;
     has_history_ = true;
   }
-  local.solve_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  local.solve_us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   if (stats != nullptr) *stats = local;
   return {};
 }

@@ -39,13 +39,12 @@
 ///
 /// Thread safety: one Retargeter per performer; not to be shared across threads.
 
+#include <Eigen/Dense>
 #include <array>
 #include <cstdint>
 #include <memory>
 #include <string_view>
 #include <vector>
-
-#include <Eigen/Dense>
 
 #include "core/body/joint_map.h"
 #include "core/body/mass_model.h"
@@ -79,9 +78,10 @@ struct LmOptions {
   int max_attempts = 12;          ///< damping increases per iteration before giving up
   double gradient_tolerance = 1e-10;  ///< stop at |Jᵀr|∞ below this
   double cost_tolerance = 1e-16;      ///< stop at ½Σr² below this
-  double relative_decrease_tolerance = 1e-9;  ///< stop when a step lowers the cost by less (relative)
-  double step_tolerance = 1e-9;               ///< stop when |δ| is below this
-  double min_diagonal = 1e-6;  ///< JᵀJ's diagonal clamped into [min, max] for the scaling
+  double relative_decrease_tolerance =
+      1e-9;                      ///< stop when a step lowers the cost by less (relative)
+  double step_tolerance = 1e-9;  ///< stop when |δ| is below this
+  double min_diagonal = 1e-6;    ///< JᵀJ's diagonal clamped into [min, max] for the scaling
   double max_diagonal = 1e32;
 
   Status validate() const;
@@ -224,17 +224,17 @@ class Retargeter {
   body::Skeleton skeleton_;
   RoleSet roles_;
   std::shared_ptr<const PairModel> model_;
-  const map::SpatialMap* map_ = nullptr;          // model_'s, or null
+  const map::SpatialMap* map_ = nullptr;               // model_'s, or null
   const geo::TriangleTree* source_surface_ = nullptr;  // I1 (model_'s)
   const geo::TriMesh* target_surface_ = nullptr;       // I2, same triangles as I1
   RetargetOptions options_;
   body::MassModel mass_;
 
   int num_dof_ = 0;
-  std::vector<int> dof_of_joint_;               // column offset of a joint's rotation, or -1
+  std::vector<int> dof_of_joint_;                // column offset of a joint's rotation, or -1
   std::vector<std::vector<int>> dof_ancestors_;  // per joint: DoF joints that move it
-  std::vector<double> bone_length_;             // per role: |p_r - p_parent_role| at rest
-  std::vector<int> role_of_joint_;              // per joint: its role, or -1
+  std::vector<double> bone_length_;              // per role: |p_r - p_parent_role| at rest
+  std::vector<int> role_of_joint_;               // per joint: its role, or -1
 
   // Per-frame state, sized at creation (stored here so step() never allocates).
   body::FkState person_fk_, fk_, candidate_fk_;

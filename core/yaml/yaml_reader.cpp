@@ -48,11 +48,13 @@ Status Reader::status() const {
 
 void Reader::error(const YAML::Mark& mark, const std::string& path, const std::string& what) {
   std::string where = name_;
-  if (mark.line >= 0) where += ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+  if (mark.line >= 0)
+    where += ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
   errors_.push_back(where + ": " + (path.empty() ? std::string() : path + ": ") + what);
 }
 
-void Reader::missing_file(const YAML::Mark& mark, const std::string& path, const std::string& what) {
+void Reader::missing_file(const YAML::Mark& mark, const std::string& path,
+                          const std::string& what) {
   error(mark, path, what);
   ++missing_files_;
 }
@@ -60,7 +62,8 @@ void Reader::missing_file(const YAML::Mark& mark, const std::string& path, const
 bool Reader::expect_map(const YAML::Node& node, const std::string& path,
                         std::initializer_list<std::string_view> allowed) {
   if (!node.IsMap()) {
-    error(node.Mark(), path, "expected a map of " + join_names(allowed) + ", got " + describe(node));
+    error(node.Mark(), path,
+          "expected a map of " + join_names(allowed) + ", got " + describe(node));
     return false;
   }
   std::set<std::string> seen;
@@ -82,7 +85,8 @@ bool Reader::expect_map(const YAML::Node& node, const std::string& path,
   return true;
 }
 
-bool Reader::number(const YAML::Node& node, const std::string& path, double lo, double hi, double* out) {
+bool Reader::number(const YAML::Node& node, const std::string& path, double lo, double hi,
+                    double* out) {
   if (!node) return false;
   double v = 0;
   if (!parse_number(node, &v)) {
@@ -90,14 +94,16 @@ bool Reader::number(const YAML::Node& node, const std::string& path, double lo, 
     return false;
   }
   if (!(v >= lo && v <= hi)) {
-    error(node.Mark(), path, "must lie in [" + format(lo) + ", " + format(hi) + "], got " + node.Scalar());
+    error(node.Mark(), path,
+          "must lie in [" + format(lo) + ", " + format(hi) + "], got " + node.Scalar());
     return false;
   }
   *out = v;
   return true;
 }
 
-bool Reader::number_or_auto(const YAML::Node& node, const std::string& path, double lo, double hi, double* out) {
+bool Reader::number_or_auto(const YAML::Node& node, const std::string& path, double lo, double hi,
+                            double* out) {
   if (!node) return false;
   if (node.IsScalar() && node.Scalar() == "auto") {
     *out = 0.0;
@@ -123,7 +129,8 @@ bool Reader::integer(const YAML::Node& node, const std::string& path, long lo, l
     return false;
   }
   if (v < lo || v > hi) {
-    error(node.Mark(), path, "must lie in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + s);
+    error(node.Mark(), path,
+          "must lie in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + s);
     return false;
   }
   *out = static_cast<int>(v);
@@ -169,7 +176,8 @@ bool Reader::vec3(const YAML::Node& node, const std::string& path, Vec3* out) {
   Vec3 v;
   for (std::size_t i = 0; i < 3; ++i) {
     if (!parse_number(node[i], &v[static_cast<Eigen::Index>(i)])) {
-      error(node[i].Mark(), path + "[" + std::to_string(i) + "]", "expected a number, got " + describe(node[i]));
+      error(node[i].Mark(), path + "[" + std::to_string(i) + "]",
+            "expected a number, got " + describe(node[i]));
       return false;
     }
   }
@@ -179,12 +187,17 @@ bool Reader::vec3(const YAML::Node& node, const std::string& path, Vec3* out) {
 
 std::string Reader::describe(const YAML::Node& node) {
   switch (node.Type()) {
-    case YAML::NodeType::Null: return "nothing (null)";
-    case YAML::NodeType::Sequence: return "a list of " + std::to_string(node.size());
-    case YAML::NodeType::Map: return "a map";
+    case YAML::NodeType::Null:
+      return "nothing (null)";
+    case YAML::NodeType::Sequence:
+      return "a list of " + std::to_string(node.size());
+    case YAML::NodeType::Map:
+      return "a map";
     case YAML::NodeType::Scalar:
-      return plain(node) ? "'" + node.Scalar() + "'" : "the quoted string \"" + node.Scalar() + "\"";
-    case YAML::NodeType::Undefined: break;
+      return plain(node) ? "'" + node.Scalar() + "'"
+                         : "the quoted string \"" + node.Scalar() + "\"";
+    case YAML::NodeType::Undefined:
+      break;
   }
   return "nothing";
 }

@@ -12,13 +12,13 @@
 ///
 /// Thread safety: none; one Reader per file being read.
 
+#include <yaml-cpp/yaml.h>
+
 #include <cstddef>
 #include <initializer_list>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <yaml-cpp/yaml.h>
 
 #include "core/common/conventions.h"
 #include "core/common/status.h"
@@ -44,12 +44,14 @@ class Reader {
   /// Checks that `node` is a map whose keys are all in `allowed` (and none repeats). False
   /// (and an error) when it is not a map; unknown or repeated keys are errors but return true,
   /// so the known keys are still read.
-  bool expect_map(const YAML::Node& node, const std::string& path, std::initializer_list<std::string_view> allowed);
+  bool expect_map(const YAML::Node& node, const std::string& path,
+                  std::initializer_list<std::string_view> allowed);
 
   /// A number in [lo, hi] (inclusive).
   bool number(const YAML::Node& node, const std::string& path, double lo, double hi, double* out);
   /// A number in [lo, hi], or the word "auto" (stored as 0).
-  bool number_or_auto(const YAML::Node& node, const std::string& path, double lo, double hi, double* out);
+  bool number_or_auto(const YAML::Node& node, const std::string& path, double lo, double hi,
+                      double* out);
   /// An integer in [lo, hi].
   bool integer(const YAML::Node& node, const std::string& path, long lo, long hi, int* out);
   /// true or false (unquoted).

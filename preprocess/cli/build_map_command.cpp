@@ -44,9 +44,8 @@ int run_build_map(const BuildArgs& a) {
       "min det J %.4g -> %.4g\n"
       "timings: tetgen %.3f s, solve %.3f s, untangle %.3f s, total %.3f s\n",
       a.out.c_str(), s.vertices, s.tets, s.interior_tets, built->build.outer_radius_m,
-      s.inverted_tets_before, s.inverted_tets_after, s.min_jacobian_det_before,
-      s.min_jacobian_det, s.timings.tetgen_s, s.timings.solve_s, s.timings.untangle_s,
-      s.timings.total_s);
+      s.inverted_tets_before, s.inverted_tets_after, s.min_jacobian_det_before, s.min_jacobian_det,
+      s.timings.tetgen_s, s.timings.solve_s, s.timings.untangle_s, s.timings.total_s);
   return 0;
 }
 
@@ -54,13 +53,17 @@ int run_build_map(const BuildArgs& a) {
 
 Command add_build_map_command(CLI::App& app) {
   auto a = std::make_shared<BuildArgs>();
-  auto* b = app.add_subcommand("build-map", "Build a spatial map from two inner surfaces that "
-                                            "share one connectivity");
-  b->add_option("--source", a->source, "I1: the source object's surface (OBJ/PLY/OFF/STL)")->required();
-  b->add_option("--target", a->target, "I2: the target object's surface, same connectivity")->required();
+  auto* b = app.add_subcommand("build-map",
+                               "Build a spatial map from two inner surfaces that "
+                               "share one connectivity");
+  b->add_option("--source", a->source, "I1: the source object's surface (OBJ/PLY/OFF/STL)")
+      ->required();
+  b->add_option("--target", a->target, "I2: the target object's surface, same connectivity")
+      ->required();
   b->add_option("--out", a->out, "Output .hoimap file")->required();
   b->add_flag("--floor", a->floor, "Floor mode: half ball y >= 0 (chairs, sofas, bikes)");
-  b->add_option("--radius", a->radius, "Outer radius R in metres (default: from the objects' size)");
+  b->add_option("--radius", a->radius,
+                "Outer radius R in metres (default: from the objects' size)");
   b->add_option("--max-tet-volume", a->max_tet_volume, "Maximum tet volume, m^3 (default: none)");
   b->add_option("--quality", a->quality, "TetGen radius-edge ratio bound (default 1.6)");
   b->add_option("--outer-edge", a->outer_edge, "Edge length on E in metres (default R/3)");

@@ -6,7 +6,9 @@
 namespace hoi::pre::cli {
 
 int exit_code_of(const Status& status) {
-  return status.code() == StatusCode::kInvalidArgument || status.code() == StatusCode::kNotFound ? 2 : 1;
+  return status.code() == StatusCode::kInvalidArgument || status.code() == StatusCode::kNotFound
+             ? 2
+             : 1;
 }
 
 int fail(const Status& status) {

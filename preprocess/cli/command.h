@@ -7,18 +7,17 @@
 /// Exit codes shared by every subcommand: 0 success; 2 invalid argument or a file not found
 /// (fail()); 1 any other failure. `pair` adds 3 (see pair_command.cpp).
 
+#include <CLI/CLI.hpp>
 #include <functional>
 #include <string>
-
-#include <CLI/CLI.hpp>
 
 #include "core/common/status.h"
 
 namespace hoi::pre::cli {
 
 struct Command {
-  CLI::App* app = nullptr;    ///< the subcommand; app->parsed() says whether it was chosen
-  std::function<int()> run;   ///< runs it; returns the process exit code
+  CLI::App* app = nullptr;   ///< the subcommand; app->parsed() says whether it was chosen
+  std::function<int()> run;  ///< runs it; returns the process exit code
 };
 
 /// Prints "hoi-preprocess: <status>" on stderr; returns 2 for kInvalidArgument and kNotFound,

@@ -36,8 +36,10 @@ int run_distance(const DistanceArgs& a) {
     Vec3 p;
     char c1 = 0, c2 = 0;
     std::istringstream fields(line);
-    if (!(fields >> p.x() >> c1 >> p.y() >> c2 >> p.z()) || c1 != ',' || c2 != ',' || !p.allFinite()) {
-      return fail(invalid_argument(a.points + ":" + std::to_string(number) + ": expected x,y,z (metres)"));
+    if (!(fields >> p.x() >> c1 >> p.y() >> c2 >> p.z()) || c1 != ',' || c2 != ',' ||
+        !p.allFinite()) {
+      return fail(
+          invalid_argument(a.points + ":" + std::to_string(number) + ": expected x,y,z (metres)"));
     }
     const double d = tree.closest(p).distance;
     char buf[40];
@@ -54,10 +56,12 @@ int run_distance(const DistanceArgs& a) {
 
 Command add_distance_command(CLI::App& app) {
   auto a = std::make_shared<DistanceArgs>();
-  auto* cmd = app.add_subcommand("distance", "Signed distance (negative inside) from points (CSV x,y,z per line) to a mesh");
+  auto* cmd = app.add_subcommand(
+      "distance", "Signed distance (negative inside) from points (CSV x,y,z per line) to a mesh");
   cmd->add_option("--mesh", a->mesh, "The mesh (OBJ, PLY, OFF, STL), metres")->required();
   cmd->add_option("--points", a->points, "CSV, one x,y,z per line")->required();
-  cmd->add_option("--out", a->out, "CSV: a header, then one distance per point, metres")->required();
+  cmd->add_option("--out", a->out, "CSV: a header, then one distance per point, metres")
+      ->required();
   return {cmd, [a] { return run_distance(*a); }};
 }
 

@@ -31,7 +31,8 @@ int run_import(const ImportArgs& a) {
   } else if (a.up != "file") {
     return fail(invalid_argument("--up must be file, y or z"));
   }
-  if (a.out.empty() && a.regions.empty()) return fail(invalid_argument("give --out, --regions or both"));
+  if (a.out.empty() && a.regions.empty())
+    return fail(invalid_argument("give --out, --regions or both"));
   ObjectKind kind = ObjectKind::kSeat;
   if (a.kind == "bike") {
     kind = ObjectKind::kBike;
@@ -54,14 +55,16 @@ int run_import(const ImportArgs& a) {
   if (!a.regions.empty()) {
     auto regions = find_regions(refined_for_regions(*mesh), kind);
     if (!regions.ok()) return fail(regions.status());
-    if (Status st = write_text(a.regions, regions_report_json(a.in, kind, *regions)); !st.ok()) return fail(st);
+    if (Status st = write_text(a.regions, regions_report_json(a.in, kind, *regions)); !st.ok())
+      return fail(st);
   }
   if (a.out.empty()) return 0;
   if (Status st = write_tri_mesh(a.out, *mesh); !st.ok()) return fail(st);
   const auto box = geo::bounding_box(*mesh);
-  std::printf("%s: %d meshes, %zu vertices, %zu triangles, %g m per unit, extent %.3f x %.3f x %.3f m\n",
-              a.out.c_str(), summary.meshes, mesh->num_vertices(), mesh->num_triangles(), summary.metres_per_unit,
-              box.sizes().x(), box.sizes().y(), box.sizes().z());
+  std::printf(
+      "%s: %d meshes, %zu vertices, %zu triangles, %g m per unit, extent %.3f x %.3f x %.3f m\n",
+      a.out.c_str(), summary.meshes, mesh->num_vertices(), mesh->num_triangles(),
+      summary.metres_per_unit, box.sizes().x(), box.sizes().y(), box.sizes().z());
   return 0;
 }
 
@@ -69,15 +72,22 @@ int run_import(const ImportArgs& a) {
 
 Command add_import_command(CLI::App& app) {
   auto a = std::make_shared<ImportArgs>();
-  auto* imp = app.add_subcommand("import", "Load a raw mesh of any format (Assimp) as metres, +Y up, and write it");
+  auto* imp = app.add_subcommand(
+      "import", "Load a raw mesh of any format (Assimp) as metres, +Y up, and write it");
   imp->add_option("--in", a->in, "OBJ, PLY, STL, OFF, glTF/GLB, DAE or FBX")->required();
   imp->add_option("--out", a->out, "Output mesh (OBJ, PLY, OFF, STL)");
   imp->add_option("--units", a->units, "Metres per file unit (default: the file's own, else 1)");
   imp->add_option("--up", a->up, "file|y|z: the file's up axis (default: trust the file)");
-  imp->add_flag("--center", a->center, "Centre the bounding box in x and z on the origin, its bottom on y = 0 (pair spec placement.center)");
-  imp->add_option("--yaw-deg", a->yaw_deg, "Then turn about +Y by this angle (pair spec placement.yaw_deg)");
-  imp->add_option("--kind", a->kind, "seat|bike|handheld: with --regions, which contact parts to find");
-  imp->add_option("--regions", a->regions, "Write the contact parts found on the placed mesh (seat top, backrest, rim) as JSON");
+  imp->add_flag("--center", a->center,
+                "Centre the bounding box in x and z on the origin, its bottom on y = 0 (pair spec "
+                "placement.center)");
+  imp->add_option("--yaw-deg", a->yaw_deg,
+                  "Then turn about +Y by this angle (pair spec placement.yaw_deg)");
+  imp->add_option("--kind", a->kind,
+                  "seat|bike|handheld: with --regions, which contact parts to find");
+  imp->add_option(
+      "--regions", a->regions,
+      "Write the contact parts found on the placed mesh (seat top, backrest, rim) as JSON");
   return {imp, [a] { return run_import(*a); }};
 }
 

@@ -1,8 +1,7 @@
 // hoi-preprocess: the offline stage. Licence: AGPL-3.0-or-later as a whole, since it links
 // TetGen (see README "Licences"). One file per subcommand (command.h); this one dispatches.
-#include <vector>
-
 #include <CLI/CLI.hpp>
+#include <vector>
 
 #include "preprocess/cli/command.h"
 
@@ -11,9 +10,11 @@ int main(int argc, char** argv) {
   CLI::App app{"hoi-preprocess: object meshes -> .hoimap spatial maps (Kim et al. 2016)"};
   app.require_subcommand(1);
   const std::vector<cli::Command> commands = {
-      cli::add_build_map_command(app), cli::add_query_command(app),  cli::add_inspect_command(app),
-      cli::add_template_command(app),  cli::add_import_command(app), cli::add_clean_command(app),
-      cli::add_correspond_command(app), cli::add_pair_command(app), cli::add_distance_command(app),
+      cli::add_build_map_command(app),  cli::add_query_command(app),
+      cli::add_inspect_command(app),    cli::add_template_command(app),
+      cli::add_import_command(app),     cli::add_clean_command(app),
+      cli::add_correspond_command(app), cli::add_pair_command(app),
+      cli::add_distance_command(app),
   };
   try {
     app.parse(argc, argv);

@@ -33,18 +33,24 @@ struct PairArgs {
 std::string folds_message(const PairSummary& summary) {
   if (summary.map_stats.inverted_tets_after == 0) {
     return "the map's I2 intersects itself (" + std::to_string(summary.final_self_intersections) +
-           " pairs of triangles cross; no tet is inverted); not written. Add landmarks, or pass --allow-folds to "
+           " pairs of triangles cross; no tet is inverted); not written. Add landmarks, or pass "
+           "--allow-folds to "
            "write it anyway";
   }
   return "the map still has " + std::to_string(summary.map_stats.inverted_tets_after) +
-         " inverted tets after the fold-free stage (of " + std::to_string(summary.map_stats.tets) + ")" +
+         " inverted tets after the fold-free stage (of " + std::to_string(summary.map_stats.tets) +
+         ")" +
          (summary.unfixable_tets > 0 && !summary.fold_free_stage.slack_used
               ? ", " + std::to_string(summary.unfixable_tets) +
-                    " of them with all four vertices on the fixed surfaces I and E, which no untangling can move "
-                    "while I2 is held exactly (map.surface_slack: false); not written. Turn surface slack on, add "
+                    " of them with all four vertices on the fixed surfaces I and E, which no "
+                    "untangling can move "
+                    "while I2 is held exactly (map.surface_slack: false); not written. Turn "
+                    "surface slack on, add "
                     "landmarks, or pass --allow-folds to write it anyway"
-              : "; not written. The correspondence is not good enough for a fold-free map in the time budget: add "
-                "landmarks, raise map.untangle_time_limit_s, or pass --allow-folds to write it anyway");
+              : "; not written. The correspondence is not good enough for a fold-free map in the "
+                "time budget: add "
+                "landmarks, raise map.untangle_time_limit_s, or pass --allow-folds to write it "
+                "anyway");
 }
 
 int run_pair_command(const PairArgs& a) {
@@ -73,7 +79,8 @@ int run_pair_command(const PairArgs& a) {
     if (path->empty()) continue;
     const std::filesystem::path p = std::filesystem::absolute(*path);
     std::error_code ec;
-    if (std::filesystem::is_directory(p, ec)) return refuse(invalid_argument(*path + " is a directory"), "spec");
+    if (std::filesystem::is_directory(p, ec))
+      return refuse(invalid_argument(*path + " is a directory"), "spec");
     if (!std::filesystem::is_directory(p.parent_path(), ec)) {
       return refuse(not_found("the directory of " + *path + " does not exist"), "spec");
     }
@@ -82,7 +89,9 @@ int run_pair_command(const PairArgs& a) {
   options.keep_intermediate_dir = a.keep_intermediate;
   options.stop_if_unfixable = !a.allow_folds;
   if (mode != ProgressMode::kNone) {
-    options.progress = [&printer](std::string_view stage, double f, std::string_view m) { printer.event(stage, f, m); };
+    options.progress = [&printer](std::string_view stage, double f, std::string_view m) {
+      printer.event(stage, f, m);
+    };
   }
   PairSummary summary;
   auto built = run_pair(*spec, options, &summary);
@@ -93,10 +102,10 @@ int run_pair_command(const PairArgs& a) {
     summary.failed_stage = "build_map";
     code = 3;
   } else if (built.ok() && !summary.faithful && !a.allow_unfaithful) {
-    status = failed_precondition("the map does not follow the raw objects where people touch them: " +
-                                 summary.unfaithful +
-                                 "; not written (the avatar would sink into or float above the object there). "
-                                 "Check the cleanup's report, add landmarks, or pass --allow-unfaithful to write it anyway");
+    status = failed_precondition(
+        "the map does not follow the raw objects where people touch them: " + summary.unfaithful +
+        "; not written (the avatar would sink into or float above the object there). "
+        "Check the cleanup's report, add landmarks, or pass --allow-unfaithful to write it anyway");
     summary.failed_stage = "fidelity";
     code = 4;
   }
@@ -121,18 +130,21 @@ int run_pair_command(const PairArgs& a) {
   const CorrespondSummary& c = summary.correspond;
   const PairTimings& t = summary.timings;
   std::fprintf(info,
-               "%s: %u tets, inverted %u -> %u; clean offsets (mean/max) source %.4f/%.4f m, target %.4f/%.4f m; "
+               "%s: %u tets, inverted %u -> %u; clean offsets (mean/max) source %.4f/%.4f m, "
+               "target %.4f/%.4f m; "
                "residuals O1''->O2' %.4f/%.4f m, O2'->O1'' %.4f/%.4f m; %d flipped triangles; "
                "I2 gave way at %d of %d vertices (mean %.4f, max %.4f m)\n"
-               "timings: import %.2f s, clean source %.2f s, clean target %.2f s, correspond %.2f s, build-map %.2f s, "
+               "timings: import %.2f s, clean source %.2f s, clean target %.2f s, correspond %.2f "
+               "s, build-map %.2f s, "
                "total %.2f s\n",
                a.out.c_str(), m.tets, m.inverted_tets_before, m.inverted_tets_after,
                summary.source.clean.shrink.mean_offset_m, summary.source.clean.shrink.max_offset_m,
-               summary.target.clean.shrink.mean_offset_m, summary.target.clean.shrink.max_offset_m, c.mean_residual_m,
-               c.max_residual_m, c.mean_back_residual_m, c.max_back_residual_m, c.flipped_triangles,
-               summary.fold_free_stage.slack_vertices, static_cast<int>(m.inner_vertices),
-               summary.fold_free_stage.slack_mean_m, summary.fold_free_stage.slack_max_m, t.import_s, t.clean_source_s,
-               t.clean_target_s, t.correspond_s, t.build_map_s, t.total_s);
+               summary.target.clean.shrink.mean_offset_m, summary.target.clean.shrink.max_offset_m,
+               c.mean_residual_m, c.max_residual_m, c.mean_back_residual_m, c.max_back_residual_m,
+               c.flipped_triangles, summary.fold_free_stage.slack_vertices,
+               static_cast<int>(m.inner_vertices), summary.fold_free_stage.slack_mean_m,
+               summary.fold_free_stage.slack_max_m, t.import_s, t.clean_source_s, t.clean_target_s,
+               t.correspond_s, t.build_map_s, t.total_s);
   ProgressOutcome outcome;
   outcome.out = a.out;
   outcome.fold_free = summary.fold_free();
@@ -147,15 +159,23 @@ int run_pair_command(const PairArgs& a) {
 
 Command add_pair_command(CLI::App& app) {
   auto a = std::make_shared<PairArgs>();
-  auto* pa = app.add_subcommand("pair", "Raw meshes + pair spec -> .hoimap: clean x2, correspond, build-map");
-  pa->add_option("--spec", a->spec, "Pair spec (YAML; see README \"Pair spec\" and config/pairs/)")->required();
-  pa->add_option("--out", a->out, "Output .hoimap file (written only if the whole pipeline succeeds)")->required();
+  auto* pa = app.add_subcommand(
+      "pair", "Raw meshes + pair spec -> .hoimap: clean x2, correspond, build-map");
+  pa->add_option("--spec", a->spec, "Pair spec (YAML; see README \"Pair spec\" and config/pairs/)")
+      ->required();
+  pa->add_option("--out", a->out,
+                 "Output .hoimap file (written only if the whole pipeline succeeds)")
+      ->required();
   pa->add_option("--report", a->report, "Write a JSON report (also on failure)");
-  pa->add_option("--progress", a->progress, "json|bar|none (default: bar on a terminal, else none)");
-  pa->add_option("--keep-intermediate", a->keep_intermediate, "Write every stage's meshes (OBJ) into this directory");
-  pa->add_flag("--allow-folds", a->allow_folds, "Write the map even if inverted tets remain (exit 0)");
+  pa->add_option("--progress", a->progress,
+                 "json|bar|none (default: bar on a terminal, else none)");
+  pa->add_option("--keep-intermediate", a->keep_intermediate,
+                 "Write every stage's meshes (OBJ) into this directory");
+  pa->add_flag("--allow-folds", a->allow_folds,
+               "Write the map even if inverted tets remain (exit 0)");
   pa->add_flag("--allow-unfaithful", a->allow_unfaithful,
-               "Write the map even if a contact part misses the raw object by more than max_contact_p95_m (exit 0)");
+               "Write the map even if a contact part misses the raw object by more than "
+               "max_contact_p95_m (exit 0)");
   return {pa, [a] { return run_pair_command(*a); }};
 }
 

@@ -19,9 +19,12 @@ namespace {
 // and E), "interior" (inside the object), "outside" (beyond E: the identity).
 const char* region_name(map::Region r) {
   switch (r) {
-    case map::Region::kInteractionSpace: return "exterior";
-    case map::Region::kInterior: return "interior";
-    case map::Region::kOutside: return "outside";
+    case map::Region::kInteractionSpace:
+      return "exterior";
+    case map::Region::kInterior:
+      return "interior";
+    case map::Region::kOutside:
+      return "outside";
   }
   return "outside";
 }
@@ -54,8 +57,8 @@ int run_query(const QueryArgs& a) {
     }
     const auto m = (*sm)->map_point(Vec3(x, y, z), &hint);
     char buf[160];
-    std::snprintf(buf, sizeof buf, "%.10g,%.10g,%.10g,%s\n", m.p_in_target.x(),
-                  m.p_in_target.y(), m.p_in_target.z(), region_name(m.region));
+    std::snprintf(buf, sizeof buf, "%.10g,%.10g,%.10g,%s\n", m.p_in_target.x(), m.p_in_target.y(),
+                  m.p_in_target.z(), region_name(m.region));
     out << buf;
   }
   if (a.out.empty()) {
@@ -72,7 +75,8 @@ Command add_query_command(CLI::App& app) {
   auto a = std::make_shared<QueryArgs>();
   auto* q = app.add_subcommand("query", "Map points (CSV x,y,z per line) through a map");
   q->add_option("--map", a->map, ".hoimap file")->required();
-  q->add_option("--points", a->points, "CSV input, one x,y,z per line (# comments allowed)")->required();
+  q->add_option("--points", a->points, "CSV input, one x,y,z per line (# comments allowed)")
+      ->required();
   q->add_option("--out", a->out, "CSV output x,y,z,region (default: stdout)");
   return {q, [a] { return run_query(*a); }};
 }

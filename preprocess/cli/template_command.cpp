@@ -19,7 +19,8 @@ namespace {
 int write_template(const Result<geo::TriMesh>& mesh, const std::string& path) {
   if (!mesh.ok()) return fail(mesh.status());
   if (Status s = write_tri_mesh(path, *mesh); !s.ok()) return fail(s);
-  std::printf("%s: %zu vertices, %zu triangles\n", path.c_str(), mesh->num_vertices(), mesh->num_triangles());
+  std::printf("%s: %zu vertices, %zu triangles\n", path.c_str(), mesh->num_vertices(),
+              mesh->num_triangles());
   return 0;
 }
 
@@ -55,7 +56,8 @@ int run_grasp_motion(const TemplateArgs& a) {
   if (Status st = body::write_bvh(a.grasp_out, m.motion, a.grasp_scale); !st.ok()) return fail(st);
   int touching = 0;
   for (const std::uint8_t t : m.touching) touching += std::popcount(static_cast<unsigned>(t));
-  std::printf("%s: %zu frames, %d fingertip contacts\n", a.grasp_out.c_str(), m.motion.frames.size(), touching);
+  std::printf("%s: %zu frames, %d fingertip contacts\n", a.grasp_out.c_str(),
+              m.motion.frames.size(), touching);
   return 0;
 }
 
@@ -65,7 +67,8 @@ Command add_template_command(CLI::App& app) {
   auto a = std::make_shared<TemplateArgs>();
   auto* tmpl = app.add_subcommand("template", "Write a procedural test object");
   tmpl->require_subcommand(1);
-  auto* tc = tmpl->add_subcommand("chair", "Parametric chair (same triangulation for all parameters)");
+  auto* tc =
+      tmpl->add_subcommand("chair", "Parametric chair (same triangulation for all parameters)");
   tc->add_option("--out", a->chair_out, "Output mesh file")->required();
   tc->add_option("--seat-height", a->chair.seat_height_m, "metres");
   tc->add_option("--seat-width", a->chair.seat_width_m, "metres");
@@ -90,21 +93,25 @@ Command add_template_command(CLI::App& app) {
   ts->add_option("--seat-height", a->sit.seat_height_m, "metres (default 0.45)");
   ts->add_option("--body-height", a->sit.body_height_m, "metres (default 1.75)");
   ts->add_option("--units", a->sit_scale, "metres per BVH unit (default 0.01: centimetres)");
-  auto* tgm = tmpl->add_subcommand("grasp-motion",
-                                   "Scripted MANO-16 hand grasping a template glass and sliding on it (BVH)");
+  auto* tgm = tmpl->add_subcommand(
+      "grasp-motion", "Scripted MANO-16 hand grasping a template glass and sliding on it (BVH)");
   tgm->add_option("--out", a->grasp_out, "Output BVH file")->required();
-  tgm->add_option("--height", a->grasp_glass.height_m, "the glass's height, metres (as template glass)");
+  tgm->add_option("--height", a->grasp_glass.height_m,
+                  "the glass's height, metres (as template glass)");
   tgm->add_option("--bottom-radius", a->grasp_glass.bottom_radius_m, "metres");
   tgm->add_option("--top-radius", a->grasp_glass.top_radius_m, "metres");
   tgm->add_option("--wall", a->grasp_glass.wall_thickness_m, "metres");
   tgm->add_option("--base", a->grasp_glass.base_thickness_m, "metres");
-  tgm->add_option("--grasp-height", a->grasp.grasp_height_m, "centre of the slide along the glass, metres");
+  tgm->add_option("--grasp-height", a->grasp.grasp_height_m,
+                  "centre of the slide along the glass, metres");
   tgm->add_option("--slide", a->grasp.slide_m, "slide amplitude, metres");
   tgm->add_option("--frames", a->grasp.frames, "number of frames (30 fps)");
   tgm->add_option("--units", a->grasp_scale, "metres per BVH unit (default 0.01: centimetres)");
   return {tmpl, [a, tc, tg, ts, tgm] {
-            if (tc->parsed()) return write_template(assets::make_chair(a->chair, a->chair_tmpl), a->chair_out);
-            if (tg->parsed()) return write_template(assets::make_glass(a->glass, a->glass_tmpl), a->glass_out);
+            if (tc->parsed())
+              return write_template(assets::make_chair(a->chair, a->chair_tmpl), a->chair_out);
+            if (tg->parsed())
+              return write_template(assets::make_glass(a->glass, a->glass_tmpl), a->glass_out);
             if (ts->parsed()) return run_sit_motion(*a);
             if (tgm->parsed()) return run_grasp_motion(*a);
             return 0;

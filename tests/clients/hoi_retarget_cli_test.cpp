@@ -1,11 +1,11 @@
 // hoi-retarget end to end: the real binaries, real files, bad input.
+#include <gtest/gtest.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-
-#include <gtest/gtest.h>
 
 #include "core/body/bvh.h"
 
@@ -43,16 +43,21 @@ double max_difference(const hoi::body::Motion& a, const hoi::body::Motion& b) {
   for (std::size_t f = 0; f < a.frames.size(); ++f) {
     hoi::body::forward_kinematics(a.skeleton, a.frames[f], &fa);
     hoi::body::forward_kinematics(b.skeleton, b.frames[f], &fb);
-    for (std::size_t j = 0; j < fa.positions.size(); ++j) worst = std::max(worst, (fa.positions[j] - fb.positions[j]).norm());
+    for (std::size_t j = 0; j < fa.positions.size(); ++j)
+      worst = std::max(worst, (fa.positions[j] - fb.positions[j]).norm());
   }
   return worst;
 }
 
 TEST_F(RetargetCli, IdentityMapKeepsTheMotionAndTheFile) {
-  ASSERT_EQ(run(std::string(HOI_PREPROCESS_BIN) + " template sit-motion --out " + path("sit.bvh")), 0);
+  ASSERT_EQ(run(std::string(HOI_PREPROCESS_BIN) + " template sit-motion --out " + path("sit.bvh")),
+            0);
   std::string out;
-  ASSERT_EQ(run(std::string(HOI_RETARGET_BIN) + " --motion " + path("sit.bvh") + " --out " + path("id.bvh") +
-                    " --metrics " + path("m.json"), &out), 0) << out;
+  ASSERT_EQ(run(std::string(HOI_RETARGET_BIN) + " --motion " + path("sit.bvh") + " --out " +
+                    path("id.bvh") + " --metrics " + path("m.json"),
+                &out),
+            0)
+      << out;
   auto a = hoi::body::read_bvh(path("sit.bvh"), 0.01);
   auto b = hoi::body::read_bvh(path("id.bvh"), 0.01);
   ASSERT_TRUE(a.ok() && b.ok());
@@ -63,23 +68,27 @@ TEST_F(RetargetCli, IdentityMapKeepsTheMotionAndTheFile) {
   std::ifstream m(path("m.json"));
   std::stringstream ss;
   ss << m.rdbuf();
-  for (const char* key : {"median_ms", "p99_ms", "contact_distance_error_cm", "ep_residual_cm", "direction_error_deg",
-                          "penetration_cm", "raw_penetration_cm", "balance_agreement", "jitter_m_per_s2", "bone_length_error_m",
-                          "foot_sliding_cm_per_contact_frame"}) {
+  for (const char* key :
+       {"median_ms", "p99_ms", "contact_distance_error_cm", "ep_residual_cm", "direction_error_deg",
+        "penetration_cm", "raw_penetration_cm", "balance_agreement", "jitter_m_per_s2",
+        "bone_length_error_m", "foot_sliding_cm_per_contact_frame"}) {
     EXPECT_NE(ss.str().find(key), std::string::npos) << key;
   }
 }
 
 TEST_F(RetargetCli, ObjectPosesMoveTheOutput) {
-  ASSERT_EQ(run(std::string(HOI_PREPROCESS_BIN) + " template sit-motion --out " + path("sit.bvh")), 0);
+  ASSERT_EQ(run(std::string(HOI_PREPROCESS_BIN) + " template sit-motion --out " + path("sit.bvh")),
+            0);
   // The object stands 1 m along +x in the input and 2 m along -z, turned 90°, in the output.
-  ASSERT_EQ(run(std::string(HOI_RETARGET_BIN) + " --motion " + path("sit.bvh") + " --out " + path("moved.bvh") +
-                " --source-pose 1,0,0,0 --target-pose 0,0,-2,90"), 0);
+  ASSERT_EQ(run(std::string(HOI_RETARGET_BIN) + " --motion " + path("sit.bvh") + " --out " +
+                path("moved.bvh") + " --source-pose 1,0,0,0 --target-pose 0,0,-2,90"),
+            0);
   auto a = hoi::body::read_bvh(path("sit.bvh"), 0.01);
   auto b = hoi::body::read_bvh(path("moved.bvh"), 0.01);
   ASSERT_TRUE(a.ok() && b.ok());
   const hoi::Vec3 p = a->frames[0].root_position - hoi::Vec3(1, 0, 0);
-  const hoi::Vec3 expected = Eigen::AngleAxisd(M_PI / 2, hoi::Vec3::UnitY()) * p + hoi::Vec3(0, 0, -2);
+  const hoi::Vec3 expected =
+      Eigen::AngleAxisd(M_PI / 2, hoi::Vec3::UnitY()) * p + hoi::Vec3(0, 0, -2);
   EXPECT_LT((b->frames[0].root_position - expected).norm(), 1e-6);
 }
 
@@ -89,30 +98,60 @@ TEST_F(RetargetCli, BadInputGivesClearErrors) {
   EXPECT_EQ(run(bin + " --motion " + path("missing.bvh") + " --out " + path("x.bvh"), &out), 2);
   EXPECT_NE(out.find("cannot open"), std::string::npos) << out;
   std::ofstream(path("bad.bvh")) << "HIERARCHY\nROOT a\n{\n OFFSET 0 0\n}\n";
-  EXPECT_EQ(run(bin + " --motion " + path("bad.bvh") + " --scale 1 --out " + path("x.bvh"), &out), 2);
+  EXPECT_EQ(run(bin + " --motion " + path("bad.bvh") + " --scale 1 --out " + path("x.bvh"), &out),
+            2);
   EXPECT_NE(out.find("BVH line"), std::string::npos) << out;
-  ASSERT_EQ(run(std::string(HOI_PREPROCESS_BIN) + " template sit-motion --out " + path("sit.bvh")), 0);
-  EXPECT_EQ(run(bin + " --motion " + path("sit.bvh") + " --out " + path("x.bvh") + " --source-pose 1,2", &out), 2);
+  ASSERT_EQ(run(std::string(HOI_PREPROCESS_BIN) + " template sit-motion --out " + path("sit.bvh")),
+            0);
+  EXPECT_EQ(
+      run(bin + " --motion " + path("sit.bvh") + " --out " + path("x.bvh") + " --source-pose 1,2",
+          &out),
+      2);
   EXPECT_NE(out.find("X,Y,Z,YAW"), std::string::npos) << out;
-  EXPECT_EQ(run(bin + " --motion " + path("sit.bvh") + " --out " + path("x.bvh") + " --preset sofa", &out), 2);
-  EXPECT_EQ(run(bin + " --motion " + path("sit.bvh") + " --out " + path("x.bvh") + " --map " + path("no.hoimap"), &out), 2);
-  EXPECT_EQ(run(bin + " --motion " + path("sit.bvh") + " --out " + path("x.bvh") + " --follow 0", &out), 2);
+  EXPECT_EQ(run(bin + " --motion " + path("sit.bvh") + " --out " + path("x.bvh") + " --preset sofa",
+                &out),
+            2);
+  EXPECT_EQ(run(bin + " --motion " + path("sit.bvh") + " --out " + path("x.bvh") + " --map " +
+                    path("no.hoimap"),
+                &out),
+            2);
+  EXPECT_EQ(
+      run(bin + " --motion " + path("sit.bvh") + " --out " + path("x.bvh") + " --follow 0", &out),
+      2);
   EXPECT_EQ(run(bin + " --motion x.amc --out " + path("x.bvh"), &out), 2);
   EXPECT_NE(out.find("--skeleton"), std::string::npos) << out;
   EXPECT_EQ(run(bin + " --motion x.amc --skeleton x.asf --out " + path("x.bvh"), &out), 2);
   EXPECT_NE(out.find("cannot open"), std::string::npos) << out;
-  EXPECT_EQ(run(bin + " --motion " + path("sit.bvh") + " --out " + path("x.bvh") + " --baseline none", &out), 2);
+  EXPECT_EQ(
+      run(bin + " --motion " + path("sit.bvh") + " --out " + path("x.bvh") + " --baseline none",
+          &out),
+      2);
   EXPECT_NE(out.find("--baseline"), std::string::npos) << out;
-  EXPECT_EQ(run(bin + " --motion " + path("sit.bvh") + " --out " + path("x.bvh") + " --baseline no-ik", &out), 2);
+  EXPECT_EQ(
+      run(bin + " --motion " + path("sit.bvh") + " --out " + path("x.bvh") + " --baseline no-ik",
+          &out),
+      2);
   EXPECT_NE(out.find("no joint rotations"), std::string::npos) << out;
   EXPECT_EQ(run(bin + " --motion " + path("sit.bvh"), &out), 2);
   EXPECT_NE(out.find("nothing to write"), std::string::npos) << out;
-  EXPECT_EQ(run(bin + " --motion " + path("sit.bvh") + " --joint-map mano --metrics " + path("m.json"), &out), 2);
+  EXPECT_EQ(
+      run(bin + " --motion " + path("sit.bvh") + " --joint-map mano --metrics " + path("m.json"),
+          &out),
+      2);
   EXPECT_NE(out.find("16-joint MANO hand"), std::string::npos) << out;
-  EXPECT_EQ(run(bin + " --motion " + path("sit.bvh") + " --out " + path("x.bvh") + " --weights 1,2,3", &out), 2);
+  EXPECT_EQ(
+      run(bin + " --motion " + path("sit.bvh") + " --out " + path("x.bvh") + " --weights 1,2,3",
+          &out),
+      2);
   EXPECT_NE(out.find("LP,LD,LT,LB"), std::string::npos) << out;
-  EXPECT_EQ(run(bin + " --motion " + path("sit.bvh") + " --out " + path("x.bvh") + " --weights 1,1,1,-1", &out), 2);
-  EXPECT_EQ(run(bin + " --motion " + path("sit.bvh") + " --out " + path("x.bvh") + " --weights 1.3,1,0.9,0", &out), 0)
+  EXPECT_EQ(
+      run(bin + " --motion " + path("sit.bvh") + " --out " + path("x.bvh") + " --weights 1,1,1,-1",
+          &out),
+      2);
+  EXPECT_EQ(run(bin + " --motion " + path("sit.bvh") + " --out " + path("x.bvh") +
+                    " --weights 1.3,1,0.9,0",
+                &out),
+            0)
       << out;
 }
 
@@ -120,11 +159,16 @@ TEST_F(RetargetCli, BadInputGivesClearErrors) {
 // identity map, copy and ours agree; the grasp motion runs through --joint-map mano.
 TEST_F(RetargetCli, FramesPositionsAndBaselines) {
   const std::string bin = HOI_RETARGET_BIN;
-  ASSERT_EQ(run(std::string(HOI_PREPROCESS_BIN) + " template sit-motion --out " + path("sit.bvh")), 0);
+  ASSERT_EQ(run(std::string(HOI_PREPROCESS_BIN) + " template sit-motion --out " + path("sit.bvh")),
+            0);
   std::string out;
   for (const char* b : {"ours", "copy", "no-ik"}) {
-    ASSERT_EQ(run(bin + " --motion " + path("sit.bvh") + " --baseline " + b + " --frames " + path(std::string(b) + ".csv") +
-                      " --positions " + path(std::string(b) + "_pos.csv"), &out), 0) << out;
+    ASSERT_EQ(
+        run(bin + " --motion " + path("sit.bvh") + " --baseline " + b + " --frames " +
+                path(std::string(b) + ".csv") + " --positions " + path(std::string(b) + "_pos.csv"),
+            &out),
+        0)
+        << out;
   }
   auto lines = [&](const std::string& f) {
     std::ifstream in(path(f));
@@ -145,15 +189,26 @@ TEST_F(RetargetCli, FramesPositionsAndBaselines) {
     double worst = 0;
     for (std::size_t i = 1; i < p.size(); ++i) {
       double v[6];
-      const std::size_t c = p[i].find(',', p[i].find(',', p[i].find(',', p[i].find(',', p[i].find(',') + 1) + 1) + 1) + 1);
-      ASSERT_EQ(std::sscanf(p[i].c_str() + c + 1, "%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2], &v[3], &v[4], &v[5]), 6);
+      const std::size_t c = p[i].find(
+          ',', p[i].find(',', p[i].find(',', p[i].find(',', p[i].find(',') + 1) + 1) + 1) + 1);
+      ASSERT_EQ(std::sscanf(p[i].c_str() + c + 1, "%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2],
+                            &v[3], &v[4], &v[5]),
+                6);
       for (int k = 0; k < 3; ++k) worst = std::max(worst, std::abs(v[k] - v[k + 3]));
     }
     EXPECT_LT(worst, 1e-3) << b;
   }
-  ASSERT_EQ(run(std::string(HOI_PREPROCESS_BIN) + " template grasp-motion --out " + path("grasp.bvh"), &out), 0) << out;
-  ASSERT_EQ(run(bin + " --motion " + path("grasp.bvh") + " --scale 0.01 --joint-map mano --preset hand-glass --out " +
-                    path("g.bvh") + " --metrics " + path("g.json"), &out), 0) << out;
+  ASSERT_EQ(
+      run(std::string(HOI_PREPROCESS_BIN) + " template grasp-motion --out " + path("grasp.bvh"),
+          &out),
+      0)
+      << out;
+  ASSERT_EQ(run(bin + " --motion " + path("grasp.bvh") +
+                    " --scale 0.01 --joint-map mano --preset hand-glass --out " + path("g.bvh") +
+                    " --metrics " + path("g.json"),
+                &out),
+            0)
+      << out;
 }
 
 }  // namespace

@@ -9,8 +9,8 @@
 #include <cmath>
 
 #include "core/assets/chair_template.h"
-#include "hoi/v1/retarget.pb.h"
 #include "core/body/joint_map.h"
+#include "hoi/v1/retarget.pb.h"
 
 namespace hoi::quality {
 namespace {

@@ -2,15 +2,14 @@
 // bodies of every method, validation — on a real room and store (a temp directory). With
 // the right token, since a wrong one stops at the door (tested elsewhere). Nothing may crash
 // and every reply is a status the Twirp mapping knows, with a JSON error body on failure.
+#include <google/protobuf/stubs/logging.h>
 #include <unistd.h>
 
 #include <array>
+#include <boost/asio/thread_pool.hpp>
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
-
-#include <boost/asio/thread_pool.hpp>
-#include <google/protobuf/stubs/logging.h>
 
 #include "server/admin.h"
 #include "tests/fuzz/fuzz_driver.h"
@@ -52,9 +51,9 @@ World& world() {
   return *w;
 }
 
-constexpr std::array<const char*, 11> kMethods = {"RegisterPair", "GetJob",       "CancelJob", "ListJobs",
-                                                  "ListPairs",    "GetPair",      "RemovePair", "ListSessions",
-                                                  "ReloadConfig", "NoSuchMethod", ""};
+constexpr std::array<const char*, 11> kMethods = {
+    "RegisterPair", "GetJob",       "CancelJob",    "ListJobs",     "ListPairs", "GetPair",
+    "RemovePair",   "ListSessions", "ReloadConfig", "NoSuchMethod", ""};
 
 }  // namespace
 
@@ -71,7 +70,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // Through the route table, as the daemon's HTTP session runs it (routing included).
   const hoi::srv::HttpResponse r = w.router.respond(req);
   const unsigned status = r.result_int();
-  static const std::array<unsigned, 12> known = {200, 400, 401, 403, 404, 408, 409, 412, 429, 500, 501, 503};
+  static const std::array<unsigned, 12> known = {200, 400, 401, 403, 404, 408,
+                                                 409, 412, 429, 500, 501, 503};
   bool ok = false;
   for (unsigned s : known) ok = ok || status == s;
   if (!ok) __builtin_trap();
@@ -87,8 +87,11 @@ std::vector<std::string> hoi_fuzz_seeds() {
     return std::string(1, static_cast<char>(method)) + std::string(1, binary ? '\1' : '\0') + body;
   };
   return {
-      seed(0, false, R"({"pair_id":"p","map_path":"/nonexistent.hoimap","target_object":"chair","preset":"bike"})"),
-      seed(0, false, R"({"pair_id":"q","spec_yaml":"version: 1\n","allow_folds":true,"replace":true})"),
+      seed(
+          0, false,
+          R"({"pair_id":"p","map_path":"/nonexistent.hoimap","target_object":"chair","preset":"bike"})"),
+      seed(0, false,
+           R"({"pair_id":"q","spec_yaml":"version: 1\n","allow_folds":true,"replace":true})"),
       seed(0, false, R"({"pair_id":"r","spec_path":"/tmp","follow":0.5,"contact_distance_m":0.1})"),
       seed(1, false, R"({"job_id":"job-1"})"),
       seed(2, false, R"({"job_id":"job-2"})"),

@@ -4,13 +4,13 @@
 // report or HOI_CHECK failure fails the ctest.
 //   fuzz_x [iterations=20000] [seed=1]
 //   fuzz_x --write-seeds DIR    writes the seeds as files (the libFuzzer seed corpus)
+#include "tests/fuzz/fuzz_driver.h"
+
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <random>
-
-#include "tests/fuzz/fuzz_driver.h"
 
 int main(int argc, char** argv) {
   if (argc == 3 && std::strcmp(argv[1], "--write-seeds") == 0) {

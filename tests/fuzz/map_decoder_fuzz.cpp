@@ -26,7 +26,8 @@ std::vector<std::string> map_seed_files() {
   hoi::map::MapData d;
   d.source_positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0},
                         {0, 0, 1}, {1, 0, 1}, {0, 1, 1}, {1, 1, 1}};
-  for (const auto& p : d.source_positions) d.target_positions.push_back(hoi::Vec3(1.5 * p.x(), p.y(), p.z()));
+  for (const auto& p : d.source_positions)
+    d.target_positions.push_back(hoi::Vec3(1.5 * p.x(), p.y(), p.z()));
   d.tets = {{0, 1, 2, 4}, {1, 3, 2, 7}, {1, 4, 5, 7}, {2, 7, 6, 4}, {1, 2, 4, 7}};
   for (auto& t : d.tets) {
     if (hoi::geo::signed_tet_volume(d.source_positions[static_cast<std::size_t>(t[0])],

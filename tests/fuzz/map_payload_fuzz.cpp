@@ -1,8 +1,8 @@
 // Fuzz target: the .hoimap payload parser and validator behind a valid header and checksum,
 // which the raw-bytes target almost never gets past.
-#include <string_view>
-
 #include <google/protobuf/stubs/logging.h>
+
+#include <string_view>
 
 #include "core/map/map_file.h"
 #include "core/map/spatial_map.h"

@@ -10,7 +10,8 @@
 #include "tests/fuzz/fuzz_driver.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  auto m = hoi::geo::parse_obj(std::string_view(reinterpret_cast<const char*>(data), size), "fuzz.obj");
+  auto m =
+      hoi::geo::parse_obj(std::string_view(reinterpret_cast<const char*>(data), size), "fuzz.obj");
   if (!m.ok()) {
     if (m.status().message().find("fuzz.obj:") != 0) __builtin_trap();  // errors name the line
     return 0;
@@ -34,14 +35,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     text += buf;
   }
   auto again = hoi::geo::parse_obj(text, "again.obj");
-  if (!again.ok() || again->positions != m->positions || again->triangles != m->triangles) __builtin_trap();
+  if (!again.ok() || again->positions != m->positions || again->triangles != m->triangles)
+    __builtin_trap();
   return 0;
 }
 
 std::vector<std::string> hoi_fuzz_seeds() {
   return {
       "# a tetrahedron\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n",
-      "o soup\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nvt 0 0\nvn 0 0 1\nf 1/1/1 2/1/1 3/1/1\nf 2//1 1//1 4//1\n"
+      "o soup\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nvt 0 0\nvn 0 0 1\nf 1/1/1 2/1/1 "
+      "3/1/1\nf 2//1 1//1 4//1\n"
       "f -5 -4 -1\nf 1 2 3 5\n",
   };
 }

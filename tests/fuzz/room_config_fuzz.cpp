@@ -5,8 +5,8 @@
 #include "tests/fuzz/fuzz_driver.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  auto r = hoi::srv::parse_room_config(std::string_view(reinterpret_cast<const char*>(data), size), "/tmp",
-                                       "fuzz.yaml", /*check_files=*/false);
+  auto r = hoi::srv::parse_room_config(std::string_view(reinterpret_cast<const char*>(data), size),
+                                       "/tmp", "fuzz.yaml", /*check_files=*/false);
   if (!r.ok() && r.status().message().empty()) __builtin_trap();
   return 0;
 }

@@ -3,6 +3,8 @@
 // reader; each message is parsed as an Envelope and, as the daemon does, Hellos go through
 // the version check and skeleton decoding and frames through frame validation against the
 // decoded skeleton (or SMPL-22). Nothing may crash, and what is accepted must be sane.
+#include <google/protobuf/stubs/logging.h>
+
 #include <cmath>
 #include <string_view>
 
@@ -11,8 +13,6 @@
 #include "protocol/framing.h"
 #include "protocol/recording.h"
 #include "tests/fuzz/fuzz_driver.h"
-
-#include <google/protobuf/stubs/logging.h>
 
 namespace {
 
@@ -23,7 +23,8 @@ const bool kQuiet = [] {
   return true;
 }();
 
-void check_envelope(const hoi::v1::Envelope& e, hoi::body::Skeleton* skeleton, hoi::body::Pose* pose) {
+void check_envelope(const hoi::v1::Envelope& e, hoi::body::Skeleton* skeleton,
+                    hoi::body::Pose* pose) {
   if (e.has_hello()) {
     (void)hoi::wire::check_version(e.hello());
     (void)hoi::wire::valid_name(e.hello().performer());
@@ -64,7 +65,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       auto got = reader.next(&msg);
       if (!got.ok() || !*got) break;
       if (msg.size() > 4096) __builtin_trap();  // the limit holds
-      if (e.ParseFromArray(msg.data(), static_cast<int>(msg.size()))) check_envelope(e, &skeleton, &pose);
+      if (e.ParseFromArray(msg.data(), static_cast<int>(msg.size())))
+        check_envelope(e, &skeleton, &pose);
     }
     if (reader.buffered() > 4096 + 10 + 64) __builtin_trap();  // never buffers past the limit
   }

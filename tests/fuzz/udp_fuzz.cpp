@@ -2,20 +2,19 @@
 // one performer on a real (hand-built) map: datagrams of any bytes, and — when the first byte
 // is odd — decodable envelopes given the performer's live session token, so mutated frames
 // reach frame validation and the solver on the worker pool. Nothing may crash.
+#include <google/protobuf/arena.h>
+#include <google/protobuf/stubs/logging.h>
 #include <unistd.h>
 
+#include <boost/asio/thread_pool.hpp>
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
 
-#include <boost/asio/thread_pool.hpp>
-#include <google/protobuf/arena.h>
-#include <google/protobuf/stubs/logging.h>
-
 #include "core/body/joint_map.h"
 #include "core/map/map_file.h"
-#include "server/listeners.h"
 #include "protocol/codec.h"
+#include "server/listeners.h"
 #include "tests/core/map/test_maps.h"
 #include "tests/fuzz/fuzz_driver.h"
 
@@ -36,8 +35,9 @@ struct World {
     hoi::srv::PairConfig pc;
     pc.id = "p";
     pc.map = dir + "/grid.hoimap";
-    if (!hoi::map::write_map_file(pc.map, hoi::test::make_test_map(hoi::test::floor_preserving_affine(),
-                                                                   hoi::test::floor_preserving_shift(), true))
+    if (!hoi::map::write_map_file(
+             pc.map, hoi::test::make_test_map(hoi::test::floor_preserving_affine(),
+                                              hoi::test::floor_preserving_shift(), true))
              .ok()) {
       std::abort();
     }

@@ -1,10 +1,10 @@
 #include "preprocess/build_map.h"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <random>
-
-#include <gtest/gtest.h>
 
 #include "core/geometry/winding_number.h"
 #include "core/map/map_file.h"
@@ -72,13 +72,20 @@ TEST(BuildMap, SplittingFixedEdgesLeavesNoWhollyFixedTet) {
   auto space = build_interaction_space(chair, chair, opt);
   ASSERT_TRUE(space.ok()) << space.status().to_string();
   const InteractionSpace before = *space;
-  auto fixed = [&](std::int32_t v) { return (space->vertex_flags[static_cast<std::size_t>(v)] & (map::kVertexInner | map::kVertexOuter)) != 0; };
-  auto wholly_fixed = [&](const geo::Tet& t) { return fixed(t[0]) && fixed(t[1]) && fixed(t[2]) && fixed(t[3]); };
-  const auto count_before = std::count_if(space->mesh.tets.begin(), space->mesh.tets.end(), wholly_fixed);
+  auto fixed = [&](std::int32_t v) {
+    return (space->vertex_flags[static_cast<std::size_t>(v)] &
+            (map::kVertexInner | map::kVertexOuter)) != 0;
+  };
+  auto wholly_fixed = [&](const geo::Tet& t) {
+    return fixed(t[0]) && fixed(t[1]) && fixed(t[2]) && fixed(t[3]);
+  };
+  const auto count_before =
+      std::count_if(space->mesh.tets.begin(), space->mesh.tets.end(), wholly_fixed);
   ASSERT_GT(count_before, 0) << "the case shows nothing";
   const int splits = split_fixed_edges(&*space, true);
   EXPECT_GT(splits, 0);
-  EXPECT_EQ(space->mesh.positions.size(), before.mesh.positions.size() + static_cast<std::size_t>(splits));
+  EXPECT_EQ(space->mesh.positions.size(),
+            before.mesh.positions.size() + static_cast<std::size_t>(splits));
   EXPECT_EQ(space->vertex_flags.size(), space->mesh.positions.size());
   EXPECT_EQ(space->tet_regions.size(), space->mesh.tets.size());
   EXPECT_EQ(std::count_if(space->mesh.tets.begin(), space->mesh.tets.end(), wholly_fixed), 0);
@@ -87,7 +94,8 @@ TEST(BuildMap, SplittingFixedEdgesLeavesNoWhollyFixedTet) {
     ASSERT_EQ(space->vertex_flags[v], before.vertex_flags[v]);
   }
   double volume_before = 0.0, volume_after = 0.0;
-  for (std::size_t t = 0; t < before.mesh.tets.size(); ++t) volume_before += geo::signed_tet_volume(before.mesh, t);
+  for (std::size_t t = 0; t < before.mesh.tets.size(); ++t)
+    volume_before += geo::signed_tet_volume(before.mesh, t);
   for (std::size_t t = 0; t < space->mesh.tets.size(); ++t) {
     const double v = geo::signed_tet_volume(space->mesh, t);
     EXPECT_GT(v, 0.0) << "tet " << t;
@@ -110,7 +118,8 @@ TEST(BuildMap, SplittingFixedEdgesLeavesNoWhollyFixedTet) {
 TEST(BuildMap, LowerChairIsFoldFreeAndPreservesSurfaceFloorAndOutside) {
   const geo::TriMesh src = test::chair({}, 2);
   const geo::TriMesh dst = test::chair(
-      {.seat_height_m = 0.30, .seat_width_m = 0.70, .back_height_m = 0.6, .back_angle_rad = 0.5}, 2);
+      {.seat_height_m = 0.30, .seat_width_m = 0.70, .back_height_m = 0.6, .back_angle_rad = 0.5},
+      2);
   auto sm = build(src, dst, floor_options());
   ASSERT_TRUE(sm);
   const map::MapData& d = sm->data();
@@ -195,8 +204,10 @@ TEST(BuildMap, MapIsContinuousAcrossEAndTheInnerSurface) {
   for (int i = 0; i < 300; ++i) {
     const test::SurfacePoint s = test::random_surface_point(i1, rng);
     const auto& t = i1.triangles[s.triangle];
-    const Vec3 n = (i1.positions[static_cast<std::size_t>(t[1])] - i1.positions[static_cast<std::size_t>(t[0])])
-                       .cross(i1.positions[static_cast<std::size_t>(t[2])] - i1.positions[static_cast<std::size_t>(t[0])])
+    const Vec3 n = (i1.positions[static_cast<std::size_t>(t[1])] -
+                    i1.positions[static_cast<std::size_t>(t[0])])
+                       .cross(i1.positions[static_cast<std::size_t>(t[2])] -
+                              i1.positions[static_cast<std::size_t>(t[0])])
                        .normalized();
     const Vec3 p = test::evaluate(i1, s);
     const map::MappedPoint out = sm->map_point(p + delta * n);
@@ -218,13 +229,15 @@ TEST(BuildMap, ChairPairsAcrossTheParameterRangeAreFoldFree) {
     auto sm = build(src, test::chair(p, 1), floor_options());
     ASSERT_TRUE(sm);
     EXPECT_EQ(sm->data().stats.inverted_tets_after, 0u)
-        << "seat " << p.seat_height_m << " width " << p.seat_width_m << " angle " << p.back_angle_rad;
+        << "seat " << p.seat_height_m << " width " << p.seat_width_m << " angle "
+        << p.back_angle_rad;
   }
 }
 
 TEST(BuildMap, GlassPairFullBallIsFoldFree) {
   const geo::TriMesh g1 = assets::make_glass({}).value();
-  const geo::TriMesh g2 = assets::make_glass({.height_m = 0.2, .bottom_radius_m = 0.025, .top_radius_m = 0.03}).value();
+  const geo::TriMesh g2 =
+      assets::make_glass({.height_m = 0.2, .bottom_radius_m = 0.025, .top_radius_m = 0.03}).value();
   auto sm = build(g1, g2, {});
   ASSERT_TRUE(sm);
   EXPECT_FALSE(sm->floor_mode());
@@ -252,7 +265,8 @@ TEST(BuildMap, FileRoundTripAnswersTheSameQueries) {
   const geo::TriMesh dst = test::chair({.seat_height_m = 0.4}, 1);
   auto data = build_map(src, dst, floor_options());
   ASSERT_TRUE(data.ok());
-  const std::string path = (std::filesystem::path(::testing::TempDir()) / "roundtrip.hoimap").string();
+  const std::string path =
+      (std::filesystem::path(::testing::TempDir()) / "roundtrip.hoimap").string();
   ASSERT_TRUE(map::write_map_file(path, *data).ok());
   auto read = map::read_map_file(path);
   ASSERT_TRUE(read.ok()) << read.status().to_string();
@@ -274,7 +288,8 @@ TEST(BuildMap, FileRoundTripAnswersTheSameQueries) {
 // Real third-party data: the rpt wine glass (closed, genus 0; SOURCES.md) against a taller,
 // thinner copy of itself. Skips when ../shared/data is absent (a user's clone).
 TEST(BuildMap, RealWineGlassToTallerGlass) {
-  const std::string path = std::string(HOI_SHARED_DATA_DIR) + "/objects/glasses/rpt_wine_glass/wine_glass.obj";
+  const std::string path =
+      std::string(HOI_SHARED_DATA_DIR) + "/objects/glasses/rpt_wine_glass/wine_glass.obj";
   if (!std::filesystem::exists(path)) GTEST_SKIP() << "no shared data at " << path;
   auto raw = read_tri_mesh(path);
   ASSERT_TRUE(raw.ok()) << raw.status().to_string();
@@ -296,7 +311,8 @@ TEST(BuildMap, RealWineGlassToTallerGlass) {
   std::mt19937 rng(4);
   for (int i = 0; i < 200; ++i) {
     const test::SurfacePoint s = test::random_surface_point(src, rng);
-    EXPECT_LT((sm->map_point(test::evaluate(src, s)).p_in_target - test::evaluate(dst, s)).norm(), 1e-9);
+    EXPECT_LT((sm->map_point(test::evaluate(src, s)).p_in_target - test::evaluate(dst, s)).norm(),
+              1e-9);
   }
 }
 

@@ -1,8 +1,8 @@
 #include "preprocess/clean.h"
 
-#include <numbers>
-
 #include <gtest/gtest.h>
+
+#include <numbers>
 
 #include "core/geometry/closest_point.h"
 #include "tests/preprocess/test_meshes.h"
@@ -48,7 +48,8 @@ TEST(Decimate, KeepsAClosedGenus0SurfaceCloseToTheOriginal) {
   EXPECT_EQ(s.vertices_before, static_cast<int>(dense->num_vertices()));
   EXPECT_TRUE(geo::check_closed_oriented_manifold(*small).ok());
   EXPECT_EQ(geo::euler_characteristic(*small), 2);
-  EXPECT_NEAR(geo::signed_volume(*small), geo::signed_volume(*dense), 0.05 * geo::signed_volume(*dense));
+  EXPECT_NEAR(geo::signed_volume(*small), geo::signed_volume(*dense),
+              0.05 * geo::signed_volume(*dense));
   const geo::TriangleTree tree(*dense);
   double worst = 0;
   for (const Vec3& p : small->positions) worst = std::max(worst, tree.closest(p).distance);
@@ -84,11 +85,11 @@ TEST(ShrinkWrap, ShrinksTheGenus0SurfaceBackOntoTheRawMesh) {
   ShrinkSummary s;
   auto out = shrink_wrap(*dec, chair, {.max_steps = 60}, &s);
   ASSERT_TRUE(out.ok()) << out.status().to_string();
-  std::printf("shrink: mean offset %.4f -> %.4f m (max %.4f m) in %d steps, %.2f s\n", s.initial_mean_offset_m,
-              s.mean_offset_m, s.max_offset_m, s.steps, s.seconds);
+  std::printf("shrink: mean offset %.4f -> %.4f m (max %.4f m) in %d steps, %.2f s\n",
+              s.initial_mean_offset_m, s.mean_offset_m, s.max_offset_m, s.steps, s.seconds);
   EXPECT_LT(s.mean_offset_m, 0.75 * s.initial_mean_offset_m);
   EXPECT_LE(s.max_offset_m, s.initial_max_offset_m + 1e-9);  // nothing is dragged away
-  EXPECT_EQ(out->triangles, dec->triangles);  // vertices move, connectivity stays
+  EXPECT_EQ(out->triangles, dec->triangles);                 // vertices move, connectivity stays
   EXPECT_TRUE(geo::check_closed_oriented_manifold(*out).ok());
   EXPECT_EQ(geo::euler_characteristic(*out), 2);
   EXPECT_TRUE(geo::find_self_intersections(*out).empty());
@@ -110,17 +111,21 @@ void expect_faithful(const geo::TriMesh& raw, const char* what) {
   EXPECT_TRUE(geo::check_closed_oriented_manifold(*out).ok()) << what;
   EXPECT_EQ(geo::euler_characteristic(*out), 2) << what;
   const SurfaceDeviation& d = s.deviation;
-  std::printf("%s: voxel %.4f m, raw->clean p95 %.4f m, clean->raw p95 %.4f m, growth %.3f %.3f %.3f m, "
-              "cut %.4f m2, filled %.4f m2, %.2f s\n",
-              what, s.surface.voxel_m, d.raw_to_surface.p95_m, d.surface_to_raw.p95_m, d.extent_growth_m.x(),
-              d.extent_growth_m.y(), d.extent_growth_m.z(), s.surface.cut_area_m2, s.surface.filled_area_m2, s.seconds);
+  std::printf(
+      "%s: voxel %.4f m, raw->clean p95 %.4f m, clean->raw p95 %.4f m, growth %.3f %.3f %.3f m, "
+      "cut %.4f m2, filled %.4f m2, %.2f s\n",
+      what, s.surface.voxel_m, d.raw_to_surface.p95_m, d.surface_to_raw.p95_m,
+      d.extent_growth_m.x(), d.extent_growth_m.y(), d.extent_growth_m.z(), s.surface.cut_area_m2,
+      s.surface.filled_area_m2, s.seconds);
   EXPECT_LE(d.raw_to_surface.p95_m, 0.01) << what;
   for (int a = 0; a < 3; ++a) EXPECT_LE(d.extent_growth_m[a], 0.02) << what << " axis " << a;
 }
 
 TEST(CleanMesh, ChairOfBoxesStaysWithinACentimetre) { expect_faithful(box_chair(1), "box chair"); }
 
-TEST(CleanMesh, TemplateChairStaysWithinACentimetre) { expect_faithful(test::chair({}), "template chair"); }
+TEST(CleanMesh, TemplateChairStaysWithinACentimetre) {
+  expect_faithful(test::chair({}), "template chair");
+}
 
 }  // namespace
 }  // namespace hoi::pre

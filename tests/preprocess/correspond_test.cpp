@@ -14,7 +14,8 @@ namespace {
 // the target resolution 3 (another connectivity). The truth for source vertex i is vertex i
 // of the target-parameter chair at resolution 2.
 TEST(Correspond, TemplateChairsAgainstKnownTruth) {
-  const assets::ChairParams p2{.seat_height_m = 0.40, .seat_width_m = 0.54, .seat_depth_m = 0.46, .back_angle_rad = 0.25};
+  const assets::ChairParams p2{
+      .seat_height_m = 0.40, .seat_width_m = 0.54, .seat_depth_m = 0.46, .back_angle_rad = 0.25};
   const geo::TriMesh source = assets::make_chair({}, {.armrests = false, .resolution = 2}).value();
   const geo::TriMesh target = assets::make_chair(p2, {.armrests = false, .resolution = 3}).value();
   const geo::TriMesh truth = assets::make_chair(p2, {.armrests = false, .resolution = 2}).value();
@@ -22,12 +23,15 @@ TEST(Correspond, TemplateChairsAgainstKnownTruth) {
   auto out = correspond(source, target, {}, {}, &s);
   ASSERT_TRUE(out.ok()) << out.status().to_string();
   double err = 0;
-  for (std::size_t i = 0; i < truth.positions.size(); ++i) err += (out->positions[i] - truth.positions[i]).norm();
+  for (std::size_t i = 0; i < truth.positions.size(); ++i)
+    err += (out->positions[i] - truth.positions[i]).norm();
   err /= static_cast<double>(truth.positions.size());
   const double size = geo::bounding_box(target).diagonal().norm();
-  std::printf("NICP: mean error to truth %.4f m (%.2f%% of size), residual %.4f / back %.4f m, %d solves, %.2f s%s\n",
-              err, 100 * err / size, s.mean_residual_m, s.mean_back_residual_m, s.solves, s.seconds,
-              s.stopped_by_flip ? ", stopped by a flip" : "");
+  std::printf(
+      "NICP: mean error to truth %.4f m (%.2f%% of size), residual %.4f / back %.4f m, %d solves, "
+      "%.2f s%s\n",
+      err, 100 * err / size, s.mean_residual_m, s.mean_back_residual_m, s.solves, s.seconds,
+      s.stopped_by_flip ? ", stopped by a flip" : "");
   EXPECT_LT(err, 0.02 * size);
   EXPECT_EQ(s.flipped_triangles, 0);
   EXPECT_EQ(out->triangles, source.triangles);
@@ -40,20 +44,25 @@ TEST(Correspond, LandmarksAlignATurnedTarget) {
   const geo::TriMesh source = assets::make_chair({}, {.armrests = false, .resolution = 2}).value();
   const Mat3 turn = Eigen::AngleAxisd(25.0 * M_PI / 180.0, Vec3::UnitY()).toRotationMatrix();
   const Vec3 shift(0.3, 0.0, -0.2);
-  const geo::TriMesh target = test::transformed(assets::make_chair(p2, {.armrests = false, .resolution = 3}).value(), turn, shift);
-  const geo::TriMesh truth = test::transformed(assets::make_chair(p2, {.armrests = false, .resolution = 2}).value(), turn, shift);
+  const geo::TriMesh target = test::transformed(
+      assets::make_chair(p2, {.armrests = false, .resolution = 3}).value(), turn, shift);
+  const geo::TriMesh truth = test::transformed(
+      assets::make_chair(p2, {.armrests = false, .resolution = 2}).value(), turn, shift);
   std::vector<Landmark> landmarks;
-  for (std::size_t i : {std::size_t{0}, source.positions.size() / 3, source.positions.size() / 2, source.positions.size() - 1}) {
+  for (std::size_t i : {std::size_t{0}, source.positions.size() / 3, source.positions.size() / 2,
+                        source.positions.size() - 1}) {
     landmarks.push_back({"v" + std::to_string(i), source.positions[i], truth.positions[i]});
   }
   CorrespondSummary s;
   auto out = correspond(source, target, landmarks, {}, &s);
   ASSERT_TRUE(out.ok()) << out.status().to_string();
   double err = 0;
-  for (std::size_t i = 0; i < truth.positions.size(); ++i) err += (out->positions[i] - truth.positions[i]).norm();
+  for (std::size_t i = 0; i < truth.positions.size(); ++i)
+    err += (out->positions[i] - truth.positions[i]).norm();
   err /= static_cast<double>(truth.positions.size());
   const double size = geo::bounding_box(target).diagonal().norm();
-  std::printf("NICP with landmarks: mean error to truth %.4f m (%.2f%% of size)\n", err, 100 * err / size);
+  std::printf("NICP with landmarks: mean error to truth %.4f m (%.2f%% of size)\n", err,
+              100 * err / size);
   EXPECT_LT(err, 0.02 * size);
   EXPECT_EQ(s.flipped_triangles, 0);
 }
@@ -84,22 +93,27 @@ TEST(Correspond, CleanedTemplateChairsCorrespondWithinTwoPercentOfTheTruth) {
   for (std::size_t i = 0; i < c1->positions.size(); ++i) {
     const geo::ClosestPoint c = tree.closest(c1->positions[i]);
     const auto& t = raw1.triangles[static_cast<std::size_t>(c.triangle)];
-    const Vec3 a = raw1.positions[static_cast<std::size_t>(t[0])], b = raw1.positions[static_cast<std::size_t>(t[1])],
+    const Vec3 a = raw1.positions[static_cast<std::size_t>(t[0])],
+               b = raw1.positions[static_cast<std::size_t>(t[1])],
                d = raw1.positions[static_cast<std::size_t>(t[2])];
     // Barycentric coordinates of the closest point in its triangle.
     const Vec3 n = (b - a).cross(d - a);
     const double area = n.squaredNorm();
-    const double wb = (c.point - a).cross(d - a).dot(n) / area, wd = (b - a).cross(c.point - a).dot(n) / area;
+    const double wb = (c.point - a).cross(d - a).dot(n) / area,
+                 wd = (b - a).cross(c.point - a).dot(n) / area;
     const Vec3 truth = (1 - wb - wd) * raw2.positions[static_cast<std::size_t>(t[0])] +
-                       wb * raw2.positions[static_cast<std::size_t>(t[1])] + wd * raw2.positions[static_cast<std::size_t>(t[2])];
+                       wb * raw2.positions[static_cast<std::size_t>(t[1])] +
+                       wd * raw2.positions[static_cast<std::size_t>(t[2])];
     err += (out->positions[i] - truth).norm();
     offset += c.distance;
   }
   err /= static_cast<double>(c1->positions.size());
   offset /= static_cast<double>(c1->positions.size());
   const double size = geo::bounding_box(raw2).diagonal().norm();
-  std::printf("clean + NICP: mean error to truth %.4f m (%.2f%% of size; the cleanup's own offset %.4f m), "
-              "residual %.4f m, %d frozen\n", err, 100 * err / size, offset, s.mean_residual_m, s.frozen_vertices);
+  std::printf(
+      "clean + NICP: mean error to truth %.4f m (%.2f%% of size; the cleanup's own offset %.4f m), "
+      "residual %.4f m, %d frozen\n",
+      err, 100 * err / size, offset, s.mean_residual_m, s.frozen_vertices);
   EXPECT_LT(err, 0.02 * size);
   EXPECT_EQ(s.flipped_triangles, 0);
 }
@@ -111,10 +125,12 @@ TEST(Correspond, FloorLandmarksFitPerAxisScalesExactly) {
   const geo::TriMesh box = test::subdivided_box(Vec3(-0.2, 0, -0.2), Vec3(0.2, 0.9, 0.2), 6);
   // Landmarks at one height h = 0.45: y scales by 0.9 below it and shifts by -0.045 above.
   auto map = [](const Vec3& p) {
-    return Vec3(1.2 * p.x() + 0.03, p.y() <= 0.45 ? 0.9 * p.y() : p.y() - 0.045, 1.1 * p.z() - 0.02);
+    return Vec3(1.2 * p.x() + 0.03, p.y() <= 0.45 ? 0.9 * p.y() : p.y() - 0.045,
+                1.1 * p.z() - 0.02);
   };
   std::vector<Landmark> marks;
-  for (const Vec3& p : {Vec3(0, 0.45, 0), Vec3(0.2, 0.45, 0.05), Vec3(-0.2, 0.45, -0.1), Vec3(0, 0.45, 0.2)}) {
+  for (const Vec3& p :
+       {Vec3(0, 0.45, 0), Vec3(0.2, 0.45, 0.05), Vec3(-0.2, 0.45, -0.1), Vec3(0, 0.45, 0.2)}) {
     marks.push_back({"m", p, map(p)});
   }
   const geo::TriMesh out = initial_alignment(box, box, marks, /*floor=*/true);
@@ -139,7 +155,8 @@ struct SeatPair {
   std::vector<ObjectRegion> regions1, regions2;
 };
 
-SeatPair seat_pair(const assets::ChairParams& p1, const assets::ChairParams& p2, bool stool_target = false) {
+SeatPair seat_pair(const assets::ChairParams& p1, const assets::ChairParams& p2,
+                   bool stool_target = false) {
   SeatPair s;
   s.raw1 = assets::make_chair(p1, {.resolution = 2}).value();
   if (stool_target) {
@@ -147,7 +164,9 @@ SeatPair seat_pair(const assets::ChairParams& p1, const assets::ChairParams& p2,
     const double h = p2.seat_height_m, w = 0.5 * p2.seat_width_m, d = 0.5 * p2.seat_depth_m;
     s.raw2 = test::subdivided_box(Vec3(-w, h - 0.05, -d), Vec3(w, h, d), 6);
     for (double x : {-w, w - 0.04}) {
-      for (double z : {-d, d - 0.04}) s.raw2 = test::merged(s.raw2, test::box_mesh(Vec3(x, 0, z), Vec3(x + 0.04, h - 0.05, z + 0.04)));
+      for (double z : {-d, d - 0.04})
+        s.raw2 =
+            test::merged(s.raw2, test::box_mesh(Vec3(x, 0, z), Vec3(x + 0.04, h - 0.05, z + 0.04)));
     }
   } else {
     s.raw2 = assets::make_chair(p2, {.resolution = 2}).value();
@@ -171,7 +190,8 @@ double seat_image_p95(const SeatPair& s, const geo::TriMesh& deformed) {
 std::vector<CorrespondPart> parts_of(const SeatPair& s) {
   std::vector<CorrespondPart> parts;
   for (const ObjectRegion& a : s.regions1) {
-    CorrespondPart part{.name = a.name, .source_triangles = region_on_surface(s.raw1, a, s.clean1, 0.02)};
+    CorrespondPart part{.name = a.name,
+                        .source_triangles = region_on_surface(s.raw1, a, s.clean1, 0.02)};
     for (const ObjectRegion& b : s.regions2) {
       if (b.name == a.name) part.target_triangles = region_on_surface(s.raw2, b, s.clean2, 0.02);
     }
@@ -195,8 +215,9 @@ std::vector<Landmark> seat_marks(const SeatPair& s) {
 // tall back, whose bounding boxes put the source seat 10 cm above the target's. Matched by
 // parts (and aligned by the seat landmarks), the seat's image lands on the target seat.
 TEST(Correspond, SeatPartLandsOnTheTargetSeatWhereBoundingBoxesMislead) {
-  const SeatPair s = seat_pair({.seat_height_m = 0.47, .back_height_m = 0.35},
-                               {.seat_height_m = 0.38, .seat_width_m = 0.52, .back_height_m = 0.62});
+  const SeatPair s =
+      seat_pair({.seat_height_m = 0.47, .back_height_m = 0.35},
+                {.seat_height_m = 0.38, .seat_width_m = 0.52, .back_height_m = 0.62});
   CorrespondOptions nicp;
   nicp.floor = true;
   auto plain = correspond(s.clean1, s.clean2, {}, nicp);
@@ -207,7 +228,9 @@ TEST(Correspond, SeatPartLandsOnTheTargetSeatWhereBoundingBoxesMislead) {
   auto by_parts = correspond(s.clean1, s.clean2, seat_marks(s), nicp, &summary);
   ASSERT_TRUE(by_parts.ok()) << by_parts.status().to_string();
   const double before = seat_image_p95(s, *plain), after = seat_image_p95(s, *by_parts);
-  std::printf("seat image p95 to the raw target seat: bounding boxes + NICP %.4f m, seat parts %.4f m\n", before, after);
+  std::printf(
+      "seat image p95 to the raw target seat: bounding boxes + NICP %.4f m, seat parts %.4f m\n",
+      before, after);
   EXPECT_GT(before, 0.02);
   EXPECT_LT(after, 0.01);
   ASSERT_EQ(summary.parts.size(), 2u);
@@ -221,7 +244,8 @@ TEST(Correspond, SeatPartLandsOnTheTargetSeatWhereBoundingBoxesMislead) {
 // A chair onto a backless stool: the back has no counterpart, gets no match and cannot pull
 // the seat, which still lands on the stool's seat.
 TEST(Correspond, PartWithoutCounterpartFollowsAndLeavesTheSeatAlone) {
-  const SeatPair s = seat_pair({.seat_height_m = 0.45}, {.seat_height_m = 0.62, .seat_width_m = 0.36, .seat_depth_m = 0.36},
+  const SeatPair s = seat_pair({.seat_height_m = 0.45},
+                               {.seat_height_m = 0.62, .seat_width_m = 0.36, .seat_depth_m = 0.36},
                                /*stool_target=*/true);
   ASSERT_EQ(s.regions2.size(), 1u);  // no back on the stool
   CorrespondOptions nicp;
@@ -237,7 +261,8 @@ TEST(Correspond, PartWithoutCounterpartFollowsAndLeavesTheSeatAlone) {
   // The back stays above the seat (it followed the seat up), not pulled down onto it.
   double back_min_y = 1e9;
   for (std::int32_t f : nicp.parts[1].source_triangles) {
-    for (std::int32_t v : s.clean1.triangles[static_cast<std::size_t>(f)]) back_min_y = std::min(back_min_y, out->positions[static_cast<std::size_t>(v)].y());
+    for (std::int32_t v : s.clean1.triangles[static_cast<std::size_t>(f)])
+      back_min_y = std::min(back_min_y, out->positions[static_cast<std::size_t>(v)].y());
   }
   EXPECT_GT(back_min_y, 0.62 + 0.03);
 }
@@ -248,7 +273,8 @@ TEST(Correspond, BadPartsAreRefused) {
   nicp.parts = {{.name = "seat", .source_triangles = {99}, .target_triangles = {}}};
   auto r = correspond(box, box, {}, nicp);
   ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.status().message().find("seat: source triangle out of range"), std::string::npos) << r.status().to_string();
+  EXPECT_NE(r.status().message().find("seat: source triangle out of range"), std::string::npos)
+      << r.status().to_string();
   nicp.parts = {{.name = "seat", .source_triangles = {0}, .target_triangles = {0}, .weight = 0}};
   EXPECT_FALSE(correspond(box, box, {}, nicp).ok());
 }

@@ -3,9 +3,9 @@
 // distance fields a map carries.
 #include "preprocess/distance_field.h"
 
-#include <random>
-
 #include <gtest/gtest.h>
+
+#include <random>
 
 #include "core/geometry/closest_point.h"
 #include "core/map/map_file.h"
@@ -28,9 +28,12 @@ void expect_box_field(const geo::TriMesh& mesh, const Vec3& lo, const Vec3& hi, 
   // At the grid points: exact (float precision).
   for (std::size_t s = 0; s < g->values.size(); s += 37) {
     const int nx = g->points.x(), ny = g->points.y();
-    const Vec3 p = g->origin + g->cell_m * Vec3(static_cast<double>(s % static_cast<std::size_t>(nx)),
-                                                static_cast<double>((s / static_cast<std::size_t>(nx)) % static_cast<std::size_t>(ny)),
-                                                static_cast<double>(s / (static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny))));
+    const Vec3 p =
+        g->origin + g->cell_m * Vec3(static_cast<double>(s % static_cast<std::size_t>(nx)),
+                                     static_cast<double>((s / static_cast<std::size_t>(nx)) %
+                                                         static_cast<std::size_t>(ny)),
+                                     static_cast<double>(s / (static_cast<std::size_t>(nx) *
+                                                              static_cast<std::size_t>(ny))));
     EXPECT_NEAR(g->values[s], box_sdf(p, lo, hi), tolerance) << p.transpose();
   }
   // Between them, anywhere in the grid: within half a cell.
@@ -90,8 +93,11 @@ TEST(DistanceField, BadInputIsRefused) {
   flat.positions = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
   flat.triangles = {{0, 1, 2}};
   EXPECT_FALSE(make_distance_grid(flat).ok());
-  EXPECT_FALSE(make_distance_grid(test::box_mesh(Vec3::Zero(), Vec3::Ones()), {.cells_longest = 1}).ok());
-  EXPECT_FALSE(make_distance_grid(test::box_mesh(Vec3::Zero(), Vec3::Ones()), {.min_cell_m = 0.1, .max_cell_m = 0.01}).ok());
+  EXPECT_FALSE(
+      make_distance_grid(test::box_mesh(Vec3::Zero(), Vec3::Ones()), {.cells_longest = 1}).ok());
+  EXPECT_FALSE(make_distance_grid(test::box_mesh(Vec3::Zero(), Vec3::Ones()),
+                                  {.min_cell_m = 0.1, .max_cell_m = 0.01})
+                   .ok());
 }
 
 TEST(DistanceField, AMapCarriesTheRawObjectsFieldsThroughItsFile) {

@@ -1,10 +1,10 @@
 #include "preprocess/genus0_surface.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <numbers>
 #include <random>
-
-#include <gtest/gtest.h>
 
 #include "preprocess/fidelity.h"
 #include "preprocess/kuhn_topology.h"
@@ -18,7 +18,8 @@ namespace {
 
 TEST(KuhnTopology, LinkIsATriangulatedSphereOnFourteenNeighbours) {
   const auto& off = kuhn::neighbour_offsets();
-  for (int m = 0; m < 7; ++m) EXPECT_EQ(off[static_cast<std::size_t>(2 * m)], -off[static_cast<std::size_t>(2 * m + 1)]);
+  for (int m = 0; m < 7; ++m)
+    EXPECT_EQ(off[static_cast<std::size_t>(2 * m)], -off[static_cast<std::size_t>(2 * m + 1)]);
   // Every link edge is in exactly two triangles (a closed surface), V - E + F = 2.
   std::map<std::pair<int, int>, int> edges;
   for (const auto& t : kuhn::link_triangles()) {
@@ -32,13 +33,14 @@ TEST(KuhnTopology, LinkIsATriangulatedSphereOnFourteenNeighbours) {
 }
 
 TEST(KuhnTopology, SimpleTableKnownCases) {
-  EXPECT_FALSE(kuhn::is_simple(0));                  // an isolated point: a new component
-  EXPECT_FALSE(kuhn::is_simple((1u << 14) - 1));     // the last point of a cavity
+  EXPECT_FALSE(kuhn::is_simple(0));               // an isolated point: a new component
+  EXPECT_FALSE(kuhn::is_simple((1u << 14) - 1));  // the last point of a cavity
   for (int k = 0; k < 14; ++k) EXPECT_TRUE(kuhn::is_simple(static_cast<std::uint16_t>(1u << k)));
-  EXPECT_FALSE(kuhn::is_simple(0b11));               // +x and -x only: joins two ends, a loop
+  EXPECT_FALSE(kuhn::is_simple(0b11));  // +x and -x only: joins two ends, a loop
   // Symmetric under complement (adding to X = removing from the complement).
   for (std::uint32_t m = 0; m < (1u << 14); ++m) {
-    EXPECT_EQ(kuhn::is_simple(static_cast<std::uint16_t>(m)), kuhn::is_simple(static_cast<std::uint16_t>(~m & 0x3fff)));
+    EXPECT_EQ(kuhn::is_simple(static_cast<std::uint16_t>(m)),
+              kuhn::is_simple(static_cast<std::uint16_t>(~m & 0x3fff)));
   }
 }
 
@@ -63,8 +65,8 @@ TEST(KuhnTopology, SimpleIffTheExtractedSurfaceStaysOneSphere) {
     for (std::size_t s = 0; s < g.size(); ++s) v[s] = x[s] ? -1.0 : 1.0;
     const geo::TriMesh m = marching_tets(g, v);
     std::vector<int> comp;
-    return !m.triangles.empty() && triangle_components(m, &comp) == 1 && geo::euler_characteristic(m) == 2 &&
-           geo::check_closed_oriented_manifold(m).ok();
+    return !m.triangles.empty() && triangle_components(m, &comp) == 1 &&
+           geo::euler_characteristic(m) == 2 && geo::check_closed_oriented_manifold(m).ok();
   };
   std::uniform_int_distribution<int> coord(2, 9);
   int simple_seen = 0, non_simple_seen = 0;
@@ -121,7 +123,8 @@ geo::TriMesh torus(const Vec3& center, double big, double small, int nu = 48, in
   for (int i = 0; i < nu; ++i) {
     for (int j = 0; j < nv; ++j) {
       const double u = 2 * std::numbers::pi * i / nu, v = 2 * std::numbers::pi * j / nv;
-      t.positions.push_back(center + Vec3((big + small * std::cos(v)) * std::cos(u), small * std::sin(v),
+      t.positions.push_back(center + Vec3((big + small * std::cos(v)) * std::cos(u),
+                                          small * std::sin(v),
                                           (big + small * std::cos(v)) * std::sin(u)));
     }
   }
@@ -141,7 +144,8 @@ geo::TriMesh chair_with_stretchers() {
   std::vector<geo::TriMesh> parts;
   geo::TriMesh c = box(Vec3(-0.22, 0.40, -0.2), Vec3(0.22, 0.44, 0.2));
   for (double x : {-0.2, 0.16}) {
-    for (double z : {-0.18, 0.14}) c = merged({c, box(Vec3(x, 0.0, z), Vec3(x + 0.04, 0.42, z + 0.04))});
+    for (double z : {-0.18, 0.14})
+      c = merged({c, box(Vec3(x, 0.0, z), Vec3(x + 0.04, 0.42, z + 0.04))});
   }
   // Stretchers, 2 cm square, between neighbouring legs at 0.15 m (a loop each side).
   c = merged({c, box(Vec3(-0.19, 0.14, -0.17), Vec3(0.19, 0.16, -0.15))});
@@ -153,10 +157,10 @@ geo::TriMesh chair_with_stretchers() {
 }
 
 geo::TriMesh slatted_back(double gap) {
-  geo::TriMesh c = box(Vec3(-0.22, 0.0, -0.02), Vec3(-0.18, 0.5, 0.02));            // left post
-  c = merged({c, box(Vec3(0.18, 0.0, -0.02), Vec3(0.22, 0.5, 0.02))});               // right post
-  c = merged({c, box(Vec3(-0.22, 0.45, -0.02), Vec3(0.22, 0.5, 0.02))});             // top rail
-  c = merged({c, box(Vec3(-0.22, 0.0, -0.02), Vec3(0.22, 0.05, 0.02))});             // bottom rail
+  geo::TriMesh c = box(Vec3(-0.22, 0.0, -0.02), Vec3(-0.18, 0.5, 0.02));  // left post
+  c = merged({c, box(Vec3(0.18, 0.0, -0.02), Vec3(0.22, 0.5, 0.02))});    // right post
+  c = merged({c, box(Vec3(-0.22, 0.45, -0.02), Vec3(0.22, 0.5, 0.02))});  // top rail
+  c = merged({c, box(Vec3(-0.22, 0.0, -0.02), Vec3(0.22, 0.05, 0.02))});  // bottom rail
   const double slat = 0.03;
   for (double x = -0.18 + gap; x + slat <= 0.18 - gap + 1e-9; x += slat + gap) {
     c = merged({c, box(Vec3(x, 0.04, -0.01), Vec3(x + slat, 0.46, 0.01))});
@@ -165,7 +169,8 @@ geo::TriMesh slatted_back(double gap) {
 }
 
 void expect_genus0(const geo::TriMesh& out) {
-  EXPECT_TRUE(geo::check_closed_oriented_manifold(out).ok()) << geo::check_closed_oriented_manifold(out).to_string();
+  EXPECT_TRUE(geo::check_closed_oriented_manifold(out).ok())
+      << geo::check_closed_oriented_manifold(out).to_string();
   EXPECT_EQ(geo::euler_characteristic(out), 2);
   std::vector<int> comp;
   EXPECT_EQ(triangle_components(out, &comp), 1);
@@ -175,17 +180,19 @@ void expect_genus0(const geo::TriMesh& out) {
 // Before the shrink the surface sits at the band offset (a voxel): raw points within 1.5
 // voxels at the 95th percentile, every axis at most 2 band widths + a voxel larger.
 // `hidden_m`: how far raw points may lie inside a fill (half the widest filled gap).
-void expect_hugs(const geo::TriMesh& raw, const geo::TriMesh& out, const Genus0Summary& s, double hidden_m = 0.0) {
+void expect_hugs(const geo::TriMesh& raw, const geo::TriMesh& out, const Genus0Summary& s,
+                 double hidden_m = 0.0) {
   const SurfaceDeviation dev = surface_deviation(raw, out);
   const double h = s.voxel_m;
   EXPECT_LT(dev.raw_to_surface.p95_m, 1.5 * h + hidden_m) << "raw -> surface";
   EXPECT_LT(dev.surface_to_raw.p95_m, 1.5 * h) << "surface -> raw";
   for (int a = 0; a < 3; ++a) EXPECT_LT(dev.extent_growth_m[a], 3.0 * h) << "axis " << a;
-  std::printf("voxel %.4f m: raw->surface p95 %.4f m, surface->raw p95 %.4f m, growth %.3f %.3f %.3f m; "
-              "cut %.4f m2, filled %.4f m2, dropped %d, %zu sites; %.2f + %.2f + %.2f s\n",
-              h, dev.raw_to_surface.p95_m, dev.surface_to_raw.p95_m, dev.extent_growth_m.x(), dev.extent_growth_m.y(),
-              dev.extent_growth_m.z(), s.cut_area_m2, s.filled_area_m2, s.dropped_parts, s.sites.size(), s.grid_s,
-              s.grow_s, s.extract_s);
+  std::printf(
+      "voxel %.4f m: raw->surface p95 %.4f m, surface->raw p95 %.4f m, growth %.3f %.3f %.3f m; "
+      "cut %.4f m2, filled %.4f m2, dropped %d, %zu sites; %.2f + %.2f + %.2f s\n",
+      h, dev.raw_to_surface.p95_m, dev.surface_to_raw.p95_m, dev.extent_growth_m.x(),
+      dev.extent_growth_m.y(), dev.extent_growth_m.z(), s.cut_area_m2, s.filled_area_m2,
+      s.dropped_parts, s.sites.size(), s.grid_s, s.grow_s, s.extract_s);
 }
 
 int count_sites(const Genus0Summary& s, TopologySite::Kind kind) {
@@ -231,7 +238,9 @@ TEST(Genus0Surface, StoolFootRingIsCutNotFilled) {
   // Seat at 0.74 m, four thin splayed legs, a foot ring (1.2 cm tube) through them at 0.25 m.
   geo::TriMesh stool = box(Vec3(-0.2, 0.72, -0.2), Vec3(0.2, 0.76, 0.2));
   for (double sx : {-1.0, 1.0}) {
-    for (double sz : {-1.0, 1.0}) stool = merged({stool, box(Vec3(0.17 * sx - 0.015, 0, 0.17 * sz - 0.015), Vec3(0.17 * sx + 0.015, 0.74, 0.17 * sz + 0.015))});
+    for (double sz : {-1.0, 1.0})
+      stool = merged({stool, box(Vec3(0.17 * sx - 0.015, 0, 0.17 * sz - 0.015),
+                                 Vec3(0.17 * sx + 0.015, 0.74, 0.17 * sz + 0.015))});
   }
   stool = merged({stool, torus(Vec3(0, 0.25, 0), 0.17 * std::numbers::sqrt2, 0.012)});
   Genus0Summary s;
@@ -316,7 +325,8 @@ TEST(Genus0Surface, HollowBallHasItsCavityFilled) {
 }
 
 TEST(Genus0Surface, NearPartsAreBridgedFarOnesDroppedAndReported) {
-  const geo::TriMesh near_parts = merged({box(Vec3(0, 0, 0), Vec3(0.3, 0.3, 0.3)), box(Vec3(0.33, 0, 0), Vec3(0.6, 0.3, 0.3))});
+  const geo::TriMesh near_parts =
+      merged({box(Vec3(0, 0, 0), Vec3(0.3, 0.3, 0.3)), box(Vec3(0.33, 0, 0), Vec3(0.6, 0.3, 0.3))});
   Genus0Summary s;
   auto out = genus0_surface(near_parts, {}, &s);
   ASSERT_TRUE(out.ok()) << out.status().to_string();
@@ -325,7 +335,8 @@ TEST(Genus0Surface, NearPartsAreBridgedFarOnesDroppedAndReported) {
   EXPECT_GT(geo::bounding_box(*out).max().x(), 0.6);
   EXPECT_GT(s.filled_area_m2, 0.0);  // the bridge
 
-  geo::TriMesh far_parts = merged({box(Vec3(0, 0, 0), Vec3(0.3, 0.3, 0.3)), box(Vec3(0.8, 0, 0), Vec3(0.85, 0.05, 0.05))});
+  geo::TriMesh far_parts = merged(
+      {box(Vec3(0, 0, 0), Vec3(0.3, 0.3, 0.3)), box(Vec3(0.8, 0, 0), Vec3(0.85, 0.05, 0.05))});
   auto out2 = genus0_surface(far_parts, {}, &s);
   ASSERT_TRUE(out2.ok()) << out2.status().to_string();
   expect_genus0(*out2);
@@ -338,11 +349,13 @@ TEST(Genus0Surface, SameResultUnderTranslation) {
   const geo::TriMesh t = torus(Vec3(0, 0.2, 0), 0.3, 0.05);
   Genus0Summary a, b;
   auto out_a = genus0_surface(t, {}, &a);
-  auto out_b = genus0_surface(test::transformed(t, Mat3::Identity(), Vec3(10.0, -3.0, 7.0)), {}, &b);
+  auto out_b =
+      genus0_surface(test::transformed(t, Mat3::Identity(), Vec3(10.0, -3.0, 7.0)), {}, &b);
   ASSERT_TRUE(out_a.ok() && out_b.ok());
   // The grid is anchored to the bounding box, so only rounding of the moved coordinates
   // differs.
-  EXPECT_NEAR(static_cast<double>(out_a->triangles.size()), static_cast<double>(out_b->triangles.size()),
+  EXPECT_NEAR(static_cast<double>(out_a->triangles.size()),
+              static_cast<double>(out_b->triangles.size()),
               0.01 * static_cast<double>(out_a->triangles.size()));
   EXPECT_NEAR(a.cut_area_m2, b.cut_area_m2, 0.2 * a.cut_area_m2);
   EXPECT_EQ(a.sites.size(), b.sites.size());

@@ -1,8 +1,8 @@
 #include "preprocess/harmonic_map.h"
 
-#include <random>
-
 #include <gtest/gtest.h>
+
+#include <random>
 
 #include "preprocess/build_map.h"
 #include "preprocess/interaction_space.h"

@@ -134,15 +134,20 @@ TEST(InteractionSpace, ACrossingTargetIsAcceptedOnlyWhenAllowed) {
   // I1 is two separate boxes (fine for TetGen); in I2 the second is moved into the first.
   const geo::TriMesh a = two_boxes(Vec3(0.2, 0.0, 0.0), Vec3(0.4, 0.2, 0.2));
   geo::TriMesh crossing = a;
-  for (std::size_t v = crossing.positions.size() / 2; v < crossing.positions.size(); ++v) crossing.positions[v].x() -= 0.25;
+  for (std::size_t v = crossing.positions.size() / 2; v < crossing.positions.size(); ++v)
+    crossing.positions[v].x() -= 0.25;
   auto refused = build_interaction_space(a, crossing, {.outer_radius_m = 1.5});
   ASSERT_FALSE(refused.ok());
-  EXPECT_NE(refused.status().message().find("target surface intersects itself"), std::string::npos) << refused.status().message();
-  auto accepted = build_interaction_space(a, crossing, {.outer_radius_m = 1.5, .target_may_intersect = true});
+  EXPECT_NE(refused.status().message().find("target surface intersects itself"), std::string::npos)
+      << refused.status().message();
+  auto accepted =
+      build_interaction_space(a, crossing, {.outer_radius_m = 1.5, .target_may_intersect = true});
   ASSERT_TRUE(accepted.ok()) << accepted.status().to_string();
   EXPECT_EQ(accepted->inner_target, crossing.positions);
   // The source still may not cross: TetGen meshes it.
-  EXPECT_FALSE(build_interaction_space(crossing, a, {.outer_radius_m = 1.5, .target_may_intersect = true}).ok());
+  EXPECT_FALSE(
+      build_interaction_space(crossing, a, {.outer_radius_m = 1.5, .target_may_intersect = true})
+          .ok());
 }
 
 TEST(InteractionSpace, TargetBelowTheFloorIsRefused) {

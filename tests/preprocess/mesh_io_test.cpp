@@ -1,9 +1,9 @@
 #include "preprocess/mesh_io.h"
 
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <fstream>
-
-#include <gtest/gtest.h>
 
 #include "tests/preprocess/test_meshes.h"
 
@@ -60,7 +60,8 @@ TEST(MeshIo, BadFilesGiveClearErrors) {
   std::ofstream(range) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n";
   auto q = read_tri_mesh(range);
   ASSERT_FALSE(q.ok());
-  EXPECT_NE(q.status().message().find("range.obj:4: face index 4 out of range"), std::string::npos) << q.status().message();
+  EXPECT_NE(q.status().message().find("range.obj:4: face index 4 out of range"), std::string::npos)
+      << q.status().message();
   const std::string two = temp_path("two.obj");
   std::ofstream(two) << "v 0 0 0\nv 1 0 0\nf 1 2\n";
   EXPECT_FALSE(read_tri_mesh(two).ok());
@@ -73,7 +74,8 @@ TEST(MeshIo, BadFilesGiveClearErrors) {
 }
 
 TEST(MeshIo, ReadsRealStlFromSharedData) {
-  const std::string path = std::string(HOI_SHARED_DATA_DIR) + "/objects/bikes/pybullet_bicycle/files/handlebar_scaled.stl";
+  const std::string path = std::string(HOI_SHARED_DATA_DIR) +
+                           "/objects/bikes/pybullet_bicycle/files/handlebar_scaled.stl";
   if (!std::filesystem::exists(path)) GTEST_SKIP() << "no shared data";
   auto m = read_tri_mesh(path);
   ASSERT_TRUE(m.ok()) << m.status().to_string();

@@ -73,7 +73,8 @@ TEST(ObjectRegions, ArmrestTopsOfATemplateChair) {
 TEST(ObjectRegions, BacklessSeatHasNoBack) {
   geo::TriMesh stool = test::box_mesh(Vec3(-0.2, 0.40, -0.2), Vec3(0.2, 0.45, 0.2));
   for (double x : {-0.18, 0.15}) {
-    for (double z : {-0.18, 0.15}) stool = test::merged(stool, test::box_mesh(Vec3(x, 0, z), Vec3(x + 0.03, 0.40, z + 0.03)));
+    for (double z : {-0.18, 0.15})
+      stool = test::merged(stool, test::box_mesh(Vec3(x, 0, z), Vec3(x + 0.03, 0.40, z + 0.03)));
   }
   auto regions = find_regions(stool, ObjectKind::kSeat);
   ASSERT_TRUE(regions.ok()) << regions.status().to_string();
@@ -84,7 +85,8 @@ TEST(ObjectRegions, BacklessSeatHasNoBack) {
 // A back cushion resting on the seat base covers the strip under it: not part of the seat.
 TEST(ObjectRegions, SeatUnderABackCushionIsNotTheSeat) {
   const geo::TriMesh base = test::subdivided_box(Vec3(-0.3, 0, -0.3), Vec3(0.3, 0.42, 0.3), 12);
-  const geo::TriMesh cushion = test::subdivided_box(Vec3(-0.3, 0.42, -0.3), Vec3(0.3, 0.9, -0.18), 6);
+  const geo::TriMesh cushion =
+      test::subdivided_box(Vec3(-0.3, 0.42, -0.3), Vec3(0.3, 0.9, -0.18), 6);
   auto regions = find_regions(test::merged(base, cushion), ObjectKind::kSeat);
   ASSERT_TRUE(regions.ok()) << regions.status().to_string();
   const ObjectRegion& seat = regions->front();
@@ -103,8 +105,10 @@ TEST(ObjectRegions, RefinementSplitsLongTrianglesAndKeepsTheSurface) {
   auto area = [](const geo::TriMesh& m) {
     double a = 0;
     for (const auto& t : m.triangles) {
-      a += 0.5 * (m.positions[static_cast<std::size_t>(t[1])] - m.positions[static_cast<std::size_t>(t[0])])
-                     .cross(m.positions[static_cast<std::size_t>(t[2])] - m.positions[static_cast<std::size_t>(t[0])])
+      a += 0.5 * (m.positions[static_cast<std::size_t>(t[1])] -
+                  m.positions[static_cast<std::size_t>(t[0])])
+                     .cross(m.positions[static_cast<std::size_t>(t[2])] -
+                            m.positions[static_cast<std::size_t>(t[0])])
                      .norm();
     }
     return a;
@@ -114,7 +118,9 @@ TEST(ObjectRegions, RefinementSplitsLongTrianglesAndKeepsTheSurface) {
   for (const auto& t : fine.triangles) {
     for (int k = 0; k < 3; ++k) {
       EXPECT_LE((fine.positions[static_cast<std::size_t>(t[static_cast<std::size_t>(k)])] -
-                 fine.positions[static_cast<std::size_t>(t[static_cast<std::size_t>((k + 1) % 3)])]).norm(), 0.03 + 1e-12);
+                 fine.positions[static_cast<std::size_t>(t[static_cast<std::size_t>((k + 1) % 3)])])
+                    .norm(),
+                0.03 + 1e-12);
     }
   }
 }
@@ -122,8 +128,9 @@ TEST(ObjectRegions, RefinementSplitsLongTrianglesAndKeepsTheSurface) {
 // The same sofa as above in two triangles a face (AWS SofaB is 654 triangles): found on the
 // refined surface, the seat still stops at the cushion.
 TEST(ObjectRegions, LowPolySeatUnderACushionIsSplitWhereTheCushionCoversIt) {
-  const geo::TriMesh sofa = test::merged(test::box_mesh(Vec3(-0.3, 0, -0.3), Vec3(0.3, 0.42, 0.3)),
-                                         test::box_mesh(Vec3(-0.3, 0.42, -0.3), Vec3(0.3, 0.9, -0.18)));
+  const geo::TriMesh sofa =
+      test::merged(test::box_mesh(Vec3(-0.3, 0, -0.3), Vec3(0.3, 0.42, 0.3)),
+                   test::box_mesh(Vec3(-0.3, 0.42, -0.3), Vec3(0.3, 0.9, -0.18)));
   auto coarse = find_regions(sofa, ObjectKind::kSeat);
   ASSERT_TRUE(coarse.ok());
   EXPECT_GT(coarse->front().area_m2, 0.3);  // its two triangles reach under the cushion
@@ -137,7 +144,8 @@ TEST(ObjectRegions, NoSeatAtSittingHeightIsAClearError) {
   const geo::TriMesh low_box = test::box_mesh(Vec3(-0.2, 0, -0.2), Vec3(0.2, 0.1, 0.2));
   auto r = find_regions(low_box, ObjectKind::kSeat);
   ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.status().message().find("faces up between 0.2 and 1.0 m"), std::string::npos) << r.status().to_string();
+  EXPECT_NE(r.status().message().find("faces up between 0.2 and 1.0 m"), std::string::npos)
+      << r.status().to_string();
   // A thin pole: something at sitting height, but no area to sit on.
   const geo::TriMesh pole = test::box_mesh(Vec3(-0.01, 0, -0.01), Vec3(0.01, 0.5, 0.01));
   auto q = find_regions(pole, ObjectKind::kSeat);
@@ -167,7 +175,8 @@ TEST(ObjectRegions, RimIsTheTopTenthOfAGlass) {
 TEST(ObjectRegions, FidelityOfAnOffsetSurfaceIsTheOffset) {
   const geo::TriMesh raw = test::subdivided_box(Vec3(-0.2, 0, -0.2), Vec3(0.2, 0.45, 0.2), 8);
   const double d = 0.02;
-  const geo::TriMesh grown = test::subdivided_box(Vec3(-0.2 - d, -d, -0.2 - d), Vec3(0.2 + d, 0.45 + d, 0.2 + d), 8);
+  const geo::TriMesh grown =
+      test::subdivided_box(Vec3(-0.2 - d, -d, -0.2 - d), Vec3(0.2 + d, 0.45 + d, 0.2 + d), 8);
   auto regions = find_regions(raw, ObjectKind::kSeat);
   ASSERT_TRUE(regions.ok()) << regions.status().to_string();
   const RegionFidelity seat = region_fidelity(raw, regions->front(), grown);

@@ -2,13 +2,13 @@
 // hoi.v1.PreprocessProgress) and the reports (read back with their hoi.v1 messages).
 #include "preprocess/report.h"
 
+#include <gmock/gmock.h>
+#include <google/protobuf/util/json_util.h>
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <limits>
 #include <string>
-
-#include <google/protobuf/util/json_util.h>
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 #include "hoi/v1/admin.pb.h"
 #include "hoi/v1/preprocess.pb.h"
@@ -55,15 +55,22 @@ TEST(ProgressJsonLine, InvalidUtf8InAMessageStillGivesAValidLine) {
 TEST(ProgressPrinter, DoneAndErrorLinesCarryOnlyTheirFields) {
   ProgressPrinter printer(ProgressMode::kJson);
   ::testing::internal::CaptureStdout();
-  printer.done("wrote a.hoimap", {.out = "a.hoimap", .fold_free = false, .tets = 1200, .inverted_tets = 0,
+  printer.done("wrote a.hoimap", {.out = "a.hoimap",
+                                  .fold_free = false,
+                                  .tets = 1200,
+                                  .inverted_tets = 0,
                                   .seconds = 12.34567});
   printer.error("bad spec", "spec", 2);
   const std::string out = ::testing::internal::GetCapturedStdout();
   const std::string done = out.substr(0, out.find('\n'));
   const std::string error = out.substr(out.find('\n') + 1);
-  EXPECT_EQ(done, R"({"stage":"done","fraction":1,"message":"wrote a.hoimap","out":"a.hoimap","fold_free":false,)"
-                  R"("tets":1200,"inverted_tets":0,"seconds":12.346})");
-  EXPECT_EQ(error, "{\"stage\":\"error\",\"message\":\"bad spec\",\"failed_stage\":\"spec\",\"exit_code\":2}\n");
+  EXPECT_EQ(
+      done,
+      R"({"stage":"done","fraction":1,"message":"wrote a.hoimap","out":"a.hoimap","fold_free":false,)"
+      R"("tets":1200,"inverted_tets":0,"seconds":12.346})");
+  EXPECT_EQ(
+      error,
+      "{\"stage\":\"error\",\"message\":\"bad spec\",\"failed_stage\":\"spec\",\"exit_code\":2}\n");
   const auto ev = parse<hoi::v1::PreprocessProgress>(error);
   EXPECT_EQ(ev.failed_stage(), "spec");
   EXPECT_EQ(ev.exit_code(), 2);

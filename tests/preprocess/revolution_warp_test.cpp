@@ -1,10 +1,10 @@
 #include "preprocess/revolution_warp.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <numbers>
 #include <random>
-
-#include <gtest/gtest.h>
 
 #include "core/assets/glass_template.h"
 #include "core/geometry/self_intersection.h"
@@ -22,12 +22,20 @@ geo::TriMesh glass(const assets::GlassParams& p, const Vec3& shift = Vec3::Zero(
 
 // A wide, straight cup and a tall glass that narrows to a thin foot: the bounding-box
 // alignment maps the cup's wall onto a cylinder, far from the glass's lower half.
-const assets::GlassParams kCup{.height_m = 0.10, .bottom_radius_m = 0.045, .top_radius_m = 0.045, .wall_thickness_m = 0.005,
+const assets::GlassParams kCup{.height_m = 0.10,
+                               .bottom_radius_m = 0.045,
+                               .top_radius_m = 0.045,
+                               .wall_thickness_m = 0.005,
                                .base_thickness_m = 0.012};
-const assets::GlassParams kTall{.height_m = 0.20, .bottom_radius_m = 0.014, .top_radius_m = 0.05, .wall_thickness_m = 0.004,
+const assets::GlassParams kTall{.height_m = 0.20,
+                                .bottom_radius_m = 0.014,
+                                .top_radius_m = 0.05,
+                                .wall_thickness_m = 0.004,
                                 .base_thickness_m = 0.03};
 
-double outer_radius(const assets::GlassParams& p, double t) { return p.bottom_radius_m + t * (p.top_radius_m - p.bottom_radius_m); }
+double outer_radius(const assets::GlassParams& p, double t) {
+  return p.bottom_radius_m + t * (p.top_radius_m - p.bottom_radius_m);
+}
 
 TEST(RevolutionProfile, RecoversAxisHeightAndOuterRadius) {
   const Vec3 shift(0.013, 0.0, -0.021);
@@ -75,9 +83,12 @@ TEST(RevolutionWarp, TakesTheCupsOuterWallOntoTheGlassesProfile) {
       const Vec3 q = (*w)(Vec3(r * std::cos(a), t * kCup.height_m, r * std::sin(a)));
       EXPECT_NEAR(q.y(), t * kTall.height_m, 1e-12);
       const double rq = std::hypot(q.x() - 0.004, q.z() - 0.002);
-      EXPECT_NEAR(rq, outer_radius(kTall, t) * std::cos(std::numbers::pi / 48), 0.03 * outer_radius(kTall, t)) << t << " " << a;
+      EXPECT_NEAR(rq, outer_radius(kTall, t) * std::cos(std::numbers::pi / 48),
+                  0.03 * outer_radius(kTall, t))
+          << t << " " << a;
       // The angle about the axis is kept.
-      EXPECT_NEAR(std::atan2(q.z() - 0.002, q.x() - 0.004), std::atan2(std::sin(a), std::cos(a)), 1e-9);
+      EXPECT_NEAR(std::atan2(q.z() - 0.002, q.x() - 0.004), std::atan2(std::sin(a), std::cos(a)),
+                  1e-9);
     }
   }
 }
@@ -89,12 +100,14 @@ TEST(RevolutionWarp, IsTheIdentityOutsideItsSupportAndKeepsOrientationInside) {
   EXPECT_EQ((*w)(Vec3(rs * 1.01, 0.05, 0.0)), Vec3(rs * 1.01, 0.05, 0.0));
   EXPECT_EQ((*w)(Vec3(0.0, kCup.height_m + w->margin_above() + 1e-6, 0.0)),
             Vec3(0.0, kCup.height_m + w->margin_above() + 1e-6, 0.0));
-  EXPECT_EQ((*w)(Vec3(0.01, -w->margin_below() - 1e-6, 0.0)), Vec3(0.01, -w->margin_below() - 1e-6, 0.0));
+  EXPECT_EQ((*w)(Vec3(0.01, -w->margin_below() - 1e-6, 0.0)),
+            Vec3(0.01, -w->margin_below() - 1e-6, 0.0));
   // det of the Jacobian (central differences) is positive everywhere in the support; a
   // property test over random points, axis and region boundaries included by chance.
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> ur(-1.05 * rs, 1.05 * rs);
-  std::uniform_real_distribution<double> uy(-w->margin_below() * 1.1, kCup.height_m + w->margin_above() * 1.1);
+  std::uniform_real_distribution<double> uy(-w->margin_below() * 1.1,
+                                            kCup.height_m + w->margin_above() * 1.1);
   const double h = 1e-6;
   double min_det = 1e300;
   for (int i = 0; i < 20000; ++i) {
@@ -114,7 +127,8 @@ TEST(RevolutionWarp, IsTheIdentityOutsideItsSupportAndKeepsOrientationInside) {
 // cup corresponds to vertex i of the tall glass.
 double mean_error_to_truth(const geo::TriMesh& deformed, const geo::TriMesh& truth) {
   double sum = 0.0;
-  for (std::size_t i = 0; i < truth.positions.size(); ++i) sum += (deformed.positions[i] - truth.positions[i]).norm();
+  for (std::size_t i = 0; i < truth.positions.size(); ++i)
+    sum += (deformed.positions[i] - truth.positions[i]).norm();
   return sum / static_cast<double>(truth.positions.size());
 }
 
@@ -131,9 +145,11 @@ TEST(RevolutionWarp, AlignmentBeatsTheBoundingBoxOnACupToATaperedGlass) {
   auto dr = correspond(cup, tall, {}, revolution, &sr);
   ASSERT_TRUE(db.ok() && dr.ok()) << db.status().to_string() << dr.status().to_string();
   const double eb = mean_error_to_truth(*db, tall), er = mean_error_to_truth(*dr, tall);
-  std::printf("cup -> tapered glass, mean distance to the true correspondence: bbox %.4f m, revolution %.4f m; "
-              "residual %.4f vs %.4f m\n",
-              eb, er, sb.mean_residual_m, sr.mean_residual_m);
+  std::printf(
+      "cup -> tapered glass, mean distance to the true correspondence: bbox %.4f m, revolution "
+      "%.4f m; "
+      "residual %.4f vs %.4f m\n",
+      eb, er, sb.mean_residual_m, sr.mean_residual_m);
   ASSERT_TRUE(sr.revolution.has_value());
   EXPECT_EQ(sr.revolution_crossing_pairs, 0);
   EXPECT_EQ(sr.flipped_triangles, 0);
@@ -173,8 +189,9 @@ TEST(RevolutionWarp, StartsTheInteriorMapAndKeepsTheBoundaryExact) {
   auto a = build_map(cup, tall, plain);
   auto b = build_map(cup, tall, warped);
   ASSERT_TRUE(a.ok() && b.ok()) << a.status().to_string() << b.status().to_string();
-  std::printf("cup -> tapered glass, harmonic map inverted tets: from the identity %u, from the warp %u\n",
-              a->stats.inverted_tets_before, b->stats.inverted_tets_before);
+  std::printf(
+      "cup -> tapered glass, harmonic map inverted tets: from the identity %u, from the warp %u\n",
+      a->stats.inverted_tets_before, b->stats.inverted_tets_before);
   EXPECT_LT(10 * b->stats.inverted_tets_before, a->stats.inverted_tets_before);
   // f(I1) = I2 and f(E) = E exactly.
   for (std::size_t v = 0; v < b->vertex_flags.size(); ++v) {
@@ -182,7 +199,8 @@ TEST(RevolutionWarp, StartsTheInteriorMapAndKeepsTheBoundaryExact) {
       EXPECT_EQ(b->target_positions[v], b->source_positions[v]);
     }
   }
-  for (std::size_t v = 0; v < tall.positions.size(); ++v) EXPECT_EQ(b->target_positions[v], tall.positions[v]);
+  for (std::size_t v = 0; v < tall.positions.size(); ++v)
+    EXPECT_EQ(b->target_positions[v], tall.positions[v]);
   // And the fold-free stage finishes the job.
   warped.untangle_enabled = true;
   auto c = build_map(cup, tall, warped);
@@ -199,7 +217,8 @@ TEST(RevolutionWarp, StartsTheInteriorMapAndKeepsTheBoundaryExact) {
       EXPECT_EQ(d->target_positions[v], d->source_positions[v]);
     }
   }
-  for (std::size_t v = 0; v < tall.positions.size(); ++v) EXPECT_EQ(d->target_positions[v], tall.positions[v]);
+  for (std::size_t v = 0; v < tall.positions.size(); ++v)
+    EXPECT_EQ(d->target_positions[v], tall.positions[v]);
 }
 
 }  // namespace

@@ -1,9 +1,9 @@
 #include "preprocess/rigid_icp.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <numbers>
-
-#include <gtest/gtest.h>
 
 #include "preprocess/correspond.h"
 #include "tests/preprocess/test_meshes.h"
@@ -16,7 +16,9 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 // The target is the source moved by a known rigid motion; ICP from the identity must find it.
 TEST(RigidIcp, RecoversAKnownMotionOfATemplateChair) {
   const geo::TriMesh source = test::chair({}, 2);
-  const Mat3 r = (Eigen::AngleAxisd(12.0 * kDeg, Vec3::UnitY()) * Eigen::AngleAxisd(4.0 * kDeg, Vec3::UnitX())).toRotationMatrix();
+  const Mat3 r =
+      (Eigen::AngleAxisd(12.0 * kDeg, Vec3::UnitY()) * Eigen::AngleAxisd(4.0 * kDeg, Vec3::UnitX()))
+          .toRotationMatrix();
   const Vec3 t(0.05, 0.02, -0.04);
   const geo::TriMesh target = test::transformed(source, r, t);
   RigidIcpSummary s;
@@ -24,9 +26,11 @@ TEST(RigidIcp, RecoversAKnownMotionOfATemplateChair) {
   ASSERT_TRUE(motion.ok()) << motion.status().to_string();
   const double angle_error = Eigen::AngleAxisd(motion->linear() * r.transpose()).angle();
   double worst = 0.0;
-  for (const Vec3& p : source.positions) worst = std::max(worst, ((*motion) * p - (r * p + t)).norm());
-  std::printf("rigid ICP: %d iterations, rms %.2e -> %.2e m, angle error %.2e deg, worst vertex %.2e m\n", s.iterations,
-              s.initial_rms_m, s.final_rms_m, angle_error / kDeg, worst);
+  for (const Vec3& p : source.positions)
+    worst = std::max(worst, ((*motion) * p - (r * p + t)).norm());
+  std::printf(
+      "rigid ICP: %d iterations, rms %.2e -> %.2e m, angle error %.2e deg, worst vertex %.2e m\n",
+      s.iterations, s.initial_rms_m, s.final_rms_m, angle_error / kDeg, worst);
   EXPECT_LT(angle_error, 0.01 * kDeg);
   EXPECT_LT(worst, 1e-4);
   EXPECT_LT(s.final_rms_m, 1e-5);
@@ -59,14 +63,17 @@ TEST(RigidIcp, TrimmingIgnoresAPartTheSourceLacks) {
   const geo::TriMesh source = test::chair({}, 2);
   const Mat3 r = Eigen::AngleAxisd(8.0 * kDeg, Vec3::UnitY()).toRotationMatrix();
   const Vec3 t(-0.03, 0.0, 0.04);
-  const geo::TriMesh with_arms = assets::make_chair({}, {.armrests = true, .resolution = 2}).value();
+  const geo::TriMesh with_arms =
+      assets::make_chair({}, {.armrests = true, .resolution = 2}).value();
   const geo::TriMesh target = test::transformed(with_arms, r, t);
   RigidIcpSummary s;
   auto motion = rigid_icp(source, target, {.yaw_only = true}, &s);
   ASSERT_TRUE(motion.ok());
   double worst = 0.0;
-  for (const Vec3& p : source.positions) worst = std::max(worst, ((*motion) * p - (r * p + t)).norm());
-  std::printf("rigid ICP with an extra part: worst vertex %.4f m after %d iterations\n", worst, s.iterations);
+  for (const Vec3& p : source.positions)
+    worst = std::max(worst, ((*motion) * p - (r * p + t)).norm());
+  std::printf("rigid ICP with an extra part: worst vertex %.4f m after %d iterations\n", worst,
+              s.iterations);
   EXPECT_LT(worst, 0.005);
 }
 
@@ -91,13 +98,16 @@ TEST(RigidIcp, LetsNicpAlignATurnedTargetWithoutLandmarks) {
     EXPECT_EQ(s.flipped_triangles, 0);
     EXPECT_EQ(s.rigid_ran, rigid);
     double err = 0;
-    for (std::size_t i = 0; i < truth.positions.size(); ++i) err += (out->positions[i] - truth.positions[i]).norm();
+    for (std::size_t i = 0; i < truth.positions.size(); ++i)
+      err += (out->positions[i] - truth.positions[i]).norm();
     return err / static_cast<double>(truth.positions.size());
   };
   const double with = error_to_truth(true);
   const double without = error_to_truth(false);
-  std::printf("NICP on a target turned 20 deg: mean error to truth %.4f m with rigid ICP, %.4f m without (size %.2f m)\n",
-              with, without, size);
+  std::printf(
+      "NICP on a target turned 20 deg: mean error to truth %.4f m with rigid ICP, %.4f m without "
+      "(size %.2f m)\n",
+      with, without, size);
   EXPECT_LT(with, 0.02 * size);
   EXPECT_LT(with, 0.5 * without);
 }

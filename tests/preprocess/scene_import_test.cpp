@@ -1,10 +1,10 @@
 #include "preprocess/scene_import.h"
 
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-
-#include <gtest/gtest.h>
 
 #include "preprocess/mesh_io.h"
 #include "tests/preprocess/test_meshes.h"
@@ -12,10 +12,13 @@
 namespace hoi::pre {
 namespace {
 
-std::string shared(const std::string& rel) { return std::string(HOI_SHARED_DATA_DIR) + "/objects/" + rel; }
+std::string shared(const std::string& rel) {
+  return std::string(HOI_SHARED_DATA_DIR) + "/objects/" + rel;
+}
 
 TEST(SceneImport, ObjRoundTripAndUpAxis) {
-  const std::string path = (std::filesystem::path(::testing::TempDir()) / "box_import.obj").string();
+  const std::string path =
+      (std::filesystem::path(::testing::TempDir()) / "box_import.obj").string();
   const geo::TriMesh box = test::box_mesh(Vec3(0, 0, 0), Vec3(1, 2, 3));
   ASSERT_TRUE(write_tri_mesh(path, box).ok());
   ImportSummary summary;
@@ -60,7 +63,8 @@ TEST(SceneImport, RealObjectsArriveInMetresYUpOnTheFloor) {
     auto m = import_scene(path, {}, &summary);
     ASSERT_TRUE(m.ok()) << c.file << ": " << m.status().to_string();
     const auto box = geo::bounding_box(*m);
-    EXPECT_NEAR(box.sizes().y(), c.height_m, 0.02 * c.height_m) << c.file << " extent " << box.sizes().transpose();
+    EXPECT_NEAR(box.sizes().y(), c.height_m, 0.02 * c.height_m)
+        << c.file << " extent " << box.sizes().transpose();
     EXPECT_NEAR(box.min().y(), 0.0, 0.02) << c.file;
     ++checked;
   }
@@ -71,7 +75,8 @@ TEST(SceneImport, RealObjectsArriveInMetresYUpOnTheFloor) {
 // units and up describe the file's numbers and give the same mesh (Assimp applies <unit>
 // itself, which once made `units: 0.01` shrink a DAE twice); contradicting them rescales.
 TEST(SceneImport, ColladaUnitsAndUpAreTheFilesNumbers) {
-  const std::string path = (std::filesystem::path(::testing::TempDir()) / "box_cm_zup.dae").string();
+  const std::string path =
+      (std::filesystem::path(::testing::TempDir()) / "box_cm_zup.dae").string();
   {
     std::ofstream f(path);
     f << R"(<?xml version="1.0" encoding="utf-8"?>
@@ -112,7 +117,8 @@ TEST(SceneImport, ColladaUnitsAndUpAreTheFilesNumbers) {
   auto other = import_scene(path, {.metres_per_unit = 0.001, .up = UpAxis::kY});
   ASSERT_TRUE(other.ok());
   EXPECT_LT((geo::bounding_box(*other).sizes() - Vec3(0.01, 0.02, 0.03)).norm(), 1e-8);
-  EXPECT_GT(geo::signed_volume(*other) * geo::signed_volume(*from_file), 0.0);  // turns keep orientation
+  EXPECT_GT(geo::signed_volume(*other) * geo::signed_volume(*from_file),
+            0.0);  // turns keep orientation
   // An X_UP file with an explicit up axis is refused (its Assimp turn is not undone).
   {
     std::ifstream in(path);
@@ -140,7 +146,8 @@ TEST(SceneImport, RealColladaExplicitUnitsMatchAuto) {
 TEST(SceneImport, RealStlPartsAndQuadObj) {
   const std::string stl = shared("bikes/pybullet_bicycle/files/frame_scaled_left.stl");
   const std::string obj = shared("glasses/rpt_wine_glass/wine_glass.obj");
-  if (!std::filesystem::exists(stl) || !std::filesystem::exists(obj)) GTEST_SKIP() << "no shared data";
+  if (!std::filesystem::exists(stl) || !std::filesystem::exists(obj))
+    GTEST_SKIP() << "no shared data";
   auto a = import_scene(stl);
   ASSERT_TRUE(a.ok()) << a.status().to_string();
   EXPECT_EQ(a->num_triangles(), 2756u);  // SOURCES.md

@@ -1,10 +1,10 @@
 #include "preprocess/untangle.h"
 
-#include <algorithm>
-#include <random>
-
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
 
 #include "preprocess/interaction_space.h"
 #include "tests/preprocess/test_meshes.h"

@@ -1,28 +1,27 @@
 // Integration tests of the admin RPC, the store, background jobs, access control and limits:
 // the real hoi-serverd (and hoi-preprocess as its job child) over loopback. Waits are on
 // events with deadlines.
+#include <google/protobuf/util/json_util.h>
+#include <gtest/gtest.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/syscall.h>
 #include <unistd.h>
-#include <sys/stat.h>
 
 #include <atomic>
-#include <cmath>
-#include <filesystem>
-#include <random>
-#include <fstream>
-#include <set>
-#include <sstream>
-#include <thread>
-
 #include <boost/asio/connect.hpp>
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/read.hpp>
 #include <boost/asio/write.hpp>
-#include <google/protobuf/util/json_util.h>
-#include <gtest/gtest.h>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <set>
+#include <sstream>
+#include <thread>
 
 #include "hoi/v1/admin.pb.h"
 #include "hoi/v1/web.pb.h"
@@ -49,7 +48,8 @@ std::string admin_token(const Daemon& d) {
 }
 
 // One admin call with a JSON body; the response (body is JSON).
-HttpResponse call(const Daemon& d, const std::string& method, const std::string& json, const std::string& token) {
+HttpResponse call(const Daemon& d, const std::string& method, const std::string& json,
+                  const std::string& token) {
   std::vector<std::string> headers = {"Content-Type: application/json"};
   if (!token.empty()) headers.push_back("Authorization: Bearer " + token);
   return http_call(d.endpoint("http"), "POST", "/twirp/hoi.v1.Admin/" + method, headers, json);
@@ -73,8 +73,10 @@ std::string twirp_code(const HttpResponse& r) {
   return e.code();
 }
 
-std::string register_json(const std::string& id, const std::string& map, const std::string& extra = "") {
-  return R"({"pair_id":")" + id + R"(","map_path":")" + map + R"(","target_object":"local_chair")" + extra + "}";
+std::string register_json(const std::string& id, const std::string& map,
+                          const std::string& extra = "") {
+  return R"({"pair_id":")" + id + R"(","map_path":")" + map + R"(","target_object":"local_chair")" +
+         extra + "}";
 }
 
 hoi::v1::Job get_job(const Daemon& d, const std::string& id) {
@@ -107,8 +109,10 @@ std::set<std::string> pair_ids(const Daemon& d) {
 std::string write_template_spec(const std::string& dir) {
   fs::create_directories(dir);
   const std::string bin = HOI_PREPROCESS_BIN;
-  EXPECT_EQ(run_process({bin, "template", "chair", "--out", dir + "/a.obj", "--resolution", "1"}, 60), 0);
-  EXPECT_EQ(run_process({bin, "template", "chair", "--out", dir + "/b.obj", "--resolution", "1"}, 60), 0);
+  EXPECT_EQ(
+      run_process({bin, "template", "chair", "--out", dir + "/a.obj", "--resolution", "1"}, 60), 0);
+  EXPECT_EQ(
+      run_process({bin, "template", "chair", "--out", dir + "/b.obj", "--resolution", "1"}, 60), 0);
   std::ofstream(dir + "/pair.yaml") << "version: 1\nsource: {mesh: a.obj, units: 1, up: y}\n"
                                        "target: {mesh: b.obj, units: 1, up: y}\nfloor: true\n"
                                        "clean: {resolution: 24, target_vertices: 400}\n"
@@ -135,9 +139,10 @@ TEST(Admin, EveryCallNeedsTheAdminToken) {
   struct stat st {};
   ASSERT_EQ(::stat(((*d)->dir() + "/store/admin.token").c_str(), &st), 0);
   EXPECT_EQ(st.st_mode & 0777, 0600u);
-  for (const char* method : {"ListPairs", "RegisterPair", "RemovePair", "GetJob", "ReloadConfig", "Nope"}) {
-    for (const std::string& wrong :
-         std::vector<std::string>{std::string(), token.substr(1), token + "x", std::string(token.size(), 'a')}) {
+  for (const char* method :
+       {"ListPairs", "RegisterPair", "RemovePair", "GetJob", "ReloadConfig", "Nope"}) {
+    for (const std::string& wrong : std::vector<std::string>{
+             std::string(), token.substr(1), token + "x", std::string(token.size(), 'a')}) {
       const HttpResponse r = call(**d, method, "{}", wrong);
       EXPECT_EQ(r.status, 401) << method;
       EXPECT_EQ(twirp_code(r), "unauthenticated") << r.body;
@@ -160,7 +165,8 @@ TEST(Admin, RegisterListGetRemoveInJsonAndProtobuf) {
   auto d = Daemon::start("admin_crud", pair_yaml(true));
   ASSERT_TRUE(d.ok()) << d.status().to_string();
   const TestAssets& a = test_assets();
-  HttpResponse r = call(**d, "RegisterPair", register_json("reg1", a.identity_map, R"(,"preset":"chair")"));
+  HttpResponse r =
+      call(**d, "RegisterPair", register_json("reg1", a.identity_map, R"(,"preset":"chair")"));
   ASSERT_EQ(r.status, 200) << r.body;
   const auto reg = parse<hoi::v1::RegisterPairResponse>(r);
   EXPECT_EQ(reg.pair().pair_id(), "reg1");
@@ -189,7 +195,8 @@ TEST(Admin, RegisterListGetRemoveInJsonAndProtobuf) {
   };
   const std::vector<Case> cases = {
       {"RegisterPair", register_json("reg1", a.identity_map), "already_exists", 409},
-      {"RegisterPair", register_json("chairs", a.identity_map, R"(,"replace":true)"), "failed_precondition", 412},
+      {"RegisterPair", register_json("chairs", a.identity_map, R"(,"replace":true)"),
+       "failed_precondition", 412},
       {"RegisterPair", register_json("bad id!", a.identity_map), "invalid_argument", 400},
       {"RegisterPair", register_json("x", "relative.hoimap"), "invalid_argument", 400},
       {"RegisterPair", register_json("x", "/no/such/file.hoimap"), "not_found", 404},
@@ -197,7 +204,8 @@ TEST(Admin, RegisterListGetRemoveInJsonAndProtobuf) {
       {"RegisterPair", register_json("x", a.map, R"(,"preset":"sofa")"), "invalid_argument", 400},
       {"RegisterPair", register_json("x", a.map, R"(,"follow":2)"), "invalid_argument", 400},
       {"RegisterPair", R"({"pair_id":"x"})", "invalid_argument", 400},
-      {"RegisterPair", R"({"pair_id":"x","map_path":")" + a.map + R"(","target_object":"nope"})", "not_found", 404},
+      {"RegisterPair", R"({"pair_id":"x","map_path":")" + a.map + R"(","target_object":"nope"})",
+       "not_found", 404},
       {"RegisterPair", R"({"pair_id": 5, )", "malformed", 400},
       {"RegisterPair", R"({"no_such_field": 1})", "malformed", 400},
       {"GetPair", R"({"pair_id":"nope"})", "not_found", 404},
@@ -258,7 +266,8 @@ TEST(Admin, RestartRestoresRegisteredPairsAndNothingElse) {
   EXPECT_EQ(kept.origin(), "registry");
   EXPECT_EQ(kept.map_sha256(), sha_kept);
   std::size_t maps = 0;
-  for (const auto& f : fs::directory_iterator((*d)->dir() + "/store/maps")) maps += f.path().extension() == ".hoimap";
+  for (const auto& f : fs::directory_iterator((*d)->dir() + "/store/maps"))
+    maps += f.path().extension() == ".hoimap";
   EXPECT_EQ(maps, 1u);
   (*d)->kill_hard();
   // An orphan map and a stale temp file (a kill between the map's and the registry's write).
@@ -321,8 +330,9 @@ TEST(Admin, JobBuildsAPairFromASpecAndServesIt) {
   auto d = Daemon::start("admin_job", pair_yaml(true));
   ASSERT_TRUE(d.ok()) << d.status().to_string();
   const std::string spec = write_template_spec((*d)->dir() + "/spec");
-  HttpResponse r = call(**d, "RegisterPair", R"({"pair_id":"built","spec_path":")" + spec +
-                                                 R"(","target_object":"local_chair"})");
+  HttpResponse r =
+      call(**d, "RegisterPair",
+           R"({"pair_id":"built","spec_path":")" + spec + R"(","target_object":"local_chair"})");
   ASSERT_EQ(r.status, 200) << r.body;
   const std::string job_id = parse<hoi::v1::RegisterPairResponse>(r).job_id();
   ASSERT_FALSE(job_id.empty());
@@ -362,7 +372,9 @@ TEST(Admin, JobBuildsAPairFromASpecAndServesIt) {
   EXPECT_EQ(pair_ids(**d), (std::set<std::string>{"chairs", "built"}));
 
   // Inline spec text with a missing mesh: the tool's own message comes back.
-  r = call(**d, "RegisterPair", R"({"pair_id":"broken","spec_yaml":"version: 1\nsource: {mesh: /nope/a.obj}\ntarget: {mesh: /nope/b.obj}\n"})");
+  r = call(
+      **d, "RegisterPair",
+      R"({"pair_id":"broken","spec_yaml":"version: 1\nsource: {mesh: /nope/a.obj}\ntarget: {mesh: /nope/b.obj}\n"})");
   ASSERT_EQ(r.status, 200) << r.body;
   job = wait_job(**d, parse<hoi::v1::RegisterPairResponse>(r).job_id());
   EXPECT_EQ(job.state(), hoi::v1::Job::FAILED);
@@ -430,10 +442,12 @@ TEST(Admin, JobsThatHangCrashOrAreCancelledCannotHurtTheDaemon) {
   const std::string tools = (fs::path(test_assets().dir) / "fake_tools").string();
   fs::create_directories(tools);
   const std::string fake = write_fake_tool(tools);
-  auto d = Daemon::start("admin_jobfail", pair_yaml(true) + "jobs: {preprocess: " + fake + ", time_limit_s: 2}\n");
+  auto d = Daemon::start("admin_jobfail",
+                         pair_yaml(true) + "jobs: {preprocess: " + fake + ", time_limit_s: 2}\n");
   ASSERT_TRUE(d.ok()) << d.status().to_string();
   auto submit = [&](const std::string& id, const std::string& mode) {
-    const HttpResponse r = call(**d, "RegisterPair", R"({"pair_id":")" + id + R"(","spec_yaml":")" + mode + "\\n\"}");
+    const HttpResponse r =
+        call(**d, "RegisterPair", R"({"pair_id":")" + id + R"(","spec_yaml":")" + mode + "\\n\"}");
     EXPECT_EQ(r.status, 200) << r.body;
     return parse<hoi::v1::RegisterPairResponse>(r).job_id();
   };
@@ -463,7 +477,8 @@ TEST(Admin, JobsThatHangCrashOrAreCancelledCannotHurtTheDaemon) {
   // Cancel one that ignores SIGTERM (SIGKILL follows), and one still queued behind it.
   const std::string stubborn = submit("p_stubborn", "ignore-term");
   const std::string queued = submit("p_queued", "hang");
-  EXPECT_EQ(parse<hoi::v1::Job>(call(**d, "GetJob", R"({"job_id":")" + queued + "\"}")).state(), hoi::v1::Job::QUEUED);
+  EXPECT_EQ(parse<hoi::v1::Job>(call(**d, "GetJob", R"({"job_id":")" + queued + "\"}")).state(),
+            hoi::v1::Job::QUEUED);
   EXPECT_EQ(call(**d, "CancelJob", R"({"job_id":")" + queued + "\"}").status, 200);
   // Cancelled only once it ignores SIGTERM, so the SIGKILL that follows is what ends it.
   EXPECT_TRUE(wait_until([&] { return get_job(**d, stubborn).stage() == "ignoring-term"; }, 20));
@@ -492,7 +507,9 @@ TEST(Admin, JobsThatHangCrashOrAreCancelledCannotHurtTheDaemon) {
   pollfd gone{orphan_fd, POLLIN, 0};
   EXPECT_EQ(::poll(&gone, 1, 10000), 1) << "the job's child " << orphan << " outlived the daemon";
   ::close(orphan_fd);
-  d = Daemon::start("admin_jobfail", pair_yaml(true) + "jobs: {preprocess: " + fake + ", time_limit_s: 2}\n", 30, false);
+  d = Daemon::start("admin_jobfail",
+                    pair_yaml(true) + "jobs: {preprocess: " + fake + ", time_limit_s: 2}\n", 30,
+                    false);
   ASSERT_TRUE(d.ok());
   EXPECT_EQ(pair_ids(**d), (std::set<std::string>{"chairs"}));
   EXPECT_EQ(twirp_code(call(**d, "GetJob", R"({"job_id":")" + running + "\"}")), "not_found");
@@ -502,7 +519,9 @@ TEST(Admin, ReplacedMapReachesPerformersAtAFrameBoundaryWithoutLoss) {
   auto d = Daemon::start("admin_swap", pair_yaml(true));
   ASSERT_TRUE(d.ok()) << d.status().to_string();
   const TestAssets& a = test_assets();
-  ASSERT_EQ(call(**d, "RegisterPair", register_json("live", a.map, R"(,"latest_frame_wins":false)")).status, 200);
+  ASSERT_EQ(call(**d, "RegisterPair", register_json("live", a.map, R"(,"latest_frame_wins":false)"))
+                .status,
+            200);
   auto sub = subscriber((*d)->endpoint("subscribe_tcp"));
   auto rig_conn = rig(**d, "frank", nullptr, "live");
   ASSERT_TRUE(sub && rig_conn);
@@ -510,15 +529,20 @@ TEST(Admin, ReplacedMapReachesPerformersAtAFrameBoundaryWithoutLoss) {
   std::thread sender([&] { stream_frames(rig_conn.get(), kFrames, 200); });
   // Swap twice while frames flow: after a quarter and after half of them were solved.
   EXPECT_TRUE((*d)->wait_metric("hoi_frames_solved_total", kFrames / 4));
-  HttpResponse r = call(**d, "RegisterPair", register_json("live", a.identity_map, R"(,"latest_frame_wins":false,"replace":true)"));
+  HttpResponse r =
+      call(**d, "RegisterPair",
+           register_json("live", a.identity_map, R"(,"latest_frame_wins":false,"replace":true)"));
   EXPECT_EQ(r.status, 200) << r.body;
   EXPECT_TRUE((*d)->wait_metric("hoi_frames_solved_total", kFrames / 2));
-  r = call(**d, "RegisterPair", register_json("live", a.map, R"(,"latest_frame_wins":false,"replace":true)"));
+  r = call(**d, "RegisterPair",
+           register_json("live", a.map, R"(,"latest_frame_wins":false,"replace":true)"));
   EXPECT_EQ(r.status, 200) << r.body;
   sender.join();
   std::vector<std::uint64_t> seqs;
   Envelope e;
-  while (seqs.size() < kFrames && receive_until(sub.get(), &e, [](const Envelope& m) { return m.has_pose(); }, 10)) {
+  while (seqs.size() < kFrames &&
+         receive_until(
+             sub.get(), &e, [](const Envelope& m) { return m.has_pose(); }, 10)) {
     seqs.push_back(e.pose().source_sequence());
     EXPECT_TRUE(e.pose().solved());
   }
@@ -549,8 +573,10 @@ TEST(Admin, ReloadConfigAppliesPairsAndReportsWhatNeedsARestart) {
   r = call(**d, "ReloadConfig");
   ASSERT_EQ(r.status, 200) << r.body;
   auto res = parse<hoi::v1::ReloadConfigResponse>(r);
-  EXPECT_EQ(std::vector<std::string>(res.added().begin(), res.added().end()), std::vector<std::string>{"second"});
-  EXPECT_EQ(std::vector<std::string>(res.removed().begin(), res.removed().end()), std::vector<std::string>{"chairs"});
+  EXPECT_EQ(std::vector<std::string>(res.added().begin(), res.added().end()),
+            std::vector<std::string>{"second"});
+  EXPECT_EQ(std::vector<std::string>(res.removed().begin(), res.removed().end()),
+            std::vector<std::string>{"chairs"});
   EXPECT_EQ(std::vector<std::string>(res.restart_required().begin(), res.restart_required().end()),
             std::vector<std::string>{"limits"});
   EXPECT_EQ(pair_ids(**d), (std::set<std::string>{"second"}));
@@ -559,7 +585,8 @@ TEST(Admin, ReloadConfigAppliesPairsAndReportsWhatNeedsARestart) {
   next.replace(next.find(a.map), a.map.size(), (*d)->dir() + "/swapped.hoimap");
   std::ofstream(path, std::ios::trunc) << next;
   res = parse<hoi::v1::ReloadConfigResponse>(call(**d, "ReloadConfig"));
-  EXPECT_EQ(std::vector<std::string>(res.replaced().begin(), res.replaced().end()), std::vector<std::string>{"second"});
+  EXPECT_EQ(std::vector<std::string>(res.replaced().begin(), res.replaced().end()),
+            std::vector<std::string>{"second"});
   res = parse<hoi::v1::ReloadConfigResponse>(call(**d, "ReloadConfig"));  // nothing new
   EXPECT_EQ(res.added_size() + res.removed_size() + res.replaced_size() + res.errors_size(), 0);
 }
@@ -579,7 +606,8 @@ TEST(Admin, RegisteredPairsFollowTheirObjectWhenTheConfigMovesIt) {
     Eigen::Vector3d root = Eigen::Vector3d::Constant(std::nan(""));
     while (receive_until(sub.get(), &e, [](const Envelope& m) { return m.has_pose(); })) {
       if (e.pose().source_sequence() != seq) continue;
-      root = Eigen::Vector3d(e.pose().joint_positions_m(0), e.pose().joint_positions_m(1), e.pose().joint_positions_m(2));
+      root = Eigen::Vector3d(e.pose().joint_positions_m(0), e.pose().joint_positions_m(1),
+                             e.pose().joint_positions_m(2));
       break;
     }
     return root;
@@ -600,7 +628,8 @@ TEST(Admin, RegisteredPairsFollowTheirObjectWhenTheConfigMovesIt) {
   std::string moved = read_file(path);
   const std::string mesh_line = "    mesh: " + a.local_chair + "\n";
   ASSERT_NE(moved.find(mesh_line), std::string::npos);
-  moved.replace(moved.find(mesh_line), mesh_line.size(), mesh_line + "    room_from_object: {position: [1.0, 0, 0]}\n");
+  moved.replace(moved.find(mesh_line), mesh_line.size(),
+                mesh_line + "    room_from_object: {position: [1.0, 0, 0]}\n");
   std::ofstream(path, std::ios::trunc) << moved;
   auto res = parse<hoi::v1::ReloadConfigResponse>(call(**d, "ReloadConfig"));
   EXPECT_EQ(res.errors_size(), 0) << res.DebugString();
@@ -610,13 +639,15 @@ TEST(Admin, RegisteredPairsFollowTheirObjectWhenTheConfigMovesIt) {
   EXPECT_EQ(chair_position(), (std::vector<double>{1, 0, 0}));
   // The performer follows (a frame boundary later); the avatar moved with the chair.
   Eigen::Vector3d after = root_after(2);
-  for (std::uint64_t s = 3; s < 20 && !(std::abs(after.x() - before.x() - 1.0) < 1e-3); ++s) after = root_after(s);
+  for (std::uint64_t s = 3; s < 20 && !(std::abs(after.x() - before.x() - 1.0) < 1e-3); ++s)
+    after = root_after(s);
   EXPECT_NEAR(after.x() - before.x(), 1.0, 1e-3);
   EXPECT_NEAR(after.y(), before.y(), 1e-3);
   EXPECT_NEAR(after.z(), before.z(), 1e-3);
   // Nothing changed since: nothing is replaced.
   res = parse<hoi::v1::ReloadConfigResponse>(call(**d, "ReloadConfig"));
-  EXPECT_EQ(res.added_size() + res.removed_size() + res.replaced_size() + res.errors_size(), 0) << res.DebugString();
+  EXPECT_EQ(res.added_size() + res.removed_size() + res.replaced_size() + res.errors_size(), 0)
+      << res.DebugString();
   // The object goes from the config: the registered pair keeps its place, and says so.
   std::string gone = moved;
   gone.replace(gone.find("  - id: local_chair"), 19, "  - id: other_chair");
@@ -624,7 +655,9 @@ TEST(Admin, RegisteredPairsFollowTheirObjectWhenTheConfigMovesIt) {
   std::ofstream(path, std::ios::trunc) << gone;
   res = parse<hoi::v1::ReloadConfigResponse>(call(**d, "ReloadConfig"));
   ASSERT_EQ(res.errors_size(), 1) << res.DebugString();
-  EXPECT_NE(res.errors(0).find("registered pair 'reg1' stands at object 'local_chair'"), std::string::npos) << res.errors(0);
+  EXPECT_NE(res.errors(0).find("registered pair 'reg1' stands at object 'local_chair'"),
+            std::string::npos)
+      << res.errors(0);
   EXPECT_TRUE(pair_ids(**d).count("reg1"));
   EXPECT_EQ((*d)->stop(), 0);
 }
@@ -632,16 +665,19 @@ TEST(Admin, RegisteredPairsFollowTheirObjectWhenTheConfigMovesIt) {
 TEST(Access, RoomTokensGuardEveryStreamEndpoint) {
   const std::string dir = (fs::path(test_assets().dir) / "tokens").string();
   fs::create_directories(dir);
-  const std::string rig_token = "rig-token-0123456789abcdef", sub_token = "sub-token-0123456789abcdef";
+  const std::string rig_token = "rig-token-0123456789abcdef",
+                    sub_token = "sub-token-0123456789abcdef";
   std::ofstream(dir + "/rig.token") << rig_token << "\n";
   std::ofstream(dir + "/sub.token") << sub_token << "\n";
-  auto d = Daemon::start("access", pair_yaml(true) + "auth: {rig_token_file: " + dir +
-                                       "/rig.token, subscriber_token_file: " + dir + "/sub.token}\n");
+  auto d =
+      Daemon::start("access", pair_yaml(true) + "auth: {rig_token_file: " + dir +
+                                  "/rig.token, subscriber_token_file: " + dir + "/sub.token}\n");
   ASSERT_TRUE(d.ok()) << d.status().to_string();
   // Wrong or missing tokens, on TCP and WebSocket, for both roles: a fatal UNAUTHENTICATED.
-  for (const std::string& address :
-       std::vector<std::string>{(*d)->endpoint("ingest_tcp"), "ws://" + (*d)->endpoint("http") + "/v1/stream"}) {
-    for (const std::string& token : std::vector<std::string>{std::string(), sub_token, rig_token + "x"}) {
+  for (const std::string& address : std::vector<std::string>{
+           (*d)->endpoint("ingest_tcp"), "ws://" + (*d)->endpoint("http") + "/v1/stream"}) {
+    for (const std::string& token :
+         std::vector<std::string>{std::string(), sub_token, rig_token + "x"}) {
       auto c = connect_or_die(address);
       ASSERT_TRUE(c);
       hoi::v1::Hello h;
@@ -651,18 +687,20 @@ TEST(Access, RoomTokensGuardEveryStreamEndpoint) {
       *h.mutable_skeleton() = sit_motion().skeleton;
       auto w = c->hello(h);
       ASSERT_FALSE(w.ok()) << address;
-      EXPECT_NE(w.status().message().find("UNAUTHENTICATED"), std::string::npos) << w.status().to_string();
+      EXPECT_NE(w.status().message().find("UNAUTHENTICATED"), std::string::npos)
+          << w.status().to_string();
     }
   }
-  for (const std::string& address :
-       std::vector<std::string>{(*d)->endpoint("subscribe_tcp"), "ws://" + (*d)->endpoint("http") + "/v1/stream"}) {
+  for (const std::string& address : std::vector<std::string>{
+           (*d)->endpoint("subscribe_tcp"), "ws://" + (*d)->endpoint("http") + "/v1/stream"}) {
     auto c = connect_or_die(address);
     hoi::v1::Hello h;
     h.set_role(hoi::v1::ROLE_SUBSCRIBER);
     h.set_auth_token(rig_token);  // the other role's token grants nothing here
     auto w = c->hello(h);
     ASSERT_FALSE(w.ok());
-    EXPECT_NE(w.status().message().find("UNAUTHENTICATED"), std::string::npos) << w.status().to_string();
+    EXPECT_NE(w.status().message().find("UNAUTHENTICATED"), std::string::npos)
+        << w.status().to_string();
   }
   EXPECT_GE((*d)->metric("hoi_auth_failures_total"), 8);
   EXPECT_EQ((*d)->metric("hoi_performers"), 0);
@@ -676,17 +714,20 @@ TEST(Access, RoomTokensGuardEveryStreamEndpoint) {
   EXPECT_TRUE(receive_until(sub.get(), &e, [](const Envelope& m) { return m.has_pose(); }));
   // hoi-rig with a wrong token fails and says why.
   const std::string log = dir + "/rig.log";
-  EXPECT_NE(run_process({HOI_RIG_BIN, "--server", (*d)->endpoint("ingest_tcp"), "--motion", test_assets().sit_bvh,
-                         "--performer", "x", "--token", "wrong-token-0123456789"},
-                        30, log),
-            0);
+  EXPECT_NE(
+      run_process({HOI_RIG_BIN, "--server", (*d)->endpoint("ingest_tcp"), "--motion",
+                   test_assets().sit_bvh, "--performer", "x", "--token", "wrong-token-0123456789"},
+                  30, log),
+      0);
   EXPECT_NE(read_file(log).find("UNAUTHENTICATED"), std::string::npos) << read_file(log);
   EXPECT_EQ((*d)->log().find(rig_token), std::string::npos);
   EXPECT_EQ((*d)->log().find(sub_token), std::string::npos);
 }
 
 TEST(Access, PerAddressConnectionAndFrameRateLimitsHold) {
-  auto d = Daemon::start("limits_addr", pair_yaml(true, "  max_connections_per_address: 2\n  max_frame_rate_hz: 50\n"));
+  auto d =
+      Daemon::start("limits_addr",
+                    pair_yaml(true, "  max_connections_per_address: 2\n  max_frame_rate_hz: 50\n"));
   ASSERT_TRUE(d.ok()) << d.status().to_string();
   auto a = connect_or_die((*d)->endpoint("subscribe_tcp"));
   auto b = connect_or_die((*d)->endpoint("subscribe_tcp"));
@@ -748,18 +789,21 @@ TEST(Access, StalledHalfMessagesAndSlowHeadersAreClosed) {
 // A self-signed certificate for 127.0.0.1 / localhost, made with the openssl tool.
 std::string make_certificate(const std::string& dir) {
   fs::create_directories(dir);
-  const int rc = run_process({"/usr/bin/openssl", "req", "-x509", "-newkey", "rsa:2048", "-nodes", "-days", "2", "-subj",
-                              "/CN=localhost", "-addext", "subjectAltName=IP:127.0.0.1,DNS:localhost", "-keyout",
-                              dir + "/key.pem", "-out", dir + "/cert.pem"},
-                             60, dir + "/openssl.log");
+  const int rc = run_process(
+      {"/usr/bin/openssl", "req", "-x509", "-newkey", "rsa:2048", "-nodes", "-days", "2", "-subj",
+       "/CN=localhost", "-addext", "subjectAltName=IP:127.0.0.1,DNS:localhost", "-keyout",
+       dir + "/key.pem", "-out", dir + "/cert.pem"},
+      60, dir + "/openssl.log");
   EXPECT_EQ(rc, 0) << read_file(dir + "/openssl.log");
   return dir;
 }
 
 TEST(Access, TlsOnTheStreamListeners) {
   if (!fs::exists("/usr/bin/openssl")) GTEST_SKIP() << "openssl not installed";
-  const std::string certs = make_certificate((fs::path(test_assets().dir) / ("tls_" + std::to_string(::getpid()))).string());
-  auto d = Daemon::start("tls", pair_yaml(true) + "tls: {cert_file: " + certs + "/cert.pem, key_file: " + certs +
+  const std::string certs = make_certificate(
+      (fs::path(test_assets().dir) / ("tls_" + std::to_string(::getpid()))).string());
+  auto d = Daemon::start("tls", pair_yaml(true) + "tls: {cert_file: " + certs +
+                                    "/cert.pem, key_file: " + certs +
                                     "/key.pem, listeners: [ingest_tcp, subscribe_tcp]}\n");
   ASSERT_TRUE(d.ok()) << d.status().to_string();
   const std::string ca = certs + "/cert.pem";
@@ -784,10 +828,11 @@ TEST(Access, TlsOnTheStreamListeners) {
   EXPECT_TRUE(receive_until(sub_c->get(), &e, [](const Envelope& m) { return m.has_pose(); }));
   // The real tools, end to end.
   const std::string log = certs + "/rig.log";
-  EXPECT_EQ(run_process({HOI_RIG_BIN, "--server", "tls://" + (*d)->endpoint("ingest_tcp"), "--tls-ca", ca, "--motion",
-                         test_assets().sit_bvh, "--performer", "tool", "--rate", "200"},
-                        60, log),
-            0)
+  EXPECT_EQ(
+      run_process({HOI_RIG_BIN, "--server", "tls://" + (*d)->endpoint("ingest_tcp"), "--tls-ca", ca,
+                   "--motion", test_assets().sit_bvh, "--performer", "tool", "--rate", "200"},
+                  60, log),
+      0)
       << read_file(log);
   // Plain TCP on a TLS port: the handshake fails, counted; no Welcome.
   auto plain = connect_or_die((*d)->endpoint("ingest_tcp"));
@@ -797,7 +842,8 @@ TEST(Access, TlsOnTheStreamListeners) {
   EXPECT_TRUE((*d)->wait_metric("hoi_tls_handshake_failures_total", 1));
   // A client that does not trust the certificate refuses the daemon.
   const std::string other = make_certificate(certs + "_other");
-  auto untrusted = StreamClient::connect("tls://" + (*d)->endpoint("ingest_tcp"), 5, other + "/cert.pem");
+  auto untrusted =
+      StreamClient::connect("tls://" + (*d)->endpoint("ingest_tcp"), 5, other + "/cert.pem");
   EXPECT_FALSE(untrusted.ok());
   auto system_store = StreamClient::connect("tls://" + (*d)->endpoint("ingest_tcp"), 5);
   EXPECT_FALSE(system_store.ok());
@@ -807,30 +853,40 @@ TEST(Access, TlsOnTheStreamListeners) {
   // TLS on every listener, the HTTP port included: curl with our CA gets /healthz and the
   // admin RPC over HTTPS; plain HTTP on that port gets nothing.
   if (fs::exists("/usr/bin/curl")) {
-    auto all = Daemon::start("tls_all", pair_yaml(true) + "tls: {cert_file: " + certs + "/cert.pem, key_file: " +
-                                            certs + "/key.pem}\n");
+    auto all = Daemon::start("tls_all", pair_yaml(true) + "tls: {cert_file: " + certs +
+                                            "/cert.pem, key_file: " + certs + "/key.pem}\n");
     ASSERT_TRUE(all.ok()) << all.status().to_string();
     const std::string https = "https://" + (*all)->endpoint("http");
     const std::string out = certs + "/curl.out";
-    EXPECT_EQ(run_process({"/usr/bin/curl", "-sf", "--cacert", ca, "-o", out, https + "/healthz"}, 20), 0);
+    EXPECT_EQ(
+        run_process({"/usr/bin/curl", "-sf", "--cacert", ca, "-o", out, https + "/healthz"}, 20),
+        0);
     EXPECT_EQ(read_file(out), "ok\n");
     EXPECT_EQ(run_process({"/usr/bin/curl", "-sf", "--cacert", ca, "-o", out, "-X", "POST", "-H",
-                           "Authorization: Bearer " + admin_token(**all), "-H", "Content-Type: application/json", "-d",
-                           "{}", https + "/twirp/hoi.v1.Admin/ListPairs"},
+                           "Authorization: Bearer " + admin_token(**all), "-H",
+                           "Content-Type: application/json", "-d", "{}",
+                           https + "/twirp/hoi.v1.Admin/ListPairs"},
                           20),
               0);
     EXPECT_NE(read_file(out).find("\"pair_id\":\"chairs\""), std::string::npos) << read_file(out);
-    EXPECT_NE(run_process({"/usr/bin/curl", "-sf", "-m", "5", "http://" + (*all)->endpoint("http") + "/healthz"}, 20), 0);
-    EXPECT_NE(run_process({"/usr/bin/curl", "-sf", "-m", "5", https + "/healthz"}, 20), 0);  // untrusted without the CA
+    EXPECT_NE(run_process({"/usr/bin/curl", "-sf", "-m", "5",
+                           "http://" + (*all)->endpoint("http") + "/healthz"},
+                          20),
+              0);
+    EXPECT_NE(run_process({"/usr/bin/curl", "-sf", "-m", "5", https + "/healthz"}, 20),
+              0);  // untrusted without the CA
     // wss://: the WebSocket upgrade inside TLS answers 101 (openssl s_client as the client).
     const std::string upgrade = certs + "/upgrade.out";
     const std::string cmd =
-        "printf 'GET /v1/stream HTTP/1.1\\r\\nHost: localhost\\r\\nUpgrade: websocket\\r\\nConnection: Upgrade\\r\\n"
-        "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\\r\\nSec-WebSocket-Version: 13\\r\\n\\r\\n'; sleep 1) | "
-        "/usr/bin/timeout 3 /usr/bin/openssl s_client -quiet -verify_return_error -CAfile " + ca + " -connect " + (*all)->endpoint("http") +
-        " > " + upgrade + " 2>/dev/null";
+        "printf 'GET /v1/stream HTTP/1.1\\r\\nHost: localhost\\r\\nUpgrade: "
+        "websocket\\r\\nConnection: Upgrade\\r\\n"
+        "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\\r\\nSec-WebSocket-Version: 13\\r\\n\\r\\n'; "
+        "sleep 1) | "
+        "/usr/bin/timeout 3 /usr/bin/openssl s_client -quiet -verify_return_error -CAfile " +
+        ca + " -connect " + (*all)->endpoint("http") + " > " + upgrade + " 2>/dev/null";
     run_process({"/bin/bash", "-c", "(" + cmd}, 20);
-    EXPECT_NE(read_file(upgrade).find("101 Switching Protocols"), std::string::npos) << read_file(upgrade);
+    EXPECT_NE(read_file(upgrade).find("101 Switching Protocols"), std::string::npos)
+        << read_file(upgrade);
     auto rig_tls = StreamClient::connect("tls://" + (*all)->endpoint("ingest_tcp"), 5, ca);
     ASSERT_TRUE(rig_tls.ok()) << rig_tls.status().to_string();
     // Our own client over wss://: a subscriber gets the poses of a rig streaming over TLS, and
@@ -844,14 +900,17 @@ TEST(Access, TlsOnTheStreamListeners) {
     stream_frames(rig_tls->get(), 5, 100);
     Envelope pose;
     EXPECT_TRUE(receive_until(wss->get(), &pose, [](const Envelope& m) { return m.has_pose(); }));
-    EXPECT_FALSE(StreamClient::connect("wss://" + (*all)->endpoint("http") + "/v1/stream", 5, other + "/cert.pem").ok());
+    EXPECT_FALSE(StreamClient::connect("wss://" + (*all)->endpoint("http") + "/v1/stream", 5,
+                                       other + "/cert.pem")
+                     .ok());
     EXPECT_EQ((*all)->stop(), 0);
   }
 
   // A key that is not a key: the daemon refuses to start, naming the files.
   std::ofstream(certs + "/bad.pem") << "not a key\n";
-  auto bad = Daemon::start("tls_bad", pair_yaml(true) + "tls: {cert_file: " + certs + "/cert.pem, key_file: " + certs +
-                                          "/bad.pem}\n",
+  auto bad = Daemon::start("tls_bad",
+                           pair_yaml(true) + "tls: {cert_file: " + certs +
+                               "/cert.pem, key_file: " + certs + "/bad.pem}\n",
                            10);
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.status().message().find("bad.pem"), std::string::npos) << bad.status().to_string();
@@ -876,7 +935,8 @@ TEST(Admin, KillDuringRegistrationsLeavesAConsistentStore) {
     std::set<std::string> want = {"chairs"};
     for (const auto& e : file.entries()) {
       want.insert(e.pair().pair_id());
-      EXPECT_TRUE(fs::exists((*d)->dir() + "/store/maps/" + e.map_sha256() + ".hoimap")) << e.DebugString();
+      EXPECT_TRUE(fs::exists((*d)->dir() + "/store/maps/" + e.map_sha256() + ".hoimap"))
+          << e.DebugString();
     }
     EXPECT_EQ(pair_ids(**d), want) << "round " << round;
     std::error_code ec;  // no maps directory before the first registration
@@ -888,7 +948,8 @@ TEST(Admin, KillDuringRegistrationsLeavesAConsistentStore) {
     std::thread client([&] {
       for (int i = 0; !stop.load(); ++i) {
         const std::string id = "r" + std::to_string(round) + "_" + std::to_string(i);
-        if (call(**d, "RegisterPair", register_json(id, i % 2 == 0 ? a.map : a.identity_map)).status == 200) {
+        if (call(**d, "RegisterPair", register_json(id, i % 2 == 0 ? a.map : a.identity_map))
+                .status == 200) {
           ++registered_total;
         }
         if (i % 3 == 2) (void)call(**d, "RemovePair", R"({"pair_id":")" + id + "\"}");

@@ -3,6 +3,7 @@
 // grandchildren, and an unstartable program shows as 127.
 #include "server/child_process.h"
 
+#include <gtest/gtest.h>
 #include <poll.h>
 #include <signal.h>
 #include <sys/syscall.h>
@@ -14,8 +15,6 @@
 #include <sstream>
 #include <string>
 
-#include <gtest/gtest.h>
-
 namespace hoi::srv {
 namespace {
 
@@ -24,7 +23,8 @@ using Clock = std::chrono::steady_clock;
 std::string read_all(int fd) {
   std::string out;
   char buf[256];
-  for (ssize_t n; (n = ::read(fd, buf, sizeof buf)) > 0;) out.append(buf, static_cast<std::size_t>(n));
+  for (ssize_t n; (n = ::read(fd, buf, sizeof buf)) > 0;)
+    out.append(buf, static_cast<std::size_t>(n));
   return out;
 }
 
@@ -71,7 +71,8 @@ TEST(ChildProcess, OutputToPipesOrALogFile) {
   EXPECT_TRUE(c->wait_for(10));
   EXPECT_EQ(c->exit_code(), 0);
 
-  const std::string dir = ::testing::TempDir() + "/child_process_test_" + std::to_string(::getpid());
+  const std::string dir =
+      ::testing::TempDir() + "/child_process_test_" + std::to_string(::getpid());
   std::filesystem::create_directories(dir);
   ChildOptions log;
   log.output = ChildOptions::Output::kLogFile;

@@ -1,12 +1,12 @@
 // room.yaml: the reference example parses, defaults hold, and every kind of mistake names its
 // key path and position.
-#include <filesystem>
-#include <fstream>
-#include <sstream>
+#include "server/config.h"
 
 #include <gtest/gtest.h>
 
-#include "server/config.h"
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 
 namespace hoi::srv {
 namespace {
@@ -24,7 +24,9 @@ class ConfigTest : public ::testing::Test {
     fs::create_directories(dir_ / "web");
   }
   void TearDown() override { fs::remove_all(dir_); }
-  Result<RoomConfig> parse(const std::string& text) { return parse_room_config(text, dir_.string(), "room.yaml"); }
+  Result<RoomConfig> parse(const std::string& text) {
+    return parse_room_config(text, dir_.string(), "room.yaml");
+  }
   // The error message, or "" if it parsed.
   std::string error(const std::string& text) {
     auto r = parse(text);
@@ -115,7 +117,9 @@ TEST_F(ConfigTest, OpenAccessOffLoopbackNeedsAllowOpen) {
   EXPECT_EQ(error("listen: {ingest_tcp: 0.0.0.0:1, subscribe_tcp: 0.0.0.0:2, http: 0.0.0.0:3}\n"
                   "auth: {allow_open: true}\n"),
             "");
-  EXPECT_EQ(error("listen: {ingest_tcp: 0.0.0.0:1, ingest_udp: \"\", http: \"\"}\nauth: {rig_token_file: rig.token}\n"), "");
+  EXPECT_EQ(error("listen: {ingest_tcp: 0.0.0.0:1, ingest_udp: \"\", http: \"\"}\nauth: "
+                  "{rig_token_file: rig.token}\n"),
+            "");
   EXPECT_EQ(error("listen: {ingest_tcp: \"[::1]:1\", subscribe_tcp: localhost:2}\n"), "");
 }
 
@@ -158,8 +162,10 @@ TEST_F(ConfigTest, MistakesNameTheKeyAndPosition) {
       {"jobs: {nice: 20}\n", {"jobs.nice", "[0, 19]"}},
       {"tls: {cert_file: chair.obj}\n", {"tls.key_file", "give both"}},
       {"tls: {cert_file: chair.obj, key_file: none.pem}\n", {"tls.key_file", "does not exist"}},
-      {"tls: {cert_file: chair.obj, key_file: chair.obj, listeners: [ingest_udp]}\n", {"tls.listeners[0]", "must be"}},
-      {"tls: {cert_file: chair.obj, key_file: chair.obj, listeners: http}\n", {"tls.listeners", "expected a list"}},
+      {"tls: {cert_file: chair.obj, key_file: chair.obj, listeners: [ingest_udp]}\n",
+       {"tls.listeners[0]", "must be"}},
+      {"tls: {cert_file: chair.obj, key_file: chair.obj, listeners: http}\n",
+       {"tls.listeners", "expected a list"}},
       {"jobs: {time_limit_s: 0}\n", {"jobs.time_limit_s"}},
       {"jobs: {preprocess: /no/such/tool}\n", {"jobs.preprocess", "does not exist"}},
       {"limits: {max_frame_rate_hz: -1}\n", {"limits.max_frame_rate_hz"}},
@@ -170,20 +176,27 @@ TEST_F(ConfigTest, MistakesNameTheKeyAndPosition) {
       {"log: {level: loud}\n", {"log.level", "trace, debug"}},
       {"objects: {id: x}\n", {"objects", "expected a list"}},
       {"objects:\n  - id: a\n  - id: a\n", {"room.yaml:3:9: objects[1].id", "twice"}},
-      {"objects:\n  - id: a\n    mesh: missing.obj\n", {"room.yaml:3:11: objects[0].mesh", "missing.obj", "does not exist"}},
-      {"objects:\n  - id: a\n    room_from_object: {position: [1, 2]}\n", {"objects[0].room_from_object.position", "[x, y, z]"}},
+      {"objects:\n  - id: a\n    mesh: missing.obj\n",
+       {"room.yaml:3:11: objects[0].mesh", "missing.obj", "does not exist"}},
+      {"objects:\n  - id: a\n    room_from_object: {position: [1, 2]}\n",
+       {"objects[0].room_from_object.position", "[x, y, z]"}},
       {"pairs:\n  - id: p\n", {"pairs[0].map", "required"}},
-      {"pairs:\n  - id: p\n    map: nope.hoimap\n", {"room.yaml:3:10: pairs[0].map", "does not exist"}},
-      {"pairs:\n  - id: p\n    map: maps/a.hoimap\n    preset: boat\n", {"room.yaml:4:13: pairs[0].preset", "chair, bike"}},
+      {"pairs:\n  - id: p\n    map: nope.hoimap\n",
+       {"room.yaml:3:10: pairs[0].map", "does not exist"}},
+      {"pairs:\n  - id: p\n    map: maps/a.hoimap\n    preset: boat\n",
+       {"room.yaml:4:13: pairs[0].preset", "chair, bike"}},
       {"pairs:\n  - id: p\n    map: maps/a.hoimap\n    follow: 0\n", {"pairs[0].follow", "[0.001"}},
-      {"pairs:\n  - id: p\n    map: maps/a.hoimap\n    target_object: ghost\n", {"pairs[0].target_object", "no object"}},
-      {"pairs:\n  - id: p\n    map: maps/a.hoimap\n    latest_frame_wins: maybe\n", {"pairs[0].latest_frame_wins", "true or false"}},
+      {"pairs:\n  - id: p\n    map: maps/a.hoimap\n    target_object: ghost\n",
+       {"pairs[0].target_object", "no object"}},
+      {"pairs:\n  - id: p\n    map: maps/a.hoimap\n    latest_frame_wins: maybe\n",
+       {"pairs[0].latest_frame_wins", "true or false"}},
       {"pairs:\n  - id: \"bad id\"\n    map: maps/a.hoimap\n", {"pairs[0].id", "[A-Za-z0-9_.-]"}},
       {"performers:\n  - {name: a, pair: none}\n", {"performers[0].pair", "no pair"}},
       {"limits: {max_message_bytes: 10}\n", {"limits.max_message_bytes", "[1024"}},
       {"limits: {idle: 3}\n", {"limits.idle", "unknown key", "idle_timeout_s"}},
       {"http: {root: web}\n", {"room.yaml:1:8: http.root", "unknown key", "web_root"}},
-      {"http:\n  web_root: nowhere\n", {"room.yaml:2:13: http.web_root", "nowhere", "does not exist"}},
+      {"http:\n  web_root: nowhere\n",
+       {"room.yaml:2:13: http.web_root", "nowhere", "does not exist"}},
       {"http:\n  web_root: chair.obj\n", {"http.web_root", "does not exist"}},
       {"http: {web_root: [a]}\n", {"http.web_root", "a string"}},
       {"http: [web]\n", {"http", "expected a map"}},
@@ -203,8 +216,9 @@ TEST_F(ConfigTest, MistakesNameTheKeyAndPosition) {
 // The reader collects: every mistake of a file is reported at once, one per line, and a file
 // whose only problems are missing files is not_found.
 TEST_F(ConfigTest, EveryMistakeIsReportedAtOnce) {
-  auto r = parse("rooom: x\nthreads: {io: many}\npairs:\n  - id: p\n    map: nope.hoimap\n    preset: boat\n"
-                 "limits: {idle_timeout_s: -1}\n");
+  auto r = parse(
+      "rooom: x\nthreads: {io: many}\npairs:\n  - id: p\n    map: nope.hoimap\n    preset: boat\n"
+      "limits: {idle_timeout_s: -1}\n");
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);
   const std::string e = r.status().message();
@@ -213,12 +227,19 @@ TEST_F(ConfigTest, EveryMistakeIsReportedAtOnce) {
   for (std::string line; std::getline(ss, line);) lines.push_back(line);
   ASSERT_EQ(lines.size(), 5u) << e;
   EXPECT_EQ(lines[0].rfind("room.yaml:1:1: rooom: unknown key", 0), 0u) << e;
-  EXPECT_EQ(lines[1].rfind("room.yaml:2:15: threads.io: expected an integer, got 'many'", 0), 0u) << e;
+  EXPECT_EQ(lines[1].rfind("room.yaml:2:15: threads.io: expected an integer, got 'many'", 0), 0u)
+      << e;
   EXPECT_EQ(lines[2].rfind("room.yaml:5:10: pairs[0].map: file '", 0), 0u) << e;
-  EXPECT_EQ(lines[3].rfind("room.yaml:6:13: pairs[0].preset: must be one of chair, bike, hand-glass", 0), 0u) << e;
-  EXPECT_EQ(lines[4].rfind("room.yaml:7:26: limits.idle_timeout_s: must lie in [0.1, 86400]", 0), 0u) << e;
+  EXPECT_EQ(
+      lines[3].rfind("room.yaml:6:13: pairs[0].preset: must be one of chair, bike, hand-glass", 0),
+      0u)
+      << e;
+  EXPECT_EQ(lines[4].rfind("room.yaml:7:26: limits.idle_timeout_s: must lie in [0.1, 86400]", 0),
+            0u)
+      << e;
 
-  auto missing = parse("objects:\n  - {id: a, mesh: gone.obj}\npairs:\n  - {id: p, map: gone.hoimap}\n");
+  auto missing =
+      parse("objects:\n  - {id: a, mesh: gone.obj}\npairs:\n  - {id: p, map: gone.hoimap}\n");
   ASSERT_FALSE(missing.ok());
   EXPECT_EQ(missing.status().code(), StatusCode::kNotFound) << missing.status().message();
   EXPECT_NE(missing.status().message().find("gone.obj"), std::string::npos);

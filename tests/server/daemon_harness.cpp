@@ -1,24 +1,23 @@
 #include "tests/server/daemon_harness.h"
 
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
-
-#include <chrono>
-#include <filesystem>
-#include <fstream>
-#include <mutex>
-#include <sstream>
-#include <thread>
 
 #include <boost/asio/connect.hpp>
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/read.hpp>
 #include <boost/asio/write.hpp>
-#include <gtest/gtest.h>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+#include <thread>
 
 namespace hoi::test {
 
@@ -33,7 +32,8 @@ std::string temp_root() {
 }  // namespace
 
 bool wait_until(const std::function<bool()>& done, double timeout_s, double poll_s) {
-  const auto deadline = Clock::now() + std::chrono::microseconds(static_cast<long long>(timeout_s * 1e6));
+  const auto deadline =
+      Clock::now() + std::chrono::microseconds(static_cast<long long>(timeout_s * 1e6));
   for (;;) {
     if (done()) return true;
     if (Clock::now() >= deadline) return false;
@@ -60,7 +60,8 @@ int wait_process(srv::ChildProcess& child, double timeout_s) {
   return -1000;
 }
 
-int run_process(const std::vector<std::string>& args, double timeout_s, const std::string& log_path) {
+int run_process(const std::vector<std::string>& args, double timeout_s,
+                const std::string& log_path) {
   srv::ChildProcess child = spawn_process(args, log_path);
   return child.running() ? wait_process(child, timeout_s) : -1000;
 }
@@ -92,16 +93,18 @@ const TestAssets& test_assets() {
     const std::string log = assets.dir + "/preprocess.log";
     const std::string bin = HOI_PREPROCESS_BIN;
     run_process({bin, "template", "chair", "--out", assets.remote_chair}, 60, log);
-    run_process({bin, "template", "chair", "--out", assets.local_chair, "--seat-height", "0.38", "--seat-width", "0.56",
-                 "--back-angle", "0.3"},
+    run_process({bin, "template", "chair", "--out", assets.local_chair, "--seat-height", "0.38",
+                 "--seat-width", "0.56", "--back-angle", "0.3"},
                 60, log);
-    run_process({bin, "build-map", "--source", assets.remote_chair, "--target", assets.local_chair, "--floor", "--out",
-                 assets.map},
+    run_process({bin, "build-map", "--source", assets.remote_chair, "--target", assets.local_chair,
+                 "--floor", "--out", assets.map},
                 300, log);
-    run_process({bin, "build-map", "--source", assets.remote_chair, "--target", assets.remote_chair, "--floor", "--out",
-                 assets.identity_map},
+    run_process({bin, "build-map", "--source", assets.remote_chair, "--target", assets.remote_chair,
+                 "--floor", "--out", assets.identity_map},
                 300, log);
-    if (run_process({bin, "template", "sit-motion", "--out", assets.sit_bvh, "--seat-height", "0.45"}, 60, log) == 0 &&
+    if (run_process(
+            {bin, "template", "sit-motion", "--out", assets.sit_bvh, "--seat-height", "0.45"}, 60,
+            log) == 0 &&
         fs::exists(assets.map) && fs::exists(assets.identity_map)) {
       std::ofstream(assets.dir + "/complete") << "ok\n";
     }
@@ -115,8 +118,9 @@ std::string http_exchange(const std::string& host_port, const std::string& reque
     asio::io_context io;
     asio::ip::tcp::socket s(io);
     const auto colon = host_port.rfind(':');
-    s.connect(asio::ip::tcp::endpoint(asio::ip::make_address(host_port.substr(0, colon)),
-                                      static_cast<std::uint16_t>(std::stoi(host_port.substr(colon + 1)))));
+    s.connect(asio::ip::tcp::endpoint(
+        asio::ip::make_address(host_port.substr(0, colon)),
+        static_cast<std::uint16_t>(std::stoi(host_port.substr(colon + 1)))));
     asio::write(s, asio::buffer(request));
     std::string out;
     boost::system::error_code ec;
@@ -128,12 +132,15 @@ std::string http_exchange(const std::string& host_port, const std::string& reque
 }
 
 std::string http_get(const std::string& host_port, const std::string& target) {
-  return http_exchange(host_port, "GET " + target + " HTTP/1.1\r\nHost: " + host_port + "\r\nConnection: close\r\n\r\n");
+  return http_exchange(host_port, "GET " + target + " HTTP/1.1\r\nHost: " + host_port +
+                                      "\r\nConnection: close\r\n\r\n");
 }
 
-HttpResponse http_call(const std::string& host_port, const std::string& method, const std::string& target,
-                       const std::vector<std::string>& headers, const std::string& body) {
-  std::string req = method + " " + target + " HTTP/1.1\r\nHost: " + host_port + "\r\nConnection: close\r\n";
+HttpResponse http_call(const std::string& host_port, const std::string& method,
+                       const std::string& target, const std::vector<std::string>& headers,
+                       const std::string& body) {
+  std::string req =
+      method + " " + target + " HTTP/1.1\r\nHost: " + host_port + "\r\nConnection: close\r\n";
   for (const auto& h : headers) req += h + "\r\n";
   req += "Content-Length: " + std::to_string(body.size()) + "\r\n\r\n" + body;
   const std::string out = http_exchange(host_port, req);
@@ -153,17 +160,19 @@ HttpResponse http_call(const std::string& host_port, const std::string& method, 
   return r;
 }
 
-Result<std::unique_ptr<Daemon>> Daemon::start(const std::string& name, const std::string& yaml, double timeout_s,
-                                              bool fresh) {
+Result<std::unique_ptr<Daemon>> Daemon::start(const std::string& name, const std::string& yaml,
+                                              double timeout_s, bool fresh) {
   std::unique_ptr<Daemon> d(new Daemon());
-  d->dir_ = (fs::path(temp_root()) / ("hoi_daemon_" + name + "_" + std::to_string(getpid()))).string();
+  d->dir_ =
+      (fs::path(temp_root()) / ("hoi_daemon_" + name + "_" + std::to_string(getpid()))).string();
   if (fresh) fs::remove_all(d->dir_);
   fs::create_directories(d->dir_);
   fs::remove(d->dir_ + "/ready");
   const std::string config = d->dir_ + "/room.yaml";
   {
     std::ofstream out(config);
-    out << "listen:\n  ingest_tcp: 127.0.0.1:0\n  ingest_udp: 127.0.0.1:0\n  subscribe_tcp: 127.0.0.1:0\n"
+    out << "listen:\n  ingest_tcp: 127.0.0.1:0\n  ingest_udp: 127.0.0.1:0\n  subscribe_tcp: "
+           "127.0.0.1:0\n"
            "  http: 127.0.0.1:0\nstore: store\n"
         << yaml;
   }
@@ -171,15 +180,18 @@ Result<std::unique_ptr<Daemon>> Daemon::start(const std::string& name, const std
   const std::string ready = d->dir_ + "/ready";
   // The daemon's jobs and demo bootstrap run the same hoi-preprocess as the tests.
   ::setenv("HOI_PREPROCESS", HOI_PREPROCESS_BIN, 1);
-  d->child_ = spawn_process({HOI_SERVERD_BIN, "--config", config, "--ready-file", ready}, d->log_path_);
-  if (!d->child_.running()) return Status(StatusCode::kUnavailable, "cannot start " + std::string(HOI_SERVERD_BIN));
+  d->child_ =
+      spawn_process({HOI_SERVERD_BIN, "--config", config, "--ready-file", ready}, d->log_path_);
+  if (!d->child_.running())
+    return Status(StatusCode::kUnavailable, "cannot start " + std::string(HOI_SERVERD_BIN));
   // The daemon writes the ready file (by rename, so it appears whole) once every listener is up.
   const bool ready_or_exited =
       wait_until([&] { return fs::exists(ready) || d->child_.try_wait(); }, timeout_s, 0.005);
   if (!d->child_.running()) {
     return Status(StatusCode::kUnavailable, "the daemon exited before it was ready: " + d->log());
   }
-  if (!ready_or_exited) return Status(StatusCode::kDeadlineExceeded, "the daemon was not ready in time: " + d->log());
+  if (!ready_or_exited)
+    return Status(StatusCode::kDeadlineExceeded, "the daemon was not ready in time: " + d->log());
   std::ifstream in(ready);
   std::string role, ep;
   while (in >> role >> ep) d->endpoints_[role] = ep;
@@ -220,7 +232,8 @@ double Daemon::metric(const std::string& name) const {
   std::istringstream lines(text);
   std::string line;
   while (std::getline(lines, line)) {
-    if (line.size() > name.size() && line.compare(0, name.size(), name) == 0 && line[name.size()] == ' ') {
+    if (line.size() > name.size() && line.compare(0, name.size(), name) == 0 &&
+        line[name.size()] == ' ') {
       return std::stod(line.substr(name.size() + 1));
     }
   }

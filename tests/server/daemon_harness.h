@@ -24,7 +24,8 @@ bool wait_until(const std::function<bool()>& done, double timeout_s, double poll
 /// Runs `args` to completion (stdout and stderr to `log_path` if given); the exit code (-N
 /// when killed by signal N), or -1000 when it did not finish within `timeout_s` (it is
 /// killed) or could not be started.
-int run_process(const std::vector<std::string>& args, double timeout_s, const std::string& log_path = "");
+int run_process(const std::vector<std::string>& args, double timeout_s,
+                const std::string& log_path = "");
 /// Starts `args` in the background (stdout and stderr to `log_path`); a test failure if it
 /// cannot be started. A child the test forgets is killed when its ChildProcess goes.
 srv::ChildProcess spawn_process(const std::vector<std::string>& args, const std::string& log_path);
@@ -49,8 +50,9 @@ struct HttpResponse {
   std::string content_type, body;
 };
 /// One HTTP/1.1 request with `headers` ("Name: value"); the parsed response.
-HttpResponse http_call(const std::string& host_port, const std::string& method, const std::string& target,
-                       const std::vector<std::string>& headers, const std::string& body);
+HttpResponse http_call(const std::string& host_port, const std::string& method,
+                       const std::string& target, const std::vector<std::string>& headers,
+                       const std::string& body);
 
 class Daemon {
  public:

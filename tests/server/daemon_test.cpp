@@ -1,31 +1,29 @@
 // Integration tests: the real hoi-serverd over loopback, with our stream client, hoi-rig and
 // hoi-sub. Ports are chosen by the kernel and read from --ready-file; waits are on events or
 // metrics with deadlines, never on fixed sleeps.
+#include <gtest/gtest.h>
 #include <signal.h>
-
-#include <filesystem>
-#include <random>
-#include <fstream>
-#include <thread>
 
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/udp.hpp>
-#include <gtest/gtest.h>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <thread>
 
 #include "clients/stream/stream_client.h"
 #include "core/body/bvh.h"
 #include "core/body/joint_map.h"
-#include "server/config.h"
-#include "server/pair_runtime.h"
 #include "protocol/codec.h"
 #include "protocol/framing.h"
 #include "protocol/recording.h"
+#include "server/config.h"
+#include "server/pair_runtime.h"
 #include "tests/server/daemon_harness.h"
 #include "tests/server/stream_helpers.h"
 
 namespace hoi::test {
 namespace {
-
 
 // In-process reference: the daemon's own pair setup and retargeter on the same float frames.
 std::vector<hoi::v1::AvatarPose> offline_poses(const Motion& m, std::size_t frames) {
@@ -41,14 +39,16 @@ std::vector<hoi::v1::AvatarPose> offline_poses(const Motion& m, std::size_t fram
   EXPECT_TRUE(pair.ok());
   auto skeleton = wire::decode_skeleton(m.skeleton);
   auto roles = body::make_smpl_joint_map(*skeleton, "auto");
-  auto rt = retarget::Retargeter::create(*skeleton, retarget::smpl_roles(*roles), (*pair)->map, (*pair)->options);
+  auto rt = retarget::Retargeter::create(*skeleton, retarget::smpl_roles(*roles), (*pair)->map,
+                                         (*pair)->options);
   EXPECT_TRUE(rt.ok());
   std::vector<hoi::v1::AvatarPose> out;
   body::Pose person = body::Pose::rest(*skeleton), avatar;
   body::FkState fk;
   fk.resize(skeleton->num_joints());
   for (std::size_t i = 0; i < frames; ++i) {
-    EXPECT_TRUE(wire::decode_frame(m.frames[i % m.frames.size()], skeleton->num_joints(), &person).ok());
+    EXPECT_TRUE(
+        wire::decode_frame(m.frames[i % m.frames.size()], skeleton->num_joints(), &person).ok());
     retarget::FrameStats st;
     EXPECT_TRUE((*rt)->step(person, &avatar, &st).ok());
     hoi::v1::AvatarPose p;
@@ -63,12 +63,15 @@ std::vector<hoi::v1::AvatarPose> offline_poses(const Motion& m, std::size_t fram
   return out;
 }
 
-void expect_same_pose(const hoi::v1::AvatarPose& got, const hoi::v1::AvatarPose& want, std::size_t i) {
+void expect_same_pose(const hoi::v1::AvatarPose& got, const hoi::v1::AvatarPose& want,
+                      std::size_t i) {
   ASSERT_EQ(got.local_rotations_size(), want.local_rotations_size());
   ASSERT_EQ(got.joint_positions_m_size(), want.joint_positions_m_size());
-  for (int k = 0; k < 3; ++k) EXPECT_NEAR(got.root_position_m(k), want.root_position_m(k), 1e-6) << "frame " << i;
+  for (int k = 0; k < 3; ++k)
+    EXPECT_NEAR(got.root_position_m(k), want.root_position_m(k), 1e-6) << "frame " << i;
   for (int k = 0; k < got.local_rotations_size(); ++k) {
-    EXPECT_NEAR(got.local_rotations(k), want.local_rotations(k), 1e-6) << "frame " << i << " value " << k;
+    EXPECT_NEAR(got.local_rotations(k), want.local_rotations(k), 1e-6)
+        << "frame " << i << " value " << k;
   }
   for (int k = 0; k < got.joint_positions_m_size(); ++k) {
     EXPECT_NEAR(got.joint_positions_m(k), want.joint_positions_m(k), 1e-6) << "frame " << i;
@@ -76,7 +79,8 @@ void expect_same_pose(const hoi::v1::AvatarPose& got, const hoi::v1::AvatarPose&
   EXPECT_EQ(got.contact_roles(), want.contact_roles()) << "frame " << i;
 }
 
-std::vector<hoi::v1::AvatarPose> poses_of(const std::string& recording, const std::string& performer) {
+std::vector<hoi::v1::AvatarPose> poses_of(const std::string& recording,
+                                          const std::string& performer) {
   auto envs = wire::read_recording(recording);
   EXPECT_TRUE(envs.ok()) << envs.status().to_string();
   std::vector<hoi::v1::AvatarPose> out;
@@ -95,19 +99,21 @@ TEST(Daemon, RigToSubscribersOverTcpUdpWebSocketMatchesOffline) {
   const std::size_t n = sit_motion().frames.size();
   const std::string dir = (*d)->dir();
   const std::string count = std::to_string(2 * n);
-  srv::ChildProcess sub_tcp = spawn_process({HOI_SUB_BIN, "--server", (*d)->endpoint("subscribe_tcp"), "--count", count,
-                                       "--record", dir + "/tcp.hoirec", "--duration", "60"},
-                                      dir + "/sub_tcp.log");
-  srv::ChildProcess sub_ws = spawn_process({HOI_SUB_BIN, "--server", "ws://" + (*d)->endpoint("http") + "/v1/stream", "--count",
-                                      count, "--record", dir + "/ws.hoirec", "--duration", "60"},
-                                     dir + "/sub_ws.log");
+  srv::ChildProcess sub_tcp =
+      spawn_process({HOI_SUB_BIN, "--server", (*d)->endpoint("subscribe_tcp"), "--count", count,
+                     "--record", dir + "/tcp.hoirec", "--duration", "60"},
+                    dir + "/sub_tcp.log");
+  srv::ChildProcess sub_ws =
+      spawn_process({HOI_SUB_BIN, "--server", "ws://" + (*d)->endpoint("http") + "/v1/stream",
+                     "--count", count, "--record", dir + "/ws.hoirec", "--duration", "60"},
+                    dir + "/sub_ws.log");
   ASSERT_TRUE((*d)->wait_metric("hoi_subscribers", 2)) << (*d)->log();
-  EXPECT_EQ(run_process({HOI_RIG_BIN, "--server", (*d)->endpoint("ingest_tcp"), "--motion", test_assets().sit_bvh,
-                         "--performer", "alice", "--rate", "240"},
+  EXPECT_EQ(run_process({HOI_RIG_BIN, "--server", (*d)->endpoint("ingest_tcp"), "--motion",
+                         test_assets().sit_bvh, "--performer", "alice", "--rate", "240"},
                         120, dir + "/rig.log"),
             0);
-  EXPECT_EQ(run_process({HOI_RIG_BIN, "--server", (*d)->endpoint("ingest_tcp"), "--motion", test_assets().sit_bvh,
-                         "--performer", "bob", "--udp", "--rate", "120"},
+  EXPECT_EQ(run_process({HOI_RIG_BIN, "--server", (*d)->endpoint("ingest_tcp"), "--motion",
+                         test_assets().sit_bvh, "--performer", "bob", "--udp", "--rate", "120"},
                         120, dir + "/rig_udp.log"),
             0);
   EXPECT_EQ(wait_process(sub_tcp, 90), 0);
@@ -136,19 +142,22 @@ TEST(Daemon, RecordingsReplayAndRetarget) {
   ASSERT_TRUE(d.ok()) << d.status().to_string();
   const std::string dir = (*d)->dir();
   const std::size_t n = sit_motion().frames.size();
-  srv::ChildProcess sub = spawn_process({HOI_SUB_BIN, "--server", (*d)->endpoint("subscribe_tcp"), "--count",
-                                   std::to_string(2 * n), "--record", dir + "/sub.hoirec", "--duration", "60",
-                                   "--performer", "gina", "--performer", "gina2", "--bvh", dir + "/sub.bvh"},
-                                  dir + "/sub.log");
+  srv::ChildProcess sub =
+      spawn_process({HOI_SUB_BIN, "--server", (*d)->endpoint("subscribe_tcp"), "--count",
+                     std::to_string(2 * n), "--record", dir + "/sub.hoirec", "--duration", "60",
+                     "--performer", "gina", "--performer", "gina2", "--bvh", dir + "/sub.bvh"},
+                    dir + "/sub.log");
   ASSERT_TRUE((*d)->wait_metric("hoi_subscribers", 1));
-  ASSERT_EQ(run_process({HOI_RIG_BIN, "--server", (*d)->endpoint("ingest_tcp"), "--motion", test_assets().sit_bvh,
-                         "--performer", "gina", "--rate", "240", "--record", dir + "/rig.hoirec"},
+  ASSERT_EQ(run_process({HOI_RIG_BIN, "--server", (*d)->endpoint("ingest_tcp"), "--motion",
+                         test_assets().sit_bvh, "--performer", "gina", "--rate", "240", "--record",
+                         dir + "/rig.hoirec"},
                         120, dir + "/rig.log"),
             0);
   // The subscriber's recording of gina, replayed as gina2.
-  srv::ChildProcess replay = spawn_process({HOI_RIG_BIN, "--server", (*d)->endpoint("ingest_tcp"), "--motion",
-                                      dir + "/rig.hoirec", "--performer", "gina2", "--rate", "240"},
-                                     dir + "/replay.log");
+  srv::ChildProcess replay =
+      spawn_process({HOI_RIG_BIN, "--server", (*d)->endpoint("ingest_tcp"), "--motion",
+                     dir + "/rig.hoirec", "--performer", "gina2", "--rate", "240"},
+                    dir + "/replay.log");
   EXPECT_EQ(wait_process(replay, 120), 0);
   EXPECT_EQ(wait_process(sub, 90), 0);
   auto rig_rec = wire::read_recording(dir + "/rig.hoirec");
@@ -162,13 +171,14 @@ TEST(Daemon, RecordingsReplayAndRetarget) {
   auto sub_motion = wire::recorded_motion(*wire::read_recording(dir + "/sub.hoirec"), "gina");
   ASSERT_TRUE(sub_motion.ok()) << sub_motion.status().to_string();
   EXPECT_EQ(sub_motion->frames.size(), n);
-  EXPECT_FALSE(wire::recorded_motion(*wire::read_recording(dir + "/sub.hoirec"), "").ok());  // two performers
-  EXPECT_EQ(run_process({HOI_RETARGET_BIN, "--motion", dir + "/sub.hoirec", "--performer", "gina", "--map",
-                         test_assets().map, "--out", dir + "/retargeted.bvh"},
+  EXPECT_FALSE(wire::recorded_motion(*wire::read_recording(dir + "/sub.hoirec"), "")
+                   .ok());  // two performers
+  EXPECT_EQ(run_process({HOI_RETARGET_BIN, "--motion", dir + "/sub.hoirec", "--performer", "gina",
+                         "--map", test_assets().map, "--out", dir + "/retargeted.bvh"},
                         120, dir + "/retarget.log"),
             0);
-  EXPECT_EQ(run_process({HOI_RETARGET_BIN, "--motion", dir + "/rig.hoirec", "--map", test_assets().map, "--out",
-                         dir + "/retargeted_rig.bvh"},
+  EXPECT_EQ(run_process({HOI_RETARGET_BIN, "--motion", dir + "/rig.hoirec", "--map",
+                         test_assets().map, "--out", dir + "/retargeted_rig.bvh"},
                         120, dir + "/retarget.log"),
             0);
   auto bvh = body::read_bvh(dir + "/retargeted_rig.bvh", 1.0);
@@ -185,9 +195,16 @@ TEST(Daemon, LateJoinerGetsInfoAndLatestPoseAtOnce) {
   for (std::uint64_t s = 1; s <= 10; ++s) ASSERT_TRUE(send_frame(r.get(), s, s).ok());
   // Latest frame wins: every accepted frame is solved or skipped as stale.
   ASSERT_TRUE((*d)->wait_metric("hoi_frames_in_total", 10));
-  wait_until([&] { return (*d)->metric("hoi_frames_solved_total") + (*d)->metric("hoi_drops_total{reason=\"stale\"}") >= 10; },
-             20);
-  EXPECT_EQ((*d)->metric("hoi_frames_solved_total") + (*d)->metric("hoi_drops_total{reason=\"stale\"}"), 10);
+  wait_until(
+      [&] {
+        return (*d)->metric("hoi_frames_solved_total") +
+                   (*d)->metric("hoi_drops_total{reason=\"stale\"}") >=
+               10;
+      },
+      20);
+  EXPECT_EQ(
+      (*d)->metric("hoi_frames_solved_total") + (*d)->metric("hoi_drops_total{reason=\"stale\"}"),
+      10);
   auto s = subscriber((*d)->endpoint("subscribe_tcp"));
   ASSERT_TRUE(s);
   Envelope e;
@@ -217,7 +234,8 @@ TEST(Daemon, MalformedInputIsAnsweredCountedAndHarmless) {
   ASSERT_TRUE(good_sub);
   ASSERT_TRUE(daemon.wait_metric("hoi_subscribers", 1));
 
-  auto fatal = [&](const std::string& endpoint, const std::string& bytes, Error::Code code, const char* what) {
+  auto fatal = [&](const std::string& endpoint, const std::string& bytes, Error::Code code,
+                   const char* what) {
     auto c = connect_or_die(endpoint);
     ASSERT_TRUE(c) << what;
     ASSERT_TRUE(c->send_raw(bytes).ok()) << what;
@@ -264,7 +282,8 @@ TEST(Daemon, MalformedInputIsAnsweredCountedAndHarmless) {
     e.mutable_hello()->set_role(hoi::v1::ROLE_RIG);
     e.mutable_hello()->set_performer("x");
     *e.mutable_hello()->mutable_skeleton() = sit_motion().skeleton;
-    fatal(daemon.endpoint("subscribe_tcp"), framed(e), Error::BAD_MESSAGE, "rig on the subscriber port");
+    fatal(daemon.endpoint("subscribe_tcp"), framed(e), Error::BAD_MESSAGE,
+          "rig on the subscriber port");
     e.mutable_hello()->mutable_skeleton()->set_parents(2, 5);
     fatal(ingest, framed(e), Error::INVALID_ARGUMENT, "bad skeleton");
     e.mutable_hello()->set_performer("no spaces allowed");
@@ -302,7 +321,8 @@ TEST(Daemon, MalformedInputIsAnsweredCountedAndHarmless) {
   {
     boost::asio::io_context io;
     boost::asio::ip::udp::socket u(io, boost::asio::ip::udp::v4());
-    const boost::asio::ip::udp::endpoint to(boost::asio::ip::make_address("127.0.0.1"), daemon.port("ingest_udp"));
+    const boost::asio::ip::udp::endpoint to(boost::asio::ip::make_address("127.0.0.1"),
+                                            daemon.port("ingest_udp"));
     Envelope e;
     *e.mutable_frame() = sit_motion().frames[0];
     e.mutable_frame()->set_sequence(100);
@@ -334,7 +354,8 @@ TEST(Daemon, MalformedInputIsAnsweredCountedAndHarmless) {
     Envelope after;
     auto next = ws->receive(&after, 10.0);
     ASSERT_FALSE(next.ok());
-    EXPECT_NE(next.status().message().find("WebSocket close 1000"), std::string::npos) << next.status().to_string();
+    EXPECT_NE(next.status().message().find("WebSocket close 1000"), std::string::npos)
+        << next.status().to_string();
   }
   EXPECT_NE(http_get(daemon.endpoint("http"), "/nothing-here").find("404"), std::string::npos);
   // Through all of it, the well-behaved clients are served: the rig's good frames arrive.
@@ -342,7 +363,8 @@ TEST(Daemon, MalformedInputIsAnsweredCountedAndHarmless) {
   Envelope e;
   std::uint64_t last = 0;
   int poses = 0;
-  while (last < 229 && receive_until(good_sub.get(), &e, [](const Envelope& x) { return x.has_pose(); })) {
+  while (last < 229 &&
+         receive_until(good_sub.get(), &e, [](const Envelope& x) { return x.has_pose(); })) {
     last = e.pose().source_sequence();
     ++poses;
   }
@@ -384,15 +406,24 @@ TEST(Daemon, SurvivesAStormOfMutatedInput) {
     for (int k = 0; k < ops && !bytes.empty(); ++k) {
       const std::size_t at = rng() % bytes.size();
       switch (rng() % 4) {
-        case 0: bytes[at] = static_cast<char>(rng()); break;
-        case 1: bytes.erase(at, 1 + rng() % 16); break;
-        case 2: bytes.insert(at, std::string(1 + rng() % 16, static_cast<char>(rng()))); break;
-        default: bytes.resize(at); break;
+        case 0:
+          bytes[at] = static_cast<char>(rng());
+          break;
+        case 1:
+          bytes.erase(at, 1 + rng() % 16);
+          break;
+        case 2:
+          bytes.insert(at, std::string(1 + rng() % 16, static_cast<char>(rng())));
+          break;
+        default:
+          bytes.resize(at);
+          break;
       }
     }
     return bytes;
   };
-  const std::vector<std::string> tcp = {daemon.endpoint("ingest_tcp"), daemon.endpoint("subscribe_tcp"),
+  const std::vector<std::string> tcp = {daemon.endpoint("ingest_tcp"),
+                                        daemon.endpoint("subscribe_tcp"),
                                         "ws://" + daemon.endpoint("http") + "/v1/stream"};
   for (int i = 0; i < 120; ++i) {
     auto c = StreamClient::connect(tcp[static_cast<std::size_t>(i) % tcp.size()]);
@@ -408,9 +439,11 @@ TEST(Daemon, SurvivesAStormOfMutatedInput) {
   {
     boost::asio::io_context io;
     boost::asio::ip::udp::socket u(io, boost::asio::ip::udp::v4());
-    const boost::asio::ip::udp::endpoint to(boost::asio::ip::make_address("127.0.0.1"), daemon.port("ingest_udp"));
+    const boost::asio::ip::udp::endpoint to(boost::asio::ip::make_address("127.0.0.1"),
+                                            daemon.port("ingest_udp"));
     for (int i = 0; i < 500; ++i) {
-      const std::string dgram = mutate(valid.substr(0, std::min<std::size_t>(valid.size(), 1 + rng() % 1400)));
+      const std::string dgram =
+          mutate(valid.substr(0, std::min<std::size_t>(valid.size(), 1 + rng() % 1400)));
       boost::system::error_code ec;
       u.send_to(boost::asio::buffer(dgram), to, 0, ec);
     }
@@ -455,7 +488,8 @@ TEST(Daemon, UnreadNeverDroppedMessagesCloseTheConnection) {
 
 // /metrics parses with Prometheus' own checker (Debian's prometheus package).
 TEST(Daemon, MetricsPassPromtool) {
-  if (!std::filesystem::exists("/usr/bin/promtool")) GTEST_SKIP() << "promtool not installed (Debian: prometheus)";
+  if (!std::filesystem::exists("/usr/bin/promtool"))
+    GTEST_SKIP() << "promtool not installed (Debian: prometheus)";
   auto d = Daemon::start("promtool", pair_yaml(true));
   ASSERT_TRUE(d.ok()) << d.status().to_string();
   auto r = rig(**d, "ivy");
@@ -469,7 +503,8 @@ TEST(Daemon, MetricsPassPromtool) {
   const std::string file = (*d)->dir() + "/metrics.txt";
   std::ofstream(file) << body;
   const std::string log = (*d)->dir() + "/promtool.log";
-  EXPECT_EQ(run_process({"/bin/sh", "-c", "/usr/bin/promtool check metrics < " + file}, 60, log), 0);
+  EXPECT_EQ(run_process({"/bin/sh", "-c", "/usr/bin/promtool check metrics < " + file}, 60, log),
+            0);
   std::ifstream in(log);
   std::stringstream ss;
   ss << in.rdbuf();
@@ -481,8 +516,9 @@ TEST(Daemon, MetricsPassPromtool) {
 TEST(Daemon, StuckSubscriberDoesNotDelayOthers) {
   // frame_queue holds the whole run: under ThreadSanitizer, with another test's daemon on the
   // other core, the solver may fall behind for a while; no frame may be lost for that.
-  auto d = Daemon::start("slow", pair_yaml(false, "  send_buffer_bytes: 4096\n  subscriber_queue: 256\n"
-                                                  "  frame_queue: 2000\n"));
+  auto d = Daemon::start("slow", pair_yaml(false,
+                                           "  send_buffer_bytes: 4096\n  subscriber_queue: 256\n"
+                                           "  frame_queue: 2000\n"));
   ASSERT_TRUE(d.ok()) << d.status().to_string();
   auto stuck = subscriber((*d)->endpoint("subscribe_tcp"));  // never reads again
   auto good = subscriber((*d)->endpoint("subscribe_tcp"));
@@ -496,7 +532,8 @@ TEST(Daemon, StuckSubscriberDoesNotDelayOthers) {
   // The good subscriber reads as a live client does, on its own thread.
   std::thread reader([&] {
     Envelope e;
-    while (last < kFrames && receive_until(good.get(), &e, [](const Envelope& x) { return x.has_pose(); })) {
+    while (last < kFrames &&
+           receive_until(good.get(), &e, [](const Envelope& x) { return x.has_pose(); })) {
       in_order = in_order && e.pose().source_sequence() == last + 1;
       last = e.pose().source_sequence();
       ++received;
@@ -538,7 +575,8 @@ TEST(Daemon, ReconnectingRigResumesItsPerformer) {
     *h.mutable_skeleton() = sit_motion().skeleton;
     auto again = c->hello(h);
     ASSERT_FALSE(again.ok());
-    EXPECT_NE(again.status().message().find("ALREADY_EXISTS"), std::string::npos) << again.status().message();
+    EXPECT_NE(again.status().message().find("ALREADY_EXISTS"), std::string::npos)
+        << again.status().message();
   }
   // The rig comes back (its frame numbers start again at 1) and resumes, once the daemon has
   // closed its old session (which detaches the performer before it counts the close).
@@ -592,7 +630,8 @@ TEST(Daemon, KernelDropsOfUdpDatagramsAreCounted) {
   EXPECT_EQ(daemon.metric("hoi_drops_total{reason=\"udp_kernel\"}"), 0.0);
   boost::asio::io_context io;
   boost::asio::ip::udp::socket u(io, boost::asio::ip::udp::v4());
-  const boost::asio::ip::udp::endpoint to(boost::asio::ip::make_address("127.0.0.1"), daemon.port("ingest_udp"));
+  const boost::asio::ip::udp::endpoint to(boost::asio::ip::make_address("127.0.0.1"),
+                                          daemon.port("ingest_udp"));
   daemon.signal(SIGSTOP);
   // 4 MiB of buffer holds a few thousand small datagrams (each costs its kernel buffer, ~1 KiB).
   const std::string junk(64, 'x');
@@ -605,7 +644,8 @@ TEST(Daemon, KernelDropsOfUdpDatagramsAreCounted) {
   daemon.signal(SIGCONT);
   // The kernel's drop count arrives with the next datagram the daemon reads: after each look
   // at the counters one more datagram goes out, until the daemon has accounted for all sent.
-  const std::string kernel_name = "hoi_drops_total{reason=\"udp_kernel\"}", bad_name = "hoi_drops_total{reason=\"bad_datagram\"}";
+  const std::string kernel_name = "hoi_drops_total{reason=\"udp_kernel\"}",
+                    bad_name = "hoi_drops_total{reason=\"bad_datagram\"}";
   double kernel = 0, read = 0;
   wait_until(
       [&] {
@@ -617,7 +657,8 @@ TEST(Daemon, KernelDropsOfUdpDatagramsAreCounted) {
         return false;
       },
       20);
-  std::printf("sent %d datagrams: the kernel dropped %.0f, the daemon read %.0f\n", sent, kernel, read);
+  std::printf("sent %d datagrams: the kernel dropped %.0f, the daemon read %.0f\n", sent, kernel,
+              read);
   EXPECT_GE(kernel, 1.0) << daemon.log();
   EXPECT_EQ(kernel + read, static_cast<double>(sent));
   EXPECT_TRUE(daemon.alive());
@@ -655,7 +696,9 @@ TEST(Daemon, SighupReopensTheLogFile) {
       },
       20);
   EXPECT_NE(text.find("logs reopened"), std::string::npos)
-      << "after " << sent << " SIGHUP(s); new file:\n" << text << "\nold file:\n" << read(log + ".1");
+      << "after " << sent << " SIGHUP(s); new file:\n"
+      << text << "\nold file:\n"
+      << read(log + ".1");
   EXPECT_NE(read(log + ".1").find("SIGHUP: reopening logs"), std::string::npos);
   if (sent > 1) std::printf("SIGHUP had to be sent %d times\n", sent);
   EXPECT_TRUE((*d)->alive());
@@ -693,8 +736,9 @@ TEST(Daemon, IdleClientsAreClosedAndConnectionLimitsHold) {
   EXPECT_GE((*d)->metric("hoi_refused_connections_total"), 1);
   EXPECT_EQ((*d)->stop(), 0);
 
-  auto d2 = Daemon::start("idle", pair_yaml(true).replace(pair_yaml(true).find("idle_timeout_s: 30"), 18,
-                                                          "idle_timeout_s: 0.3"));
+  auto d2 =
+      Daemon::start("idle", pair_yaml(true).replace(pair_yaml(true).find("idle_timeout_s: 30"), 18,
+                                                    "idle_timeout_s: 0.3"));
   ASSERT_TRUE(d2.ok()) << d2.status().to_string();
   auto quiet = subscriber((*d2)->endpoint("subscribe_tcp"));
   ASSERT_TRUE(quiet);
@@ -709,21 +753,24 @@ TEST(Daemon, IdleClientsAreClosedAndConnectionLimitsHold) {
 TEST(Daemon, BadConfigFailsBeforeBindingAndCheckValidates) {
   const std::string dir = test_assets().dir;
   {
-    std::ofstream(dir + "/bad.yaml") << "room: x\npairs:\n  - id: p\n    map: " << test_assets().map
-                                     << "\n    presett: chair\n";
+    std::ofstream(dir + "/bad.yaml")
+        << "room: x\npairs:\n  - id: p\n    map: " << test_assets().map << "\n    presett: chair\n";
   }
   const std::string log = dir + "/bad.log";
   EXPECT_EQ(run_process({HOI_SERVERD_BIN, "--config", dir + "/bad.yaml"}, 30, log), 2);
   std::ifstream in(log);
   std::stringstream ss;
   ss << in.rdbuf();
-  EXPECT_NE(ss.str().find("bad.yaml:5:5: pairs[0].presett: unknown key"), std::string::npos) << ss.str();
+  EXPECT_NE(ss.str().find("bad.yaml:5:5: pairs[0].presett: unknown key"), std::string::npos)
+      << ss.str();
   EXPECT_EQ(ss.str().find("listening"), std::string::npos);
-  {
-    std::ofstream(dir + "/good.yaml") << pair_yaml(true);
-  }
-  EXPECT_EQ(run_process({HOI_SERVERD_BIN, "--config", dir + "/good.yaml", "--check"}, 30, dir + "/check.log"), 0);
-  EXPECT_EQ(run_process({HOI_SERVERD_BIN, "--config", dir + "/missing.yaml"}, 30, dir + "/missing.log"), 2);
+  { std::ofstream(dir + "/good.yaml") << pair_yaml(true); }
+  EXPECT_EQ(run_process({HOI_SERVERD_BIN, "--config", dir + "/good.yaml", "--check"}, 30,
+                        dir + "/check.log"),
+            0);
+  EXPECT_EQ(
+      run_process({HOI_SERVERD_BIN, "--config", dir + "/missing.yaml"}, 30, dir + "/missing.log"),
+      2);
   // A port in use: the second daemon fails to start, naming the endpoint.
   auto d = Daemon::start("port", pair_yaml(true));
   ASSERT_TRUE(d.ok());
@@ -732,7 +779,8 @@ TEST(Daemon, BadConfigFailsBeforeBindingAndCheckValidates) {
                                        << "\n  ingest_udp: ''\n  subscribe_tcp: ''\n  http: ''\n"
                                        << pair_yaml(true);
   }
-  EXPECT_EQ(run_process({HOI_SERVERD_BIN, "--config", dir + "/clash.yaml"}, 30, dir + "/clash.log"), 1);
+  EXPECT_EQ(run_process({HOI_SERVERD_BIN, "--config", dir + "/clash.yaml"}, 30, dir + "/clash.log"),
+            1);
   EXPECT_EQ((*d)->stop(), 0);
 }
 

@@ -17,10 +17,14 @@ using srv::HttpRequest;
 using srv::HttpResponse;
 using srv::HttpRouter;
 
-HttpRequest request(http::verb verb, const std::string& target) { return HttpRequest(verb, target, 11); }
+HttpRequest request(http::verb verb, const std::string& target) {
+  return HttpRequest(verb, target, 11);
+}
 
 HttpRouter::Handler says(const std::string& what) {
-  return [what](const HttpRequest&) { return srv::make_response(http::status::ok, what, "text/plain"); };
+  return [what](const HttpRequest&) {
+    return srv::make_response(http::status::ok, what, "text/plain");
+  };
 }
 
 TEST(HttpRouter, ExactBeforePrefixLongestPrefixWins) {
@@ -42,10 +46,12 @@ TEST(HttpRouter, ExactBeforePrefixLongestPrefixWins) {
 TEST(HttpRouter, UnknownPathIs404WrongVerbIs405WithAllow) {
   HttpRouter r;
   r.get(HttpRouter::Match::kExact, "/healthz", says("ok"));
-  r.add({http::verb::post}, HttpRouter::Match::kPrefix, "/twirp/", HttpRouter::Run::kWorker, says("rpc"));
+  r.add({http::verb::post}, HttpRouter::Match::kPrefix, "/twirp/", HttpRouter::Run::kWorker,
+        says("rpc"));
   EXPECT_EQ(r.respond(request(http::verb::get, "/nothing")).result(), http::status::not_found);
   EXPECT_EQ(r.respond(request(http::verb::get, "")).result(), http::status::bad_request);
-  EXPECT_EQ(r.respond(request(http::verb::get, "http://host/healthz")).result(), http::status::bad_request);
+  EXPECT_EQ(r.respond(request(http::verb::get, "http://host/healthz")).result(),
+            http::status::bad_request);
   EXPECT_EQ(r.respond(request(http::verb::get, "*")).result(), http::status::bad_request);
   const HttpResponse post = r.respond(request(http::verb::post, "/healthz"));
   EXPECT_EQ(post.result(), http::status::method_not_allowed);
@@ -92,13 +98,15 @@ struct Twirp : ::testing::Test {
 };
 
 TEST_F(Twirp, JsonAndBinaryRepliesInTheRequestsEncoding) {
-  const HttpResponse json = call("/twirp/hoi.v1.Admin/GetPair", "application/json", R"({"pair_id":"p"})");
+  const HttpResponse json =
+      call("/twirp/hoi.v1.Admin/GetPair", "application/json", R"({"pair_id":"p"})");
   EXPECT_EQ(json.result(), http::status::ok);
   EXPECT_EQ(json[http::field::content_type], "application/json");
   EXPECT_NE(json.body().find("\"pair_id\":\"p\""), std::string::npos) << json.body();
   hoi::v1::GetPairRequest req;
   req.set_pair_id("q");
-  const HttpResponse bin = call("/twirp/hoi.v1.Admin/GetPair", "application/protobuf", req.SerializeAsString());
+  const HttpResponse bin =
+      call("/twirp/hoi.v1.Admin/GetPair", "application/protobuf", req.SerializeAsString());
   EXPECT_EQ(bin[http::field::content_type], "application/protobuf");
   hoi::v1::Pair p;
   ASSERT_TRUE(p.ParseFromString(bin.body()));
@@ -107,7 +115,8 @@ TEST_F(Twirp, JsonAndBinaryRepliesInTheRequestsEncoding) {
 }
 
 TEST_F(Twirp, ErrorsAreTwirpObjectsWithTheirHttpStatus) {
-  const HttpResponse missing = call("/twirp/hoi.v1.Admin/GetPair", "application/json", R"({"pair_id":"missing"})");
+  const HttpResponse missing =
+      call("/twirp/hoi.v1.Admin/GetPair", "application/json", R"({"pair_id":"missing"})");
   EXPECT_EQ(missing.result(), http::status::not_found);
   EXPECT_EQ(missing.body().rfind("{\"code\":\"not_found\"", 0), 0u) << missing.body();
   const HttpResponse bad = call("/twirp/hoi.v1.Admin/GetPair", "application/json", "{not json");

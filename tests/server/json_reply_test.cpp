@@ -15,7 +15,9 @@ TEST(JsonReply, ProtoFieldNamesEveryFieldAndEscapes) {
   p.set_id("a \"quoted\" pair\n");
   auto j = to_json(p);
   ASSERT_TRUE(j.ok()) << j.status().to_string();
-  EXPECT_EQ(*j, R"({"id":"a \"quoted\" pair\n","target_object":"","source_object":"","preset":"","loaded":false})");
+  EXPECT_EQ(
+      *j,
+      R"({"id":"a \"quoted\" pair\n","target_object":"","source_object":"","preset":"","loaded":false})");
   hoi::v1::RoomObject o;
   o.set_id("x");
   o.mutable_room_from_object()->add_position(1.5);
@@ -25,8 +27,10 @@ TEST(JsonReply, ProtoFieldNamesEveryFieldAndEscapes) {
 
 TEST(JsonReply, InvalidUtf8IsReplacedNotPrinted) {
   EXPECT_EQ(utf8_or_replaced("plain ascii"), "plain ascii");
-  EXPECT_EQ(utf8_or_replaced("caf\xC3\xA9 \xE2\x82\xAC \xF0\x9F\x98\x80"), "caf\xC3\xA9 \xE2\x82\xAC \xF0\x9F\x98\x80");
-  const std::string bad[] = {"\xFF", "\xC3", "\xC0\x80", "\xED\xA0\x80", "\xF4\x90\x80\x80", "\xE2\x82"};
+  EXPECT_EQ(utf8_or_replaced("caf\xC3\xA9 \xE2\x82\xAC \xF0\x9F\x98\x80"),
+            "caf\xC3\xA9 \xE2\x82\xAC \xF0\x9F\x98\x80");
+  const std::string bad[] = {"\xFF",    "\xC3", "\xC0\x80", "\xED\xA0\x80", "\xF4\x90\x80\x80",
+                             "\xE2\x82"};
   for (const std::string& b : bad) {
     const std::string fixed = utf8_or_replaced("a" + b + "z");
     EXPECT_EQ(fixed.front(), 'a');

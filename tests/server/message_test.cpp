@@ -1,10 +1,10 @@
 #include "server/message.h"
 
+#include <gtest/gtest.h>
+
 #include <atomic>
 #include <thread>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "tests/core/allocation_counter.h"
 
@@ -15,7 +15,8 @@ hoi::v1::Envelope pose_envelope(std::uint64_t seq) {
   hoi::v1::Envelope e;
   hoi::v1::AvatarPose* p = e.mutable_pose();
   p->set_source_sequence(seq);
-  for (int k = 0; k < 22 * 3; ++k) p->add_joint_positions_m(static_cast<float>(k) * 0.01f + static_cast<float>(seq));
+  for (int k = 0; k < 22 * 3; ++k)
+    p->add_joint_positions_m(static_cast<float>(k) * 0.01f + static_cast<float>(seq));
   return e;
 }
 
@@ -31,7 +32,8 @@ TEST(OutMessage, FramesTheEnvelopeWithItsSizePrefix) {
   // 272 bytes: a two-byte varint prefix.
   ASSERT_EQ(e.ByteSizeLong(), 272u);
   ASSERT_EQ(m->prefix, 2u);
-  const auto b0 = static_cast<unsigned char>(m->bytes[0]), b1 = static_cast<unsigned char>(m->bytes[1]);
+  const auto b0 = static_cast<unsigned char>(m->bytes[0]),
+             b1 = static_cast<unsigned char>(m->bytes[1]);
   EXPECT_EQ((b0 & 0x7f) | (static_cast<std::size_t>(b1) << 7), e.ByteSizeLong());
 }
 
@@ -80,7 +82,8 @@ TEST(OutMessage, PublishingPosesAllocatesNothingOnceThePoolIsWarm) {
     ASSERT_EQ(q.size(), 4u);
     for (std::size_t i = 0; i < q.size(); ++i) {
       hoi::v1::Envelope back;
-      ASSERT_TRUE(back.ParseFromArray(q[i]->envelope().data(), static_cast<int>(q[i]->envelope().size())));
+      ASSERT_TRUE(
+          back.ParseFromArray(q[i]->envelope().data(), static_cast<int>(q[i]->envelope().size())));
       EXPECT_EQ(back.pose().source_sequence(), 2060u + i);
     }
   }
@@ -95,8 +98,8 @@ TEST(OutMessage, MessagesCrossThreadsAndComeBackIntact) {
   for (int t = 0; t < 4; ++t) {
     producers.emplace_back([t, &slots] {
       for (int i = 0; i < kPerProducer; ++i) {
-        slots[static_cast<std::size_t>(t * kPerProducer + i)] =
-            make_message(pose_envelope(static_cast<std::uint64_t>(t * kPerProducer + i)), true, true);
+        slots[static_cast<std::size_t>(t * kPerProducer + i)] = make_message(
+            pose_envelope(static_cast<std::uint64_t>(t * kPerProducer + i)), true, true);
       }
     });
   }
@@ -113,8 +116,11 @@ TEST(OutMessage, MessagesCrossThreadsAndComeBackIntact) {
           bad.fetch_add(1);
         }
         // Reuse right away, on this thread, while others still release theirs.
-        const OutMessagePtr again = make_message(pose_envelope(static_cast<std::uint64_t>(i) + 1), true, true);
-        if (again->envelope() != pose_envelope(static_cast<std::uint64_t>(i) + 1).SerializeAsString()) bad.fetch_add(1);
+        const OutMessagePtr again =
+            make_message(pose_envelope(static_cast<std::uint64_t>(i) + 1), true, true);
+        if (again->envelope() !=
+            pose_envelope(static_cast<std::uint64_t>(i) + 1).SerializeAsString())
+          bad.fetch_add(1);
       }
     });
   }

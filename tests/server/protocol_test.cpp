@@ -1,7 +1,7 @@
 // The stream protocol's codecs: framing, skeleton and frame conversion, recordings.
-#include <random>
-
 #include <gtest/gtest.h>
+
+#include <random>
 
 #include "core/body/joint_map.h"
 #include "protocol/codec.h"
@@ -35,8 +35,9 @@ TEST(HostPort, ParsesNamesV4AndBracketedV6) {
 }
 
 TEST(HostPort, RefusesWhatIsNotHostPort) {
-  for (const char* bad : {"", ":7400", "host", "host:", "host:x", "host:74a", "host:-1", "host:65536", "host: 80",
-                          "::1:7400", "[::1]7400", "[::1:7400", "[]:7400", "[localhost]:7400", "a:b:c"}) {
+  for (const char* bad :
+       {"", ":7400", "host", "host:", "host:x", "host:74a", "host:-1", "host:65536", "host: 80",
+        "::1:7400", "[::1]7400", "[::1:7400", "[]:7400", "[localhost]:7400", "a:b:c"}) {
     const auto r = parse_host_port(bad, PortZero::kAllowed);
     EXPECT_FALSE(r.ok()) << bad;
     if (!r.ok()) {
@@ -44,7 +45,8 @@ TEST(HostPort, RefusesWhatIsNotHostPort) {
     }
   }
   EXPECT_FALSE(parse_host_port("127.0.0.1:0", PortZero::kRefused).ok());
-  EXPECT_NE(parse_host_port("127.0.0.1:0", PortZero::kRefused).status().message().find("1..65535"), std::string::npos);
+  EXPECT_NE(parse_host_port("127.0.0.1:0", PortZero::kRefused).status().message().find("1..65535"),
+            std::string::npos);
 }
 
 TEST(Framing, RoundTripInArbitraryPieces) {
@@ -164,7 +166,8 @@ TEST(Codec, BadSkeletonsAreRefusedWithAReason) {
       {"forward parent", [](auto* d) { d->set_parents(3, 7); }, "topological"},
       {"duplicate name", [](auto* d) { d->set_names(2, d->names(1)); }, "twice"},
       {"empty name", [](auto* d) { d->set_names(4, ""); }, "empty"},
-      {"NaN offset", [](auto* d) { d->set_offsets_m(5, std::numeric_limits<float>::quiet_NaN()); }, "non-finite"},
+      {"NaN offset", [](auto* d) { d->set_offsets_m(5, std::numeric_limits<float>::quiet_NaN()); },
+       "non-finite"},
       {"huge offset", [](auto* d) { d->set_offsets_m(5, 1e6f); }, "absurd"},
   };
   for (const Case& c : cases) {
@@ -172,7 +175,8 @@ TEST(Codec, BadSkeletonsAreRefusedWithAReason) {
     c.mutate(&d);
     auto r = decode_skeleton(d);
     ASSERT_FALSE(r.ok()) << c.what;
-    EXPECT_NE(r.status().message().find(c.expect), std::string::npos) << c.what << ": " << r.status().message();
+    EXPECT_NE(r.status().message().find(c.expect), std::string::npos)
+        << c.what << ": " << r.status().message();
   }
   hoi::v1::SkeletonDefinition big;
   for (int j = 0; j < kMaxJoints + 1; ++j) {
@@ -189,7 +193,8 @@ TEST(Codec, FrameRoundTripAndValidation) {
   std::normal_distribution<double> g;
   body::Pose pose = body::Pose::rest(s);
   pose.root_position = Vec3(0.1, 0.9, -0.3);
-  for (auto& q : pose.local_rotations) q = Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized();
+  for (auto& q : pose.local_rotations)
+    q = Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized();
   hoi::v1::SkeletonFrame f;
   encode_frame(pose, &f);
   body::Pose back = body::Pose::rest(s);

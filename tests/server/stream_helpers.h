@@ -1,12 +1,12 @@
 #pragma once
 // Stream-protocol helpers shared by the daemon integration tests: the test room's YAML, the
 // scripted sit-down as wire frames, rig and subscriber connections, waits with deadlines.
+#include <gtest/gtest.h>
+
 #include <chrono>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "clients/stream/stream_client.h"
 #include "core/body/bvh.h"
@@ -15,15 +15,17 @@
 
 namespace hoi::test {
 
-using stream::StreamClient;
 using hoi::v1::Envelope;
 using hoi::v1::Error;
+using stream::StreamClient;
 
 inline std::string pair_yaml(bool latest_frame_wins, const std::string& extra_limits = "") {
   const TestAssets& a = test_assets();
-  return "room: test\nobjects:\n  - id: local_chair\n    mesh: " + a.local_chair + "\npairs:\n  - id: chairs\n    map: " +
-         a.map + "\n    target_object: local_chair\n    latest_frame_wins: " + (latest_frame_wins ? "true" : "false") +
-         "\nlimits:\n  idle_timeout_s: 30\n" + extra_limits;
+  return "room: test\nobjects:\n  - id: local_chair\n    mesh: " + a.local_chair +
+         "\npairs:\n  - id: chairs\n    map: " + a.map +
+         "\n    target_object: local_chair\n    latest_frame_wins: " +
+         (latest_frame_wins ? "true" : "false") + "\nlimits:\n  idle_timeout_s: 30\n" +
+         extra_limits;
 }
 
 struct Motion {
@@ -56,8 +58,10 @@ inline std::unique_ptr<StreamClient> connect_or_die(const std::string& address) 
   return c.ok() ? std::move(c).value() : nullptr;
 }
 
-inline std::unique_ptr<StreamClient> rig(const Daemon& d, const std::string& performer, hoi::v1::Welcome* welcome = nullptr,
-                                         const std::string& pair = "", const std::string& token = "") {
+inline std::unique_ptr<StreamClient> rig(const Daemon& d, const std::string& performer,
+                                         hoi::v1::Welcome* welcome = nullptr,
+                                         const std::string& pair = "",
+                                         const std::string& token = "") {
   auto c = connect_or_die(d.endpoint("ingest_tcp"));
   if (!c) return nullptr;
   hoi::v1::Hello h;
@@ -73,7 +77,8 @@ inline std::unique_ptr<StreamClient> rig(const Daemon& d, const std::string& per
   return c;
 }
 
-inline std::unique_ptr<StreamClient> subscriber(const std::string& address, const std::vector<std::string>& filter = {},
+inline std::unique_ptr<StreamClient> subscriber(const std::string& address,
+                                                const std::vector<std::string>& filter = {},
                                                 const std::string& token = "") {
   auto c = connect_or_die(address);
   if (!c) return nullptr;
@@ -100,7 +105,8 @@ inline Status send_frame(StreamClient* c, std::size_t index, std::uint64_t seq) 
 // Receives until a message satisfying `pred` or the deadline.
 template <typename Pred>
 inline bool receive_until(StreamClient* c, Envelope* e, Pred pred, double timeout_s = 20.0) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<long>(timeout_s * 1000));
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::milliseconds(static_cast<long>(timeout_s * 1000));
   while (std::chrono::steady_clock::now() < deadline) {
     auto got = c->receive(e, 0.1);
     if (!got.ok()) return false;
@@ -112,7 +118,8 @@ inline bool receive_until(StreamClient* c, Envelope* e, Pred pred, double timeou
 // The next Error on a connection (or a close), within the deadline.
 inline Result<Error> expect_error(StreamClient* c, double timeout_s = 10.0) {
   Envelope e;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<long>(timeout_s * 1000));
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::milliseconds(static_cast<long>(timeout_s * 1000));
   while (std::chrono::steady_clock::now() < deadline) {
     auto got = c->receive(&e, 0.1);
     if (!got.ok()) return got.status();

@@ -88,7 +88,8 @@ hoi::v1::RoomView room_view(const std::string& json) {
 // A request through a route table holding `web`'s routes, as the daemon's HTTP session sends
 // it (always a response: the optional keeps the tests' `->`).
 std::optional<srv::HttpResponse> serve(const WebRoutes& web, const std::string& target, bool head,
-                                       const std::string& if_none_match, http::verb verb = http::verb::get) {
+                                       const std::string& if_none_match,
+                                       http::verb verb = http::verb::get) {
   srv::HttpRouter router;
   web.add_routes(&router);
   srv::HttpRequest req(head ? http::verb::head : verb, target, 11);
@@ -196,7 +197,8 @@ TEST(WebRoutes, RefusesTraversalHiddenFilesAndSymlinks) {
   }
   // API paths under /v1/ that are not ours are left to the caller.
   EXPECT_EQ(serve(web, "/v1/other", false, "")->result(), http::status::not_found);
-  EXPECT_EQ(serve(web, "/assets/x.js", false, "", http::verb::post)->result(), http::status::method_not_allowed);
+  EXPECT_EQ(serve(web, "/assets/x.js", false, "", http::verb::post)->result(),
+            http::status::method_not_allowed);
 }
 
 TEST(WebRoutes, NotBuiltSays404WithAHint) {
@@ -242,8 +244,9 @@ TEST(WebRoutes, RoomJsonAndMeshEndpoint) {
   EXPECT_EQ(j.pairs(0).target_object(), "local_chair");
   EXPECT_FALSE(j.pairs(0).loaded());
   // The names the viewer reads (clients/web/src/main.js), an absent mesh as no key.
-  for (const char* key : {"\"objects\":[", "\"mesh_url\":\"/v1/objects/local_chair/mesh\"", "\"mesh_format\":\"obj\"",
-                          "\"room_from_object\":{\"position\":[1,0,-0.5],\"yaw_deg\":90}", "\"loaded\":false"}) {
+  for (const char* key :
+       {"\"objects\":[", "\"mesh_url\":\"/v1/objects/local_chair/mesh\"", "\"mesh_format\":\"obj\"",
+        "\"room_from_object\":{\"position\":[1,0,-0.5],\"yaw_deg\":90}", "\"loaded\":false"}) {
     EXPECT_NE(room->body().find(key), std::string::npos) << key << " in " << room->body();
   }
   EXPECT_EQ(room->body().find("null"), std::string::npos) << room->body();
@@ -277,7 +280,8 @@ TEST(WebRoutes, FollowsThePublishedConfig) {
   write_file(other, "v 0 0 0\nv 2 0 0\nv 0 2 0\nf 1 2 3\n");
   srv::LiveConfig live(room_with_mesh(mesh.string()));
   const WebRoutes web(&live, root.dir.string(), nullptr);
-  EXPECT_EQ(placement(room_view(serve(web, "/v1/room", false, "")->body()).objects(0)), "1 0 -0.5 yaw 90");
+  EXPECT_EQ(placement(room_view(serve(web, "/v1/room", false, "")->body()).objects(0)),
+            "1 0 -0.5 yaw 90");
 
   srv::RoomConfig moved = *live.get();
   moved.objects[0].room_from_object.position = Vec3(2.0, 0.0, 0.25);
@@ -287,14 +291,16 @@ TEST(WebRoutes, FollowsThePublishedConfig) {
   ASSERT_EQ(j.objects_size(), 2);
   EXPECT_EQ(placement(j.objects(0)), "2 0 0.25 yaw 90");
   EXPECT_EQ(j.objects(1).mesh_url(), "/v1/objects/no_mesh/mesh");
-  EXPECT_EQ(serve(web, "/v1/objects/no_mesh/mesh", false, "")->body(), "v 0 0 0\nv 2 0 0\nv 0 2 0\nf 1 2 3\n");
+  EXPECT_EQ(serve(web, "/v1/objects/no_mesh/mesh", false, "")->body(),
+            "v 0 0 0\nv 2 0 0\nv 0 2 0\nf 1 2 3\n");
 
   moved.objects.erase(moved.objects.begin());
   live.publish(moved);
   const hoi::v1::RoomView gone = room_view(serve(web, "/v1/room", false, "")->body());
   ASSERT_EQ(gone.objects_size(), 1);
   EXPECT_EQ(gone.objects(0).id(), "no_mesh");
-  EXPECT_EQ(serve(web, "/v1/objects/local_chair/mesh", false, "")->result(), http::status::not_found);
+  EXPECT_EQ(serve(web, "/v1/objects/local_chair/mesh", false, "")->result(),
+            http::status::not_found);
 }
 
 // A raw HTTP exchange (the harness's): `request` is sent as is; the whole response comes back.

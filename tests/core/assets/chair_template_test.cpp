@@ -232,7 +232,8 @@ TEST(Chair, ForwardTiltedBackNeverYieldsASelfIntersectingSurface) {
   ChairParams strong;
   strong.back_angle_rad = -0.7;
   EXPECT_FALSE(strong.validate(false).ok());
-  for (const auto& [leg, back] : {std::pair{0.1, 0.45}, std::pair{0.045, 0.2}, std::pair{0.1, 0.2}}) {
+  for (const auto& [leg, back] :
+       {std::pair{0.1, 0.45}, std::pair{0.045, 0.2}, std::pair{0.1, 0.2}}) {
     ChairParams p;
     p.back_angle_rad = -0.2;
     p.leg_thickness_m = leg;
@@ -240,7 +241,8 @@ TEST(Chair, ForwardTiltedBackNeverYieldsASelfIntersectingSurface) {
     ASSERT_TRUE(p.validate(false).ok());
     const Result<geo::TriMesh> chair = make_chair(p, {false, 2});
     if (chair.ok()) {
-      EXPECT_TRUE(geo::find_self_intersections(*chair).empty()) << "leg " << leg << " back " << back;
+      EXPECT_TRUE(geo::find_self_intersections(*chair).empty())
+          << "leg " << leg << " back " << back;
     } else {
       EXPECT_EQ(chair.status().code(), StatusCode::kInvalidArgument);
       EXPECT_NE(chair.status().message().find("self-intersecting"), std::string::npos);

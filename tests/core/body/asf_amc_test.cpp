@@ -1,8 +1,8 @@
 #include "core/body/asf_amc.h"
 
-#include <filesystem>
-
 #include <gtest/gtest.h>
+
+#include <filesystem>
 
 #include "core/body/joint_map.h"
 
@@ -49,7 +49,8 @@ TEST(AsfAmc, BoneAxisFramesTurnTheDofs) {
   // root, upper, lower, lower_end
   ASSERT_EQ(asf->skeleton.num_joints(), 4);
   EXPECT_TRUE(asf->skeleton.is_end_site(3));
-  auto m = parse_amc(":FULLY-SPECIFIED\n:DEGREES\n1\nroot 1 2 3 0 0 0\nupper 90\nlower 0 0 0\n", *asf);
+  auto m =
+      parse_amc(":FULLY-SPECIFIED\n:DEGREES\n1\nroot 1 2 3 0 0 0\nupper 90\nlower 0 0 0\n", *asf);
   ASSERT_TRUE(m.ok()) << m.status().to_string();
   ASSERT_EQ(m->frames.size(), 1u);
   FkState fk;
@@ -88,8 +89,13 @@ TEST(AsfAmc, RealHdm05SquatsToBvhAndBack) {
   FkState fk;
   fk.resize(m->skeleton.num_joints());
   forward_kinematics(m->skeleton, m->frames[0], &fk);
-  const double head = fk.positions[static_cast<std::size_t>(roles->role_to_joint[static_cast<std::size_t>(Smpl::kHead)])].y();
-  const double toe = fk.positions[static_cast<std::size_t>(roles->role_to_joint[static_cast<std::size_t>(Smpl::kLeftFoot)])].y();
+  const double head = fk.positions[static_cast<std::size_t>(
+                                       roles->role_to_joint[static_cast<std::size_t>(Smpl::kHead)])]
+                          .y();
+  const double toe =
+      fk.positions[static_cast<std::size_t>(
+                       roles->role_to_joint[static_cast<std::size_t>(Smpl::kLeftFoot)])]
+          .y();
   EXPECT_GT(head - toe, 1.3);
   EXPECT_LT(head - toe, 2.0);
   // AMC -> BVH -> the same joint positions.
@@ -104,7 +110,9 @@ TEST(AsfAmc, RealHdm05SquatsToBvhAndBack) {
     for (int j = 0; j < m->skeleton.num_joints(); ++j) {
       const int k = back->skeleton.find(m->skeleton.name(j));
       ASSERT_GE(k, 0);
-      worst = std::max(worst, (fk.positions[static_cast<std::size_t>(j)] - fb.positions[static_cast<std::size_t>(k)]).norm());
+      worst = std::max(worst, (fk.positions[static_cast<std::size_t>(j)] -
+                               fb.positions[static_cast<std::size_t>(k)])
+                                  .norm());
     }
   }
   EXPECT_LT(worst, 1e-6);

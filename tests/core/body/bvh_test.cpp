@@ -1,9 +1,9 @@
 #include "core/body/bvh.h"
 
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <random>
-
-#include <gtest/gtest.h>
 
 #include "core/assets/sit_motion.h"
 
@@ -24,7 +24,9 @@ double max_position_difference(const Motion& a, const Motion& b) {
     for (int j = 0; j < a.skeleton.num_joints(); ++j) {
       const int k = b.skeleton.find(a.skeleton.name(j));
       if (k < 0) return 1e300;
-      worst = std::max(worst, (fa.positions[static_cast<std::size_t>(j)] - fb.positions[static_cast<std::size_t>(k)]).norm());
+      worst = std::max(worst, (fa.positions[static_cast<std::size_t>(j)] -
+                               fb.positions[static_cast<std::size_t>(k)])
+                                  .norm());
     }
   }
   return worst;
@@ -53,8 +55,10 @@ TEST(Bvh, ProceduralMotionRoundTrip) {
 
 TEST(Bvh, ChannelOrderComposesLeftToRight) {
   const char* text =
-      "HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
-      " JOINT b\n {\n  OFFSET 0 1 0\n  CHANNELS 3 Xrotation Yrotation Zrotation\n  End Site\n  {\n   OFFSET 0 1 0\n  }\n }\n}\n"
+      "HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 6 Xposition Yposition Zposition Zrotation "
+      "Xrotation Yrotation\n"
+      " JOINT b\n {\n  OFFSET 0 1 0\n  CHANNELS 3 Xrotation Yrotation Zrotation\n  End Site\n  {\n "
+      "  OFFSET 0 1 0\n  }\n }\n}\n"
       "MOTION\nFrames: 1\nFrame Time: 0.1\n1 2 3 90 0 0 0 0 90\n";
   auto m = parse_bvh(text, 1.0);
   ASSERT_TRUE(m.ok()) << m.status().to_string();
@@ -76,13 +80,18 @@ TEST(Bvh, MalformedFilesAreRefusedWithTheLine) {
       "HIERARCHY\nROOT a\n{\n OFFSET 0 0\n}\n",
       "HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 7 Xposition\n}\n",
       "HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 1 Wrotation\n}\n",
-      "HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 1 Xrotation\n}\nMOTION\nFrames: 2\nFrame Time: 0.1\n1\n",
-      "HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 1 Xrotation\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\nnan\n",
-      "HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 1 Xrotation\n\nMOTION\nFrames: 1\nFrame Time: 0.1\n1\n",
-      "HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 1 Xrotation\n}\nMOTION\nFrames: 1\nFrame Time: -1\n1\n",
+      "HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 1 Xrotation\n}\nMOTION\nFrames: 2\nFrame "
+      "Time: 0.1\n1\n",
+      "HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 1 Xrotation\n}\nMOTION\nFrames: 1\nFrame "
+      "Time: 0.1\nnan\n",
+      "HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 1 Xrotation\n\nMOTION\nFrames: 1\nFrame "
+      "Time: 0.1\n1\n",
+      "HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 1 Xrotation\n}\nMOTION\nFrames: 1\nFrame "
+      "Time: -1\n1\n",
       // A repeated channel (four rotations): found by fuzz_bvh, format_bvh overran its Euler
       // angles on it.
-      "HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 4 Yrotation Zrotation Xrotation Yrotation\n}\nMOTION\n"
+      "HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 4 Yrotation Zrotation Xrotation "
+      "Yrotation\n}\nMOTION\n"
       "Frames: 1\nFrame Time: 0.1\n1 2 3 4\n",
   };
   for (const std::string& t : bad) {
@@ -95,16 +104,23 @@ TEST(Bvh, MalformedFilesAreRefusedWithTheLine) {
 }
 
 TEST(Bvh, FuzzedTextNeverCrashes) {
-  const std::string seed = format_bvh(assets::make_sit_down_motion({.stand_frames = 2, .descend_frames = 2, .seated_frames = 2}), 0.01);
+  const std::string seed = format_bvh(
+      assets::make_sit_down_motion({.stand_frames = 2, .descend_frames = 2, .seated_frames = 2}),
+      0.01);
   std::mt19937 rng(7);
   for (int i = 0; i < 3000; ++i) {
     std::string s = seed;
     for (int k = 0; k < 3; ++k) {
       const std::size_t pos = rng() % s.size();
       switch (rng() % 3) {
-        case 0: s[pos] = static_cast<char>(rng()); break;
-        case 1: s.erase(pos, rng() % 20); break;
-        default: s.insert(pos, std::string(1 + rng() % 5, "{} 0.9-eE\n"[rng() % 10]));
+        case 0:
+          s[pos] = static_cast<char>(rng());
+          break;
+        case 1:
+          s.erase(pos, rng() % 20);
+          break;
+        default:
+          s.insert(pos, std::string(1 + rng() % 5, "{} 0.9-eE\n"[rng() % 10]));
       }
       if (s.empty()) s = "x";
     }

@@ -1,9 +1,9 @@
 #include "core/body/skeleton.h"
 
-#include <random>
-
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
+
+#include <random>
 
 #include "core/body/joint_map.h"
 #include "core/body/mass_model.h"
@@ -53,9 +53,11 @@ std::vector<Vec3> naive_positions(const Skeleton& s, const Pose& pose) {
   std::vector<Vec3> out;
   for (int j = 0; j < s.num_joints(); ++j) {
     Eigen::Matrix4d local = Eigen::Matrix4d::Identity();
-    local.topLeftCorner<3, 3>() = pose.local_rotations[static_cast<std::size_t>(j)].toRotationMatrix();
+    local.topLeftCorner<3, 3>() =
+        pose.local_rotations[static_cast<std::size_t>(j)].toRotationMatrix();
     local.topRightCorner<3, 1>() = j == 0 ? pose.root_position : s.offset(j);
-    world[static_cast<std::size_t>(j)] = j == 0 ? local : Eigen::Matrix4d(world[static_cast<std::size_t>(s.parent(j))] * local);
+    world[static_cast<std::size_t>(j)] =
+        j == 0 ? local : Eigen::Matrix4d(world[static_cast<std::size_t>(s.parent(j))] * local);
     out.push_back(world[static_cast<std::size_t>(j)].topRightCorner<3, 1>());
   }
   return out;
@@ -73,7 +75,9 @@ TEST(ForwardKinematics, MatchesNaiveOracle) {
     forward_kinematics(s, pose, &fk);
     const std::vector<Vec3> oracle = naive_positions(s, pose);
     for (int j = 0; j < s.num_joints(); ++j) {
-      EXPECT_LT((fk.positions[static_cast<std::size_t>(j)] - oracle[static_cast<std::size_t>(j)]).norm(), 1e-12);
+      EXPECT_LT(
+          (fk.positions[static_cast<std::size_t>(j)] - oracle[static_cast<std::size_t>(j)]).norm(),
+          1e-12);
     }
   }
 }
@@ -87,7 +91,9 @@ TEST(ForwardKinematics, BoneLengthsArePreserved) {
   for (auto& q : pose.local_rotations) q = random_rotation(rng, 3.0);
   forward_kinematics(s, pose, &fk);
   for (int j = 1; j < s.num_joints(); ++j) {
-    EXPECT_NEAR((fk.positions[static_cast<std::size_t>(j)] - fk.positions[static_cast<std::size_t>(s.parent(j))]).norm(),
+    EXPECT_NEAR((fk.positions[static_cast<std::size_t>(j)] -
+                 fk.positions[static_cast<std::size_t>(s.parent(j))])
+                    .norm(),
                 s.offset(j).norm(), 1e-12);
   }
 }
@@ -98,7 +104,8 @@ TEST(Skeleton, CreateRefusesBadHierarchies) {
   EXPECT_FALSE(Skeleton::create({"a", "b"}, {-1, 1}, {Vec3::Zero(), Vec3::Zero()}).ok());
   EXPECT_FALSE(Skeleton::create({"a", "b"}, {0, 0}, {Vec3::Zero(), Vec3::Zero()}).ok());
   EXPECT_FALSE(Skeleton::create({"a"}, {-1}, {Vec3(NAN, 0, 0)}).ok());
-  auto ok = Skeleton::create({"a", "b", "c"}, {-1, 0, 1}, {Vec3::Zero(), Vec3::UnitY(), Vec3::UnitY()});
+  auto ok =
+      Skeleton::create({"a", "b", "c"}, {-1, 0, 1}, {Vec3::Zero(), Vec3::UnitY(), Vec3::UnitY()});
   ASSERT_TRUE(ok.ok());
   EXPECT_TRUE(ok->is_ancestor_or_self(0, 2));
   EXPECT_FALSE(ok->is_ancestor_or_self(2, 0));

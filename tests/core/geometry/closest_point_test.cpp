@@ -1,8 +1,8 @@
 #include "core/geometry/closest_point.h"
 
-#include <random>
-
 #include <gtest/gtest.h>
+
+#include <random>
 
 #include "core/assets/chair_template.h"
 
@@ -11,10 +11,13 @@ namespace {
 
 TEST(ClosestPoint, TriangleRegions) {
   const Vec3 a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
-  EXPECT_LT((closest_point_on_triangle(Vec3(0.2, 0.2, 1), a, b, c) - Vec3(0.2, 0.2, 0)).norm(), 1e-15);  // face
-  EXPECT_LT((closest_point_on_triangle(Vec3(-1, -1, 0), a, b, c) - a).norm(), 1e-15);                    // vertex
-  EXPECT_LT((closest_point_on_triangle(Vec3(0.5, -1, 0), a, b, c) - Vec3(0.5, 0, 0)).norm(), 1e-15);     // edge
-  EXPECT_LT((closest_point_on_triangle(Vec3(1, 1, 0), a, b, c) - Vec3(0.5, 0.5, 0)).norm(), 1e-15);      // hypotenuse
+  EXPECT_LT((closest_point_on_triangle(Vec3(0.2, 0.2, 1), a, b, c) - Vec3(0.2, 0.2, 0)).norm(),
+            1e-15);                                                                    // face
+  EXPECT_LT((closest_point_on_triangle(Vec3(-1, -1, 0), a, b, c) - a).norm(), 1e-15);  // vertex
+  EXPECT_LT((closest_point_on_triangle(Vec3(0.5, -1, 0), a, b, c) - Vec3(0.5, 0, 0)).norm(),
+            1e-15);  // edge
+  EXPECT_LT((closest_point_on_triangle(Vec3(1, 1, 0), a, b, c) - Vec3(0.5, 0.5, 0)).norm(),
+            1e-15);  // hypotenuse
 }
 
 TEST(ClosestPoint, TreeMatchesBruteForceOnAChair) {
@@ -66,8 +69,10 @@ TEST(ClosestPoint, FacingMatchesBruteForceAmongTrianglesFacingTheWay) {
     EXPECT_NEAR(c.distance, best, 1e-12);
     EXPECT_NEAR((c.point - p).norm(), c.distance, 1e-12);
     const auto& t = chair.triangles[static_cast<std::size_t>(c.triangle)];
-    const Vec3 fn = (chair.positions[static_cast<std::size_t>(t[1])] - chair.positions[static_cast<std::size_t>(t[0])])
-                        .cross(chair.positions[static_cast<std::size_t>(t[2])] - chair.positions[static_cast<std::size_t>(t[0])])
+    const Vec3 fn = (chair.positions[static_cast<std::size_t>(t[1])] -
+                     chair.positions[static_cast<std::size_t>(t[0])])
+                        .cross(chair.positions[static_cast<std::size_t>(t[2])] -
+                               chair.positions[static_cast<std::size_t>(t[0])])
                         .normalized();
     EXPECT_GE(fn.dot(n), min_cos - 1e-12);
     // Never nearer than the unrestricted closest point.

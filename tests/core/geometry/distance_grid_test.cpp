@@ -17,7 +17,9 @@ DistanceGrid plane_grid() {
   g.values.resize(21 * 21 * 21);
   for (int k = 0; k < 21; ++k) {
     for (int j = 0; j < 21; ++j) {
-      for (int i = 0; i < 21; ++i) g.values[static_cast<std::size_t>(i + 21 * (j + 21 * k))] = static_cast<float>(j * 0.05 - 0.3);
+      for (int i = 0; i < 21; ++i)
+        g.values[static_cast<std::size_t>(i + 21 * (j + 21 * k))] =
+            static_cast<float>(j * 0.05 - 0.3);
     }
   }
   return g;

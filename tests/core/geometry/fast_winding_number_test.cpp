@@ -1,8 +1,8 @@
 #include "core/geometry/fast_winding_number.h"
 
-#include <random>
-
 #include <gtest/gtest.h>
+
+#include <random>
 
 #include "core/assets/chair_template.h"
 #include "core/geometry/winding_number.h"
@@ -52,8 +52,10 @@ namespace hoi::geo {
 namespace {
 
 Vec3 face_centroid(const TriMesh& m, const std::array<std::int32_t, 3>& t) {
-  return (m.positions[static_cast<std::size_t>(t[0])] + m.positions[static_cast<std::size_t>(t[1])] +
-          m.positions[static_cast<std::size_t>(t[2])]) / 3.0;
+  return (m.positions[static_cast<std::size_t>(t[0])] +
+          m.positions[static_cast<std::size_t>(t[1])] +
+          m.positions[static_cast<std::size_t>(t[2])]) /
+         3.0;
 }
 
 // ~1/2 on the surface, at every face centroid of a closed chair (its own leaf is summed
@@ -62,8 +64,10 @@ TEST(FastWindingNumber, HalfAtFaceCentroidsOfAClosedChair) {
   const TriMesh chair = assets::make_chair({}, {.armrests = true, .resolution = 3}).value();
   const FastWindingNumber fast(chair);
   double worst = 0.0;
-  for (const auto& t : chair.triangles) worst = std::max(worst, std::abs(fast(face_centroid(chair, t)) - 0.5));
-  std::printf("fast winding number at %zu face centroids: max |w - 0.5| = %.4f\n", chair.triangles.size(), worst);
+  for (const auto& t : chair.triangles)
+    worst = std::max(worst, std::abs(fast(face_centroid(chair, t)) - 0.5));
+  std::printf("fast winding number at %zu face centroids: max |w - 0.5| = %.4f\n",
+              chair.triangles.size(), worst);
   EXPECT_LT(worst, 0.05);
 }
 
@@ -86,8 +90,8 @@ TEST(FastWindingNumber, OnTheSurfaceOfAChairWithAHole) {
     worst = std::max(worst, std::abs(fast(c) - exact));
     farthest_from_half = std::max(farthest_from_half, std::abs(exact - 0.5));
   }
-  std::printf("holey chair: fast vs exact on the surface max %.4f; exact max |w - 0.5| = %.3f\n", worst,
-              farthest_from_half);
+  std::printf("holey chair: fast vs exact on the surface max %.4f; exact max |w - 0.5| = %.3f\n",
+              worst, farthest_from_half);
   EXPECT_LT(worst, 0.05);
   EXPECT_GT(farthest_from_half, 0.1);  // the hole shows
 }

@@ -1,14 +1,15 @@
 #include "core/geometry/polygon_2d.h"
 
-#include <random>
-
 #include <gtest/gtest.h>
+
+#include <random>
 
 namespace hoi::geo {
 namespace {
 
 TEST(Polygon2d, HullOfASquareWithInnerPoints) {
-  std::vector<Eigen::Vector2d> pts = {{0, 0}, {1, 0}, {1, 1}, {0, 1}, {0.5, 0.5}, {0.2, 0.7}, {1, 0}};
+  std::vector<Eigen::Vector2d> pts = {{0, 0},     {1, 0},     {1, 1}, {0, 1},
+                                      {0.5, 0.5}, {0.2, 0.7}, {1, 0}};
   std::vector<Eigen::Vector2d> hull;
   hull.reserve(pts.size() + 1);
   convex_hull_2d(&pts, &hull);
@@ -35,7 +36,8 @@ TEST(Polygon2d, DegenerateHulls) {
   EXPECT_NEAR(signed_distance_to_convex(hull, {1, 2}), 1.0, 1e-12);
   pts = {{0, 0}, {2, 0}, {1, 0}};
   convex_hull_2d(&pts, &hull);
-  EXPECT_NEAR(signed_distance_to_convex(hull, {1, 1}), 1.0, 1e-12);  // a segment: distance, never inside
+  EXPECT_NEAR(signed_distance_to_convex(hull, {1, 1}), 1.0,
+              1e-12);  // a segment: distance, never inside
   hull.clear();
   EXPECT_TRUE(std::isinf(signed_distance_to_convex(hull, {0, 0})));
 }

@@ -189,14 +189,17 @@ namespace {
 // centroid the face itself contributes its principal value 0, the rest of a closed surface half
 // of the full sphere.
 Vec3 centroid(const TriMesh& m, const std::array<std::int32_t, 3>& t) {
-  return (m.positions[static_cast<std::size_t>(t[0])] + m.positions[static_cast<std::size_t>(t[1])] +
-          m.positions[static_cast<std::size_t>(t[2])]) / 3.0;
+  return (m.positions[static_cast<std::size_t>(t[0])] +
+          m.positions[static_cast<std::size_t>(t[1])] +
+          m.positions[static_cast<std::size_t>(t[2])]) /
+         3.0;
 }
 
 TEST(WindingNumber, HalfAtEveryFaceCentroidOfAClosedMesh) {
   for (const TriMesh& mesh : {test::cube(), assets::make_chair({}, {true, 2}).value()}) {
     double worst = 0.0;
-    for (const auto& t : mesh.triangles) worst = std::max(worst, std::abs(winding_number(mesh, centroid(mesh, t)) - 0.5));
+    for (const auto& t : mesh.triangles)
+      worst = std::max(worst, std::abs(winding_number(mesh, centroid(mesh, t)) - 0.5));
     EXPECT_LT(worst, 1e-9) << mesh.triangles.size() << " triangles";
   }
 }
@@ -206,7 +209,9 @@ TEST(WindingNumber, HalfAtEveryFaceCentroidOfAClosedMesh) {
 // the four corners with signs (inclusion–exclusion); independent of solid_angle().
 double unit_square_solid_angle(const Vec3& p) {
   const double d = 1.0 - p.x();
-  auto corner = [&](double a, double b) { return std::atan(a * b / (d * std::sqrt(a * a + b * b + d * d))); };
+  auto corner = [&](double a, double b) {
+    return std::atan(a * b / (d * std::sqrt(a * a + b * b + d * d)));
+  };
   const double y0 = -p.y(), y1 = 1.0 - p.y(), z0 = -p.z(), z1 = 1.0 - p.z();
   return corner(y1, z1) - corner(y0, z1) - corner(y1, z0) + corner(y0, z0);
 }

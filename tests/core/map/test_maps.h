@@ -47,7 +47,8 @@ inline map::MapData make_test_map(const Mat3& a, const Vec3& b, bool floor_mode 
   for (const Vec3& p : grid.positions) d.target_positions.push_back(a * p + b);
   d.tets = grid.tets;
   for (std::size_t t = 0; t < d.tets.size(); ++t) {
-    d.tet_regions.push_back(is_centre_tet(t) ? map::Region::kInterior : map::Region::kInteractionSpace);
+    d.tet_regions.push_back(is_centre_tet(t) ? map::Region::kInterior
+                                             : map::Region::kInteractionSpace);
   }
   constexpr std::size_t kInner = 5;
   d.inner_source_positions.assign(d.source_positions.begin(), d.source_positions.begin() + kInner);

@@ -14,7 +14,9 @@ namespace {
 
 TEST(HandOnGlass, FingertipsStayOnTheTallerThinnerGlass) {
   const geo::TriMesh g1 = assets::make_glass({}).value();
-  const geo::TriMesh g2 = assets::make_glass({.height_m = 0.18, .bottom_radius_m = 0.026, .top_radius_m = 0.033}).value();
+  const geo::TriMesh g2 =
+      assets::make_glass({.height_m = 0.18, .bottom_radius_m = 0.026, .top_radius_m = 0.033})
+          .value();
   auto map = map::SpatialMap::create(pre::build_map(g1, g2, {}).value()).value();
   const assets::GraspMotion grasp = assets::make_grasp_motion(g1);
   RetargetOptions opt;
@@ -47,11 +49,14 @@ TEST(HandOnGlass, FingertipsStayOnTheTallerThinnerGlass) {
       ++checked;
     }
     for (const Vec3& p : fa.positions) {
-      if (geo::winding_number(g2, p) > 0.5) worst_penetration = std::max(worst_penetration, t2.closest(p).distance);
+      if (geo::winding_number(g2, p) > 0.5)
+        worst_penetration = std::max(worst_penetration, t2.closest(p).distance);
     }
   }
-  std::printf("hand on glass: %d fingertip contacts, worst distance change %.4f m (unretargeted %.4f m), "
-              "penetration %.4f m\n", checked, worst, unretargeted, worst_penetration);
+  std::printf(
+      "hand on glass: %d fingertip contacts, worst distance change %.4f m (unretargeted %.4f m), "
+      "penetration %.4f m\n",
+      checked, worst, unretargeted, worst_penetration);
   EXPECT_GT(checked, 200);
   EXPECT_GT(unretargeted, 0.006);  // the glasses differ enough for the test to mean something
   EXPECT_LT(worst, 0.003);

@@ -32,7 +32,9 @@ TEST(Posture, FreeJointsRideWithTheNearestContact) {
   EXPECT_LT((target[1] - near[1]).norm(), 1e-12);  // the contact keeps its target
   for (int r : {0, 2, 5, 6}) {
     // Every free joint rides with the only contact: up 0.1 m (up to the tiny own-f_M weight).
-    EXPECT_NEAR(target[static_cast<std::size_t>(r)].y() - person[static_cast<std::size_t>(r)].y(), 0.1, 1e-6) << r;
+    EXPECT_NEAR(target[static_cast<std::size_t>(r)].y() - person[static_cast<std::size_t>(r)].y(),
+                0.1, 1e-6)
+        << r;
   }
 }
 
@@ -52,10 +54,14 @@ TEST(Posture, TheNearerContactDominatesByTheFalloff) {
 TEST(Posture, IdentityInIdentityOut) {
   const PostureModel m(kParents, kPresent, {});
   std::vector<Vec3> person(7), target(7);
-  for (int r = 0; r < 7; ++r) person[static_cast<std::size_t>(r)] = Vec3(0.3 * r, -0.1 * r, 0.05 * r * r);
-  for (const std::vector<double>& anchor : {std::vector<double>(7, 0.0), std::vector<double>{0, 1, 0.5, 1, 1, 0, 0}}) {
+  for (int r = 0; r < 7; ++r)
+    person[static_cast<std::size_t>(r)] = Vec3(0.3 * r, -0.1 * r, 0.05 * r * r);
+  for (const std::vector<double>& anchor :
+       {std::vector<double>(7, 0.0), std::vector<double>{0, 1, 0.5, 1, 1, 0, 0}}) {
     m.ride(person, person, anchor, &target);
-    for (int r = 0; r < 7; ++r) EXPECT_LT((target[static_cast<std::size_t>(r)] - person[static_cast<std::size_t>(r)]).norm(), 1e-15);
+    for (int r = 0; r < 7; ++r)
+      EXPECT_LT((target[static_cast<std::size_t>(r)] - person[static_cast<std::size_t>(r)]).norm(),
+                1e-15);
   }
 }
 
@@ -64,7 +70,9 @@ TEST(Posture, NoContactFallsBackToTheJointsOwnMap) {
   std::vector<Vec3> person(7, Vec3::Zero()), near(7), target(7);
   for (int r = 0; r < 7; ++r) near[static_cast<std::size_t>(r)] = Vec3(0.01 * r, 0, 0);
   m.ride(person, near, std::vector<double>(7, 0.0), &target);
-  for (int r = 0; r < 7; ++r) EXPECT_LT((target[static_cast<std::size_t>(r)] - near[static_cast<std::size_t>(r)]).norm(), 1e-12);
+  for (int r = 0; r < 7; ++r)
+    EXPECT_LT((target[static_cast<std::size_t>(r)] - near[static_cast<std::size_t>(r)]).norm(),
+              1e-12);
 }
 
 TEST(Posture, ALegFromSeatToFloorIsABridge) {

@@ -13,7 +13,8 @@ using body::Smpl;
 
 const assets::ChairTemplate kTemplate{.armrests = false, .resolution = 1};
 
-std::shared_ptr<const map::SpatialMap> map_with_raw_target(const geo::TriMesh& a, const geo::TriMesh& b,
+std::shared_ptr<const map::SpatialMap> map_with_raw_target(const geo::TriMesh& a,
+                                                           const geo::TriMesh& b,
                                                            const geo::TriMesh& raw_b) {
   pre::BuildMapOptions opt;
   opt.space.floor_mode = true;
@@ -21,7 +22,8 @@ std::shared_ptr<const map::SpatialMap> map_with_raw_target(const geo::TriMesh& a
   return map::SpatialMap::create(pre::build_map(a, b, opt).value()).value();
 }
 
-double mean_seated_hips_offset(const std::shared_ptr<const map::SpatialMap>& map, RetargetOptions opt) {
+double mean_seated_hips_offset(const std::shared_ptr<const map::SpatialMap>& map,
+                               RetargetOptions opt) {
   auto rt = test::smpl_retargeter(map, opt);
   const assets::SitDownParams sp;
   const body::Motion motion = assets::make_sit_down_motion(sp);
@@ -37,7 +39,8 @@ double mean_seated_hips_offset(const std::shared_ptr<const map::SpatialMap>& map
     body::forward_kinematics(rt->skeleton(), out, &fa);
     body::forward_kinematics(rt->skeleton(), motion.frames[static_cast<std::size_t>(f)], &fp);
     for (Smpl h : {Smpl::kLeftHip, Smpl::kRightHip}) {
-      sum += fa.positions[static_cast<std::size_t>(h)].y() - fp.positions[static_cast<std::size_t>(h)].y();
+      sum += fa.positions[static_cast<std::size_t>(h)].y() -
+             fp.positions[static_cast<std::size_t>(h)].y();
       ++n;
     }
   }
@@ -49,7 +52,8 @@ TEST(RawSurface, ContactsKeepTheDistanceToTheRawSeat) {
   // than I2 (a clean surface that sank into the real seat): the hips must sit 2 cm higher, as
   // far above the real seat as the person's were above theirs. (With a backrest the spine's
   // contact with it holds the torso where I2's correspondence puts it along the back.)
-  const geo::TriMesh a = assets::make_chair({.seat_height_m = 0.45, .back_height_m = 0.03}, kTemplate).value();
+  const geo::TriMesh a =
+      assets::make_chair({.seat_height_m = 0.45, .back_height_m = 0.03}, kTemplate).value();
   geo::TriMesh raw_b = a;
   for (Vec3& p : raw_b.positions) p.y() += 0.02;
   const auto map = map_with_raw_target(a, a, raw_b);
@@ -59,7 +63,8 @@ TEST(RawSurface, ContactsKeepTheDistanceToTheRawSeat) {
   off.penetration_weight = 0;
   const double with_raw = mean_seated_hips_offset(map, on);
   const double on_i2 = mean_seated_hips_offset(map, off);
-  std::printf("seated hips above the person's: raw contacts %.4f m, on I2 %.4f m\n", with_raw, on_i2);
+  std::printf("seated hips above the person's: raw contacts %.4f m, on I2 %.4f m\n", with_raw,
+              on_i2);
   EXPECT_NEAR(with_raw, 0.02, 0.004);
   EXPECT_NEAR(on_i2, 0.0, 0.002);
 }
@@ -68,7 +73,8 @@ TEST(RawSurface, NoJointGoesIntoTheRawTarget) {
   // The target's raw object has a block where the standing person's left wrist is (I2 has
   // not): the wrist is held outside it, by the margin.
   const geo::TriMesh a = assets::make_chair({.seat_height_m = 0.45}, kTemplate).value();
-  const body::Motion motion = assets::make_sit_down_motion({.stand_frames = 30, .descend_frames = 1, .seated_frames = 1});
+  const body::Motion motion =
+      assets::make_sit_down_motion({.stand_frames = 30, .descend_frames = 1, .seated_frames = 1});
   const body::Skeleton s = body::smpl_skeleton();
   body::FkState fp;
   fp.resize(22);
@@ -92,7 +98,8 @@ TEST(RawSurface, NoJointGoesIntoTheRawTarget) {
   RetargetOptions off;
   off.penetration_weight = 0;
   const double without = deepest(off), with = deepest({});
-  std::printf("nearest joint to the raw target: %.4f m without the penalty, %.4f m with\n", without, with);
+  std::printf("nearest joint to the raw target: %.4f m without the penalty, %.4f m with\n", without,
+              with);
   EXPECT_LT(without, -0.015);
   EXPECT_GT(with, -0.001);
 }

@@ -1,11 +1,11 @@
 #include "core/retarget/retargeter.h"
 
+#include <ceres/jet.h>
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <numbers>
 #include <random>
-
-#include <ceres/jet.h>
-#include <gtest/gtest.h>
 
 #include "core/body/asf_amc.h"
 #include "core/body/bvh.h"
@@ -27,7 +27,8 @@ double max_joint_error(const body::Skeleton& s, const Pose& a, const Pose& b) {
   body::forward_kinematics(s, a, &fa);
   body::forward_kinematics(s, b, &fb);
   double worst = 0;
-  for (std::size_t j = 0; j < fa.positions.size(); ++j) worst = std::max(worst, (fa.positions[j] - fb.positions[j]).norm());
+  for (std::size_t j = 0; j < fa.positions.size(); ++j)
+    worst = std::max(worst, (fa.positions[j] - fb.positions[j]).norm());
   return worst;
 }
 
@@ -39,7 +40,8 @@ double max_joint_error(const body::Skeleton& s, const Pose& a, const Pose& b) {
 template <typename T>
 T oracle_cost(const body::Skeleton& s, const Pose& at, const T* d, const Retargeter& rt,
               const RetargetOptions& opt, const std::vector<double>& alpha,
-              const std::vector<Vec3>& person_dirs, const std::vector<Eigen::Quaterniond>& expected) {
+              const std::vector<Vec3>& person_dirs,
+              const std::vector<Eigen::Quaterniond>& expected) {
   using V3 = Eigen::Matrix<T, 3, 1>;
   using Q = Eigen::Quaternion<T>;
   const int n = s.num_joints();
@@ -49,7 +51,8 @@ T oracle_cost(const body::Skeleton& s, const Pose& at, const T* d, const Retarge
     const int c = 3 + 3 * j;
     Q e(T(1.0), d[c] / T(2.0), d[c + 1] / T(2.0), d[c + 2] / T(2.0));
     e.normalize();
-    local[static_cast<std::size_t>(j)] = e * at.local_rotations[static_cast<std::size_t>(j)].cast<T>();
+    local[static_cast<std::size_t>(j)] =
+        e * at.local_rotations[static_cast<std::size_t>(j)].cast<T>();
   }
   std::vector<Eigen::Matrix<T, 3, 3>> rot(static_cast<std::size_t>(n));
   std::vector<V3> pos(static_cast<std::size_t>(n));
@@ -58,22 +61,28 @@ T oracle_cost(const body::Skeleton& s, const Pose& at, const T* d, const Retarge
   for (int j = 1; j < n; ++j) {
     const auto p = static_cast<std::size_t>(s.parent(j));
     pos[static_cast<std::size_t>(j)] = pos[p] + rot[p] * s.offset(j).cast<T>();
-    rot[static_cast<std::size_t>(j)] = rot[p] * local[static_cast<std::size_t>(j)].toRotationMatrix();
+    rot[static_cast<std::size_t>(j)] =
+        rot[p] * local[static_cast<std::size_t>(j)].toRotationMatrix();
   }
   T cost(0.0);
   for (int r = 0; r < n; ++r) {
-    const V3 e = pos[static_cast<std::size_t>(r)] - rt.targets()[static_cast<std::size_t>(r)].cast<T>();
-    cost += T(0.5 * opt.weights.position * alpha[static_cast<std::size_t>(r)] / (opt.length_unit_m * opt.length_unit_m)) * e.squaredNorm();
+    const V3 e =
+        pos[static_cast<std::size_t>(r)] - rt.targets()[static_cast<std::size_t>(r)].cast<T>();
+    cost += T(0.5 * opt.weights.position * alpha[static_cast<std::size_t>(r)] /
+              (opt.length_unit_m * opt.length_unit_m)) *
+            e.squaredNorm();
     const int pr = body::smpl_parent(static_cast<Smpl>(r));
     if (pr >= 0) {
       const double len = (s.offset(r)).norm();
-      const V3 dir = (pos[static_cast<std::size_t>(r)] - pos[static_cast<std::size_t>(pr)]) / T(len);
+      const V3 dir =
+          (pos[static_cast<std::size_t>(r)] - pos[static_cast<std::size_t>(pr)]) / T(len);
       cost += T(0.5 * opt.weights.direction * rt.direction_weights()[static_cast<std::size_t>(r)]) *
               (dir - person_dirs[static_cast<std::size_t>(r)].cast<T>()).squaredNorm();
     }
     // Eθ: log(q · expected⁻¹) to first order around δ = 0 is log(c) + J_l⁻¹(log c) δ; the
     // oracle evaluates the exact log of the Jet quaternion instead.
-    const Q c = local[static_cast<std::size_t>(r)] * expected[static_cast<std::size_t>(r)].cast<T>().conjugate();
+    const Q c = local[static_cast<std::size_t>(r)] *
+                expected[static_cast<std::size_t>(r)].cast<T>().conjugate();
     const Q cc = c.w() < T(0.0) ? Q(-c.w(), -c.x(), -c.y(), -c.z()) : c;
     const V3 v(cc.x(), cc.y(), cc.z());
     const T sn = v.norm();
@@ -99,7 +108,8 @@ TEST(RetargeterJacobian, GradientMatchesAutodiff) {
     if (f == 0) continue;  // Eθ needs history: check frames after the first
     // Evaluate at a perturbed pose, away from the optimum.
     Pose at = out;
-    for (auto& q : at.local_rotations) q = (body::so3_exp(Vec3(n(rng), n(rng), n(rng))) * q).normalized();
+    for (auto& q : at.local_rotations)
+      q = (body::so3_exp(Vec3(n(rng), n(rng), n(rng))) * q).normalized();
     at.root_position += Vec3(0.05, -0.03, 0.02);
     Eigen::VectorXd g;
     const double cost = rt->cost_and_gradient(at, &g);
@@ -115,10 +125,12 @@ TEST(RetargeterJacobian, GradientMatchesAutodiff) {
     // rt2's previous solved pose: re-run to f - 7 and take its output (follow = 1).
     auto rt3 = test::smpl_retargeter(test::chair_map(0.45, 0.38), opt);
     Pose prev_solved;
-    for (std::size_t k = 0; k + 7 <= f; k += 7) ASSERT_TRUE(rt3->step(motion.frames[k], &prev_solved).ok());
+    for (std::size_t k = 0; k + 7 <= f; k += 7)
+      ASSERT_TRUE(rt3->step(motion.frames[k], &prev_solved).ok());
     for (int j = 0; j < 22; ++j) {
       const auto i = static_cast<std::size_t>(j);
-      expected[i] = motion.frames[f].local_rotations[i] * prev_person.local_rotations[i].conjugate() * prev_solved.local_rotations[i];
+      expected[i] = motion.frames[f].local_rotations[i] *
+                    prev_person.local_rotations[i].conjugate() * prev_solved.local_rotations[i];
     }
     using Jet = ceres::Jet<double, 69>;
     std::array<Jet, 69> d;
@@ -146,7 +158,8 @@ TEST(RetargeterJacobian, FullGradientMatchesFiniteDifferences) {
     FrameStats stats;
     ASSERT_TRUE(rt->step(motion.frames[f], &out, &stats).ok());
     Pose at = out;
-    for (auto& q : at.local_rotations) q = (body::so3_exp(Vec3(n(rng), n(rng), n(rng))) * q).normalized();
+    for (auto& q : at.local_rotations)
+      q = (body::so3_exp(Vec3(n(rng), n(rng), n(rng))) * q).normalized();
     at.root_position += Vec3(0.3, 0.0, -0.2);  // push the CoM off the support polygon
     Eigen::VectorXd g;
     rt->cost_and_gradient(at, &g);
@@ -160,7 +173,8 @@ TEST(RetargeterJacobian, FullGradientMatchesFiniteDifferences) {
       dk[k] = h;
       rt->perturb(dk, at, &plus);
       rt->perturb(-dk, at, &minus);
-      const double fd = (rt->cost_and_gradient(plus, &gd) - rt->cost_and_gradient(minus, &gd)) / (2 * h);
+      const double fd =
+          (rt->cost_and_gradient(plus, &gd) - rt->cost_and_gradient(minus, &gd)) / (2 * h);
       EXPECT_NEAR(g[k], fd, 2e-5 * (1 + std::abs(fd))) << "frame " << f << " dof " << k;
     }
     ++checked;
@@ -204,7 +218,8 @@ void expect_identity_on_real_clip(const std::string& rel, double scale, std::siz
   ASSERT_TRUE(motion.ok());
   auto map = body::make_smpl_joint_map(motion->skeleton, "auto");
   ASSERT_TRUE(map.ok()) << map.status().to_string();
-  auto rt = Retargeter::create(motion->skeleton, smpl_roles(*map), std::shared_ptr<const map::SpatialMap>{}, {});
+  auto rt = Retargeter::create(motion->skeleton, smpl_roles(*map),
+                               std::shared_ptr<const map::SpatialMap>{}, {});
   ASSERT_TRUE(rt.ok()) << rt.status().to_string();
   Pose out;
   double worst = 0;
@@ -215,16 +230,22 @@ void expect_identity_on_real_clip(const std::string& rel, double scale, std::siz
   EXPECT_LT(worst, 1e-3) << rel;
 }
 
-TEST(Retargeter, IdentityOnRealCmuSitClip) { expect_identity_on_real_clip("motions/cmu_sit/143_18_30fps.bvh", 0.056444, 600); }
-TEST(Retargeter, IdentityOnRealCmuPlaygroundClip) { expect_identity_on_real_clip("motions/cmu_mb/01_03.bvh", 0.056444, 400); }
+TEST(Retargeter, IdentityOnRealCmuSitClip) {
+  expect_identity_on_real_clip("motions/cmu_sit/143_18_30fps.bvh", 0.056444, 600);
+}
+TEST(Retargeter, IdentityOnRealCmuPlaygroundClip) {
+  expect_identity_on_real_clip("motions/cmu_mb/01_03.bvh", 0.056444, 400);
+}
 TEST(Retargeter, IdentityOnRealHdm05AsfAmcClip) {
   const std::string dir = std::string(HOI_SHARED_DATA_DIR) + "/motions/hdm05/";
   if (!std::filesystem::exists(dir + "HDM_tr.asf")) GTEST_SKIP() << "no shared data";
-  auto motion = body::read_asf_amc(dir + "HDM_tr.asf", dir + "HDM_tr_depositFloorR_027_120.amc", 0.056444);
+  auto motion =
+      body::read_asf_amc(dir + "HDM_tr.asf", dir + "HDM_tr_depositFloorR_027_120.amc", 0.056444);
   ASSERT_TRUE(motion.ok()) << motion.status().to_string();
   auto map = body::make_smpl_joint_map(motion->skeleton, "auto");
   ASSERT_TRUE(map.ok()) << map.status().to_string();
-  auto rt = Retargeter::create(motion->skeleton, smpl_roles(*map), std::shared_ptr<const map::SpatialMap>{}, {});
+  auto rt = Retargeter::create(motion->skeleton, smpl_roles(*map),
+                               std::shared_ptr<const map::SpatialMap>{}, {});
   ASSERT_TRUE(rt.ok()) << rt.status().to_string();
   Pose out;
   double worst = 0;
@@ -234,7 +255,9 @@ TEST(Retargeter, IdentityOnRealHdm05AsfAmcClip) {
   }
   EXPECT_LT(worst, 1e-3);
 }
-TEST(Retargeter, IdentityOnRealCcRigClip) { expect_identity_on_real_clip("motions/cmu_iclone_cc/001_08.bvh", 0.01, 300); }
+TEST(Retargeter, IdentityOnRealCcRigClip) {
+  expect_identity_on_real_clip("motions/cmu_iclone_cc/001_08.bvh", 0.01, 300);
+}
 
 // ---- Retargeting onto a different chair ----------------------------------------------
 
@@ -262,7 +285,8 @@ TEST(Retargeter, SitDownOnALowerChair) {
     body::forward_kinematics(rt->skeleton(), motion.frames[static_cast<std::size_t>(f)], &fp);
     // No avatar joint inside the target chair by more than 1 cm.
     for (const Vec3& p : fa.positions) {
-      if (geo::winding_number(i2, p) > 0.5) max_pen = std::max(max_pen, target_surface.closest(p).distance);
+      if (geo::winding_number(i2, p) > 0.5)
+        max_pen = std::max(max_pen, target_surface.closest(p).distance);
     }
     if (f >= seated_from + 10) {
       // Seated: the pelvis sits as high above the target seat as the person's above theirs.
@@ -270,20 +294,26 @@ TEST(Retargeter, SitDownOnALowerChair) {
       const double pe = fp.positions[static_cast<std::size_t>(Smpl::kPelvis)].y() - source_seat;
       worst_pelvis = std::max(worst_pelvis, std::abs(av - pe));
       for (int side = 0; side < 2; ++side) {
-        const Vec3 a = fa.positions[static_cast<std::size_t>(side == 0 ? Smpl::kLeftAnkle : Smpl::kRightAnkle)];
+        const Vec3 a = fa.positions[static_cast<std::size_t>(side == 0 ? Smpl::kLeftAnkle
+                                                                       : Smpl::kRightAnkle)];
         if (f == seated_from + 10) ankle_start[static_cast<std::size_t>(side)] = a;
         max_slide = std::max(max_slide, (a - ankle_start[static_cast<std::size_t>(side)]).norm());
       }
     }
   }
-  std::printf("lower chair: pelvis error %.4f m, ankle slide %.4f m, penetration %.4f m\n", worst_pelvis, max_slide, max_pen);
+  std::printf("lower chair: pelvis error %.4f m, ankle slide %.4f m, penetration %.4f m\n",
+              worst_pelvis, max_slide, max_pen);
   EXPECT_LT(worst_pelvis, 0.02);
   EXPECT_LT(max_slide, 0.01);
   EXPECT_LT(max_pen, 0.01);
   // The feet stay on the floor: ankle height as the person's.
   for (int side = 0; side < 2; ++side) {
-    EXPECT_NEAR(fa.positions[static_cast<std::size_t>(side == 0 ? Smpl::kLeftAnkle : Smpl::kRightAnkle)].y(),
-                fp.positions[static_cast<std::size_t>(side == 0 ? Smpl::kLeftAnkle : Smpl::kRightAnkle)].y(), 0.01);
+    EXPECT_NEAR(
+        fa.positions[static_cast<std::size_t>(side == 0 ? Smpl::kLeftAnkle : Smpl::kRightAnkle)]
+            .y(),
+        fp.positions[static_cast<std::size_t>(side == 0 ? Smpl::kLeftAnkle : Smpl::kRightAnkle)]
+            .y(),
+        0.01);
   }
 }
 
@@ -317,8 +347,11 @@ SeatedPosture seated_posture(double source_seat, double target_seat, bool postur
     body::forward_kinematics(rt->skeleton(), motion.frames[static_cast<std::size_t>(f)], &fp);
     const double ha = 0.5 * (at(fa, Smpl::kLeftHip).y() + at(fa, Smpl::kRightHip).y());
     const double hp = 0.5 * (at(fp, Smpl::kLeftHip).y() + at(fp, Smpl::kRightHip).y());
-    worst.hips_error = std::max(worst.hips_error, std::abs((ha - target_seat) - (hp - source_seat)));
-    worst.head_above_hips_error = std::max(worst.head_above_hips_error, std::abs((at(fa, Smpl::kHead).y() - ha) - (at(fp, Smpl::kHead).y() - hp)));
+    worst.hips_error =
+        std::max(worst.hips_error, std::abs((ha - target_seat) - (hp - source_seat)));
+    worst.head_above_hips_error =
+        std::max(worst.head_above_hips_error,
+                 std::abs((at(fa, Smpl::kHead).y() - ha) - (at(fp, Smpl::kHead).y() - hp)));
     worst.pitch_error_deg = std::max(worst.pitch_error_deg, std::abs(pitch(fa) - pitch(fp)));
     for (Smpl a : {Smpl::kLeftAnkle, Smpl::kRightAnkle}) {
       worst.ankle_error = std::max(worst.ankle_error, std::abs(at(fa, a).y() - at(fp, a).y()));
@@ -330,9 +363,12 @@ SeatedPosture seated_posture(double source_seat, double target_seat, bool postur
 TEST(Retargeter, ASeatedPersonStaysUprightOnAHigherChair) {
   const SeatedPosture on = seated_posture(0.40, 0.52, true);
   const SeatedPosture off = seated_posture(0.40, 0.52, false);
-  std::printf("higher chair, posture on / off: hips %.4f / %.4f m, head above hips %.4f / %.4f m, torso pitch %.2f / %.2f deg, "
-              "ankles %.4f / %.4f m\n", on.hips_error, off.hips_error, on.head_above_hips_error, off.head_above_hips_error,
-              on.pitch_error_deg, off.pitch_error_deg, on.ankle_error, off.ankle_error);
+  std::printf(
+      "higher chair, posture on / off: hips %.4f / %.4f m, head above hips %.4f / %.4f m, torso "
+      "pitch %.2f / %.2f deg, "
+      "ankles %.4f / %.4f m\n",
+      on.hips_error, off.hips_error, on.head_above_hips_error, off.head_above_hips_error,
+      on.pitch_error_deg, off.pitch_error_deg, on.ankle_error, off.ankle_error);
   EXPECT_LT(on.hips_error, 0.02);
   EXPECT_LT(on.head_above_hips_error, 0.02);
   EXPECT_LT(on.pitch_error_deg, 5.0);
@@ -343,8 +379,9 @@ TEST(Retargeter, ASeatedPersonStaysUprightOnAHigherChair) {
 
 TEST(Retargeter, ASeatedPersonStaysUprightOnALowerChair) {
   const SeatedPosture on = seated_posture(0.52, 0.40, true);
-  std::printf("lower chair: hips %.4f m, head above hips %.4f m, torso pitch %.2f deg, ankles %.4f m\n", on.hips_error,
-              on.head_above_hips_error, on.pitch_error_deg, on.ankle_error);
+  std::printf(
+      "lower chair: hips %.4f m, head above hips %.4f m, torso pitch %.2f deg, ankles %.4f m\n",
+      on.hips_error, on.head_above_hips_error, on.pitch_error_deg, on.ankle_error);
   EXPECT_LT(on.hips_error, 0.02);
   EXPECT_LT(on.head_above_hips_error, 0.02);
   EXPECT_LT(on.pitch_error_deg, 5.0);
@@ -360,7 +397,7 @@ TEST(Retargeter, PerformersOfAPairShareItsModel) {
   auto a = Retargeter::create(s, roles, model, {}).value();
   auto b = Retargeter::create(s, roles, model, {}).value();
   auto own = test::smpl_retargeter(model->map);  // builds its own model from the same map
-  EXPECT_EQ(model.use_count(), 3);  // the two performers and this test; nothing copied
+  EXPECT_EQ(model.use_count(), 3);               // the two performers and this test; nothing copied
   const body::Motion motion = assets::make_sit_down_motion();
   Pose oa, ob, oc;
   for (std::size_t f = 0; f < motion.frames.size(); f += 5) {
@@ -411,7 +448,8 @@ TEST(Retargeter, FollowerLagsByDesign) {
     worst = std::max(worst, max_joint_error(rt->skeleton(), p, out));
   }
   EXPECT_GT(worst, 0.005);
-  EXPECT_LT(max_joint_error(rt->skeleton(), motion.frames.back(), out), 1e-3);  // caught up once still
+  EXPECT_LT(max_joint_error(rt->skeleton(), motion.frames.back(), out),
+            1e-3);  // caught up once still
 }
 
 }  // namespace
