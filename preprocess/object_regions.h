@@ -19,8 +19,8 @@
 ///   depth, the ±3 cm band around their median height; measured and matched, not gated.
 /// - kHandheld (glasses, mugs, bottles): the rim — the top 10% of the object's height (gated) —
 ///   and the base, the bottom 10% (reported).
-/// - kBike: no part is detected yet (saddle, grips and cranks are issue 18's); only the whole
-///   object is measured.
+/// - kBike: no part is detected (saddle, grips and cranks are not found automatically); only
+///   the whole object is measured.
 /// The whole raw surface is always a region ("all").
 ///
 /// Fidelity per region, mean and 95th percentile, metres: for a part both objects have, between

@@ -390,12 +390,13 @@ Result<map::MapData> run_pair(const PairSpec& spec, const PairRunOptions& option
             text << std::fixed << std::setprecision(1) << 100 * m << " cm";
             return text.str();
           };
-          const std::string msg =
-              (s.unfaithful.empty() ? "" : "; ") + side + " " + region.name + ": " + inner_name +
-              " is " + cm(f.p95_m()) + " (p95) from the raw " + side + "'s " + region.name +
-              " (raw to " + inner_name + " " + cm(f.raw_to_inner.p95_m) + ", " + inner_name +
-              " to raw " + cm(f.inner_to_raw.p95_m) + "; bound " + cm(spec.max_contact_p95_m) + ")";
-          s.unfaithful += msg;
+          std::ostringstream msg;
+          msg << (s.unfaithful.empty() ? "" : "; ") << side << " " << region.name << ": "
+              << inner_name << " is " << cm(f.p95_m()) << " (p95) from the raw " << side << "'s "
+              << region.name << " (raw to " << inner_name << " " << cm(f.raw_to_inner.p95_m) << ", "
+              << inner_name << " to raw " << cm(f.inner_to_raw.p95_m) << "; bound "
+              << cm(spec.max_contact_p95_m) << ")";
+          s.unfaithful += msg.str();
           s.faithful = false;
         }
       }

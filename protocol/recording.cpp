@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/common/errno_text.h"
 #include "protocol/framing.h"
 
 namespace hoi::wire {
@@ -22,7 +23,7 @@ Status RecordingWriter::open(const std::string& path) {
   if (file_ != nullptr) return failed_precondition("recording already open");
   file_ = std::fopen(path.c_str(), "wb");
   if (file_ == nullptr)
-    return Status(StatusCode::kUnavailable, "cannot create " + path + ": " + std::strerror(errno));
+    return Status(StatusCode::kUnavailable, "cannot create " + path + ": " + errno_text(errno));
   path_ = path;
   if (std::fwrite(kRecordingMagic, 1, kMagicBytes, file_) != kMagicBytes) {
     return Status(StatusCode::kUnavailable, "cannot write " + path);
@@ -35,7 +36,7 @@ Status RecordingWriter::write(const hoi::v1::Envelope& envelope) {
   buffer_.clear();
   append_delimited(envelope, &buffer_);
   if (std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size()) {
-    return Status(StatusCode::kUnavailable, "cannot write " + path_ + ": " + std::strerror(errno));
+    return Status(StatusCode::kUnavailable, "cannot write " + path_ + ": " + errno_text(errno));
   }
   return Status();
 }

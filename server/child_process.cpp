@@ -15,6 +15,8 @@
 #include <cstring>
 #include <utility>
 
+#include "core/common/errno_text.h"
+
 namespace hoi::srv {
 
 namespace {
@@ -45,7 +47,7 @@ Result<ChildProcess> ChildProcess::spawn(const std::vector<std::string>& args,
   };
   if (options.output == ChildOptions::Output::kPipe &&
       (::pipe2(out, O_CLOEXEC) != 0 || ::pipe2(err, O_CLOEXEC) != 0)) {
-    const std::string why = std::strerror(errno);
+    const std::string why = errno_text(errno);
     close_all();
     return Status(StatusCode::kUnavailable, "pipe: " + why);
   }
@@ -54,7 +56,7 @@ Result<ChildProcess> ChildProcess::spawn(const std::vector<std::string>& args,
     log_fd = ::open(options.log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
     if (log_fd < 0)
       return Status(StatusCode::kUnavailable,
-                    "cannot open " + options.log_path + ": " + std::strerror(errno));
+                    "cannot open " + options.log_path + ": " + errno_text(errno));
   }
   const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
@@ -97,7 +99,7 @@ Result<ChildProcess> ChildProcess::spawn(const std::vector<std::string>& args,
   close_fd(&log_fd);
   if (pid < 0) {
     close_all();
-    return Status(StatusCode::kUnavailable, std::string("fork: ") + std::strerror(fork_errno));
+    return Status(StatusCode::kUnavailable, std::string("fork: ") + errno_text(fork_errno));
   }
   // Also here, so a kill of the group right away cannot miss it.
   if (options.own_process_group) ::setpgid(pid, pid);
@@ -109,7 +111,7 @@ Result<ChildProcess> ChildProcess::spawn(const std::vector<std::string>& args,
   // Not reaped yet, so the pid cannot have been reused: the pidfd names this child.
   c.pid_fd_ = open_pidfd(pid);
   if (c.pid_fd_ < 0) {
-    const std::string why = std::strerror(errno);
+    const std::string why = errno_text(errno);
     return Status(StatusCode::kUnavailable, "pidfd_open: " + why);  // the destructor kills it
   }
   return c;

@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <cstring>
 
+#include "core/common/errno_text.h"
 #include "protocol/codec.h"
 
 namespace hoi::srv {
@@ -136,7 +137,7 @@ Status UdpIngest::open(const Endpoint& endpoint) {
   const int on = 1;
   if (::setsockopt(socket_.native_handle(), SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof on) != 0) {
     spdlog::warn("UDP {}: SO_RXQ_OVFL unavailable ({}); kernel drops will not be counted",
-                 endpoint.to_string(), std::strerror(errno));
+                 endpoint.to_string(), errno_text(errno));
   }
   return Status();
 }

@@ -12,6 +12,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/common/errno_text.h"
 #include "core/common/sha256.h"
 #include "core/map/map_file.h"
 
@@ -22,7 +23,7 @@ namespace fs = std::filesystem;
 namespace {
 
 Status io_error(const std::string& what) {
-  return Status(StatusCode::kUnavailable, what + ": " + std::strerror(errno));
+  return Status(StatusCode::kUnavailable, what + ": " + errno_text(errno));
 }
 
 Result<std::string> read_all(const std::string& path) {

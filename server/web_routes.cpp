@@ -107,7 +107,7 @@ bool WebRoutes::safe_path(std::string_view path) {
 }
 
 const char* WebRoutes::content_type_for(std::string_view name) {
-  static const std::map<std::string, const char*, std::less<>> types = {
+  static const std::map<std::string, const char*, std::less<>> kTypes = {
       {"html", "text/html; charset=utf-8"},
       {"htm", "text/html; charset=utf-8"},
       {"js", "text/javascript; charset=utf-8"},
@@ -133,8 +133,8 @@ const char* WebRoutes::content_type_for(std::string_view name) {
       {"glb", "model/gltf-binary"},
       {"gltf", "model/gltf+json"},
   };
-  const auto it = types.find(lower_extension(name));
-  return it == types.end() ? "application/octet-stream" : it->second;
+  const auto it = kTypes.find(lower_extension(name));
+  return it == kTypes.end() ? "application/octet-stream" : it->second;
 }
 
 WebRoutes::WebRoutes(LiveConfig* config, std::string web_root, const Room* room)

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <limits>
 
+#include "core/common/errno_text.h"
 #include "core/common/sha256.h"
 #include "core/common/utf8.h"
 #include "hoi/v1/map.pb.h"
@@ -16,6 +17,15 @@
 
 namespace hoi::map {
 namespace {
+
+Status io_error(StatusCode code, const char* what, const std::string& path,
+                const std::string& why) {
+  std::string msg = what;
+  msg += path;
+  msg += ": ";
+  msg += why;
+  return Status(code, std::move(msg));
+}
 
 constexpr char kMagic[8] = {'H', 'O', 'I', 'M', 'A', 'P', '\r', '\n'};
 
@@ -287,27 +297,27 @@ Status write_map_file(const std::string& path, const MapData& data) {
   const std::string tmp = (dir / ("." + target.filename().string() + ".tmp")).string();
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) {
-    return Status(StatusCode::kUnavailable, "cannot create " + tmp + ": " + std::strerror(errno));
+    return Status(StatusCode::kUnavailable, "cannot create " + tmp + ": " + errno_text(errno));
   }
   std::size_t written = 0;
   while (written < bytes.size()) {
     const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
     if (n < 0) {
       if (errno == EINTR) continue;
-      const std::string err = std::strerror(errno);
+      const std::string err = errno_text(errno);
       ::close(fd);
       ::unlink(tmp.c_str());
-      return Status(StatusCode::kResourceExhausted, "cannot write " + tmp + ": " + err);
+      return io_error(StatusCode::kResourceExhausted, "cannot write ", tmp, err);
     }
     written += static_cast<std::size_t>(n);
   }
   if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    const std::string err = std::strerror(errno);
+    const std::string err = errno_text(errno);
     ::unlink(tmp.c_str());
     return Status(StatusCode::kResourceExhausted, "cannot flush " + tmp + ": " + err);
   }
   if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string err = std::strerror(errno);
+    const std::string err = errno_text(errno);
     ::unlink(tmp.c_str());
     return Status(StatusCode::kUnavailable, "cannot rename to " + path + ": " + err);
   }

@@ -23,6 +23,7 @@ class RetargetCli : public ::testing::Test {
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
   int run(const std::string& args, std::string* output = nullptr) const {
     const std::string log = path("out.log");
+    // NOLINTNEXTLINE(concurrency-mt-unsafe): the test runs one thread
     const int rc = std::system((args + " > " + log + " 2>&1").c_str());
     if (output != nullptr) {
       std::ifstream in(log);

@@ -70,10 +70,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // Through the route table, as the daemon's HTTP session runs it (routing included).
   const hoi::srv::HttpResponse r = w.router.respond(req);
   const unsigned status = r.result_int();
-  static const std::array<unsigned, 12> known = {200, 400, 401, 403, 404, 408,
-                                                 409, 412, 429, 500, 501, 503};
+  static const std::array<unsigned, 12> kKnown = {200, 400, 401, 403, 404, 408,
+                                                  409, 412, 429, 500, 501, 503};
   bool ok = false;
-  for (unsigned s : known) ok = ok || status == s;
+  for (unsigned s : kKnown) ok = ok || status == s;
   if (!ok) __builtin_trap();
   if (status != 200 && (r[boost::beast::http::field::content_type] != "application/json" ||
                         r.body().rfind("{\"code\":\"", 0) != 0)) {

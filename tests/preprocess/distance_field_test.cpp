@@ -28,12 +28,10 @@ void expect_box_field(const geo::TriMesh& mesh, const Vec3& lo, const Vec3& hi, 
   // At the grid points: exact (float precision).
   for (std::size_t s = 0; s < g->values.size(); s += 37) {
     const int nx = g->points.x(), ny = g->points.y();
-    const Vec3 p =
-        g->origin + g->cell_m * Vec3(static_cast<double>(s % static_cast<std::size_t>(nx)),
-                                     static_cast<double>((s / static_cast<std::size_t>(nx)) %
-                                                         static_cast<std::size_t>(ny)),
-                                     static_cast<double>(s / (static_cast<std::size_t>(nx) *
-                                                              static_cast<std::size_t>(ny))));
+    const auto sx = static_cast<std::size_t>(nx), sy = static_cast<std::size_t>(ny);
+    const std::size_t ix = s % sx, iy = (s / sx) % sy, iz = s / (sx * sy);  // grid indices
+    const Vec3 p = g->origin + g->cell_m * Vec3(static_cast<double>(ix), static_cast<double>(iy),
+                                                static_cast<double>(iz));
     EXPECT_NEAR(g->values[s], box_sdf(p, lo, hi), tolerance) << p.transpose();
   }
   // Between them, anywhere in the grid: within half a cell.

@@ -16,7 +16,7 @@ struct BalanceRun {
   double worst_outside_m = 0;  // largest distance of the avatar's CoM outside its support
 };
 
-BalanceRun run(std::shared_ptr<const map::SpatialMap> map, const body::Motion& motion,
+BalanceRun run(const std::shared_ptr<const map::SpatialMap>& map, const body::Motion& motion,
                double balance_weight, bool posture = true) {
   RetargetOptions opt;
   opt.weights.balance = balance_weight;
