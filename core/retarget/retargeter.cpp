@@ -1,5 +1,6 @@
 #include "core/retarget/retargeter.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -23,92 +24,6 @@ Eigen::Matrix3d left_jacobian_inverse(const Eigen::Vector3d& phi) {
 }
 
 }  // namespace
-
-Status RetargetOptions::validate() const {
-  for (double w : {weights.position, weights.direction, weights.smoothness, weights.balance,
-                   end_effector_weight, other_weight, limit_weight, root_translation_smoothness,
-                   balance_stiffness, penetration_weight}) {
-    if (!std::isfinite(w) || w < 0)
-      return invalid_argument("energy weights must be finite and >= 0");
-  }
-  if (!(weights.position > 0)) return invalid_argument("the position weight must be positive");
-  if (!std::isfinite(contact_distance_m) || contact_distance_m < 0) {
-    return invalid_argument("contact_distance_m must be >= 0");
-  }
-  if (!(follow > 0 && follow <= 1))
-    return invalid_argument("follow (w of Eq. 2) must lie in (0, 1]");
-  if (max_iterations < 1 || max_iterations > 1000)
-    return invalid_argument("max_iterations must be 1..1000");
-  if (!(max_distance_m > 0)) return invalid_argument("max_distance_m must be positive");
-  if (!(length_unit_m > 0) || !std::isfinite(length_unit_m))
-    return invalid_argument("length_unit_m must be positive");
-  if (!std::isfinite(penetration_radius_m) || penetration_radius_m < 0 ||
-      penetration_radius_m > 0.2) {
-    return invalid_argument("penetration_radius_m must lie in [0, 0.2]");
-  }
-  HOI_RETURN_IF_ERROR(lm.validate());
-  return posture.validate();
-}
-
-Status LmOptions::validate() const {
-  for (double v : {initial_damping, gradient_tolerance, cost_tolerance, relative_decrease_tolerance,
-                   step_tolerance}) {
-    if (!std::isfinite(v) || v < 0)
-      return invalid_argument("LM tolerances and damping must be finite and >= 0");
-  }
-  if (!(initial_damping > 0)) return invalid_argument("LM initial_damping must be positive");
-  if (max_attempts < 1 || max_attempts > 100)
-    return invalid_argument("LM max_attempts must be 1..100");
-  if (!(min_diagonal > 0 && max_diagonal >= min_diagonal && std::isfinite(max_diagonal))) {
-    return invalid_argument("LM diagonal bounds must satisfy 0 < min_diagonal <= max_diagonal");
-  }
-  return {};
-}
-
-RoleSet smpl_roles(const body::JointMap& map) {
-  RoleSet r;
-  r.smpl = true;
-  r.joint = map.role_to_joint;
-  r.joint.resize(body::kSmplJoints, -1);
-  for (int i = 0; i < body::kSmplJoints; ++i) {
-    const auto role = static_cast<body::Smpl>(i);
-    r.parent_role.push_back(body::smpl_parent(role));
-    r.end_effector.push_back(body::smpl_is_end_effector(role));
-    double limit = std::numbers::pi;
-    switch (role) {
-      case body::Smpl::kLeftKnee:
-      case body::Smpl::kRightKnee:
-      case body::Smpl::kLeftElbow:
-      case body::Smpl::kRightElbow:
-        limit = 160.0 * std::numbers::pi / 180.0;
-        break;
-      case body::Smpl::kSpine1:
-      case body::Smpl::kSpine2:
-      case body::Smpl::kSpine3:
-        limit = 60.0 * std::numbers::pi / 180.0;
-        break;
-      case body::Smpl::kNeck:
-      case body::Smpl::kHead:
-        limit = 80.0 * std::numbers::pi / 180.0;
-        break;
-      default:
-        break;
-    }
-    r.limit_rad.push_back(limit);
-  }
-  return r;
-}
-
-RoleSet mano_roles() {
-  RoleSet r;
-  for (int i = 0; i < body::kManoJoints; ++i) {
-    r.joint.push_back(i);
-    r.parent_role.push_back(body::mano_parent(i));
-    r.end_effector.push_back(body::mano_is_end_effector(i));
-    r.limit_rad.push_back(i == 0 ? std::numbers::pi : 110.0 * std::numbers::pi / 180.0);
-  }
-  return r;
-}
 
 Result<std::unique_ptr<Retargeter>> Retargeter::create(body::Skeleton skeleton, RoleSet roles,
                                                        std::shared_ptr<const map::SpatialMap> map,
@@ -203,6 +118,30 @@ Result<std::unique_ptr<Retargeter>> Retargeter::create(body::Skeleton skeleton, 
       rt->role_of_joint_[static_cast<std::size_t>(rt->roles_.joint[r])] = static_cast<int>(r);
   }
   rt->contact_kind_.assign(nr, 0);
+  // Capsules: a fraction of each role bone's rest length, within [penetration_radius_m,
+  // capsule_radius_max_m]; a role without a bone (the root) takes its children's largest.
+  rt->bone_capsule_.assign(nr, options.penetration_radius_m);
+  rt->joint_capsule_.assign(static_cast<std::size_t>(nj), options.penetration_radius_m);
+  const double cap = std::max(options.capsule_radius_max_m, options.penetration_radius_m);
+  for (std::size_t r = 0; r < nr; ++r) {
+    rt->bone_capsule_[r] = std::clamp(options.capsule_radius_fraction * rt->bone_length_[r],
+                                      options.penetration_radius_m, cap);
+  }
+  for (std::size_t r = 0; r < nr; ++r) {
+    const int k = rt->roles_.joint[r];
+    if (k < 0) continue;
+    double radius = rt->bone_length_[r] > 0 ? rt->bone_capsule_[r] : options.penetration_radius_m;
+    if (rt->bone_length_[r] <= 0) {
+      for (std::size_t c = 0; c < nr; ++c) {
+        if (rt->roles_.parent_role[c] == static_cast<int>(r) && rt->bone_length_[c] > 0) {
+          radius = std::max(radius, rt->bone_capsule_[c]);
+        }
+      }
+    }
+    rt->joint_capsule_[static_cast<std::size_t>(k)] = radius;
+  }
+  rt->joint_margin_.assign(static_cast<std::size_t>(nj), options.penetration_radius_m);
+  rt->bone_margin_.assign(nr, {options.penetration_radius_m, options.penetration_radius_m});
 
   for (body::FkState* f : {&rt->person_fk_, &rt->fk_, &rt->candidate_fk_}) f->resize(nj);
   for (body::Pose* p : {&rt->pose_, &rt->candidate_, &rt->reference_, &rt->person_prev_,
@@ -412,7 +351,7 @@ double Retargeter::evaluate(const body::Pose& pose, body::FkState* fk, bool jac)
       const int r = role_of_joint_[static_cast<std::size_t>(k)];
       const double contact = r >= 0 ? strength_[static_cast<std::size_t>(r)] : 0.0;
       sample(fk->positions[static_cast<std::size_t>(k)], k,
-             (1.0 - contact) * options_.penetration_radius_m);
+             (1.0 - contact) * joint_margin_[static_cast<std::size_t>(k)]);
     }
     for (std::size_t r = 0; r < nr; ++r) {
       if (bone_length_[r] <= 0) continue;
@@ -420,9 +359,9 @@ double Retargeter::evaluate(const body::Pose& pose, body::FkState* fk, bool jac)
       const std::size_t pr = static_cast<std::size_t>(roles_.parent_role[r]);
       const Vec3& pa = fk->positions[static_cast<std::size_t>(roles_.joint[pr])];
       const Vec3& pb = fk->positions[static_cast<std::size_t>(k)];
-      const double radius =
-          (1.0 - std::max(strength_[r], strength_[pr])) * options_.penetration_radius_m;
-      for (double t : {1.0 / 3.0, 2.0 / 3.0}) sample(pa + t * (pb - pa), k, radius);
+      const double free = 1.0 - std::max(strength_[r], strength_[pr]);
+      sample(pa + (pb - pa) / 3.0, k, free * bone_margin_[r][0]);
+      sample(pa + 2.0 * (pb - pa) / 3.0, k, free * bone_margin_[r][1]);
     }
   }
   // Eb (Eq. 7).
@@ -528,6 +467,28 @@ Status Retargeter::step(const body::Pose& person, body::Pose* avatar, FrameStats
                            : (d_floor < options_.contact_distance_m || d_floor <= d_object ? 2 : 1);
     if (contact) local.contacts |= 1u << r;
     if (contact) hull_points_.emplace_back(p.x(), p.z());
+  }
+  // Penetration margins: the person's clearance from the raw source at each sample, within
+  // [penetration_radius_m, its capsule] (see RetargetOptions::penetration_weight).
+  if (target_field_ != nullptr && options_.penetration_weight > 0) {
+    const double floor_m = options_.penetration_radius_m;
+    auto clearance = [&](const Vec3& x, double capsule) {
+      if (source_field_ == nullptr) return floor_m;
+      const double d = source_field_->value(x);
+      return std::isfinite(d) ? std::clamp(d, floor_m, std::max(capsule, floor_m)) : floor_m;
+    };
+    for (int k = 0; k < skeleton_.num_joints(); ++k) {
+      const std::size_t kk = static_cast<std::size_t>(k);
+      joint_margin_[kk] = clearance(person_fk_.positions[kk], joint_capsule_[kk]);
+    }
+    for (std::size_t r = 0; r < nr; ++r) {
+      if (bone_length_[r] <= 0) continue;
+      const std::size_t pr = static_cast<std::size_t>(roles_.parent_role[r]);
+      const Vec3& pa = person_fk_.positions[static_cast<std::size_t>(roles_.joint[pr])];
+      const Vec3& pb = person_fk_.positions[static_cast<std::size_t>(roles_.joint[r])];
+      bone_margin_[r][0] = clearance(pa + (pb - pa) / 3.0, bone_capsule_[r]);
+      bone_margin_[r][1] = clearance(pa + 2.0 * (pb - pa) / 3.0, bone_capsule_[r]);
+    }
   }
   // Bridges (posture.h): interior joints of short chains between contacts are no anchors.
   posture_.bridges(strength_, contact_kind_, &anchor_, &dir_weight_);

@@ -51,100 +51,12 @@
 #include "core/body/skeleton.h"
 #include "core/geometry/closest_point.h"
 #include "core/map/spatial_map.h"
+#include "core/retarget/options.h"
 #include "core/retarget/pair_model.h"
 #include "core/retarget/posture.h"
+#include "core/retarget/roles.h"
 
 namespace hoi::retarget {
-
-/// λp, λd, λθ, λb of Eq. 3.
-struct EnergyWeights {
-  double position = 1.3;
-  double direction = 1.0;
-  double smoothness = 0.9;
-  double balance = 1.5;
-};
-/// The paper's values.
-inline constexpr EnergyWeights kChairWeights{1.3, 1.0, 0.9, 1.5};
-inline constexpr EnergyWeights kBikeWeights{1.5, 0.9, 0.8, 0.8};
-inline constexpr EnergyWeights kHandGlassWeights{2.5, 1.2, 1.0, 0.0};
-/// The named presets (object kinds) are in core/retarget/preset.h.
-
-enum class SmoothnessForm : std::uint8_t { kFollowPerson, kPaper };
-
-/// Levenberg–Marquardt (TinySolver's algorithm: Marquardt's diagonal scaling, Nielsen's
-/// damping update). The iteration count is RetargetOptions::max_iterations.
-struct LmOptions {
-  double initial_damping = 1e-4;  ///< μ at each frame's start (warm starts are near the optimum)
-  int max_attempts = 12;          ///< damping increases per iteration before giving up
-  double gradient_tolerance = 1e-10;  ///< stop at |Jᵀr|∞ below this
-  double cost_tolerance = 1e-16;      ///< stop at ½Σr² below this
-  double relative_decrease_tolerance =
-      1e-9;                      ///< stop when a step lowers the cost by less (relative)
-  double step_tolerance = 1e-9;  ///< stop when |δ| is below this
-  double min_diagonal = 1e-6;    ///< JᵀJ's diagonal clamped into [min, max] for the scaling
-  double max_diagonal = 1e32;
-
-  Status validate() const;
-};
-
-struct RetargetOptions {
-  EnergyWeights weights = kChairWeights;
-  double end_effector_weight = 10.0;  ///< α for end effectors and contact joints (Eq. 4)
-  double other_weight = 0.8;          ///< α otherwise
-  /// A joint closer than this to the object surface I1 (or the floor) is in contact, metres.
-  /// 0.12 m catches a seated pelvis (the hip joints sit ~9 cm above the seat) and ankles on
-  /// the floor.
-  double contact_distance_m = 0.12;
-  bool floor_contacts = true;  ///< the floor y = 0 counts as a contact surface
-  double follow = 1.0;         ///< w of Eq. 2; 1 turns the follower off
-  SmoothnessForm smoothness = SmoothnessForm::kFollowPerson;
-  double limit_weight = 10.0;
-  double root_translation_smoothness = 1.0;  ///< Eθ weight of the root's translation per metre
-  /// Eb is one term against one Ep term per joint; taken at face value, λb = 1.5 cannot hold
-  /// the CoM over the support (in our leaning-pillar test it stayed 12 cm outside). Eb is
-  /// therefore scaled by the frame's summed Ep weight Σ λp·α times this stiffness, which
-  /// makes it the near-constraint the paper describes ("keep the avatar's CoM inside its
-  /// support polygon"); λb keeps its role as the relative weight between presets.
-  double balance_stiffness = 50.0;
-  /// Unit of length inside Ep and Eb: residuals are (metres / length_unit_m), so at the
-  /// default a 1 cm position error weighs like a 0.1 rad direction error. The paper does not
-  /// state its units; in metres Ed (unit vectors) outweighs Ep and a seated avatar stops
-  /// centimetres above a lower seat.
-  double length_unit_m = 0.1;
-  int max_iterations = 12;
-  LmOptions lm;
-  /// Input whose root lies farther than this from the object's origin is rejected, metres.
-  double max_distance_m = 100.0;
-  /// Where joints that touch nothing go (core/retarget/posture.h): they ride with the nearest
-  /// contact-driven joints instead of following f_M, which fades with distance from the object.
-  PostureOptions posture;
-  /// Contacts on the raw surfaces (maps with distance fields, map.proto DistanceGrid): a joint
-  /// in contact with the object keeps the person's distance to the raw source as its distance
-  /// to the raw target, instead of its distance to the map's surface I2 — measured at the
-  /// corresponding surface points (the I1 contact point and its I2 image), not to the nearest
-  /// raw surface.
-  bool raw_contacts = true;
-  /// No penetration: every joint and points along each role bone (at 1/3 and 2/3) are held at least
-  /// penetration_radius_m outside the raw target (a joint in contact, and its bone, only
-  /// outside: its distance is the contact rule's) by a one-sided penalty of this weight (per
-  /// sample, in Ep's units: 100 against a contact joint's λp·α = 13). 0 turns it off.
-  double penetration_weight = 100.0;
-  double penetration_radius_m = 0.005;
-
-  Status validate() const;
-};
-
-/// Which skeleton joint plays each role, the roles' own hierarchy and end effectors.
-struct RoleSet {
-  std::vector<int> joint;        ///< per role: skeleton joint or -1
-  std::vector<int> parent_role;  ///< per role: parent role or -1
-  std::vector<bool> end_effector;
-  std::vector<double> limit_rad;  ///< per role: rotation-angle limit (π = none)
-  bool smpl = false;              ///< SMPL-22: enables the mass model (balance)
-};
-RoleSet smpl_roles(const body::JointMap& map);
-/// MANO-16 roles for a skeleton whose joint i is role i (body::mano_skeleton()).
-RoleSet mano_roles();
 
 /// What one frame did; plain values, filled without allocation.
 struct FrameStats {
@@ -197,6 +109,13 @@ class Retargeter {
   const std::vector<double>& position_weights() const { return alpha_; }
   const std::vector<Vec3>& direction_targets() const { return person_dirs_; }
   const std::vector<double>& direction_weights() const { return dir_weight_; }
+  /// The last frame's contact strengths (per role), penetration margins of the joints (per
+  /// joint) and of the two samples on each role bone (per role), and the raw target's field
+  /// the penalty measures them against (null: none).
+  const std::vector<double>& contact_strengths() const { return strength_; }
+  const std::vector<double>& joint_margins() const { return joint_margin_; }
+  const std::vector<std::array<double, 2>>& bone_margins() const { return bone_margin_; }
+  const geo::DistanceGrid* target_field() const { return target_field_; }
   const body::MassModel& mass_model() const { return mass_; }
 
   /// Diagnostics and tests: for the frame of the last step(), the cost ½Σr² at `pose` and
@@ -235,6 +154,8 @@ class Retargeter {
   std::vector<std::vector<int>> dof_ancestors_;  // per joint: DoF joints that move it
   std::vector<double> bone_length_;              // per role: |p_r - p_parent_role| at rest
   std::vector<int> role_of_joint_;               // per joint: its role, or -1
+  std::vector<double> joint_capsule_;            // per joint: capsule radius (m)
+  std::vector<double> bone_capsule_;             // per role: its bone's capsule radius (m)
 
   // Per-frame state, sized at creation (stored here so step() never allocates).
   body::FkState person_fk_, fk_, candidate_fk_;
@@ -249,11 +170,13 @@ class Retargeter {
   std::vector<double> alpha_;
   std::vector<Vec3> person_dirs_;
   PostureModel posture_;
-  std::vector<double> strength_;    // per role: contact strength this frame (posture.h)
-  std::vector<double> anchor_;      // per role: strength left after bridges
-  std::vector<double> dir_weight_;  // per role: Ed weight factor of its bone
-  std::vector<Vec3> role_person_;   // per role: the person's joint
-  std::vector<Vec3> near_;          // per role: f_M / contact target before the posture
+  std::vector<double> strength_;      // per role: contact strength this frame (posture.h)
+  std::vector<double> anchor_;        // per role: strength left after bridges
+  std::vector<double> dir_weight_;    // per role: Ed weight factor of its bone
+  std::vector<Vec3> role_person_;     // per role: the person's joint
+  std::vector<Vec3> near_;            // per role: f_M / contact target before the posture
+  std::vector<double> joint_margin_;  // per joint: penetration margin this frame (m)
+  std::vector<std::array<double, 2>> bone_margin_;  // per role: its bone's samples' margins
   std::vector<Eigen::Quaterniond> expected_;
   Vec3 expected_root_ = Vec3::Zero();
   std::vector<double> person_angle_;

@@ -47,6 +47,8 @@ TEST(RetargetOptionsValidation, BadSolverPostureAndPenetrationSettingsAreRefused
   EXPECT_TRUE(refused([](RetargetOptions& o) { o.lm.min_diagonal = 2, o.lm.max_diagonal = 1; }));
   EXPECT_TRUE(refused([](RetargetOptions& o) { o.penetration_weight = -1; }));
   EXPECT_TRUE(refused([](RetargetOptions& o) { o.penetration_radius_m = 0.5; }));
+  EXPECT_TRUE(refused([](RetargetOptions& o) { o.capsule_radius_fraction = -0.1; }));
+  EXPECT_TRUE(refused([](RetargetOptions& o) { o.capsule_radius_max_m = 1.0; }));
   EXPECT_TRUE(refused([](RetargetOptions& o) { o.posture.falloff = 0; }));
   EXPECT_TRUE(refused([](RetargetOptions& o) { o.posture.bridge_direction_weight = 1.5; }));
 }

@@ -104,5 +104,60 @@ TEST(RawSurface, NoJointGoesIntoTheRawTarget) {
   EXPECT_GT(with, -0.001);
 }
 
+TEST(RawSurface, AFreeBoneKeepsThePersonsClearance) {
+  // A wall beside the standing person's left forearm, 3 cm from it in the raw source and 1 cm
+  // in the raw target (I1 = I2, so f_M is the identity): the forearm's capsule keeps it the
+  // person's 3 cm from the target's wall (its capsule, 15 % of the forearm, is larger); with
+  // capsules of the old fixed 5 mm margin (fraction 0) it stays 1 cm from it.
+  const geo::TriMesh a = assets::make_chair({.seat_height_m = 0.45}, kTemplate).value();
+  const body::Motion motion =
+      assets::make_sit_down_motion({.stand_frames = 30, .descend_frames = 1, .seated_frames = 1});
+  const body::Skeleton s = body::smpl_skeleton();
+  body::FkState fp;
+  fp.resize(22);
+  body::forward_kinematics(s, motion.frames[0], &fp);
+  const Vec3 elbow = fp.positions[static_cast<std::size_t>(Smpl::kLeftElbow)];
+  const Vec3 wrist = fp.positions[static_cast<std::size_t>(Smpl::kLeftWrist)];
+  const Vec3 pelvis = fp.positions[static_cast<std::size_t>(Smpl::kPelvis)];
+  const double side = elbow.x() > pelvis.x() ? 1.0 : -1.0;  // away from the body
+  const double outer = side > 0 ? std::max(elbow.x(), wrist.x()) : std::min(elbow.x(), wrist.x());
+  auto wall = [&](double gap) {
+    const double x0 = outer + side * gap, x1 = outer + side * 0.25;
+    const Vec3 lo(std::min(x0, x1), wrist.y() - 0.05, std::min(elbow.z(), wrist.z()) - 0.1);
+    const Vec3 hi(std::max(x0, x1), elbow.y() + 0.05, std::max(elbow.z(), wrist.z()) + 0.1);
+    return test::merged(a, test::box_mesh(lo, hi));
+  };
+  const geo::TriMesh raw_a = wall(0.03), raw_b = wall(0.01);
+  pre::BuildMapOptions bo;
+  bo.space.floor_mode = true;
+  bo.raw_source = &raw_a;
+  bo.raw_target = &raw_b;
+  const auto map = map::SpatialMap::create(pre::build_map(a, a, bo).value()).value();
+  const geo::DistanceGrid& field = map->data().target_field;
+  auto nearest = [&](RetargetOptions opt) {
+    auto rt = test::smpl_retargeter(map, opt);
+    body::Pose out;
+    double worst = 1e9;
+    for (int f = 0; f < 30; ++f) {
+      EXPECT_TRUE(rt->step(motion.frames[static_cast<std::size_t>(f)], &out).ok());
+      const auto& p = rt->avatar_positions();
+      const Vec3& e = p[static_cast<std::size_t>(Smpl::kLeftElbow)];
+      const Vec3& w = p[static_cast<std::size_t>(Smpl::kLeftWrist)];
+      if (f < 20) continue;  // settled
+      for (double t : {0.0, 0.25, 0.5, 0.75, 1.0})
+        worst = std::min(worst, field.value(e + t * (w - e)));
+    }
+    return worst;
+  };
+  RetargetOptions fixed;
+  fixed.capsule_radius_fraction = 0;
+  const double with_capsules = nearest({}), with_fixed = nearest(fixed);
+  std::printf("forearm to the target's wall: %.4f m with capsules, %.4f m with the fixed margin\n",
+              with_capsules, with_fixed);
+  EXPECT_GT(with_capsules, 0.024);
+  EXPECT_LT(with_fixed, 0.013);
+  EXPECT_GT(with_fixed, 0.006);
+}
+
 }  // namespace
 }  // namespace hoi::retarget

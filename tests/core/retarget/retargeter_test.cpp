@@ -34,9 +34,9 @@ double max_joint_error(const body::Skeleton& s, const Pose& a, const Pose& b) {
 
 // ---- Jacobians ------------------------------------------------------------------------
 
-// Ep + Ed + Eθ re-implemented over ceres::Jet as the autodiff oracle. DoF layout as the
-// solver's: root translation, root rotation, 3 per other role joint (SMPL skeleton: joint
-// i = role i, so column 3 + 3 i for i >= 0).
+// Ep + Ed + Eθ and the penetration penalty re-implemented over ceres::Jet as the autodiff oracle.
+// DoF layout as the solver's: root translation, root rotation, 3 per other role joint (SMPL
+// skeleton: joint i = role i, so column 3 + 3 i for i >= 0).
 template <typename T>
 T oracle_cost(const body::Skeleton& s, const Pose& at, const T* d, const Retargeter& rt,
               const RetargetOptions& opt, const std::vector<double>& alpha,
@@ -88,6 +88,33 @@ T oracle_cost(const body::Skeleton& s, const Pose& at, const T* d, const Retarge
     const T sn = v.norm();
     const V3 phi = v * (T(2.0) * atan2(sn, cc.w()) / sn);
     cost += T(0.5 * opt.weights.smoothness) * phi.squaredNorm();
+  }
+  // No penetration: the raw target's field is trilinear, so to first order around the sample's
+  // value part d(x) = d(x₀) + ∇d(x₀)·(x − x₀), exact for its derivative.
+  const geo::DistanceGrid* field = rt.target_field();
+  if (field != nullptr && opt.penetration_weight > 0) {
+    const double w = opt.penetration_weight / (opt.length_unit_m * opt.length_unit_m);
+    auto sample = [&](const V3& x, double radius) {
+      Vec3 x0;
+      for (int i = 0; i < 3; ++i) x0[i] = x[i].a;  // the Jet's value part
+      Vec3 g;
+      const double d0 = field->value(x0, &g);
+      if (d0 >= radius) return;
+      const T dist = T(d0) + g.cast<T>().dot(x - x0.cast<T>());
+      cost += T(0.5 * w) * (T(radius) - dist) * (T(radius) - dist);
+    };
+    const auto& strength = rt.contact_strengths();
+    for (int k = 0; k < n; ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      sample(pos[i], (1.0 - strength[i]) * rt.joint_margins()[i]);
+    }
+    for (int r = 1; r < n; ++r) {
+      const auto i = static_cast<std::size_t>(r);
+      const auto pr = static_cast<std::size_t>(body::smpl_parent(static_cast<Smpl>(r)));
+      const double free = 1.0 - std::max(strength[i], strength[pr]);
+      sample(pos[pr] + (pos[i] - pos[pr]) / T(3.0), free * rt.bone_margins()[i][0]);
+      sample(pos[pr] + T(2.0) * (pos[i] - pos[pr]) / T(3.0), free * rt.bone_margins()[i][1]);
+    }
   }
   return cost;
 }
