@@ -39,6 +39,7 @@ Result<ChildProcess> ChildProcess::spawn(const std::vector<std::string>& args,
   // Everything the child needs is made before fork: after it, only async-signal-safe calls.
   std::vector<std::string> copy = args;
   std::vector<char*> argv;
+  argv.reserve(copy.size() + 1);
   for (std::string& a : copy) argv.push_back(a.data());
   argv.push_back(nullptr);
   int out[2] = {-1, -1}, err[2] = {-1, -1};
@@ -68,6 +69,7 @@ Result<ChildProcess> ChildProcess::spawn(const std::vector<std::string>& args,
     }
     sigset_t none;
     sigemptyset(&none);
+    // NOLINTNEXTLINE(concurrency-mt-unsafe): the forked child has one thread
     ::sigprocmask(SIG_SETMASK, &none, nullptr);
     struct sigaction dfl {};
     dfl.sa_handler = SIG_DFL;

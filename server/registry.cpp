@@ -45,7 +45,7 @@ Status write_file_atomically(const std::string& path, const std::string& bytes, 
     const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) {
-      const Status s = io_error("cannot write " + tmp);
+      Status s = io_error("cannot write " + tmp);
       ::close(fd);
       ::unlink(tmp.c_str());
       return s;
@@ -53,14 +53,14 @@ Status write_file_atomically(const std::string& path, const std::string& bytes, 
     done += static_cast<std::size_t>(n);
   }
   if (::fsync(fd) != 0) {
-    const Status s = io_error("cannot sync " + tmp);
+    Status s = io_error("cannot sync " + tmp);
     ::close(fd);
     ::unlink(tmp.c_str());
     return s;
   }
   ::close(fd);
   if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    const Status s = io_error("cannot rename " + tmp + " to " + path);
+    Status s = io_error("cannot rename " + tmp + " to " + path);
     ::unlink(tmp.c_str());
     return s;
   }

@@ -18,7 +18,8 @@ DistanceGrid plane_grid() {
   for (int k = 0; k < 21; ++k) {
     for (int j = 0; j < 21; ++j) {
       for (int i = 0; i < 21; ++i)
-        g.values[static_cast<std::size_t>(i + 21 * (j + 21 * k))] =
+        g.values[static_cast<std::size_t>(i) +
+                 21u * (static_cast<std::size_t>(j) + 21u * static_cast<std::size_t>(k))] =
             static_cast<float>(j * 0.05 - 0.3);
     }
   }
