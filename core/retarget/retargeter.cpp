@@ -167,13 +167,11 @@ Result<std::unique_ptr<Retargeter>> Retargeter::create(body::Skeleton skeleton, 
   rt->hull_.reserve(nr + 2);
   const int n = rt->num_dof_;
   rt->h_.setZero(n, n);
-  rt->h_reg_.setZero(n, n);
   rt->g_.setZero(n);
-  rt->delta_.setZero(n);
   rt->scaling_.setZero(n);
   rt->jcom_.setZero(3, n);
   rt->com_row_.setZero(n);
-  rt->ldlt_.compute(Eigen::MatrixXd::Identity(n, n));  // sizes the factorization's storage
+  rt->lm_solver_.resize(n);
   return rt;
 }
 
@@ -612,53 +610,11 @@ Status Retargeter::step(const body::Pose& person, body::Pose* avatar, FrameStats
     }
     pose_.root_position = expected_root_;
   }
-  double cost = evaluate(pose_, &fk_, true);
-  local.initial_cost = cost;
-  bool ok = std::isfinite(cost);
-  const LmOptions& lm = options_.lm;
-  double mu = lm.initial_damping;
-  double nu = 2.0;
-  int it = 0;
-  for (; ok && it < options_.max_iterations; ++it) {
-    if (g_.lpNorm<Eigen::Infinity>() < lm.gradient_tolerance || cost < lm.cost_tolerance) break;
-    bool accepted = false;
-    double new_cost = cost;
-    for (int attempt = 0; attempt < lm.max_attempts && !accepted; ++attempt) {
-      h_reg_ = h_;
-      for (int i = 0; i < num_dof_; ++i)
-        h_reg_(i, i) += mu * std::clamp(h_(i, i), lm.min_diagonal, lm.max_diagonal);
-      ldlt_.compute(h_reg_);
-      delta_ = ldlt_.solve(g_);
-      delta_ = -delta_;
-      if (!delta_.allFinite()) {
-        ok = false;
-        break;
-      }
-      apply_step(delta_, pose_, &candidate_);
-      new_cost = evaluate(candidate_, &candidate_fk_, false);
-      const double model = -(g_.dot(delta_) + 0.5 * delta_.dot(h_ * delta_));
-      const double rho = (cost - new_cost) / std::max(model, 1e-300);
-      if (std::isfinite(new_cost) && new_cost < cost && rho > 0) {
-        accepted = true;
-        mu *= std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3));
-        nu = 2.0;
-      } else {
-        mu *= nu;
-        nu *= 2.0;
-      }
-    }
-    if (!accepted) break;
-    std::swap(pose_, candidate_);
-    const double change = cost - new_cost;
-    cost = evaluate(pose_, &fk_, true);
-    if (change < lm.relative_decrease_tolerance * cost || delta_.norm() < lm.step_tolerance) {
-      ++it;
-      break;
-    }
-  }
-  ok = ok && std::isfinite(cost);
-  local.iterations = it;
-  local.final_cost = cost;
+  const LmSummary solve = lm_solver_.solve(*this, options_.lm, options_.max_iterations);
+  local.initial_cost = solve.initial_cost;
+  local.iterations = solve.iterations;
+  local.final_cost = solve.final_cost;
+  const bool ok = solve.ok;
   if (!ok) {
     ++counters_.failed_solves;
     if (has_history_) {

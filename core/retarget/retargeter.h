@@ -34,8 +34,9 @@
 ///
 /// Why not ceres::TinySolver: its Update() forms JᵀJ with an aliasing product, which
 /// allocates a temporary per iteration for dynamic sizes, and fixed sizes of ~200×69 exceed
-/// Eigen's stack limit. This LM follows TinySolver's algorithm (Jacobi scaling, Nielsen's
-/// damping update) but assembles JᵀJ block-sparsely from per-joint blocks, preallocated.
+/// Eigen's stack limit. LmSolver (lm_solver.h) follows TinySolver's algorithm (Jacobi scaling,
+/// Nielsen's damping update) on the JᵀJ this class assembles block-sparsely from per-joint
+/// blocks, preallocated.
 ///
 /// Thread safety: one Retargeter per performer; not to be shared across threads.
 
@@ -44,6 +45,7 @@
 #include <cstdint>
 #include <memory>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "core/body/joint_map.h"
@@ -51,6 +53,7 @@
 #include "core/body/skeleton.h"
 #include "core/geometry/closest_point.h"
 #include "core/map/spatial_map.h"
+#include "core/retarget/lm_solver.h"
 #include "core/retarget/options.h"
 #include "core/retarget/pair_model.h"
 #include "core/retarget/posture.h"
@@ -140,6 +143,18 @@ class Retargeter {
   void apply_step(const Eigen::VectorXd& delta, const body::Pose& from, body::Pose* to) const;
   bool validate_input(const body::Pose& person) const;
 
+  // The LM solver's problem (lm_solver.h): the current point is pose_, the candidate
+  // candidate_.
+  friend class LmSolver;
+  double linearize() { return evaluate(pose_, &fk_, true); }
+  const Eigen::MatrixXd& hessian() const { return h_; }
+  const Eigen::VectorXd& gradient() const { return g_; }
+  double try_step(const Eigen::VectorXd& delta) {
+    apply_step(delta, pose_, &candidate_);
+    return evaluate(candidate_, &candidate_fk_, false);
+  }
+  void accept() { std::swap(pose_, candidate_); }
+
   body::Skeleton skeleton_;
   RoleSet roles_;
   std::shared_ptr<const PairModel> model_;
@@ -185,10 +200,10 @@ class Retargeter {
   const geo::DistanceGrid* target_field_ = nullptr;
   bool balance_active_ = false;
   double balance_scale_ = 0.0;  // Σ λp·α of this frame (see balance_stiffness)
-  Eigen::MatrixXd h_, h_reg_;
-  Eigen::VectorXd g_, delta_, scaling_, com_row_;
+  Eigen::MatrixXd h_;
+  Eigen::VectorXd g_, scaling_, com_row_;
   Eigen::Matrix<double, 3, Eigen::Dynamic> jcom_;
-  Eigen::LDLT<Eigen::MatrixXd> ldlt_;
+  LmSolver lm_solver_{0};
   std::array<Block, 40> blocks_{};
   Counters counters_;
 };
