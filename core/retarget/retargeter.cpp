@@ -58,6 +58,9 @@ Result<std::unique_ptr<Retargeter>> Retargeter::create(body::Skeleton skeleton, 
   rt->target_surface_ = &rt->model_->target_surface;
   rt->source_field_ = rt->model_->source_field;
   rt->target_field_ = rt->model_->target_field;
+  rt->contact_surfaces_ =
+      ContactSurfaces{&rt->source_surface_->mesh(), rt->target_surface_, rt->source_field_,
+                      rt->target_field_, options.raw_contacts};
   rt->options_ = options;
   const body::Skeleton& s = rt->skeleton_;
 
@@ -517,45 +520,10 @@ Status Retargeter::step(const body::Pose& person, body::Pose* avatar, FrameStats
       regions_[r] = m.region;
       const Vec3 mapped = targets_[r];
       if (contact_kind_[r] == 1) {
-        // Same offset from the corresponding point of I2, turned with the triangle.
-        const auto& t =
-            target_surface_->triangles[static_cast<std::size_t>(surface_hits_[r].triangle)];
-        const geo::TriMesh& i1 = source_surface_->mesh();
-        const Vec3& a1 = i1.positions[static_cast<std::size_t>(t[0])];
-        const Vec3& b1 = i1.positions[static_cast<std::size_t>(t[1])];
-        const Vec3& c1 = i1.positions[static_cast<std::size_t>(t[2])];
-        const Vec3& a2 = target_surface_->positions[static_cast<std::size_t>(t[0])];
-        const Vec3& b2 = target_surface_->positions[static_cast<std::size_t>(t[1])];
-        const Vec3& c2 = target_surface_->positions[static_cast<std::size_t>(t[2])];
-        const Vec3 n1 = (b1 - a1).cross(c1 - a1);
-        const Vec3 n2 = (b2 - a2).cross(c2 - a2);
-        const double area1 = n1.squaredNorm();
-        if (area1 > 0 && n2.squaredNorm() > 0) {
-          const Vec3 x = surface_hits_[r].point;
-          const double wb = n1.dot((x - a1).cross(c1 - a1)) / area1;
-          const double wc = n1.dot((b1 - a1).cross(x - a1)) / area1;
-          const Vec3 x2 = (1.0 - wb - wc) * a2 + wb * b2 + wc * c2;
-          const Eigen::Quaterniond turn = Eigen::Quaterniond::FromTwoVectors(n1, n2);
-          targets_[r] = x2 + turn * (p - x);
-          if (options_.raw_contacts && source_field_ != nullptr) {
-            // On the raw surfaces: at the corresponding surface points x (I1) and x2 (I2), how
-            // far each raw object lies from the map's surface (signed fields). The target moves
-            // along the raw target's normal by the difference, so the joint is as far from the
-            // raw target there as the person was from the raw source. Corresponding points, not
-            // the nearest raw surface: a sofa's back cushion near the hips must not set their
-            // height above another chair's seat. Only where the map's surfaces follow the raw
-            // objects (both within 2 cm, fading out by 4 cm): the image of a part the target
-            // lacks (ChairA's armrests over ChairD's seat edge) floats 4–12 cm from anything
-            // real and must not pull a hip towards the seat below it.
-            Vec3 g;
-            const double d_source = source_field_->value(x);
-            const double d_target = target_field_->value(x2, &g);
-            const double gn = g.norm();
-            const double apart = std::max(std::abs(d_source), std::abs(d_target));
-            const double trust = std::clamp(2.0 - apart / 0.02, 0.0, 1.0);
-            if (gn > 0.5 && trust > 0) targets_[r] += trust * (d_source - d_target) * (g / gn);
-          }
-        }
+        // The person's offset from the corresponding point of I2, on the raw target where the
+        // map has its fields (contacts.h).
+        if (auto t = object_contact_target(contact_surfaces_, surface_hits_[r], p))
+          targets_[r] = *t;
       } else if (contact_kind_[r] == 2) {
         targets_[r].y() = p.y();  // keep the height above the floor
       }

@@ -53,6 +53,7 @@
 #include "core/body/skeleton.h"
 #include "core/geometry/closest_point.h"
 #include "core/map/spatial_map.h"
+#include "core/retarget/contacts.h"
 #include "core/retarget/lm_solver.h"
 #include "core/retarget/options.h"
 #include "core/retarget/pair_model.h"
@@ -198,6 +199,7 @@ class Retargeter {
   std::vector<Eigen::Vector2d> hull_points_, hull_;
   const geo::DistanceGrid* source_field_ = nullptr;  // raw source / target (from the map), or null
   const geo::DistanceGrid* target_field_ = nullptr;
+  ContactSurfaces contact_surfaces_;  // I1, I2 and the fields, for contacts.h
   bool balance_active_ = false;
   double balance_scale_ = 0.0;  // Σ λp·α of this frame (see balance_stiffness)
   Eigen::MatrixXd h_;
