@@ -7,6 +7,7 @@
 
 #include "core/body/so3.h"
 #include "core/geometry/polygon_2d.h"
+#include "core/retarget/follower.h"
 
 namespace hoi::retarget {
 namespace {
@@ -594,16 +595,9 @@ Status Retargeter::step(const body::Pose& person, body::Pose* avatar, FrameStats
   } else {
     local.solved = true;
     reference_ = pose_;
-    // The follower (Eq. 2): q = q̃ + w (q* − q̃), slerp on rotations.
-    const double wf = options_.follow;
-    if (has_history_ && wf < 1.0) {
-      avatar->root_position =
-          output_prev_.root_position + wf * (reference_.root_position - output_prev_.root_position);
-      avatar->local_rotations.resize(reference_.local_rotations.size());
-      for (std::size_t i = 0; i < reference_.local_rotations.size(); ++i) {
-        avatar->local_rotations[i] =
-            output_prev_.local_rotations[i].slerp(wf, reference_.local_rotations[i]);
-      }
+    // The follower (Eq. 2, follower.h).
+    if (has_history_ && options_.follow < 1.0) {
+      follow(output_prev_, reference_, options_.follow, avatar);
     } else {
       *avatar = reference_;
     }
