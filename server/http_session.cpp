@@ -129,7 +129,6 @@ template <class Stream>
 void HttpSessionT<Stream>::reply(http::status status, std::string body, const char* content_type) {
   http::response<http::string_body> r(status, 11);
   r.set(http::field::content_type, content_type);
-  if (status == http::status::unauthorized) r.set(http::field::www_authenticate, "Bearer");
   r.body() = std::move(body);
   r.prepare_payload();
   send(std::move(r));
