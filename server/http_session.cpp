@@ -96,7 +96,7 @@ void HttpSessionT<Stream>::handle() {
   http::request<http::string_body> req = parser_->release();
   const std::string target(req.target());
   if (beast::websocket::is_upgrade(req)) {
-    if (target != "/v1/stream") {
+    if (HttpRouter::path_of(target) != "/v1/stream") {  // a query is allowed, as for GET
       reply(http::status::not_found, "WebSocket endpoint is /v1/stream\n", "text/plain");
       return;
     }

@@ -112,8 +112,11 @@ HttpResponse TwirpService::call(const std::string& method, const HttpRequest& re
     return error_reply(401, "unauthenticated",
                        "a valid 'Authorization: Bearer <admin token>' header is required");
   }
-  const auto it = methods_.find(method);
-  if (it == methods_.end()) return error_reply(404, "bad_route", "no such method: " + method);
+  const std::string_view path =
+      HttpRouter::path_of(std::string_view(req.target().data(), req.target().size()));
+  if (path.substr(0, prefix().size()) != prefix()) {
+    return error_reply(404, "bad_route", "no such route: " + std::string(path));
+  }
   const auto type = req[http::field::content_type];
   const std::string_view content_type(type.data(), type.size());
   const bool json = content_type.substr(0, 16) == "application/json";
@@ -122,6 +125,8 @@ HttpResponse TwirpService::call(const std::string& method, const HttpRequest& re
     return error_reply(400, "malformed",
                        "Content-Type must be application/json or application/protobuf");
   }
+  const auto it = methods_.find(method);
+  if (it == methods_.end()) return error_reply(404, "bad_route", "no such method: " + method);
   return it->second(Codec{req.body(), json});
 }
 
@@ -131,12 +136,15 @@ void TwirpService::add_routes(HttpRouter* router) const {
                 HttpRouter::Run::kWorker,
                 [this, name = name](const HttpRequest& req) { return call(name, req); });
   }
-  // Any other path under the service: its method name, for Twirp's bad_route (after the token).
-  router->add({http::verb::post}, HttpRouter::Match::kPrefix, prefix(), HttpRouter::Run::kInline,
+  // Any other POST under /twirp/: Twirp's bad_route, after the token (a method name under
+  // the service's prefix, any other service's path as it is).
+  router->add({http::verb::post}, HttpRouter::Match::kPrefix, "/twirp/", HttpRouter::Run::kInline,
               [this](const HttpRequest& req) {
                 const std::string_view path =
                     HttpRouter::path_of(std::string_view(req.target().data(), req.target().size()));
-                return call(std::string(path.substr(prefix().size())), req);
+                const std::string p = prefix();
+                return call(path.substr(0, p.size()) == p ? std::string(path.substr(p.size())) : "",
+                            req);
               });
 }
 

@@ -5,8 +5,8 @@
 /// binary (application/protobuf), the reply in the request's encoding, errors as Twirp's JSON
 /// error object with the HTTP status of its code. The token is compared in constant time and
 /// never logged. Each method is a route of its own in the HTTP router (run on the worker
-/// pool: a method may read a whole map); a POST under the service's prefix that names no
-/// method gets Twirp's bad_route, after the token check.
+/// pool: a method may read a whole map); any other POST under /twirp/ gets Twirp's bad_route,
+/// after the token check and the Content-Type check (Twirp's order).
 ///
 /// Thread safety: methods are added before add_routes(); calls may run on any thread.
 
@@ -41,7 +41,8 @@ class TwirpService {
     };
   }
 
-  /// Registers every method, and the service's bad_route prefix, with `router`.
+  /// Registers every method, and the bad_route prefix /twirp/, with `router` (one service per
+  /// router).
   void add_routes(HttpRouter* router) const;
 
   /// One call, as the route runs it: `method` is the part of the path after the service.

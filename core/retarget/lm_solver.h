@@ -39,6 +39,7 @@ class LmSolver {
   void resize(int n) {
     h_reg_.setZero(n, n);
     delta_.setZero(n);
+    hd_.setZero(n);
     ldlt_.compute(Eigen::MatrixXd::Identity(n, n));  // sizes the factorization's storage
   }
 
@@ -72,7 +73,8 @@ class LmSolver {
           break;
         }
         new_cost = problem.try_step(delta_);
-        const double model = -(g.dot(delta_) + 0.5 * delta_.dot(h * delta_));
+        hd_.noalias() = h * delta_;  // into preallocated storage: no temporary
+        const double model = -(g.dot(delta_) + 0.5 * delta_.dot(hd_));
         const double rho = (cost - new_cost) / std::max(model, 1e-300);
         if (std::isfinite(new_cost) && new_cost < cost && rho > 0) {
           accepted = true;
@@ -100,7 +102,7 @@ class LmSolver {
 
  private:
   Eigen::MatrixXd h_reg_;
-  Eigen::VectorXd delta_;
+  Eigen::VectorXd delta_, hd_;
   Eigen::LDLT<Eigen::MatrixXd> ldlt_;
 };
 

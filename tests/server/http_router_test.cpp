@@ -127,18 +127,29 @@ TEST_F(Twirp, ErrorsAreTwirpObjectsWithTheirHttpStatus) {
   const HttpResponse route = call("/twirp/hoi.v1.Admin/NoSuchMethod", "application/json", "{}");
   EXPECT_EQ(route.result(), http::status::not_found);
   EXPECT_EQ(route.body().rfind("{\"code\":\"bad_route\"", 0), 0u) << route.body();
+  // Twirp's order: the Content-Type before the method.
+  const HttpResponse both = call("/twirp/hoi.v1.Admin/NoSuchMethod", "text/plain", "{}");
+  EXPECT_EQ(both.result(), http::status::bad_request);
+  // Another service, or the service without a method: bad_route too, as Twirp JSON.
+  for (const char* path : {"/twirp/other.Service/X", "/twirp/hoi.v1.Admin", "/twirp/"}) {
+    const HttpResponse r = call(path, "application/json", "{}");
+    EXPECT_EQ(r.result(), http::status::not_found) << path;
+    EXPECT_EQ(r.body().rfind("{\"code\":\"bad_route\"", 0), 0u) << path << " " << r.body();
+  }
+  EXPECT_EQ(counters.admin_requests.load(), 8u);
 }
 
 TEST_F(Twirp, TheTokenComesFirst) {
   for (const std::string& token : {std::string(), std::string("wrong-token-wrong-token"),
                                    std::string("0123456789abcdef012")}) {
-    for (const char* path : {"/twirp/hoi.v1.Admin/GetPair", "/twirp/hoi.v1.Admin/NoSuchMethod"}) {
+    for (const char* path : {"/twirp/hoi.v1.Admin/GetPair", "/twirp/hoi.v1.Admin/NoSuchMethod",
+                             "/twirp/other.Service/X"}) {
       const HttpResponse r = call(path, "application/json", "{}", token);
       EXPECT_EQ(r.result(), http::status::unauthorized) << path << " " << token;
       EXPECT_EQ(r[http::field::www_authenticate], "Bearer");
     }
   }
-  EXPECT_EQ(counters.auth_failures.load(), 6u);
+  EXPECT_EQ(counters.auth_failures.load(), 9u);
 }
 
 }  // namespace
