@@ -18,15 +18,19 @@ inline Eigen::Quaterniond so3_exp(const Eigen::Vector3d& v) {
   return Eigen::Quaterniond(Eigen::AngleAxisd(theta, axis));
 }
 
-/// log: unit quaternion -> rotation vector with angle in [0, π].
-inline Eigen::Vector3d so3_log(const Eigen::Quaterniond& q_in) {
-  Eigen::Quaterniond q = q_in;
-  if (q.w() < 0) q.coeffs() = -q.coeffs();  // the shorter way round
-  const double s = q.vec().norm();
-  if (s < 1e-12) return 2.0 * q.vec();
-  const double theta = 2.0 * std::atan2(s, q.w());
+/// log: unit quaternion -> rotation vector with angle in [0, π]. Written over the scalar type
+/// so that the energy (core/retarget/energies.h) can be differentiated automatically in tests.
+template <typename T>
+Eigen::Matrix<T, 3, 1> so3_log(const Eigen::Quaternion<T>& q_in) {
+  using std::atan2;
+  Eigen::Quaternion<T> q = q_in;
+  if (q.w() < T(0)) q.coeffs() = -q.coeffs();  // the shorter way round
+  const T s = q.vec().norm();
+  if (s < T(1e-12)) return T(2) * q.vec();
+  const T theta = T(2) * atan2(s, q.w());
   return q.vec() * (theta / s);
 }
+inline Eigen::Vector3d so3_log(const Eigen::Quaterniond& q) { return so3_log<double>(q); }
 
 /// Left Jacobian J_l(v): exp(v + dv) ≈ exp(J_l(v) dv) exp(v) to first order.
 inline Eigen::Matrix3d so3_left_jacobian(const Eigen::Vector3d& v) {

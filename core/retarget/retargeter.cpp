@@ -6,7 +6,6 @@
 #include <numbers>
 
 #include "core/body/so3.h"
-#include "core/geometry/polygon_2d.h"
 #include "core/retarget/follower.h"
 
 namespace hoi::retarget {
@@ -66,12 +65,12 @@ Result<std::unique_ptr<Retargeter>> Retargeter::create(body::Skeleton skeleton, 
   const body::Skeleton& s = rt->skeleton_;
 
   // DoF layout: root translation 0..2, root rotation 3..5, then 3 per other role joint.
-  rt->dof_of_joint_.assign(static_cast<std::size_t>(nj), -1);
-  rt->dof_of_joint_[0] = 3;
+  rt->energy_.dof_of_joint.assign(static_cast<std::size_t>(nj), -1);
+  rt->energy_.dof_of_joint[0] = 3;
   int col = 6;
   for (int j : rt->roles_.joint) {
-    if (j > 0 && rt->dof_of_joint_[static_cast<std::size_t>(j)] < 0) {
-      rt->dof_of_joint_[static_cast<std::size_t>(j)] = col;
+    if (j > 0 && rt->energy_.dof_of_joint[static_cast<std::size_t>(j)] < 0) {
+      rt->energy_.dof_of_joint[static_cast<std::size_t>(j)] = col;
       col += 3;
     }
   }
@@ -79,7 +78,7 @@ Result<std::unique_ptr<Retargeter>> Retargeter::create(body::Skeleton skeleton, 
   rt->dof_ancestors_.resize(static_cast<std::size_t>(nj));
   for (int k = 0; k < nj; ++k) {
     for (int j = s.parent(k); j >= 0; j = s.parent(j)) {
-      if (rt->dof_of_joint_[static_cast<std::size_t>(j)] >= 0)
+      if (rt->energy_.dof_of_joint[static_cast<std::size_t>(j)] >= 0)
         rt->dof_ancestors_[static_cast<std::size_t>(k)].push_back(j);
     }
     if (rt->dof_ancestors_[static_cast<std::size_t>(k)].size() + 1 > rt->blocks_.size()) {
@@ -92,7 +91,7 @@ Result<std::unique_ptr<Retargeter>> Retargeter::create(body::Skeleton skeleton, 
   body::FkState rest_fk;
   rest_fk.resize(nj);
   body::forward_kinematics(s, rest, &rest_fk);
-  rt->bone_length_.assign(nr, 0.0);
+  rt->energy_.bone_length.assign(nr, 0.0);
   for (std::size_t r = 0; r < nr; ++r) {
     const int k = rt->roles_.joint[r];
     const int pr = rt->roles_.parent_role[r];
@@ -101,14 +100,14 @@ Result<std::unique_ptr<Retargeter>> Retargeter::create(body::Skeleton skeleton, 
     if (!s.is_ancestor_or_self(pk, k) || pk == k)
       return invalid_argument("a role does not descend from its parent role");
     for (int j = s.parent(k); j != pk; j = s.parent(j)) {
-      if (rt->dof_of_joint_[static_cast<std::size_t>(j)] >= 0) {
+      if (rt->energy_.dof_of_joint[static_cast<std::size_t>(j)] >= 0) {
         return invalid_argument("joint '" + s.name(j) +
                                 "' lies between two roles and has one itself");
       }
     }
-    rt->bone_length_[r] = (rest_fk.positions[static_cast<std::size_t>(k)] -
-                           rest_fk.positions[static_cast<std::size_t>(pk)])
-                              .norm();
+    rt->energy_.bone_length[r] = (rest_fk.positions[static_cast<std::size_t>(k)] -
+                                  rest_fk.positions[static_cast<std::size_t>(pk)])
+                                     .norm();
   }
   if (rt->roles_.smpl) {
     body::JointMap jm;
@@ -116,10 +115,11 @@ Result<std::unique_ptr<Retargeter>> Retargeter::create(body::Skeleton skeleton, 
     rt->mass_ = body::smpl_mass_model(s, jm);
   }
   rt->surface_hits_.assign(nr, geo::ClosestPoint{});
-  rt->role_of_joint_.assign(static_cast<std::size_t>(nj), -1);
+  rt->energy_.role_of_joint.assign(static_cast<std::size_t>(nj), -1);
   for (std::size_t r = 0; r < nr; ++r) {
     if (rt->roles_.joint[r] >= 0)
-      rt->role_of_joint_[static_cast<std::size_t>(rt->roles_.joint[r])] = static_cast<int>(r);
+      rt->energy_.role_of_joint[static_cast<std::size_t>(rt->roles_.joint[r])] =
+          static_cast<int>(r);
   }
   rt->contact_kind_.assign(nr, 0);
   // Capsules: a fraction of each role bone's rest length, within [penetration_radius_m,
@@ -128,47 +128,55 @@ Result<std::unique_ptr<Retargeter>> Retargeter::create(body::Skeleton skeleton, 
   rt->joint_capsule_.assign(static_cast<std::size_t>(nj), options.penetration_radius_m);
   const double cap = std::max(options.capsule_radius_max_m, options.penetration_radius_m);
   for (std::size_t r = 0; r < nr; ++r) {
-    rt->bone_capsule_[r] = std::clamp(options.capsule_radius_fraction * rt->bone_length_[r],
+    rt->bone_capsule_[r] = std::clamp(options.capsule_radius_fraction * rt->energy_.bone_length[r],
                                       options.penetration_radius_m, cap);
   }
   for (std::size_t r = 0; r < nr; ++r) {
     const int k = rt->roles_.joint[r];
     if (k < 0) continue;
-    double radius = rt->bone_length_[r] > 0 ? rt->bone_capsule_[r] : options.penetration_radius_m;
-    if (rt->bone_length_[r] <= 0) {
+    double radius =
+        rt->energy_.bone_length[r] > 0 ? rt->bone_capsule_[r] : options.penetration_radius_m;
+    if (rt->energy_.bone_length[r] <= 0) {
       for (std::size_t c = 0; c < nr; ++c) {
-        if (rt->roles_.parent_role[c] == static_cast<int>(r) && rt->bone_length_[c] > 0) {
+        if (rt->roles_.parent_role[c] == static_cast<int>(r) && rt->energy_.bone_length[c] > 0) {
           radius = std::max(radius, rt->bone_capsule_[c]);
         }
       }
     }
     rt->joint_capsule_[static_cast<std::size_t>(k)] = radius;
   }
-  rt->joint_margin_.assign(static_cast<std::size_t>(nj), options.penetration_radius_m);
-  rt->bone_margin_.assign(nr, {options.penetration_radius_m, options.penetration_radius_m});
+  rt->energy_.joint_margin.assign(static_cast<std::size_t>(nj), options.penetration_radius_m);
+  rt->energy_.bone_margin.assign(nr, {options.penetration_radius_m, options.penetration_radius_m});
 
   for (body::FkState* f : {&rt->person_fk_, &rt->fk_, &rt->candidate_fk_}) f->resize(nj);
   for (body::Pose* p : {&rt->pose_, &rt->candidate_, &rt->reference_, &rt->person_prev_,
                         &rt->solved_prev_, &rt->output_prev_}) {
     *p = rest;
   }
-  rt->targets_.assign(nr, Vec3::Zero());
+  rt->energy_.targets.assign(nr, Vec3::Zero());
   rt->regions_.assign(nr, map::Region::kOutside);
   rt->hints_.assign(nr, -1);
-  rt->alpha_.assign(nr, options.other_weight);
-  rt->person_dirs_.assign(nr, Vec3::Zero());
+  rt->energy_.alpha.assign(nr, options.other_weight);
+  rt->energy_.directions.assign(nr, Vec3::Zero());
   std::vector<bool> present(nr);
   for (std::size_t r = 0; r < nr; ++r) present[r] = rt->roles_.joint[r] >= 0;
   rt->posture_ = PostureModel(rt->roles_.parent_role, present, rt->options_.posture);
-  rt->strength_.assign(nr, 0.0);
+  rt->energy_.strength.assign(nr, 0.0);
   rt->role_person_.assign(nr, Vec3::Zero());
   rt->near_.assign(nr, Vec3::Zero());
   rt->anchor_.assign(nr, 0.0);
-  rt->dir_weight_.assign(nr, 1.0);
-  rt->expected_.assign(static_cast<std::size_t>(nj), Eigen::Quaterniond::Identity());
-  rt->person_angle_.assign(nr, 0.0);
-  rt->hull_points_.reserve(nr + 1);
-  rt->hull_.reserve(nr + 2);
+  rt->energy_.dir_weight.assign(nr, 1.0);
+  rt->energy_.expected.assign(static_cast<std::size_t>(nj), Eigen::Quaterniond::Identity());
+  rt->energy_.person_angle.assign(nr, 0.0);
+  rt->person_support_.reserve(nr);
+  rt->avatar_support_.reserve(nr);
+  FrameEnergy& e = rt->energy_;
+  e.skeleton = &rt->skeleton_;
+  e.roles = &rt->roles_;
+  e.options = &rt->options_;
+  e.mass = &rt->mass_;
+  e.target_field = rt->target_field_;
+  e.support = &rt->avatar_support_.hull();
   const int n = rt->num_dof_;
   rt->h_.setZero(n, n);
   rt->g_.setZero(n);
@@ -201,7 +209,7 @@ void Retargeter::position_blocks(const body::FkState& fk, int k, double s, int* 
   const Vec3& pk = fk.positions[static_cast<std::size_t>(k)];
   for (int j : dof_ancestors_[static_cast<std::size_t>(k)]) {
     const Vec3 arm = pk - fk.positions[static_cast<std::size_t>(j)];
-    const int col = dof_of_joint_[static_cast<std::size_t>(j)];
+    const int col = energy_.dof_of_joint[static_cast<std::size_t>(j)];
     if (j == 0) {
       blocks_[static_cast<std::size_t>(n++)] = {col, -s * skew(arm)};
     } else {
@@ -227,180 +235,96 @@ void Retargeter::accumulate(const Eigen::Vector3d& r, int rows, int nblocks) {
 
 double Retargeter::evaluate(const body::Pose& pose, body::FkState* fk, bool jac) {
   body::forward_kinematics(skeleton_, pose, fk);
-  const EnergyWeights& w = options_.weights;
-  double cost = 0.0;
   if (jac) {
     h_.setZero();
     g_.setZero();
   }
-  const std::size_t nr = roles_.joint.size();
-  // Ep (Eq. 4).
-  for (std::size_t r = 0; r < nr; ++r) {
-    const int k = roles_.joint[r];
-    if (k < 0) continue;
-    const double s = std::sqrt(w.position * alpha_[r]) / options_.length_unit_m;
-    const Vec3 res = s * (fk->positions[static_cast<std::size_t>(k)] - targets_[r]);
-    cost += 0.5 * res.squaredNorm();
-    if (jac) {
-      int nb = 0;
-      position_blocks(*fk, k, s, &nb);
-      accumulate(res, 3, nb);
-    }
-  }
-  // Ed (Eq. 5).
-  if (w.direction > 0) {
-    const double s = std::sqrt(w.direction);
-    for (std::size_t r = 0; r < nr; ++r) {
-      if (bone_length_[r] <= 0) continue;
-      const int k = roles_.joint[r];
-      const int pk = roles_.joint[static_cast<std::size_t>(roles_.parent_role[r])];
-      const Vec3 d = (fk->positions[static_cast<std::size_t>(k)] -
-                      fk->positions[static_cast<std::size_t>(pk)]) /
-                     bone_length_[r];
-      const Vec3 res = (s * std::sqrt(dir_weight_[r])) * (d - person_dirs_[r]);
-      cost += 0.5 * res.squaredNorm();
-      if (jac) {
-        int nb = 0;
-        for (int j : dof_ancestors_[static_cast<std::size_t>(k)]) {
-          const Eigen::Matrix3d a =
-              j == 0 ? Eigen::Matrix3d::Identity()
-                     : fk->rotations[static_cast<std::size_t>(skeleton_.parent(j))];
-          blocks_[static_cast<std::size_t>(nb++)] = {
-              dof_of_joint_[static_cast<std::size_t>(j)],
-              -(s * std::sqrt(dir_weight_[r])) * skew(d) * a};
-        }
-        accumulate(res, 3, nb);
+  double cost = 0.0;
+  energy_.residuals<double>(fk->positions.data(), pose.local_rotations.data(), pose.root_position,
+                            [&](const Residual& d, const Vec3& res) {
+                              cost += 0.5 * res.squaredNorm();
+                              if (jac) add_jacobian(*fk, d, res);
+                            });
+  return cost;
+}
+
+// Each residual's Jacobian with respect to the solver's DoF (root translation, then the rotation
+// vector δ of each DoF joint, q ← exp(δ)·q), accumulated into JᵀJ and Jᵀr.
+void Retargeter::add_jacobian(const body::FkState& fk, const Residual& d, const Vec3& res) {
+  const double s = d.scale;
+  int nb = 0;
+  switch (d.term) {
+    case Term::kPosition:  // ∂p_k/∂δ_j = −[p_k − p_j]× R_parent(j)
+      position_blocks(fk, d.joint, s, &nb);
+      break;
+    case Term::kDirection:  // d = (p_k − p_parent) / L moves with every DoF joint above k
+      for (int j : dof_ancestors_[static_cast<std::size_t>(d.joint)]) {
+        const Eigen::Matrix3d a = j == 0
+                                      ? Eigen::Matrix3d::Identity()
+                                      : fk.rotations[static_cast<std::size_t>(skeleton_.parent(j))];
+        blocks_[static_cast<std::size_t>(nb++)] = {
+            energy_.dof_of_joint[static_cast<std::size_t>(j)], -s * skew(d.vec) * a};
       }
+      break;
+    case Term::kRotation:  // log(exp(δ)·c) ≈ log c + J_l⁻¹(log c)·δ
+      blocks_[static_cast<std::size_t>(nb++)] = {
+          energy_.dof_of_joint[static_cast<std::size_t>(d.joint)],
+          s * left_jacobian_inverse(d.vec)};
+      break;
+    case Term::kTranslation:
+      blocks_[static_cast<std::size_t>(nb++)] = {0, s * Eigen::Matrix3d::Identity()};
+      break;
+    case Term::kLimit: {  // ∂|φ|/∂δ = φᵀ/|φ| (to first order, as J_l⁻¹ keeps |φ|'s direction)
+      Eigen::Matrix3d row = Eigen::Matrix3d::Zero();
+      row.row(0) = s * d.vec.transpose() / d.vec.norm();
+      blocks_[static_cast<std::size_t>(nb++)] = {
+          energy_.dof_of_joint[static_cast<std::size_t>(d.joint)], row};
+      break;
     }
-  }
-  // Eθ (Eq. 6, or the identity-preserving form; see the header).
-  if (has_history_ && w.smoothness > 0) {
-    const double s = std::sqrt(w.smoothness);
-    for (int j = 0; j < skeleton_.num_joints(); ++j) {
-      const int col = dof_of_joint_[static_cast<std::size_t>(j)];
-      if (col < 0) continue;
-      const Eigen::Vector3d phi = body::so3_log(pose.local_rotations[static_cast<std::size_t>(j)] *
-                                                expected_[static_cast<std::size_t>(j)].conjugate());
-      const Vec3 res = s * phi;
-      cost += 0.5 * res.squaredNorm();
-      if (jac) {
-        blocks_[0] = {col, s * left_jacobian_inverse(phi)};
-        accumulate(res, 3, 1);
-      }
-    }
-    const double st = s * options_.root_translation_smoothness / options_.length_unit_m;
-    const Vec3 res = st * (pose.root_position - expected_root_);
-    cost += 0.5 * res.squaredNorm();
-    if (jac) {
-      blocks_[0] = {0, st * Eigen::Matrix3d::Identity()};
-      accumulate(res, 3, 1);
-    }
-  }
-  // Joint limits: a soft barrier beyond max(limit, the person's own angle).
-  if (options_.limit_weight > 0) {
-    const double s = std::sqrt(options_.limit_weight);
-    for (std::size_t r = 0; r < nr; ++r) {
-      const int k = roles_.joint[r];
-      if (k <= 0 || roles_.limit_rad[r] >= std::numbers::pi) continue;
-      const Eigen::Vector3d phi = body::so3_log(pose.local_rotations[static_cast<std::size_t>(k)]);
-      const double theta = phi.norm();
-      const double bound = std::max(roles_.limit_rad[r], person_angle_[r]);
-      if (theta <= bound) continue;
-      const double res = s * (theta - bound);
-      cost += 0.5 * res * res;
-      if (jac) {
-        Eigen::Matrix3d jrow = Eigen::Matrix3d::Zero();
-        jrow.row(0) = s * phi.transpose() / theta;
-        blocks_[0] = {dof_of_joint_[static_cast<std::size_t>(k)], jrow};
-        accumulate(Eigen::Vector3d(res, 0, 0), 1, 1);
-      }
-    }
-  }
-  // No penetration: a one-sided penalty on every joint of the skeleton (fingers and toes too)
-  // and on points along the role bones inside the raw target.
-  if (target_field_ != nullptr && options_.penetration_weight > 0) {
-    const double s = std::sqrt(options_.penetration_weight) / options_.length_unit_m;
-    // One sample: x fixed in the frame of joint k's parent, with the margin `radius`.
-    auto sample = [&](const Vec3& x, int k, double radius) {
-      Vec3 g;
-      const double d = target_field_->value(x, &g);
-      if (d >= radius) return;
-      const double res = s * (radius - d);
-      cost += 0.5 * res * res;
-      if (!jac) return;
-      // ∂x/∂ω_j = −[x − p_j]× R_parent(j) for every DoF joint above k (x moves rigidly with
-      // k's parent); the residual's row is −s ∇dᵀ ∂x.
-      const Eigen::RowVector3d row = -s * g.transpose();
-      int nb = 0;
+    case Term::kPenetration: {
+      // The sample x moves rigidly with k's parent: ∂x/∂δ_j = −[x − p_j]× R_parent(j) for every
+      // DoF joint above k; the residual's row is −s ∇dᵀ ∂x.
+      const Eigen::RowVector3d row = -s * d.grad.transpose();
       Eigen::Matrix3d jb = Eigen::Matrix3d::Zero();
       jb.row(0) = row;
       blocks_[static_cast<std::size_t>(nb++)] = {0, jb};
-      for (int j : dof_ancestors_[static_cast<std::size_t>(k)]) {
-        const Vec3 arm = x - fk->positions[static_cast<std::size_t>(j)];
+      for (int j : dof_ancestors_[static_cast<std::size_t>(d.joint)]) {
+        const Vec3 arm = d.vec - fk.positions[static_cast<std::size_t>(j)];
         const Eigen::Matrix3d dx =
             j == 0 ? Eigen::Matrix3d(-skew(arm))
                    : Eigen::Matrix3d(-skew(arm) *
-                                     fk->rotations[static_cast<std::size_t>(skeleton_.parent(j))]);
+                                     fk.rotations[static_cast<std::size_t>(skeleton_.parent(j))]);
         jb.setZero();
         jb.row(0) = row * dx;
-        blocks_[static_cast<std::size_t>(nb++)] = {dof_of_joint_[static_cast<std::size_t>(j)], jb};
+        blocks_[static_cast<std::size_t>(nb++)] = {
+            energy_.dof_of_joint[static_cast<std::size_t>(j)], jb};
       }
-      accumulate(Eigen::Vector3d(res, 0, 0), 1, nb);
-    };
-    // Joints in contact keep the distance the contact rule gives them (a fingertip 3 mm from
-    // the glass): the margin applies as far as a joint is free.
-    for (int k = 0; k < skeleton_.num_joints(); ++k) {
-      const int r = role_of_joint_[static_cast<std::size_t>(k)];
-      const double contact = r >= 0 ? strength_[static_cast<std::size_t>(r)] : 0.0;
-      sample(fk->positions[static_cast<std::size_t>(k)], k,
-             (1.0 - contact) * joint_margin_[static_cast<std::size_t>(k)]);
+      break;
     }
-    for (std::size_t r = 0; r < nr; ++r) {
-      if (bone_length_[r] <= 0) continue;
-      const int k = roles_.joint[r];
-      const std::size_t pr = static_cast<std::size_t>(roles_.parent_role[r]);
-      const Vec3& pa = fk->positions[static_cast<std::size_t>(roles_.joint[pr])];
-      const Vec3& pb = fk->positions[static_cast<std::size_t>(k)];
-      const double free = 1.0 - std::max(strength_[r], strength_[pr]);
-      sample(pa + (pb - pa) / 3.0, k, free * bone_margin_[r][0]);
-      sample(pa + 2.0 * (pb - pa) / 3.0, k, free * bone_margin_[r][1]);
-    }
-  }
-  // Eb (Eq. 7).
-  if (balance_active_) {
-    const Vec3 c = body::center_of_mass(mass_, fk->positions);
-    Eigen::Vector2d closest;
-    const double sd =
-        geo::signed_distance_to_convex(hull_, Eigen::Vector2d(c.x(), c.z()), &closest);
-    if (sd > 0) {
-      const double s = std::sqrt(w.balance * options_.balance_stiffness * balance_scale_) /
-                       options_.length_unit_m;
-      const double res = s * sd;
-      cost += 0.5 * res * res;
-      if (jac) {
-        const Eigen::Vector2d n = (Eigen::Vector2d(c.x(), c.z()) - closest) / sd;
-        jcom_.setZero();
-        for (const body::Segment& seg : mass_.segments) {
-          for (int end = 0; end < 2; ++end) {
-            const int k = end == 0 ? seg.joint : seg.end_joint;
-            const double wk = seg.mass_fraction *
-                              (end == 0 ? 1.0 - seg.com_fraction : seg.com_fraction) /
-                              mass_.total_fraction;
-            if (wk == 0.0) continue;
-            int nb = 0;
-            position_blocks(*fk, k, wk, &nb);
-            for (int b = 0; b < nb; ++b)
-              jcom_.middleCols<3>(blocks_[static_cast<std::size_t>(b)].col) +=
-                  blocks_[static_cast<std::size_t>(b)].j;
-          }
+    case Term::kBalance: {
+      // The CoM's Jacobian from the mass model's segment ends; the residual's row is s nᵀ ∂c.
+      jcom_.setZero();
+      for (const body::Segment& seg : mass_.segments) {
+        for (int end = 0; end < 2; ++end) {
+          const int k = end == 0 ? seg.joint : seg.end_joint;
+          const double wk = seg.mass_fraction *
+                            (end == 0 ? 1.0 - seg.com_fraction : seg.com_fraction) /
+                            mass_.total_fraction;
+          if (wk == 0.0) continue;
+          int n = 0;
+          position_blocks(fk, k, wk, &n);
+          for (int b = 0; b < n; ++b)
+            jcom_.middleCols<3>(blocks_[static_cast<std::size_t>(b)].col) +=
+                blocks_[static_cast<std::size_t>(b)].j;
         }
-        com_row_.noalias() = s * (n.x() * jcom_.row(0) + n.y() * jcom_.row(2)).transpose();
-        h_.noalias() += com_row_ * com_row_.transpose();
-        g_.noalias() += res * com_row_;
       }
+      com_row_.noalias() = s * (d.vec.x() * jcom_.row(0) + d.vec.z() * jcom_.row(2)).transpose();
+      h_.noalias() += com_row_ * com_row_.transpose();
+      g_.noalias() += res.x() * com_row_;
+      return;
     }
   }
-  return cost;
+  accumulate(res, d.rows, nb);
 }
 
 double Retargeter::cost_and_gradient(const body::Pose& pose, Eigen::VectorXd* gradient) {
@@ -413,7 +337,7 @@ void Retargeter::apply_step(const Eigen::VectorXd& delta, const body::Pose& from
                             body::Pose* to) const {
   to->root_position = from.root_position + delta.segment<3>(0);
   for (int j = 0; j < skeleton_.num_joints(); ++j) {
-    const int col = dof_of_joint_[static_cast<std::size_t>(j)];
+    const int col = energy_.dof_of_joint[static_cast<std::size_t>(j)];
     const auto i = static_cast<std::size_t>(j);
     if (col < 0) {
       to->local_rotations[i] = from.local_rotations[i];
@@ -443,10 +367,10 @@ Status Retargeter::step(const body::Pose& person, body::Pose* avatar, FrameStats
   body::forward_kinematics(skeleton_, pose_, &person_fk_);
 
   // Contacts of the person with the source object and the floor; Ep weights.
-  hull_points_.clear();
+  person_support_.clear();
   for (std::size_t r = 0; r < nr; ++r) {
     const int k = roles_.joint[r];
-    alpha_[r] = options_.other_weight;
+    energy_.alpha[r] = options_.other_weight;
     if (k < 0) continue;
     const Vec3& p = person_fk_.positions[static_cast<std::size_t>(k)];
     double d_object = std::numeric_limits<double>::infinity();
@@ -460,15 +384,16 @@ Status Retargeter::step(const body::Pose& person, body::Pose* avatar, FrameStats
     const bool contact = d < options_.contact_distance_m;
     // Contact strength: 1 in contact, falling to 0 over the posture band beyond it, so that
     // weights and targets hand over smoothly as a joint leaves the surface.
-    strength_[r] = options_.posture.enabled ? posture_.strength(d, options_.contact_distance_m)
-                                            : (contact ? 1.0 : 0.0);
+    energy_.strength[r] = options_.posture.enabled
+                              ? posture_.strength(d, options_.contact_distance_m)
+                              : (contact ? 1.0 : 0.0);
     // The floor wins over the object: a foot beside a chair leg stands on the floor (its
     // height kept), not at its offset from the leg, which the map stretches with the chair.
-    contact_kind_[r] = strength_[r] <= 0
+    contact_kind_[r] = energy_.strength[r] <= 0
                            ? 0
                            : (d_floor < options_.contact_distance_m || d_floor <= d_object ? 2 : 1);
     if (contact) local.contacts |= 1u << r;
-    if (contact) hull_points_.emplace_back(p.x(), p.z());
+    if (contact) person_support_.add(p);
   }
   // Penetration margins: the person's clearance from the raw source at each sample, within
   // [penetration_radius_m, its capsule] (see RetargetOptions::penetration_weight).
@@ -481,35 +406,33 @@ Status Retargeter::step(const body::Pose& person, body::Pose* avatar, FrameStats
     };
     for (int k = 0; k < skeleton_.num_joints(); ++k) {
       const std::size_t kk = static_cast<std::size_t>(k);
-      joint_margin_[kk] = clearance(person_fk_.positions[kk], joint_capsule_[kk]);
+      energy_.joint_margin[kk] = clearance(person_fk_.positions[kk], joint_capsule_[kk]);
     }
     for (std::size_t r = 0; r < nr; ++r) {
-      if (bone_length_[r] <= 0) continue;
+      if (energy_.bone_length[r] <= 0) continue;
       const std::size_t pr = static_cast<std::size_t>(roles_.parent_role[r]);
       const Vec3& pa = person_fk_.positions[static_cast<std::size_t>(roles_.joint[pr])];
       const Vec3& pb = person_fk_.positions[static_cast<std::size_t>(roles_.joint[r])];
-      bone_margin_[r][0] = clearance(pa + (pb - pa) / 3.0, bone_capsule_[r]);
-      bone_margin_[r][1] = clearance(pa + 2.0 * (pb - pa) / 3.0, bone_capsule_[r]);
+      energy_.bone_margin[r][0] = clearance(pa + (pb - pa) / 3.0, bone_capsule_[r]);
+      energy_.bone_margin[r][1] = clearance(pa + 2.0 * (pb - pa) / 3.0, bone_capsule_[r]);
     }
   }
   // Bridges (posture.h): interior joints of short chains between contacts are no anchors.
-  posture_.bridges(strength_, contact_kind_, &anchor_, &dir_weight_);
+  posture_.bridges(energy_.strength, contact_kind_, &anchor_, &energy_.dir_weight);
   for (std::size_t r = 0; r < nr; ++r) {
-    alpha_[r] = roles_.end_effector[r]
-                    ? options_.end_effector_weight
-                    : options_.other_weight +
-                          anchor_[r] * (options_.end_effector_weight - options_.other_weight);
+    energy_.alpha[r] = roles_.end_effector[r]
+                           ? options_.end_effector_weight
+                           : options_.other_weight + anchor_[r] * (options_.end_effector_weight -
+                                                                   options_.other_weight);
   }
   // Is the person statically balanced?
-  balance_active_ = false;
-  if (roles_.smpl && !hull_points_.empty()) {
-    geo::convex_hull_2d(&hull_points_, &hull_);
-    const Vec3 c = body::center_of_mass(mass_, person_fk_.positions);
+  energy_.balance = false;
+  if (roles_.smpl && !person_support_.empty()) {
+    person_support_.build();
     local.person_balanced =
-        geo::signed_distance_to_convex(hull_, Eigen::Vector2d(c.x(), c.z())) <= 0.0;
+        person_support_.supports(body::center_of_mass(mass_, person_fk_.positions));
   }
   // Map every role joint through f_M (identity without a map).
-  hull_points_.clear();
   for (std::size_t r = 0; r < nr; ++r) {
     const int k = roles_.joint[r];
     if (k < 0) continue;
@@ -517,53 +440,60 @@ Status Retargeter::step(const body::Pose& person, body::Pose* avatar, FrameStats
     role_person_[r] = p;
     if (map_) {
       const map::MappedPoint m = map_->map_point(p, &hints_[r]);
-      targets_[r] = m.p_in_target;
+      energy_.targets[r] = m.p_in_target;
       regions_[r] = m.region;
-      const Vec3 mapped = targets_[r];
+      const Vec3 mapped = energy_.targets[r];
       if (contact_kind_[r] == 1) {
         // The person's offset from the corresponding point of I2, on the raw target where the
         // map has its fields (contacts.h).
         if (auto t = object_contact_target(contact_surfaces_, surface_hits_[r], p))
-          targets_[r] = *t;
+          energy_.targets[r] = *t;
       } else if (contact_kind_[r] == 2) {
-        targets_[r].y() = p.y();  // keep the height above the floor
+        energy_.targets[r].y() = p.y();  // keep the height above the floor
       }
-      targets_[r] = mapped + strength_[r] * (targets_[r] - mapped);
+      energy_.targets[r] = mapped + energy_.strength[r] * (energy_.targets[r] - mapped);
     } else {
-      targets_[r] = p;
+      energy_.targets[r] = p;
     }
-    near_[r] = targets_[r];
-    person_angle_[r] = body::so3_log(pose_.local_rotations[static_cast<std::size_t>(k)]).norm();
-    if (bone_length_[r] > 0) {
+    near_[r] = energy_.targets[r];
+    energy_.person_angle[r] =
+        body::so3_log(pose_.local_rotations[static_cast<std::size_t>(k)]).norm();
+    if (energy_.bone_length[r] > 0) {
       const int pk = roles_.joint[static_cast<std::size_t>(roles_.parent_role[r])];
-      person_dirs_[r] = (p - person_fk_.positions[static_cast<std::size_t>(pk)]) / bone_length_[r];
+      energy_.directions[r] =
+          (p - person_fk_.positions[static_cast<std::size_t>(pk)]) / energy_.bone_length[r];
     }
   }
   // Posture: free joints ride with the contact-driven ones (posture.h).
-  posture_.ride(role_person_, near_, anchor_, &targets_);
+  posture_.ride(role_person_, near_, anchor_, &energy_.targets);
+  // The avatar's support polygon: the same contacts' targets (balance.h).
+  avatar_support_.clear();
   for (std::size_t r = 0; r < nr; ++r) {
     if (roles_.joint[r] >= 0 && (local.contacts & (1u << r)))
-      hull_points_.emplace_back(targets_[r].x(), targets_[r].z());
+      avatar_support_.add(energy_.targets[r]);
   }
-  if (local.person_balanced && options_.weights.balance > 0 && !hull_points_.empty()) {
-    geo::convex_hull_2d(&hull_points_, &hull_);
-    balance_active_ = true;
-    balance_scale_ = 0.0;
+  avatar_support_.build();
+  if (local.person_balanced && options_.weights.balance > 0 && !avatar_support_.empty()) {
+    energy_.balance = true;
+    energy_.balance_scale = 0.0;
     for (std::size_t r = 0; r < nr; ++r) {
-      if (roles_.joint[r] >= 0) balance_scale_ += options_.weights.position * alpha_[r];
+      if (roles_.joint[r] >= 0)
+        energy_.balance_scale += options_.weights.position * energy_.alpha[r];
     }
   }
   // Eθ's expected rotations.
+  energy_.smooth = has_history_;
   if (has_history_) {
     for (int j = 0; j < skeleton_.num_joints(); ++j) {
       const auto i = static_cast<std::size_t>(j);
-      if (dof_of_joint_[i] < 0) continue;
-      expected_[i] = options_.smoothness == SmoothnessForm::kPaper
-                         ? solved_prev_.local_rotations[i]
-                         : pose_.local_rotations[i] * person_prev_.local_rotations[i].conjugate() *
-                               solved_prev_.local_rotations[i];
+      if (energy_.dof_of_joint[i] < 0) continue;
+      energy_.expected[i] = options_.smoothness == SmoothnessForm::kPaper
+                                ? solved_prev_.local_rotations[i]
+                                : pose_.local_rotations[i] *
+                                      person_prev_.local_rotations[i].conjugate() *
+                                      solved_prev_.local_rotations[i];
     }
-    expected_root_ =
+    energy_.expected_root =
         options_.smoothness == SmoothnessForm::kPaper
             ? solved_prev_.root_position
             : Vec3(solved_prev_.root_position + (pose_.root_position - person_prev_.root_position));
@@ -575,9 +505,9 @@ Status Retargeter::step(const body::Pose& person, body::Pose* avatar, FrameStats
   if (has_history_ && options_.smoothness == SmoothnessForm::kFollowPerson) {
     for (int j = 0; j < skeleton_.num_joints(); ++j) {
       const auto i = static_cast<std::size_t>(j);
-      if (dof_of_joint_[i] >= 0) pose_.local_rotations[i] = expected_[i];
+      if (energy_.dof_of_joint[i] >= 0) pose_.local_rotations[i] = energy_.expected[i];
     }
-    pose_.root_position = expected_root_;
+    pose_.root_position = energy_.expected_root;
   }
   const LmSummary solve = lm_solver_.solve(*this, options_.lm, options_.max_iterations);
   local.initial_cost = solve.initial_cost;
@@ -601,10 +531,9 @@ Status Retargeter::step(const body::Pose& person, body::Pose* avatar, FrameStats
     } else {
       *avatar = reference_;
     }
-    if (local.person_balanced && roles_.smpl && !hull_.empty()) {
-      const Vec3 c = body::center_of_mass(mass_, fk_.positions);
+    if (local.person_balanced && roles_.smpl && !avatar_support_.empty()) {
       local.avatar_balanced =
-          geo::signed_distance_to_convex(hull_, Eigen::Vector2d(c.x(), c.z())) <= 1e-3;
+          avatar_support_.supports(body::center_of_mass(mass_, fk_.positions), 1e-3);
     }
     person_prev_ = person;
     for (auto& q : person_prev_.local_rotations) q.normalize();

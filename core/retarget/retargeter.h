@@ -27,6 +27,10 @@
 /// - Joint limits: a soft barrier on each joint's rotation angle beyond max(limit, the
 ///   person's own angle), so a limit never pulls a pose the person actually made.
 ///
+/// The residuals are written once in energies.h (FrameEnergy: the frame's constants, set by
+/// step()); evaluate() sums them and assembles each one's closed-form Jacobian from its
+/// descriptor (add_jacobian). Balance's support polygons are in balance.h.
+///
 /// Parameterization: 69 DoF for SMPL-22 (root translation + rotation, 3 per other role
 /// joint). The solver re-linearizes at its current pose each iteration and updates rotations
 /// multiplicatively, q ← exp(δ)·q, so it is free of gimbal lock and the Jacobians are
@@ -53,7 +57,9 @@
 #include "core/body/skeleton.h"
 #include "core/geometry/closest_point.h"
 #include "core/map/spatial_map.h"
+#include "core/retarget/balance.h"
 #include "core/retarget/contacts.h"
+#include "core/retarget/energies.h"
 #include "core/retarget/lm_solver.h"
 #include "core/retarget/options.h"
 #include "core/retarget/pair_model.h"
@@ -107,18 +113,19 @@ class Retargeter {
   /// Last frame's person joint positions (source frame), mapped targets and the avatar's
   /// solved (pre-follower) joint positions (target frame), per skeleton joint / per role.
   const std::vector<Vec3>& person_positions() const { return person_fk_.positions; }
-  const std::vector<Vec3>& targets() const { return targets_; }
+  const std::vector<Vec3>& targets() const { return energy_.targets; }
   const std::vector<Vec3>& avatar_positions() const { return fk_.positions; }
-  /// Last frame's constants of the energy, per role: Ep weight α and Ed's target direction.
-  const std::vector<double>& position_weights() const { return alpha_; }
-  const std::vector<Vec3>& direction_targets() const { return person_dirs_; }
-  const std::vector<double>& direction_weights() const { return dir_weight_; }
-  /// The last frame's contact strengths (per role), penetration margins of the joints (per
-  /// joint) and of the two samples on each role bone (per role), and the raw target's field
-  /// the penalty measures them against (null: none).
-  const std::vector<double>& contact_strengths() const { return strength_; }
-  const std::vector<double>& joint_margins() const { return joint_margin_; }
-  const std::vector<std::array<double, 2>>& bone_margins() const { return bone_margin_; }
+  /// Last frame's energy (energies.h): its constants per role (Ep weight α, Ed's target
+  /// directions and weights, contact strengths), the penetration margins of the joints and of
+  /// the two samples on each role bone, the raw target's field (null: none), and the
+  /// residuals, for diagnostics and the autodiff test.
+  const FrameEnergy& energy() const { return energy_; }
+  const std::vector<double>& position_weights() const { return energy_.alpha; }
+  const std::vector<Vec3>& direction_targets() const { return energy_.directions; }
+  const std::vector<double>& direction_weights() const { return energy_.dir_weight; }
+  const std::vector<double>& contact_strengths() const { return energy_.strength; }
+  const std::vector<double>& joint_margins() const { return energy_.joint_margin; }
+  const std::vector<std::array<double, 2>>& bone_margins() const { return energy_.bone_margin; }
   const geo::DistanceGrid* target_field() const { return target_field_; }
   const body::MassModel& mass_model() const { return mass_; }
 
@@ -139,6 +146,7 @@ class Retargeter {
     Eigen::Matrix3d j;
   };
   double evaluate(const body::Pose& pose, body::FkState* fk, bool with_jacobian);
+  void add_jacobian(const body::FkState& fk, const Residual& d, const Vec3& res);
   void accumulate(const Eigen::Vector3d& r, int rows, int nblocks);
   void position_blocks(const body::FkState& fk, int joint, double scale, int* nblocks);
   void apply_step(const Eigen::VectorXd& delta, const body::Pose& from, body::Pose* to) const;
@@ -166,10 +174,7 @@ class Retargeter {
   body::MassModel mass_;
 
   int num_dof_ = 0;
-  std::vector<int> dof_of_joint_;                // column offset of a joint's rotation, or -1
   std::vector<std::vector<int>> dof_ancestors_;  // per joint: DoF joints that move it
-  std::vector<double> bone_length_;              // per role: |p_r - p_parent_role| at rest
-  std::vector<int> role_of_joint_;               // per joint: its role, or -1
   std::vector<double> joint_capsule_;            // per joint: capsule radius (m)
   std::vector<double> bone_capsule_;             // per role: its bone's capsule radius (m)
 
@@ -178,30 +183,19 @@ class Retargeter {
   body::Pose pose_, candidate_, reference_;
   body::Pose person_prev_, solved_prev_, output_prev_;
   bool has_history_ = false;
-  std::vector<Vec3> targets_;
   std::vector<geo::ClosestPoint> surface_hits_;  // per role: closest point on I1 this frame
   std::vector<std::uint8_t> contact_kind_;       // per role: 0 none, 1 object, 2 floor
   std::vector<map::Region> regions_;
   std::vector<std::int32_t> hints_;
-  std::vector<double> alpha_;
-  std::vector<Vec3> person_dirs_;
   PostureModel posture_;
-  std::vector<double> strength_;      // per role: contact strength this frame (posture.h)
-  std::vector<double> anchor_;        // per role: strength left after bridges
-  std::vector<double> dir_weight_;    // per role: Ed weight factor of its bone
-  std::vector<Vec3> role_person_;     // per role: the person's joint
-  std::vector<Vec3> near_;            // per role: f_M / contact target before the posture
-  std::vector<double> joint_margin_;  // per joint: penetration margin this frame (m)
-  std::vector<std::array<double, 2>> bone_margin_;  // per role: its bone's samples' margins
-  std::vector<Eigen::Quaterniond> expected_;
-  Vec3 expected_root_ = Vec3::Zero();
-  std::vector<double> person_angle_;
-  std::vector<Eigen::Vector2d> hull_points_, hull_;
+  std::vector<double> anchor_;     // per role: strength left after bridges
+  std::vector<Vec3> role_person_;  // per role: the person's joint
+  std::vector<Vec3> near_;         // per role: f_M / contact target before the posture
   const geo::DistanceGrid* source_field_ = nullptr;  // raw source / target (from the map), or null
   const geo::DistanceGrid* target_field_ = nullptr;
-  ContactSurfaces contact_surfaces_;  // I1, I2 and the fields, for contacts.h
-  bool balance_active_ = false;
-  double balance_scale_ = 0.0;  // Σ λp·α of this frame (see balance_stiffness)
+  ContactSurfaces contact_surfaces_;                // I1, I2 and the fields, for contacts.h
+  FrameEnergy energy_;                              // Eq. 3: its constants and residuals
+  SupportPolygon person_support_, avatar_support_;  // balance.h
   Eigen::MatrixXd h_;
   Eigen::VectorXd g_, scaling_, com_row_;
   Eigen::Matrix<double, 3, Eigen::Dynamic> jcom_;

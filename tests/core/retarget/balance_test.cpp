@@ -1,6 +1,10 @@
 // Balance (Eq. 7, the paper's Fig. 6 situation): a balanced person whose mapped pose would
 // topple gets a balanced avatar.
+#include "core/retarget/balance.h"
+
 #include <gtest/gtest.h>
+
+#include <limits>
 
 #include "core/body/mass_model.h"
 #include "core/geometry/polygon_2d.h"
@@ -40,10 +44,44 @@ BalanceRun run(const std::shared_ptr<const map::SpatialMap>& map, const body::Mo
     geo::convex_hull_2d(&pts, &hull);
     const Vec3 c = body::center_of_mass(rt->mass_model(), rt->avatar_positions());
     const double sd = geo::signed_distance_to_convex(hull, Eigen::Vector2d(c.x(), c.z()));
+    // The retargeter's own verdict is on the avatar's polygon (balance.h), with or without Eb.
+    EXPECT_EQ(stats.avatar_balanced, sd <= 1e-3) << "CoM " << sd << " m outside";
     if (sd <= 0.005) ++r.balanced_avatar;
     r.worst_outside_m = std::max(r.worst_outside_m, sd);
   }
   return r;
+}
+
+TEST(SupportPolygon, KnownAnswers) {
+  SupportPolygon poly;
+  poly.reserve(8);
+  EXPECT_TRUE(poly.empty());
+  EXPECT_EQ(poly.signed_distance(Vec3::Zero()), std::numeric_limits<double>::infinity());
+  // A 1 m square on the ground from four contacts at different heights (only x, z count),
+  // plus one inside it that the hull drops.
+  for (const Vec3& p :
+       {Vec3(0, 0, 0), Vec3(1, 0.4, 0), Vec3(1, 0, 1), Vec3(0, 0.9, 1), Vec3(0.5, 0.2, 0.5)}) {
+    poly.add(p);
+  }
+  poly.build();
+  EXPECT_EQ(poly.hull().size(), 4u);
+  EXPECT_NEAR(poly.signed_distance(Vec3(0.5, 3.0, 0.5)), -0.5, 1e-12);
+  EXPECT_NEAR(poly.signed_distance(Vec3(0.5, 0.0, 0.1)), -0.1, 1e-12);
+  EXPECT_NEAR(poly.signed_distance(Vec3(1.3, 0.0, 0.5)), 0.3, 1e-12);
+  EXPECT_NEAR(poly.signed_distance(Vec3(-0.3, 0.0, -0.4)), 0.5, 1e-12);  // nearest a corner
+  EXPECT_TRUE(poly.supports(Vec3(0.9, 0, 0.9)));
+  EXPECT_FALSE(poly.supports(Vec3(1.002, 0, 0.5)));
+  EXPECT_TRUE(poly.supports(Vec3(1.002, 0, 0.5), 0.003));
+  // Two contacts: a segment, on which the CoM is supported and beside which it is not.
+  poly.clear();
+  poly.add(Vec3(0, 0, 0));
+  poly.add(Vec3(1, 0, 0));
+  poly.build();
+  EXPECT_NEAR(poly.signed_distance(Vec3(0.5, 1, 0)), 0.0, 1e-12);
+  EXPECT_NEAR(poly.signed_distance(Vec3(0.5, 1, 0.2)), 0.2, 1e-12);
+  poly.clear();
+  EXPECT_TRUE(poly.empty());
+  EXPECT_TRUE(poly.hull().empty());
 }
 
 // A tall pillar standing on the floor, and a copy sheared sideways (x' = x + 0.4 y): the space

@@ -15,6 +15,13 @@
 #include "tests/core/retarget/retarget_fixtures.h"
 
 namespace hoi::retarget {
+
+// The energy's value part over ceres::Jet (energies.h).
+template <int N>
+struct ValuePart<ceres::Jet<double, N>> {
+  static double of(const ceres::Jet<double, N>& x) { return x.a; }
+};
+
 namespace {
 
 using body::Pose;
@@ -34,23 +41,26 @@ double max_joint_error(const body::Skeleton& s, const Pose& a, const Pose& b) {
 
 // ---- Jacobians ------------------------------------------------------------------------
 
-// Ep + Ed + Eθ and the penetration penalty re-implemented over ceres::Jet as the autodiff oracle.
-// DoF layout as the solver's: root translation, root rotation, 3 per other role joint (SMPL
-// skeleton: joint i = role i, so column 3 + 3 i for i >= 0).
+// The frame's energy (core/retarget/energies.h, the solver's own code) over ceres::Jet at the
+// solver's DoF around `at`: root translation, then the rotation vector δ of each DoF joint
+// (columns from the energy's layout), q ← exp(δ)·q with exp to first order at δ = 0 (exact
+// derivative there), and forward kinematics written out here, independent of the solver's
+// closed-form Jacobians. `terms` counts the residuals of each term.
 template <typename T>
-T oracle_cost(const body::Skeleton& s, const Pose& at, const T* d, const Retargeter& rt,
-              const RetargetOptions& opt, const std::vector<double>& alpha,
-              const std::vector<Vec3>& person_dirs,
-              const std::vector<Eigen::Quaterniond>& expected) {
-  using V3 = Eigen::Matrix<T, 3, 1>;
-  using Q = Eigen::Quaternion<T>;
+T energy_over(const Retargeter& rt, const Pose& at, const T* d, std::array<int, 7>* terms) {
+  using V3 = Vec3T<T>;
+  using Q = QuatT<T>;
+  const body::Skeleton& s = rt.skeleton();
+  const FrameEnergy& energy = rt.energy();
   const int n = s.num_joints();
   std::vector<Q> local(static_cast<std::size_t>(n));
   for (int j = 0; j < n; ++j) {
-    // exp(δ) to first order at δ = 0 (exact derivative there): (1, δ/2), normalised.
-    const int c = 3 + 3 * j;
-    Q e(T(1.0), d[c] / T(2.0), d[c + 1] / T(2.0), d[c + 2] / T(2.0));
-    e.normalize();
+    const int c = energy.dof_of_joint[static_cast<std::size_t>(j)];
+    Q e = Q::Identity();
+    if (c >= 0) {
+      e = Q(T(1.0), d[c] / T(2.0), d[c + 1] / T(2.0), d[c + 2] / T(2.0));
+      e.normalize();
+    }
     local[static_cast<std::size_t>(j)] =
         e * at.local_rotations[static_cast<std::size_t>(j)].cast<T>();
   }
@@ -65,110 +75,51 @@ T oracle_cost(const body::Skeleton& s, const Pose& at, const T* d, const Retarge
         rot[p] * local[static_cast<std::size_t>(j)].toRotationMatrix();
   }
   T cost(0.0);
-  for (int r = 0; r < n; ++r) {
-    const V3 e =
-        pos[static_cast<std::size_t>(r)] - rt.targets()[static_cast<std::size_t>(r)].cast<T>();
-    cost += T(0.5 * opt.weights.position * alpha[static_cast<std::size_t>(r)] /
-              (opt.length_unit_m * opt.length_unit_m)) *
-            e.squaredNorm();
-    const int pr = body::smpl_parent(static_cast<Smpl>(r));
-    if (pr >= 0) {
-      const double len = (s.offset(r)).norm();
-      const V3 dir =
-          (pos[static_cast<std::size_t>(r)] - pos[static_cast<std::size_t>(pr)]) / T(len);
-      cost += T(0.5 * opt.weights.direction * rt.direction_weights()[static_cast<std::size_t>(r)]) *
-              (dir - person_dirs[static_cast<std::size_t>(r)].cast<T>()).squaredNorm();
-    }
-    // Eθ: log(q · expected⁻¹) to first order around δ = 0 is log(c) + J_l⁻¹(log c) δ; the
-    // oracle evaluates the exact log of the Jet quaternion instead.
-    const Q c = local[static_cast<std::size_t>(r)] *
-                expected[static_cast<std::size_t>(r)].cast<T>().conjugate();
-    const Q cc = c.w() < T(0.0) ? Q(-c.w(), -c.x(), -c.y(), -c.z()) : c;
-    const V3 v(cc.x(), cc.y(), cc.z());
-    const T sn = v.norm();
-    const V3 phi = v * (T(2.0) * atan2(sn, cc.w()) / sn);
-    cost += T(0.5 * opt.weights.smoothness) * phi.squaredNorm();
-  }
-  // No penetration: the raw target's field is trilinear, so to first order around the sample's
-  // value part d(x) = d(x₀) + ∇d(x₀)·(x − x₀), exact for its derivative.
-  const geo::DistanceGrid* field = rt.target_field();
-  if (field != nullptr && opt.penetration_weight > 0) {
-    const double w = opt.penetration_weight / (opt.length_unit_m * opt.length_unit_m);
-    auto sample = [&](const V3& x, double radius) {
-      Vec3 x0;
-      for (int i = 0; i < 3; ++i) x0[i] = x[i].a;  // the Jet's value part
-      Vec3 g;
-      const double d0 = field->value(x0, &g);
-      if (d0 >= radius) return;
-      const T dist = T(d0) + g.cast<T>().dot(x - x0.cast<T>());
-      cost += T(0.5 * w) * (T(radius) - dist) * (T(radius) - dist);
-    };
-    const auto& strength = rt.contact_strengths();
-    for (int k = 0; k < n; ++k) {
-      const auto i = static_cast<std::size_t>(k);
-      sample(pos[i], (1.0 - strength[i]) * rt.joint_margins()[i]);
-    }
-    for (int r = 1; r < n; ++r) {
-      const auto i = static_cast<std::size_t>(r);
-      const auto pr = static_cast<std::size_t>(body::smpl_parent(static_cast<Smpl>(r)));
-      const double free = 1.0 - std::max(strength[i], strength[pr]);
-      sample(pos[pr] + (pos[i] - pos[pr]) / T(3.0), free * rt.bone_margins()[i][0]);
-      sample(pos[pr] + T(2.0) * (pos[i] - pos[pr]) / T(3.0), free * rt.bone_margins()[i][1]);
-    }
-  }
+  energy.residuals<T>(pos.data(), local.data(), pos[0], [&](const Residual& r, const V3& res) {
+    cost += T(0.5) * res.squaredNorm();
+    ++(*terms)[static_cast<std::size_t>(r.term)];
+  });
   return cost;
 }
 
-TEST(RetargeterJacobian, GradientMatchesAutodiff) {
+TEST(RetargeterJacobian, GradientMatchesAutodiffOfTheEnergy) {
+  // Every term on: Ep, Ed, Eθ, limits, penetration, Eb.
   RetargetOptions opt;
-  opt.weights.balance = 0.0;
-  opt.limit_weight = 0.0;
-  opt.root_translation_smoothness = 0.0;
   opt.max_iterations = 2;  // leave the solve unconverged so gradients are not ~0
   auto rt = test::smpl_retargeter(test::chair_map(0.45, 0.38), opt);
+  ASSERT_NE(rt->target_field(), nullptr);
+  ASSERT_EQ(rt->num_dof(), 69);
   const body::Motion motion = assets::make_sit_down_motion();
   Pose out;
   std::mt19937 rng(5);
   std::normal_distribution<double> n(0.0, 0.3);
-  for (std::size_t f = 0; f < 60; f += 7) {
+  std::array<int, 7> terms{};
+  for (std::size_t f = 0; f < motion.frames.size(); f += 7) {
     ASSERT_TRUE(rt->step(motion.frames[f], &out).ok());
-    if (f == 0) continue;  // Eθ needs history: check frames after the first
-    // Evaluate at a perturbed pose, away from the optimum.
+    // Evaluate at a perturbed pose, away from the optimum; every other frame bent far (past
+    // the joint limits) with the CoM pushed off the support polygon (Eb) and the pelvis into
+    // the seat (penetration).
+    const bool far = (f / 7) % 2 == 0;
     Pose at = out;
-    for (auto& q : at.local_rotations)
-      q = (body::so3_exp(Vec3(n(rng), n(rng), n(rng))) * q).normalized();
-    at.root_position += Vec3(0.05, -0.03, 0.02);
+    for (auto& q : at.local_rotations) {
+      const double bend = far ? 3.0 : 1.0;
+      q = (body::so3_exp(bend * Vec3(n(rng), n(rng), n(rng))) * q).normalized();
+    }
+    at.root_position += far ? Vec3(0.3, -0.05, -0.2) : Vec3(0.05, -0.03, 0.02);
     Eigen::VectorXd g;
     const double cost = rt->cost_and_gradient(at, &g);
-    // Rebuild the frame's constants as the solver sees them.
-    const body::Skeleton& s = rt->skeleton();
-    // The frame's constants (α, Ed's directions) as the retargeter set them; their rules are
-    // tested in posture_test and below.
-    const std::vector<double> alpha = rt->position_weights();
-    const std::vector<Vec3> dirs = rt->direction_targets();
-    // Expected rotations of the identity-preserving Eθ: q_p · q_p,prev⁻¹ · q_solved,prev.
-    std::vector<Eigen::Quaterniond> expected(22);
-    const Pose& prev_person = motion.frames[f - 7];
-    // rt2's previous solved pose: re-run to f - 7 and take its output (follow = 1).
-    auto rt3 = test::smpl_retargeter(test::chair_map(0.45, 0.38), opt);
-    Pose prev_solved;
-    for (std::size_t k = 0; k + 7 <= f; k += 7)
-      ASSERT_TRUE(rt3->step(motion.frames[k], &prev_solved).ok());
-    for (int j = 0; j < 22; ++j) {
-      const auto i = static_cast<std::size_t>(j);
-      expected[i] = motion.frames[f].local_rotations[i] *
-                    prev_person.local_rotations[i].conjugate() * prev_solved.local_rotations[i];
-    }
     using Jet = ceres::Jet<double, 69>;
     std::array<Jet, 69> d;
     for (int k = 0; k < 69; ++k) d[static_cast<std::size_t>(k)] = Jet(0.0, k);
-    const Jet e = oracle_cost(s, at, d.data(), *rt, opt, alpha, dirs, expected);
-    EXPECT_NEAR(cost, e.a, 1e-9 * (1 + e.a)) << "frame " << f;
+    const Jet e = energy_over(*rt, at, d.data(), &terms);
+    EXPECT_NEAR(cost, e.a, 1e-12 * (1 + e.a)) << "frame " << f;
     ASSERT_EQ(g.size(), 69);
     for (int k = 0; k < 69; ++k) {
       EXPECT_NEAR(g[k], e.v[k], 1e-7 * (1 + std::abs(e.v[k]))) << "frame " << f << " dof " << k;
     }
   }
+  // Every term took part somewhere.
+  for (std::size_t t = 0; t < terms.size(); ++t) EXPECT_GT(terms[t], 0) << "term " << t;
 }
 
 TEST(RetargeterJacobian, FullGradientMatchesFiniteDifferences) {
