@@ -27,16 +27,18 @@
 
 namespace hoi::assets {
 
-/// Shape parameters; every length in metres, every position horizontal or above the floor.
+/// Shape parameters; every length in metres, every position horizontal or above the floor. The
+/// defaults fit the 1.75 m SMPL body of the riding motion (knee bent about 25° at the bottom of
+/// the pedal stroke).
 struct BikeParams {
   double wheel_radius_m = 0.34;      ///< outer radius of both wheels
   double bb_drop_m = 0.07;           ///< crank centre below the hubs
   double chainstay_m = 0.42;         ///< rear hub behind the crank centre
   double front_centre_m = 0.60;      ///< front hub in front of the crank centre
-  double saddle_height_m = 0.95;     ///< top of the saddle above the floor
+  double saddle_height_m = 0.86;     ///< top of the saddle above the floor
   double saddle_setback_m = 0.08;    ///< saddle centre behind the crank centre
-  double reach_m = 0.48;             ///< grip centres in front of the crank centre
-  double handlebar_height_m = 0.98;  ///< grip centres above the floor
+  double reach_m = 0.45;             ///< grip centres in front of the crank centre
+  double handlebar_height_m = 0.94;  ///< grip centres above the floor
   double handlebar_width_m = 0.58;   ///< grip centre to grip centre
   double crank_length_m = 0.17;      ///< crank axis to pedal axis
   double tube_m = 0.035;             ///< side of the square frame tubes

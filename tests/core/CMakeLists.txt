@@ -13,6 +13,7 @@ hoi_add_test(core_geometry_test
 
 hoi_add_test(core_assets_test
   SOURCES assets/bike_template_test.cpp assets/chair_template_test.cpp assets/glass_template_test.cpp
+    assets/ride_motion_test.cpp
   LIBS hoi::assets GTest::gmock)
 
 # map_file_test builds and edits raw hoi.v1 payloads, so it needs the generated protobuf code.
