@@ -49,9 +49,9 @@ class BoxTree {
         s[static_cast<std::size_t>((a + 2) % 3)] = sc;
         return at(s[0], s[1], s[2]);
       };
-      faces[static_cast<std::size_t>(2 * a)] =
+      faces[2 * static_cast<std::size_t>(a)] =
           add({corner(1, -1, -1), corner(1, 1, -1), corner(1, 1, 1), corner(1, -1, 1)});
-      faces[static_cast<std::size_t>(2 * a + 1)] =
+      faces[2 * static_cast<std::size_t>(a) + 1] =
           add({corner(-1, -1, -1), corner(-1, -1, 1), corner(-1, 1, 1), corner(-1, 1, -1)});
     }
     return faces;
@@ -239,7 +239,12 @@ constexpr double kPedalLength = 0.09;  // along z
 constexpr double kPedalThickness = 0.02;
 constexpr double kSpindle = 0.045;  // BB face to crank arm, along x
 constexpr double kPedalSpindle = 0.02;
-constexpr double kCollar = 0.008;  // a short box that squares or grows a section
+constexpr double kCollar = 0.008;
+// The built cranks lean this far from vertical (10°). The bike is static and its cranks are not:
+// a foot going round the crank circle passes where the built pedals are. Measured with the
+// riding motion (ride_motion_test): vertical cranks let the ankle graze the upper pedal (7.8 mm
+// deep), 20° lets the ball of the foot graze it (2.3 mm), 10° neither.
+constexpr double kCrankTilt = 0.17;  // a short box that squares or grows a section
 
 // The hub box at the end of a tube (the fork or the stay), centred on `hub`, and from its most
 // downward face a spoke straight down and the rim's foot, whose bottom face lies on the floor.
@@ -406,7 +411,8 @@ Result<Bike> make_bike(const BikeParams& p, const BikeTemplate& tmpl) {
                    0.5 * kSaddleLength);
     lm.saddle_top = tree.centre(saddle.top);
   }
-  // Spindle out along ±X, the crank arm (right forward, left back) with an end box whose outer
+  // Spindle out along ±X, the crank arm (right down, left up, leaning kCrankTilt) with an end
+  // box whose outer
   // side is centred on the pedal axis, the pedal spindle and the pedal.
   {
     const int left_face = tree.most(bb_box.sides, x);
@@ -421,16 +427,15 @@ Result<Bike> make_bike(const BikeParams& p, const BikeTemplate& tmpl) {
           tree.flare(s, kSpindle, Vec3::UnitY(), Vec3::UnitZ(), 0.5 * t, 0.5 * t);
       const BoxTree::Extrusion spindle = tree.extrude(
           collar.top, tree.centre(collar.top) + t * side * x, Eigen::Matrix3d::Identity());
-      const double ahead = side > 0 ? -1.0 : 1.0;
-      const int arm_face = tree.most(spindle.sides, ahead * Vec3::UnitZ());
+      // The arm leans kCrankTilt from vertical (left up and back, right down and forward).
+      const double up = side > 0 ? 1.0 : -1.0;
+      const Vec3 u = up * Vec3(0.0, std::cos(kCrankTilt), -std::sin(kCrankTilt));
+      const int arm_face = tree.most(spindle.sides, up * Vec3::UnitY());
       const Vec3 ac = tree.centre(arm_face);
-      const double l = p.crank_length_m;
-      const BoxTree::Extrusion arm =
-          tree.extrude(arm_face, Vec3(ac.x(), ac.y(), c.z() + ahead * (l - 0.5 * t)),
-                       Eigen::Matrix3d::Identity());
+      const Vec3 axle = Vec3(ac.x(), c.y(), c.z()) + p.crank_length_m * u;  // the pedal's axis
+      const BoxTree::Extrusion arm = tree.tube(arm_face, axle - 0.5 * t * u, 2);
       const BoxTree::Extrusion end =
-          tree.extrude(arm.top, Vec3(ac.x(), ac.y(), c.z() + ahead * (l + 0.5 * t)),
-                       Eigen::Matrix3d::Identity());
+          tree.extrude(arm.top, axle + 0.5 * t * u, Eigen::Matrix3d::Identity());
       const int out_face = tree.most(end.sides, side * x);
       const Vec3 oc = tree.centre(out_face);
       const BoxTree::Extrusion ps =
@@ -444,7 +449,9 @@ Result<Bike> make_bike(const BikeParams& p, const BikeTemplate& tmpl) {
       const Vec3 centre = 0.5 * (tree.centre(taper.top) + tree.centre(pedal.top));
       (side > 0 ? lm.left_pedal : lm.right_pedal) = centre + Vec3(0, 0.5 * kPedalThickness, 0);
       lm.pedal_x_m = std::abs(centre.x());
-      lm.crank_length_m = std::abs(centre.z() - c.z());
+      lm.pedal_top_m = 0.5 * kPedalThickness;
+      lm.crank_length_m = std::hypot(centre.y() - c.y(), centre.z() - c.z());
+      if (side < 0) lm.right_crank_angle_rad = std::atan2(centre.y() - c.y(), centre.z() - c.z());
     }
   }
   bike.mesh = tree.mesh(tmpl.resolution);

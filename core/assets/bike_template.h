@@ -62,11 +62,15 @@ struct BikeLandmarks {
   Vec3 right_grip = Vec3::Zero();
   double grip_radius_m = 0.0;        ///< half the grip's side
   Vec3 crank_centre = Vec3::Zero();  ///< on the bike's mid-plane (x = 0)
-  /// Centre of each pedal's top face with the cranks as built (right crank forward, left back).
+  /// Centre of each pedal's top face with the cranks as built (right crank down and 10° forward,
+  /// left up and 10° back).
   Vec3 left_pedal = Vec3::Zero();
   Vec3 right_pedal = Vec3::Zero();
   double crank_length_m = 0.0;
-  double pedal_x_m = 0.0;  ///< |x| of the pedals' centres
+  /// The right crank's angle as built, in the y-z plane (0 = +Z, π/2 = up).
+  double right_crank_angle_rad = 0.0;
+  double pedal_x_m = 0.0;    ///< |x| of the pedals' centres
+  double pedal_top_m = 0.0;  ///< a pedal's top above its axis (half its thickness)
 };
 
 struct Bike {

@@ -67,7 +67,8 @@ RideMotion make_ride_motion(const BikeLandmarks& bike, const RideParams& p) {
 
   for (int f = 0; f < frames; ++f) {
     const double time = f / p.fps;
-    const double crank = -omega * time;  // pedal angle in the y-z plane (0 = +Z), forwards
+    // The right pedal's angle in the y-z plane (0 = +Z, π/2 = up): down as built, then forwards.
+    const double crank = bike.right_crank_angle_rad - omega * time;
     body::Pose pose = body::Pose::rest(s);
     // Pelvis: hips over the saddle, swaying with the crank (towards the pedal going down).
     const double sway = p.sway_m * std::sin(crank);
@@ -125,13 +126,11 @@ RideMotion make_ride_motion(const BikeLandmarks& bike, const RideParams& p) {
       const Smpl ankle = side == 0 ? Smpl::kLeftAnkle : Smpl::kRightAnkle;
       const Smpl foot = side == 0 ? Smpl::kLeftFoot : Smpl::kRightFoot;
       const double sx = side == 0 ? 1.0 : -1.0;
-      // Left crank half a turn behind the right (built: right forward, left back).
+      // The left crank half a turn from the right.
       const double a = crank + (side == 0 ? std::numbers::pi : 0.0);
-      const Vec3 pedal =
-          bike.crank_centre + Vec3(sx * bike.pedal_x_m, 0.0, 0.0) +
-          bike.crank_length_m * Vec3(0.0, std::sin(a), std::cos(a)) +
-          Vec3(0.0, (side == 0 ? bike.left_pedal : bike.right_pedal).y() - bike.crank_centre.y(),
-               0.0);
+      const Vec3 pedal = bike.crank_centre + Vec3(sx * bike.pedal_x_m, 0.0, 0.0) +
+                         bike.crank_length_m * Vec3(0.0, std::sin(a), std::cos(a)) +
+                         Vec3(0.0, bike.pedal_top_m, 0.0);
       (side == 0 ? out.left_pedal : out.right_pedal).push_back(pedal);
       // Ankling: the heel drops a little on the downstroke, rises on the upstroke.
       const double pitch = 0.15 * std::cos(a);

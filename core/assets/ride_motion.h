@@ -41,7 +41,7 @@ struct RideMotion {
 };
 
 /// The motion; channels as the sit-down motion's (it can be written as BVH). The crank starts
-/// as the bike is built (right crank forward) and turns forwards.
+/// as the bike is built (BikeLandmarks::right_crank_angle_rad) and turns forwards.
 RideMotion make_ride_motion(const BikeLandmarks& bike, const RideParams& params = {});
 
 }  // namespace hoi::assets

@@ -1,14 +1,17 @@
-// `hoi-preprocess template chair|glass|sit-motion|grasp-motion`: procedural test objects and
-// scripted motions.
+// `hoi-preprocess template chair|glass|bike|sit-motion|grasp-motion|ride-motion`: procedural
+// test objects and scripted motions.
+#include <algorithm>
 #include <bit>
 #include <cstdint>
 #include <cstdio>
 #include <memory>
 #include <string>
 
+#include "core/assets/bike_template.h"
 #include "core/assets/chair_template.h"
 #include "core/assets/glass_template.h"
 #include "core/assets/grasp_motion.h"
+#include "core/assets/ride_motion.h"
 #include "core/assets/sit_motion.h"
 #include "preprocess/cli/command.h"
 #include "preprocess/mesh_io.h"
@@ -38,7 +41,64 @@ struct TemplateArgs {
   assets::GraspParams grasp;
   std::string grasp_out;
   double grasp_scale = 0.01;
+  assets::BikeParams bike;
+  assets::BikeTemplate bike_tmpl;
+  std::string bike_out;
+  assets::BikeParams ride_bike;
+  assets::RideParams ride;
+  std::string ride_out;
+  double ride_scale = 0.01;
 };
+
+void add_bike_options(CLI::App* c, assets::BikeParams* b) {
+  c->add_option("--wheel-radius", b->wheel_radius_m, "metres");
+  c->add_option("--bb-drop", b->bb_drop_m, "crank centre below the hubs, metres");
+  c->add_option("--chainstay", b->chainstay_m, "rear hub behind the crank centre, metres");
+  c->add_option("--front-centre", b->front_centre_m, "front hub ahead of the crank, metres");
+  c->add_option("--saddle-height", b->saddle_height_m, "saddle top above the floor, metres");
+  c->add_option("--saddle-setback", b->saddle_setback_m, "saddle centre behind the crank, metres");
+  c->add_option("--reach", b->reach_m, "grips ahead of the crank centre, metres");
+  c->add_option("--handlebar-height", b->handlebar_height_m, "grips above the floor, metres");
+  c->add_option("--handlebar-width", b->handlebar_width_m, "grip centre to grip centre, metres");
+  c->add_option("--crank-length", b->crank_length_m, "metres");
+  c->add_option("--tube", b->tube_m, "frame tube side, metres");
+}
+
+int run_bike(const TemplateArgs& a) {
+  auto bike = assets::make_bike(a.bike, a.bike_tmpl);
+  if (!bike.ok()) return fail(bike.status());
+  if (Status s = write_tri_mesh(a.bike_out, bike->mesh); !s.ok()) return fail(s);
+  const assets::BikeLandmarks& l = bike->landmarks;
+  std::printf(
+      "%s: %zu vertices, %zu triangles; saddle top (%.3f, %.3f, %.3f), grips (±%.3f, %.3f, "
+      "%.3f), crank centre (0, %.3f, %.3f), crank %.3f m\n",
+      a.bike_out.c_str(), bike->mesh.num_vertices(), bike->mesh.num_triangles(), l.saddle_top.x(),
+      l.saddle_top.y(), l.saddle_top.z(), l.left_grip.x(), l.left_grip.y(), l.left_grip.z(),
+      l.crank_centre.y(), l.crank_centre.z(), l.crank_length_m);
+  return 0;
+}
+
+int run_ride_motion(const TemplateArgs& a) {
+  auto bike = assets::make_bike(a.ride_bike, {.resolution = 0});
+  if (!bike.ok()) return fail(bike.status());
+  if (!(a.ride.seconds > 0 && a.ride.seconds <= 600 && a.ride.fps > 0 && a.ride.fps <= 240 &&
+        a.ride.cadence_rpm >= 0 && a.ride.cadence_rpm <= 200)) {
+    return fail(
+        invalid_argument("--seconds in (0, 600], --fps in (0, 240], --cadence in [0, 200]"));
+  }
+  const assets::RideMotion m = assets::make_ride_motion(bike->landmarks, a.ride);
+  double worst = 0.0;
+  for (double e : m.foot_error_m) worst = std::max(worst, e);
+  if (worst > 1e-6) {
+    return fail(invalid_argument("the pedals are out of the rider's reach on this bike (a foot " +
+                                 std::to_string(worst) +
+                                 " m from its pedal): lower the saddle or shorten the cranks"));
+  }
+  if (Status st = body::write_bvh(a.ride_out, m.motion, a.ride_scale); !st.ok()) return fail(st);
+  std::printf("%s: %zu frames at %.0f rpm, feet on the pedals, wrists %.3f m from the grips\n",
+              a.ride_out.c_str(), m.motion.frames.size(), a.ride.cadence_rpm, m.wrist_to_grip_m);
+  return 0;
+}
 
 int run_sit_motion(const TemplateArgs& a) {
   const body::Motion m = assets::make_sit_down_motion(a.sit);
@@ -107,13 +167,28 @@ Command add_template_command(CLI::App& app) {
   tgm->add_option("--slide", a->grasp.slide_m, "slide amplitude, metres");
   tgm->add_option("--frames", a->grasp.frames, "number of frames (30 fps)");
   tgm->add_option("--units", a->grasp_scale, "metres per BVH unit (default 0.01: centimetres)");
-  return {tmpl, [a, tc, tg, ts, tgm] {
+  auto* tb =
+      tmpl->add_subcommand("bike", "Parametric bicycle (same triangulation for all parameters)");
+  tb->add_option("--out", a->bike_out, "Output mesh file")->required();
+  add_bike_options(tb, &a->bike);
+  tb->add_option("--resolution", a->bike_tmpl.resolution, "Subdivision levels 0..2 (default 1)");
+  auto* tr = tmpl->add_subcommand(
+      "ride-motion", "Scripted SMPL-22 riding motion on a template bike (BVH; bike options)");
+  tr->add_option("--out", a->ride_out, "Output BVH file")->required();
+  add_bike_options(tr, &a->ride_bike);
+  tr->add_option("--cadence", a->ride.cadence_rpm, "crank turns per minute (default 70)");
+  tr->add_option("--seconds", a->ride.seconds, "length (default 3)");
+  tr->add_option("--fps", a->ride.fps, "frames per second (default 30)");
+  tr->add_option("--units", a->ride_scale, "metres per BVH unit (default 0.01: centimetres)");
+  return {tmpl, [a, tc, tg, ts, tgm, tb, tr] {
             if (tc->parsed())
               return write_template(assets::make_chair(a->chair, a->chair_tmpl), a->chair_out);
             if (tg->parsed())
               return write_template(assets::make_glass(a->glass, a->glass_tmpl), a->glass_out);
             if (ts->parsed()) return run_sit_motion(*a);
             if (tgm->parsed()) return run_grasp_motion(*a);
+            if (tb->parsed()) return run_bike(*a);
+            if (tr->parsed()) return run_ride_motion(*a);
             return 0;
           }};
 }

@@ -8,7 +8,10 @@
 #include <cstdlib>
 
 namespace hoi::test {
-inline bool run_known_bugs() { return std::getenv("HOI_RUN_KNOWN_BUGS") != nullptr; }
+// The tests never call setenv, so this getenv cannot race with one.
+inline bool run_known_bugs() {
+  return std::getenv("HOI_RUN_KNOWN_BUGS") != nullptr;  // NOLINT(concurrency-mt-unsafe)
+}
 }  // namespace hoi::test
 
 #define HOI_KNOWN_BUG(message)         \

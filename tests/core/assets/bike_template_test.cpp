@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <numbers>
 #include <random>
 
 #include "core/geometry/closest_point.h"
@@ -60,8 +61,18 @@ void expect_valid_bike(const Bike& bike, const BikeParams& p, const std::string&
   EXPECT_GT(l.left_grip.x(), 0.0);
   EXPECT_NEAR(l.crank_centre.y(), p.wheel_radius_m - p.bb_drop_m, 0.01);
   EXPECT_NEAR(l.crank_length_m, p.crank_length_m, 1e-9);
-  EXPECT_NEAR(l.right_pedal.z() - l.crank_centre.z(), p.crank_length_m, 1e-9);
-  EXPECT_NEAR(l.left_pedal.z() - l.crank_centre.z(), -p.crank_length_m, 1e-9);
+  // The cranks as built: opposite, the right one down and forward.
+  const Vec3 axis_offset(0, l.pedal_top_m, 0);
+  EXPECT_LT(
+      (l.right_pedal - axis_offset - l.crank_centre + l.left_pedal - axis_offset - l.crank_centre)
+          .tail<2>()
+          .norm(),
+      1e-9);
+  EXPECT_NEAR(std::hypot((l.right_pedal - l.crank_centre).y() - l.pedal_top_m,
+                         (l.right_pedal - l.crank_centre).z()),
+              p.crank_length_m, 1e-9);
+  EXPECT_LT(l.right_crank_angle_rad, -1.0);
+  EXPECT_GT(l.right_crank_angle_rad, -std::numbers::pi / 2);
   const geo::TriangleTree tree(mesh);
   for (const Vec3& q : {l.saddle_top, l.left_pedal, l.right_pedal}) {
     EXPECT_LT(tree.closest(q).distance, 1e-9) << q.transpose();

@@ -2,9 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <numbers>
 
 #include "core/body/joint_map.h"
+#include "core/geometry/closest_point.h"
+#include "core/geometry/winding_number.h"
 
 namespace hoi::assets {
 namespace {
@@ -38,6 +41,18 @@ void expect_rides(const BikeParams& bp, const RideParams& rp, const std::string&
   ASSERT_EQ(n, static_cast<std::size_t>(std::lround(rp.seconds * rp.fps)));
   ASSERT_EQ(ride.left_pedal.size(), n);
   const Joints j = positions(ride.motion);
+  // The rider touches the bike and enters it only where a foot going round the crank circle
+  // grazes a pedal built in one place (the bike is static; its cranks are not): at most 2 mm.
+  const geo::TriangleTree tree(bike->mesh);
+  double deepest = 0.0;
+  for (std::size_t f = 0; f < n; ++f) {
+    for (std::size_t k = 0; k < j.at[f].size(); ++k) {
+      if (geo::winding_number(bike->mesh, j.at[f][k]) > 0.5)
+        deepest = std::max(deepest, tree.closest(j.at[f][k]).distance);
+    }
+  }
+  std::printf("deepest joint inside the bike: %.2f mm\n", 1000 * deepest);
+  EXPECT_LT(deepest, 0.002);
   double turned = 0.0;
   for (std::size_t f = 0; f < n; ++f) {
     // The feet are on the pedals (the ball of the foot a sole above the pedal's top) ...
@@ -47,7 +62,7 @@ void expect_rides(const BikeParams& bp, const RideParams& rp, const std::string&
               1e-9);
     // ... and the pedals on the crank circle, half a turn apart.
     for (const Vec3& q : {ride.left_pedal[f], ride.right_pedal[f]}) {
-      const Vec3 r = q - l.crank_centre - Vec3(0, l.left_pedal.y() - l.crank_centre.y(), 0);
+      const Vec3 r = q - l.crank_centre - Vec3(0, l.pedal_top_m, 0);
       EXPECT_NEAR(std::hypot(r.y(), r.z()), l.crank_length_m, 1e-12);
       EXPECT_NEAR(std::abs(r.x()), l.pedal_x_m, 1e-12);
     }
@@ -69,7 +84,7 @@ void expect_rides(const BikeParams& bp, const RideParams& rp, const std::string&
     EXPECT_GT(at(j, f, Smpl::kHead).y(), at(j, f, Smpl::kNeck).y());
     if (f > 0) {
       auto angle = [&](const Vec3& q) {
-        const Vec3 r = q - l.crank_centre - Vec3(0, l.right_pedal.y() - l.crank_centre.y(), 0);
+        const Vec3 r = q - l.crank_centre - Vec3(0, l.pedal_top_m, 0);
         return std::atan2(r.y(), r.z());
       };
       turned += std::remainder(angle(ride.right_pedal[f]) - angle(ride.right_pedal[f - 1]),

@@ -1,4 +1,4 @@
-hoi_add_test(core_retarget_test SOURCES retargeter_test.cpp hand_glass_test.cpp balance_test.cpp raw_surface_test.cpp
+hoi_add_test(core_retarget_test SOURCES retargeter_test.cpp hand_glass_test.cpp balance_test.cpp raw_surface_test.cpp bike_test.cpp
   LIBS hoi::retarget hoi::assets hoi::preprocess)
 target_include_directories(core_retarget_test PRIVATE ${PROJECT_SOURCE_DIR})
 # Counts heap allocations around the per-frame call (replaces global operator new).
