@@ -13,7 +13,7 @@
 ///   and s_t·(root − r̂oot) for the root translation;
 /// - joint limits: s·(θ_k − max(limit, the person's own angle)) where positive;
 /// - no penetration: s·(m − d(x)) where the raw target's signed distance d(x) at a sample x (every
-///   joint; 1/3 and 2/3 along each role bone) is below its margin m;
+///   joint; 1/3 and 2/3 along each role bone) is below its margin m (margin());
 /// - Eb (Eq. 7): s·sd(c) where the CoM's ground projection c lies outside the support polygon
 ///   (sd > 0).
 ///
@@ -104,13 +104,26 @@ struct FrameEnergy {
   bool smooth = false;                       ///< Eθ on (there is a previous frame)
   std::vector<Eigen::Quaterniond> expected;  ///< per joint: Eθ's expected rotation
   Vec3 expected_root = Vec3::Zero();
-  std::vector<double> person_angle;                ///< per role: the person's joint angle (limits)
-  std::vector<double> strength;                    ///< per role: contact strength (posture.h)
-  std::vector<double> joint_margin;                ///< per joint: penetration margin (m)
-  std::vector<std::array<double, 2>> bone_margin;  ///< per role: its bone samples' margins
-  bool balance = false;                            ///< Eb on
-  double balance_scale = 0.0;                      ///< Σ λp·α (options.h balance_stiffness)
+  std::vector<double> person_angle;  ///< per role: the person's joint angle (limits)
+  std::vector<double> strength;      ///< per role: contact strength (posture.h)
+  /// Per joint, and per role for its bone's two samples: the person's clearance from the raw
+  /// source there, within [−penetration_radius_m, the capsule] (m); margin() makes the
+  /// penetration margin of it.
+  std::vector<double> joint_clearance;
+  std::vector<std::array<double, 2>> bone_clearance;
+  bool balance = false;        ///< Eb on
+  double balance_scale = 0.0;  ///< Σ λp·α (options.h balance_stiffness)
   const std::vector<Eigen::Vector2d>* support = nullptr;  ///< Eb's polygon (x, z)
+
+  /// The penetration margin of a sample with the person's clearance `c` and contact strength
+  /// `s`: free (s = 0), the person's clearance but at least penetration_radius_m; in contact
+  /// (s = 1), outside the surface, or as far inside as the person was (at most
+  /// penetration_radius_m: a graze within the fields' resolution, which the contact rule then
+  /// keeps instead of pushing the joint off its contact); linear between.
+  double margin(double c, double s) const {
+    const double floor = options->penetration_radius_m;
+    return (1.0 - s) * std::max(c, floor) + s * std::min(c, 0.0);
+  }
 
   /// Calls visit(const Residual&, const Vec3T<T>& r) for every nonzero residual at the pose
   /// with joint positions `p` (per skeleton joint), local rotations `q` and root position
@@ -207,7 +220,7 @@ void FrameEnergy::residuals(const Vec3T<T>* p, const QuatT<T>* q, const Vec3T<T>
     for (int k = 0; k < nj; ++k) {
       const int r = role_of_joint[static_cast<std::size_t>(k)];
       const double contact = r >= 0 ? strength[static_cast<std::size_t>(r)] : 0.0;
-      sample(p[k], k, (1.0 - contact) * joint_margin[static_cast<std::size_t>(k)]);
+      sample(p[k], k, margin(joint_clearance[static_cast<std::size_t>(k)], contact));
     }
     for (std::size_t r = 0; r < nr; ++r) {
       if (bone_length[r] <= 0) continue;
@@ -215,9 +228,9 @@ void FrameEnergy::residuals(const Vec3T<T>* p, const QuatT<T>* q, const Vec3T<T>
       const std::size_t pr = static_cast<std::size_t>(roles->parent_role[r]);
       const Vec3T<T>& a = p[roles->joint[pr]];
       const Vec3T<T>& b = p[k];
-      const double free = 1.0 - std::max(strength[r], strength[pr]);
-      sample(Vec3T<T>(a + (b - a) / T(3)), k, free * bone_margin[r][0]);
-      sample(Vec3T<T>(a + T(2) * (b - a) / T(3)), k, free * bone_margin[r][1]);
+      const double contact = std::max(strength[r], strength[pr]);
+      sample(Vec3T<T>(a + (b - a) / T(3)), k, margin(bone_clearance[r][0], contact));
+      sample(Vec3T<T>(a + T(2) * (b - a) / T(3)), k, margin(bone_clearance[r][1], contact));
     }
     d.rows = 3;
   }

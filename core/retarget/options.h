@@ -89,7 +89,9 @@ struct RetargetOptions {
   /// bone takes its child bones' largest, other joints penetration_radius_m). So a free thigh
   /// that cleared the old seat's front edge by 4 cm clears the new one by 4 cm, and flesh
   /// the person pressed against the object may be as close. A joint in contact, and its bone,
-  /// only keeps outside (margin × (1 − contact strength)): its distance is the contact rule's.
+  /// keeps outside, or as far inside as the person was up to penetration_radius_m (a graze the
+  /// fields cannot resolve; the person's own pose then meets every margin where the map is the
+  /// identity): its distance is the contact rule's. Between, by the contact strength.
   /// Without a raw source field the margin is penetration_radius_m.
   double penetration_weight = 100.0;
   double penetration_radius_m = 0.005;

@@ -145,8 +145,9 @@ Result<std::unique_ptr<Retargeter>> Retargeter::create(body::Skeleton skeleton, 
     }
     rt->joint_capsule_[static_cast<std::size_t>(k)] = radius;
   }
-  rt->energy_.joint_margin.assign(static_cast<std::size_t>(nj), options.penetration_radius_m);
-  rt->energy_.bone_margin.assign(nr, {options.penetration_radius_m, options.penetration_radius_m});
+  rt->energy_.joint_clearance.assign(static_cast<std::size_t>(nj), options.penetration_radius_m);
+  rt->energy_.bone_clearance.assign(nr,
+                                    {options.penetration_radius_m, options.penetration_radius_m});
 
   for (body::FkState* f : {&rt->person_fk_, &rt->fk_, &rt->candidate_fk_}) f->resize(nj);
   for (body::Pose* p : {&rt->pose_, &rt->candidate_, &rt->reference_, &rt->person_prev_,
@@ -395,26 +396,26 @@ Status Retargeter::step(const body::Pose& person, body::Pose* avatar, FrameStats
     if (contact) local.contacts |= 1u << r;
     if (contact) person_support_.add(p);
   }
-  // Penetration margins: the person's clearance from the raw source at each sample, within
-  // [penetration_radius_m, its capsule] (see RetargetOptions::penetration_weight).
+  // The person's clearance from the raw source at each penetration sample, within
+  // [−penetration_radius_m, its capsule]; the energy makes the margins of it (energies.h).
   if (target_field_ != nullptr && options_.penetration_weight > 0) {
     const double floor_m = options_.penetration_radius_m;
     auto clearance = [&](const Vec3& x, double capsule) {
       if (source_field_ == nullptr) return floor_m;
       const double d = source_field_->value(x);
-      return std::isfinite(d) ? std::clamp(d, floor_m, std::max(capsule, floor_m)) : floor_m;
+      return std::isfinite(d) ? std::clamp(d, -floor_m, std::max(capsule, floor_m)) : floor_m;
     };
     for (int k = 0; k < skeleton_.num_joints(); ++k) {
       const std::size_t kk = static_cast<std::size_t>(k);
-      energy_.joint_margin[kk] = clearance(person_fk_.positions[kk], joint_capsule_[kk]);
+      energy_.joint_clearance[kk] = clearance(person_fk_.positions[kk], joint_capsule_[kk]);
     }
     for (std::size_t r = 0; r < nr; ++r) {
       if (energy_.bone_length[r] <= 0) continue;
       const std::size_t pr = static_cast<std::size_t>(roles_.parent_role[r]);
       const Vec3& pa = person_fk_.positions[static_cast<std::size_t>(roles_.joint[pr])];
       const Vec3& pb = person_fk_.positions[static_cast<std::size_t>(roles_.joint[r])];
-      energy_.bone_margin[r][0] = clearance(pa + (pb - pa) / 3.0, bone_capsule_[r]);
-      energy_.bone_margin[r][1] = clearance(pa + 2.0 * (pb - pa) / 3.0, bone_capsule_[r]);
+      energy_.bone_clearance[r][0] = clearance(pa + (pb - pa) / 3.0, bone_capsule_[r]);
+      energy_.bone_clearance[r][1] = clearance(pa + 2.0 * (pb - pa) / 3.0, bone_capsule_[r]);
     }
   }
   // Bridges (posture.h): interior joints of short chains between contacts are no anchors.

@@ -116,16 +116,18 @@ class Retargeter {
   const std::vector<Vec3>& targets() const { return energy_.targets; }
   const std::vector<Vec3>& avatar_positions() const { return fk_.positions; }
   /// Last frame's energy (energies.h): its constants per role (Ep weight α, Ed's target
-  /// directions and weights, contact strengths), the penetration margins of the joints and of
-  /// the two samples on each role bone, the raw target's field (null: none), and the
-  /// residuals, for diagnostics and the autodiff test.
+  /// directions and weights, contact strengths), the person's clearances at the joints and at
+  /// the two samples on each role bone (the penetration margins' source), the raw target's field
+  /// (null: none), and the residuals, for diagnostics and the autodiff test.
   const FrameEnergy& energy() const { return energy_; }
   const std::vector<double>& position_weights() const { return energy_.alpha; }
   const std::vector<Vec3>& direction_targets() const { return energy_.directions; }
   const std::vector<double>& direction_weights() const { return energy_.dir_weight; }
   const std::vector<double>& contact_strengths() const { return energy_.strength; }
-  const std::vector<double>& joint_margins() const { return energy_.joint_margin; }
-  const std::vector<std::array<double, 2>>& bone_margins() const { return energy_.bone_margin; }
+  const std::vector<double>& joint_clearances() const { return energy_.joint_clearance; }
+  const std::vector<std::array<double, 2>>& bone_clearances() const {
+    return energy_.bone_clearance;
+  }
   const geo::DistanceGrid* target_field() const { return target_field_; }
   const body::MassModel& mass_model() const { return mass_; }
 

@@ -11,7 +11,6 @@
 #include "core/assets/ride_motion.h"
 #include "core/geometry/winding_number.h"
 #include "core/retarget/preset.h"
-#include "tests/core/known_bug.h"
 #include "tests/core/retarget/retarget_fixtures.h"
 
 namespace hoi::retarget {
@@ -134,10 +133,9 @@ TEST(Bike, TheSameBikeGivesTheSameRideWithoutThePenetrationPenalty) {
 }
 
 TEST(Bike, TheSameBikeGivesTheSameRide) {
-  HOI_KNOWN_BUG(
-      "with the penetration penalty on, the same bike moves the hips 2.2 mm and the feet 1.2 mm "
-      "(exact with penetration_weight 0, and with the margins' 5 mm floor lowered to -5 mm it "
-      "does not change); the sample that is pushed is not found yet");
+  // With the penetration penalty too: the rider's shin grazes the built left crank by up to
+  // 5.6 mm while the foot is on its pedal (the bike is static, its cranks are not); a joint in
+  // contact may stay as far inside as the person was, up to penetration_radius_m (5 mm).
   const RideResult r = ride({}, {});
   EXPECT_LT(r.hands_m, 1e-3);
   EXPECT_LT(r.feet_m, 1e-3);
