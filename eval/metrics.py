@@ -1,7 +1,9 @@
 """Measures the evaluation computes itself from hoi-retarget's output: the seated phase, where a
 seat lies under a real sitter, the clip's floor, the surface below the seated hips, and the
 seated-phase figures of each method."""
+import json
 import math
+import os
 
 import numpy as np
 
@@ -158,4 +160,44 @@ def derive_metrics(results, info, window=None, meshes=None):
         p = results["ours"]["positions"]
         hips = 0.5 * (p.role("person", "left_hip") + p.role("person", "right_hip"))[mask]
         d["person_hips_above_source_seat_m"] = float(hips[:, 1].mean() - info["source_seat_m"])
+    return d
+
+
+def derive_bike_metrics(results, work):
+    """A ride judged on the bikes' landmarks (work/{source,target}_landmarks.json) and the balls
+    of the feet's targets per frame (work/{source,target}_feet.csv, the target's at the source
+    crank's phase): per method, the wrists' distance to the grips against the person's, the
+    feet (SMPL foot joints) from their targets through the crank cycle, the hip joints above the
+    saddle top against the person's; the criteria of the bike scenarios."""
+    with open(os.path.join(work, "source_landmarks.json")) as fh:
+        src = json.load(fh)
+    with open(os.path.join(work, "target_landmarks.json")) as fh:
+        tgt = json.load(fh)
+    feet = {}
+    for side in ("source", "target"):
+        arr = np.loadtxt(os.path.join(work, f"{side}_feet.csv"), delimiter=",", skiprows=1, ndmin=2)
+        feet[side] = (arr[:, 1:4], arr[:, 4:7])
+    pos = results["ours"]["positions"]
+    p = pos
+    person_hips = 0.5 * (p.role("person", "left_hip") + p.role("person", "right_hip"))[:, 1] - src["saddle_top"][1]
+    person_wrist = {s: np.linalg.norm(p.role("person", f"{s}_wrist") - np.array(src[f"{s}_grip"]), axis=1)
+                    for s in ("left", "right")}
+    d = {"person_hips_above_saddle_m": float(person_hips.mean()),
+         "person_feet_error_cm": float(100 * max(
+             np.linalg.norm(p.role("person", "left_foot") - feet["source"][0], axis=1).max(),
+             np.linalg.norm(p.role("person", "right_foot") - feet["source"][1], axis=1).max()))}
+    for method, r in results.items():
+        q = r["positions"]
+        n = min(len(q.frames), len(feet["target"][0]))
+        hands = max(np.abs(np.linalg.norm(q.role("avatar", f"{s}_wrist")[:n] - np.array(tgt[f"{s}_grip"]), axis=1)
+                           - person_wrist[s][:n]).max() for s in ("left", "right"))
+        fe = np.concatenate([np.linalg.norm(q.role("avatar", "left_foot")[:n] - feet["target"][0][:n], axis=1),
+                             np.linalg.norm(q.role("avatar", "right_foot")[:n] - feet["target"][1][:n], axis=1)])
+        hips = 0.5 * (q.role("avatar", "left_hip") + q.role("avatar", "right_hip"))[:n, 1] - tgt["saddle_top"][1]
+        e = d.setdefault(method, {})
+        e["hands_on_grips_error_cm"] = float(100 * hands)
+        e["feet_on_pedals_error_max_cm"] = float(100 * fe.max())
+        e["feet_on_pedals_error_p95_cm"] = float(100 * np.percentile(fe, 95))
+        e["hips_above_saddle_error_max_cm"] = float(100 * np.abs(hips - person_hips[:n]).max())
+        e["hips_above_saddle_m"] = float(hips.mean())
     return d

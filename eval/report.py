@@ -54,6 +54,18 @@ def metric_rows(summary):
                          [D.get(m, {}).get("hips_above_i2_below_m") for m in methods], 3))
         rows.append((f"knee separation, seated (m; person: {fmt(D.get('person_knee_separation_seated_m'), 3)})",
                      [D.get(m, {}).get("knee_separation_seated_m") for m in methods], 3))
+    if summary["kind"] == "bike":
+        rows += [
+            ("hands on the grips: wrist-to-grip distance minus the person's, max (cm; criterion 1)",
+             [D.get(m, {}).get("hands_on_grips_error_cm") for m in methods], 2),
+            (f"feet on the pedals through the crank cycle, max (cm; criterion 1.5; the person on their own "
+             f"bike: {fmt(D.get('person_feet_error_cm'), 2)})",
+             [D.get(m, {}).get("feet_on_pedals_error_max_cm") for m in methods], 2),
+            ("feet on the pedals, p95 (cm)", [D.get(m, {}).get("feet_on_pedals_error_p95_cm") for m in methods], 2),
+            (f"hip joints above the saddle top against the person's, max (cm; criterion 2; person: "
+             f"{fmt(D.get('person_hips_above_saddle_m'), 3)} m)",
+             [D.get(m, {}).get("hips_above_saddle_error_max_cm") for m in methods], 2),
+        ]
     rows += [
         ("bone length error, max (m)", [g(m, "bone_length_error_m") for m in methods], 4),
         ("bone length error, mean of per-frame max (m)", [g(m, "bone_length_error_mean_m") for m in methods], 4),

@@ -2,14 +2,16 @@
 
 Scenario YAML (eval/scenarios/*.yaml; every key documented in docs/evaluation.md):
   name, title, description   identify the scenario; description goes into the report
-  kind                       chair | glass (floor mode, seat-height plots / full ball)
-  source, target             {template: chair|glass, params: {seat_height: 0.45, ...}}
+  kind                       chair | glass | bike (floor mode, seat-height plots / full ball /
+                             floor mode, hands, feet and saddle against the target's landmarks)
+  source, target             {template: chair|glass|bike, params: {seat_height: 0.45, ...}}
                              (params are hoi-preprocess template options, '_' for '-')
   pair_spec                  instead of templates: a hoi-preprocess pair spec (raw meshes +
                              landmarks), run with --allow-folds and --allow-unfaithful (folds
                              and the fidelity gate's verdict are reported, not hidden)
   motion                     {procedural: sit, params: {...}} | {procedural: grasp,
-                             params: {...}} | {file: PATH, skeleton: ASF, scale: S,
+                             params: {...}} | {procedural: ride, params: {cadence: 70, ...}}
+                             (ride: on the source bike's template) | {file: PATH, skeleton: ASF, scale: S,
                              joint_map: cmu}; PATH (and ASF, for an AMC clip) may start
                              with $HOI_DATA (default ../shared/data)
   source_pose                [x, y, z, yaw_deg] or "seat-under-pelvis" (derived, see
@@ -36,15 +38,15 @@ import time
 import yaml
 
 from .common import METHOD_COLOR, METHOD_LABEL, METHODS, REPO, Skip, data_dir, expand, fresh_output, run, tool
-from .metrics import derive_metrics, derive_seat_placement, floor_height_auto, parse_window
+from .metrics import derive_bike_metrics, derive_metrics, derive_seat_placement, floor_height_auto, parse_window
 from .plots import make_plots, render_key_frames
 from .readers import Positions, read_frames_csv, read_obj
 from .report import write_report
 
 def template_args(spec):
     kind = spec["template"]
-    if kind not in ("chair", "glass"):
-        raise ValueError(f"unknown template '{kind}' (chair or glass)")
+    if kind not in ("chair", "glass", "bike"):
+        raise ValueError(f"unknown template '{kind}' (chair, glass or bike)")
     args = [kind]
     for k, v in (spec.get("params") or {}).items():
         if isinstance(v, bool):
@@ -113,8 +115,15 @@ def run_scenario(path, out_root):
         elif m["procedural"] == "grasp":
             cmd = [pre, "template", "grasp-motion", "--out", motion]
             retarget_args += ["--joint-map", "mano"]
+        elif m["procedural"] == "ride":
+            # The ride on the source bike; the balls of the feet's targets on both bikes.
+            cmd = [pre, "template", "ride-motion", "--out", motion, "--feet",
+                   os.path.join(work, "source_feet.csv")] + template_args(sc["source"])[1:]
+            run([pre, "template", "ride-motion", "--out", os.path.join(work, "target_ride.bvh"), "--feet",
+                 os.path.join(work, "target_feet.csv")] + template_args(sc["target"])[1:] +
+                [a for k, v in params.items() for a in ("--" + k.replace("_", "-"), str(v))], log)
         else:
-            raise ValueError(f"unknown procedural motion '{m['procedural']}' (sit or grasp)")
+            raise ValueError(f"unknown procedural motion '{m['procedural']}' (sit, grasp or ride)")
         for k, v in params.items():
             cmd += ["--" + k.replace("_", "-"), str(v)]
         run(cmd, log)
@@ -204,8 +213,9 @@ def run_scenario(path, out_root):
         info["pair_report"] = {k: rep.get(k) for k in ("timings", "unfixable_inverted_tets", "correspond")}
     else:
         src_mesh, tgt_mesh = os.path.join(work, "source.obj"), os.path.join(work, "target.obj")
-        run([pre, "template"] + template_args(src_spec) + ["--out", src_mesh], log)
-        run([pre, "template"] + template_args(sc["target"]) + ["--out", tgt_mesh], log)
+        lm = lambda side: ["--landmarks", os.path.join(work, f"{side}_landmarks.json")] if kind == "bike" else []
+        run([pre, "template"] + template_args(src_spec) + ["--out", src_mesh] + lm("source"), log)
+        run([pre, "template"] + template_args(sc["target"]) + ["--out", tgt_mesh] + lm("target"), log)
         cmd = [pre, "build-map", "--source", src_mesh, "--target", tgt_mesh, "--out", hoimap, "--report", report]
         if floor:
             cmd.append("--floor")
@@ -240,6 +250,12 @@ def run_scenario(path, out_root):
     src_v, src_f = read_obj(src_mesh)
     tgt_v, tgt_f = read_obj(tgt_mesh)
     derived = derive_metrics(results, info, window, ((src_v, src_f), (tgt_v, tgt_f)) if kind == "chair" else None)
+    if kind == "bike":
+        for k, v in derive_bike_metrics(results, work).items():
+            if isinstance(v, dict) and isinstance(derived.get(k), dict):
+                derived[k].update(v)
+            else:
+                derived[k] = v
     info["derived"] = derived
     plots = make_plots(results, info, out)
     keys = render_key_frames(results, info, (src_v, src_f), (tgt_v, tgt_f), out, sc.get("key_frames"), sc.get("view"),

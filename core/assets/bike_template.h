@@ -51,7 +51,7 @@ struct BikeParams {
 /// What fixes the triangulation.
 struct BikeTemplate {
   /// Linear subdivision levels of the box faces (each splits every triangle in four):
-  /// 0 gives 1124 vertices, 1 gives 4490, 2 gives 17954.
+  /// 0 gives 472 vertices, 1 gives 1882, 2 gives 7522.
   int resolution = 1;
 };
 

@@ -44,9 +44,11 @@ struct TemplateArgs {
   assets::BikeParams bike;
   assets::BikeTemplate bike_tmpl;
   std::string bike_out;
+  std::string bike_landmarks;
   assets::BikeParams ride_bike;
   assets::RideParams ride;
   std::string ride_out;
+  std::string ride_feet;
   double ride_scale = 0.01;
 };
 
@@ -64,10 +66,37 @@ void add_bike_options(CLI::App* c, assets::BikeParams* b) {
   c->add_option("--tube", b->tube_m, "frame tube side, metres");
 }
 
+std::string vec_json(const Vec3& v) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "[%.9g, %.9g, %.9g]", v.x(), v.y(), v.z());
+  return buf;
+}
+
+// The landmarks as JSON (object frame, metres, radians).
+std::string landmarks_json(const assets::BikeLandmarks& l) {
+  char num[256];
+  std::snprintf(num, sizeof num,
+                "  \"grip_radius_m\": %.9g,\n  \"crank_length_m\": %.9g,\n"
+                "  \"right_crank_angle_rad\": %.9g,\n  \"pedal_x_m\": %.9g,\n"
+                "  \"pedal_top_m\": %.9g\n",
+                l.grip_radius_m, l.crank_length_m, l.right_crank_angle_rad, l.pedal_x_m,
+                l.pedal_top_m);
+  return "{\n  \"saddle_top\": " + vec_json(l.saddle_top) +
+         ",\n  \"left_grip\": " + vec_json(l.left_grip) +
+         ",\n  \"right_grip\": " + vec_json(l.right_grip) +
+         ",\n  \"crank_centre\": " + vec_json(l.crank_centre) +
+         ",\n  \"left_pedal\": " + vec_json(l.left_pedal) +
+         ",\n  \"right_pedal\": " + vec_json(l.right_pedal) + ",\n" + num + "}\n";
+}
+
 int run_bike(const TemplateArgs& a) {
   auto bike = assets::make_bike(a.bike, a.bike_tmpl);
   if (!bike.ok()) return fail(bike.status());
   if (Status s = write_tri_mesh(a.bike_out, bike->mesh); !s.ok()) return fail(s);
+  if (!a.bike_landmarks.empty()) {
+    if (Status s = write_text(a.bike_landmarks, landmarks_json(bike->landmarks)); !s.ok())
+      return fail(s);
+  }
   const assets::BikeLandmarks& l = bike->landmarks;
   std::printf(
       "%s: %zu vertices, %zu triangles; saddle top (%.3f, %.3f, %.3f), grips (±%.3f, %.3f, "
@@ -95,6 +124,20 @@ int run_ride_motion(const TemplateArgs& a) {
                                  " m from its pedal): lower the saddle or shorten the cranks"));
   }
   if (Status st = body::write_bvh(a.ride_out, m.motion, a.ride_scale); !st.ok()) return fail(st);
+  if (!a.ride_feet.empty()) {
+    // Per frame, where the balls of the feet go: each pedal's top plus the sole.
+    std::string csv = "frame,left_x,left_y,left_z,right_x,right_y,right_z\n";
+    char line[256];
+    const Vec3 sole(0.0, a.ride.sole_m, 0.0);
+    for (std::size_t f = 0; f < m.left_pedal.size(); ++f) {
+      const Vec3 l = m.left_pedal[f] + sole;
+      const Vec3 r = m.right_pedal[f] + sole;
+      std::snprintf(line, sizeof line, "%zu,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", f, l.x(), l.y(),
+                    l.z(), r.x(), r.y(), r.z());
+      csv += line;
+    }
+    if (Status st = write_text(a.ride_feet, csv); !st.ok()) return fail(st);
+  }
   std::printf("%s: %zu frames at %.0f rpm, feet on the pedals, wrists %.3f m from the grips\n",
               a.ride_out.c_str(), m.motion.frames.size(), a.ride.cadence_rpm, m.wrist_to_grip_m);
   return 0;
@@ -170,11 +213,16 @@ Command add_template_command(CLI::App& app) {
   auto* tb =
       tmpl->add_subcommand("bike", "Parametric bicycle (same triangulation for all parameters)");
   tb->add_option("--out", a->bike_out, "Output mesh file")->required();
+  tb->add_option("--landmarks", a->bike_landmarks,
+                 "Also write the landmarks (saddle top, grips, crank, pedals) as JSON");
   add_bike_options(tb, &a->bike);
   tb->add_option("--resolution", a->bike_tmpl.resolution, "Subdivision levels 0..2 (default 1)");
   auto* tr = tmpl->add_subcommand(
       "ride-motion", "Scripted SMPL-22 riding motion on a template bike (BVH; bike options)");
   tr->add_option("--out", a->ride_out, "Output BVH file")->required();
+  tr->add_option("--feet", a->ride_feet,
+                 "Also write, per frame, where the balls of the feet go (pedal tops plus the sole) "
+                 "as CSV");
   add_bike_options(tr, &a->ride_bike);
   tr->add_option("--cadence", a->ride.cadence_rpm, "crank turns per minute (default 70)");
   tr->add_option("--seconds", a->ride.seconds, "length (default 3)");

@@ -93,6 +93,43 @@ TEST_F(RetargetCli, ObjectPosesMoveTheOutput) {
   EXPECT_LT((b->frames[0].root_position - expected).norm(), 1e-6);
 }
 
+TEST_F(RetargetCli, TemplateBikeAndRideThroughTheTools) {
+  const std::string pre = HOI_PREPROCESS_BIN;
+  std::string out;
+  ASSERT_EQ(run(pre + " template bike --out " + path("bike.obj") + " --landmarks " +
+                    path("bike.json") + " --saddle-height 0.88",
+                &out),
+            0)
+      << out;
+  std::ifstream lm(path("bike.json"));
+  std::stringstream text;
+  text << lm.rdbuf();
+  for (const char* key : {"\"saddle_top\"", "\"left_grip\"", "\"crank_centre\"",
+                          "\"crank_length_m\": 0.17", "\"right_crank_angle_rad\""}) {
+    EXPECT_NE(text.str().find(key), std::string::npos) << key << " in " << text.str();
+  }
+  ASSERT_EQ(run(pre + " template ride-motion --out " + path("ride.bvh") + " --feet " +
+                    path("feet.csv") + " --saddle-height 0.88 --seconds 1",
+                &out),
+            0)
+      << out;
+  auto ride = hoi::body::read_bvh(path("ride.bvh"), 0.01);
+  ASSERT_TRUE(ride.ok()) << ride.status().to_string();
+  EXPECT_EQ(ride->frames.size(), 30u);
+  std::ifstream feet(path("feet.csv"));
+  int lines = 0;
+  for (std::string line; std::getline(feet, line);) ++lines;
+  EXPECT_EQ(lines, 31);  // header + one per frame
+  // A saddle the rider cannot pedal from is refused with the reason, nothing written.
+  EXPECT_EQ(
+      run(pre + " template ride-motion --out " + path("high.bvh") + " --saddle-height 1.1", &out),
+      2);
+  EXPECT_NE(out.find("out of the rider's reach"), std::string::npos) << out;
+  EXPECT_FALSE(std::filesystem::exists(path("high.bvh")));
+  EXPECT_EQ(run(pre + " template bike --out " + path("b.obj") + " --crank-length 0.3", &out), 2);
+  EXPECT_NE(out.find("clear the floor"), std::string::npos) << out;
+}
+
 TEST_F(RetargetCli, BadInputGivesClearErrors) {
   const std::string bin = HOI_RETARGET_BIN;
   std::string out;

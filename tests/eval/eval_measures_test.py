@@ -163,5 +163,52 @@ class JointAngles(unittest.TestCase):
         self.assertAlmostEqual(knee_flex[1], 0.0, places=6)
 
 
+class BikeMetrics(unittest.TestCase):
+    def test_hands_feet_and_hips_against_the_target_bike(self):
+        import json
+        import tempfile
+
+        class Pos:
+            def __init__(self, person, avatar):
+                self.person_roles, self.avatar_roles = person, avatar
+                self.frames = np.arange(len(person["left_hip"]))
+                self.role_to_joint = {k: i for i, k in enumerate(person)}
+
+            def role(self, which, name):
+                return np.asarray((self.person_roles if which == "person" else self.avatar_roles)[name], float)
+
+        n = 4
+        with tempfile.TemporaryDirectory() as work:
+            src = {"saddle_top": [0, 0.86, -0.09], "left_grip": [0.29, 0.94, 0.45], "right_grip": [-0.29, 0.94, 0.45]}
+            tgt = {"saddle_top": [0, 0.90, -0.09], "left_grip": [0.35, 0.89, 0.45], "right_grip": [-0.35, 0.89, 0.45]}
+            for side, lm in (("source", src), ("target", tgt)):
+                with open(os.path.join(work, f"{side}_landmarks.json"), "w") as fh:
+                    json.dump(lm, fh)
+            feet_src = np.array([[0.17, 0.3 + 0.01 * f, 0.1, -0.17, 0.2, -0.1] for f in range(n)])
+            feet_tgt = feet_src + [0, 0.02, 0, 0, 0.02, 0]
+            for side, arr in (("source", feet_src), ("target", feet_tgt)):
+                with open(os.path.join(work, f"{side}_feet.csv"), "w") as fh:
+                    fh.write("frame,left_x,left_y,left_z,right_x,right_y,right_z\n")
+                    for f in range(n):
+                        fh.write(",".join([str(f)] + [repr(x) for x in arr[f]]) + "\n")
+            off = np.array([0, 0.03, -0.05])
+            rep = lambda v: np.tile(np.asarray(v, float), (n, 1))
+            person = {"left_hip": rep([0.09, 0.95, -0.07]), "right_hip": rep([-0.09, 0.95, -0.07]),
+                      "left_wrist": rep(np.array(src["left_grip"]) + off),
+                      "right_wrist": rep(np.array(src["right_grip"]) + off),
+                      "left_foot": feet_src[:, 0:3], "right_foot": feet_src[:, 3:6]}
+            avatar = {"left_hip": rep([0.09, 0.995, -0.07]), "right_hip": rep([-0.09, 0.995, -0.07]),
+                      "left_wrist": rep(np.array(tgt["left_grip"]) + 1.2 * off),
+                      "right_wrist": rep(np.array(tgt["right_grip"]) + off),
+                      "left_foot": feet_tgt[:, 0:3] + [0.01, 0, 0], "right_foot": feet_tgt[:, 3:6]}
+            d = metrics.derive_bike_metrics({"ours": {"positions": Pos(person, avatar)}}, work)
+        self.assertAlmostEqual(d["person_hips_above_saddle_m"], 0.09, places=9)
+        self.assertAlmostEqual(d["person_feet_error_cm"], 0.0, places=9)
+        e = d["ours"]
+        self.assertAlmostEqual(e["hips_above_saddle_error_max_cm"], 0.5, places=6)
+        self.assertAlmostEqual(e["hands_on_grips_error_cm"], 100 * 0.2 * np.linalg.norm(off), places=6)
+        self.assertAlmostEqual(e["feet_on_pedals_error_max_cm"], 1.0, places=6)
+
+
 if __name__ == "__main__":
     unittest.main()
