@@ -201,3 +201,66 @@ def derive_bike_metrics(results, work):
         e["hips_above_saddle_error_max_cm"] = float(100 * np.abs(hips - person_hips[:n]).max())
         e["hips_above_saddle_m"] = float(hips.mean())
     return d
+
+
+FINGERS = ("thumb", "index", "middle", "ring", "pinky")
+
+
+def signed_distances(points, mesh, work, tag, log):
+    """Signed distance (m, negative inside) of `points` (n x 3) to `mesh` by `hoi-preprocess
+    distance` (winding-number sign, robust to the scans' holes)."""
+    from .common import run, tool
+    csv = os.path.join(work, f"{tag}_points.csv")
+    out = os.path.join(work, f"{tag}_distances.csv")
+    np.savetxt(csv, points, delimiter=",", fmt="%.7f")
+    run([tool("hoi-preprocess"), "distance", "--mesh", mesh, "--points", csv, "--out", out], log)
+    return np.loadtxt(out, skiprows=1, ndmin=1)
+
+
+def derive_hand_metrics(results, work, log, raw_source, raw_target, contact_m):
+    """A grasp judged on the raw vessels (MANO-16: the fingertips are each finger's last joint):
+    per method, the fingertips' distance to the raw target against the person's to the raw
+    source over the frames in which the person's tip is within `contact_m` of it (criterion
+    3 mm), the deepest any finger joint or bone midpoint goes inside the raw target (2 mm), and
+    the thumb-index opening beside the radius of each vessel at the grip height (reported, no
+    criterion: the grasp's geometry decides how the opening follows the radius)."""
+    pos = results["ours"]["positions"]
+    tips = [f"{f}3" for f in FINGERS if f"{f}3" in pos.role_to_joint]
+    if not tips:
+        return {}
+    n = len(pos.frames)
+    person_tips = np.stack([pos.role("person", t) for t in tips], axis=1)  # n x 5 x 3
+    d_person = signed_distances(person_tips.reshape(-1, 3), raw_source, work, "person_tips", log).reshape(n, -1)
+    touching = d_person < contact_m
+    # The vessels' radius at the grip height: from the axis (x = z = 0) out to a point 0.3 m
+    # away in the direction of the tips' centre, minus that point's distance to the mesh.
+    def radius(mesh, tips_xyz, tag):
+        c = tips_xyz.reshape(-1, 3).mean(axis=0)
+        h = np.hypot(c[0], c[2])
+        u = np.array([c[0], 0.0, c[2]]) / (h if h > 1e-9 else 1.0)
+        far = np.array([[0.3 * u[0], c[1], 0.3 * u[2]]])
+        return float(0.3 - signed_distances(far, mesh, work, f"radius_{tag}", log)[0]), float(c[1])
+    rs, hs = radius(raw_source, person_tips, "source")
+    opening = lambda arr: np.linalg.norm(arr[:, 0] - arr[:, 1], axis=1)
+    d = {"person_tip_contact_frames": int(touching.sum()), "source_radius_at_grip_m": rs,
+         "source_grip_height_m": hs,
+         "person_thumb_index_opening_m": float(opening(person_tips).mean()) if len(tips) >= 2 else None}
+    bones = [(j, pos.parents[j]) for j in range(len(pos.names)) if pos.parents[j] >= 0 and pos.names[j] != "wrist"]
+    for method, r in results.items():
+        q = r["positions"]
+        av_tips = np.stack([q.role("avatar", t) for t in tips], axis=1)
+        d_av = signed_distances(av_tips.reshape(-1, 3), raw_target, work, f"{method}_tips", log).reshape(n, -1)
+        err = np.abs(d_av - d_person)[touching]
+        fingers = q.avatar[:, [j for j, _ in bones], :]
+        mids = 0.5 * (q.avatar[:, [j for j, _ in bones], :] + q.avatar[:, [p for _, p in bones], :])
+        samples = np.concatenate([fingers, mids], axis=1).reshape(-1, 3)
+        inside = signed_distances(samples, raw_target, work, f"{method}_fingers", log)
+        rt, ht = radius(raw_target, av_tips, f"target_{method}")
+        e = d.setdefault(method, {})
+        e["tip_raw_contact_error_max_mm"] = float(1000 * err.max()) if len(err) else None
+        e["tip_raw_contact_error_mean_mm"] = float(1000 * err.mean()) if len(err) else None
+        e["finger_deepest_in_raw_target_mm"] = float(1000 * max(0.0, -inside.min()))
+        e["thumb_index_opening_m"] = float(opening(av_tips).mean()) if len(tips) >= 2 else None
+        e["target_radius_at_grip_m"] = rt
+        e["target_grip_height_m"] = ht
+    return d

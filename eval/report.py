@@ -54,6 +54,20 @@ def metric_rows(summary):
                          [D.get(m, {}).get("hips_above_i2_below_m") for m in methods], 3))
         rows.append((f"knee separation, seated (m; person: {fmt(D.get('person_knee_separation_seated_m'), 3)})",
                      [D.get(m, {}).get("knee_separation_seated_m") for m in methods], 3))
+    if summary["kind"] == "glass" and "person_tip_contact_frames" in D:
+        rows += [
+            (f"fingertip distance to the raw target minus the person's to the raw source, max (mm; criterion 3; "
+             f"over {D['person_tip_contact_frames']} tip-frames in contact)",
+             [D.get(m, {}).get("tip_raw_contact_error_max_mm") for m in methods], 2),
+            ("the same, mean (mm)", [D.get(m, {}).get("tip_raw_contact_error_mean_mm") for m in methods], 2),
+            ("deepest finger joint or bone midpoint inside the raw target (mm; criterion 2)",
+             [D.get(m, {}).get("finger_deepest_in_raw_target_mm") for m in methods], 2),
+            (f"thumb-index opening, mean (m; the person's: {fmt(D.get('person_thumb_index_opening_m'), 3)} at a "
+             f"source radius of {fmt(D.get('source_radius_at_grip_m'), 3)} m)",
+             [D.get(m, {}).get("thumb_index_opening_m") for m in methods], 3),
+            ("target vessel's radius at the avatar's grip height (m)",
+             [D.get(m, {}).get("target_radius_at_grip_m") for m in methods], 3),
+        ]
     if summary["kind"] == "bike":
         rows += [
             ("hands on the grips: wrist-to-grip distance minus the person's, max (cm; criterion 1)",

@@ -38,7 +38,7 @@ import time
 import yaml
 
 from .common import METHOD_COLOR, METHOD_LABEL, METHODS, REPO, Skip, data_dir, expand, fresh_output, run, tool
-from .metrics import derive_bike_metrics, derive_metrics, derive_seat_placement, floor_height_auto, parse_window
+from .metrics import derive_bike_metrics, derive_hand_metrics, derive_metrics, derive_seat_placement, floor_height_auto, parse_window
 from .plots import make_plots, render_key_frames
 from .readers import Positions, read_frames_csv, read_obj
 from .report import write_report
@@ -250,8 +250,16 @@ def run_scenario(path, out_root):
     src_v, src_f = read_obj(src_mesh)
     tgt_v, tgt_f = read_obj(tgt_mesh)
     derived = derive_metrics(results, info, window, ((src_v, src_f), (tgt_v, tgt_f)) if kind == "chair" else None)
+    extra = {}
     if kind == "bike":
-        for k, v in derive_bike_metrics(results, work).items():
+        extra = derive_bike_metrics(results, work)
+    elif kind == "glass":
+        # Judged on the raw vessels: the imported meshes of a pair, the templates themselves.
+        raw = ((os.path.join(keep, "source_imported.obj"), os.path.join(keep, "target_imported.obj"))
+               if pair_spec_path else (src_mesh, tgt_mesh))
+        extra = derive_hand_metrics(results, work, log, raw[0], raw[1], float(sc.get("contact_distance", 0.01)))
+    if extra:
+        for k, v in extra.items():
             if isinstance(v, dict) and isinstance(derived.get(k), dict):
                 derived[k].update(v)
             else:
