@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/assets/sit_motion.h"
 #include "core/body/joint_map.h"
 
 namespace hoi::assets {
@@ -44,14 +45,9 @@ Eigen::Quaterniond aim(const Mat3& parent, const Vec3& offset, const Vec3& dir) 
 
 RideMotion make_ride_motion(const BikeLandmarks& bike, const RideParams& p) {
   RideMotion out;
+  out.motion = empty_smpl_motion(p.body_height_m, p.fps);
   body::Motion& m = out.motion;
-  m.skeleton = body::smpl_skeleton(p.body_height_m);
   const body::Skeleton& s = m.skeleton;
-  m.frame_time_s = 1.0 / p.fps;
-  m.channels.assign(static_cast<std::size_t>(s.num_joints()),
-                    {body::Channel::kZrot, body::Channel::kXrot, body::Channel::kYrot});
-  m.channels[0] = {body::Channel::kXpos, body::Channel::kYpos, body::Channel::kZpos,
-                   body::Channel::kZrot, body::Channel::kXrot, body::Channel::kYrot};
   const double thigh = s.offset(jnt(Smpl::kLeftKnee)).norm();
   const double shank = s.offset(jnt(Smpl::kLeftAnkle)).norm();
   const double upper_arm = s.offset(jnt(Smpl::kLeftElbow)).norm();

@@ -28,15 +28,20 @@ double sagittal_angle(double dy, double dz) { return std::atan2(-dz, -dy); }
 
 }  // namespace
 
-body::Motion make_sit_down_motion(const SitDownParams& p) {
+body::Motion empty_smpl_motion(double body_height_m, double fps) {
   body::Motion m;
-  m.skeleton = body::smpl_skeleton(p.body_height_m);
-  const body::Skeleton& s = m.skeleton;
-  m.frame_time_s = 1.0 / p.fps;
-  m.channels.assign(static_cast<std::size_t>(s.num_joints()),
+  m.skeleton = body::smpl_skeleton(body_height_m);
+  m.frame_time_s = 1.0 / fps;
+  m.channels.assign(static_cast<std::size_t>(m.skeleton.num_joints()),
                     {body::Channel::kZrot, body::Channel::kXrot, body::Channel::kYrot});
   m.channels[0] = {body::Channel::kXpos, body::Channel::kYpos, body::Channel::kZpos,
                    body::Channel::kZrot, body::Channel::kXrot, body::Channel::kYrot};
+  return m;
+}
+
+body::Motion make_sit_down_motion(const SitDownParams& p) {
+  body::Motion m = empty_smpl_motion(p.body_height_m, p.fps);
+  const body::Skeleton& s = m.skeleton;
   auto idx = [](Smpl j) { return static_cast<std::size_t>(j); };
   const Vec3 hip_l = s.offset(static_cast<int>(Smpl::kLeftHip));
   const Vec3 knee_off = s.offset(static_cast<int>(Smpl::kLeftKnee));

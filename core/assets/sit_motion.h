@@ -22,6 +22,11 @@ struct SitDownParams {
   double hip_above_seat_m = 0.09;
 };
 
+/// An empty SMPL-22 motion (body::smpl_skeleton of `body_height_m`) at `fps`, with the BVH
+/// channels of the scripted motions: "Xposition Yposition Zposition Zrotation Xrotation
+/// Yrotation" for the root, "Zrotation Xrotation Yrotation" elsewhere.
+body::Motion empty_smpl_motion(double body_height_m, double fps);
+
 /// The motion; channels are "Xposition Yposition Zposition Zrotation Xrotation Yrotation" for
 /// the root and "Zrotation Xrotation Yrotation" elsewhere, so it can be written as BVH.
 /// Frame index f is seated when f >= stand_frames + descend_frames.
