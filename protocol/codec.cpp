@@ -1,5 +1,7 @@
 #include "protocol/codec.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <unordered_set>
 
@@ -69,9 +71,91 @@ bool same_skeleton(const body::Skeleton& a, const body::Skeleton& b) {
   return true;
 }
 
+namespace {
+
+constexpr double kPackScale = 16383.0;  // v in [-1, 1] -> round(v * 16383) + 16383
+constexpr double kInvSqrt2 = 0.70710678118654752440;
+
+}  // namespace
+
+void pack_rotation(double x, double y, double z, double w, unsigned char* out) {
+  std::array<double, 4> c = {x, y, z, w};
+  double n = std::sqrt(x * x + y * y + z * z + w * w);
+  if (!std::isfinite(n) || !(n > 0)) {  // nothing to pack: the identity
+    c = {0.0, 0.0, 0.0, 1.0};
+    n = 1.0;
+  }
+  int big = 0;
+  for (int i = 0; i < 4; ++i) {
+    c[static_cast<std::size_t>(i)] /= n;
+    if (std::abs(c[static_cast<std::size_t>(i)]) > std::abs(c[static_cast<std::size_t>(big)]))
+      big = i;
+  }
+  const double sign = c[static_cast<std::size_t>(big)] < 0 ? -1.0 : 1.0;
+  std::uint64_t word = static_cast<std::uint64_t>(big);
+  int shift = 2;
+  for (int i = 0; i < 4; ++i) {
+    if (i == big) continue;
+    const double v = std::clamp(sign * c[static_cast<std::size_t>(i)] / kInvSqrt2, -1.0, 1.0);
+    const auto q = static_cast<std::uint64_t>(std::lround(v * kPackScale) + 16383);
+    word |= q << shift;
+    shift += 15;
+  }
+  for (std::size_t b = 0; b < kPackedRotationBytes; ++b)
+    out[b] = static_cast<unsigned char>(word >> (8 * b));
+}
+
+bool unpack_rotation(const unsigned char* in, Eigen::Quaterniond* q) {
+  std::uint64_t word = 0;
+  for (std::size_t b = 0; b < kPackedRotationBytes; ++b)
+    word |= static_cast<std::uint64_t>(in[b]) << (8 * b);
+  if ((word >> 47) != 0) return false;
+  const int big = static_cast<int>(word & 3u);
+  std::array<double, 4> c{};
+  double sum = 0.0;
+  int shift = 2;
+  for (int i = 0; i < 4; ++i) {
+    if (i == big) continue;
+    const double v = static_cast<double>((word >> shift) & 0x7fffu);
+    c[static_cast<std::size_t>(i)] = (v - kPackScale) / kPackScale * kInvSqrt2;
+    sum += c[static_cast<std::size_t>(i)] * c[static_cast<std::size_t>(i)];
+    shift += 15;
+  }
+  if (sum > 1.0 + 1e-3) return false;
+  c[static_cast<std::size_t>(big)] = std::sqrt(std::max(0.0, 1.0 - sum));
+  *q = Eigen::Quaterniond(c[3], c[0], c[1], c[2]);
+  q->normalize();
+  return true;
+}
+
+bool pack_frame_rotations(hoi::v1::SkeletonFrame* frame) {
+  const int values = frame->local_rotations_size();
+  if (values % 4 != 0) return false;
+  std::string* packed = frame->mutable_packed_rotations();
+  packed->resize(static_cast<std::size_t>(values / 4) * kPackedRotationBytes);
+  auto* out = reinterpret_cast<unsigned char*>(packed->data());
+  const float* q = frame->local_rotations().data();
+  for (int j = 0; j < values / 4; ++j) {
+    pack_rotation(q[4 * j], q[4 * j + 1], q[4 * j + 2], q[4 * j + 3],
+                  out + static_cast<std::size_t>(j) * kPackedRotationBytes);
+  }
+  frame->clear_local_rotations();
+  return true;
+}
+
 Status decode_frame(const hoi::v1::SkeletonFrame& frame, int num_joints, body::Pose* pose) {
   if (frame.root_position_m_size() != 3) return invalid_argument("root_position_m needs 3 values");
-  if (frame.local_rotations_size() != 4 * num_joints) {
+  const bool packed = !frame.packed_rotations().empty();
+  if (packed && frame.local_rotations_size() != 0)
+    return invalid_argument("a frame carries local_rotations or packed_rotations, not both");
+  if (packed) {
+    if (frame.packed_rotations().size() !=
+        static_cast<std::size_t>(num_joints) * kPackedRotationBytes) {
+      return invalid_argument(
+          "packed_rotations has " + std::to_string(frame.packed_rotations().size()) +
+          " bytes; the skeleton needs " + std::to_string(num_joints * kPackedRotationBytes));
+    }
+  } else if (frame.local_rotations_size() != 4 * num_joints) {
     return invalid_argument("local_rotations has " + std::to_string(frame.local_rotations_size()) +
                             " values; the skeleton needs " + std::to_string(4 * num_joints));
   }
@@ -79,6 +163,22 @@ Status decode_frame(const hoi::v1::SkeletonFrame& frame, int num_joints, body::P
   if (!root.allFinite() || root.norm() > 1000.0)
     return invalid_argument("root position is non-finite or over 1 km away");
   // Check everything before writing anything, so a refused frame leaves the pose intact.
+  if (packed) {
+    const auto* in = reinterpret_cast<const unsigned char*>(frame.packed_rotations().data());
+    Eigen::Quaterniond r;
+    for (int j = 0; j < num_joints; ++j) {
+      if (!unpack_rotation(in + static_cast<std::size_t>(j) * kPackedRotationBytes, &r)) {
+        return invalid_argument("packed rotation of joint " + std::to_string(j) +
+                                " is not a unit quaternion");
+      }
+    }
+    pose->root_position = root;
+    for (int j = 0; j < num_joints; ++j) {
+      (void)unpack_rotation(in + static_cast<std::size_t>(j) * kPackedRotationBytes, &r);
+      pose->local_rotations[static_cast<std::size_t>(j)] = r;
+    }
+    return Status();
+  }
   const float* q = frame.local_rotations().data();
   for (int j = 0; j < num_joints; ++j) {
     const double x = q[4 * j], y = q[4 * j + 1], z = q[4 * j + 2], w = q[4 * j + 3];

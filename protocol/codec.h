@@ -4,6 +4,7 @@
 /// with the validation the daemon applies to everything a client sends. Decoding into a
 /// preallocated Pose allocates nothing, so the per-frame path stays allocation-free.
 
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -34,7 +35,8 @@ Result<body::Skeleton> decode_skeleton(const hoi::v1::SkeletonDefinition& def);
 bool same_skeleton(const body::Skeleton& a, const body::Skeleton& b);
 
 /// Checks a frame against a skeleton of `num_joints` joints and writes it into `pose`, which
-/// must already be sized for it (local_rotations.size() == num_joints). Quaternions are
+/// must already be sized for it (local_rotations.size() == num_joints). The rotations come from
+/// local_rotations or packed_rotations (both set refuses the frame). Quaternions are
 /// normalized; one whose norm lies outside [0.5, 2], non-finite values, a root farther than
 /// 1 km, or wrong array lengths refuse the frame (invalid_argument) and leave `pose` as it
 /// was. Allocates nothing.
@@ -42,6 +44,17 @@ Status decode_frame(const hoi::v1::SkeletonFrame& frame, int num_joints, body::P
 
 /// Pose → frame fields (root, rotations); `frame`'s repeated fields reuse their capacity.
 void encode_frame(const body::Pose& pose, hoi::v1::SkeletonFrame* frame);
+
+/// Bytes a joint takes in SkeletonFrame.packed_rotations.
+inline constexpr std::size_t kPackedRotationBytes = 6;
+/// A unit quaternion (x, y, z, w; normalized here) packed into 6 bytes at `out` (the layout
+/// of SkeletonFrame.packed_rotations), and back. unpack_rotation returns false for a word
+/// that is no unit quaternion (its three components' squares sum over 1 + 1e-3, or bit 47 set).
+void pack_rotation(double x, double y, double z, double w, unsigned char* out);
+bool unpack_rotation(const unsigned char* in, Eigen::Quaterniond* q);
+/// Moves a frame's local_rotations into packed_rotations (the rest of the frame unchanged);
+/// a frame whose local_rotations are not 4 per joint is left as it is and false returned.
+bool pack_frame_rotations(hoi::v1::SkeletonFrame* frame);
 
 /// Writes the root position (3 floats) and the local rotations (x, y, z, w per joint) into
 /// cleared repeated fields, reusing their capacity (SkeletonFrame and AvatarPose share this

@@ -71,7 +71,7 @@ struct Args {
 };
 
 struct Result {
-  std::uint64_t sent = 0, errors = 0;
+  std::uint64_t sent = 0, errors = 0, packed = 0;
   bool failed = false;
 };
 
@@ -159,6 +159,24 @@ void run_performer(const Args& a, const Source& src, const std::string& name, Re
       env.set_session_token(welcome->session_token());
       datagram.clear();
       env.SerializeToString(&datagram);
+      if (datagram.size() > hoi::wire::kMaxDatagramBytes) {
+        // Too big as floats: the rotations packed in 6 bytes a joint (stream.proto).
+        hoi::wire::pack_frame_rotations(f);
+        datagram.clear();
+        env.SerializeToString(&datagram);
+        ++out->packed;
+        if (datagram.size() > hoi::wire::kMaxDatagramBytes) {
+          std::fprintf(
+              stderr,
+              "hoi-rig %s: a frame of this skeleton (%d joints) is %zu bytes over UDP even "
+              "with packed rotations, above the %zu-byte datagram limit; nothing more is "
+              "sent: send over TCP (without --udp)\n",
+              name.c_str(), src.skeleton.names_size(), datagram.size(),
+              hoi::wire::kMaxDatagramBytes);
+          out->failed = true;
+          return;
+        }
+      }
       boost::system::error_code ec;
       udp.send_to(boost::asio::buffer(datagram), udp_to, 0, ec);
       if (ec) ++out->errors;
@@ -262,16 +280,18 @@ int main(int argc, char** argv) {
     threads.emplace_back(run_performer, std::cref(a), std::cref(*src), name,
                          &results[static_cast<std::size_t>(i)]);
   }
-  std::uint64_t sent = 0, errors = 0;
+  std::uint64_t sent = 0, errors = 0, packed = 0;
   int failed = 0;
   for (int i = 0; i < performers; ++i) {
     threads[static_cast<std::size_t>(i)].join();
     sent += results[static_cast<std::size_t>(i)].sent;
     errors += results[static_cast<std::size_t>(i)].errors;
+    packed += results[static_cast<std::size_t>(i)].packed;
     failed += results[static_cast<std::size_t>(i)].failed ? 1 : 0;
   }
-  std::printf("hoi-rig: %d performer(s), %llu frames sent over %s, %llu errors, %d failed\n",
+  std::printf("hoi-rig: %d performer(s), %llu frames sent over %s%s, %llu errors, %d failed\n",
               performers, static_cast<unsigned long long>(sent), a.udp ? "UDP" : "TCP",
+              packed > 0 ? (" (" + std::to_string(packed) + " with packed rotations)").c_str() : "",
               static_cast<unsigned long long>(errors), failed);
   return failed > 0 ? 1 : 0;
 }

@@ -19,7 +19,7 @@ hoi_add_test(server_child_process_test SOURCES child_process_test.cpp LIBS hoi::
 hoi_add_test(server_message_test SOURCES message_test.cpp ../core/allocation_counter.cpp LIBS hoi::server Threads::Threads)
 target_include_directories(server_message_test PRIVATE ${PROJECT_SOURCE_DIR})
 hoi_add_test(server_daemon_test SOURCES daemon_test.cpp daemon_harness.cpp
-  LIBS hoi::server hoi::stream_client Boost::headers)
+  LIBS hoi::server hoi::stream_client hoi::assets Boost::headers)
 target_include_directories(server_daemon_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(server_daemon_test PRIVATE
   HOI_SERVERD_BIN="$<TARGET_FILE:hoi-serverd>"

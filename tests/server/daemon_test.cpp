@@ -9,9 +9,11 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <sstream>
 #include <thread>
 
 #include "clients/stream/stream_client.h"
+#include "core/assets/sit_motion.h"
 #include "core/body/bvh.h"
 #include "core/body/joint_map.h"
 #include "protocol/codec.h"
@@ -132,6 +134,77 @@ TEST(Daemon, RigToSubscribersOverTcpUdpWebSocketMatchesOffline) {
     }
   }
   EXPECT_EQ((*d)->metric("hoi_frames_solved_total"), static_cast<double>(2 * n));
+  EXPECT_EQ((*d)->stop(), 0) << (*d)->log();
+}
+
+// The sit-down on SMPL-22 with `extra` more joints (finger-like chains of four under each wrist),
+// as a BVH: a full-body rig with fingers, as capture apps send.
+std::string big_rig_bvh(const std::string& dir, int extra) {
+  const body::Motion sit = assets::make_sit_down_motion();
+  std::vector<std::string> names;
+  std::vector<int> parents;
+  std::vector<Vec3> offsets;
+  for (int j = 0; j < sit.skeleton.num_joints(); ++j) {
+    names.push_back(sit.skeleton.name(j));
+    parents.push_back(sit.skeleton.parent(j));
+    offsets.push_back(sit.skeleton.offset(j));
+  }
+  for (int k = 0; k < extra; ++k) {
+    const bool left = k % 2 == 0;
+    const int wrist = static_cast<int>(left ? body::Smpl::kLeftWrist : body::Smpl::kRightWrist);
+    const int in_chain = (k / 2) % 4;
+    names.push_back("extra" + std::to_string(k));
+    parents.push_back(in_chain == 0 ? wrist : static_cast<int>(names.size()) - 3);
+    offsets.push_back(Vec3(left ? 0.02 : -0.02, 0.0, 0.004 * (k / 8)));
+  }
+  body::Motion m;
+  m.skeleton = body::Skeleton::create(names, parents, offsets).value();
+  m.frame_time_s = sit.frame_time_s;
+  m.channels = sit.channels;
+  m.channels.resize(names.size(), sit.channels.back());
+  for (const body::Pose& p : sit.frames) {
+    body::Pose q = p;
+    for (int k = 0; k < extra; ++k) {
+      q.local_rotations.push_back(Eigen::Quaterniond(Eigen::AngleAxisd(0.01 * k, Vec3::UnitX())));
+    }
+    m.frames.push_back(q);
+  }
+  const std::string path = dir + "/rig" + std::to_string(names.size()) + ".bvh";
+  EXPECT_TRUE(body::write_bvh(path, m, 0.01).ok());
+  return path;
+}
+
+// 150 joints over UDP: hoi-rig packs the rotations so every frame fits a datagram, and the
+// daemon solves every one; a skeleton too big even packed is refused by hoi-rig, not sent.
+TEST(Daemon, BigRigsOverUdpArePackedOrRefused) {
+  auto d = Daemon::start("bigudp", pair_yaml(/*latest_frame_wins=*/false));
+  ASSERT_TRUE(d.ok()) << d.status().to_string();
+  const std::string dir = (*d)->dir();
+  const std::size_t n = sit_motion().frames.size();
+  const std::string bvh150 = big_rig_bvh(dir, 128);
+  EXPECT_EQ(run_process({HOI_RIG_BIN, "--server", (*d)->endpoint("ingest_tcp"), "--motion", bvh150,
+                         "--performer", "big", "--udp", "--rate", "120"},
+                        120, dir + "/rig150.log"),
+            0);
+  std::ifstream log(dir + "/rig150.log");
+  std::stringstream text;
+  text << log.rdbuf();
+  EXPECT_NE(text.str().find("with packed rotations"), std::string::npos) << text.str();
+  EXPECT_TRUE((*d)->wait_metric("hoi_frames_solved_total", static_cast<double>(n))) << (*d)->log();
+  EXPECT_EQ((*d)->metric("hoi_frames_solved_total"), static_cast<double>(n));
+  EXPECT_EQ((*d)->metric("hoi_drops_total{reason=\"bad_datagram\"}"), 0.0);
+  // 250 joints do not fit even packed: hoi-rig says so and fails, sending nothing.
+  const std::string bvh250 = big_rig_bvh(dir, 228);
+  EXPECT_EQ(run_process({HOI_RIG_BIN, "--server", (*d)->endpoint("ingest_tcp"), "--motion", bvh250,
+                         "--performer", "huge", "--udp"},
+                        120, dir + "/rig250.log"),
+            1);
+  std::ifstream log2(dir + "/rig250.log");
+  std::stringstream text2;
+  text2 << log2.rdbuf();
+  EXPECT_NE(text2.str().find("above the 1200-byte datagram limit"), std::string::npos)
+      << text2.str();
+  EXPECT_EQ((*d)->metric("hoi_drops_total{reason=\"bad_datagram\"}"), 0.0);
   EXPECT_EQ((*d)->stop(), 0) << (*d)->log();
 }
 

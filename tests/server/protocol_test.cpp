@@ -1,6 +1,7 @@
 // The stream protocol's codecs: framing, skeleton and frame conversion, recordings.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "core/body/joint_map.h"
@@ -237,6 +238,85 @@ TEST(Codec, FrameRoundTripAndValidation) {
   bad = f;
   bad.set_root_position_m(0, 5000.0f);
   refused(bad, "root 5 km away");
+}
+
+TEST(Codec, PackedRotationsRoundTripWithinTwoTenThousandthsOfARadian) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> g(0.0, 1.0);
+  double worst = 0.0;
+  unsigned char buf[kPackedRotationBytes];
+  for (int i = 0; i < 20000; ++i) {
+    Eigen::Quaterniond q(g(rng), g(rng), g(rng), g(rng));
+    q.normalize();
+    if (i < 8) q = Eigen::Quaterniond(i % 2 ? -1.0 : 1.0, 0, 0, 0);  // identity, both signs
+    pack_rotation(q.x(), q.y(), q.z(), q.w(), buf);
+    EXPECT_EQ(buf[5] & 0x80, 0);  // bit 47 clear
+    Eigen::Quaterniond back;
+    ASSERT_TRUE(unpack_rotation(buf, &back));
+    EXPECT_NEAR(back.norm(), 1.0, 1e-12);
+    worst = std::max(worst, q.angularDistance(back));
+  }
+  EXPECT_LT(worst, 2e-4);
+  // Not normalized, or nothing at all: packed as the rotation it stands for, or the identity.
+  Eigen::Quaterniond back;
+  pack_rotation(0, 0, 0.5, 0, buf);
+  ASSERT_TRUE(unpack_rotation(buf, &back));
+  EXPECT_LT(back.angularDistance(Eigen::Quaterniond(0, 0, 0, 1)), 1e-12);
+  pack_rotation(0, 0, 0, 0, buf);
+  ASSERT_TRUE(unpack_rotation(buf, &back));
+  EXPECT_LT(back.angularDistance(Eigen::Quaterniond::Identity()), 1e-12);
+  pack_rotation(std::nan(""), 0, 0, 1, buf);
+  ASSERT_TRUE(unpack_rotation(buf, &back));
+  EXPECT_LT(back.angularDistance(Eigen::Quaterniond::Identity()), 1e-12);
+  // Words that are no unit quaternion: three components whose squares sum over 1, bit 47 set.
+  const unsigned char too_long[kPackedRotationBytes] = {0xff, 0xff, 0xff, 0xff, 0xff, 0x7f};
+  EXPECT_FALSE(unpack_rotation(too_long, &back));
+  unsigned char high[kPackedRotationBytes];
+  pack_rotation(0, 0, 0, 1, high);
+  high[5] |= 0x80;
+  EXPECT_FALSE(unpack_rotation(high, &back));
+}
+
+TEST(Codec, APackedFrameDecodesAsTheFloatOneAndBadOnesAreRefused) {
+  const body::Skeleton s = body::smpl_skeleton();
+  body::Pose p = body::Pose::rest(s);
+  std::mt19937 rng(12);
+  std::normal_distribution<double> g(0.0, 0.6);
+  for (auto& q : p.local_rotations) {
+    q = Eigen::AngleAxisd(g(rng), Vec3(g(rng), g(rng), g(rng)).normalized());
+  }
+  p.root_position = Vec3(0.2, 0.9, -0.3);
+  hoi::v1::SkeletonFrame f;
+  encode_frame(p, &f);
+  hoi::v1::SkeletonFrame packed = f;
+  ASSERT_TRUE(pack_frame_rotations(&packed));
+  EXPECT_EQ(packed.local_rotations_size(), 0);
+  EXPECT_EQ(packed.packed_rotations().size(), 22 * kPackedRotationBytes);
+  EXPECT_LT(packed.ByteSizeLong(), f.ByteSizeLong() / 2);
+  body::Pose a = body::Pose::rest(s), b = body::Pose::rest(s);
+  ASSERT_TRUE(decode_frame(f, s.num_joints(), &a).ok());
+  ASSERT_TRUE(decode_frame(packed, s.num_joints(), &b).ok());
+  EXPECT_EQ(a.root_position, b.root_position);
+  for (int j = 0; j < s.num_joints(); ++j) {
+    EXPECT_LT(a.local_rotations[static_cast<std::size_t>(j)].angularDistance(
+                  b.local_rotations[static_cast<std::size_t>(j)]),
+              2e-4);
+  }
+  // Refused, naming the problem, and the pose left as it was.
+  const body::Pose before = b;
+  hoi::v1::SkeletonFrame both = packed;
+  both.add_local_rotations(1.0f);
+  EXPECT_NE(decode_frame(both, s.num_joints(), &b).message().find("not both"), std::string::npos);
+  hoi::v1::SkeletonFrame short_one = packed;
+  short_one.mutable_packed_rotations()->pop_back();
+  EXPECT_NE(decode_frame(short_one, s.num_joints(), &b).message().find("bytes"), std::string::npos);
+  hoi::v1::SkeletonFrame corrupt = packed;
+  (*corrupt.mutable_packed_rotations())[6 * 3 + 5] = static_cast<char>(0xff);
+  EXPECT_NE(decode_frame(corrupt, s.num_joints(), &b).message().find("joint 3"), std::string::npos);
+  EXPECT_EQ(b.root_position, before.root_position);
+  for (int j = 0; j < s.num_joints(); ++j)
+    EXPECT_EQ(b.local_rotations[static_cast<std::size_t>(j)].coeffs(),
+              before.local_rotations[static_cast<std::size_t>(j)].coeffs());
 }
 
 TEST(Codec, VersionAndNames) {
