@@ -155,7 +155,8 @@ std::string big_rig_bvh(const std::string& dir, int extra) {
     const int in_chain = (k / 2) % 4;
     names.push_back("extra" + std::to_string(k));
     parents.push_back(in_chain == 0 ? wrist : static_cast<int>(names.size()) - 3);
-    offsets.push_back(Vec3(left ? 0.02 : -0.02, 0.0, 0.004 * (k / 8)));
+    const int finger = k / 8;  // which finger-like chain, for its spread
+    offsets.push_back(Vec3(left ? 0.02 : -0.02, 0.0, 0.004 * finger));
   }
   body::Motion m;
   m.skeleton = body::Skeleton::create(names, parents, offsets).value();
@@ -169,7 +170,7 @@ std::string big_rig_bvh(const std::string& dir, int extra) {
     }
     m.frames.push_back(q);
   }
-  const std::string path = dir + "/rig" + std::to_string(names.size()) + ".bvh";
+  std::string path = dir + "/rig" + std::to_string(names.size()) + ".bvh";
   EXPECT_TRUE(body::write_bvh(path, m, 0.01).ok());
   return path;
 }

@@ -205,7 +205,7 @@ TEST(Codec, FrameRoundTripAndValidation) {
     EXPECT_LT(back.local_rotations[j].angularDistance(pose.local_rotations[j]), 1e-5);
   }
   const body::Pose before = back;
-  auto refused = [&](hoi::v1::SkeletonFrame bad, const char* what) {
+  auto refused = [&](const hoi::v1::SkeletonFrame& bad, const char* what) {
     const Status st = decode_frame(bad, s.num_joints(), &back);
     EXPECT_EQ(st.code(), StatusCode::kInvalidArgument) << what;
     // A refused frame leaves the pose untouched.
