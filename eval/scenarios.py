@@ -6,7 +6,8 @@ Scenario YAML (eval/scenarios/*.yaml; every key documented in docs/evaluation.md
                              floor mode, hands, feet and saddle against the target's landmarks)
   source, target             {template: chair|glass|bike, params: {seat_height: 0.45, ...}}
                              (params are hoi-preprocess template options, '_' for '-')
-  pair_spec                  instead of templates: a hoi-preprocess pair spec (raw meshes +
+  pair_spec                  instead of templates (or with a template `source`, which then
+                             replaces the spec's source mesh): a hoi-preprocess pair spec (raw meshes +
                              landmarks), run with --allow-folds and --allow-unfaithful (folds
                              and the fidelity gate's verdict are reported, not hidden)
   motion                     {procedural: sit, params: {...}} | {procedural: grasp,
@@ -91,6 +92,20 @@ def scaled_pair_spec(path, scale, work):
     return out
 
 
+def pair_spec_with_source(path, mesh, work):
+    """A copy of a pair spec in `work` whose source is `mesh` (metres, +Y up, placed as made),
+    the target's mesh path made absolute."""
+    with open(path) as fh:
+        spec = yaml.safe_load(fh)
+    base = os.path.dirname(os.path.abspath(path))
+    spec["target"]["mesh"] = os.path.normpath(os.path.join(base, spec["target"]["mesh"]))
+    spec["source"] = {"mesh": os.path.abspath(mesh), "units": 1, "up": "y"}
+    out = os.path.join(work, "pair_spec_template_source.yaml")
+    with open(out, "w") as fh:
+        yaml.safe_dump(spec, fh, sort_keys=False)
+    return out
+
+
 def run_scenario(path, out_root):
     with open(path) as fh:
         sc = yaml.safe_load(fh)
@@ -152,6 +167,12 @@ def run_scenario(path, out_root):
     sp = sc.get("source_pose", [0, 0, 0, 0])
     window = None
     pair_spec_path = expand(sc["pair_spec"], base) if "pair_spec" in sc else None
+    if pair_spec_path and src_spec and "template" in src_spec:
+        # A template source onto a raw target: the template is made here and put in a copy of
+        # the pair spec as its source mesh (metres, +Y up, as the template writes it).
+        tmpl_mesh = os.path.join(work, "source_template.obj")
+        run([tool("hoi-preprocess"), "template"] + template_args(src_spec) + ["--out", tmpl_mesh], log)
+        pair_spec_path = pair_spec_with_source(pair_spec_path, tmpl_mesh, work)
     if sp == "seat-under-pelvis" or sc.get("floor_height") == "auto" or sc.get("seat_window"):
         ident = os.path.join(work, "identity_positions.csv")
         run([ret, "--motion", motion, "--positions", ident] + retarget_args, log)
