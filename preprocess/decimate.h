@@ -2,16 +2,35 @@
 /// \file
 /// Decimation of a closed surface to a target vertex count (OpenMesh's decimater: quadric
 /// error priority; collapses that flip a face normal, break the link condition or make
-/// needle triangles are refused), so the topology — closed, genus 0 — is kept.
+/// needle triangles are refused), so the topology — closed, genus 0 — is kept, and the result
+/// never intersects itself: OpenMesh's modules judge each collapse by its own neighbourhood
+/// only, so two sheets of the surface a few millimetres apart (a sofa's cushion beside its
+/// arm, measured on Poly Haven sofa 03: 14 crossing triangle pairs at 3000 vertices) can be
+/// coarsened into each other. Where the result crosses itself, the input's vertices around
+/// the crossing triangles are locked (no collapse removes them) and the decimation runs again,
+/// up to `kMaxDecimateRounds` times, from an intermediate decimation (kIntermediateFactors).
+
+#include <array>
 
 #include "core/common/status.h"
 #include "core/geometry/tri_mesh.h"
 
 namespace hoi::pre {
 
+inline constexpr int kMaxDecimateRounds = 6;
+/// The lock rounds start from a decimation to the first of these multiples of the target
+/// that is free of crossings (else from the input).
+inline constexpr std::array<int, 2> kIntermediateFactors{4, 16};
+
 struct DecimateSummary {
   int vertices_before = 0;
   int vertices_after = 0;
+  /// Decimations run (1 when the first result was free of self-intersections), the vertices
+  /// locked around crossings in the last one, and the crossing triangle pairs it left (0 on
+  /// success).
+  int rounds = 0;
+  int locked_vertices = 0;
+  int crossing_pairs = 0;
   double seconds = 0.0;
 };
 
@@ -20,7 +39,8 @@ struct DecimateSummary {
 /// farther than that from the planes of the faces it replaces (the quadric error bound), so
 /// the decimation may stop above the target: on boxy shapes an unbounded quadric decimation
 /// down to a few hundred vertices cuts corners by centimetres. Fails if the result is no
-/// longer closed and manifold with the same Euler characteristic.
+/// longer closed and manifold with the same Euler characteristic, or still crosses itself
+/// after the last round.
 Result<geo::TriMesh> decimate(const geo::TriMesh& mesh, int target_vertices,
                               DecimateSummary* summary = nullptr, double max_error_m = 0.0);
 

@@ -110,6 +110,8 @@ void fill_object(const PairObjectSummary& o, hoi::v1::PairObjectReport* r) {
   for (int k = 0; k < 3; ++k) clean->add_extent_growth_m(finite(c.deviation.extent_growth_m[k]));
   fill_sites(c.surface, clean);
   clean->set_vertices_before_decimation(c.decimate.vertices_before);
+  clean->set_decimate_rounds(c.decimate.rounds);
+  clean->set_decimate_locked_vertices(c.decimate.locked_vertices);
   clean->set_shrink_steps(c.shrink.steps);
   clean->set_stopped_by_guard(c.shrink.stopped_by_guard);
   clean->set_initial_mean_offset_m(finite(c.shrink.initial_mean_offset_m));
@@ -137,6 +139,8 @@ std::string clean_report_json(const geo::TriMesh& raw, const geo::TriMesh& clean
   fill_distances(c.deviation.surface_to_raw, r.mutable_clean_to_raw_m());
   for (int k = 0; k < 3; ++k) r.add_extent_growth_m(finite(c.deviation.extent_growth_m[k]));
   r.set_vertices_before_decimation(c.decimate.vertices_before);
+  r.set_decimate_rounds(c.decimate.rounds);
+  r.set_decimate_locked_vertices(c.decimate.locked_vertices);
   auto* shrink = r.mutable_shrink();
   shrink->set_steps(c.shrink.steps);
   shrink->set_stopped_by_guard(c.shrink.stopped_by_guard);

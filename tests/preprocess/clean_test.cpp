@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <numbers>
+#include <random>
 
 #include "core/geometry/closest_point.h"
 #include "tests/preprocess/test_meshes.h"
@@ -31,6 +32,7 @@ geo::TriMesh box_chair(int n) {
 }  // namespace
 }  // namespace hoi::pre
 
+#include "core/geometry/self_intersection.h"
 #include "preprocess/decimate.h"
 
 namespace hoi::pre {
@@ -61,6 +63,64 @@ TEST(Decimate, KeepsAClosedGenus0SurfaceCloseToTheOriginal) {
   geo::TriMesh open = *small;
   open.triangles.pop_back();
   EXPECT_FALSE(decimate(open, 100).ok());
+}
+
+// A lens: a UV sphere of radius r flattened to `half_thickness`, its two sheets jittered
+// across each other's direction by up to `jitter` of their local half-distance (never
+// crossing), finely triangulated (nu x nv), closed and genus 0.
+geo::TriMesh jittered_lens(double r, double half_thickness, double jitter, unsigned seed) {
+  constexpr int nu = 160, nv = 80;
+  geo::TriMesh m;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-jitter, jitter);
+  m.positions.emplace_back(0, half_thickness, 0);
+  for (int i = 1; i < nv; ++i) {
+    const double th = std::numbers::pi * i / nv;
+    for (int j = 0; j < nu; ++j) {
+      const double ph = 2 * std::numbers::pi * j / nu;
+      const double c = std::cos(th);
+      m.positions.emplace_back(r * std::sin(th) * std::cos(ph),
+                               (c + u(rng) * std::abs(c)) * half_thickness,
+                               r * std::sin(th) * std::sin(ph));
+    }
+  }
+  m.positions.emplace_back(0, -half_thickness, 0);
+  const auto south = static_cast<std::int32_t>(m.positions.size() - 1);
+  auto id = [&](int i, int j) { return static_cast<std::int32_t>(1 + (i - 1) * nu + j % nu); };
+  for (int j = 0; j < nu; ++j) m.triangles.push_back({0, id(1, j + 1), id(1, j)});
+  for (int i = 1; i < nv - 1; ++i) {
+    for (int j = 0; j < nu; ++j) {
+      m.triangles.push_back({id(i, j), id(i, j + 1), id(i + 1, j)});
+      m.triangles.push_back({id(i, j + 1), id(i + 1, j + 1), id(i + 1, j)});
+    }
+  }
+  for (int j = 0; j < nu; ++j) m.triangles.push_back({south, id(nv - 1, j), id(nv - 1, j + 1)});
+  return m;
+}
+
+TEST(Decimate, NeverCoarsensTwoNearbySheetsIntoEachOther) {
+  // Two sheets of one surface millimetres apart: OpenMesh's decimater judges each collapse by
+  // its own neighbourhood, so coarse triangles of one sheet can pass through the other.
+  // decimate() repairs that (an intermediate decimation, vertices locked around crossings).
+  const geo::TriMesh lens = jittered_lens(0.2, 0.004, 0.4, 7);
+  ASSERT_TRUE(geo::check_closed_oriented_manifold(lens).ok());
+  ASSERT_TRUE(geo::find_self_intersections(lens, {.max_reported = 1}).empty());
+  int repaired = 0;
+  for (int target : {50, 100, 200, 400}) {
+    DecimateSummary s;
+    auto out = decimate(lens, target, &s);
+    ASSERT_TRUE(out.ok()) << target << ": " << out.status().to_string();
+    std::printf("target %d: %d -> %zu vertices, %d rounds, %d locked\n", target,
+                s.vertices_before, out->num_vertices(), s.rounds, s.locked_vertices);
+    EXPECT_TRUE(geo::find_self_intersections(*out, {.max_reported = 1}).empty()) << target;
+    EXPECT_TRUE(geo::check_closed_oriented_manifold(*out).ok());
+    EXPECT_EQ(geo::euler_characteristic(*out), 2);
+    EXPECT_EQ(s.crossing_pairs, 0);
+    EXPECT_LE(std::abs(static_cast<int>(out->num_vertices()) - target), target / 10 + 4);
+    repaired += s.rounds > 1 ? 1 : 0;
+  }
+  // The case the repair is for occurs here: some plain decimation crossed itself.
+  EXPECT_GT(repaired, 0);
 }
 
 }  // namespace
