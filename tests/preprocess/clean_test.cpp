@@ -69,15 +69,15 @@ TEST(Decimate, KeepsAClosedGenus0SurfaceCloseToTheOriginal) {
 // across each other's direction by up to `jitter` of their local half-distance (never
 // crossing), finely triangulated (nu x nv), closed and genus 0.
 geo::TriMesh jittered_lens(double r, double half_thickness, double jitter, unsigned seed) {
-  constexpr int nu = 160, nv = 80;
+  constexpr int kNu = 160, kNv = 80;
   geo::TriMesh m;
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-jitter, jitter);
   m.positions.emplace_back(0, half_thickness, 0);
-  for (int i = 1; i < nv; ++i) {
-    const double th = std::numbers::pi * i / nv;
-    for (int j = 0; j < nu; ++j) {
-      const double ph = 2 * std::numbers::pi * j / nu;
+  for (int i = 1; i < kNv; ++i) {
+    const double th = std::numbers::pi * i / kNv;
+    for (int j = 0; j < kNu; ++j) {
+      const double ph = 2 * std::numbers::pi * j / kNu;
       const double c = std::cos(th);
       m.positions.emplace_back(r * std::sin(th) * std::cos(ph),
                                (c + u(rng) * std::abs(c)) * half_thickness,
@@ -86,15 +86,15 @@ geo::TriMesh jittered_lens(double r, double half_thickness, double jitter, unsig
   }
   m.positions.emplace_back(0, -half_thickness, 0);
   const auto south = static_cast<std::int32_t>(m.positions.size() - 1);
-  auto id = [&](int i, int j) { return static_cast<std::int32_t>(1 + (i - 1) * nu + j % nu); };
-  for (int j = 0; j < nu; ++j) m.triangles.push_back({0, id(1, j + 1), id(1, j)});
-  for (int i = 1; i < nv - 1; ++i) {
-    for (int j = 0; j < nu; ++j) {
+  auto id = [&](int i, int j) { return static_cast<std::int32_t>(1 + (i - 1) * kNu + j % kNu); };
+  for (int j = 0; j < kNu; ++j) m.triangles.push_back({0, id(1, j + 1), id(1, j)});
+  for (int i = 1; i < kNv - 1; ++i) {
+    for (int j = 0; j < kNu; ++j) {
       m.triangles.push_back({id(i, j), id(i, j + 1), id(i + 1, j)});
       m.triangles.push_back({id(i, j + 1), id(i + 1, j + 1), id(i + 1, j)});
     }
   }
-  for (int j = 0; j < nu; ++j) m.triangles.push_back({south, id(nv - 1, j), id(nv - 1, j + 1)});
+  for (int j = 0; j < kNu; ++j) m.triangles.push_back({south, id(kNv - 1, j), id(kNv - 1, j + 1)});
   return m;
 }
 
