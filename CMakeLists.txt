@@ -53,6 +53,10 @@ find_package(Threads REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(spdlog REQUIRED)
+# liblo (LGPL-2.1+, Debian's liblo-dev): OSC for the daemon's VMC input and output, linked
+# dynamically by hoi::server only.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBLO REQUIRED IMPORTED_TARGET liblo)
 
 # TetGen (AGPL-3.0): Debian's libtet1.5-dev. Only hoi::tetgen_mesher (preprocess/) may link it.
 find_path(TETGEN_INCLUDE_DIR tetgen.h REQUIRED)

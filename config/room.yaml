@@ -98,3 +98,29 @@ tls:
   cert_file: ""                 # PEM certificate chain
   key_file: ""                  # PEM private key (keep it 0600)
   listeners: [ingest_tcp, subscribe_tcp, http]   # which listeners speak TLS
+
+# VMC (the avatar apps' protocol: OSC over UDP, Unity's bone names and frame). Both are off
+# unless given. README "Connect VSeeFace / Warudo / a VMC capture app" walks through a setup.
+#
+# inputs.vmc: a listener for VMC senders (capture apps). VMC has no authentication, so only the
+# listed sources are accepted (by IP address, and by source port when given); the rest are
+# dropped and counted (hoi_drops_total{reason="vmc_unknown_source"}). Each sender is a
+# performer, assigned to a pair as a rig is (`performers` above, else the room's only pair).
+# A restart applies changes.
+# inputs:
+#   vmc:
+#     host: 127.0.0.1           # an IP address; 0.0.0.0 for every interface
+#     port: 39540               # VMC's customary performer port (0: the kernel picks)
+#     performers:
+#       - name: phone           # the performer it drives
+#         address: 192.168.1.20 # the sender's IP address (required)
+#         port: 39539           # its source port; absent: any
+#
+# outputs.vmc: receivers that get a performer's avatar, one VMC bundle per pose (root, every
+# humanoid bone, OK, time). UDP, fire and forget: a missing receiver costs nothing but a counted
+# send error. ReloadConfig applies changes while serving.
+# outputs:
+#   vmc:
+#     - host: 127.0.0.1         # the receiver's IP address (required)
+#       port: 39539             # VMC's customary receiver port
+#       performer: remote_person  # whose avatar (required)

@@ -11,7 +11,7 @@ cd "$(dirname "$0")/.."
 seconds="${HOI_FUZZ_SECONDS:-20}"
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
-  targets=(fuzz_stream fuzz_udp fuzz_room_config fuzz_bvh fuzz_map_decoder fuzz_map_payload fuzz_admin fuzz_obj)
+  targets=(fuzz_stream fuzz_udp fuzz_room_config fuzz_bvh fuzz_map_decoder fuzz_map_payload fuzz_admin fuzz_obj fuzz_vmc)
 fi
 command -v clang++-14 >/dev/null || { echo "fuzz.sh: clang++-14 missing (apt-get install clang-14 libclang-rt-14-dev)" >&2; exit 1; }
 flags="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -O1 -g"

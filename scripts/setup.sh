@@ -22,6 +22,7 @@ packages=(
   libcli11-dev
   libassimp-dev
   libssl-dev
+  liblo-dev liblo-tools
   libgtest-dev libgmock-dev
   libbenchmark-dev
   python3 python3-protobuf python3-numpy python3-yaml python3-matplotlib

@@ -1,5 +1,6 @@
 #include "server/config.h"
 
+#include <boost/asio/ip/address.hpp>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -63,12 +64,14 @@ constexpr ConfigPart kFixedParts[] = {
     {"auth", [](RoomConfig* t, const RoomConfig& f) { t->auth = f.auth; }},
     {"jobs", [](RoomConfig* t, const RoomConfig& f) { t->jobs = f.jobs; }},
     {"tls", [](RoomConfig* t, const RoomConfig& f) { t->tls = f.tls; }},
+    {"inputs.vmc", [](RoomConfig* t, const RoomConfig& f) { t->vmc_input = f.vmc_input; }},
 };
 
 void take_live_parts(RoomConfig* to, const RoomConfig& from) {
   to->objects = from.objects;
   to->pairs = from.pairs;
   to->performers = from.performers;
+  to->vmc_receivers = from.vmc_receivers;
   to->source_path = from.source_path;
 }
 
@@ -283,6 +286,108 @@ void read_performers(Reader& r, const YAML::Node& perf, RoomConfig* c) {
   }
 }
 
+// An IP address literal (VMC peers are matched and sent to by address; no name lookups).
+bool read_ip(Reader& r, const YAML::Node& n, const std::string& path, std::string* out) {
+  std::string text;
+  if (!r.string(n, path, &text)) return false;
+  boost::system::error_code ec;
+  boost::asio::ip::make_address(text == "localhost" ? "127.0.0.1" : text, ec);
+  if (ec) {
+    r.error(n.Mark(), path,
+            "must be an IP address (e.g. 127.0.0.1 or 192.168.1.20), got '" + text + "'");
+    return false;
+  }
+  *out = text == "localhost" ? "127.0.0.1" : text;
+  return true;
+}
+
+void read_port(Reader& r, const YAML::Node& n, const std::string& path, int min,
+               std::uint16_t* out) {
+  int port = *out;
+  if (r.integer(n, path, min, 65535, &port)) *out = static_cast<std::uint16_t>(port);
+}
+
+void read_vmc_outputs(Reader& r, const YAML::Node& list, RoomConfig* c) {
+  if (!list.IsSequence()) {
+    r.error(list.Mark(), "outputs.vmc",
+            "expected a list of {host, port, performer}, got " + Reader::describe(list));
+    return;
+  }
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string p = "outputs.vmc[" + std::to_string(i) + "]";
+    const YAML::Node n = list[i];
+    if (!r.expect_map(n, p, {"host", "port", "performer"})) continue;
+    VmcReceiverConfig rc;
+    if (!present(n["host"])) {
+      r.error(n.Mark(), join(p, "host"), "is required: the receiver's IP address");
+    } else {
+      read_ip(r, n["host"], join(p, "host"), &rc.host);
+    }
+    if (present(n["port"])) read_port(r, n["port"], join(p, "port"), 1, &rc.port);
+    if (!present(n["performer"])) {
+      r.error(n.Mark(), join(p, "performer"),
+              "is required: the performer whose avatar this receiver gets");
+    } else if (r.text(n["performer"], join(p, "performer"), &rc.performer)) {
+      check_id(r, n["performer"], join(p, "performer"), rc.performer);
+    }
+    for (const VmcReceiverConfig& other : c->vmc_receivers) {
+      if (other.host == rc.host && other.port == rc.port && !rc.host.empty()) {
+        r.error(n.Mark(), p,
+                "receiver " + rc.host + ":" + std::to_string(rc.port) + " is listed twice");
+      }
+    }
+    c->vmc_receivers.push_back(rc);
+  }
+}
+
+void read_vmc_input(Reader& r, const YAML::Node& v, VmcInputConfig* in) {
+  if (!r.expect_map(v, "inputs.vmc", {"host", "port", "performers"})) return;
+  in->listen.enabled = true;
+  if (present(v["host"])) read_ip(r, v["host"], "inputs.vmc.host", &in->listen.host);
+  if (present(v["port"])) read_port(r, v["port"], "inputs.vmc.port", 0, &in->listen.port);
+  const YAML::Node perf = v["performers"];
+  if (!present(perf) || (perf.IsSequence() && perf.size() == 0)) {
+    r.error(at(perf, v).Mark(), "inputs.vmc.performers",
+            "is required: VMC has no authentication, so each sender is named by its address "
+            "(a list of {name, address, port})");
+    return;
+  }
+  if (!perf.IsSequence()) {
+    r.error(perf.Mark(), "inputs.vmc.performers",
+            "expected a list of {name, address, port}, got " + Reader::describe(perf));
+    return;
+  }
+  for (std::size_t i = 0; i < perf.size(); ++i) {
+    const std::string p = "inputs.vmc.performers[" + std::to_string(i) + "]";
+    const YAML::Node n = perf[i];
+    if (!r.expect_map(n, p, {"name", "address", "port"})) continue;
+    VmcSourceConfig sc;
+    if (r.text(n["name"], join(p, "name"), &sc.name)) {
+      check_id(r, at(n["name"], n), join(p, "name"), sc.name);
+    } else if (!n["name"]) {
+      r.error(n.Mark(), join(p, "name"), "is required: the performer this sender drives");
+    }
+    if (!present(n["address"])) {
+      r.error(n.Mark(), join(p, "address"), "is required: the sender's IP address");
+    } else {
+      read_ip(r, n["address"], join(p, "address"), &sc.address);
+    }
+    if (present(n["port"])) read_port(r, n["port"], join(p, "port"), 1, &sc.port);
+    for (const VmcSourceConfig& other : in->performers) {
+      if (!sc.name.empty() && other.name == sc.name) {
+        r.error(at(n["name"], n).Mark(), join(p, "name"),
+                "performer '" + sc.name + "' is listed twice");
+      } else if (!sc.address.empty() && other.address == sc.address &&
+                 (other.port == sc.port || other.port == 0 || sc.port == 0)) {
+        r.error(n.Mark(), p,
+                "sender " + sc.address + (sc.port == 0 ? "" : ":" + std::to_string(sc.port)) +
+                    " is also performer '" + other.name + "' (give each a distinct port)");
+      }
+    }
+    in->performers.push_back(sc);
+  }
+}
+
 void read_tls(Reader& r, const YAML::Node& t, const std::string& base_dir, bool check_files,
               TlsConfig* tls) {
   if (!r.expect_map(t, "tls", {"cert_file", "key_file", "listeners"})) return;
@@ -342,7 +447,7 @@ RoomConfig parse(Reader& r, const YAML::Node& root, const std::string& base_dir,
   if (!present(root)) return c;
   if (!r.expect_map(root, "",
                     {"room", "listen", "http", "store", "log", "threads", "objects", "pairs",
-                     "performers", "limits", "auth", "jobs", "tls"})) {
+                     "performers", "limits", "auth", "jobs", "tls", "inputs", "outputs"})) {
     return c;
   }
   if (r.text(root["room"], "room", &c.room)) check_id(r, root["room"], "room", c.room);
@@ -412,6 +517,13 @@ RoomConfig parse(Reader& r, const YAML::Node& root, const std::string& base_dir,
     r.integer(j["max_queued"], "jobs.max_queued", 0, 1000, &c.jobs.max_queued);
   }
   if (const YAML::Node l = root["limits"]; present(l)) read_limits(r, l, &c.limits);
+  if (const YAML::Node in = root["inputs"]; present(in) && r.expect_map(in, "inputs", {"vmc"})) {
+    if (const YAML::Node v = in["vmc"]; present(v)) read_vmc_input(r, v, &c.vmc_input);
+  }
+  if (const YAML::Node out = root["outputs"];
+      present(out) && r.expect_map(out, "outputs", {"vmc"})) {
+    if (const YAML::Node v = out["vmc"]; present(v)) read_vmc_outputs(r, v, &c);
+  }
   // Open rig/subscriber access only where nobody else can reach it, or when asked for.
   auto loopback = [](const Endpoint& e) {
     return !e.enabled || e.host == "127.0.0.1" || e.host == "::1" || e.host == "localhost";

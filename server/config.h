@@ -127,6 +127,32 @@ struct JobsConfig {
   bool operator==(const JobsConfig&) const = default;
 };
 
+/// One VMC receiver (outputs.vmc): an avatar app that gets `performer`'s avatar as VMC (OSC over
+/// UDP, server/vmc_sender.h). `host` is an IP address.
+struct VmcReceiverConfig {
+  std::string host;
+  std::uint16_t port = 39539;  ///< VMC's customary receiver port
+  std::string performer;
+  bool operator==(const VmcReceiverConfig&) const = default;
+};
+
+/// One VMC sender the input accepts (inputs.vmc.performers): datagrams from `address` (an IP
+/// address) and, when `port` is not 0, from that source port only, drive performer `name`.
+struct VmcSourceConfig {
+  std::string name;
+  std::string address;
+  std::uint16_t port = 0;  ///< 0: any source port
+  bool operator==(const VmcSourceConfig&) const = default;
+};
+
+/// inputs.vmc: a UDP listener for VMC performer streams (server/vmc_input.h). Off unless
+/// configured; VMC has no authentication, so only the listed sources are accepted.
+struct VmcInputConfig {
+  Endpoint listen{false, "127.0.0.1", 39540};
+  std::vector<VmcSourceConfig> performers;
+  bool operator==(const VmcInputConfig&) const = default;
+};
+
 struct RoomConfig {
   std::string room = "room";
   Endpoint ingest_tcp{true, "127.0.0.1", 7400};
@@ -147,6 +173,8 @@ struct RoomConfig {
   AuthConfig auth;
   JobsConfig jobs;
   TlsConfig tls;
+  VmcInputConfig vmc_input;                      ///< inputs.vmc
+  std::vector<VmcReceiverConfig> vmc_receivers;  ///< outputs.vmc (live: ReloadConfig applies it)
   std::string source_path;  ///< where it was read from ("<embedded>" for the default)
 
   const PairConfig* find_pair(std::string_view id) const;
@@ -161,10 +189,11 @@ Result<RoomConfig> parse_room_config(std::string_view text, const std::string& b
                                      const std::string& source_name, bool check_files = true);
 Result<RoomConfig> load_room_config(const std::string& path);
 
-/// ReloadConfig's typed diff. The live parts of a room (objects, pairs, performers and the
-/// file it came from) take effect on reload; every other top-level key is fixed while the
-/// daemon runs. Returns the keys of the fixed parts that differ between `running` and `fresh`
-/// (room, listen, http.web_root, store, log, threads, limits, auth, jobs, tls), in that order.
+/// ReloadConfig's typed diff. The live parts of a room (objects, pairs, performers,
+/// outputs.vmc and the file it came from) take effect on reload; every other top-level key is
+/// fixed while the daemon runs. Returns the keys of the fixed parts that differ between
+/// `running` and `fresh` (room, listen, http.web_root, store, log, threads, limits, auth,
+/// jobs, tls, inputs.vmc), in that order.
 /// Every field of RoomConfig belongs to exactly one part (checked: a field added to RoomConfig
 /// and to no part trips a HOI_CHECK the first time it differs).
 std::vector<std::string> restart_required(const RoomConfig& running, const RoomConfig& fresh);

@@ -66,9 +66,14 @@ struct Counters {
   C drop_rate_limit{0};      ///< frames over limits.max_frame_rate_hz of their performer
   C refused_per_address{0};  ///< connections over limits.max_connections_per_address
   C slow_requests{0};
-  C tls_handshake_failures{0};  ///< HTTP requests not complete within their header/body deadline
-  Histogram solve_time;         ///< retarget solve per frame
-  Histogram server_latency;     ///< frame received → pose handed to the subscriber queues
+  C tls_handshake_failures{0};   ///< HTTP requests not complete within their header/body deadline
+  C vmc_bundles_sent{0};         ///< VMC bundles handed to the kernel, one per receiver and pose
+  C vmc_send_errors{0};          ///< VMC bundles the kernel refused (no route, full buffer, ...)
+  C vmc_frames_in{0};            ///< complete frames from VMC senders handed to their performer
+  C drop_vmc_unknown_source{0};  ///< VMC datagrams from an address no inputs.vmc performer has
+  C drop_vmc_malformed{0};       ///< VMC datagrams that are no valid OSC (or carry bad values)
+  Histogram solve_time;          ///< retarget solve per frame
+  Histogram server_latency;      ///< frame received → pose handed to the subscriber queues
 };
 
 }  // namespace hoi::srv

@@ -26,6 +26,8 @@ Result<std::shared_ptr<Performer>> Performer::create(std::string name, body::Ske
   p->room_ = room;
   p->counters_ = counters;
   p->retargeter_ = std::move(rt);
+  if (auto vmc = VmcEncoder::create(p->skeleton_, roles); vmc.ok()) p->vmc_ = std::move(*vmc);
+  p->created_us_ = now_us();
   const body::Pose rest = body::Pose::rest(p->skeleton_);
   p->ring_.resize(static_cast<std::size_t>(std::max(queue, 1)));
   for (Slot& s : p->ring_) s.pose = rest;
@@ -210,6 +212,9 @@ void Performer::run() {
     pose->set_server_send_time_us(send);
     counters_->server_latency.observe(static_cast<double>(send - work_.receive_us));
     room_->publish(*this, make_message(envelope_, /*droppable=*/true, /*is_pose=*/true));
+    if (vmc_ && room_->vmc().wants(name_)) {
+      room_->vmc().send(name_, vmc_->encode(fk_, static_cast<double>(send - created_us_) * 1e-6));
+    }
     std::lock_guard lock(mu_);
     ++stats_.solved;
     stats_.last_solve_us = fs.solve_us;

@@ -24,6 +24,7 @@
 #include "server/counters.h"
 #include "server/message.h"
 #include "server/pair_runtime.h"
+#include "server/vmc_encoder.h"
 
 namespace hoi::srv {
 
@@ -116,6 +117,9 @@ class Performer : public std::enable_shared_from_this<Performer> {
   body::Pose avatar_, out_;
   body::FkState fk_;
   hoi::v1::Envelope envelope_;
+  // outputs.vmc: the avatar as a VMC bundle (null when the skeleton has no humanoid Hips).
+  std::unique_ptr<VmcEncoder> vmc_;
+  std::int64_t created_us_ = 0;  // /VMC/Ext/T counts from here
 };
 
 }  // namespace hoi::srv

@@ -64,6 +64,8 @@ std::string prometheus_metrics(const Counters& c, const Room& room, std::int64_t
       {"frame_queue", c.drop_frame_queue.load()},
       {"early", c.drop_early.load()},
       {"rate_limit", c.drop_rate_limit.load()},
+      {"vmc_unknown_source", c.drop_vmc_unknown_source.load()},
+      {"vmc_malformed", c.drop_vmc_malformed.load()},
   };
   char line[128];
   for (const auto& [reason, v] : drops) {
@@ -71,6 +73,13 @@ std::string prometheus_metrics(const Counters& c, const Room& room, std::int64_t
                   static_cast<unsigned long long>(v));
     out += line;
   }
+  counter(&out, "hoi_vmc_bundles_sent_total",
+          "VMC bundles sent to outputs.vmc receivers (one per receiver and pose).",
+          c.vmc_bundles_sent.load());
+  counter(&out, "hoi_vmc_send_errors_total", "VMC bundles the kernel refused to send.",
+          c.vmc_send_errors.load());
+  counter(&out, "hoi_vmc_frames_in_total", "Complete frames received from VMC senders.",
+          c.vmc_frames_in.load());
   counter(&out, "hoi_bad_messages_total", "Undecodable or out-of-protocol messages.",
           c.bad_messages.load());
   counter(&out, "hoi_oversized_messages_total", "Messages over limits.max_message_bytes.",

@@ -14,7 +14,8 @@ Room::Room(const LiveConfig* config, Counters* counters, boost::asio::thread_poo
     : config_(config),
       counters_(counters),
       workers_(workers),
-      sinks_(std::make_shared<const std::vector<std::shared_ptr<PoseSink>>>()) {}
+      sinks_(std::make_shared<const std::vector<std::shared_ptr<PoseSink>>>()),
+      vmc_(config, counters) {}
 
 std::string Room::id() const { return config_->get()->room; }
 

@@ -21,6 +21,7 @@
 #include "server/message.h"
 #include "server/pair_runtime.h"
 #include "server/performer.h"
+#include "server/vmc_sender.h"
 
 namespace hoi::srv {
 
@@ -92,6 +93,8 @@ class Room {
   /// Fatal Errors to every sink at shutdown are sent by the sessions themselves; this lists
   /// the names of the loaded pairs and performers for logs and admin.
   std::vector<std::string> pair_ids() const;
+  /// outputs.vmc: where performers send their VMC bundles (worker side).
+  VmcSender& vmc() { return vmc_; }
   std::size_t performer_count() const;
   std::size_t subscriber_count() const;
 
@@ -111,6 +114,7 @@ class Room {
   // Copy-on-write, so publish() copies one pointer under the lock.
   std::shared_ptr<const std::vector<std::shared_ptr<PoseSink>>> sinks_;
   std::map<SessionToken, std::weak_ptr<Performer>> tokens_;
+  VmcSender vmc_;
 };
 
 }  // namespace hoi::srv

@@ -20,6 +20,7 @@
 #include "server/prometheus.h"
 #include "server/registry.h"
 #include "server/tcp_session.h"
+#include "server/vmc_input.h"
 #include "server/web_routes.h"
 
 namespace hoi::srv {
@@ -87,6 +88,7 @@ struct Server::Impl {
   asio::steady_timer drain_timer{strand};
   std::shared_ptr<TcpListener> ingest_tcp, subscribe_tcp, http;
   std::shared_ptr<UdpIngest> ingest_udp;
+  std::shared_ptr<VmcInput> vmc_input;
   // Every route of the HTTP port (filled before the listeners open).
   HttpRouter router;
   std::unique_ptr<WebRoutes> web;
@@ -186,6 +188,7 @@ struct Server::Impl {
       if (*l) (*l)->close();
     }
     if (ingest_udp) ingest_udp->close();
+    if (vmc_input) vmc_input->close();
     sweep_timer.cancel();
     signals.cancel();
     const std::size_t open_sessions = ctx.session_count();
@@ -308,6 +311,13 @@ int Server::run() {
     bound.emplace_back("ingest_udp",
                        Endpoint{true, ep.address().to_string(), ep.port()}.to_string());
   }
+  if (c.vmc_input.listen.enabled) {
+    m.vmc_input = std::make_shared<VmcInput>(m.io, ctx);
+    if (Status s = m.vmc_input->open(c.vmc_input); !s.ok()) return fail(s);
+    const auto ep = m.vmc_input->local_endpoint();
+    bound.emplace_back("ingest_vmc",
+                       Endpoint{true, ep.address().to_string(), ep.port()}.to_string());
+  }
   {
     auto r = tcp_listener(c.subscribe_tcp, "subscribe_tcp", Accept::kSubscriber);
     if (!r.ok()) return fail(r.status());
@@ -338,6 +348,7 @@ int Server::run() {
     if (*l) (*l)->start();
   }
   if (m.ingest_udp) m.ingest_udp->start();
+  if (m.vmc_input) m.vmc_input->start();
   // Set before anything can stop: remove_session() calls it once stopping.
   m.ctx.on_all_closed = [&m] { asio::post(m.strand, [&m] { m.drain_timer.cancel(); }); };
   m.signals.add(SIGINT);

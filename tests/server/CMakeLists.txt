@@ -44,3 +44,25 @@ target_compile_definitions(server_web_test PRIVATE
   HOI_SERVERD_BIN="$<TARGET_FILE:hoi-serverd>"
   HOI_PREPROCESS_BIN="${HOI_TEST_PREPROCESS}")
 add_dependencies(server_web_test hoi-serverd ${HOI_TEST_PREPROCESS_TARGET})
+
+# VMC (server/vmc_*.h): the encoder and decoder alone, then the daemon against liblo-tools'
+# oscdump and oscsend (the daemon tests skip when those are missing; scripts/setup.sh installs them).
+find_program(HOI_OSCDUMP oscdump)
+find_program(HOI_OSCSEND oscsend)
+foreach(tool OSCDUMP OSCSEND)
+  if(NOT HOI_${tool})
+    set(HOI_${tool} "")
+  endif()
+endforeach()
+hoi_add_test(server_vmc_test SOURCES vmc_test.cpp ../core/allocation_counter.cpp
+  LIBS hoi::server hoi::assets PkgConfig::LIBLO)
+target_include_directories(server_vmc_test PRIVATE ${PROJECT_SOURCE_DIR})
+hoi_add_test(server_vmc_daemon_test SOURCES vmc_daemon_test.cpp daemon_harness.cpp
+  LIBS hoi::server hoi::stream_client hoi::assets PkgConfig::LIBLO Boost::headers)
+target_include_directories(server_vmc_daemon_test PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(server_vmc_daemon_test PRIVATE
+  HOI_SERVERD_BIN="$<TARGET_FILE:hoi-serverd>"
+  HOI_PREPROCESS_BIN="${HOI_TEST_PREPROCESS}"
+  HOI_OSCDUMP_BIN="${HOI_OSCDUMP}"
+  HOI_OSCSEND_BIN="${HOI_OSCSEND}")
+add_dependencies(server_vmc_daemon_test hoi-serverd ${HOI_TEST_PREPROCESS_TARGET})

@@ -273,6 +273,86 @@ TEST_F(ConfigTest, ReferenceExampleParses) {
   EXPECT_FALSE(r->pairs.empty());
 }
 
+// VMC: inputs.vmc (off unless given; default port 39540) and outputs.vmc (default port 39539).
+TEST_F(ConfigTest, VmcInputsAndOutputs) {
+  auto off = parse("room: r\n");
+  ASSERT_TRUE(off.ok());
+  EXPECT_FALSE(off->vmc_input.listen.enabled);
+  EXPECT_TRUE(off->vmc_receivers.empty());
+  auto r = parse(R"(inputs:
+  vmc:
+    performers:
+      - {name: phone, address: 192.168.1.20}
+      - {name: cam, address: "::1", port: 39541}
+outputs:
+  vmc:
+    - {host: 127.0.0.1, performer: phone}
+    - {host: localhost, port: 40000, performer: cam}
+)");
+  ASSERT_TRUE(r.ok()) << r.status().to_string();
+  EXPECT_TRUE(r->vmc_input.listen.enabled);
+  EXPECT_EQ(r->vmc_input.listen.host, "127.0.0.1");
+  EXPECT_EQ(r->vmc_input.listen.port, 39540);
+  ASSERT_EQ(r->vmc_input.performers.size(), 2u);
+  EXPECT_EQ(r->vmc_input.performers[0].name, "phone");
+  EXPECT_EQ(r->vmc_input.performers[0].address, "192.168.1.20");
+  EXPECT_EQ(r->vmc_input.performers[0].port, 0);
+  EXPECT_EQ(r->vmc_input.performers[1].port, 39541);
+  ASSERT_EQ(r->vmc_receivers.size(), 2u);
+  EXPECT_EQ(r->vmc_receivers[0].port, 39539);
+  EXPECT_EQ(r->vmc_receivers[0].performer, "phone");
+  EXPECT_EQ(r->vmc_receivers[1].host, "127.0.0.1");
+  EXPECT_EQ(r->vmc_receivers[1].port, 40000);
+  auto bound = parse(
+      "inputs:\n  vmc: {host: 0.0.0.0, port: 0, performers: [{name: a, address: 10.0.0.2}]}\n");
+  ASSERT_TRUE(bound.ok()) << bound.status().to_string();
+  EXPECT_EQ(bound->vmc_input.listen.to_string(), "0.0.0.0:0");
+}
+
+TEST_F(ConfigTest, VmcMistakesNameTheKey) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"outputs:\n  vmc:\n    - {host: avatar.local, performer: a}\n",
+       "outputs.vmc[0].host: must be an IP address"},
+      {"outputs:\n  vmc:\n    - {host: 127.0.0.1}\n", "outputs.vmc[0].performer: is required"},
+      {"outputs:\n  vmc:\n    - {performer: a}\n", "outputs.vmc[0].host: is required"},
+      {"outputs:\n  vmc:\n    - {host: 127.0.0.1, port: 0, performer: a}\n", "outputs.vmc[0].port"},
+      {"outputs:\n  vmc:\n    - {host: 127.0.0.1, performer: a, colour: red}\n",
+       "outputs.vmc[0].colour"},
+      {"outputs:\n  vmc:\n    - {host: 127.0.0.1, performer: a}\n    - {host: 127.0.0.1, "
+       "performer: b}\n",
+       "outputs.vmc[1]: receiver 127.0.0.1:39539 is listed twice"},
+      {"outputs:\n  vmc: {host: 127.0.0.1}\n", "outputs.vmc: expected a list"},
+      {"outputs: {osc: []}\n", "outputs.osc"},
+      {"inputs:\n  vmc: {port: 39540}\n", "inputs.vmc.performers: is required"},
+      {"inputs:\n  vmc: {port: 70000, performers: [{name: a, address: 10.0.0.1}]}\n",
+       "inputs.vmc.port"},
+      {"inputs:\n  vmc: {performers: [{name: a}]}\n",
+       "inputs.vmc.performers[0].address: is required"},
+      {"inputs:\n  vmc: {performers: [{name: a, address: phone}]}\n",
+       "inputs.vmc.performers[0].address: must be an IP address"},
+      {"inputs:\n  vmc: {performers: [{name: 'a b', address: 10.0.0.1}]}\n",
+       "inputs.vmc.performers[0].name"},
+      {"inputs:\n  vmc: {performers: [{address: 10.0.0.1}]}\n",
+       "inputs.vmc.performers[0].name: is required"},
+      {"inputs:\n  vmc: {performers: [{name: a, address: 10.0.0.1}, {name: b, address: "
+       "10.0.0.1}]}\n",
+       "inputs.vmc.performers[1]: sender 10.0.0.1 is also performer 'a'"},
+      {"inputs:\n  vmc: {performers: [{name: a, address: 10.0.0.1}, {name: a, address: "
+       "10.0.0.2}]}\n",
+       "inputs.vmc.performers[1].name: performer 'a' is listed twice"},
+      {"inputs:\n  vmc: {host: somewhere, performers: [{name: a, address: 10.0.0.1}]}\n",
+       "inputs.vmc.host: must be an IP address"},
+  };
+  for (const auto& [text, want] : cases) {
+    const std::string e = error(text);
+    EXPECT_NE(e.find(want), std::string::npos) << "config:\n" << text << "error: " << e;
+  }
+  // Two senders on one address with distinct ports are two performers.
+  EXPECT_EQ(error("inputs:\n  vmc: {performers: [{name: a, address: 10.0.0.1, port: 1}, {name: b, "
+                  "address: 10.0.0.1, port: 2}]}\n"),
+            "");
+}
+
 // ReloadConfig's typed diff: every fixed key is reported, TLS and the web root included; the
 // live parts (objects, pairs, performers) are not restart keys but are what with_live_parts takes.
 TEST(RestartRequired, NamesEveryFixedPartThatChanged) {
@@ -294,6 +374,12 @@ TEST(RestartRequired, NamesEveryFixedPartThatChanged) {
   EXPECT_EQ(keys_after([](RoomConfig* c) { c->auth.allow_open = true; }), Keys{"auth"});
   EXPECT_EQ(keys_after([](RoomConfig* c) { c->jobs.nice = 0; }), Keys{"jobs"});
   EXPECT_EQ(keys_after([](RoomConfig* c) { c->worker_threads = 3; }), Keys{"threads"});
+  EXPECT_EQ(keys_after([](RoomConfig* c) { c->vmc_input.listen.enabled = true; }),
+            Keys{"inputs.vmc"});
+  // outputs.vmc is live: not a restart key, and a reload takes it.
+  EXPECT_TRUE(keys_after([](RoomConfig* c) {
+                c->vmc_receivers.push_back({"127.0.0.1", 39539, "alice"});
+              }).empty());
   EXPECT_EQ(keys_after([](RoomConfig* c) {
               c->room = "other";
               c->store = "/elsewhere";
@@ -312,6 +398,9 @@ TEST(RestartRequired, NamesEveryFixedPartThatChanged) {
   const RoomConfig served = with_live_parts(running, moved);
   EXPECT_EQ(served.objects, moved.objects);
   EXPECT_EQ(served.performers, moved.performers);
+  RoomConfig receivers = running;
+  receivers.vmc_receivers.push_back({"10.0.0.5", 39539, "alice"});
+  EXPECT_EQ(with_live_parts(running, receivers).vmc_receivers, receivers.vmc_receivers);
   EXPECT_EQ(served.limits, running.limits);  // waits for a restart
   // Equality is field by field: a moved object is a different config.
   RoomConfig nudged = served;
