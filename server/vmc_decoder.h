@@ -34,8 +34,12 @@ namespace hoi::srv {
 /// The latest value of everything a sender has sent, in Unity's frame as sent (metres,
 /// quaternions normalized).
 struct VmcState {
-  std::array<Vec3, body::kHumanoidBones> bone_positions{};
-  std::array<Eigen::Quaterniond, body::kHumanoidBones> bone_rotations{};
+  VmcState() {  // Eigen's types do not initialize themselves
+    bone_positions.fill(Vec3::Zero());
+    bone_rotations.fill(Eigen::Quaterniond::Identity());
+  }
+  std::array<Vec3, body::kHumanoidBones> bone_positions;
+  std::array<Eigen::Quaterniond, body::kHumanoidBones> bone_rotations;
   std::bitset<body::kHumanoidBones> has_bone;  ///< bones sent at least once
   Vec3 root_position = Vec3::Zero();
   Eigen::Quaterniond root_rotation = Eigen::Quaterniond::Identity();

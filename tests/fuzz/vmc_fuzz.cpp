@@ -6,6 +6,7 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <string>
 
 #include "core/assets/sit_motion.h"
 #include "core/body/joint_map.h"
@@ -16,7 +17,11 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static auto* state = new hoi::srv::VmcState();  // outlives every input
   const hoi::srv::VmcState before = *state;
-  auto sum = hoi::srv::decode_vmc_datagram(reinterpret_cast<const char*>(data), size, state);
+  // OSC packets are multiples of 4 bytes: padding most inputs to one lets mutations that
+  // insert or erase bytes reach the parser instead of the length check.
+  std::string datagram(reinterpret_cast<const char*>(data), size);
+  if (size > 0 && (data[0] & 3) != 0) datagram.resize((size + 3) / 4 * 4, '\0');
+  auto sum = hoi::srv::decode_vmc_datagram(datagram.data(), datagram.size(), state);
   if (!sum.ok()) {
     if (std::memcmp(&before.has_bone, &state->has_bone, sizeof before.has_bone) != 0 ||
         before.bone_positions != state->bone_positions) {

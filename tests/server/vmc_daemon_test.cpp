@@ -123,8 +123,7 @@ struct Oscdump {
   bool start(const std::string& dir) {
     port = free_udp_port();
     log = dir + "/oscdump.log";
-    child =
-        spawn_process({HOI_OSCDUMP_BIN, "-L", "osc.udp://127.0.0.1:" + std::to_string(port)}, log);
+    child = spawn_process({HOI_OSCDUMP_BIN, "-L", std::to_string(port)}, log);
     UdpSender probe;
     const std::string bytes = osc_int_message("/probe", 7);
     return wait_until(
@@ -267,15 +266,25 @@ TEST(Daemon, VmcInThroughIdentityMapOutReproducesTheBones) {
   const auto stream = recorded_vmc_stream(12, 9);
   UdpSender sender;
   // The first complete frame makes the performer (on the worker pool); until it exists, frames
-  // are dropped as early.
+  // are dropped as early. Every datagram sent is then accounted for (early or in), so none is
+  // still on its way when the frame-by-frame part starts.
+  double sent = 0;
   ASSERT_TRUE(wait_until(
       [&] {
         sender.send(stream[0], vmc_port);
+        sent += 1;
         return (*d)->metric("hoi_vmc_frames_in_total") >= 1;
       },
       30.0, 0.05))
       << (*d)->log();
-  // Frame by frame, each solved before the next goes: every input has its output.
+  ASSERT_TRUE(wait_until(
+      [&] {
+        return (*d)->metric("hoi_drops_total{reason=\"early\"}") +
+                   (*d)->metric("hoi_vmc_frames_in_total") ==
+               sent;
+      },
+      20.0));
+  // Frame by frame, each solved before the next goes: every input has its output, in order.
   ASSERT_TRUE(wait_until(
       [&] {
         return (*d)->metric("hoi_frames_solved_total") == (*d)->metric("hoi_vmc_frames_in_total");
@@ -375,6 +384,58 @@ TEST(Daemon, VmcOscsendDrivesAPerformerAndStrangersAreDropped) {
   own.send(ok.substr(0, ok.size() - 4), (*d)->port("ingest_vmc"));
   EXPECT_TRUE((*d)->wait_metric("hoi_drops_total{reason=\"vmc_malformed\"}", 2));
   EXPECT_TRUE((*d)->alive());
+  EXPECT_EQ((*d)->stop(), 0) << (*d)->log();
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// ReloadConfig over the admin RPC; its HTTP status.
+int reload_config(const Daemon& d) {
+  std::string token = read_text(d.dir() + "/store/admin.token");
+  while (!token.empty() && token.back() == '\n') token.pop_back();
+  return http_call(d.endpoint("http"), "POST", "/twirp/hoi.v1.Admin/ReloadConfig",
+                   {"Content-Type: application/json", "Authorization: Bearer " + token}, "{}")
+      .status;
+}
+
+// outputs.vmc is live: ReloadConfig adds a receiver while the daemon serves, and removes it.
+TEST(Daemon, VmcReceiversFollowReloadConfig) {
+  if (!have(HOI_OSCDUMP_BIN)) GTEST_SKIP() << "oscdump (liblo-tools) is not installed";
+  Oscdump dump;
+  ASSERT_TRUE(dump.start(test_dir("reload"))) << "oscdump did not start";
+  auto d = Daemon::start("vmc_reload", pair_yaml(/*latest_frame_wins=*/false));
+  ASSERT_TRUE(d.ok()) << d.status().to_string();
+  const std::string path = (*d)->dir() + "/room.yaml";
+  const std::string original = read_text(path);
+  auto r = rig(**d, "alice");
+  ASSERT_NE(r, nullptr);
+  std::uint64_t seq = 0;
+  auto send_and_solve = [&](int n) {
+    const double solved = (*d)->metric("hoi_frames_solved_total");
+    for (int i = 0; i < n; ++i, ++seq) EXPECT_TRUE(send_frame(r.get(), seq, seq + 1).ok());
+    return (*d)->wait_metric("hoi_frames_solved_total", solved + n);
+  };
+  ASSERT_TRUE(send_and_solve(3));
+  EXPECT_EQ((*d)->metric("hoi_vmc_bundles_sent_total"), 0.0);  // no receiver yet
+
+  std::ofstream(path, std::ios::trunc)
+      << original << "outputs:\n  vmc:\n    - {host: 127.0.0.1, port: " << dump.port
+      << ", performer: alice}\n";
+  ASSERT_EQ(reload_config(**d), 200);
+  ASSERT_TRUE(send_and_solve(4));
+  ASSERT_TRUE((*d)->wait_metric("hoi_vmc_bundles_sent_total", 4));
+  ASSERT_TRUE(wait_until([&] { return count_of(dump.log, "/VMC/Ext/OK") >= 4; }, 20.0));
+  EXPECT_EQ(bundles_of(read_oscdump(dump.log)).size(), 4u);
+
+  std::ofstream(path, std::ios::trunc) << original;
+  ASSERT_EQ(reload_config(**d), 200);
+  ASSERT_TRUE(send_and_solve(3));
+  EXPECT_EQ((*d)->metric("hoi_vmc_bundles_sent_total"), 4.0);  // removed: nothing more sent
   EXPECT_EQ((*d)->stop(), 0) << (*d)->log();
 }
 

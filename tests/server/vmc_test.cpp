@@ -1,7 +1,11 @@
 // VMC without the daemon: the encoder's bundle decodes (with liblo, and with our decoder) to the
 // pose it was made from, encoding allocates nothing, and malformed datagrams are refused whole.
+#include <arpa/inet.h>
 #include <gtest/gtest.h>
 #include <lo/lo.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
 #include <cstring>
 #include <random>
@@ -13,6 +17,7 @@
 #include "core/body/joint_map.h"
 #include "server/vmc_decoder.h"
 #include "server/vmc_encoder.h"
+#include "server/vmc_sender.h"
 #include "tests/core/allocation_counter.h"
 
 namespace hoi::srv {
@@ -174,6 +179,51 @@ TEST(VmcEncoder, EncodeAllocatesNothing) {
   EXPECT_GT(bytes, 100u * 1000u);
 }
 
+// The sender follows the live config, sends without allocating once it has resolved a snapshot,
+// and counts what the kernel refuses (here: a datagram over UDP's 64 KiB).
+TEST(VmcSender, SendsWithoutAllocatingAndCountsRefusals) {
+  int rx = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK, 0);
+  ASSERT_GE(rx, 0);
+  sockaddr_in at{};
+  at.sin_family = AF_INET;
+  at.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::bind(rx, reinterpret_cast<sockaddr*>(&at), sizeof at), 0);
+  socklen_t len = sizeof at;
+  ASSERT_EQ(::getsockname(rx, reinterpret_cast<sockaddr*>(&at), &len), 0);
+  RoomConfig c;
+  c.vmc_receivers.push_back({"127.0.0.1", ntohs(at.sin_port), "alice"});
+  LiveConfig live(c);
+  Counters counters;
+  VmcSender sender(&live, &counters);
+  EXPECT_TRUE(sender.wants("alice"));
+  EXPECT_FALSE(sender.wants("bob"));
+  const std::string datagram(2000, 'x');
+  sender.send("alice", datagram);
+  long allocations = 0;
+  {
+    test::AllocationCounter count;
+    for (int i = 0; i < 50; ++i) {
+      if (sender.wants("alice")) sender.send("alice", datagram);
+      sender.send("bob", datagram);  // nobody's: nothing sent
+    }
+    allocations = count.count();
+  }
+  EXPECT_EQ(allocations, 0);
+  EXPECT_EQ(counters.vmc_bundles_sent.load(), 51u);
+  char buf[4096];
+  int received = 0;
+  while (::recv(rx, buf, sizeof buf, 0) == 2000) ++received;
+  EXPECT_EQ(received, 51);
+  sender.send("alice", std::string(70000, 'x'));
+  EXPECT_EQ(counters.vmc_send_errors.load(), 1u);
+  // A new snapshot without the receiver: no more sends.
+  live.publish(RoomConfig{});
+  EXPECT_FALSE(sender.wants("alice"));
+  sender.send("alice", datagram);
+  EXPECT_EQ(counters.vmc_bundles_sent.load(), 51u);
+  ::close(rx);
+}
+
 // A VMC datagram built with liblo as an app would (a Root, two bones and OK in a bundle nested
 // in a bundle), with one value at a time made bad.
 std::string sample(float hips_x = 0.1f, float spine_w = 1.0f, const char* ok_types = "i",
@@ -246,7 +296,9 @@ TEST(VmcDecoder, MalformedDatagramsAreRefusedWhole) {
   auto refused = [&](const std::string& d, const std::string& why) {
     auto r = decode_vmc_datagram(d.data(), d.size(), &s);
     EXPECT_FALSE(r.ok()) << why;
-    if (!r.ok()) EXPECT_FALSE(r.status().message().empty());
+    if (!r.ok()) {
+      EXPECT_FALSE(r.status().message().empty());
+    }
     EXPECT_EQ(s.bone_positions[0], before.bone_positions[0]) << why;  // unchanged
   };
   refused(sample(std::nanf(""), 1.0f), "NaN position");
@@ -284,7 +336,9 @@ TEST(VmcDecoder, RandomBytesAreHarmless) {
     for (int k = 0; k < 3; ++k) d[rng() % d.size()] = static_cast<char>(rng());
     VmcState s;
     auto r = decode_vmc_datagram(d.data(), d.size(), &s);
-    if (!r.ok()) EXPECT_FALSE(s.has_bone.any());
+    if (!r.ok()) {
+      EXPECT_FALSE(s.has_bone.any());
+    }
     if (r.ok() && r->frame_end && s.has_bone.test(0)) {
       auto rig = make_vmc_rig(s);
       if (rig.ok()) {

@@ -149,7 +149,7 @@ TEST(Humanoid, RaisedLeftArmStaysRaisedUnityToOurs) {
   const Vec3 left = fk.positions[static_cast<std::size_t>(joint_of(Smpl::kLeftHip))] -
                     fk.positions[static_cast<std::size_t>(joint_of(Smpl::kRightHip))];
   const Vec3 pelvis = fk.positions[0];
-  EXPECT_GT((shoulder - pelvis).dot(left), 0.05);
+  EXPECT_GT((shoulder - pelvis).dot(left.normalized()), 0.15);
   EXPECT_NEAR((wrist - shoulder).dot(left.normalized()), 0.0, 1e-9);
 }
 
