@@ -220,7 +220,7 @@ void Room::sweep(std::int64_t now) {
   }
 }
 
-Status Room::add_pair(std::shared_ptr<const PairRuntime> pair, bool replace) {
+Status Room::add_pair(const std::shared_ptr<const PairRuntime>& pair, bool replace) {
   std::vector<std::shared_ptr<Performer>> on_pair;
   {
     std::lock_guard lock(mu_);

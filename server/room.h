@@ -76,7 +76,7 @@ class Room {
   /// already_exists if the id is taken, unless `replace`; performers on that pair id switch
   /// to the new runtime at their next frame boundary. remove_pair: new rigs can no longer
   /// choose it; performers on it keep it.
-  Status add_pair(std::shared_ptr<const PairRuntime> pair, bool replace = false);
+  Status add_pair(const std::shared_ptr<const PairRuntime>& pair, bool replace = false);
   Status remove_pair(const std::string& id);
   struct PairView {
     std::shared_ptr<const PairRuntime> pair;

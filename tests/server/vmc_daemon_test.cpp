@@ -136,8 +136,8 @@ struct Oscdump {
 };
 
 std::string test_dir(const std::string& name) {
-  const std::string d = std::filesystem::temp_directory_path().string() + "/hoi-vmc-" + name + "-" +
-                        std::to_string(::getpid());
+  std::string d = std::filesystem::temp_directory_path().string() + "/hoi-vmc-" + name + "-" +
+                  std::to_string(::getpid());
   std::filesystem::create_directories(d);
   return d;
 }

@@ -198,21 +198,25 @@ TEST(VmcSender, SendsWithoutAllocatingAndCountsRefusals) {
   EXPECT_TRUE(sender.wants("alice"));
   EXPECT_FALSE(sender.wants("bob"));
   const std::string datagram(2000, 'x');
+  char buf[4096];
+  int received = 0;
+  // Loopback delivers within sendto: each datagram is read at once, so none overflows rx.
+  auto read_one = [&] { received += ::recv(rx, buf, sizeof buf, 0) == 2000 ? 1 : 0; };
   sender.send("alice", datagram);
+  read_one();
   long allocations = 0;
   {
     test::AllocationCounter count;
     for (int i = 0; i < 50; ++i) {
       if (sender.wants("alice")) sender.send("alice", datagram);
       sender.send("bob", datagram);  // nobody's: nothing sent
+      read_one();
     }
     allocations = count.count();
   }
   EXPECT_EQ(allocations, 0);
   EXPECT_EQ(counters.vmc_bundles_sent.load(), 51u);
-  char buf[4096];
-  int received = 0;
-  while (::recv(rx, buf, sizeof buf, 0) == 2000) ++received;
+  read_one();  // nothing more
   EXPECT_EQ(received, 51);
   sender.send("alice", std::string(70000, 'x'));
   EXPECT_EQ(counters.vmc_send_errors.load(), 1u);
@@ -312,9 +316,29 @@ TEST(VmcDecoder, MalformedDatagramsAreRefusedWhole) {
   std::string bad_size = good;
   bad_size[16] = '\x7f';  // the first element claims 2 GB
   refused(bad_size, "element size beyond the end");
-  std::string deep;
-  for (int i = 0; i < 12; ++i) deep = std::string("#bundle\0\0\0\0\0\0\0\0\1", 16) + deep;
-  refused(deep, "nested too deep / bad");
+  // Bundles in bundles: 8 deep is fine, 9 is refused.
+  auto nested = [](int depth) {
+    lo_bundle outer = lo_bundle_new(LO_TT_IMMEDIATE);
+    lo_bundle at = outer;
+    for (int k = 1; k < depth; ++k) {
+      lo_bundle inner = lo_bundle_new(LO_TT_IMMEDIATE);
+      lo_bundle_add_bundle(at, inner);
+      at = inner;
+    }
+    lo_message ok = lo_message_new();
+    lo_message_add_int32(ok, 1);
+    lo_bundle_add_message(at, "/VMC/Ext/OK", ok);
+    std::string out(lo_bundle_length(outer), '\0');
+    lo_bundle_serialise(outer, out.data(), nullptr);
+    lo_bundle_free_recursive(outer);
+    return out;
+  };
+  const std::string eight = nested(8);
+  EXPECT_TRUE(decode_vmc_datagram(eight.data(), eight.size(), &s).ok());
+  const std::string nine = nested(9);
+  auto deep = decode_vmc_datagram(nine.data(), nine.size(), &s);
+  ASSERT_FALSE(deep.ok());
+  EXPECT_NE(deep.status().message().find("nested too deep"), std::string::npos);
   // A lone message (not in a bundle) is fine.
   lo_message m = lo_message_new();
   lo_message_add_float(m, 3.5f);
