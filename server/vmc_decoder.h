@@ -12,10 +12,10 @@
 ///
 /// A frame is complete at the end of a datagram that carried /VMC/Ext/OK with loaded != 0
 /// (VmcDatagramSummary::frame_end). Senders that put a whole frame in one bundle are complete
-/// at its end, wherever OK sits in it; senders that spread a frame over several datagrams send
-/// OK with the last of them (VirtualMotionCapture), or with the first — then a frame carries
-/// the bones of the datagrams before it, one datagram late but never torn. Bones keep their
-/// last value between frames.
+/// at its end, wherever OK sits in it; senders that spread a frame over several datagrams
+/// complete it at the one with OK (if OK comes first, a frame carries the bones of the
+/// datagrams before it: one datagram late, never torn). Bones keep their last value between
+/// frames.
 ///
 /// Thread safety: free functions; a VmcState belongs to one caller.
 

@@ -18,5 +18,8 @@ std::vector<std::string> hoi_fuzz_seeds() {
       "objects:\n  - id: c\n    room_from_object: {position: [1, 0, 2], yaw_deg: 90}\n"
       "pairs:\n  - {id: p, map: m.hoimap, target_object: c, preset: bike, follow: 0.5}\n"
       "performers:\n  - {name: a, pair: p}\nlimits: {max_connections: 3, idle_timeout_s: 2.5}\n",
+      "inputs:\n  vmc:\n    host: 127.0.0.1\n    port: 39540\n    performers:\n"
+      "      - {name: phone, address: 192.168.1.20, port: 39539}\n"
+      "outputs:\n  vmc:\n    - {host: '::1', port: 39539, performer: phone}\n",
   };
 }
