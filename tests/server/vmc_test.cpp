@@ -162,6 +162,46 @@ TEST(VmcEncoder, DecoderReproducesTheEncodedPose) {
   }
 }
 
+// A sender with every HumanBodyBones bone (fingers, eyes, jaw): its rig has all 55 as joints,
+// and the daemon's encoder on that rig sends all 55 back with the values that came in.
+TEST(VmcEncoder, EveryHumanoidBoneGoesThroughARig) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-0.3, 0.3);
+  VmcState in;
+  for (int b = 0; b < body::kHumanoidBones; ++b) {
+    const auto i = static_cast<std::size_t>(b);
+    in.bone_positions[i] = b == 0 ? Vec3(0.2, 0.95, -0.4) : Vec3(u(rng), u(rng), u(rng));
+    in.bone_rotations[i] = Quaterniond(1.0, u(rng), u(rng), u(rng)).normalized();
+    in.has_bone.set(i);
+  }
+  auto rig = make_vmc_rig(in);
+  ASSERT_TRUE(rig.ok()) << rig.status().to_string();
+  ASSERT_EQ(rig->skeleton.num_joints(), body::kHumanoidBones);
+  body::Pose pose = body::Pose::rest(rig->skeleton);
+  vmc_pose(*rig, in, &pose);
+  body::FkState fk;
+  fk.resize(rig->skeleton.num_joints());
+  body::forward_kinematics(rig->skeleton, pose, &fk);
+  auto roles = body::make_smpl_joint_map(rig->skeleton, "unity");
+  ASSERT_TRUE(roles.ok());
+  auto enc = VmcEncoder::create(rig->skeleton, *roles);
+  ASSERT_TRUE(enc.ok());
+  EXPECT_EQ((*enc)->bones().size(), static_cast<std::size_t>(body::kHumanoidBones));
+  const std::string bundle((*enc)->encode(fk, 0.0));
+  VmcState out;
+  auto sum = decode_vmc_datagram(bundle.data(), bundle.size(), &out);
+  ASSERT_TRUE(sum.ok()) << sum.status().to_string();
+  EXPECT_EQ(sum->bones, body::kHumanoidBones);
+  EXPECT_LT(bundle.size(), 5000u);  // docs/serverd.md: a full humanoid's bundle
+  for (int b = 0; b < body::kHumanoidBones; ++b) {
+    const auto i = static_cast<std::size_t>(b);
+    EXPECT_LT((out.bone_positions[i] - in.bone_positions[i]).norm(), 1e-6)
+        << body::humanoid_bone_name(b);
+    EXPECT_LT(out.bone_rotations[i].angularDistance(in.bone_rotations[i]), 1e-6)
+        << body::humanoid_bone_name(b);
+  }
+}
+
 // STYLE.md rule 10: a pose's bundle is written without touching the heap.
 TEST(VmcEncoder, EncodeAllocatesNothing) {
   const Posed p(10);
