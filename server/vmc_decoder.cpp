@@ -26,11 +26,26 @@ std::uint32_t read_be32(const char* p) {
   return lo_otoh32(v);
 }
 
+// liblo's argument pointers point into the message's data at 4-byte steps, but lo_arg is a
+// union with 8-byte members: reading a member through them is a misaligned access (UBSan
+// says so). The values are read as bytes instead.
+float arg_float(const lo_arg* a) {
+  float f = 0;
+  std::memcpy(&f, a, sizeof f);
+  return f;
+}
+std::int32_t arg_int(const lo_arg* a) {
+  std::int32_t i = 0;
+  std::memcpy(&i, a, sizeof i);
+  return i;
+}
+const char* arg_string(const lo_arg* a) { return reinterpret_cast<const char*>(a); }
+
 // Position and quaternion from argv[first..first+6]; false for bad values.
 Status read_pose(lo_arg** argv, int first, Vec3* p, Eigen::Quaterniond* q, std::string_view what) {
   double v[7];
   for (int k = 0; k < 7; ++k) {
-    v[k] = argv[first + k]->f;
+    v[k] = arg_float(argv[first + k]);
     if (!std::isfinite(v[k]))
       return invalid_argument(std::string(what) + ": a value is not finite");
   }
@@ -69,7 +84,7 @@ Status apply_message(const char* data, std::size_t n, VmcState* state, VmcDatagr
       return invalid_argument("/VMC/Ext/Bone/Pos: arguments ',' + '" + std::string(types) +
                               "', want ',sfffffff'");
     }
-    const int b = body::find_humanoid_bone(&argv[0]->s);
+    const int b = body::find_humanoid_bone(arg_string(argv[0]));
     if (b < 0) {
       ++sum->ignored;
       return Status();
@@ -88,12 +103,12 @@ Status apply_message(const char* data, std::size_t n, VmcState* state, VmcDatagr
         read_pose(argv, 1, &state->root_position, &state->root_rotation, "/VMC/Ext/Root/Pos"));
   } else if (path == "/VMC/Ext/OK") {
     if (types[0] != 'i') return invalid_argument("/VMC/Ext/OK: the first argument must be int32");
-    state->loaded = argv[0]->i;
+    state->loaded = arg_int(argv[0]);
     if (state->loaded != 0) sum->frame_end = true;
   } else if (path == "/VMC/Ext/T") {
-    if (std::strcmp(types, "f") != 0 || !std::isfinite(argv[0]->f))
+    if (std::strcmp(types, "f") != 0 || !std::isfinite(arg_float(argv[0])))
       return invalid_argument("/VMC/Ext/T: want one finite float");
-    state->time_s = argv[0]->f;
+    state->time_s = arg_float(argv[0]);
   } else {
     ++sum->ignored;
   }

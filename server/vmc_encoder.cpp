@@ -2,6 +2,7 @@
 
 #include <lo/lo.h>
 
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -37,14 +38,21 @@ lo_message pose_message(const char* name) {
   return m;
 }
 
+// The argument pointers are 4-byte aligned while lo_arg (a union with 8-byte members) asks for
+// 8: writing a member through them would be a misaligned access, so the bytes are copied.
+void set_float(lo_arg* a, double v) {
+  const auto f = static_cast<float>(v);
+  std::memcpy(a, &f, sizeof f);
+}
+
 void write_pose(lo_arg** args, const Vec3& p, const Eigen::Quaterniond& q) {
-  args[1]->f = static_cast<float>(p.x());
-  args[2]->f = static_cast<float>(p.y());
-  args[3]->f = static_cast<float>(p.z());
-  args[4]->f = static_cast<float>(q.x());
-  args[5]->f = static_cast<float>(q.y());
-  args[6]->f = static_cast<float>(q.z());
-  args[7]->f = static_cast<float>(q.w());
+  set_float(args[1], p.x());
+  set_float(args[2], p.y());
+  set_float(args[3], p.z());
+  set_float(args[4], q.x());
+  set_float(args[5], q.y());
+  set_float(args[6], q.z());
+  set_float(args[7], q.w());
 }
 
 }  // namespace
@@ -92,7 +100,7 @@ std::string_view VmcEncoder::encode(const body::FkState& fk, double time_s) {
     write_pose(m.bone_args[i], body::unity_from_ours(m.positions[i]),
                body::unity_from_ours(m.rotations[i]));
   }
-  m.time_args[0]->f = static_cast<float>(time_s);
+  set_float(m.time_args[0], time_s);
   std::size_t size = 0;
   // The buffer holds lo_bundle_length() bytes; the bundle's length never changes (fixed
   // names, fixed argument types).

@@ -74,9 +74,15 @@ std::vector<Seen> read_with_liblo(std::string_view bundle) {
     s.types = lo_message_get_types(m);
     lo_arg** argv = lo_message_get_argv(m);
     for (std::size_t k = 0; k < s.types.size(); ++k) {
-      if (s.types[k] == 'f') s.floats.push_back(argv[k]->f);
-      if (s.types[k] == 's') s.name = &argv[k]->s;
-      if (s.types[k] == 'i') s.i = argv[k]->i;
+      // Read as bytes: liblo's argument pointers are 4-byte aligned, lo_arg asks for 8.
+      const char* at_arg = reinterpret_cast<const char*>(argv[k]);
+      if (s.types[k] == 'f') {
+        float f = 0;
+        std::memcpy(&f, at_arg, sizeof f);
+        s.floats.push_back(f);
+      }
+      if (s.types[k] == 's') s.name = at_arg;
+      if (s.types[k] == 'i') std::memcpy(&s.i, at_arg, sizeof s.i);
     }
     lo_message_free(m);
     out.push_back(s);
