@@ -4,8 +4,10 @@
 #include <spdlog/spdlog.h>
 #include <sys/stat.h>
 
+#include <boost/asio/ip/address.hpp>
 #include <filesystem>
 
+#include "protocol/codec.h"
 #include "server/tokens.h"
 
 namespace hoi::srv {
@@ -109,6 +111,97 @@ void AdminService::add_methods() {
       });
   twirp_.method<v1::ReloadConfigRequest, v1::ReloadConfigResponse>(
       "ReloadConfig", [this](const v1::ReloadConfigRequest&) { return reloader_.reload(); });
+  add_vmc_methods();
+}
+
+namespace {
+
+// Receivers the RPC may grow the list to: each pose is sent to each of its performer's.
+constexpr std::size_t kMaxVmcReceivers = 64;
+
+v1::VmcReceiver to_proto(const VmcReceiverConfig& r) {
+  v1::VmcReceiver out;
+  out.set_host(r.host);
+  out.set_port(r.port);
+  out.set_performer(r.performer);
+  return out;
+}
+
+// host:port as a receiver's key: the host as given (an IP literal) or canonical when it parses.
+Result<std::string> canonical_ip(const std::string& host) {
+  boost::system::error_code ec;
+  const auto a = boost::asio::ip::make_address(host == "localhost" ? "127.0.0.1" : host, ec);
+  if (ec)
+    return invalid_argument("host: must be an IP address (e.g. 192.168.1.30), got '" + host + "'");
+  return a.to_string();
+}
+
+Result<std::uint16_t> receiver_port(std::uint32_t port) {
+  if (port == 0) return std::uint16_t{39539};
+  if (port > 65535) return invalid_argument("port: must be 1-65535, got " + std::to_string(port));
+  return static_cast<std::uint16_t>(port);
+}
+
+}  // namespace
+
+// The receivers live in the config snapshot (the one owner, LiveConfig): a change publishes a
+// new snapshot, under the pair store's lock that ReloadConfig also holds, so the two never
+// publish over each other.
+void AdminService::add_vmc_methods() {
+  twirp_.method<v1::ListVmcReceiversRequest, v1::ListVmcReceiversResponse>(
+      "ListVmcReceivers",
+      [this](const v1::ListVmcReceiversRequest&) -> Result<v1::ListVmcReceiversResponse> {
+        v1::ListVmcReceiversResponse res;
+        for (const VmcReceiverConfig& r : ctx_->config->get()->vmc_receivers)
+          *res.add_receivers() = to_proto(r);
+        return res;
+      });
+  twirp_.method<v1::AddVmcReceiverRequest, v1::VmcReceiver>(
+      "AddVmcReceiver", [this](const v1::AddVmcReceiverRequest& req) -> Result<v1::VmcReceiver> {
+        VmcReceiverConfig rc;
+        HOI_ASSIGN_OR_RETURN(rc.host, canonical_ip(req.receiver().host()));
+        HOI_ASSIGN_OR_RETURN(rc.port, receiver_port(req.receiver().port()));
+        rc.performer = req.receiver().performer();
+        if (!wire::valid_name(rc.performer)) {
+          return invalid_argument("performer: must be 1-64 characters of [A-Za-z0-9_.-], got '" +
+                                  rc.performer + "'");
+        }
+        const auto lock = store_.lock();
+        RoomConfig next = *ctx_->config->get();
+        for (const VmcReceiverConfig& r : next.vmc_receivers) {
+          if (r.host == rc.host && r.port == rc.port) {
+            return Status(StatusCode::kAlreadyExists,
+                          "receiver " + rc.host + ":" + std::to_string(rc.port) +
+                              " exists (performer '" + r.performer + "')");
+          }
+        }
+        if (next.vmc_receivers.size() >= kMaxVmcReceivers) {
+          return Status(
+              StatusCode::kResourceExhausted,
+              "the room has its maximum of " + std::to_string(kMaxVmcReceivers) + " VMC receivers");
+        }
+        next.vmc_receivers.push_back(rc);
+        ctx_->config->publish(std::move(next));
+        spdlog::info("admin: VMC receiver {}:{} added for performer '{}'", rc.host, rc.port,
+                     rc.performer);
+        return to_proto(rc);
+      });
+  twirp_.method<v1::RemoveVmcReceiverRequest, v1::RemoveVmcReceiverResponse>(
+      "RemoveVmcReceiver",
+      [this](const v1::RemoveVmcReceiverRequest& req) -> Result<v1::RemoveVmcReceiverResponse> {
+        HOI_ASSIGN_OR_RETURN(const std::string host, canonical_ip(req.host()));
+        HOI_ASSIGN_OR_RETURN(const std::uint16_t port, receiver_port(req.port()));
+        const auto lock = store_.lock();
+        RoomConfig next = *ctx_->config->get();
+        const auto before = next.vmc_receivers.size();
+        std::erase_if(next.vmc_receivers,
+                      [&](const VmcReceiverConfig& r) { return r.host == host && r.port == port; });
+        if (next.vmc_receivers.size() == before)
+          return not_found("no VMC receiver " + host + ":" + std::to_string(port));
+        ctx_->config->publish(std::move(next));
+        spdlog::info("admin: VMC receiver {}:{} removed", host, port);
+        return v1::RemoveVmcReceiverResponse();
+      });
 }
 
 }  // namespace hoi::srv

@@ -35,6 +35,7 @@ class AdminService {
 
  private:
   void add_methods();
+  void add_vmc_methods();  // ListVmcReceivers, AddVmcReceiver, RemoveVmcReceiver
 
   ServerContext* ctx_;
   PairStore store_;

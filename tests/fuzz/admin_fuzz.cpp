@@ -51,9 +51,13 @@ World& world() {
   return *w;
 }
 
-constexpr std::array<const char*, 11> kMethods = {
-    "RegisterPair", "GetJob",       "CancelJob",    "ListJobs",     "ListPairs", "GetPair",
-    "RemovePair",   "ListSessions", "ReloadConfig", "NoSuchMethod", ""};
+constexpr std::array<const char*, 14> kMethods = {"RegisterPair",   "GetJob",
+                                                  "CancelJob",      "ListJobs",
+                                                  "ListPairs",      "GetPair",
+                                                  "RemovePair",     "ListSessions",
+                                                  "ReloadConfig",   "ListVmcReceivers",
+                                                  "AddVmcReceiver", "RemoveVmcReceiver",
+                                                  "NoSuchMethod",   ""};
 
 }  // namespace
 

@@ -394,14 +394,14 @@ std::string read_text(const std::string& path) {
   return ss.str();
 }
 
-// ReloadConfig over the admin RPC; its HTTP status.
-int reload_config(const Daemon& d) {
+// One admin RPC call with a JSON body.
+HttpResponse admin(const Daemon& d, const std::string& method, const std::string& json = "{}") {
   std::string token = read_text(d.dir() + "/store/admin.token");
   while (!token.empty() && token.back() == '\n') token.pop_back();
-  return http_call(d.endpoint("http"), "POST", "/twirp/hoi.v1.Admin/ReloadConfig",
-                   {"Content-Type: application/json", "Authorization: Bearer " + token}, "{}")
-      .status;
+  return http_call(d.endpoint("http"), "POST", "/twirp/hoi.v1.Admin/" + method,
+                   {"Content-Type: application/json", "Authorization: Bearer " + token}, json);
 }
+int reload_config(const Daemon& d) { return admin(d, "ReloadConfig").status; }
 
 // outputs.vmc is live: ReloadConfig adds a receiver while the daemon serves, and removes it.
 TEST(Daemon, VmcReceiversFollowReloadConfig) {
@@ -436,6 +436,60 @@ TEST(Daemon, VmcReceiversFollowReloadConfig) {
   ASSERT_EQ(reload_config(**d), 200);
   ASSERT_TRUE(send_and_solve(3));
   EXPECT_EQ((*d)->metric("hoi_vmc_bundles_sent_total"), 4.0);  // removed: nothing more sent
+  EXPECT_EQ((*d)->stop(), 0) << (*d)->log();
+}
+
+// The admin RPC adds and removes receivers of the running daemon; bad requests are refused with
+// the field named; ReloadConfig goes back to room.yaml's list.
+TEST(Daemon, VmcReceiversOverTheAdminRpc) {
+  if (!have(HOI_OSCDUMP_BIN)) GTEST_SKIP() << "oscdump (liblo-tools) is not installed";
+  Oscdump dump;
+  ASSERT_TRUE(dump.start(test_dir("rpc"))) << "oscdump did not start";
+  auto d = Daemon::start("vmc_rpc", pair_yaml(/*latest_frame_wins=*/false));
+  ASSERT_TRUE(d.ok()) << d.status().to_string();
+  auto r = rig(**d, "alice");
+  ASSERT_NE(r, nullptr);
+  std::uint64_t seq = 0;
+  auto send_and_solve = [&](int n) {
+    const double solved = (*d)->metric("hoi_frames_solved_total");
+    for (int i = 0; i < n; ++i, ++seq) EXPECT_TRUE(send_frame(r.get(), seq, seq + 1).ok());
+    return (*d)->wait_metric("hoi_frames_solved_total", solved + n);
+  };
+  const std::string receiver = R"({"receiver": {"host": "127.0.0.1", "port": )" +
+                               std::to_string(dump.port) + R"(, "performer": "alice"}})";
+  HttpResponse res = admin(**d, "AddVmcReceiver", receiver);
+  ASSERT_EQ(res.status, 200) << res.body;
+  EXPECT_NE(res.body.find("\"alice\""), std::string::npos) << res.body;
+  EXPECT_EQ(admin(**d, "AddVmcReceiver", receiver).status, 409);  // already there
+  res = admin(**d, "AddVmcReceiver", R"({"receiver": {"host": "avatar.local", "performer": "a"}})");
+  EXPECT_EQ(res.status, 400);
+  EXPECT_NE(res.body.find("host"), std::string::npos) << res.body;
+  res = admin(**d, "AddVmcReceiver",
+              R"({"receiver": {"host": "127.0.0.1", "port": 70000, "performer": "a"}})");
+  EXPECT_EQ(res.status, 400);
+  EXPECT_NE(res.body.find("port"), std::string::npos) << res.body;
+  res = admin(**d, "AddVmcReceiver", R"({"receiver": {"host": "127.0.0.1", "performer": "a b"}})");
+  EXPECT_EQ(res.status, 400);
+  EXPECT_NE(res.body.find("performer"), std::string::npos) << res.body;
+  res = admin(**d, "ListVmcReceivers");
+  ASSERT_EQ(res.status, 200);
+  EXPECT_NE(res.body.find(std::to_string(dump.port)), std::string::npos) << res.body;
+
+  ASSERT_TRUE(send_and_solve(3));
+  ASSERT_TRUE((*d)->wait_metric("hoi_vmc_bundles_sent_total", 3));
+  ASSERT_TRUE(wait_until([&] { return count_of(dump.log, "/VMC/Ext/OK") >= 3; }, 20.0));
+
+  const std::string key = R"({"host": "127.0.0.1", "port": )" + std::to_string(dump.port) + "}";
+  EXPECT_EQ(admin(**d, "RemoveVmcReceiver", key).status, 200);
+  EXPECT_EQ(admin(**d, "RemoveVmcReceiver", key).status, 404);
+  ASSERT_TRUE(send_and_solve(3));
+  EXPECT_EQ((*d)->metric("hoi_vmc_bundles_sent_total"), 3.0);
+
+  // Added again, then ReloadConfig: room.yaml (which lists none) is the list again.
+  ASSERT_EQ(admin(**d, "AddVmcReceiver", receiver).status, 200);
+  ASSERT_EQ(reload_config(**d), 200);
+  res = admin(**d, "ListVmcReceivers");
+  EXPECT_EQ(res.body.find(std::to_string(dump.port)), std::string::npos) << res.body;
   EXPECT_EQ((*d)->stop(), 0) << (*d)->log();
 }
 
