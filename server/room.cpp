@@ -14,7 +14,8 @@ Room::Room(const LiveConfig* config, Counters* counters, boost::asio::thread_poo
     : config_(config),
       counters_(counters),
       workers_(workers),
-      sinks_(std::make_shared<const std::vector<std::shared_ptr<PoseSink>>>()) {}
+      sinks_(std::make_shared<const std::vector<std::shared_ptr<PoseSink>>>()),
+      vmc_(config, counters) {}
 
 std::string Room::id() const { return config_->get()->room; }
 
@@ -219,7 +220,7 @@ void Room::sweep(std::int64_t now) {
   }
 }
 
-Status Room::add_pair(std::shared_ptr<const PairRuntime> pair, bool replace) {
+Status Room::add_pair(const std::shared_ptr<const PairRuntime>& pair, bool replace) {
   std::vector<std::shared_ptr<Performer>> on_pair;
   {
     std::lock_guard lock(mu_);
