@@ -3,12 +3,15 @@
 /// Decimation of a closed surface to a target vertex count (OpenMesh's decimater: quadric
 /// error priority; collapses that flip a face normal, break the link condition or make
 /// needle triangles are refused), so the topology — closed, genus 0 — is kept, and the result
-/// never intersects itself: OpenMesh's modules judge each collapse by its own neighbourhood
-/// only, so two sheets of the surface a few millimetres apart (a sofa's cushion beside its
-/// arm, measured on Poly Haven sofa 03: 14 crossing triangle pairs at 3000 vertices) can be
-/// coarsened into each other. Where the result crosses itself, the input's vertices around
-/// the crossing triangles are locked (no collapse removes them) and the decimation runs again,
-/// up to `kMaxDecimateRounds` times, from an intermediate decimation (kIntermediateFactors).
+/// never intersects itself. OpenMesh's modules judge each collapse by its own neighbourhood,
+/// so two sheets of the surface a few millimetres apart (measured on Poly Haven sofa 03: its
+/// cushions, 14 crossing triangle pairs at 3000 vertices) can be coarsened into each other.
+/// Where the plain decimation crosses itself, it runs again with a quadric module that also
+/// refuses every collapse whose new triangles would cross another triangle (a grid of the
+/// faces), and where that still leaves crossings (OpenMesh computes a collapse's legality when
+/// the vertex's neighbourhood changes, not when it happens), the vertices around them are
+/// locked and it runs again, up to `kMaxDecimateRounds` times. It starts from an intermediate
+/// plain decimation (kIntermediateFactors) when one is free of crossings, else from the input.
 
 #include <array>
 
@@ -18,9 +21,9 @@
 namespace hoi::pre {
 
 inline constexpr int kMaxDecimateRounds = 6;
-/// The lock rounds start from a decimation to the first of these multiples of the target
+/// The repair starts from a plain decimation to the first of these multiples of the target
 /// that is free of crossings (else from the input).
-inline constexpr std::array<int, 2> kIntermediateFactors{4, 16};
+inline constexpr std::array<int, 3> kIntermediateFactors{4, 16, 64};
 
 struct DecimateSummary {
   int vertices_before = 0;

@@ -75,6 +75,63 @@ bool segment_intersects_triangle(const Vec3& p, const Vec3& q, const Vec3& a, co
   return la >= -rel && lb >= -rel && lc >= -rel;
 }
 
+bool triangles_cross(const std::array<std::int32_t, 3>& ia, const std::array<Vec3, 3>& a,
+                     const std::array<std::int32_t, 3>& ib, const std::array<Vec3, 3>& b,
+                     double tol) {
+  int shared = 0;
+  for (std::int32_t v : ia) {
+    if (std::find(ib.begin(), ib.end(), v) != ib.end()) ++shared;
+  }
+  if (shared >= 2) return false;  // neighbours across an edge: only coplanar folds, skipped
+  // Fast rejection: the other triangle's vertices (but shared ones, which lie on the plane)
+  // all farther than tol on one side of this one's plane.
+  auto one_side = [&](const std::array<std::int32_t, 3>& ip, const std::array<Vec3, 3>& p,
+                      const std::array<std::int32_t, 3>& iq, const std::array<Vec3, 3>& q) {
+    const Vec3 n = (p[1] - p[0]).cross(p[2] - p[0]);
+    const double len = n.norm();
+    if (!(len > 0)) return false;
+    int above = 0, below = 0, counted = 0;
+    for (std::size_t k = 0; k < 3; ++k) {
+      if (std::find(ip.begin(), ip.end(), iq[k]) != ip.end()) continue;
+      const double d = n.dot(q[k] - p[0]) / len;
+      ++counted;
+      above += d > tol ? 1 : 0;
+      below += d < -tol ? 1 : 0;
+    }
+    return counted > 0 && (above == counted || below == counted);
+  };
+  if (one_side(ia, a, ib, b) || one_side(ib, b, ia, a)) return false;
+  bool hit = false;
+  // Test the edges of each triangle against the other; with one shared vertex only the edge
+  // opposite it can cross (the others meet the other triangle at that vertex).
+  auto test_edges = [&](const std::array<std::int32_t, 3>& ie, const std::array<Vec3, 3>& e,
+                        const std::array<std::int32_t, 3>& it, const std::array<Vec3, 3>& t) {
+    for (std::size_t k = 0; k < 3 && !hit; ++k) {
+      const std::size_t k1 = (k + 1) % 3;
+      if (shared == 1 && (std::find(it.begin(), it.end(), ie[k]) != it.end() ||
+                          std::find(it.begin(), it.end(), ie[k1]) != it.end())) {
+        continue;
+      }
+      const double edge_tol = shared == 1 ? -tol : tol;  // strict when a vertex is shared
+      hit = segment_intersects_triangle(e[k], e[k1], t[0], t[1], t[2], std::max(edge_tol, 0.0));
+    }
+  };
+  test_edges(ia, a, ib, b);
+  test_edges(ib, b, ia, a);
+  if (!hit && shared == 0) {
+    // Coplanar triangles never cross each other's plane; test their overlap in 2-D.
+    const Vec3 n = (a[1] - a[0]).cross(a[2] - a[0]);
+    const double len = n.norm();
+    if (len > 0) {
+      const Vec3 un = n / len;
+      bool coplanar = true;
+      for (const Vec3& q : b) coplanar &= std::abs(un.dot(q - a[0])) <= tol;
+      if (coplanar) hit = coplanar_overlap(a, b, un, tol);
+    }
+  }
+  return hit;
+}
+
 std::vector<std::pair<std::int32_t, std::int32_t>> find_self_intersections(
     const TriMesh& mesh, const SelfIntersectionOptions& options) {
   std::vector<std::pair<std::int32_t, std::int32_t>> out;
@@ -95,43 +152,8 @@ std::vector<std::pair<std::int32_t, std::int32_t>> find_self_intersections(
     tree.visit_overlapping(boxes[i], [&](std::int32_t j) {
       if (static_cast<std::size_t>(j) <= i) return false;
       const auto& tj = mesh.triangles[static_cast<std::size_t>(j)];
-      int shared = 0;
-      for (std::int32_t a : ti) {
-        if (std::find(tj.begin(), tj.end(), a) != tj.end()) ++shared;
-      }
-      if (shared >= 2) return false;  // neighbours across an edge: only coplanar folds, skipped
-      bool hit = false;
-      // Test the edges of each triangle against the other; with one shared vertex only the
-      // edge opposite it can cross (the others meet the other triangle at that vertex).
-      auto test_edges = [&](const std::array<std::int32_t, 3>& e,
-                            const std::array<std::int32_t, 3>& t) {
-        for (int k = 0; k < 3 && !hit; ++k) {
-          const std::int32_t u = e[static_cast<std::size_t>(k)];
-          const std::int32_t w = e[static_cast<std::size_t>((k + 1) % 3)];
-          if (shared == 1 && (std::find(t.begin(), t.end(), u) != t.end() ||
-                              std::find(t.begin(), t.end(), w) != t.end())) {
-            continue;
-          }
-          const double edge_tol = shared == 1 ? -tol : tol;  // strict when a vertex is shared
-          hit = segment_intersects_triangle(pos(u), pos(w), pos(t[0]), pos(t[1]), pos(t[2]),
-                                            std::max(edge_tol, 0.0));
-        }
-      };
-      test_edges(ti, tj);
-      test_edges(tj, ti);
-      if (!hit && shared == 0) {
-        // Coplanar triangles never cross each other's plane; test their overlap in 2-D.
-        const std::array<Vec3, 3> a = {pos(ti[0]), pos(ti[1]), pos(ti[2])};
-        const std::array<Vec3, 3> b = {pos(tj[0]), pos(tj[1]), pos(tj[2])};
-        const Vec3 n = (a[1] - a[0]).cross(a[2] - a[0]);
-        const double len = n.norm();
-        if (len > 0) {
-          const Vec3 un = n / len;
-          bool coplanar = true;
-          for (const Vec3& q : b) coplanar &= std::abs(un.dot(q - a[0])) <= tol;
-          if (coplanar) hit = coplanar_overlap(a, b, un, tol);
-        }
-      }
+      const bool hit = triangles_cross(ti, {pos(ti[0]), pos(ti[1]), pos(ti[2])}, tj,
+                                       {pos(tj[0]), pos(tj[1]), pos(tj[2])}, tol);
       if (hit) {
         out.emplace_back(static_cast<std::int32_t>(i), j);
         if (static_cast<int>(out.size()) >= options.max_reported) return true;

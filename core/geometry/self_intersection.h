@@ -4,6 +4,7 @@
 /// vertices or edges. TetGen crashes on self-intersecting input, so every surface is checked
 /// here before it reaches the mesher.
 
+#include <array>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -25,6 +26,13 @@ struct SelfIntersectionOptions {
 /// neighbours (sharing an edge or a vertex) is not.
 std::vector<std::pair<std::int32_t, std::int32_t>> find_self_intersections(
     const TriMesh& mesh, const SelfIntersectionOptions& options = {});
+
+/// Whether triangles a and b (vertex ids ia, ib; positions) intersect other than along
+/// their shared vertices or edges, as find_self_intersections judges a pair: edge-sharing
+/// neighbours never do; `tolerance` in metres.
+bool triangles_cross(const std::array<std::int32_t, 3>& ia, const std::array<Vec3, 3>& a,
+                     const std::array<std::int32_t, 3>& ib, const std::array<Vec3, 3>& b,
+                     double tolerance);
 
 /// True when segment [p, q] crosses triangle (a, b, c) (strictly inside the triangle and the
 /// segment, up to `tolerance` metres).

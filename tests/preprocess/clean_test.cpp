@@ -110,8 +110,8 @@ TEST(Decimate, NeverCoarsensTwoNearbySheetsIntoEachOther) {
     DecimateSummary s;
     auto out = decimate(lens, target, &s);
     ASSERT_TRUE(out.ok()) << target << ": " << out.status().to_string();
-    std::printf("target %d: %d -> %zu vertices, %d rounds, %d locked\n", target,
-                s.vertices_before, out->num_vertices(), s.rounds, s.locked_vertices);
+    std::printf("target %d: %d -> %zu vertices, %d rounds, %d locked\n", target, s.vertices_before,
+                out->num_vertices(), s.rounds, s.locked_vertices);
     EXPECT_TRUE(geo::find_self_intersections(*out, {.max_reported = 1}).empty()) << target;
     EXPECT_TRUE(geo::check_closed_oriented_manifold(*out).ok());
     EXPECT_EQ(geo::euler_characteristic(*out), 2);
