@@ -197,6 +197,37 @@ Status decode_frame(const hoi::v1::SkeletonFrame& frame, int num_joints, body::P
   return Status();
 }
 
+Status decode_object_pose(const hoi::v1::ObjectPose& pose, Vec3* position,
+                          Eigen::Quaterniond* rotation) {
+  if (pose.position_m_size() != 3 || pose.rotation_size() != 4) {
+    return invalid_argument("source_object_pose needs 3 position_m and 4 rotation values, got " +
+                            std::to_string(pose.position_m_size()) + " and " +
+                            std::to_string(pose.rotation_size()));
+  }
+  const Vec3 p(pose.position_m(0), pose.position_m(1), pose.position_m(2));
+  if (!p.allFinite() || p.norm() > 1000.0)
+    return invalid_argument("source_object_pose position is non-finite or over 1 km away");
+  Eigen::Quaterniond q(pose.rotation(3), pose.rotation(0), pose.rotation(1), pose.rotation(2));
+  const double norm2 = q.squaredNorm();
+  if (!std::isfinite(norm2) || norm2 < 0.25 || norm2 > 4.0)
+    return invalid_argument("source_object_pose rotation is not a unit quaternion");
+  q.normalize();
+  *position = p;
+  *rotation = q;
+  return Status();
+}
+
+void encode_object_pose(const Vec3& position, const Eigen::Quaterniond& rotation,
+                        hoi::v1::ObjectPose* pose) {
+  pose->clear_position_m();
+  pose->clear_rotation();
+  for (int k = 0; k < 3; ++k) pose->add_position_m(static_cast<float>(position[k]));
+  pose->add_rotation(static_cast<float>(rotation.x()));
+  pose->add_rotation(static_cast<float>(rotation.y()));
+  pose->add_rotation(static_cast<float>(rotation.z()));
+  pose->add_rotation(static_cast<float>(rotation.w()));
+}
+
 void encode_pose_arrays(const body::Pose& pose,
                         google::protobuf::RepeatedField<float>* root_position_m,
                         google::protobuf::RepeatedField<float>* local_rotations) {

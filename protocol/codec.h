@@ -42,6 +42,16 @@ bool same_skeleton(const body::Skeleton& a, const body::Skeleton& b);
 /// was. Allocates nothing.
 Status decode_frame(const hoi::v1::SkeletonFrame& frame, int num_joints, body::Pose* pose);
 
+/// An ObjectPose (SkeletonFrame.source_object_pose) → position and unit rotation. Refused
+/// (invalid_argument, outputs untouched): not 3 and 4 values, non-finite values, a position
+/// over 1 km away, a quaternion whose norm lies outside [0.5, 2]. Allocates nothing but the
+/// error message.
+Status decode_object_pose(const hoi::v1::ObjectPose& pose, Vec3* position,
+                          Eigen::Quaterniond* rotation);
+/// Position and rotation → ObjectPose; its repeated fields reuse their capacity.
+void encode_object_pose(const Vec3& position, const Eigen::Quaterniond& rotation,
+                        hoi::v1::ObjectPose* pose);
+
 /// Pose → frame fields (root, rotations); `frame`'s repeated fields reuse their capacity.
 void encode_frame(const body::Pose& pose, hoi::v1::SkeletonFrame* frame);
 

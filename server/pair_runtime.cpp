@@ -14,6 +14,20 @@ Placement Placement::from(const FloorPose& pose) {
   return p;
 }
 
+Placement Placement::inverse() const {
+  Placement p;
+  p.rotation = rotation.conjugate();
+  p.translation = -(p.rotation * translation);
+  return p;
+}
+
+Placement Placement::operator*(const Placement& inner) const {
+  Placement p;
+  p.rotation = rotation * inner.rotation;
+  p.translation = rotation * inner.translation + translation;
+  return p;
+}
+
 Result<std::shared_ptr<const PairRuntime>> PairRuntime::load(const PairConfig& pair,
                                                              const RoomConfig& room) {
   auto rt = std::make_shared<PairRuntime>();

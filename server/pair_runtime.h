@@ -18,6 +18,10 @@ struct Placement {
   Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();
   Vec3 translation = Vec3::Zero();
   static Placement from(const FloorPose& pose);
+  /// p_in_from = inverse() · p_in_to.
+  Placement inverse() const;
+  /// This placement after `inner`: p = this · (inner · p).
+  Placement operator*(const Placement& inner) const;
 };
 
 struct PairRuntime {

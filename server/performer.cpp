@@ -92,11 +92,19 @@ Status Performer::submit(const hoi::v1::SkeletonFrame& frame, std::int64_t recei
   // untouched when it refuses the frame, so a bad frame evicts nothing).
   const bool full = count_ == ring_.size();
   Slot* slot = &ring_[full ? head_ : (head_ + count_) % ring_.size()];
-  if (Status s = wire::decode_frame(frame, skeleton_.num_joints(), &slot->pose); !s.ok()) {
+  Placement object;
+  Status s;
+  if (frame.has_source_object_pose()) {
+    s = wire::decode_object_pose(frame.source_object_pose(), &object.translation, &object.rotation);
+  }
+  if (s.ok()) s = wire::decode_frame(frame, skeleton_.num_joints(), &slot->pose);
+  if (!s.ok()) {
     counters_->drop_bad_frame.fetch_add(1, std::memory_order_relaxed);
     ++stats_.dropped;
     return s;
   }
+  slot->has_source_object = frame.has_source_object_pose();
+  slot->capture_from_source = object;
   if (full) {
     (ring_.size() == 1 ? counters_->drop_stale : counters_->drop_frame_queue)
         .fetch_add(1, std::memory_order_relaxed);
@@ -171,11 +179,15 @@ void Performer::run() {
     work_.sequence = s.sequence;
     work_.capture_us = s.capture_us;
     work_.receive_us = s.receive_us;
+    work_.has_source_object = s.has_source_object;
+    work_.capture_from_source = s.capture_from_source;
     head_ = (head_ + 1) % ring_.size();
     --count_;
   }
-  // Capture frame → the source object's frame.
-  const Placement& cs = pair_->capture_from_source;
+  // Capture frame → the source object's frame: where the frame says the object is, else its
+  // configured placement.
+  const Placement& cs =
+      work_.has_source_object ? work_.capture_from_source : pair_->capture_from_source;
   work_.pose.root_position = cs.rotation.conjugate() * (work_.pose.root_position - cs.translation);
   work_.pose.local_rotations[0] = cs.rotation.conjugate() * work_.pose.local_rotations[0];
   retarget::FrameStats fs;
@@ -188,8 +200,11 @@ void Performer::run() {
     counters_->solve_time.observe(fs.solve_us);
   }
   if (st.ok()) {
-    // The target object's frame → the room.
-    const Placement& rt = pair_->room_from_target;
+    // The target object's frame → the room. A source object posed by the frame moved, in its
+    // own frame, by configured⁻¹ · posed; the target moves by the same from its placement.
+    const Placement rt = work_.has_source_object
+                             ? pair_->room_from_target * (pair_->capture_from_source.inverse() * cs)
+                             : pair_->room_from_target;
     out_.root_position = rt.rotation * avatar_.root_position + rt.translation;
     for (std::size_t j = 0; j < avatar_.local_rotations.size(); ++j)
       out_.local_rotations[j] = avatar_.local_rotations[j];
@@ -204,6 +219,11 @@ void Performer::run() {
     pose->clear_joint_positions_m();
     for (const Vec3& p : fk_.positions) {
       for (int k = 0; k < 3; ++k) pose->add_joint_positions_m(static_cast<float>(p[k]));
+    }
+    if (work_.has_source_object) {
+      wire::encode_object_pose(rt.translation, rt.rotation, pose->mutable_target_object_pose());
+    } else if (pose->has_target_object_pose()) {
+      pose->clear_target_object_pose();
     }
     pose->set_contact_roles(fs.contacts);
     pose->set_solved(fs.solved);

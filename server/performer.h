@@ -82,6 +82,9 @@ class Performer : public std::enable_shared_from_this<Performer> {
     std::uint64_t sequence = 0;
     std::int64_t capture_us = 0;
     std::int64_t receive_us = 0;
+    // SkeletonFrame.source_object_pose: the source object in the capture frame at this frame.
+    bool has_source_object = false;
+    Placement capture_from_source;
   };
   Performer() = default;
 

@@ -14,6 +14,7 @@
 #include "core/body/asf_amc.h"
 #include "core/body/bvh.h"
 #include "core/body/joint_map.h"
+#include "core/body/object_track.h"
 #include "core/map/map_file.h"
 #include "core/retarget/preset.h"
 #include "core/retarget/retargeter.h"
@@ -94,6 +95,12 @@ int main(int argc, char** argv) {
                  "Source object in the motion's frame: X,Y,Z,YAW");
   app.add_option("--target-pose", target_pose_text,
                  "Target object in the output's frame (default: as the source)");
+  std::string source_poses_path, target_poses_path;
+  app.add_option("--source-poses", source_poses_path,
+                 "CSV of the source object's pose per frame (FRAME,X,Y,Z,QX,QY,QZ,QW; a lifted, "
+                 "tilted glass): the target moves as the source moved from --source-pose");
+  app.add_option("--target-poses", target_poses_path,
+                 "Write the target object's pose per frame as CSV (FRAME,X,Y,Z,QX,QY,QZ,QW)");
   app.add_option("--preset", preset, "Energy weights: chair|bike|hand-glass");
   std::string weights_text;
   app.add_option("--weights", weights_text,
@@ -128,9 +135,10 @@ int main(int argc, char** argv) {
     return fail(hoi::invalid_argument(
         "--baseline no-ik has no joint rotations to write as BVH; drop --out"));
   }
-  if (out_path.empty() && metrics_path.empty() && frames_path.empty() && positions_path.empty()) {
-    return fail(
-        hoi::invalid_argument("nothing to write: give --out, --metrics, --frames or --positions"));
+  if (out_path.empty() && metrics_path.empty() && frames_path.empty() && positions_path.empty() &&
+      target_poses_path.empty()) {
+    return fail(hoi::invalid_argument(
+        "nothing to write: give --out, --metrics, --frames, --positions or --target-poses"));
   }
   const std::string ext = motion_path.size() >= 4 ? motion_path.substr(motion_path.size() - 4) : "";
   const bool amc = ext == ".amc" || ext == ".AMC";
@@ -222,6 +230,12 @@ int main(int argc, char** argv) {
   auto target_pose =
       parse_pose(target_pose_text.empty() ? source_pose_text : target_pose_text, "--target-pose");
   if (!target_pose.ok()) return fail(target_pose.status());
+  std::vector<hoi::body::RigidPose> source_poses, target_poses;
+  if (!source_poses_path.empty()) {
+    auto read = hoi::body::read_object_track(source_poses_path, motion->frames.size());
+    if (!read.ok()) return fail(read.status());
+    source_poses = std::move(read).value();
+  }
   const hoi::retarget::RoleSet role_set =
       mano ? hoi::retarget::mano_roles() : hoi::retarget::smpl_roles(*roles);
   auto rt = hoi::retarget::Retargeter::create(motion->skeleton, role_set, map, opt);
@@ -253,10 +267,22 @@ int main(int argc, char** argv) {
   }
   long rejected = 0;
   for (std::size_t f = 0; f < motion->frames.size(); ++f) {
-    // motion frame -> source object frame.
+    // motion frame -> source object frame (where --source-poses puts the object at this frame).
+    const ObjectPose src = source_poses.empty()
+                               ? *source_pose
+                               : ObjectPose{source_poses[f].position, source_poses[f].rotation};
     person = motion->frames[f];
-    person.root_position = source_pose->r.conjugate() * (person.root_position - source_pose->t);
-    person.local_rotations[0] = source_pose->r.conjugate() * person.local_rotations[0];
+    person.root_position = src.r.conjugate() * (person.root_position - src.t);
+    person.local_rotations[0] = src.r.conjugate() * person.local_rotations[0];
+    // The target moves, in its own frame, as the source did from --source-pose.
+    ObjectPose dst = *target_pose;
+    if (!source_poses.empty()) {
+      const Eigen::Quaterniond dr = source_pose->r.conjugate() * src.r;
+      const Vec3 dt = source_pose->r.conjugate() * (src.t - source_pose->t);
+      dst.t = target_pose->r * dt + target_pose->t;
+      dst.r = target_pose->r * dr;
+    }
+    if (!target_poses_path.empty()) target_poses.push_back({dst.t, dst.r});
     hoi::retarget::FrameStats stats;
     const std::vector<hoi::Vec3>* avatar_positions = nullptr;
     if (baseline == "ours") {
@@ -304,8 +330,8 @@ int main(int argc, char** argv) {
     // target object frame -> output frame.
     hoi::body::Pose& o = out.frames[f];
     o = avatar;
-    o.root_position = target_pose->r * avatar.root_position + target_pose->t;
-    o.local_rotations[0] = target_pose->r * avatar.local_rotations[0];
+    o.root_position = dst.r * avatar.root_position + dst.t;
+    o.local_rotations[0] = dst.r * avatar.local_rotations[0];
   }
   if (!out_path.empty()) {
     if (Status w = hoi::body::write_bvh(out_path, out, out_units > 0 ? out_units : metres_per_unit);
@@ -326,6 +352,11 @@ int main(int argc, char** argv) {
   }
   if (!positions_path.empty()) {
     if (Status w = write_text(positions_path, positions_csv); !w.ok()) return fail(w);
+  }
+  if (!target_poses_path.empty()) {
+    if (Status w = write_text(target_poses_path, hoi::body::object_track_csv(target_poses));
+        !w.ok())
+      return fail(w);
   }
   const auto& c = (*rt)->counters();
   std::printf("%s: %zu frames retargeted (%s; %ld rejected, %llu failed solves)\n",

@@ -16,6 +16,7 @@
 
 #include "clients/stream/stream_client.h"
 #include "core/body/bvh.h"
+#include "core/body/object_track.h"
 #include "protocol/codec.h"
 #include "protocol/host_port.h"
 #include "protocol/recording.h"
@@ -253,6 +254,10 @@ int main(int argc, char** argv) {
       "--tls-ca", a.tls_ca,
       "With tls://HOST:PORT: CA certificate to verify the daemon (default $HOI_TLS_CA, system)");
   app.add_option("--pair", a.pair, "Object pair id (default: the room's assignment)");
+  std::string object_poses;
+  app.add_option("--object-poses", object_poses,
+                 "CSV of the source object's pose per motion frame (FRAME,X,Y,Z,QX,QY,QZ,QW: a "
+                 "lifted glass), sent with each frame; the target object moves with it");
   app.add_option("--record", a.record,
                  "Record the frames sent (.hoirec; NAME-i suffixes with --performers)");
   try {
@@ -268,6 +273,17 @@ int main(int argc, char** argv) {
   if (src->frames.empty()) {
     std::fprintf(stderr, "hoi-rig: %s has no frames\n", motion.c_str());
     return 2;
+  }
+  if (!object_poses.empty()) {
+    auto track = hoi::body::read_object_track(object_poses, src->frames.size());
+    if (!track.ok()) {
+      std::fprintf(stderr, "hoi-rig: --object-poses: %s\n", track.status().message().c_str());
+      return 2;
+    }
+    for (std::size_t i = 0; i < src->frames.size(); ++i) {
+      hoi::wire::encode_object_pose((*track)[i].position, (*track)[i].rotation,
+                                    src->frames[i].mutable_source_object_pose());
+    }
   }
   if (!hoi::wire::valid_name(a.performer)) {
     std::fprintf(stderr, "hoi-rig: --performer must be 1-64 characters of [A-Za-z0-9_.-]\n");

@@ -93,6 +93,125 @@ TEST_F(RetargetCli, ObjectPosesMoveTheOutput) {
   EXPECT_LT((b->frames[0].root_position - expected).norm(), 1e-6);
 }
 
+// --source-poses: the object moves per frame (a glass lifted and tilted) and the person with
+// it. Known answer with the identity map: in the object's frame the person is the unmoved
+// motion; the output is the unmoved motion moved by --target-pose · M(f), and --target-poses
+// writes that pose per frame.
+TEST_F(RetargetCli, PerFrameSourcePosesMoveTheTargetWithTheObject) {
+  const std::string bin = HOI_RETARGET_BIN;
+  ASSERT_EQ(run(std::string(HOI_PREPROCESS_BIN) + " template sit-motion --out " + path("sit.bvh")),
+            0);
+  auto sit = hoi::body::read_bvh(path("sit.bvh"), 0.01);
+  ASSERT_TRUE(sit.ok());
+  const std::size_t n = sit->frames.size();
+  auto motion_of = [](std::size_t f) {
+    const double s = static_cast<double>(f) / 150.0;
+    return std::pair<Eigen::Quaterniond, hoi::Vec3>(
+        Eigen::AngleAxisd(0.8 * s, hoi::Vec3(1, 0.3, 0.2).normalized()),
+        hoi::Vec3(0.2 * s, 0.5 * s, -0.1 * s));
+  };
+  hoi::body::Motion moved = *sit;
+  std::ofstream csv(path("poses.csv"));
+  csv << "frame,x,y,z,qx,qy,qz,qw\n";
+  for (std::size_t f = 0; f < n; ++f) {
+    const auto [r, t] = motion_of(f);
+    moved.frames[f].root_position = r * sit->frames[f].root_position + t;
+    moved.frames[f].local_rotations[0] = r * sit->frames[f].local_rotations[0];
+    char row[256];
+    std::snprintf(row, sizeof row, "%zu,%.9f,%.9f,%.9f,%.12f,%.12f,%.12f,%.12f\n", f, t.x(), t.y(),
+                  t.z(), r.x(), r.y(), r.z(), r.w());
+    csv << row;
+  }
+  csv.close();
+  ASSERT_TRUE(hoi::body::write_bvh(path("moved.bvh"), moved, 0.01).ok());
+  std::string out;
+  ASSERT_EQ(run(bin + " --motion " + path("moved.bvh") + " --scale 0.01 --source-poses " +
+                    path("poses.csv") + " --target-pose 1,0,-2,90 --out " + path("out.bvh") +
+                    " --target-poses " + path("target.csv") + " --out-units 0.01 --positions " +
+                    path("moved_pos.csv"),
+                &out),
+            0)
+      << out;
+  // In the object's frame the person is the unmoved motion: the same joint positions.
+  ASSERT_EQ(run(bin + " --motion " + path("sit.bvh") +
+                    " --scale 0.01 --baseline copy --positions " + path("still_pos.csv"),
+                &out),
+            0)
+      << out;
+  auto person_columns = [&](const std::string& file) {
+    std::ifstream in(path(file));
+    std::vector<hoi::Vec3> v;
+    std::string l;
+    std::getline(in, l);
+    while (std::getline(in, l)) {
+      std::size_t c = 0;
+      for (int k = 0; k < 5; ++k) c = l.find(',', c) + 1;
+      hoi::Vec3 p;
+      EXPECT_EQ(std::sscanf(l.c_str() + c, "%lf,%lf,%lf", &p.x(), &p.y(), &p.z()), 3) << l;
+      v.push_back(p);
+    }
+    return v;
+  };
+  const auto moved_person = person_columns("moved_pos.csv");
+  const auto still_person = person_columns("still_pos.csv");
+  ASSERT_EQ(moved_person.size(), still_person.size());
+  ASSERT_EQ(moved_person.size(), n * 22u);
+  double in_object = 0;
+  for (std::size_t i = 0; i < moved_person.size(); ++i)
+    in_object = std::max(in_object, (moved_person[i] - still_person[i]).norm());
+  EXPECT_LT(in_object, 1e-4) << "the person is not read in the posed object's frame";
+  auto got = hoi::body::read_bvh(path("out.bvh"), 0.01);
+  ASSERT_TRUE(got.ok());
+  ASSERT_EQ(got->frames.size(), n);
+  const Eigen::Quaterniond yaw(Eigen::AngleAxisd(M_PI / 2, hoi::Vec3::UnitY()));
+  const hoi::Vec3 shift(1, 0, -2);
+  hoi::body::Motion expected = *sit;
+  for (std::size_t f = 0; f < n; ++f) {
+    const auto [r, t] = motion_of(f);
+    expected.frames[f].root_position = yaw * (r * sit->frames[f].root_position + t) + shift;
+    expected.frames[f].local_rotations[0] = yaw * r * sit->frames[f].local_rotations[0];
+  }
+  EXPECT_LT(max_difference(expected, *got), 2e-3);
+  std::ifstream tp(path("target.csv"));
+  std::string line;
+  std::getline(tp, line);
+  EXPECT_EQ(line, "frame,x,y,z,qx,qy,qz,qw");
+  std::size_t rows = 0;
+  double worst = 0;
+  while (std::getline(tp, line)) {
+    double v[7];
+    std::size_t f = 0;
+    ASSERT_EQ(std::sscanf(line.c_str(), "%zu,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &f, &v[0], &v[1], &v[2],
+                          &v[3], &v[4], &v[5], &v[6]),
+              8);
+    ASSERT_EQ(f, rows++);
+    const auto [r, t] = motion_of(f);
+    worst = std::max(worst, (hoi::Vec3(v[0], v[1], v[2]) - (yaw * t + shift)).norm());
+    worst = std::max(worst, Eigen::Quaterniond(v[6], v[3], v[4], v[5]).angularDistance(yaw * r));
+  }
+  EXPECT_EQ(rows, n);
+  EXPECT_LT(worst, 1e-5);
+  // A pose file that does not fit the motion is refused with what is wrong.
+  std::ofstream(path("short.csv")) << "frame,x,y,z,qx,qy,qz,qw\n0,0,0,0,0,0,0,1\n";
+  EXPECT_EQ(run(bin + " --motion " + path("sit.bvh") + " --source-poses " + path("short.csv") +
+                    " --out " + path("x.bvh"),
+                &out),
+            2);
+  EXPECT_NE(out.find("has 1 frames; the motion has"), std::string::npos) << out;
+  std::ofstream(path("bad.csv")) << "frame,x,y,z,qx,qy,qz,qw\n0,0,0,0,0,0,0,0\n";
+  EXPECT_EQ(run(bin + " --motion " + path("sit.bvh") + " --source-poses " + path("bad.csv") +
+                    " --out " + path("x.bvh"),
+                &out),
+            2);
+  EXPECT_NE(out.find("bad.csv:2: not a pose"), std::string::npos) << out;
+  std::ofstream(path("skip.csv")) << "frame,x,y,z,qx,qy,qz,qw\n1,0,0,0,0,0,0,1\n";
+  EXPECT_EQ(run(bin + " --motion " + path("sit.bvh") + " --source-poses " + path("skip.csv") +
+                    " --out " + path("x.bvh"),
+                &out),
+            2);
+  EXPECT_NE(out.find("frame 1 where frame 0 comes next"), std::string::npos) << out;
+}
+
 TEST_F(RetargetCli, TemplateBikeAndRideThroughTheTools) {
   const std::string pre = HOI_PREPROCESS_BIN;
   std::string out;

@@ -35,6 +35,13 @@ void check_envelope(const hoi::v1::Envelope& e, hoi::body::Skeleton* skeleton,
       *pose = hoi::body::Pose::rest(*skeleton);
     }
   }
+  if (e.has_frame() && e.frame().has_source_object_pose()) {
+    hoi::Vec3 t;
+    Eigen::Quaterniond q;
+    if (hoi::wire::decode_object_pose(e.frame().source_object_pose(), &t, &q).ok()) {
+      if (!t.allFinite() || t.norm() > 1000.0 || std::abs(q.norm() - 1.0) > 1e-9) __builtin_trap();
+    }
+  }
   if (e.has_frame()) {
     if (hoi::wire::decode_frame(e.frame(), skeleton->num_joints(), pose).ok()) {
       for (const auto& q : pose->local_rotations) {
@@ -100,5 +107,16 @@ std::vector<std::string> hoi_fuzz_seeds() {
   seeds.push_back(stream);
   seeds.push_back(frame.SerializeAsString());
   seeds.push_back(hello.SerializeAsString());
+  // The same frame with packed rotations (6 bytes a joint), alone and after the hello.
+  hoi::v1::Envelope packed = frame;
+  if (!hoi::wire::pack_frame_rotations(packed.mutable_frame())) __builtin_trap();
+  hoi::wire::encode_object_pose(hoi::Vec3(0.1, 0.8, 0.0),
+                                Eigen::Quaterniond(Eigen::AngleAxisd(0.3, hoi::Vec3::UnitX())),
+                                packed.mutable_frame()->mutable_source_object_pose());
+  seeds.push_back(packed.SerializeAsString());
+  std::string packed_stream;
+  hoi::wire::append_delimited(hello, &packed_stream);
+  hoi::wire::append_delimited(packed, &packed_stream);
+  seeds.push_back(packed_stream);
   return seeds;
 }

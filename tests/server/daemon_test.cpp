@@ -209,6 +209,91 @@ TEST(Daemon, BigRigsOverUdpArePackedOrRefused) {
   EXPECT_EQ((*d)->stop(), 0) << (*d)->log();
 }
 
+// A frame that poses the source object (a lifted, tilted glass): the person is read in the
+// object's frame as posed, and the target object moves the same way in the room. Known answer:
+// the person and the object moved together by M give the avatar of the unmoved frame moved by
+// M, and AvatarPose.target_object_pose is M (the test room places both objects at the origin).
+TEST(Daemon, FramesThatPoseTheSourceObjectMoveTheTarget) {
+  auto d = Daemon::start("objpose", pair_yaml(/*latest_frame_wins=*/false));
+  ASSERT_TRUE(d.ok()) << d.status().to_string();
+  auto sub = subscriber((*d)->endpoint("subscribe_tcp"), {"holder"});
+  ASSERT_TRUE(sub);
+  ASSERT_TRUE((*d)->wait_metric("hoi_subscribers", 1));
+  auto r = rig(**d, "holder");
+  ASSERT_TRUE(r);
+  const Eigen::Quaterniond m_rot(Eigen::AngleAxisd(0.5, Vec3(1, 2, 0.5).normalized()));
+  const Vec3 m_t(0.3, 0.25, -0.4);
+  const hoi::v1::SkeletonFrame& still = sit_motion().frames[100];  // seated
+  hoi::v1::SkeletonFrame moved = still;
+  {
+    const Vec3 root(still.root_position_m(0), still.root_position_m(1), still.root_position_m(2));
+    const Vec3 p = m_rot * root + m_t;
+    for (int k = 0; k < 3; ++k) moved.set_root_position_m(k, static_cast<float>(p[k]));
+    const Eigen::Quaterniond q0(still.local_rotations(3), still.local_rotations(0),
+                                still.local_rotations(1), still.local_rotations(2));
+    const Eigen::Quaterniond q = m_rot * q0;
+    moved.set_local_rotations(0, static_cast<float>(q.x()));
+    moved.set_local_rotations(1, static_cast<float>(q.y()));
+    moved.set_local_rotations(2, static_cast<float>(q.z()));
+    moved.set_local_rotations(3, static_cast<float>(q.w()));
+    wire::encode_object_pose(m_t, m_rot, moved.mutable_source_object_pose());
+  }
+  std::uint64_t seq = 0;
+  // The last pose of `n` copies of `frame` (the solver settles on a repeated frame).
+  auto settle = [&](const hoi::v1::SkeletonFrame& frame, int n, hoi::v1::AvatarPose* out) {
+    for (int i = 0; i < n; ++i) {
+      Envelope e;
+      *e.mutable_frame() = frame;
+      e.mutable_frame()->set_sequence(++seq);
+      ASSERT_TRUE(r->send(e).ok());
+    }
+    Envelope e;
+    const std::uint64_t last = seq;
+    ASSERT_TRUE(receive_until(sub.get(), &e, [&](const Envelope& x) {
+      return x.has_pose() && x.pose().source_sequence() == last;
+    }));
+    *out = e.pose();
+  };
+  hoi::v1::AvatarPose a, b, c;
+  settle(still, 30, &a);
+  EXPECT_FALSE(a.has_target_object_pose());
+  settle(moved, 30, &b);
+  ASSERT_TRUE(b.has_target_object_pose());
+  Vec3 t;
+  Eigen::Quaterniond q;
+  ASSERT_TRUE(wire::decode_object_pose(b.target_object_pose(), &t, &q).ok());
+  EXPECT_LT((t - m_t).norm(), 1e-5);
+  EXPECT_LT(q.angularDistance(m_rot), 1e-5);
+  ASSERT_EQ(a.joint_positions_m_size(), b.joint_positions_m_size());
+  double worst = 0;
+  for (int j = 0; j < a.joint_positions_m_size() / 3; ++j) {
+    const Vec3 pa(a.joint_positions_m(3 * j), a.joint_positions_m(3 * j + 1),
+                  a.joint_positions_m(3 * j + 2));
+    const Vec3 pb(b.joint_positions_m(3 * j), b.joint_positions_m(3 * j + 1),
+                  b.joint_positions_m(3 * j + 2));
+    worst = std::max(worst, (m_rot * pa + m_t - pb).norm());
+  }
+  EXPECT_LT(worst, 2e-3) << "the avatar did not move with the object";
+  settle(still, 30, &c);  // without the pose: the configured placement again
+  EXPECT_FALSE(c.has_target_object_pose());
+  // A malformed object pose refuses the frame with the field named; the rig stays connected.
+  hoi::v1::SkeletonFrame bad = moved;
+  bad.mutable_source_object_pose()->mutable_position_m()->RemoveLast();
+  Envelope e;
+  *e.mutable_frame() = bad;
+  e.mutable_frame()->set_sequence(++seq);
+  const double bad_before = (*d)->metric("hoi_drops_total{reason=\"bad_frame\"}");
+  ASSERT_TRUE(r->send(e).ok());
+  auto err = expect_error(r.get());
+  ASSERT_TRUE(err.ok()) << err.status().to_string();
+  EXPECT_EQ(err->code(), Error::INVALID_ARGUMENT);
+  EXPECT_NE(err->message().find("source_object_pose"), std::string::npos) << err->message();
+  EXPECT_FALSE(err->fatal());
+  EXPECT_TRUE((*d)->wait_metric("hoi_drops_total{reason=\"bad_frame\"}", bad_before + 1));
+  settle(moved, 2, &b);
+  EXPECT_EQ((*d)->stop(), 0) << (*d)->log();
+}
+
 // Recordings chain the tools: hoi-rig records what it sends, hoi-sub what it receives;
 // hoi-rig replays a subscriber's recording, and hoi-retarget reads a rig's.
 TEST(Daemon, RecordingsReplayAndRetarget) {

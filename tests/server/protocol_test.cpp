@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "core/body/joint_map.h"
@@ -317,6 +318,50 @@ TEST(Codec, APackedFrameDecodesAsTheFloatOneAndBadOnesAreRefused) {
   for (int j = 0; j < s.num_joints(); ++j)
     EXPECT_EQ(b.local_rotations[static_cast<std::size_t>(j)].coeffs(),
               before.local_rotations[static_cast<std::size_t>(j)].coeffs());
+}
+
+TEST(Codec, ObjectPoseRoundTripAndRefusals) {
+  const Eigen::Quaterniond q(Eigen::AngleAxisd(0.7, Vec3(0.2, 1, -0.3).normalized()));
+  const Vec3 t(0.4, 0.9, -1.2);
+  hoi::v1::ObjectPose p;
+  encode_object_pose(t, q, &p);
+  Vec3 t2;
+  Eigen::Quaterniond q2;
+  ASSERT_TRUE(decode_object_pose(p, &t2, &q2).ok());
+  EXPECT_LT((t2 - t).norm(), 1e-6);
+  EXPECT_LT(q2.angularDistance(q), 1e-6);
+  // A quaternion twice too long is normalized; the encoder reuses the fields.
+  for (int k = 0; k < 4; ++k) p.set_rotation(k, 2.0F * p.rotation(k) / 1.01F);
+  ASSERT_TRUE(decode_object_pose(p, &t2, &q2).ok());
+  EXPECT_NEAR(q2.norm(), 1.0, 1e-12);
+  encode_object_pose(t, q, &p);
+  EXPECT_EQ(p.position_m_size(), 3);
+  EXPECT_EQ(p.rotation_size(), 4);
+  auto refused = [&](const hoi::v1::ObjectPose& bad, const char* what) {
+    Vec3 tt(7, 7, 7);
+    Eigen::Quaterniond qq(0, 1, 0, 0);
+    const Status s = decode_object_pose(bad, &tt, &qq);
+    EXPECT_EQ(s.code(), StatusCode::kInvalidArgument) << what;
+    EXPECT_NE(s.message().find("source_object_pose"), std::string::npos) << s.message();
+    EXPECT_EQ(tt, Vec3(7, 7, 7)) << what << ": outputs untouched";
+    EXPECT_EQ(qq.x(), 1.0) << what;
+  };
+  hoi::v1::ObjectPose bad = p;
+  bad.mutable_position_m()->RemoveLast();
+  refused(bad, "2 position values");
+  bad = p;
+  bad.add_rotation(0.0F);
+  refused(bad, "5 rotation values");
+  bad = p;
+  bad.set_position_m(1, std::numeric_limits<float>::quiet_NaN());
+  refused(bad, "NaN");
+  bad = p;
+  bad.set_position_m(0, 2000.0F);
+  refused(bad, "2 km");
+  bad = p;
+  for (int k = 0; k < 4; ++k) bad.set_rotation(k, 0.1F);
+  refused(bad, "norm 0.2");
+  refused(hoi::v1::ObjectPose(), "empty");
 }
 
 TEST(Codec, VersionAndNames) {

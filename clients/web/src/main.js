@@ -185,6 +185,16 @@ function onPose(pose, localUs) {
   const entry = avatars.get(pose.performer);
   if (!entry) return;  // a pose always follows its PerformerInfo; ignore strays
   if (!entry.avatar.update(pose)) return;
+  // A frame that posed its source object (a lifted glass) moves the target object with it.
+  const op = pose.target_object_pose;
+  if (op && op.position_m?.length === 3 && op.rotation?.length === 4) {
+    const placed = objectsGroup.getObjectByName(`object:${entry.info.object_id}`);
+    if (placed) {
+      placed.position.fromArray(op.position_m);
+      placed.quaternion.set(op.rotation[0], op.rotation[1], op.rotation[2], op.rotation[3]);
+    }
+    stats.objectPoses = (stats.objectPoses ?? 0) + 1;
+  }
   stats.poses += 1;
   const s = performerStats(pose.performer);
   s.poses += 1;
