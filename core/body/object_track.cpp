@@ -37,8 +37,8 @@ Result<std::vector<RigidPose>> read_object_track(const std::string& path, std::s
     p.position = Vec3(v[0], v[1], v[2]);
     p.rotation = Eigen::Quaterniond(v[6], v[3], v[4], v[5]);
     const double n2 = p.rotation.squaredNorm();
-    if (!p.position.allFinite() || p.position.norm() > 1000.0 || !std::isfinite(n2) ||
-        n2 < 0.25 || n2 > 4.0) {
+    if (!p.position.allFinite() || p.position.norm() > 1000.0 || !std::isfinite(n2) || n2 < 0.25 ||
+        n2 > 4.0) {
       return invalid_argument(where +
                               "not a pose (finite, within 1 km, a unit quaternion x, y, z, w)");
     }

@@ -29,7 +29,8 @@ TEST(ObjectTrack, RoundTripsAndNormalizes) {
     EXPECT_LT((*back)[f].rotation.angularDistance(track[f].rotation), 1e-8);
   }
   // CRLF line ends and a quaternion of norm 2 are read; the quaternion comes back unit.
-  auto crlf = read_object_track(write("crlf.csv", "frame,x,y,z,qx,qy,qz,qw\r\n0,1,2,3,0,0,0,2\r\n"), 1);
+  auto crlf =
+      read_object_track(write("crlf.csv", "frame,x,y,z,qx,qy,qz,qw\r\n0,1,2,3,0,0,0,2\r\n"), 1);
   ASSERT_TRUE(crlf.ok()) << crlf.status().to_string();
   EXPECT_EQ((*crlf)[0].position, Vec3(1, 2, 3));
   EXPECT_DOUBLE_EQ((*crlf)[0].rotation.w(), 1.0);
