@@ -36,11 +36,11 @@ Result<std::string> load_admin_token(const std::string& file, const std::string&
   return token;
 }
 
-AdminService::AdminService(ServerContext* ctx, Registry* registry, std::string admin_token,
-                           std::string config_path)
+AdminService::AdminService(ServerContext* ctx, Registry* registry, PlacementStore* placements,
+                           std::string admin_token, std::string config_path)
     : ctx_(ctx),
       store_(ctx, registry),
-      reloader_(ctx, &store_, std::move(config_path)),
+      reloader_(ctx, &store_, placements, std::move(config_path)),
       twirp_("hoi.v1.Admin", std::move(admin_token), ctx->counters, &ctx->warn) {
   add_methods();
 }
@@ -112,6 +112,26 @@ void AdminService::add_methods() {
   twirp_.method<v1::ReloadConfigRequest, v1::ReloadConfigResponse>(
       "ReloadConfig", [this](const v1::ReloadConfigRequest&) { return reloader_.reload(); });
   add_vmc_methods();
+  add_placement_methods();
+}
+
+void AdminService::add_placement_methods() {
+  twirp_.method<v1::SetObjectPlacementRequest, v1::ObjectPlacementResponse>(
+      "SetObjectPlacement",
+      [this](const v1::SetObjectPlacementRequest& req) -> Result<v1::ObjectPlacementResponse> {
+        if (!req.has_placement()) return invalid_argument("placement: missing");
+        HOI_RETURN_IF_ERROR(validate_placement(req.placement()));
+        return reloader_.set_placement(req.placement());
+      });
+  twirp_.method<v1::ClearObjectPlacementRequest, v1::ObjectPlacementResponse>(
+      "ClearObjectPlacement",
+      [this](const v1::ClearObjectPlacementRequest& req) -> Result<v1::ObjectPlacementResponse> {
+        if (!wire::valid_name(req.object_id())) {
+          return invalid_argument("object_id: must be 1-64 characters of [A-Za-z0-9_.-], got '" +
+                                  req.object_id() + "'");
+        }
+        return reloader_.clear_placement(req.object_id());
+      });
 }
 
 namespace {

@@ -2,7 +2,8 @@
 /// \file
 /// The admin RPC (proto/hoi/v1/admin.proto, service hoi.v1.Admin) as Twirp methods over the
 /// HTTP port (server/twirp.h): the pair store's calls (server/pair_store.h), the background
-/// jobs' (server/jobs.h), session listings and ReloadConfig (server/config_reload.h).
+/// jobs' (server/jobs.h), session listings, ReloadConfig and the object placements
+/// (server/config_reload.h, server/placement_store.h), the VMC receivers.
 ///
 /// Thread safety: the methods may run on any thread (the router runs them on the worker
 /// pool: registering a pair reads and validates a whole map).
@@ -15,6 +16,7 @@
 #include "server/http_router.h"
 #include "server/jobs.h"
 #include "server/pair_store.h"
+#include "server/placement_store.h"
 #include "server/registry.h"
 #include "server/twirp.h"
 
@@ -23,9 +25,11 @@ namespace hoi::srv {
 class AdminService {
  public:
   /// `config_path`: the room.yaml ReloadConfig re-reads (empty: the embedded default, which
-  /// cannot be reloaded). `jobs` may be set later (set_jobs), before serving.
-  AdminService(ServerContext* ctx, Registry* registry, std::string admin_token,
-               std::string config_path);
+  /// cannot be reloaded). `placements`: the store's object placements, already loaded (and
+  /// laid over the config the daemon started with). `jobs` may be set later (set_jobs),
+  /// before serving.
+  AdminService(ServerContext* ctx, Registry* registry, PlacementStore* placements,
+               std::string admin_token, std::string config_path);
   void set_jobs(JobRunner* jobs) { jobs_ = jobs; }
 
   /// Adds every method's route to `router`.
@@ -35,7 +39,8 @@ class AdminService {
 
  private:
   void add_methods();
-  void add_vmc_methods();  // ListVmcReceivers, AddVmcReceiver, RemoveVmcReceiver
+  void add_vmc_methods();        // ListVmcReceivers, AddVmcReceiver, RemoveVmcReceiver
+  void add_placement_methods();  // SetObjectPlacement, ClearObjectPlacement
 
   ServerContext* ctx_;
   PairStore store_;

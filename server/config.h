@@ -35,7 +35,12 @@ struct FloorPose {
 struct ObjectConfig {
   std::string id;
   std::string mesh;  ///< optional: the object's surface (for viewers), absolute path
+  /// Where the object stands in the room: room.yaml's, or the store's when one was set over
+  /// the admin RPC (SetObjectPlacement, server/placement_store.h), which then wins.
   FloorPose room_from_object;
+  /// room.yaml's placement while a stored one overrides it (ClearObjectPlacement goes back to
+  /// it); empty when room_from_object is room.yaml's.
+  std::optional<FloorPose> config_room_from_object;
   bool operator==(const ObjectConfig&) const = default;
 };
 

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <optional>
 #include <set>
@@ -20,8 +21,9 @@ std::optional<FloorPose> placement(const RoomConfig& room, const PairConfig& pai
 
 }  // namespace
 
-ConfigReloader::ConfigReloader(ServerContext* ctx, PairStore* store, std::string config_path)
-    : ctx_(ctx), store_(store), config_path_(std::move(config_path)) {
+ConfigReloader::ConfigReloader(ServerContext* ctx, PairStore* store, PlacementStore* placements,
+                               std::string config_path)
+    : ctx_(ctx), store_(store), placements_(placements), config_path_(std::move(config_path)) {
   for (const PairConfig& pc : ctx_->config->get()->pairs) map_stamps_[pc.id] = map_stamp(pc.map);
 }
 
@@ -40,6 +42,79 @@ Result<hoi::v1::ReloadConfigResponse> ConfigReloader::reload() {
   HOI_ASSIGN_OR_RETURN(RoomConfig fresh, load_room_config(config_path_));
   const auto lock = store_->lock();
   hoi::v1::ReloadConfigResponse res;
+  // The stored placements win over the file's (the header says why).
+  const auto stored = placements_->all();
+  for (const std::string& id : apply_stored_placements(stored, &fresh)) {
+    res.add_errors("object '" + id +
+                   "' has a stored placement but the new config has no such object; the "
+                   "placement stays stored (ClearObjectPlacement drops it)");
+  }
+  for (const ObjectConfig& o : fresh.objects) {
+    if (o.config_room_from_object) res.add_stored_placements(o.id);
+  }
+  apply_locked(fresh, &res);
+  spdlog::info("config reloaded from {}: {} added, {} removed, {} replaced, {} error(s){}{}",
+               config_path_, res.added_size(), res.removed_size(), res.replaced_size(),
+               res.errors_size(),
+               res.restart_required_size() > 0 ? "; some changes wait for a restart" : "",
+               res.stored_placements_size() > 0
+                   ? "; " + std::to_string(res.stored_placements_size()) +
+                         " object(s) keep their stored placement over the file's"
+                   : "");
+  return res;
+}
+
+Result<hoi::v1::ObjectPlacementResponse> ConfigReloader::set_placement(
+    const hoi::v1::ObjectPlacement& placement) {
+  return move_object(
+      placement.object_id(),
+      FloorPose{Vec3(placement.x(), placement.y(), placement.z()), placement.yaw_deg()});
+}
+
+Result<hoi::v1::ObjectPlacementResponse> ConfigReloader::clear_placement(
+    const std::string& object_id) {
+  return move_object(object_id, std::nullopt);
+}
+
+Result<hoi::v1::ObjectPlacementResponse> ConfigReloader::move_object(
+    const std::string& id, const std::optional<FloorPose>& pose) {
+  const auto lock = store_->lock();
+  RoomConfig next = *ctx_->config->get();
+  auto it = std::find_if(next.objects.begin(), next.objects.end(),
+                         [&](const ObjectConfig& o) { return o.id == id; });
+  if (it == next.objects.end()) return not_found("object '" + id + "' is not in the room");
+  // Stored before it is served: a placement the daemon uses survives a restart.
+  if (pose) {
+    HOI_RETURN_IF_ERROR(placements_->set(id, *pose));
+    if (!it->config_room_from_object) it->config_room_from_object = it->room_from_object;
+    it->room_from_object = *pose;
+  } else {
+    HOI_RETURN_IF_ERROR(placements_->clear(id));
+    if (it->config_room_from_object) it->room_from_object = *it->config_room_from_object;
+    it->config_room_from_object.reset();
+  }
+  hoi::v1::ObjectPlacementResponse out;
+  auto* p = out.mutable_placement();
+  p->set_object_id(id);
+  p->set_x(it->room_from_object.position.x());
+  p->set_y(it->room_from_object.position.y());
+  p->set_z(it->room_from_object.position.z());
+  p->set_yaw_deg(it->room_from_object.yaw_deg);
+  out.set_origin(pose ? "store" : "config");
+  hoi::v1::ReloadConfigResponse res;
+  apply_locked(next, &res);
+  for (const auto& r : res.replaced()) out.add_replaced(r);
+  for (const auto& e : res.errors()) out.add_errors(e);
+  spdlog::info(
+      "admin: object '{}' {} ({:.3f}, {:.3f}, {:.3f}) m, yaw {:.1f} deg; {} pair(s) moved{}", id,
+      pose ? "placed at" : "back at room.yaml's", p->x(), p->y(), p->z(), p->yaw_deg(),
+      out.replaced_size(),
+      out.errors_size() > 0 ? ", " + std::to_string(out.errors_size()) + " error(s)" : "");
+  return out;
+}
+
+void ConfigReloader::apply_locked(const RoomConfig& fresh, hoi::v1::ReloadConfigResponse* out) {
+  hoi::v1::ReloadConfigResponse& res = *out;
   const std::shared_ptr<const RoomConfig> running = ctx_->config->get();
   const RoomConfig& old = *running;
   for (const std::string& key : restart_required(old, fresh)) res.add_restart_required(key);
@@ -109,11 +184,6 @@ Result<hoi::v1::ReloadConfigResponse> ConfigReloader::reload() {
   std::erase_if(next.pairs, [&](const PairConfig& pc) { return refused.count(pc.id) != 0; });
   map_stamps_ = std::move(stamps);
   ctx_->config->publish(std::move(next));
-  spdlog::info("config reloaded from {}: {} added, {} removed, {} replaced, {} error(s){}",
-               config_path_, res.added_size(), res.removed_size(), res.replaced_size(),
-               res.errors_size(),
-               res.restart_required_size() > 0 ? "; some changes wait for a restart" : "");
-  return res;
 }
 
 }  // namespace hoi::srv

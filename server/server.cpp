@@ -17,6 +17,7 @@
 #include "server/admin.h"
 #include "server/http_session.h"
 #include "server/listeners.h"
+#include "server/placement_store.h"
 #include "server/prometheus.h"
 #include "server/registry.h"
 #include "server/tcp_session.h"
@@ -77,6 +78,7 @@ struct Server::Impl {
   ServerContext ctx;
   // Before io: destroyed after every handler that may reach them.
   std::unique_ptr<Registry> registry;
+  std::unique_ptr<PlacementStore> placements;
   std::unique_ptr<AdminService> admin;
   std::unique_ptr<JobRunner> jobs;
   std::unique_ptr<asio::ssl::context> tls;
@@ -217,6 +219,24 @@ void Server::stop() {
 int Server::run() {
   Impl& m = *impl_;
   const RoomConfig& c = m.config;
+  // Object placements stored over the admin RPC (the AR viewer's) win over room.yaml's, so
+  // they are laid over the config before any pair is loaded at its object.
+  m.placements = std::make_unique<PlacementStore>(c.store);
+  if (Status s = m.placements->load(); !s.ok()) {
+    spdlog::error("{}", s.message());
+  } else if (!m.placements->all().empty()) {
+    for (const std::string& id : apply_stored_placements(m.placements->all(), &m.config)) {
+      spdlog::warn("store: a placement is stored for object '{}', which the room does not have",
+                   id);
+    }
+    for (const ObjectConfig& o : c.objects) {
+      if (!o.config_room_from_object) continue;
+      spdlog::info("object '{}' at its stored placement ({:.3f}, {:.3f}, {:.3f}) m, yaw {:.1f} deg",
+                   o.id, o.room_from_object.position.x(), o.room_from_object.position.y(),
+                   o.room_from_object.position.z(), o.room_from_object.yaw_deg);
+    }
+    m.live.publish(m.config);
+  }
   m.loaded_pairs = m.room.load_pairs();
   if (m.loaded_pairs < static_cast<int>(c.pairs.size())) {
     spdlog::warn("{} of {} pairs loaded; serving those", m.loaded_pairs, c.pairs.size());
@@ -260,7 +280,8 @@ int Server::run() {
     return 2;
   }
   if (!created.empty()) spdlog::info("admin token created in {} (mode 0600)", created);
-  m.admin = std::make_unique<AdminService>(ctx, m.registry.get(), *token, m.options.config_path);
+  m.admin = std::make_unique<AdminService>(ctx, m.registry.get(), m.placements.get(), *token,
+                                           m.options.config_path);
   m.loaded_pairs += m.admin->pairs().restore();
   m.jobs = std::make_unique<JobRunner>(
       c.jobs, m.options.preprocess, c.store + "/jobs",

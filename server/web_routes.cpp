@@ -250,6 +250,7 @@ WebResponse WebRoutes::room_json() const {
     const FloorPose& p = o.room_from_object;
     for (int k = 0; k < 3; ++k) out->mutable_room_from_object()->add_position(p.position[k]);
     out->mutable_room_from_object()->set_yaw_deg(p.yaw_deg);
+    out->set_placement_origin(o.config_room_from_object ? "store" : "config");
   }
   for (const PairConfig& pc : config->pairs) {
     hoi::v1::RoomPair* out = view.add_pairs();

@@ -7,6 +7,7 @@
 //                       [--source-object TEXT] [--replace] [--allow-folds] [--lossless] [--wait]
 //     jobs list | jobs show ID | jobs wait ID [--timeout S] | jobs cancel ID
 //     sessions | reload
+//     objects place ID X Y Z YAW_DEG | objects clear ID
 // The token: --token-file, else $HOI_ADMIN_TOKEN, else ./store/admin.token.
 // Exit codes: 0 ok, 1 the RPC failed (its Twirp code and message on stderr), 2 usage, 3 a
 // waited-for job failed or was cancelled, 4 the daemon could not be reached.
@@ -241,6 +242,20 @@ int main(int argc, char** argv) {
   jobs_cancel->add_option("id", job_id)->required();
   auto* sessions = app.add_subcommand("sessions", "Performers, subscribers and connections");
   auto* reload = app.add_subcommand("reload", "Re-read the daemon's room.yaml (ReloadConfig)");
+  auto* objects = app.add_subcommand("objects", "Where the room's objects stand");
+  objects->require_subcommand(1);
+  std::string object_id;
+  double place_x = 0, place_y = 0, place_z = 0, place_yaw = 0;
+  auto* objects_place = objects->add_subcommand(
+      "place", "Store an object's placement; it wins over room.yaml's (SetObjectPlacement)");
+  objects_place->add_option("id", object_id)->required();
+  objects_place->add_option("x", place_x, "metres, room frame")->required();
+  objects_place->add_option("y", place_y, "metres (0: on the floor)")->required();
+  objects_place->add_option("z", place_z, "metres")->required();
+  objects_place->add_option("yaw_deg", place_yaw, "turn of its front (+Z) about +Y")->required();
+  auto* objects_clear = objects->add_subcommand(
+      "clear", "Drop the stored placement: back to room.yaml's (ClearObjectPlacement)");
+  objects_clear->add_option("id", object_id)->required();
 
   try {
     app.parse(argc, argv);
@@ -344,6 +359,24 @@ int main(int argc, char** argv) {
     } else if (reload->parsed()) {
       hoi::v1::ReloadConfigResponse res;
       rpc(o, "ReloadConfig", hoi::v1::ReloadConfigRequest(), &res);
+      show(res);
+      if (res.errors_size() > 0) return 1;
+    } else if (objects_place->parsed() || objects_clear->parsed()) {
+      hoi::v1::ObjectPlacementResponse res;
+      if (objects_place->parsed()) {
+        hoi::v1::SetObjectPlacementRequest req;
+        auto* p = req.mutable_placement();
+        p->set_object_id(object_id);
+        p->set_x(place_x);
+        p->set_y(place_y);
+        p->set_z(place_z);
+        p->set_yaw_deg(place_yaw);
+        rpc(o, "SetObjectPlacement", req, &res);
+      } else {
+        hoi::v1::ClearObjectPlacementRequest req;
+        req.set_object_id(object_id);
+        rpc(o, "ClearObjectPlacement", req, &res);
+      }
       show(res);
       if (res.errors_size() > 0) return 1;
     }

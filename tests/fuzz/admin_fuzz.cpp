@@ -26,6 +26,7 @@ struct World {
   std::unique_ptr<hoi::srv::Room> room;
   hoi::srv::ServerContext ctx;
   std::unique_ptr<hoi::srv::Registry> registry;
+  std::unique_ptr<hoi::srv::PlacementStore> placements;
   std::unique_ptr<hoi::srv::AdminService> admin;
   hoi::srv::HttpRouter router;
   World() {
@@ -41,7 +42,10 @@ struct World {
     ctx.counters = &counters;
     registry = std::make_unique<hoi::srv::Registry>(config.store);
     (void)registry->load();
-    admin = std::make_unique<hoi::srv::AdminService>(&ctx, registry.get(), kToken, "");
+    placements = std::make_unique<hoi::srv::PlacementStore>(config.store);
+    (void)placements->load();
+    admin = std::make_unique<hoi::srv::AdminService>(&ctx, registry.get(), placements.get(), kToken,
+                                                     "");
     admin->add_routes(&router);
   }
 };
@@ -51,13 +55,14 @@ World& world() {
   return *w;
 }
 
-constexpr std::array<const char*, 14> kMethods = {"RegisterPair",   "GetJob",
-                                                  "CancelJob",      "ListJobs",
-                                                  "ListPairs",      "GetPair",
-                                                  "RemovePair",     "ListSessions",
-                                                  "ReloadConfig",   "ListVmcReceivers",
-                                                  "AddVmcReceiver", "RemoveVmcReceiver",
-                                                  "NoSuchMethod",   ""};
+constexpr std::array<const char*, 16> kMethods = {"RegisterPair",       "GetJob",
+                                                  "CancelJob",          "ListJobs",
+                                                  "ListPairs",          "GetPair",
+                                                  "RemovePair",         "ListSessions",
+                                                  "ReloadConfig",       "ListVmcReceivers",
+                                                  "AddVmcReceiver",     "RemoveVmcReceiver",
+                                                  "SetObjectPlacement", "ClearObjectPlacement",
+                                                  "NoSuchMethod",       ""};
 
 }  // namespace
 

@@ -662,6 +662,150 @@ TEST(Admin, RegisteredPairsFollowTheirObjectWhenTheConfigMovesIt) {
   EXPECT_EQ((*d)->stop(), 0);
 }
 
+// The AR viewer's placement: SetObjectPlacement moves the object and every pair at it (the
+// avatar moves with the chair, at a frame boundary), is stored, wins over room.yaml on reload
+// and across a restart, and ClearObjectPlacement hands the object back to the file.
+TEST(Admin, SetObjectPlacementMovesTheObjectAndItsAvatarsAndIsStored) {
+  auto d = Daemon::start("admin_placement", pair_yaml(true));
+  ASSERT_TRUE(d.ok()) << d.status().to_string();
+  auto sub = subscriber((*d)->endpoint("subscribe_tcp"));
+  auto rig_conn = rig(**d, "bob");
+  ASSERT_TRUE(sub && rig_conn);
+  auto root_after = [&](std::uint64_t seq) {
+    EXPECT_TRUE(send_frame(rig_conn.get(), 0, seq).ok());
+    Envelope e;
+    Eigen::Vector3d root = Eigen::Vector3d::Constant(std::nan(""));
+    while (receive_until(sub.get(), &e, [](const Envelope& m) { return m.has_pose(); })) {
+      if (e.pose().source_sequence() != seq) continue;
+      root = Eigen::Vector3d(e.pose().joint_positions_m(0), e.pose().joint_positions_m(1),
+                             e.pose().joint_positions_m(2));
+      break;
+    }
+    return root;
+  };
+  const Eigen::Vector3d before = root_after(1);
+  ASSERT_TRUE(before.allFinite());
+  const auto room_object = [](const Daemon& dd) {
+    const HttpResponse r = http_call(dd.endpoint("http"), "GET", "/v1/room", {}, "");
+    const auto view = parse<hoi::v1::RoomView>(r);
+    EXPECT_EQ(view.objects_size(), 1) << r.body;
+    return view.objects_size() == 1 ? view.objects(0) : hoi::v1::RoomObject();
+  };
+  const auto position = [](const hoi::v1::RoomObject& o) {
+    const auto& p = o.room_from_object().position();
+    return std::vector<double>(p.begin(), p.end());
+  };
+  EXPECT_EQ(room_object(**d).placement_origin(), "config");
+
+  // Bad input: the error names what is wrong, nothing moves, nothing is stored.
+  const auto expect_error = [&](const std::string& json, const std::string& code,
+                                const std::string& names) {
+    const HttpResponse r = call(**d, "SetObjectPlacement", json);
+    EXPECT_EQ(twirp_code(r), code) << json << " → " << r.body;
+    EXPECT_NE(parse<hoi::v1::TwirpError>(r).msg().find(names), std::string::npos)
+        << json << " → " << r.body;
+  };
+  expect_error(R"({"placement":{"object_id":"no_such_chair","x":1}})", "not_found",
+               "no_such_chair");
+  expect_error(R"({"placement":{"object_id":"local_chair","x":"NaN"}})", "invalid_argument",
+               "placement.x");
+  expect_error(R"({"placement":{"object_id":"local_chair","z":"-Infinity"}})", "invalid_argument",
+               "placement.z");
+  expect_error(R"({"placement":{"object_id":"local_chair","x":250}})", "invalid_argument",
+               "placement.x");
+  expect_error(R"({"placement":{"object_id":"local_chair","y":1.5}})", "invalid_argument",
+               "placement.y");
+  expect_error(R"({"placement":{"object_id":"local_chair","yaw_deg":720}})", "invalid_argument",
+               "placement.yaw_deg");
+  expect_error(R"({"placement":{"object_id":"../etc","x":1}})", "invalid_argument",
+               "placement.object_id");
+  expect_error(R"({})", "invalid_argument", "placement");
+  EXPECT_EQ(twirp_code(call(**d, "SetObjectPlacement", R"({"placement":{"x":[1]}})")), "malformed");
+  EXPECT_EQ(twirp_code(call(**d, "ClearObjectPlacement", R"({"object_id":"local_chair"})")),
+            "not_found");
+  EXPECT_EQ(position(room_object(**d)), (std::vector<double>{0, 0, 0}));
+  const std::string stored_file = (*d)->dir() + "/store/placements.json";
+  EXPECT_FALSE(fs::exists(stored_file));
+
+  // The placement: 1 m along x, 0.5 m along z, turned 90° (its front, +Z, now faces +X).
+  HttpResponse r = call(**d, "SetObjectPlacement",
+                        R"({"placement":{"object_id":"local_chair","x":1,"y":0,"z":0.5,)"
+                        R"("yaw_deg":90}})");
+  ASSERT_EQ(r.status, 200) << r.body;
+  auto placed = parse<hoi::v1::ObjectPlacementResponse>(r);
+  EXPECT_EQ(placed.origin(), "store");
+  EXPECT_EQ(std::vector<std::string>(placed.replaced().begin(), placed.replaced().end()),
+            std::vector<std::string>{"chairs"});
+  EXPECT_EQ(placed.errors_size(), 0) << placed.DebugString();
+  EXPECT_EQ(position(room_object(**d)), (std::vector<double>{1, 0, 0.5}));
+  EXPECT_EQ(room_object(**d).room_from_object().yaw_deg(), 90);
+  EXPECT_EQ(room_object(**d).placement_origin(), "store");
+  {
+    hoi::v1::PlacementFile file;
+    ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(read_file(stored_file), &file).ok())
+        << read_file(stored_file);
+    ASSERT_EQ(file.placements_size(), 1);
+    EXPECT_EQ(file.placements(0).object_id(), "local_chair");
+    EXPECT_EQ(file.placements(0).x(), 1);
+    EXPECT_EQ(file.placements(0).z(), 0.5);
+    EXPECT_EQ(file.placements(0).yaw_deg(), 90);
+  }
+  // The avatar moved with the chair: the same captured frame, turned 90° about +Y at the old
+  // origin and carried to the new one (R_y(90°) takes (x, y, z) to (z, y, -x)).
+  const Eigen::Vector3d expected(before.z() + 1.0, before.y(), -before.x() + 0.5);
+  Eigen::Vector3d after = root_after(2);
+  for (std::uint64_t s = 3; s < 20 && !((after - expected).norm() < 1e-3); ++s)
+    after = root_after(s);
+  EXPECT_LT((after - expected).norm(), 1e-3) << after.transpose() << " vs " << expected.transpose();
+
+  // ReloadConfig keeps the stored placement over the file's and says so.
+  auto res = parse<hoi::v1::ReloadConfigResponse>(call(**d, "ReloadConfig"));
+  EXPECT_EQ(
+      std::vector<std::string>(res.stored_placements().begin(), res.stored_placements().end()),
+      std::vector<std::string>{"local_chair"});
+  EXPECT_EQ(res.replaced_size() + res.errors_size(), 0) << res.DebugString();
+  EXPECT_EQ(position(room_object(**d)), (std::vector<double>{1, 0, 0.5}));
+
+  // A restart comes back with it (before any rig connects).
+  rig_conn.reset();
+  sub.reset();
+  ASSERT_EQ((*d)->stop(), 0);
+  d = Daemon::start("admin_placement", pair_yaml(true), 30, /*fresh=*/false);
+  ASSERT_TRUE(d.ok()) << d.status().to_string();
+  EXPECT_EQ(position(room_object(**d)), (std::vector<double>{1, 0, 0.5}));
+  EXPECT_EQ(room_object(**d).placement_origin(), "store");
+  EXPECT_NE((*d)->log().find("object 'local_chair' at its stored placement"), std::string::npos);
+  sub = subscriber((*d)->endpoint("subscribe_tcp"));
+  rig_conn = rig(**d, "bob");
+  ASSERT_TRUE(sub && rig_conn);
+  EXPECT_LT((root_after(1) - expected).norm(), 1e-3);
+
+  // Cleared: back to room.yaml's placement, and the avatar with it.
+  r = call(**d, "ClearObjectPlacement", R"({"object_id":"local_chair"})");
+  ASSERT_EQ(r.status, 200) << r.body;
+  placed = parse<hoi::v1::ObjectPlacementResponse>(r);
+  EXPECT_EQ(placed.origin(), "config");
+  EXPECT_EQ(position(room_object(**d)), (std::vector<double>{0, 0, 0}));
+  EXPECT_EQ(room_object(**d).placement_origin(), "config");
+  after = root_after(2);
+  for (std::uint64_t s = 3; s < 20 && !((after - before).norm() < 1e-3); ++s) after = root_after(s);
+  EXPECT_LT((after - before).norm(), 1e-3);
+  EXPECT_EQ(read_file(stored_file).find("local_chair"), std::string::npos);
+
+  // A corrupt placements.json: kept as it is, room.yaml's placement serves, writes refused.
+  ASSERT_EQ((*d)->stop(), 0);
+  std::ofstream(stored_file, std::ios::trunc) << R"({"version": 1, "placements": [{"object_id": )";
+  d = Daemon::start("admin_placement", pair_yaml(true), 30, /*fresh=*/false);
+  ASSERT_TRUE(d.ok()) << d.status().to_string();
+  EXPECT_NE((*d)->log().find("placements.json is corrupt"), std::string::npos) << (*d)->log();
+  EXPECT_EQ(room_object(**d).placement_origin(), "config");
+  r = call(**d, "SetObjectPlacement", R"({"placement":{"object_id":"local_chair","x":1}})");
+  EXPECT_EQ(twirp_code(r), "failed_precondition") << r.body;
+  EXPECT_EQ(read_file(stored_file), R"({"version": 1, "placements": [{"object_id": )");
+  EXPECT_EQ(position(room_object(**d)), (std::vector<double>{0, 0, 0}));
+  EXPECT_EQ((*d)->stop(), 0);
+}
+
 TEST(Access, RoomTokensGuardEveryStreamEndpoint) {
   const std::string dir = (fs::path(test_assets().dir) / "tokens").string();
   fs::create_directories(dir);
