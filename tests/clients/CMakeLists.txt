@@ -16,6 +16,14 @@ if(HOI_NODE)
       --serverd $<TARGET_FILE:hoi-serverd> --preprocess $<TARGET_FILE:hoi-preprocess> --rig $<TARGET_FILE:hoi-rig>
       --web-root ${HOI_WEB_OUT} --web-dir ${HOI_WEB_DIR} --artifacts ${CMAKE_CURRENT_BINARY_DIR}/web_artifacts)
   set_tests_properties(web.viewer PROPERTIES TIMEOUT 60 LABELS "web;server" SKIP_RETURN_CODE 77)
+  # web.ar: the viewer's AR mode in the same Chromium with IWER (npm iwer, an emulated Quest 3,
+  # loaded by the test only): hit-test placement through SetObjectPlacement, the avatar in the
+  # XR frame, a daemon restart. Same skip rule.
+  add_test(NAME web.ar
+    COMMAND ${HOI_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/web/ar_test.mjs
+      --serverd $<TARGET_FILE:hoi-serverd> --preprocess $<TARGET_FILE:hoi-preprocess> --rig $<TARGET_FILE:hoi-rig>
+      --web-root ${HOI_WEB_OUT} --web-dir ${HOI_WEB_DIR} --artifacts ${CMAKE_CURRENT_BINARY_DIR}/web_artifacts)
+  set_tests_properties(web.ar PROPERTIES TIMEOUT 90 LABELS "web;server" SKIP_RETURN_CODE 77)
 else()
   message(STATUS "web.viewer test: node not found; not registered")
 endif()

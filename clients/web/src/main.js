@@ -1,12 +1,15 @@
 // hoi viewer: the room's local objects and every performer's live avatar (README "Viewer").
 // Served by hoi-serverd at `/`; reads GET /v1/room for the objects (meshes from
 // GET /v1/objects/{id}/mesh, placed by room_from_object) and subscribes over WebSocket
-// /v1/stream. `window.hoiViewer.stats` exposes what arrived, for tests and for a console.
+// /v1/stream. `window.hoiViewer.stats` exposes what arrived, for tests and for a console;
+// `window.hoiViewer.ar` the AR mode's state (src/ar.js: "Enter AR", where the browser offers
+// WebXR immersive-ar).
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import { OBJLoader } from 'three/examples/jsm/loaders/OBJLoader.js';
 import { STLLoader } from 'three/examples/jsm/loaders/STLLoader.js';
 import { PLYLoader } from 'three/examples/jsm/loaders/PLYLoader.js';
+import { ArMode } from './ar.js';
 import { Avatar } from './avatar.js';
 import { StreamClient, num, localNowUs } from './stream.js';
 import './style.css';
@@ -51,6 +54,7 @@ try {
 }
 renderer.setPixelRatio(Math.min(window.devicePixelRatio, 2));
 renderer.setSize(window.innerWidth, window.innerHeight);
+renderer.xr.enabled = true;
 app.appendChild(renderer.domElement);
 
 const scene = new THREE.Scene();
@@ -67,11 +71,13 @@ const sun = new THREE.DirectionalLight(0xffffff, 1.6);
 sun.position.set(3, 6, 4);
 scene.add(sun);
 // Floor at y = 0, 1 m cells over 10 m, with 10 cm lines on the middle 2 m.
-scene.add(new THREE.GridHelper(10, 10, 0x8a9099, 0x4a5058));
+const grid = new THREE.GridHelper(10, 10, 0x8a9099, 0x4a5058);
+scene.add(grid);
 const fine = new THREE.GridHelper(2, 20, 0x3a4048, 0x3a4048);
 fine.position.y = -0.001;
 scene.add(fine);
-scene.add(new THREE.AxesHelper(0.25));
+const axes = new THREE.AxesHelper(0.25);
+scene.add(axes);
 
 window.addEventListener('resize', () => {
   camera.aspect = window.innerWidth / window.innerHeight;
@@ -83,6 +89,9 @@ window.addEventListener('resize', () => {
 const objectsGroup = new THREE.Group();
 scene.add(objectsGroup);
 const objectMaterial = new THREE.MeshStandardMaterial({ color: 0xb8a58c, roughness: 0.8, metalness: 0.0 });
+// Object id -> { group (placed in the room), frontInObject: the middle of the front (+Z) edge of
+// its mesh bounds, on the floor, in the object's frame: what the AR user taps }.
+const objectInfo = new Map();
 
 function meshFromResponse(format, response) {
   if (format === 'obj') {
@@ -108,6 +117,7 @@ async function loadRoom() {
   const room = await res.json();
   stats.room = room;
   for (const c of [...objectsGroup.children]) objectsGroup.remove(c);
+  objectInfo.clear();
   await Promise.all(room.objects.map(async (o) => {
     if (!o.mesh_url) {
       stats.meshes[o.id] = 'none';
@@ -118,19 +128,36 @@ async function loadRoom() {
       const r = await fetch(o.mesh_url);
       if (!r.ok) throw new Error(`${o.mesh_url}: ${r.status}`);
       const mesh = await meshFromResponse(o.mesh_format, r);
+      const bounds = new THREE.Box3().setFromObject(mesh);
+      const frontInObject = new THREE.Vector3((bounds.min.x + bounds.max.x) / 2, 0, bounds.max.z);
       const placed = new THREE.Group();
       placed.name = `object:${o.id}`;
       placed.add(mesh);
       placed.position.fromArray(o.room_from_object.position);
       placed.rotation.y = THREE.MathUtils.degToRad(o.room_from_object.yaw_deg);
       objectsGroup.add(placed);
+      objectInfo.set(o.id, { group: placed, frontInObject });
       stats.meshes[o.id] = 'loaded';
     } catch (e) {
       stats.meshes[o.id] = `failed: ${e.message}`;
       console.warn(`object ${o.id}: ${e.message}`);
     }
   }));
+  ar.roomLoaded();
 }
+
+// --- AR (src/ar.js) -------------------------------------------------------------------------
+const ar = new ArMode({
+  renderer,
+  scene,
+  hideInAr: [grid, fine, axes],
+  objectsRoot: objectsGroup,
+  room: () => stats.room,
+  object: (id) => objectInfo.get(id) ?? null,
+  reloadRoom: () => loadRoom(),
+  visibleAvatars: () => [...avatars.values()].filter((e) => e.avatar.group.visible).length,
+});
+window.hoiViewer.ar = ar.stats;
 
 // --- performers -----------------------------------------------------------------------------
 const avatars = new Map();  // name -> { avatar, info, times: [localUs], latencies: [ms], daemon: [ms] }
@@ -283,9 +310,13 @@ function escapeHtml(text) {
 
 let lastOverlayUs = 0;
 let framesAtOverlay = 0;
-function frame() {
-  requestAnimationFrame(frame);
-  controls.update();
+// The renderer's loop: the window's animation frames, or the XR session's while in AR.
+function frame(time, xrFrame) {
+  if (xrFrame) {
+    ar.update(xrFrame, renderer.xr.getCamera());
+  } else {
+    controls.update();
+  }
   renderer.render(scene, camera);
   stats.frames += 1;
   const now = localNowUs();
@@ -300,4 +331,5 @@ function frame() {
 loadRoom()
   .catch((e) => console.warn(`room: ${e.message}`))
   .finally(() => client.start());
-frame();
+ar.probe();
+renderer.setAnimationLoop(frame);
