@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # ctest server.hoi_ctl: the operator's tools against the real daemon — hoi-ctl for every
-# command (pairs, jobs with --wait, sessions, reload, its exit codes) and plain curl with JSON
+# command (pairs, jobs with --wait, sessions, reload, objects, its exit codes) and plain curl with JSON
 # bodies, as the README shows them.
 #   ctl_test.sh HOI_SERVERD HOI_PREPROCESS HOI_CTL HOI_RIG
 set -euo pipefail
@@ -72,6 +72,15 @@ code=$(curl -s -o "$tmp/body" -w '%{http_code}' -X POST -H 'Content-Type: applic
 [ "$code" = 401 ] && grep -q '"code":"unauthenticated"' "$tmp/body" || fail "curl without a token: $code $(cat "$tmp/body")"
 c pairs remove same | grep -q "removed same" || fail "remove"
 c pairs remove built >/dev/null
+# objects place / clear: the stored placement moves the chair (and its pair), reload keeps it.
+c objects place local_chair 0.5 0 -1.25 90 | python3 -c 'import json,sys; r=json.load(sys.stdin); assert r["origin"]=="store" and r["placement"]["x"]==0.5 and r["replaced"]==["chairs"], r'
+curl -s "http://$http/v1/room" | python3 -c 'import json,sys; o=json.load(sys.stdin)["objects"][0]; assert o["placement_origin"]=="store" and o["room_from_object"]["position"]==[0.5,0,-1.25], o'
+c reload | python3 -c 'import json,sys; r=json.load(sys.stdin); assert r["stored_placements"]==["local_chair"] and not r["errors"], r'
+rc=0; c objects place local_chair 0 5 0 0 2>"$tmp/place.err" || rc=$?
+[ "$rc" = 1 ] && grep -q "placement.y" "$tmp/place.err" || fail "a placement 5 m up must fail naming placement.y: $rc $(cat "$tmp/place.err")"
+c objects clear local_chair | python3 -c 'import json,sys; r=json.load(sys.stdin); assert r["origin"]=="config", r'
+rc=0; c objects clear local_chair 2>"$tmp/clear.err" || rc=$?
+[ "$rc" = 1 ] && grep -q "not_found" "$tmp/clear.err" || fail "clearing twice must be not_found: $rc $(cat "$tmp/clear.err")"
 # reload: nothing changed in room.yaml.
 c reload | python3 -c 'import json,sys; r=json.load(sys.stdin); assert not r["added"] and not r["removed"] and not r["errors"], r'
 [ "$(c pairs list | wc -l)" = 1 ] || fail "one pair expected after the removals"
