@@ -140,9 +140,11 @@ Status validate_placement(const hoi::v1::ObjectPlacement& p) {
 std::vector<std::string> apply_stored_placements(const std::map<std::string, FloorPose>& stored,
                                                  RoomConfig* room) {
   std::vector<std::string> unknown;
-  for (const auto& [id, pose] : stored) {
+  for (const auto& entry : stored) {
+    const std::string& id = entry.first;
+    const FloorPose& pose = entry.second;
     auto it = std::find_if(room->objects.begin(), room->objects.end(),
-                           [&](const ObjectConfig& o) { return o.id == id; });
+                           [&id](const ObjectConfig& o) { return o.id == id; });
     if (it == room->objects.end()) {
       unknown.push_back(id);
       continue;
