@@ -82,7 +82,18 @@ Result<hoi::v1::ObjectPlacementResponse> ConfigReloader::move_object(
   RoomConfig next = *ctx_->config->get();
   auto it = std::find_if(next.objects.begin(), next.objects.end(),
                          [&](const ObjectConfig& o) { return o.id == id; });
-  if (it == next.objects.end()) return not_found("object '" + id + "' is not in the room");
+  if (it == next.objects.end()) {
+    // A placement stored for an object room.yaml no longer has can still be dropped.
+    if (!pose && placements_->all().count(id) != 0) {
+      HOI_RETURN_IF_ERROR(placements_->clear(id));
+      spdlog::info("admin: stored placement of object '{}' (not in the room) dropped", id);
+      hoi::v1::ObjectPlacementResponse out;
+      out.mutable_placement()->set_object_id(id);
+      out.set_origin("config");
+      return out;
+    }
+    return not_found("object '" + id + "' is not in the room");
+  }
   // Stored before it is served: a placement the daemon uses survives a restart.
   if (pose) {
     HOI_RETURN_IF_ERROR(placements_->set(id, *pose));

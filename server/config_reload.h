@@ -41,14 +41,16 @@ class ConfigReloader {
   /// with every pair standing at it. not_found when the room has no such object; a failed
   /// store write changes nothing.
   Result<hoi::v1::ObjectPlacementResponse> set_placement(const hoi::v1::ObjectPlacement& placement);
-  /// Drops `object_id`'s stored placement and moves it back to room.yaml's.
+  /// Drops `object_id`'s stored placement and moves it back to room.yaml's (an object no
+  /// longer in the room: its stored placement is dropped, nothing moves).
   Result<hoi::v1::ObjectPlacementResponse> clear_placement(const std::string& object_id);
 
  private:
   /// Makes `fresh` (a parsed file, or the running config with an object moved) the served
   /// config: the pair swaps described above, under the store's lock.
   void apply_locked(const RoomConfig& fresh, hoi::v1::ReloadConfigResponse* res);
-  /// Moves object `id` to `pose` (nullopt: back to room.yaml's) after `persist` succeeded.
+  /// Stores `pose` for object `id` (nullopt: drops its stored placement), then moves the object
+  /// there (nullopt: back to room.yaml's); a failed store write changes nothing.
   Result<hoi::v1::ObjectPlacementResponse> move_object(const std::string& id,
                                                        const std::optional<FloorPose>& pose);
 

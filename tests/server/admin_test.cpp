@@ -792,6 +792,25 @@ TEST(Admin, SetObjectPlacementMovesTheObjectAndItsAvatarsAndIsStored) {
   EXPECT_LT((after - before).norm(), 1e-3);
   EXPECT_EQ(read_file(stored_file).find("local_chair"), std::string::npos);
 
+  // A stored placement whose object leaves room.yaml: reported on reload, and still clearable.
+  ASSERT_EQ(
+      call(**d, "SetObjectPlacement", R"({"placement":{"object_id":"local_chair","x":1}})").status,
+      200);
+  const std::string path = (*d)->dir() + "/room.yaml";
+  std::string gone = read_file(path);
+  gone.replace(gone.find("  - id: local_chair"), 19, "  - id: other_chair");
+  gone.replace(gone.find("target_object: local_chair"), 26, "target_object: other_chair");
+  std::ofstream(path, std::ios::trunc) << gone;
+  res = parse<hoi::v1::ReloadConfigResponse>(call(**d, "ReloadConfig"));
+  ASSERT_EQ(res.errors_size(), 1) << res.DebugString();
+  EXPECT_NE(res.errors(0).find("object 'local_chair' has a stored placement"), std::string::npos)
+      << res.errors(0);
+  r = call(**d, "ClearObjectPlacement", R"({"object_id":"local_chair"})");
+  EXPECT_EQ(r.status, 200) << r.body;
+  EXPECT_EQ(read_file(stored_file).find("local_chair"), std::string::npos);
+  EXPECT_EQ(twirp_code(call(**d, "ClearObjectPlacement", R"({"object_id":"local_chair"})")),
+            "not_found");
+
   // A corrupt placements.json: kept as it is, room.yaml's placement serves, writes refused.
   ASSERT_EQ((*d)->stop(), 0);
   std::ofstream(stored_file, std::ios::trunc) << R"({"version": 1, "placements": [{"object_id": )";
