@@ -53,8 +53,9 @@ else
   echo "setup: packages done"
 fi
 
-# The viewer's npm packages (three, protobufjs; vite, playwright-core and pngjs for the build
-# and its test). playwright-core never downloads a browser: the test drives /usr/bin/chromium.
+# The viewer's npm packages (three, protobufjs; vite, playwright-core, pngjs and iwer — the
+# WebXR emulator web.ar injects into the page — for the build and its tests). playwright-core
+# never downloads a browser: the tests drive /usr/bin/chromium.
 web=clients/web
 if [ "$web/node_modules/.package-lock.json" -nt "$web/package-lock.json" ]; then
   echo "setup: $web/node_modules up to date"
