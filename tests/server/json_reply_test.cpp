@@ -21,8 +21,11 @@ TEST(JsonReply, ProtoFieldNamesEveryFieldAndEscapes) {
   hoi::v1::RoomObject o;
   o.set_id("x");
   o.mutable_room_from_object()->add_position(1.5);
-  // An absent optional mesh is no key at all (the viewer reads it as "no mesh").
-  EXPECT_EQ(*to_json(o), R"({"id":"x","room_from_object":{"position":[1.5],"yaw_deg":0}})");
+  // An absent optional mesh is no key at all (the viewer reads it as "no mesh"); a plain field
+  // is printed even when empty.
+  EXPECT_EQ(
+      *to_json(o),
+      R"({"id":"x","room_from_object":{"position":[1.5],"yaw_deg":0},"placement_origin":""})");
 }
 
 TEST(JsonReply, InvalidUtf8IsReplacedNotPrinted) {
