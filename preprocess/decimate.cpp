@@ -354,25 +354,35 @@ Result<geo::TriMesh> decimate(const geo::TriMesh& mesh, int target_vertices,
   };
   // The plain decimation first: most surfaces come out free of crossings, and then the result
   // is exactly OpenMesh's. Otherwise again with the quadric module that refuses crossing
-  // collapses (and lock rounds for what its stale priorities let through), from an
-  // intermediate plain decimation to a multiple of the target when that one is free of
-  // crossings (the module's test is most of the cost: measured on Poly Haven sofa 03, 274K
-  // vertices, 10 s plain, 50 s with the test from the input), else from the input. The
-  // intermediate's quadrics restart, so the error bound holds per pass.
+  // collapses (and lock rounds for what its stale priorities let through), from the coarsest
+  // plain intermediate decimation to a multiple of the target that is free of crossings (the
+  // module's test is most of the cost: measured on Poly Haven sofa 03, 274K vertices, 10 s
+  // plain, 50 s with the test from the input), else from the input. Each pass's quadrics
+  // restart, so the error bound holds per pass (the shrink that follows pulls the surface back
+  // onto the raw mesh).
   HOI_RETURN_IF_ERROR(run(mesh, 1, false));
   if (local.crossing_pairs > 0) {
     const int first_crossings = local.crossing_pairs;
     bool done = false;
-    for (int factor : kIntermediateFactors) {
-      const int intermediate_target = factor * target_vertices;
-      if (static_cast<int>(mesh.num_vertices()) <= 2 * intermediate_target) break;
-      HOI_ASSIGN_OR_RETURN(const geo::TriMesh intermediate,
-                           decimate_once(mesh, intermediate_target, max_error_m, {}, false));
+    // The intermediates, finest first, each a plain decimation of the one before (fewer
+    // vertices continue much the same collapse order, so this costs about one pass over the
+    // input, not one per factor), as long as they stay free of crossings.
+    std::vector<geo::TriMesh> clean_intermediates;
+    clean_intermediates.reserve(kIntermediateFactors.size());
+    for (auto it = kIntermediateFactors.rbegin(); it != kIntermediateFactors.rend(); ++it) {
+      const int intermediate_target = *it * target_vertices;
+      const geo::TriMesh& from = clean_intermediates.empty() ? mesh : clean_intermediates.back();
+      if (static_cast<int>(from.num_vertices()) <= 2 * intermediate_target) continue;
+      HOI_ASSIGN_OR_RETURN(geo::TriMesh intermediate,
+                           decimate_once(from, intermediate_target, max_error_m, {}, false));
       ++local.rounds;
-      if (!geo::find_self_intersections(intermediate, {.max_reported = 1}).empty()) continue;
-      HOI_RETURN_IF_ERROR(run(intermediate, kMaxDecimateRounds, true));
+      if (!geo::find_self_intersections(intermediate, {.max_reported = 1}).empty()) break;
+      clean_intermediates.push_back(std::move(intermediate));
+    }
+    // From the coarsest; where crossings remain, from the next finer one.
+    for (auto it = clean_intermediates.rbegin(); it != clean_intermediates.rend() && !done; ++it) {
+      HOI_RETURN_IF_ERROR(run(*it, kMaxDecimateRounds, true));
       done = local.crossing_pairs == 0;
-      if (done) break;
     }
     if (!done) HOI_RETURN_IF_ERROR(run(mesh, kMaxDecimateRounds, true));
     if (local.crossing_pairs > 0) {

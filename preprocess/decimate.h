@@ -10,8 +10,9 @@
 /// refuses every collapse whose new triangles would cross another triangle (a grid of the
 /// faces), and where that still leaves crossings (OpenMesh computes a collapse's legality when
 /// the vertex's neighbourhood changes, not when it happens), the vertices around them are
-/// locked and it runs again, up to `kMaxDecimateRounds` times. It starts from an intermediate
-/// plain decimation (kIntermediateFactors) when one is free of crossings, else from the input.
+/// locked and it runs again, up to `kMaxDecimateRounds` times. It starts from the coarsest
+/// intermediate plain decimation (kIntermediateFactors, each decimated from the finer one)
+/// that is free of crossings, else from the input.
 
 #include <array>
 
@@ -21,7 +22,7 @@
 namespace hoi::pre {
 
 inline constexpr int kMaxDecimateRounds = 6;
-/// The repair starts from a plain decimation to the first of these multiples of the target
+/// The repair starts from a plain decimation to the smallest of these multiples of the target
 /// that is free of crossings (else from the input).
 inline constexpr std::array<int, 3> kIntermediateFactors{4, 16, 64};
 

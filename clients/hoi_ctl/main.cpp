@@ -51,6 +51,7 @@ struct RpcError {
 std::string read_token(const Options& o) {
   std::string path = o.token_file;
   if (path.empty()) {
+    // NOLINTNEXTLINE(concurrency-mt-unsafe): read before any thread starts
     if (const char* env = std::getenv("HOI_ADMIN_TOKEN"); env != nullptr && *env != '\0')
       return env;
     path = "store/admin.token";

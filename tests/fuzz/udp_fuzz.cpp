@@ -87,7 +87,7 @@ std::vector<std::string> hoi_fuzz_seeds() {
     pose.root_position = hoi::Vec3(0.1 * i, 0.9, 0.0);
     hoi::v1::Envelope e;
     hoi::wire::encode_frame(pose, e.mutable_frame());
-    e.mutable_frame()->set_sequence(static_cast<std::uint64_t>(i + 1));
+    e.mutable_frame()->set_sequence(static_cast<std::uint64_t>(i) + 1);
     out.push_back("\1" + e.SerializeAsString());
   }
   // The compact form big skeletons use over UDP: the same frames with packed_rotations.
@@ -95,7 +95,7 @@ std::vector<std::string> hoi_fuzz_seeds() {
     pose.root_position = hoi::Vec3(0.0, 0.9, 0.1 * i);
     hoi::v1::Envelope e;
     hoi::wire::encode_frame(pose, e.mutable_frame());
-    e.mutable_frame()->set_sequence(static_cast<std::uint64_t>(10 + i));
+    e.mutable_frame()->set_sequence(static_cast<std::uint64_t>(i) + 10);
     if (!hoi::wire::pack_frame_rotations(e.mutable_frame())) std::abort();
     out.push_back("\1" + e.SerializeAsString());
   }

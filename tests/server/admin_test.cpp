@@ -419,7 +419,7 @@ TEST(Admin, UnfaithfulMapFailsItsJobUnlessAllowed) {
 // DIR/MODE.pid (a hanging one keeps that pid: it execs), so the test follows the very
 // process it caused, and says by its stage when it ignores SIGTERM.
 std::string write_fake_tool(const std::string& dir) {
-  const std::string path = dir + "/fake-preprocess.sh";
+  std::string path = dir + "/fake-preprocess.sh";
   std::ofstream(path) << R"(#!/bin/sh
 spec=""
 while [ $# -gt 0 ]; do [ "$1" = --spec ] && spec="$2"; shift; done
@@ -528,12 +528,12 @@ TEST(Admin, ReplacedMapReachesPerformersAtAFrameBoundaryWithoutLoss) {
   constexpr std::size_t kFrames = 300;
   std::thread sender([&] { stream_frames(rig_conn.get(), kFrames, 200); });
   // Swap twice while frames flow: after a quarter and after half of them were solved.
-  EXPECT_TRUE((*d)->wait_metric("hoi_frames_solved_total", kFrames / 4));
+  EXPECT_TRUE((*d)->wait_metric("hoi_frames_solved_total", static_cast<double>(kFrames) / 4));
   HttpResponse r =
       call(**d, "RegisterPair",
            register_json("live", a.identity_map, R"(,"latest_frame_wins":false,"replace":true)"));
   EXPECT_EQ(r.status, 200) << r.body;
-  EXPECT_TRUE((*d)->wait_metric("hoi_frames_solved_total", kFrames / 2));
+  EXPECT_TRUE((*d)->wait_metric("hoi_frames_solved_total", static_cast<double>(kFrames) / 2));
   r = call(**d, "RegisterPair",
            register_json("live", a.map, R"(,"latest_frame_wins":false,"replace":true)"));
   EXPECT_EQ(r.status, 200) << r.body;
