@@ -8,9 +8,9 @@
 /// Thread safety: get() and publish() may be called from any thread; a snapshot never changes
 /// once published. Publishers are serialized by the caller (ReloadConfig holds its own lock).
 
-#include <atomic>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <vector>
 
 #include "server/config.h"
@@ -25,7 +25,10 @@ class LiveConfig {
   LiveConfig& operator=(const LiveConfig&) = delete;
 
   /// The snapshot in force now (never null).
-  std::shared_ptr<const RoomConfig> get() const { return current_.load(std::memory_order_acquire); }
+  std::shared_ptr<const RoomConfig> get() const {
+    std::lock_guard lock(mu_);
+    return current_;
+  }
 
   /// Called with every new snapshot before readers can see it (say, to load the files it
   /// names), on the publisher's thread. Register before serving.
@@ -38,11 +41,20 @@ class LiveConfig {
   void publish(RoomConfig next) {
     auto snapshot = std::make_shared<const RoomConfig>(std::move(next));
     for (const auto& prepare : prepare_) prepare(*snapshot);
-    current_.store(std::move(snapshot), std::memory_order_release);
+    {
+      std::lock_guard lock(mu_);
+      current_.swap(snapshot);
+    }
+    // The previous snapshot (in `snapshot` now) is released outside the lock.
   }
 
  private:
-  std::atomic<std::shared_ptr<const RoomConfig>> current_;
+  // A mutex, not std::atomic<std::shared_ptr>: libstdc++ 12's atomic shared_ptr releases the
+  // lock bit of load() with relaxed order, so a load and the next store are not ordered under
+  // the memory model (ThreadSanitizer reports the pair: a performer's VMC check against a
+  // ReloadConfig). A mutex held for one pointer copy costs tens of nanoseconds here.
+  mutable std::mutex mu_;
+  std::shared_ptr<const RoomConfig> current_;
   std::vector<std::function<void(const RoomConfig&)>> prepare_;
 };
 
