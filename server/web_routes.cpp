@@ -183,8 +183,8 @@ WebRoutes::WebRoutes(LiveConfig* config, std::string web_root, const Room* room)
   } else {
     spdlog::info("viewer: not built (no index.html in '{}'); / answers 404", web_root_);
   }
-  meshes_.store(load_meshes(*config->get()));
-  config->on_publish([this](const RoomConfig& next) { meshes_.store(load_meshes(next)); });
+  set_meshes(load_meshes(*config->get()));
+  config->on_publish([this](const RoomConfig& next) { set_meshes(load_meshes(next)); });
 }
 
 std::shared_ptr<const WebRoutes::MeshTable> WebRoutes::load_meshes(const RoomConfig& config) {
@@ -236,7 +236,7 @@ WebResponse WebRoutes::room_json() const {
   std::vector<std::string> loaded;
   if (room_ != nullptr) loaded = room_->pair_ids();
   const auto config = config_->get();
-  const auto meshes = meshes_.load();
+  const auto meshes = this->meshes();
   hoi::v1::RoomView view;
   view.set_room(config->room);
   view.set_viewer(viewer_available());
@@ -321,7 +321,7 @@ WebResponse WebRoutes::mesh(const HttpRequest& req) const {
       path.substr(kObjects.size(), path.size() - kObjects.size() - kMesh.size());
   const auto config = config_->get();
   const ObjectConfig* object = config->find_object(id);
-  const auto meshes = meshes_.load();  // held: `mesh` points into it
+  const auto meshes = this->meshes();  // held: `mesh` points into it
   const File* mesh = object == nullptr ? nullptr : find_mesh(*meshes, *object);
   if (mesh == nullptr) {
     return text_response(http::status::not_found,

@@ -25,6 +25,7 @@
 #include <cstddef>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -92,7 +93,18 @@ class WebRoutes {
 
   std::string web_root_;
   std::map<std::string, File, std::less<>> files_;  // URL path ("/index.html") → file
-  std::atomic<std::shared_ptr<const MeshTable>> meshes_;
+  // Under a mutex, not std::atomic<std::shared_ptr> (libstdc++ 12's is not ordered between a
+  // load and the next store: server/live_config.h).
+  std::shared_ptr<const MeshTable> meshes() const {
+    std::lock_guard lock(meshes_mu_);
+    return meshes_;
+  }
+  void set_meshes(std::shared_ptr<const MeshTable> next) {
+    std::lock_guard lock(meshes_mu_);
+    meshes_.swap(next);
+  }
+  mutable std::mutex meshes_mu_;
+  std::shared_ptr<const MeshTable> meshes_;
   const LiveConfig* config_;
   const Room* room_;
 };
